@@ -1,0 +1,105 @@
+//! Bed shapes z_b(x) for the steady 1-D problems, with the first two derivatives the Boussinesq
+//! terms need (z_bx in the source of eq. 74, z_bxx in the momentum function and in the bed
+//! pressure, eqs. 74-75).
+
+use crate::error::check_range;
+use crate::{Error, Real};
+
+/// Elevation and derivatives of the bed at one abscissa.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BedPoint<T> {
+    /// z_b (m).
+    pub zb: T,
+    /// ∂z_b/∂x (–).
+    pub zbx: T,
+    /// ∂²z_b/∂x² (1/m).
+    pub zbxx: T,
+}
+
+/// A bed profile z_b(x).
+pub trait Bed<T: Real> {
+    /// z_b and its derivatives at `x` (m).
+    fn at(&self, x: T) -> BedPoint<T>;
+    /// Abscissa of the crest (the highest point), where a transcritical flow is critical in the
+    /// hydrostatic limit (m).
+    fn crest(&self) -> T;
+}
+
+/// The Gaussian hump of eq. (73), z_b = a exp(−b x²), written with b = 1/(2σ²):
+/// z_b = a exp(−½ (x/σ)²). Sivakumaran et al. (1983): a = 0.20 m, σ = 0.24 m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GaussianHump<T> {
+    amplitude: T,
+    sigma: T,
+}
+
+impl<T: Real> GaussianHump<T> {
+    /// Amplitude `a` ≥ 0 (m) and width `sigma` > 0 (m).
+    pub fn new(amplitude: T, sigma: T) -> Result<Self, Error> {
+        check_range(
+            "amplitude",
+            amplitude,
+            0.0,
+            true,
+            1e4,
+            true,
+            "0 <= amplitude <= 1e4 m",
+        )?;
+        check_range("sigma", sigma, 0.0, false, 1e6, true, "0 < sigma <= 1e6 m")?;
+        Ok(GaussianHump { amplitude, sigma })
+    }
+
+    /// The hump of Sivakumaran et al. (1983): a = 0.20 m, σ = 0.24 m.
+    pub fn sivakumaran() -> Self {
+        GaussianHump {
+            amplitude: T::from_f64(0.20),
+            sigma: T::from_f64(0.24),
+        }
+    }
+
+    /// Amplitude a (m).
+    pub fn amplitude(&self) -> T {
+        self.amplitude
+    }
+
+    /// Width σ (m).
+    pub fn sigma(&self) -> T {
+        self.sigma
+    }
+}
+
+impl<T: Real> Bed<T> for GaussianHump<T> {
+    fn at(&self, x: T) -> BedPoint<T> {
+        let s = x / self.sigma;
+        let inv_s2 = T::ONE / self.sigma.sq();
+        let zb = self.amplitude * (-(s.sq()) / T::from_u32(2)).exp();
+        BedPoint {
+            zb,
+            zbx: -x * inv_s2 * zb,
+            zbxx: (s.sq() - T::ONE) * inv_s2 * zb,
+        }
+    }
+
+    fn crest(&self) -> T {
+        T::ZERO
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let b = GaussianHump::<f64>::sivakumaran();
+        for &x in &[-0.7, -0.24, -0.05, 0.0, 0.13, 0.5] {
+            let d = 1e-5;
+            let (m, p, c) = (b.at(x - d), b.at(x + d), b.at(x));
+            assert!(((p.zb - m.zb) / (2.0 * d) - c.zbx).abs() < 1e-8);
+            assert!(((p.zbx - m.zbx) / (2.0 * d) - c.zbxx).abs() < 1e-7);
+        }
+        assert_eq!(b.at(0.0).zb, 0.2);
+        assert!(GaussianHump::new(0.2, 0.0).is_err());
+        assert!(GaussianHump::new(-0.1, 0.2).is_err());
+    }
+}

@@ -1,0 +1,167 @@
+//! Closed-form solutions of the translation-wave equations, in `f64`: the independent truth the
+//! integrated profiles are tested against.
+//!
+//! # Solitary waves, eq. (66)
+//!
+//! (dy/dχ)² = 4/(λ(F0² − 1)) (y − 1)² (F0² − K y), λ = 3K/α.
+//!
+//! For K = 1 the paper gives eq. (67): y = 1 + (F0² − 1) sech²((α/3)^½ χ) ([`solitary_k1`]).
+//! The same substitution s = (F0² − K y)^½ integrates (66) for any K (our derivation, checked
+//! against (67) in the tests): with b² = F0² − K,
+//!
+//! ```text
+//! y(χ) = 1 + (F0² − K)/K · sech²(κ χ),   κ = ( (F0² − K) / (λ (F0² − 1)) )^½
+//! ```
+//!
+//! ([`solitary`]); its crest is y_max = F0²/K, as the paper states below (68).
+//!
+//! # Free overfall, eq. (70)
+//!
+//! (dy/dς)² = (3/λ)(y − 1)²(1 − K y), with the depth falling towards the brink (dy/dς < 0, y < 1).
+//!
+//! * K = 1, eq. (71): ς = C − 2 (λ/3)^½ (1 − y)^(−½) ([`overfall_k1`]). The paper prints the
+//!   first term with a plus sign; with the brink downstream (ς increasing towards it, as in its
+//!   Figures 4 and 5) the sign is minus, which is also the K → 1 limit of (72).
+//! * K < 1, eq. (72): (3/λ)^½ ς + C = (1 − K)^(−½) ln[(s − b)/(s + b)], s = (1 − K y)^½,
+//!   b = (1 − K)^½ ([`overfall`]).
+//! * K > 1 (not in the paper): with β = (K − 1)^½, (3/λ)^½ ς + C = (2/β) arctan(s/β).
+//!
+//! In each case C is fixed by the boundary point y(ς_bc) = y_bc.
+
+/// Eq. (67): the solitary wave for K = 1, y(χ) = 1 + (F0² − 1) sech²((α/3)^½ χ).
+pub fn solitary_k1(froude: f64, alpha: f64, chi: f64) -> f64 {
+    let a = libm::sqrt(alpha / 3.0) * chi;
+    1.0 + (froude * froude - 1.0) * sech2(a)
+}
+
+/// The solitary wave of eq. (66) for any K (see the module documentation).
+pub fn solitary(froude: f64, k: f64, alpha: f64, chi: f64) -> f64 {
+    let f2 = froude * froude;
+    let lambda = 3.0 * k / alpha;
+    let kappa = libm::sqrt((f2 - k) / (lambda * (f2 - 1.0)));
+    1.0 + (f2 - k) / k * sech2(kappa * chi)
+}
+
+/// Length scale x0/h0 = 2 F0 [3 (F0² − 1)]^(−½) of eq. (66): x = χ x0.
+pub fn solitary_length_scale(froude: f64) -> f64 {
+    2.0 * froude / libm::sqrt(3.0 * (froude * froude - 1.0))
+}
+
+fn sech2(a: f64) -> f64 {
+    let c = libm::cosh(a);
+    1.0 / (c * c)
+}
+
+/// Eq. (71) for K = 1 (sign as explained in the module documentation), through the boundary
+/// point (`s_bc`, `y_bc`), 0 < y_bc < 1. Returns `None` at and beyond the singular abscissa C.
+pub fn overfall_k1(alpha: f64, s_bc: f64, y_bc: f64, s: f64) -> Option<f64> {
+    let lambda = 3.0 / alpha;
+    let a = 2.0 * libm::sqrt(lambda / 3.0);
+    let c = s_bc + a / libm::sqrt(1.0 - y_bc);
+    (s < c).then(|| {
+        let r = a / (c - s);
+        1.0 - r * r
+    })
+}
+
+/// Eqs. (71)-(72) for any K > 0 through the boundary point (`s_bc`, `y_bc`), 0 < y_bc < 1,
+/// 1 − K y_bc > 0. `None` where the closed form has no real depth.
+pub fn overfall(k: f64, alpha: f64, s_bc: f64, y_bc: f64, s: f64) -> Option<f64> {
+    if k == 1.0 {
+        return overfall_k1(alpha, s_bc, y_bc, s);
+    }
+    let lambda = 3.0 * k / alpha;
+    let r = libm::sqrt(3.0 / lambda);
+    let s_of = |y: f64| libm::sqrt(1.0 - k * y);
+    let sb = s_of(y_bc);
+    if k < 1.0 {
+        // (72): r ς + C = (1/b) ln((s − b)/(s + b)).
+        let b = libm::sqrt(1.0 - k);
+        let g = |sv: f64| libm::log((sv - b) / (sv + b)) / b;
+        let c = g(sb) - r * s_bc;
+        let e = libm::exp(b * (r * s + c));
+        if !(e < 1.0) {
+            return None;
+        }
+        let sv = b * (1.0 + e) / (1.0 - e);
+        Some((1.0 - sv * sv) / k)
+    } else {
+        // r ς + C = (2/β) arctan(s/β).
+        let beta = libm::sqrt(k - 1.0);
+        let c = 2.0 / beta * libm::atan(sb / beta) - r * s_bc;
+        let arg = beta * (r * s + c) / 2.0;
+        if !(arg > 0.0 && arg < core::f64::consts::FRAC_PI_2) {
+            return None;
+        }
+        let sv = beta * libm::tan(arg);
+        Some((1.0 - sv * sv) / k)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn general_solitary_reduces_to_67() {
+        for &(f, a) in &[(1.2, 3.0), (1.5, 4.0), (2.0, 3.0)] {
+            for i in 0..50 {
+                let chi = i as f64 * 0.1;
+                let d = solitary(f, 1.0, a, chi) - solitary_k1(f, a, chi);
+                assert!(d.abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn general_solitary_satisfies_66() {
+        // Residual of (66) by central differences, and the crest F0²/K.
+        let (f, k, a) = (1.6_f64, 5.0 / 3.0, 4.0);
+        let lambda = 3.0 * k / a;
+        assert!((solitary(f, k, a, 0.0) - f * f / k).abs() < 1e-15);
+        for i in 1..40 {
+            let chi = i as f64 * 0.1;
+            let d = 1e-5;
+            let dy = (solitary(f, k, a, chi + d) - solitary(f, k, a, chi - d)) / (2.0 * d);
+            let y = solitary(f, k, a, chi);
+            let rhs = 4.0 / (lambda * (f * f - 1.0)) * (y - 1.0).powi(2) * (f * f - k * y);
+            assert!((dy * dy - rhs).abs() < 1e-9 * (1.0 + rhs), "chi {chi}");
+        }
+    }
+
+    #[test]
+    fn overfall_forms_satisfy_70_and_the_boundary_point() {
+        for &(k, a, yb) in &[
+            (1.0, 3.0, 0.958),
+            (1.0, 4.0, 0.958),
+            (0.6, 3.0, 0.998),
+            (0.75, 4.0, 0.998),
+            (1.02, 3.0, 0.95),
+        ] {
+            let lambda = 3.0 * k / a;
+            let y0 = overfall(k, a, -3.5, yb, -3.5).unwrap();
+            assert!((y0 - yb).abs() < 1e-12, "k {k}: {y0}");
+            for i in 0..30 {
+                let s = -3.5 + i as f64 * 0.1;
+                let (Some(ym), Some(y), Some(yp)) = (
+                    overfall(k, a, -3.5, yb, s - 1e-5),
+                    overfall(k, a, -3.5, yb, s),
+                    overfall(k, a, -3.5, yb, s + 1e-5),
+                ) else {
+                    continue;
+                };
+                let dy = (yp - ym) / 2e-5;
+                assert!(dy < 0.0);
+                let rhs = 3.0 / lambda * (y - 1.0).powi(2) * (1.0 - k * y);
+                assert!((dy * dy - rhs).abs() < 1e-7 * (1.0 + rhs), "k {k} s {s}");
+            }
+        }
+    }
+
+    #[test]
+    fn water_overfall_brink_depth() {
+        // α = 3, y(−3.5) = 0.958: y(0) ≈ 0.707, near the classical brink depth 0.715 h_c.
+        let y = overfall_k1(3.0, -3.5, 0.958, 0.0).unwrap();
+        assert!((y - 0.7072).abs() < 1e-3, "{y}");
+    }
+}

@@ -1,0 +1,51 @@
+#![no_std]
+//! # Talus kernel
+//!
+//! The `no_std`, allocation-free, panic-free core of Talus: the nonhydrostatic (Boussinesq-type)
+//! theory of granular flow of Castro-Orgaz, Hutter, Giraldez & Hager (2015), *Nonhydrostatic
+//! granular flow over 3-D terrain: New Boussinesq-type gravity waves?*, JGR Earth Surface. Equation
+//! numbers in these docs are the paper's.
+//!
+//! The same code runs on a workstation (the `talus` command line links it) and on a
+//! microcontroller at a debris-flow monitoring station. It never allocates, never panics on any
+//! input, bounds every loop, and returns every failure as an [`Error`] value.
+//!
+//! ## Layers
+//!
+//! | module | what it holds | paper |
+//! |---|---|---|
+//! | [`scalar`] | the [`Real`] trait: f64, f32 (and later fixed point) | |
+//! | [`error`] | [`Error`]: what was wrong, with which value | |
+//! | [`material`] | earth pressure K from friction angles | (39), (41), (68) |
+//! | [`bed`] | bed shapes z_b(x) with their derivatives | (73) |
+//! | [`flow`] | steady 1-D momentum function, bed pressure, hydrostatic limit | (43), (57), (74), (75), (D5)-(D7) |
+//! | [`ode`] | RK4 and Dormand-Prince 5(4) with events, on caller storage | section 5 |
+//! | [`steady`] | solitary wave, free overfall, flow over a hump | (66), (70), (74)-(75) |
+//! | [`exact`] | closed forms: the truth the profiles are tested against | (67), (71), (72) |
+//!
+//! A firmware build uses the layers it needs: a station that only checks a channel's steady
+//! profile links [`flow`], [`ode`] and [`steady`]; nothing else is compiled into it.
+//!
+//! ## Conventions
+//!
+//! * SI units at every interface (m, s, m²/s); angles in radians. The translation waves are
+//!   dimensionless as in the paper: y = h/h0 against χ = x/x0 (eq. 66), y = h/h_c against
+//!   ς = x/h_c (eq. 69).
+//! * A problem is a validated type: its constructor checks every parameter, so its methods never
+//!   re-check and never see an invalid value.
+//! * Outputs go into storage the caller provides; sizes are part of the types (nalgebra's
+//!   `SVector<T, N>`, heapless's `Vec<T, N>`).
+//! * The hot loops (ODE right-hand sides) use only + − × ÷ and `sqrt`; `exp` and `cos` appear in
+//!   set-up code and in analytic bed shapes.
+
+pub mod bed;
+pub mod error;
+pub mod exact;
+pub mod flow;
+pub mod material;
+pub mod ode;
+pub mod scalar;
+pub mod steady;
+
+pub use error::{EndReason, Error, NoSolution};
+pub use scalar::Real;
