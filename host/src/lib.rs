@@ -1,1 +1,42 @@
-//! Talus host library.
+//! # Talus on the host
+//!
+//! The `talus` command line and everything a workstation adds to the kernel: storage (`Vec`),
+//! run-time choice of integrator and scalar, CSV/JSON output written whole or not at all, the
+//! laboratory data, figures and reports. The physics is the kernel's ([`talus_kernel`]); nothing
+//! here re-implements a formula.
+//!
+//! | module | role |
+//! |---|---|
+//! | [`cli`] | the command-line interface (clap) |
+//! | [`commands`] | `solitary`, `overfall`, `hump` |
+//! | [`steady`] | the kernel's steady solvers with `Vec` storage, in f64 or f32 |
+//! | [`numerics`] | run-time choice of method and scalar |
+//! | [`output`] | atomic files, CSV tables |
+//! | [`failure`] | exit statuses and one-line messages |
+//! | [`data`] | embedded laboratory data and comparisons |
+//! | [`paper`] | `talus paper`: the paper's figures |
+//! | [`report`] | `talus report`: error against run time |
+
+pub mod cli;
+pub mod commands;
+pub mod data;
+pub mod failure;
+pub mod numerics;
+pub mod output;
+pub mod paper;
+pub mod report;
+pub mod steady;
+
+use cli::{Cli, Command};
+use failure::Failure;
+
+/// Runs a parsed command line.
+pub fn run(cli: &Cli) -> Result<(), Failure> {
+    match &cli.command {
+        Command::Solitary(a) => commands::solitary(a),
+        Command::Overfall(a) => commands::overfall(a),
+        Command::Hump(a) => commands::hump(a),
+        Command::Paper(a) => paper::run(a),
+        Command::Report(a) => report::run(a),
+    }
+}

@@ -124,7 +124,7 @@ impl fmt::Display for NoSolution {
                 reason,
             } => write!(
                 f,
-                "the profile ends at {at} (depth {depth}) before reaching {target}: {reason}"
+                "the profile ends at {at:.6} (depth {depth:.3e}) before reaching {target}: {reason}"
             ),
             NoSolution::NoTranscriticalFlow {
                 shots,
@@ -175,8 +175,9 @@ impl From<NoSolution> for Error {
     }
 }
 
-/// Checks that `value` is finite and inside `(lo, hi)` with the given openness; returns it.
-pub(crate) fn check_range<T: crate::Real>(
+/// Checks that `value` is finite and inside the interval from `lo` to `hi` (each end inclusive or
+/// not); returns it, or an [`Error::InvalidParameter`] naming `name` with the range `valid`.
+pub fn check_range<T: crate::Real>(
     name: &'static str,
     value: T,
     lo: f64,

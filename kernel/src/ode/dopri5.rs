@@ -26,7 +26,7 @@ use crate::{Error, Real};
 /// Dormand-Prince 5(4) with error control.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DormandPrince<T> {
-    /// Relative tolerance, in [10 ε, 0.1].
+    /// Relative tolerance, in [4 ε, 0.1] (ε the scalar's machine epsilon).
     pub rtol: T,
     /// Absolute tolerance, > 0, in the units of the state.
     pub atol: T,
@@ -53,11 +53,11 @@ impl<T: Real> DormandPrince<T> {
     fn validate(&self) -> Result<(), Error> {
         let eps = T::EPSILON.to_f64();
         let rtol = self.rtol.to_f64();
-        if !(rtol.is_finite() && rtol >= 10.0 * eps && rtol <= 0.1) {
+        if !(rtol.is_finite() && rtol >= 4.0 * eps && rtol <= 0.1) {
             return Err(Error::invalid(
                 "rtol",
                 rtol,
-                "10 x the scalar's epsilon <= rtol <= 0.1",
+                "4 x the scalar's epsilon <= rtol <= 0.1 (f64: 8.9e-16, f32: 4.8e-7)",
             ));
         }
         let atol = self.atol.to_f64();
@@ -67,10 +67,10 @@ impl<T: Real> DormandPrince<T> {
         if !(self.h_max > T::ZERO) {
             return Err(Error::invalid("h_max", self.h_max.to_f64(), "h_max > 0"));
         }
-        if let Some(h) = self.h_init {
-            if !(h.is_finite() && h > T::ZERO) {
-                return Err(Error::invalid("h_init", h.to_f64(), "a finite h_init > 0"));
-            }
+        if let Some(h) = self.h_init
+            && !(h.is_finite() && h > T::ZERO)
+        {
+            return Err(Error::invalid("h_init", h.to_f64(), "a finite h_init > 0"));
         }
         Ok(())
     }

@@ -11,9 +11,10 @@
 //!
 //! * the state is a nalgebra [`SVector`](nalgebra::SVector), so its size is part of the type
 //!   and no storage is allocated;
-//! * the caller gives the output abscissae `xs` and the storage `ys` they are written into; the
-//!   integration runs from `x0` to the last of `xs`, and output between steps comes from the
-//!   method's continuous extension (cubic Hermite for RK4, the Dormand-Prince quartic);
+//! * the caller gives the interval [x0, x_end], the output abscissae `xs` inside it and the
+//!   storage `ys` they are written into; output between steps comes from the method's continuous
+//!   extension (cubic Hermite for RK4, the Dormand-Prince quartic), so the steps, and the
+//!   solution, do not depend on where output is asked for;
 //! * the system may declare events ([`OdeSystem::check`]): a state outside its valid region stops
 //!   the integration, the boundary is located by bisection on the continuous extension, and the
 //!   caller gets the reason in [`Run::stop`];
@@ -275,22 +276,22 @@ pub fn all_finite<T: Real, const N: usize>(y: &State<T, N>) -> bool {
 /// Most bisections used to locate an event on a step's continuous extension.
 pub const MAX_BISECTIONS: u32 = 64;
 
-/// Integrates `sys` with `method` from (x0, y0) to the last of `xs`, writing y(xs[i]) into
-/// `ys[i]`.
+/// Integrates `sys` with `method` from (x0, y0) to `x_end`, writing y(xs[i]) into `ys[i]`.
 ///
 /// `xs` must be finite, ordered in the direction of integration (equal neighbours allowed) and
-/// on that side of `x0`; `ys` must have the same length. On return, [`Run::written`] entries of
-/// `ys` hold the solution; the rest are untouched. Entries are written only for abscissae the
-/// integration has passed, so a run stopped by an event leaves no state from beyond the event.
+/// inside [x0, x_end]; it may be empty. `ys` must have the same length. On return,
+/// [`Run::written`] entries of `ys` hold the solution; the rest are untouched. Entries are written
+/// only for abscissae the integration has passed, so a run stopped by an event leaves no state from
+/// beyond the event. The steps do not depend on `xs`: output comes from the continuous extension.
 ///
-/// Errors: invalid method settings, an empty or unordered grid, a non-finite start, or storage
-/// of the wrong length. Everything else (events, singularities, budgets) is reported in
-/// [`Run::stop`].
+/// Errors: invalid method settings, an unordered grid, a non-finite start, or storage of the
+/// wrong length. Everything else (events, singularities, budgets) is reported in [`Run::stop`].
 pub fn integrate<T, S, M, O, const N: usize>(
     method: &M,
     sys: &S,
     x0: T,
     y0: State<T, N>,
+    x_end: T,
     xs: &[T],
     ys: &mut O,
 ) -> Result<Run<T, N, S::Event>, Error>
@@ -300,13 +301,6 @@ where
     M: Method<T>,
     O: Output<T, N> + ?Sized,
 {
-    let Some(&x_end) = xs.last() else {
-        return Err(Error::Storage {
-            what: "output abscissae",
-            needed: 1,
-            provided: 0,
-        });
-    };
     if ys.len() != xs.len() {
         return Err(Error::Storage {
             what: "output states",
@@ -316,6 +310,9 @@ where
     }
     if !x0.is_finite() {
         return Err(Error::invalid("x0", x0.to_f64(), "a finite number"));
+    }
+    if !x_end.is_finite() {
+        return Err(Error::invalid("x_end", x_end.to_f64(), "a finite number"));
     }
     if !all_finite(&y0) {
         return Err(Error::invalid(
@@ -327,12 +324,16 @@ where
     let forward = x_end >= x0;
     let mut prev = x0;
     for &xi in xs {
-        let ordered = if forward { xi >= prev } else { xi <= prev };
+        let ordered = if forward {
+            xi >= prev && xi <= x_end
+        } else {
+            xi <= prev && xi >= x_end
+        };
         if !xi.is_finite() || !ordered {
             return Err(Error::invalid(
                 "xs",
                 xi.to_f64(),
-                "finite output abscissae, ordered from x0 in the direction of integration",
+                "finite output abscissae in [x0, x_end], ordered in the direction of integration",
             ));
         }
         prev = xi;

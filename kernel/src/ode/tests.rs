@@ -49,6 +49,7 @@ fn rk4_converges_at_fourth_order_on_the_oscillator() {
             &Oscillator,
             0.0,
             State::<f64, 2>::new(0.0, 1.0),
+            xs[0],
             &xs,
             &mut ys,
         )
@@ -74,6 +75,7 @@ fn dopri_meets_its_tolerance_at_dense_output_points() {
             &Oscillator,
             0.0,
             State::<f64, 2>::new(0.0, 1.0),
+            10.0,
             &xs,
             &mut ys,
         )
@@ -108,6 +110,7 @@ fn dopri_dense_output_is_fourth_order_between_steps() {
             &Oscillator,
             0.0,
             State::<f64, 2>::new(0.0, 1.0),
+            *h,
             &xs,
             &mut ys,
         )
@@ -126,13 +129,22 @@ fn events_are_located_by_bisection_and_nothing_past_them_is_written() {
         ys.iter_mut().for_each(|y| y.x = -99.0);
         let y0 = State::<f64, 1>::new(1.0);
         let run = if method == 0 {
-            integrate(&Rk4::new(0.3), &Falling, 0.0, y0, &xs[..21], &mut ys[..21])
+            integrate(
+                &Rk4::new(0.3),
+                &Falling,
+                0.0,
+                y0,
+                2.0,
+                &xs[..21],
+                &mut ys[..21],
+            )
         } else {
             integrate(
                 &DormandPrince::new(1e-8, 1e-8),
                 &Falling,
                 0.0,
                 y0,
+                2.0,
                 &xs[..21],
                 &mut ys[..21],
             )
@@ -157,6 +169,7 @@ fn a_singular_right_hand_side_stops_cleanly() {
         &SqrtEnd,
         0.0,
         y0,
+        2.0,
         &xs,
         &mut ys,
     )
@@ -170,7 +183,7 @@ fn a_singular_right_hand_side_stops_cleanly() {
     assert!(run.y.x > 0.0);
     assert!(run.y.x.is_finite());
     assert_eq!(run.written, 0);
-    let run = integrate(&Rk4::new(0.01), &SqrtEnd, 0.0, y0, &xs, &mut ys).unwrap();
+    let run = integrate(&Rk4::new(0.01), &SqrtEnd, 0.0, y0, 2.0, &xs, &mut ys).unwrap();
     assert_eq!(run.stop, Stop::Singular);
     assert!(run.x < 1.0 + 1e-6);
 }
@@ -184,6 +197,7 @@ fn integrates_backwards() {
         &Oscillator,
         0.0,
         State::<f64, 2>::new(0.0, 1.0),
+        -core::f64::consts::PI,
         &xs,
         &mut ys,
     )
@@ -197,25 +211,28 @@ fn integrates_backwards() {
 fn bad_settings_and_grids_are_errors() {
     let y0 = State::<f64, 2>::new(0.0, 1.0);
     let mut ys = [State::<f64, 2>::zeros(); 2];
-    let e = integrate(&Rk4::new(0.1), &Oscillator, 0.0, y0, &[], &mut ys[..0]);
-    assert!(matches!(e, Err(Error::Storage { .. })));
-    let e = integrate(
-        &Rk4::new(0.1),
-        &Oscillator,
-        0.0,
-        y0,
-        &[1.0, 2.0],
-        &mut ys[..1],
-    );
+    let osc = &Oscillator;
+    let rk = Rk4::new(0.1);
+    let run = integrate(&rk, osc, 0.0, y0, 1.0, &[], &mut ys[..0]).unwrap();
+    assert!(run.reached() && run.written == 0);
+    assert!((run.y.x - libm::sin(1.0)).abs() < 1e-5);
+    let e = integrate(&rk, osc, 0.0, y0, 2.0, &[1.0, 2.0], &mut ys[..1]);
     assert!(matches!(e, Err(Error::Storage { needed: 2, .. })));
-    let e = integrate(&Rk4::new(0.1), &Oscillator, 0.0, y0, &[2.0, 1.0], &mut ys);
+    let e = integrate(&rk, osc, 0.0, y0, 2.0, &[2.0, 1.0], &mut ys);
     assert!(matches!(e, Err(Error::InvalidParameter { name: "xs", .. })));
-    let e = integrate(&Rk4::new(-0.1), &Oscillator, 0.0, y0, &[1.0], &mut ys[..1]);
+    let e = integrate(&rk, osc, 0.0, y0, 1.0, &[0.5, 1.5], &mut ys);
+    assert!(matches!(e, Err(Error::InvalidParameter { name: "xs", .. })));
+    let e = integrate(&rk, osc, 0.0, y0, f64::NAN, &[], &mut ys[..0]);
+    assert!(matches!(
+        e,
+        Err(Error::InvalidParameter { name: "x_end", .. })
+    ));
+    let e = integrate(&Rk4::new(-0.1), osc, 0.0, y0, 1.0, &[1.0], &mut ys[..1]);
     assert!(matches!(
         e,
         Err(Error::InvalidParameter { name: "step", .. })
     ));
-    let e = integrate(&Rk4::new(1e-9), &Oscillator, 0.0, y0, &[1.0], &mut ys[..1]);
+    let e = integrate(&Rk4::new(1e-9), osc, 0.0, y0, 1.0, &[1.0], &mut ys[..1]);
     assert!(matches!(
         e,
         Err(Error::InvalidParameter { name: "step", .. })
@@ -225,6 +242,7 @@ fn bad_settings_and_grids_are_errors() {
         &Oscillator,
         0.0,
         y0,
+        1.0,
         &[1.0],
         &mut ys[..1],
     );
@@ -237,6 +255,7 @@ fn bad_settings_and_grids_are_errors() {
         &Oscillator,
         0.0,
         y0,
+        1.0,
         &[1.0],
         &mut ys[..1],
     );
@@ -249,6 +268,7 @@ fn bad_settings_and_grids_are_errors() {
         &Oscillator,
         0.0,
         State::<f64, 2>::new(f64::NAN, 1.0),
+        1.0,
         &[1.0],
         &mut ys[..1],
     );
@@ -267,6 +287,7 @@ fn the_step_budget_is_reported() {
         &Oscillator,
         0.0,
         State::<f64, 2>::new(0.0, 1.0),
+        100.0,
         &[100.0],
         &mut ys,
     )
@@ -290,6 +311,7 @@ fn works_in_f32() {
         &Osc32,
         0.0,
         State::<f32, 2>::new(0.0, 1.0),
+        1.0,
         &[1.0],
         &mut ys,
     )

@@ -271,8 +271,18 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         State::<T, 3>::new(self.flow.hydrostatic_momentum(h0), h0, T::ZERO)
     }
 
-    /// One shot from upstream depth `h0` (m) to `x_end`; returns how it ended and the evaluations
-    /// it took.
+    /// Where classification shots stop: x_end + 3 (x_end − x_start).
+    ///
+    /// A shot is classified by how it departs from the separatrix, and a shot close to it may
+    /// still be on its way out at x_end; it is therefore followed further downstream (where the
+    /// flow is supercritical and every deviation grows exponentially) until it departs. Only a
+    /// shot that stays on the separatrix over this whole length counts as [`ShotOutcome::Through`].
+    pub fn x_probe(&self) -> T {
+        self.x_end + T::from_u32(3) * (self.x_end - self.x_start)
+    }
+
+    /// One shot from upstream depth `h0` (m) to [`Self::x_probe`]; returns how it ended and the
+    /// evaluations it took.
     pub fn shoot<M: Method<T>>(
         &self,
         method: &M,
@@ -281,14 +291,14 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
     ) -> Result<(Shot<T>, u32), Error> {
         check_range("h0", h0, 0.0, false, 1e6, true, "0 < h0 <= 1e6 m")?;
         let ode = self.ode(settings);
-        let mut end = [State::<T, 3>::from_element(T::ZERO)];
         let run = integrate(
             method,
             &ode,
             self.x_start,
             self.start(h0),
-            &[self.x_end],
-            &mut end,
+            self.x_probe(),
+            &[],
+            &mut [],
         )?;
         let outcome = match run.stop {
             Stop::Reached => ShotOutcome::Through,
@@ -300,7 +310,7 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 return Err(NoSolution::ProfileEnds {
                     at: run.x.to_f64(),
                     depth: run.y.y.to_f64(),
-                    target: self.x_end.to_f64(),
+                    target: self.x_probe().to_f64(),
                     reason: EndReason::StepLimit,
                 }
                 .into());
@@ -362,15 +372,27 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 provided: out.len(),
             });
         }
-        if let Some(&x0) = xs.first() {
-            if x0 < self.x_start {
-                return Err(Error::invalid(
-                    "xs",
-                    x0.to_f64(),
-                    "output abscissae from x_start on",
-                ));
-            }
+        let (Some(&x_first), Some(&x_last)) = (xs.first(), xs.last()) else {
+            return Err(Error::Storage {
+                what: "hump profile",
+                needed: 1,
+                provided: 0,
+            });
+        };
+        if x_first < self.x_start || x_last > self.x_end {
+            return Err(Error::invalid(
+                "xs",
+                if x_first < self.x_start {
+                    x_first
+                } else {
+                    x_last
+                }
+                .to_f64(),
+                "output abscissae inside [x_start, x_end]",
+            ));
         }
+        // Every pass runs to the same end, so it retraces the classification shots step by step.
+        let x_probe = self.x_probe();
 
         let mut shots: Vec<Shot<T>, MAX_SHOTS> = Vec::new();
         let mut evaluations: u64 = 0;
@@ -481,7 +503,15 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                     }
                 },
             };
-            let run = integrate(method, &ode, self.x_start, self.start(hi), xs, &mut sink)?;
+            let run = integrate(
+                method,
+                &ode,
+                self.x_start,
+                self.start(hi),
+                x_probe,
+                xs,
+                &mut sink,
+            )?;
             evaluations += run.evaluations as u64;
             first_pass = first_pass.max(run.written);
         }
@@ -499,7 +529,15 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                     }
                 },
             };
-            let run = integrate(method, &ode, self.x_start, self.start(lo), xs, &mut sink)?;
+            let run = integrate(
+                method,
+                &ode,
+                self.x_start,
+                self.start(lo),
+                x_probe,
+                xs,
+                &mut sink,
+            )?;
             evaluations += run.evaluations as u64;
             valid = valid.min(run.written);
         }
@@ -516,15 +554,16 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
             &ode,
             self.x_start,
             self.start(lo),
+            x_probe,
             &[crest_x],
             &mut crest_state,
         )?;
         evaluations += run.evaluations as u64;
         let crest = match (
-            run.reached(),
+            run.written,
             crest_state.first().and_then(|s| ode.point(crest_x, s)),
         ) {
-            (true, Some(p)) => p,
+            (1, Some(p)) => p,
             _ => {
                 return Err(NoSolution::ProfileEnds {
                     at: run.x.to_f64(),

@@ -96,7 +96,8 @@ impl<T: Real> TranslationOde<T> {
                 }
             },
         };
-        let run = integrate(method, self, x0, start, xs, &mut out)?;
+        let x_end = xs.last().copied().unwrap_or(x0);
+        let run = integrate(method, self, x0, start, x_end, xs, &mut out)?;
         let stats = ProfileStats {
             steps: run.steps,
             rejected: run.rejected,

@@ -31,31 +31,66 @@ fn sink(i: usize, v: f64) {
 fn exercise<T: Real>(base: usize) {
     let ep = EarthPressure::from_angles(black_box(T::from_f64(0.6)), black_box(T::from_f64(0.5)));
     sink(base, ep.map_or(-1.0, |e| e.active.to_f64()));
-    sink(base + 1, k_equal_friction(black_box(T::from_f64(0.5))).map_or(-1.0, |k| k.to_f64()));
+    sink(
+        base + 1,
+        k_equal_friction(black_box(T::from_f64(0.5))).map_or(-1.0, |k| k.to_f64()),
+    );
 
     let chi = [T::ZERO, T::from_f64(0.5), black_box(T::from_f64(2.0))];
     let mut y = [T::ZERO; 3];
-    if let Ok(w) = SolitaryWave::new(black_box(T::from_f64(1.5)), black_box(T::ONE), black_box(T::from_f64(3.0))) {
+    if let Ok(w) = SolitaryWave::new(
+        black_box(T::from_f64(1.5)),
+        black_box(T::ONE),
+        black_box(T::from_f64(3.0)),
+    ) {
         let r = w.profile(&Rk4::new(black_box(T::from_f64(0.01))), &chi, &mut y);
         sink(base + 2, r.map_or(-1.0, |_| y[2].to_f64()));
-        let r = w.profile(&DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-6)), &chi, &mut y);
+        let r = w.profile(
+            &DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-6)),
+            &chi,
+            &mut y,
+        );
         sink(base + 3, r.map_or(-1.0, |_| y[2].to_f64()));
     }
     let s = [T::from_f64(-3.5), T::from_f64(-1.0), black_box(T::ZERO)];
-    if let Ok(o) = Overfall::new(black_box(T::from_f64(0.6)), black_box(T::from_f64(4.0)), T::from_f64(-3.5), black_box(T::from_f64(0.998))) {
-        let r = o.profile(&DormandPrince::new(T::from_f64(1e-5), T::from_f64(1e-6)), &s, &mut y);
+    if let Ok(o) = Overfall::new(
+        black_box(T::from_f64(0.6)),
+        black_box(T::from_f64(4.0)),
+        T::from_f64(-3.5),
+        black_box(T::from_f64(0.998)),
+    ) {
+        let r = o.profile(
+            &DormandPrince::new(T::from_f64(1e-5), T::from_f64(1e-6)),
+            &s,
+            &mut y,
+        );
         sink(base + 4, r.map_or(-1.0, |_| y[2].to_f64()));
     }
-    let flow = SteadyFlow::new(black_box(T::from_f64(0.11197)), T::from_f64(9.81), T::ONE, black_box(T::from_f64(3.0)));
+    let flow = SteadyFlow::new(
+        black_box(T::from_f64(0.11197)),
+        T::from_f64(9.81),
+        T::ONE,
+        black_box(T::from_f64(3.0)),
+    );
     let bed = GaussianHump::new(black_box(T::from_f64(0.2)), T::from_f64(0.24));
     if let (Ok(flow), Ok(bed)) = (flow, bed) {
-        if let Ok(p) = HumpProblem::new(flow, bed, T::from_f64(-1.085), black_box(T::from_f64(1.085))) {
+        if let Ok(p) = HumpProblem::new(
+            flow,
+            bed,
+            T::from_f64(-1.085),
+            black_box(T::from_f64(1.085)),
+        ) {
             let xs = [T::from_f64(-1.085), T::ZERO, T::from_f64(0.5)];
             let mut out = [HumpPoint::default(); 3];
             let m = DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-7));
             let r = p.solve_boussinesq(&m, &Shooting::default(), &xs, &mut out);
             sink(base + 5, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
-            let r = p.solve_boussinesq(&Rk4::new(T::from_f64(0.005)), &Shooting::default(), &xs, &mut out);
+            let r = p.solve_boussinesq(
+                &Rk4::new(T::from_f64(0.005)),
+                &Shooting::default(),
+                &xs,
+                &mut out,
+            );
             sink(base + 6, r.map_or(-1.0, |s| s.crest.pb.to_f64()));
             let r = p.solve_saint_venant(&xs, &mut out);
             sink(base + 7, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
