@@ -15,6 +15,7 @@
 //! | [`failure`] | exit statuses and one-line messages |
 //! | [`data`] | embedded laboratory data and comparisons |
 //! | [`paper`] | `talus paper`: the paper's figures |
+//! | [`plot`] | figure helpers: axes, lines, points, the embedded font |
 //! | [`report`] | `talus report`: error against run time |
 
 pub mod cli;
@@ -24,6 +25,7 @@ pub mod failure;
 pub mod numerics;
 pub mod output;
 pub mod paper;
+pub mod plot;
 pub mod report;
 pub mod steady;
 

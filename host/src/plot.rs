@@ -1,0 +1,1 @@
+//! Figure helpers (plotters with the embedded DejaVu Sans font).
