@@ -6,7 +6,7 @@
 use crate::cli::{HumpArgs, OverfallArgs, SolitaryArgs};
 use crate::failure::Failure;
 use crate::numerics::{Numerics, ScalarKind};
-use crate::output::{Table, emit, write_atomic};
+use crate::output::{Table, emit, write_all_atomic, write_atomic};
 use crate::steady::{self, HumpInputs, HumpRun, Profile};
 
 /// Default RK4 step of the dimensionless problems (χ or ς).
@@ -120,11 +120,15 @@ pub fn hump(a: &HumpArgs) -> Result<(), Failure> {
     }
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
-    // Both outputs are rendered before either is written.
-    if let Some(path) = &a.summary {
-        write_atomic(path, &json)?;
+    // Both outputs are rendered before either is written, and written as one.
+    match (&a.summary, &a.out) {
+        (Some(s), Some(o)) => write_all_atomic(&[(s.as_path(), &json), (o.as_path(), &csv)])?,
+        (Some(s), None) => {
+            write_atomic(s, &json)?;
+            emit(None, &csv)?;
+        }
+        (None, out) => emit(out.as_deref(), &csv)?,
     }
-    emit(a.out.as_deref(), &csv)?;
     let s = &run.summary;
     if s.x_valid < s.x_end {
         eprintln!(

@@ -10,6 +10,11 @@ use std::path::{Path, PathBuf};
 
 /// Writes `bytes` to `path` atomically (temporary file and rename in the same directory).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    write_all_atomic(&[(path, bytes)])
+}
+
+/// The temporary sibling `.NAME.tmpPID` of `path`.
+fn temporary(path: &Path) -> Result<PathBuf, Failure> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -20,16 +25,44 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(name);
     tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Failure::io(format!("cannot write {}: {e}", path.display())));
+    Ok(dir.join(tmp_name))
+}
+
+/// Writes several files as one: every file is first written in full to a temporary sibling, and
+/// only when all of them are staged are they renamed into place. If any cannot be staged, none is
+/// written and no temporary is left behind.
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
+    let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let cleanup = |staged: &[(PathBuf, &Path)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
+    for (path, bytes) in files {
+        let tmp = match temporary(path) {
+            Ok(t) => t,
+            Err(e) => {
+                cleanup(&staged);
+                return Err(e);
+            }
+        };
+        let written = (|| -> std::io::Result<()> {
+            let mut f = std::fs::File::create(&tmp)?;
+            f.write_all(bytes)?;
+            f.sync_all()
+        })();
+        if let Err(e) = written {
+            let _ = std::fs::remove_file(&tmp);
+            cleanup(&staged);
+            return Err(Failure::io(format!("cannot write {}: {e}", path.display())));
+        }
+        staged.push((tmp, path));
+    }
+    for (i, (tmp, path)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, path) {
+            cleanup(&staged[i..]);
+            return Err(Failure::io(format!("cannot write {}: {e}", path.display())));
+        }
     }
     Ok(())
 }
@@ -99,6 +132,12 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         assert_eq!(names.len(), 1);
         assert!(write_atomic(&dir.join("missing/b.csv"), b"x").is_err());
+        // Two files as one: the second cannot be staged, so the first is not written either.
+        let c = dir.join("c.json");
+        assert!(write_all_atomic(&[(&c, b"{}"), (&dir.join("missing/d.csv"), b"x")]).is_err());
+        assert!(!c.exists());
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(names.len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -229,6 +229,16 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
             true,
             "a finite x_end downstream of the crest",
         )?;
+        // A transcritical flow needs a crest: on a flat bed every depth is a uniform flow.
+        let top = bed.at(bed.crest()).zb;
+        let rise = (top - bed.at(x_start).zb).min(top - bed.at(x_end).zb);
+        if !(rise > T::ZERO) {
+            return Err(Error::invalid(
+                "amplitude",
+                rise.to_f64(),
+                "a bed whose crest is higher than both ends of the domain (amplitude > 0)",
+            ));
+        }
         Ok(HumpProblem {
             flow,
             bed,
@@ -444,7 +454,9 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 ShotOutcome::Low => hi *= grow,
             }
         }
-        let mut lo = h_sv * T::from_f64(0.9);
+        // Halfway between the critical depth and the hydrostatic depth: subcritical, and below
+        // the Boussinesq depth in every case tried; if not, it moves towards h_c.
+        let mut lo = hc + (h_sv - hc) / T::from_u32(2);
         if through.is_none() {
             loop {
                 let Some(s) = take(lo, &mut shots)? else {
