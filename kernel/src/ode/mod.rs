@@ -9,7 +9,7 @@
 //!
 //! One calling convention for all methods (see [`integrate`]):
 //!
-//! * the state is a nalgebra [`SVector`](nalgebra::SVector), so its size is part of the type
+//! * the state is a nalgebra `SVector` (the alias [`State`]), so its size is part of the type
 //!   and no storage is allocated;
 //! * the caller gives the interval [x0, x_end], the output abscissae `xs` inside it and the
 //!   storage `ys` they are written into; output between steps comes from the method's continuous
@@ -276,7 +276,7 @@ pub fn all_finite<T: Real, const N: usize>(y: &State<T, N>) -> bool {
 /// Most bisections used to locate an event on a step's continuous extension.
 pub const MAX_BISECTIONS: u32 = 64;
 
-/// Integrates `sys` with `method` from (x0, y0) to `x_end`, writing y(xs[i]) into `ys[i]`.
+/// Integrates `sys` with `method` from (x0, y0) to `x_end`, writing y(`xs[i]`) into `ys[i]`.
 ///
 /// `xs` must be finite, ordered in the direction of integration (equal neighbours allowed) and
 /// inside [x0, x_end]; it may be empty. `ys` must have the same length. On return,
