@@ -1,23 +1,34 @@
 //! Translation waves: the solitary wave, eq. (66), and the free overfall, eq. (70).
 //!
-//! Both are first integrals of the same autonomous equation. Written as
+//! Both are the same first-order equation,
 //!
 //! ```text
-//! (y′)² = 2c (y − 1)² (a − K y)
+//! (y′)² = r² (y − 1)² (a − K y)
 //! ```
 //!
-//! the solitary wave has a = F0², c = 2/(λ(F0² − 1)) in χ = x/x0 (eq. 66), and the overfall with
-//! critical approach has a = 1, c = 3/(2λ) in ς = x/h_c (eq. 70), λ = 3K/α in both. The first-order
-//! form has a square-root branch point where a − K y = 0 (the solitary wave's crest), so the kernel
-//! integrates its derivative, which is smooth everywhere,
+//! with a = F0², r² = 4/(λ(F0² − 1)) in χ = x/x0 for the solitary wave (eq. 66), and a = 1,
+//! r² = 3/λ in ς = x/h_c for the overfall with critical approach flow (eq. 70); λ = 3K/α.
+//!
+//! # How it is integrated
+//!
+//! Two obvious forms are poor numerically. The square root of (66) has a branch point at the
+//! wave's crest (a − K y = 0, where y′ = 0 and the solution is not unique), and its derivative,
+//! y″ = (r²/2)[2(y − 1)(a − K y) − K(y − 1)²], admits a growing mode at the saddle y = 1 that the
+//! first integral excludes: rounding excites it, and it is amplified like e^(μ|x|) in the tail.
+//! The kernel instead integrates (66) itself in the variable s = (a − K y)^½, which turns it into
 //!
 //! ```text
-//! y″ = c [ 2 (y − 1)(a − K y) − K (y − 1)² ]
+//! s′ = σ (r/2) (b² − s²),    b² = a − K,    y = 1 + (b² − s²)/K
 //! ```
 //!
-//! as the system (y, y′), starting on the first integral: at the crest y = F0²/K with y′ = 0 for
-//! the wave, and at the boundary point with y′ = −(2c)^½ (1 − y)(1 − K y)^½ (depth falling towards
-//! the brink) for the overfall. The right-hand side is a polynomial: + − × only.
+//! with σ = +1 for the solitary wave (y > 1, falling away from the crest, where s = 0) and
+//! σ = −1 for the overfall (y < 1, falling towards the brink). The equation is regular at the
+//! crest (s′ = r b²/2 there), the undisturbed depth is a stable equilibrium of it (s = b, a
+//! perturbation decays like e^(−r b |x|)), it keeps the first integral exactly by construction, and
+//! its right-hand side is a polynomial: + − × only. One state variable, one evaluation per stage.
+//!
+//! The depth vanishes where s² = a (y = 0); going upstream of an overfall with K > 1, s reaches 0
+//! (y = 1/K) where (70) stops having a real slope. Both are events that end the profile.
 
 use crate::error::{EndReason, check_range};
 use crate::flow::check_alpha;
@@ -45,31 +56,39 @@ pub enum TranslationEvent {
     NoRealSlope,
 }
 
-/// The system (y, y′) of the module documentation.
+/// Eq. (66)/(70) in the variable s = (a − K y)^½ (module documentation).
 #[derive(Debug, Clone, Copy)]
 struct TranslationOde<T> {
-    c: T,
+    /// σ r/2.
+    rate: T,
+    /// b² = a − K.
+    b2: T,
+    /// a.
     a: T,
+    /// K.
     k: T,
-    /// Check a − K y ≥ 0 (off for the solitary wave, which starts exactly on that boundary).
-    check_slope: bool,
 }
 
-impl<T: Real> OdeSystem<T, 2> for TranslationOde<T> {
+impl<T: Real> TranslationOde<T> {
+    /// The depth y = 1 + (b² − s²)/K for the state s.
+    #[inline]
+    fn depth(&self, s: T) -> T {
+        T::ONE + (self.b2 - s * s) / self.k
+    }
+}
+
+impl<T: Real> OdeSystem<T, 1> for TranslationOde<T> {
     type Event = TranslationEvent;
 
     #[inline]
-    fn rhs(&self, _x: T, s: &State<T, 2>) -> Option<State<T, 2>> {
-        let d = s.x - T::ONE;
-        let two = T::ONE + T::ONE;
-        let ypp = self.c * (two * d * (self.a - self.k * s.x) - self.k * d * d);
-        Some(State::<T, 2>::new(s.y, ypp))
+    fn rhs(&self, _x: T, s: &State<T, 1>) -> Option<State<T, 1>> {
+        Some(State::<T, 1>::new(self.rate * (self.b2 - s.x * s.x)))
     }
 
-    fn check(&self, _x: T, s: &State<T, 2>) -> Option<TranslationEvent> {
-        if !(s.x > T::ZERO) {
+    fn check(&self, _x: T, s: &State<T, 1>) -> Option<TranslationEvent> {
+        if !(s.x * s.x < self.a) {
             Some(TranslationEvent::DepthVanished)
-        } else if self.check_slope && self.a - self.k * s.x < T::ZERO {
+        } else if s.x < T::ZERO {
             Some(TranslationEvent::NoRealSlope)
         } else {
             None
@@ -78,26 +97,38 @@ impl<T: Real> OdeSystem<T, 2> for TranslationOde<T> {
 }
 
 impl<T: Real> TranslationOde<T> {
-    /// Integrates from (x0, y0, y0′) over `xs`, writing y into `ys`; a profile that stops early
+    /// σ = +1 (solitary wave) or −1 (overfall); r² as in the module documentation.
+    fn new(a: T, k: T, r2: T, solitary: bool) -> Self {
+        let half_r = r2.sqrt() / T::from_u32(2);
+        TranslationOde {
+            rate: if solitary { half_r } else { -half_r },
+            b2: a - k,
+            a,
+            k,
+        }
+    }
+
+    /// Integrates from y(x0) = `y0` over `xs`, writing y into `ys`; a profile that stops early
     /// is [`NoSolution::ProfileEnds`].
     fn profile<M: Method<T>>(
         &self,
         method: &M,
         x0: T,
-        start: State<T, 2>,
+        y0: T,
         xs: &[T],
         ys: &mut [T],
     ) -> Result<ProfileStats, Error> {
         let mut out = FnOutput {
             len: ys.len(),
-            f: |i: usize, _x: T, s: &State<T, 2>| {
+            f: |i: usize, _x: T, s: &State<T, 1>| {
                 if let Some(slot) = ys.get_mut(i) {
-                    *slot = s.x;
+                    *slot = self.depth(s.x);
                 }
             },
         };
+        let s0 = (self.a - self.k * y0).max(T::ZERO).sqrt();
         let x_end = xs.last().copied().unwrap_or(x0);
-        let run = integrate(method, self, x0, start, x_end, xs, &mut out)?;
+        let run = integrate(method, self, x0, State::<T, 1>::new(s0), x_end, xs, &mut out)?;
         let stats = ProfileStats {
             steps: run.steps,
             rejected: run.rejected,
@@ -113,7 +144,7 @@ impl<T: Real> TranslationOde<T> {
         };
         Err(NoSolution::ProfileEnds {
             at: run.x.to_f64(),
-            depth: run.y.x.to_f64(),
+            depth: self.depth(run.y.x).to_f64(),
             target: xs.last().map_or(f64::NAN, |x| x.to_f64()),
             reason,
         }
@@ -178,15 +209,10 @@ impl<T: Real> SolitaryWave<T> {
             check_range("chi", c0, 0.0, true, 1e6, true, "0 <= chi (from the crest)")?;
         }
         let f2 = self.froude.sq();
-        let two = T::from_u32(2);
-        let ode = TranslationOde {
-            c: two / (self.lambda() * (f2 - T::ONE)),
-            a: f2,
-            k: self.k,
-            check_slope: false,
-        };
-        let start = State::<T, 2>::new(self.crest(), T::ZERO);
-        ode.profile(method, T::ZERO, start, chi, y)
+        let r2 = T::from_u32(4) / (self.lambda() * (f2 - T::ONE));
+        let ode = TranslationOde::new(f2, self.k, r2, true);
+        // At the crest s = (F0² − K y_max)^½ = 0.
+        ode.profile(method, T::ZERO, self.crest(), chi, y)
     }
 }
 
@@ -247,16 +273,8 @@ impl<T: Real> Overfall<T> {
         s: &[T],
         y: &mut [T],
     ) -> Result<ProfileStats, Error> {
-        let c = T::from_u32(3) / (T::from_u32(2) * self.lambda());
-        let ode = TranslationOde {
-            c,
-            a: T::ONE,
-            k: self.k,
-            check_slope: true,
-        };
-        let two = T::from_u32(2);
-        let slope = -(two * c).sqrt() * (T::ONE - self.bc_y) * (T::ONE - self.k * self.bc_y).sqrt();
-        let start = State::<T, 2>::new(self.bc_y, slope);
-        ode.profile(method, self.bc_s, start, s, y)
+        let r2 = T::from_u32(3) / self.lambda();
+        let ode = TranslationOde::new(T::ONE, self.k, r2, false);
+        ode.profile(method, self.bc_s, self.bc_y, s, y)
     }
 }
