@@ -23,11 +23,25 @@
 //!
 //! with σ = +1 for the solitary wave (y > 1, falling away from the crest, where s = 0) and
 //! σ = −1 for the overfall (y < 1, falling towards the brink). The equation is regular at the
-//! crest (s′ = r b²/2 there), the undisturbed depth is a stable equilibrium of it (s = b, a
-//! perturbation decays like e^(−r b |x|)), it keeps the first integral exactly by construction, and
-//! its right-hand side is a polynomial: + − × only. One state variable, one evaluation per stage.
+//! crest (s′ = r b²/2 there), the undisturbed depth is an equilibrium of it (s = b), it keeps the
+//! first integral exactly by construction, and its right-hand side is a polynomial: + − × only.
+//! One state variable, one evaluation per stage.
 //!
-//! The depth vanishes where s² = a (y = 0); going upstream of an overfall with K > 1, s reaches 0
+//! The state carried is not s but its distance from the undisturbed depth, v = s − b̃ with
+//! b̃ = (max(b², 0))^½, so that
+//!
+//! ```text
+//! v′ = σ (r/2) (e − v (v + 2 b̃)),    y − 1 = (e − v (v + 2 b̃))/K,    e = b² − b̃²
+//! ```
+//!
+//! (e is 0, up to rounding, for b² ≥ 0, and b² for b² < 0, an overfall with K > 1). Both
+//! profiles live close to y = 1 at one end: the solitary wave's tail, and the overfall's boundary
+//! point (y = 0.998 in the paper, s − b = 0.0009). Carried as s, that distance would have the
+//! absolute resolution of the scalar at s ≈ b (4e-8 in f32, a relative error of 4e-5 in the
+//! distance that sets the whole overfall profile); carried as v it has the scalar's relative
+//! resolution. The initial v is formed without cancellation, v0 = (K(1 − y0) + e)/(s0 + b̃).
+//!
+//! The depth vanishes where y = 0; going upstream of an overfall with K > 1, s reaches 0
 //! (y = 1/K) where (70) stops having a real slope. Both are events that end the profile.
 
 use crate::error::{EndReason, check_range};
@@ -56,24 +70,34 @@ pub enum TranslationEvent {
     NoRealSlope,
 }
 
-/// Eq. (66)/(70) in the variable s = (a − K y)^½ (module documentation).
+/// Eq. (66)/(70) in the variable v = (a − K y)^½ − b̃ (module documentation).
 #[derive(Debug, Clone, Copy)]
 struct TranslationOde<T> {
     /// σ r/2.
     rate: T,
-    /// b² = a − K.
-    b2: T,
+    /// b̃ = (max(b², 0))^½.
+    b: T,
+    /// e = b² − b̃².
+    e: T,
     /// a.
     a: T,
     /// K.
     k: T,
+    /// The overfall checks s ≥ 0; the solitary wave starts on s = 0 and moves away from it.
+    check_slope: bool,
 }
 
 impl<T: Real> TranslationOde<T> {
-    /// The depth y = 1 + (b² − s²)/K for the state s.
+    /// b² − s² = e − v (v + 2 b̃) for the state v.
     #[inline]
-    fn depth(&self, s: T) -> T {
-        T::ONE + (self.b2 - s * s) / self.k
+    fn gap(&self, v: T) -> T {
+        self.e - v * (v + self.b + self.b)
+    }
+
+    /// The depth y = 1 + (b² − s²)/K for the state v.
+    #[inline]
+    fn depth(&self, v: T) -> T {
+        T::ONE + self.gap(v) / self.k
     }
 }
 
@@ -81,14 +105,14 @@ impl<T: Real> OdeSystem<T, 1> for TranslationOde<T> {
     type Event = TranslationEvent;
 
     #[inline]
-    fn rhs(&self, _x: T, s: &State<T, 1>) -> Option<State<T, 1>> {
-        Some(State::<T, 1>::new(self.rate * (self.b2 - s.x * s.x)))
+    fn rhs(&self, _x: T, v: &State<T, 1>) -> Option<State<T, 1>> {
+        Some(State::<T, 1>::new(self.rate * self.gap(v.x)))
     }
 
-    fn check(&self, _x: T, s: &State<T, 1>) -> Option<TranslationEvent> {
-        if !(s.x * s.x < self.a) {
+    fn check(&self, _x: T, v: &State<T, 1>) -> Option<TranslationEvent> {
+        if !(self.depth(v.x) > T::ZERO) {
             Some(TranslationEvent::DepthVanished)
-        } else if s.x < T::ZERO {
+        } else if self.check_slope && v.x + self.b < T::ZERO {
             Some(TranslationEvent::NoRealSlope)
         } else {
             None
@@ -100,11 +124,15 @@ impl<T: Real> TranslationOde<T> {
     /// σ = +1 (solitary wave) or −1 (overfall); r² as in the module documentation.
     fn new(a: T, k: T, r2: T, solitary: bool) -> Self {
         let half_r = r2.sqrt() / T::from_u32(2);
+        let b2 = a - k;
+        let b = b2.max(T::ZERO).sqrt();
         TranslationOde {
             rate: if solitary { half_r } else { -half_r },
-            b2: a - k,
+            b,
+            e: b2 - b * b,
             a,
             k,
+            check_slope: !solitary,
         }
     }
 
@@ -126,9 +154,27 @@ impl<T: Real> TranslationOde<T> {
                 }
             },
         };
+        // v0 = s0 − b̃ without cancellation: s0² − b̃² = K (1 − y0) + e. The solitary wave
+        // starts at its crest, s0 = 0, v0 = −b̃ exactly.
         let s0 = (self.a - self.k * y0).max(T::ZERO).sqrt();
+        let sum = s0 + self.b;
+        let v0 = if !self.check_slope {
+            -self.b
+        } else if sum > T::ZERO {
+            (self.k * (T::ONE - y0) + self.e) / sum
+        } else {
+            T::ZERO
+        };
         let x_end = xs.last().copied().unwrap_or(x0);
-        let run = integrate(method, self, x0, State::<T, 1>::new(s0), x_end, xs, &mut out)?;
+        let run = integrate(
+            method,
+            self,
+            x0,
+            State::<T, 1>::new(v0),
+            x_end,
+            xs,
+            &mut out,
+        )?;
         let stats = ProfileStats {
             steps: run.steps,
             rejected: run.rejected,
@@ -211,7 +257,7 @@ impl<T: Real> SolitaryWave<T> {
         let f2 = self.froude.sq();
         let r2 = T::from_u32(4) / (self.lambda() * (f2 - T::ONE));
         let ode = TranslationOde::new(f2, self.k, r2, true);
-        // At the crest s = (F0² − K y_max)^½ = 0.
+        // At the crest s = (F0² − K y_max)^½ = 0, v = −b.
         ode.profile(method, T::ZERO, self.crest(), chi, y)
     }
 }
