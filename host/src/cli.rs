@@ -45,7 +45,7 @@ pub struct SolitaryArgs {
     #[arg(long, default_value_t = 4.0, allow_hyphen_values = true)]
     pub chi_max: f64,
     /// Number of output points.
-    #[arg(long, default_value_t = 201)]
+    #[arg(long, default_value_t = 201, allow_hyphen_values = true)]
     pub points: usize,
     /// Output CSV (stdout if absent).
     #[arg(long)]
@@ -71,7 +71,7 @@ pub struct OverfallArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub to: f64,
     /// Number of output points.
-    #[arg(long, default_value_t = 201)]
+    #[arg(long, default_value_t = 201, allow_hyphen_values = true)]
     pub points: usize,
     /// Output CSV (stdout if absent).
     #[arg(long)]
@@ -113,7 +113,7 @@ pub struct HumpArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub x_end: Option<f64>,
     /// Number of output points over [x-start, x-end].
-    #[arg(long, default_value_t = 401)]
+    #[arg(long, default_value_t = 401, allow_hyphen_values = true)]
     pub points: usize,
     /// Output CSV (stdout if absent).
     #[arg(long)]

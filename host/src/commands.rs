@@ -36,7 +36,7 @@ pub fn solitary(a: &SolitaryArgs) -> Result<(), Failure> {
             a.alpha,
             a.chi_max,
             a.points,
-            &n.method(DIMENSIONLESS_STEP),
+            &n.method(DIMENSIONLESS_STEP)?,
         ),
         ScalarKind::F32 => steady::solitary::<f32, _>(
             a.froude,
@@ -44,7 +44,7 @@ pub fn solitary(a: &SolitaryArgs) -> Result<(), Failure> {
             a.alpha,
             a.chi_max,
             a.points,
-            &n.method(DIMENSIONLESS_STEP),
+            &n.method(DIMENSIONLESS_STEP)?,
         ),
     }?;
     emit(a.out.as_deref(), &profile_csv(["chi", "y"], &p, is_f32(n)))
@@ -62,7 +62,7 @@ pub fn overfall(a: &OverfallArgs) -> Result<(), Failure> {
             y,
             a.to,
             a.points,
-            &n.method(DIMENSIONLESS_STEP),
+            &n.method(DIMENSIONLESS_STEP)?,
         ),
         ScalarKind::F32 => steady::overfall::<f32, _>(
             a.k,
@@ -71,7 +71,7 @@ pub fn overfall(a: &OverfallArgs) -> Result<(), Failure> {
             y,
             a.to,
             a.points,
-            &n.method(DIMENSIONLESS_STEP),
+            &n.method(DIMENSIONLESS_STEP)?,
         ),
     }?;
     emit(a.out.as_deref(), &profile_csv(["s", "y"], &p, is_f32(n)))
@@ -97,8 +97,8 @@ pub fn hump_run(a: &HumpArgs) -> Result<HumpRun, Failure> {
     let inputs = hump_inputs(a);
     let n = &a.numerics;
     Ok(match n.scalar {
-        ScalarKind::F64 => steady::hump::<f64>(&inputs, a.model, &n.method(HUMP_STEP)),
-        ScalarKind::F32 => steady::hump::<f32>(&inputs, a.model, &n.method(HUMP_STEP)),
+        ScalarKind::F64 => steady::hump::<f64>(&inputs, a.model, &n.method(HUMP_STEP)?),
+        ScalarKind::F32 => steady::hump::<f32>(&inputs, a.model, &n.method(HUMP_STEP)?),
     }?)
 }
 

@@ -9,6 +9,7 @@
 
 use std::fmt;
 use talus_kernel::Error;
+use talus_kernel::error::Number;
 
 /// A failure of a command: one line of text and an exit status.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,7 +71,7 @@ impl From<Error> for Failure {
             Error::InvalidParameter { name, value, valid } => Failure::input(format!(
                 "invalid {}: {} (valid: {})",
                 flag_name(name),
-                value,
+                Number(value),
                 valid
             )),
             Error::NoSolution(n) => Failure::no_solution(format!("no solution: {n}")),

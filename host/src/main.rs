@@ -12,10 +12,15 @@ fn main() {
             | ErrorKind::DisplayVersion
             | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
             _ => {
-                // One line: clap's first line names the flag and the problem.
+                // One line: clap's message up to its first blank line (which names the flag, the
+                // value and, for a choice, the possible values), without the usage that follows.
                 let text = e.render().to_string();
-                let line = text.lines().next().unwrap_or("error: invalid arguments");
-                eprintln!("{line}");
+                let line: Vec<&str> = text
+                    .lines()
+                    .take_while(|l| !l.trim().is_empty())
+                    .map(str::trim)
+                    .collect();
+                eprintln!("{}", line.join(" "));
                 std::process::exit(2);
             }
         },

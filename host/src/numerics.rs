@@ -5,7 +5,7 @@
 //! [`Method`] trait by delegation, so the physics is never duplicated here.
 
 use clap::{Args, ValueEnum};
-use talus_kernel::ode::{Attempt, DormandPrince, Method, OdeSystem, Rk4, State};
+use talus_kernel::ode::{Attempt, DormandPrince, FirstStep, Method, OdeSystem, Rk4, State};
 use talus_kernel::{Error, Real};
 
 /// Which integrator.
@@ -35,13 +35,13 @@ pub struct Numerics {
     #[arg(long, value_enum, default_value_t = MethodKind::Dopri)]
     pub method: MethodKind,
     /// RK4 step, in the problem's own length unit (default: 1e-3, or 1e-4 m for the hump).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub step: Option<f64>,
     /// Relative tolerance of Dormand-Prince (default 1e-12 in f64, 1e-6 in f32).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub rtol: Option<f64>,
     /// Absolute tolerance of Dormand-Prince (default rtol / 100).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub atol: Option<f64>,
     /// Scalar type.
     #[arg(long, value_enum, default_value_t = ScalarKind::F64)]
@@ -50,19 +50,26 @@ pub struct Numerics {
 
 impl Numerics {
     /// The method for scalar `T`, with `default_step` for RK4 when `--step` is not given.
-    pub fn method<T: Real>(&self, default_step: f64) -> AnyMethod<T> {
-        match self.method {
-            MethodKind::Rk4 => {
-                AnyMethod::Rk4(Rk4::new(T::from_f64(self.step.unwrap_or(default_step))))
-            }
-            MethodKind::Dopri => {
-                let rtol = self
-                    .rtol
-                    .unwrap_or(if T::NAME == "f32" { 1e-6 } else { 1e-12 });
-                let atol = self.atol.unwrap_or(rtol / 100.0);
-                AnyMethod::Dopri(DormandPrince::new(T::from_f64(rtol), T::from_f64(atol)))
-            }
+    ///
+    /// Every flag that is given is validated, also those the chosen method does not use: a bad
+    /// `--rtol` with `--method rk4` is still an error, not silently ignored.
+    pub fn method<T: Real>(&self, default_step: f64) -> Result<AnyMethod<T>, Error> {
+        let rk4 = Rk4::new(T::from_f64(self.step.unwrap_or(default_step)));
+        let rtol = self
+            .rtol
+            .unwrap_or(if T::NAME == "f32" { 1e-6 } else { 1e-12 });
+        let atol = self.atol.unwrap_or(rtol / 100.0);
+        let dopri = DormandPrince::new(T::from_f64(rtol), T::from_f64(atol));
+        if self.step.is_some() {
+            rk4.validate()?;
         }
+        if self.rtol.is_some() || self.atol.is_some() {
+            dopri.validate()?;
+        }
+        Ok(match self.method {
+            MethodKind::Rk4 => AnyMethod::Rk4(rk4),
+            MethodKind::Dopri => AnyMethod::Dopri(dopri),
+        })
     }
 
     /// A short description for summaries: `dopri(rtol=1e-12, atol=1e-14)` or `rk4(step=0.001)`.
@@ -99,8 +106,18 @@ impl<T: Real> Method<T> for AnyMethod<T> {
         }
     }
 
-    fn fixed_step(&self) -> bool {
-        matches!(self, AnyMethod::Rk4(_))
+    fn validate(&self) -> Result<(), Error> {
+        match self {
+            AnyMethod::Rk4(m) => m.validate(),
+            AnyMethod::Dopri(m) => m.validate(),
+        }
+    }
+
+    fn check_interval(&self, x0: T, x_end: T) -> Result<(), Error> {
+        match self {
+            AnyMethod::Rk4(m) => m.check_interval(x0, x_end),
+            AnyMethod::Dopri(m) => m.check_interval(x0, x_end),
+        }
     }
 
     fn first_step<S: OdeSystem<T, N>, const N: usize>(
@@ -110,7 +127,7 @@ impl<T: Real> Method<T> for AnyMethod<T> {
         y0: &State<T, N>,
         f0: &State<T, N>,
         x_end: T,
-    ) -> Result<T, Error> {
+    ) -> Result<FirstStep<T>, Error> {
         match self {
             AnyMethod::Rk4(m) => m.first_step(sys, x0, y0, f0, x_end),
             AnyMethod::Dopri(m) => m.first_step(sys, x0, y0, f0, x_end),

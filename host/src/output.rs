@@ -32,6 +32,16 @@ fn temporary(path: &Path) -> Result<PathBuf, Failure> {
 /// only when all of them are staged are they renamed into place. If any cannot be staged, none is
 /// written and no temporary is left behind.
 pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
+    // A destination that is a directory would fail at its rename, after earlier files were
+    // already in place: refuse before writing anything.
+    for (path, _) in files {
+        if path.is_dir() {
+            return Err(Failure::io(format!(
+                "cannot write {}: it is a directory",
+                path.display()
+            )));
+        }
+    }
     let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
     let cleanup = |staged: &[(PathBuf, &Path)]| {
         for (tmp, _) in staged {

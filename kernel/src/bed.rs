@@ -2,8 +2,7 @@
 //! terms need (z_bx in the source of eq. 74, z_bxx in the momentum function and in the bed
 //! pressure, eqs. 74-75).
 
-use crate::error::check_range;
-use crate::{Error, Real};
+use crate::{Error, Real, limits};
 
 /// Elevation and derivatives of the bed at one abscissa.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -34,18 +33,10 @@ pub struct GaussianHump<T> {
 }
 
 impl<T: Real> GaussianHump<T> {
-    /// Amplitude `a` ≥ 0 (m) and width `sigma` > 0 (m).
+    /// Amplitude `a` (m) and width `sigma` (m), in [`limits::AMPLITUDE`] and [`limits::SIGMA`].
     pub fn new(amplitude: T, sigma: T) -> Result<Self, Error> {
-        check_range(
-            "amplitude",
-            amplitude,
-            0.0,
-            true,
-            1e4,
-            true,
-            "0 <= amplitude <= 1e4 m",
-        )?;
-        check_range("sigma", sigma, 0.0, false, 1e6, true, "0 < sigma <= 1e6 m")?;
+        limits::AMPLITUDE.check("amplitude", amplitude)?;
+        limits::SIGMA.check("sigma", sigma)?;
         Ok(GaussianHump { amplitude, sigma })
     }
 
@@ -73,6 +64,10 @@ impl<T: Real> Bed<T> for GaussianHump<T> {
         let s = x / self.sigma;
         let inv_s2 = T::ONE / self.sigma.sq();
         let zb = self.amplitude * (-(s.sq()) / T::from_u32(2)).exp();
+        // Far from the hump exp underflows to 0 while (x/σ)² may overflow: the bed is flat there.
+        if !(zb > T::ZERO) || !s.sq().is_finite() {
+            return BedPoint::default();
+        }
         BedPoint {
             zb,
             zbx: -x * inv_s2 * zb,

@@ -94,11 +94,37 @@ pub enum EndReason {
     StepLimit,
 }
 
+/// A number for messages: the shortest decimal that reads back as the value, in the precision it
+/// was computed in (a value exactly representable in f32 is printed as the f32, so 1e-9 given to an
+/// f32 run reads 1e-9, not 9.99999971718e-10), with an exponent when it is very small or large.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Number(pub f64);
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        let a = if v < 0.0 { -v } else { v };
+        let exponent = a != 0.0 && !(1e-4..1e9).contains(&a);
+        let as_f32 = v as f32;
+        if v.is_finite() && as_f32 as f64 == v {
+            if exponent {
+                write!(f, "{as_f32:e}")
+            } else {
+                write!(f, "{as_f32}")
+            }
+        } else if exponent && v.is_finite() {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
+    }
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::InvalidParameter { name, value, valid } => {
-                write!(f, "invalid {name}: {value} (valid: {valid})")
+                write!(f, "invalid {name}: {} (valid: {valid})", Number(*value))
             }
             Error::NoSolution(n) => write!(f, "no solution: {n}"),
             Error::Storage {
@@ -115,7 +141,9 @@ impl fmt::Display for NoSolution {
         match self {
             NoSolution::NoSolitaryWave { froude, k } => write!(
                 f,
-                "eq. (66) has no solitary wave for F0 = {froude}, K = {k}: it needs F0 > 1 and F0^2 > K"
+                "eq. (66) has no solitary wave for F0 = {}, K = {}: it needs F0 > 1 and F0^2 > K",
+                Number(*froude),
+                Number(*k)
             ),
             NoSolution::ProfileEnds {
                 at,
@@ -124,7 +152,8 @@ impl fmt::Display for NoSolution {
                 reason,
             } => write!(
                 f,
-                "the profile ends at {at:.6} (depth {depth:.3e}) before reaching {target}: {reason}"
+                "the profile ends at {at:.6} (depth {depth:.3e}) before reaching {}: {reason}",
+                Number(*target)
             ),
             NoSolution::NoTranscriticalFlow {
                 shots,
@@ -132,11 +161,14 @@ impl fmt::Display for NoSolution {
                 highest,
             } => write!(
                 f,
-                "no transcritical flow found after {shots} shots with upstream depths in [{lowest}, {highest}] m"
+                "no transcritical flow found after {shots} shots with upstream depths in [{}, {}] m",
+                Number(*lowest),
+                Number(*highest)
             ),
             NoSolution::NoHydrostaticDepth { at } => write!(
                 f,
-                "the hydrostatic energy equation has no depth at x = {at} m (upstream energy below the critical energy)"
+                "the hydrostatic energy equation has no depth at x = {} m (upstream energy below the critical energy)",
+                Number(*at)
             ),
         }
     }
@@ -193,5 +225,24 @@ pub fn check_range<T: crate::Real>(
         Ok(value)
     } else {
         Err(Error::invalid(name, v, valid))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    extern crate std;
+    use std::format;
+
+    #[test]
+    fn numbers_read_as_given() {
+        assert_eq!(format!("{}", Number(0.5)), "0.5");
+        assert_eq!(format!("{}", Number(1e-9_f32 as f64)), "1e-9");
+        assert_eq!(format!("{}", Number(0.1)), "0.1");
+        assert_eq!(format!("{}", Number(1e-300)), "1e-300");
+        assert_eq!(format!("{}", Number(-3.5)), "-3.5");
+        assert_eq!(format!("{}", Number(f64::NAN)), "NaN");
+        let e = Error::invalid("rtol", 1e-9_f32 as f64, "r");
+        assert_eq!(format!("{e}"), "invalid rtol: 1e-9 (valid: r)");
     }
 }

@@ -25,9 +25,8 @@
 //! energy E = h + q²/(2 g K h²) + z_b.
 
 use crate::bed::BedPoint;
-use crate::error::check_range;
 use crate::material::check_k;
-use crate::{Error, Real};
+use crate::{Error, Real, limits};
 
 /// Standard gravity used by the paper's cases (m/s²).
 pub const G: f64 = 9.81;
@@ -42,11 +41,11 @@ pub struct SteadyFlow<T> {
 }
 
 impl<T: Real> SteadyFlow<T> {
-    /// Discharge `q` > 0 (m²/s), gravity `g` > 0 (m/s²), earth pressure `k` > 0 and dispersion
-    /// coefficient `alpha` > 0 (3: the paper's theory; 4: enhanced gravity).
+    /// Discharge `q` (m²/s), gravity `g` (m/s²), earth pressure `k` and dispersion coefficient
+    /// `alpha` (3: the paper's theory; 4: enhanced gravity), each in its [`limits`] range.
     pub fn new(q: T, g: T, k: T, alpha: T) -> Result<Self, Error> {
-        check_range("q", q, 0.0, false, 1e4, true, "0 < q <= 1e4 m^2/s")?;
-        check_range("g", g, 0.0, false, 1e3, true, "0 < g <= 1e3 m/s^2")?;
+        limits::Q.check("q", q)?;
+        limits::G.check("g", g)?;
         check_k(k)?;
         check_alpha(alpha)?;
         Ok(SteadyFlow { q, g, k, alpha })
@@ -114,17 +113,10 @@ impl<T: Real> SteadyFlow<T> {
     }
 }
 
-/// A validated dispersion coefficient α > 0 (3: the paper's theory; 4: enhanced gravity).
+/// A validated dispersion coefficient α in [`limits::ALPHA`] (3: the paper's theory; 4: enhanced
+/// gravity).
 pub fn check_alpha<T: Real>(alpha: T) -> Result<T, Error> {
-    check_range(
-        "alpha",
-        alpha,
-        0.0,
-        false,
-        1e3,
-        true,
-        "0 < alpha <= 1e3 (3: the paper's theory; 4: Denlinger & Iverson)",
-    )
+    limits::ALPHA.check("alpha", alpha)
 }
 
 #[cfg(test)]

@@ -16,6 +16,7 @@
 //! |---|---|---|
 //! | [`scalar`] | the [`Real`] trait: f64, f32 (and later fixed point) | |
 //! | [`error`] | [`Error`]: what was wrong, with which value | |
+//! | [`limits`] | the valid range of every parameter | |
 //! | [`material`] | earth pressure K from friction angles | (39), (41), (68) |
 //! | [`bed`] | bed shapes z_b(x) with their derivatives | (73) |
 //! | [`flow`] | steady 1-D momentum function, bed pressure, hydrostatic limit | (43), (57), (74), (75), (D5)-(D7) |
@@ -42,6 +43,7 @@ pub mod bed;
 pub mod error;
 pub mod exact;
 pub mod flow;
+pub mod limits;
 pub mod material;
 pub mod ode;
 pub mod scalar;

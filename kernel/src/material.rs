@@ -19,55 +19,45 @@
 //!
 //! Angles are in radians here; the command line takes degrees.
 
-use crate::error::check_range;
-use crate::{Error, Real};
+use crate::{Error, Real, limits};
 
 /// The active and passive earth pressure coefficients of eq. (41).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EarthPressure<T> {
-    /// K_act: the mass extends (∂U/∂x > 0). K_act ≤ 1.
+    /// K_act: the mass extends (∂U/∂x > 0). K_act ≤ K_pas, and K_act ≤ 1 for a smooth bed.
     pub active: T,
     /// K_pas: the mass is compressed (∂U/∂x < 0). K_pas ≥ 1.
     pub passive: T,
 }
-
-const PHI_INT_RANGE: &str = "0 < phi_int < pi/2 rad (0 to 90 degrees)";
-const PHI_BED_RANGE: &str = "0 <= phi_bed <= phi_int (a bed rougher than the internal friction angle has no real K, eq. 41)";
 
 impl<T: Real> EarthPressure<T> {
     /// Eq. (41) for internal friction angle `phi_int` and bed friction angle `phi_bed` (radians).
     ///
     /// Errors: `phi_int` outside (0, π/2), or `phi_bed` outside [0, `phi_int`].
     pub fn from_angles(phi_int: T, phi_bed: T) -> Result<Self, Error> {
-        let half_pi = core::f64::consts::FRAC_PI_2;
-        check_range(
-            "phi_int",
-            phi_int,
-            0.0,
-            false,
-            half_pi,
-            false,
-            PHI_INT_RANGE,
-        )?;
-        check_range(
-            "phi_bed",
-            phi_bed,
-            0.0,
-            true,
-            phi_int.to_f64(),
-            true,
-            PHI_BED_RANGE,
-        )?;
+        limits::PHI_INT.check("phi_int", phi_int)?;
+        if !(phi_bed >= T::ZERO && phi_bed <= phi_int) {
+            return Err(Error::invalid(
+                "phi_bed",
+                phi_bed.to_f64(),
+                limits::PHI_BED_TEXT,
+            ));
+        }
         let one = T::ONE;
         let two = T::from_u32(2);
         let cos_int2 = phi_int.cos().sq();
         let cos_bed2 = phi_bed.cos().sq();
         // Rounding can make the radicand a hair negative when phi_bed = phi_int.
         let root = (one - cos_int2 / cos_bed2).max(T::ZERO).sqrt();
-        let sec_int2 = one / cos_int2;
+        // K_pas has no cancellation; K_act = 2 sec²φ_int (1 − root) − 1 loses everything as
+        // φ_int → π/2, so it comes from the product of the two roots of (41):
+        // K_act K_pas = 1 + 4 tan²φ_bed / cos²φ_int.
+        let passive = (two * (one + root) - cos_int2) / cos_int2;
+        let tan_bed2 = (one - cos_bed2) / cos_bed2;
+        let four = T::from_u32(4);
         Ok(EarthPressure {
-            active: two * sec_int2 * (one - root) - one,
-            passive: two * sec_int2 * (one + root) - one,
+            active: (one + four * tan_bed2 / cos_int2) / passive,
+            passive,
         })
     }
 
@@ -88,32 +78,15 @@ impl<T: Real> EarthPressure<T> {
 /// Eq. (68): the single K of a material whose bed friction equals its internal friction,
 /// φ_bed = φ_int = `phi` (radians), K = (1 + sin²φ)/(1 − sin²φ).
 pub fn k_equal_friction<T: Real>(phi: T) -> Result<T, Error> {
-    let half_pi = core::f64::consts::FRAC_PI_2;
-    check_range(
-        "phi",
-        phi,
-        0.0,
-        true,
-        half_pi,
-        false,
-        "0 <= phi < pi/2 rad (0 to 90 degrees)",
-    )?;
+    limits::PHI.check("phi", phi)?;
     let cos2 = phi.cos().sq();
     let sin2 = T::ONE - cos2;
     Ok((T::ONE + sin2) / cos2)
 }
 
-/// A validated earth pressure coefficient K > 0 (1 for water).
+/// A validated earth pressure coefficient K in [`limits::K`] (1 for water).
 pub fn check_k<T: Real>(k: T) -> Result<T, Error> {
-    check_range(
-        "k",
-        k,
-        0.0,
-        false,
-        1e6,
-        true,
-        "0 < K <= 1e6 (K = 1 for water)",
-    )
+    limits::K.check("k", k)
 }
 
 #[cfg(test)]
@@ -176,6 +149,22 @@ mod tests {
         ));
         assert!(check_k(0.0_f64).is_err());
         assert!(check_k(f32::INFINITY).is_err());
+    }
+
+    #[test]
+    fn active_pressure_keeps_its_precision_near_ninety_degrees() {
+        // K_act K_pas = 1 + 4 tan²φ_bed / cos²φ_int, and for φ_bed = 0 K_act = 1/K_pas exactly
+        // (Rankine); the direct form of (41) gave K_act = −1 at φ_int = π/2 − 1e-16.
+        for &p in &[89.0, 89.99, 89.9999] {
+            let ep = EarthPressure::from_angles(deg(p), 0.0).unwrap();
+            assert_relative_eq!(ep.active * ep.passive, 1.0, max_relative = 1e-12);
+            assert!(ep.active > 0.0);
+            let ep32 = EarthPressure::from_angles(deg(p) as f32, 0.0).unwrap();
+            assert!(ep32.active > 0.0 && ep32.active.is_finite());
+        }
+        let below = f64::from_bits(core::f64::consts::FRAC_PI_2.to_bits() - 1);
+        let ep = EarthPressure::from_angles(below, 0.0).unwrap();
+        assert!(ep.active > 0.0 && ep.active < 1e-20);
     }
 
     #[test]

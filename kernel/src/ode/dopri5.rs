@@ -20,8 +20,8 @@
 //! ‖e / (atol + rtol·max(|y|, |y1|))‖ ≤ 1, and the next step is h·clamp(0.9·err^(−1/5), 0.2, 5)
 //! (never growing right after a rejection).
 
-use super::{Attempt, Dense, Method, OdeSystem, State, error_norm, eval};
-use crate::{Error, Real};
+use super::{Attempt, Dense, FirstStep, Method, OdeSystem, State, error_norm, eval};
+use crate::{Error, Real, limits};
 
 /// Dormand-Prince 5(4) with error control.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -48,31 +48,6 @@ impl<T: Real> DormandPrince<T> {
             h_init: None,
             max_steps: 200_000,
         }
-    }
-
-    fn validate(&self) -> Result<(), Error> {
-        let eps = T::EPSILON.to_f64();
-        let rtol = self.rtol.to_f64();
-        if !(rtol.is_finite() && rtol >= 4.0 * eps && rtol <= 0.1) {
-            return Err(Error::invalid(
-                "rtol",
-                rtol,
-                "4 x the scalar's epsilon <= rtol <= 0.1 (f64: 8.9e-16, f32: 4.8e-7)",
-            ));
-        }
-        let atol = self.atol.to_f64();
-        if !(atol.is_finite() && atol > 0.0) {
-            return Err(Error::invalid("atol", atol, "a finite atol > 0"));
-        }
-        if !(self.h_max > T::ZERO) {
-            return Err(Error::invalid("h_max", self.h_max.to_f64(), "h_max > 0"));
-        }
-        if let Some(h) = self.h_init
-            && !(h.is_finite() && h > T::ZERO)
-        {
-            return Err(Error::invalid("h_init", h.to_f64(), "a finite h_init > 0"));
-        }
-        Ok(())
     }
 }
 
@@ -119,8 +94,24 @@ impl<T: Real> Method<T> for DormandPrince<T> {
         self.max_steps
     }
 
-    fn fixed_step(&self) -> bool {
-        false
+    fn validate(&self) -> Result<(), Error> {
+        // Compared in T, so that the documented bounds hold for the rounded values.
+        let rtol = self.rtol;
+        let four_eps = T::from_u32(4) * T::EPSILON;
+        if !(rtol.is_finite() && rtol >= four_eps && rtol <= T::from_f64(limits::RTOL_MAX)) {
+            return Err(Error::invalid("rtol", rtol.to_f64(), limits::RTOL_TEXT));
+        }
+        limits::ATOL.check("atol", self.atol)?;
+        if !(self.h_max > T::ZERO) {
+            return Err(Error::invalid("h_max", self.h_max.to_f64(), "h_max > 0"));
+        }
+        if let Some(h) = self.h_init {
+            limits::STEP.check("h_init", h)?;
+        }
+        if self.max_steps == 0 {
+            return Err(Error::invalid("max_steps", 0.0, "max_steps >= 1"));
+        }
+        Ok(())
     }
 
     fn first_step<S: OdeSystem<T, N>, const N: usize>(
@@ -130,13 +121,17 @@ impl<T: Real> Method<T> for DormandPrince<T> {
         y0: &State<T, N>,
         f0: &State<T, N>,
         x_end: T,
-    ) -> Result<T, Error> {
+    ) -> Result<FirstStep<T>, Error> {
         self.validate()?;
         let span = x_end - x0;
         let dir = if span < T::ZERO { -T::ONE } else { T::ONE };
         let limit = span.abs().min(self.h_max);
+        let start = |h: T| FirstStep {
+            h: dir * h,
+            count: None,
+        };
         if let Some(h) = self.h_init {
-            return Ok(dir * h.min(limit));
+            return Ok(start(h.min(limit)));
         }
         // Hairer, Nørsett & Wanner (1993), sec. II.4: h from ‖y0‖/‖f0‖, refined by one Euler step.
         let zero = State::<T, N>::from_element(T::ZERO);
@@ -161,8 +156,12 @@ impl<T: Real> Method<T> for DormandPrince<T> {
             }
             None => h0 * T::from_f64(0.01),
         };
-        let h = (h0 * T::from_u32(100)).min(h1).min(limit);
-        Ok(dir * h)
+        // The heuristic can propose a step far below what the scalar resolves (a zero component
+        // with a tiny atol makes ‖f0‖ huge); start no lower than 1024 times the driver's smallest
+        // step, and let error control shrink it if it must.
+        let floor = T::from_u32(1024 * 16) * T::EPSILON * x0.abs().max(T::ONE);
+        let h = (h0 * T::from_u32(100)).min(h1).max(floor).min(limit);
+        Ok(start(h))
     }
 
     fn attempt<S: OdeSystem<T, N>, const N: usize>(

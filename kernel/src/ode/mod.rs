@@ -171,13 +171,34 @@ pub enum Attempt<T: Real, const N: usize> {
     },
 }
 
+/// How an integration starts: the first (signed) step and, for a fixed-step method, the number of
+/// equal steps the interval is divided into.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FirstStep<T> {
+    /// The first step, signed in the direction of integration.
+    pub h: T,
+    /// `Some(n)` for a fixed-step method: step k ends at x0 + k h and step n at x_end exactly
+    /// (no accumulation of rounding in x). A singular stage then stops the integration instead
+    /// of being retried with a smaller step.
+    pub count: Option<u32>,
+}
+
 /// A one-step method the driver [`integrate`] can run.
 pub trait Method<T: Real> {
     /// Largest number of step attempts (accepted and rejected) in one integration.
     fn max_steps(&self) -> u32;
 
-    /// Checks the settings and returns the first (signed) step for an integration from `x0`
-    /// towards `x_end`, where f(x0, y0) = `f0`.
+    /// Checks the settings that do not depend on the interval.
+    fn validate(&self) -> Result<(), Error>;
+
+    /// Checks the settings against the interval from `x0` to `x_end` (a fixed-step method's
+    /// budget); called before anything is integrated, even if nothing needs to be.
+    fn check_interval(&self, _x0: T, _x_end: T) -> Result<(), Error> {
+        Ok(())
+    }
+
+    /// The start of an integration from `x0` towards `x_end` (≠ x0), where f(x0, y0) = `f0`;
+    /// an error if the interval needs more steps than the budget.
     fn first_step<S: OdeSystem<T, N>, const N: usize>(
         &self,
         sys: &S,
@@ -185,11 +206,7 @@ pub trait Method<T: Real> {
         y0: &State<T, N>,
         f0: &State<T, N>,
         x_end: T,
-    ) -> Result<T, Error>;
-
-    /// `true` for a fixed-step method: a singular stage then stops the integration instead of
-    /// being retried with a smaller step.
-    fn fixed_step(&self) -> bool;
+    ) -> Result<FirstStep<T>, Error>;
 
     /// One attempt of a step of (signed) size `h` from (x, y) with f(x, y) = `f`.
     fn attempt<S: OdeSystem<T, N>, const N: usize>(
@@ -301,6 +318,7 @@ where
     M: Method<T>,
     O: Output<T, N> + ?Sized,
 {
+    method.validate()?;
     if ys.len() != xs.len() {
         return Err(Error::Storage {
             what: "output states",
@@ -310,6 +328,13 @@ where
     }
     if !x0.is_finite() {
         return Err(Error::invalid("x0", x0.to_f64(), "a finite number"));
+    }
+    if let Some(&bad) = xs.iter().find(|x| !x.is_finite()) {
+        return Err(Error::invalid(
+            "xs",
+            bad.to_f64(),
+            "finite output abscissae",
+        ));
     }
     if !x_end.is_finite() {
         return Err(Error::invalid("x_end", x_end.to_f64(), "a finite number"));
@@ -321,6 +346,7 @@ where
             "finite components",
         ));
     }
+    method.check_interval(x0, x_end)?;
     let forward = x_end >= x0;
     let mut prev = x0;
     for &xi in xs {
@@ -371,16 +397,25 @@ where
     if x_end == x0 {
         return Ok(run);
     }
-    let mut h = method.first_step(sys, x0, &y0, &f, x_end)?;
+    let start = method.first_step(sys, x0, &y0, &f, x_end)?;
+    let mut h = start.h;
+    let fixed = start.count;
     let mut singular_retry = false;
     let mut after_reject = false;
 
     for _ in 0..method.max_steps() {
-        // Land exactly on x_end: trim a step that would pass it, or stretch one that would leave
-        // a sliver of less than 1/1000 of a step.
         let remaining = x_end - run.x;
-        let h_abs = h.abs();
-        if remaining.abs() <= h_abs * T::from_f64(1.001) {
+        if let Some(n) = fixed {
+            // Step k ends at x0 + k h: no rounding accumulates in x.
+            let k = run.steps + 1;
+            h = if k >= n {
+                remaining
+            } else {
+                x0 + T::from_u32(k) * start.h - run.x
+            };
+        } else if remaining.abs() <= h.abs() * T::from_f64(1.001) {
+            // Land exactly on x_end: trim a step that would pass it, or stretch one that would
+            // leave a sliver of less than 1/1000 of a step.
             h = remaining;
         }
         let x_min_step = T::from_u32(16) * T::EPSILON * run.x.abs().max(T::ONE);
@@ -392,7 +427,14 @@ where
             };
             return Ok(run);
         }
-        match method.attempt(sys, run.x, &run.y, &f, h) {
+        let mut attempt = method.attempt(sys, run.x, &run.y, &f, h);
+        if let Attempt::Accept { y, evaluations, .. } = attempt
+            && !all_finite(&y)
+        {
+            // A state that overflowed is singular, whatever the right-hand side made of it.
+            attempt = Attempt::Singular { evaluations };
+        }
+        match attempt {
             Attempt::Reject {
                 next_h,
                 evaluations,
@@ -405,7 +447,7 @@ where
             }
             Attempt::Singular { evaluations } => {
                 run.evaluations += evaluations;
-                if method.fixed_step() {
+                if fixed.is_some() {
                     run.stop = Stop::Singular;
                     return Ok(run);
                 }
@@ -446,8 +488,16 @@ where
                         }
                     }
                     write_between(&dense, xs, ys, &mut run.written, dense.x_at(lo), forward);
-                    run.x = dense.x_at(hi);
-                    run.y = dense.at(hi);
+                    // Report the first failing state, or, if a step that went wild (an unstable
+                    // fixed step) left it non-finite, the last valid one; never a NaN.
+                    let (y_hi, y_lo) = (dense.at(hi), dense.at(lo));
+                    if all_finite(&y_hi) {
+                        run.x = dense.x_at(hi);
+                        run.y = y_hi;
+                    } else if all_finite(&y_lo) {
+                        run.x = dense.x_at(lo);
+                        run.y = y_lo;
+                    }
                     run.stop = Stop::Event(event);
                     return Ok(run);
                 }

@@ -14,8 +14,8 @@
 //! the end slope of the cubic Hermite interpolant used for output between steps: four
 //! evaluations per step in all.
 
-use super::{Attempt, Dense, Method, OdeSystem, State, eval};
-use crate::{Error, Real};
+use super::{Attempt, Dense, FirstStep, Method, OdeSystem, State, eval};
+use crate::{Error, Real, limits};
 
 /// Classic RK4 with a fixed step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,27 +36,11 @@ impl<T: Real> Rk4<T> {
     }
 }
 
-impl<T: Real> Method<T> for Rk4<T> {
-    fn max_steps(&self) -> u32 {
-        self.max_steps
-    }
-
-    fn fixed_step(&self) -> bool {
-        true
-    }
-
-    fn first_step<S: OdeSystem<T, N>, const N: usize>(
-        &self,
-        _sys: &S,
-        x0: T,
-        _y0: &State<T, N>,
-        _f0: &State<T, N>,
-        x_end: T,
-    ) -> Result<T, Error> {
+impl<T: Real> Rk4<T> {
+    /// n = ⌈|x_end − x0| / step⌉ (at least 1), or an error if it exceeds the budget.
+    fn steps(&self, x0: T, x_end: T) -> Result<u32, Error> {
+        self.validate()?;
         let step = self.step.to_f64();
-        if !(step.is_finite() && step > 0.0) {
-            return Err(Error::invalid("step", step, "a finite step > 0"));
-        }
         let span = (x_end - x0).to_f64();
         let n = libm::ceil(libm::fabs(span) / step * (1.0 - 1e-12)).max(1.0);
         if n > self.max_steps as f64 {
@@ -66,7 +50,40 @@ impl<T: Real> Method<T> for Rk4<T> {
                 "at least |x_end - x0| / max_steps (the step budget)",
             ));
         }
-        Ok((x_end - x0) / T::from_f64(n))
+        Ok(n as u32)
+    }
+}
+
+impl<T: Real> Method<T> for Rk4<T> {
+    fn max_steps(&self) -> u32 {
+        self.max_steps
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        limits::STEP.check("step", self.step)?;
+        if self.max_steps == 0 {
+            return Err(Error::invalid("max_steps", 0.0, "max_steps >= 1"));
+        }
+        Ok(())
+    }
+
+    fn check_interval(&self, x0: T, x_end: T) -> Result<(), Error> {
+        self.steps(x0, x_end).map(|_| ())
+    }
+
+    fn first_step<S: OdeSystem<T, N>, const N: usize>(
+        &self,
+        _sys: &S,
+        x0: T,
+        _y0: &State<T, N>,
+        _f0: &State<T, N>,
+        x_end: T,
+    ) -> Result<FirstStep<T>, Error> {
+        let n = self.steps(x0, x_end)?;
+        Ok(FirstStep {
+            h: (x_end - x0) / T::from_u32(n),
+            count: Some(n),
+        })
     }
 
     fn attempt<S: OdeSystem<T, N>, const N: usize>(

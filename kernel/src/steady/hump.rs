@@ -39,7 +39,7 @@ use crate::bed::{Bed, BedPoint};
 use crate::error::{EndReason, check_range};
 use crate::flow::SteadyFlow;
 use crate::ode::{FnOutput, Method, OdeSystem, State, Stop, integrate};
-use crate::{Error, NoSolution, Real};
+use crate::{Error, NoSolution, Real, limits};
 use heapless::Vec;
 
 /// Capacity of the shot log: no solve takes more shots than this.
@@ -98,6 +98,16 @@ pub struct Shooting<T> {
     pub floor: T,
     /// The profile is reported while the two bracketing shots agree within `profile_tol` × h_c.
     pub profile_tol: T,
+}
+
+impl<T: Real> Shooting<T> {
+    /// Checks every setting against its [`limits`] range.
+    pub fn validate(&self) -> Result<(), Error> {
+        limits::MAX_SHOTS.check("max_shots", T::from_u32(self.max_shots))?;
+        limits::FLOOR.check("floor", self.floor)?;
+        limits::PROFILE_TOL.check("profile_tol", self.profile_tol)?;
+        Ok(())
+    }
 }
 
 impl<T: Real> Default for Shooting<T> {
@@ -299,7 +309,8 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         settings: &Shooting<T>,
         h0: T,
     ) -> Result<(Shot<T>, u32), Error> {
-        check_range("h0", h0, 0.0, false, 1e6, true, "0 < h0 <= 1e6 m")?;
+        settings.validate()?;
+        limits::H0.check("h0", h0)?;
         let ode = self.ode(settings);
         let run = integrate(
             method,
@@ -313,15 +324,22 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         let outcome = match run.stop {
             Stop::Reached => ShotOutcome::Through,
             Stop::Event(HumpEvent::Rebound) => ShotOutcome::High,
-            Stop::Event(HumpEvent::Collapse) | Stop::Singular | Stop::StepSizeUnderflow => {
+            Stop::Event(HumpEvent::Collapse) | Stop::Singular => ShotOutcome::Low,
+            // The step size collapses as the depth does; anywhere else it means the tolerances
+            // ask for more than the scalar can give, which is not a property of h0.
+            Stop::StepSizeUnderflow if run.y.y < T::from_f64(0.5) * self.flow.critical_depth() => {
                 ShotOutcome::Low
             }
-            Stop::StepLimit => {
+            Stop::StepSizeUnderflow | Stop::StepLimit => {
                 return Err(NoSolution::ProfileEnds {
                     at: run.x.to_f64(),
                     depth: run.y.y.to_f64(),
                     target: self.x_probe().to_f64(),
-                    reason: EndReason::StepLimit,
+                    reason: if matches!(run.stop, Stop::StepLimit) {
+                        EndReason::StepLimit
+                    } else {
+                        EndReason::StepSizeUnderflow
+                    },
                 }
                 .into());
             }
@@ -348,33 +366,8 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         xs: &[T],
         out: &mut [HumpPoint<T>],
     ) -> Result<HumpSolution<T>, Error> {
-        check_range(
-            "max_shots",
-            T::from_u32(settings.max_shots),
-            4.0,
-            true,
-            MAX_SHOTS as f64,
-            true,
-            "4 <= max_shots <= 128",
-        )?;
-        check_range(
-            "floor",
-            settings.floor,
-            0.0,
-            false,
-            1.0,
-            false,
-            "0 < floor < 1",
-        )?;
-        check_range(
-            "profile_tol",
-            settings.profile_tol,
-            0.0,
-            false,
-            1.0,
-            true,
-            "0 < profile_tol <= 1",
-        )?;
+        settings.validate()?;
+        method.validate()?;
         if xs.len() != out.len() {
             return Err(Error::Storage {
                 what: "hump profile",
@@ -389,18 +382,18 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 provided: 0,
             });
         };
-        if x_first < self.x_start || x_last > self.x_end {
-            return Err(Error::invalid(
-                "xs",
-                if x_first < self.x_start {
-                    x_first
-                } else {
-                    x_last
-                }
-                .to_f64(),
-                "output abscissae inside [x_start, x_end]",
-            ));
+        let mut prev = x_first;
+        for &x in xs {
+            if !(x >= prev && x >= self.x_start && x <= self.x_end) {
+                return Err(Error::invalid(
+                    "xs",
+                    x.to_f64(),
+                    "finite, increasing output abscissae inside [x_start, x_end]",
+                ));
+            }
+            prev = x;
         }
+        let _ = x_last;
         // Every pass runs to the same end, so it retraces the classification shots step by step.
         let x_probe = self.x_probe();
 
@@ -450,6 +443,11 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 ShotOutcome::Through => {
                     through = Some(hi);
                     break;
+                }
+                // A depth far above the hydrostatic one that still chokes means there is no
+                // transcritical flow within reach: give up rather than grow without bound.
+                ShotOutcome::Low if hi > h_sv * T::from_u32(64) => {
+                    return Err(no_bracket(&shots));
                 }
                 ShotOutcome::Low => hi *= grow,
             }

@@ -44,11 +44,11 @@
 //! The depth vanishes where y = 0; going upstream of an overfall with K > 1, s reaches 0
 //! (y = 1/K) where (70) stops having a real slope. Both are events that end the profile.
 
-use crate::error::{EndReason, check_range};
+use crate::error::EndReason;
 use crate::flow::check_alpha;
 use crate::material::check_k;
 use crate::ode::{FnOutput, Method, OdeSystem, State, Stop, integrate};
-use crate::{Error, NoSolution, Real};
+use crate::{Error, NoSolution, Real, limits};
 
 /// Statistics of one integrated profile.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -188,10 +188,12 @@ impl<T: Real> TranslationOde<T> {
             Stop::StepSizeUnderflow => EndReason::StepSizeUnderflow,
             Stop::StepLimit => EndReason::StepLimit,
         };
+        // A wild step (an unstable fixed step) can leave a finite state whose depth overflows.
+        let depth = self.depth(run.y.x).to_f64();
         Err(NoSolution::ProfileEnds {
             at: run.x.to_f64(),
-            depth: self.depth(run.y.x).to_f64(),
-            target: xs.last().map_or(f64::NAN, |x| x.to_f64()),
+            depth: if depth.is_finite() { depth } else { 0.0 },
+            target: x_end.to_f64(),
             reason,
         }
         .into())
@@ -213,7 +215,7 @@ impl<T: Real> SolitaryWave<T> {
     /// Errors: invalid inputs, and [`NoSolution::NoSolitaryWave`] where F0 ≤ 1 or F0² ≤ K (the
     /// paper: "solitary waves are damped for the limiting case K = F0²").
     pub fn new(froude: T, k: T, alpha: T) -> Result<Self, Error> {
-        check_range("froude", froude, 0.0, false, 1e3, true, "0 < froude <= 1e3")?;
+        limits::FROUDE.check("froude", froude)?;
         check_k(k)?;
         check_alpha(alpha)?;
         let f2 = froude.sq();
@@ -252,7 +254,7 @@ impl<T: Real> SolitaryWave<T> {
         y: &mut [T],
     ) -> Result<ProfileStats, Error> {
         if let Some(&c0) = chi.first() {
-            check_range("chi", c0, 0.0, true, 1e6, true, "0 <= chi (from the crest)")?;
+            limits::CHI.check("chi", c0)?;
         }
         let f2 = self.froude.sq();
         let r2 = T::from_u32(4) / (self.lambda() * (f2 - T::ONE));
@@ -278,16 +280,8 @@ impl<T: Real> Overfall<T> {
     pub fn new(k: T, alpha: T, bc_s: T, bc_y: T) -> Result<Self, Error> {
         check_k(k)?;
         check_alpha(alpha)?;
-        check_range("bc_s", bc_s, -1e4, true, 1e4, true, "-1e4 <= s <= 1e4")?;
-        check_range(
-            "bc_y",
-            bc_y,
-            0.0,
-            false,
-            1.0,
-            false,
-            "0 < y < 1 (the depth falls below critical towards the brink)",
-        )?;
+        limits::BC_S.check("bc_s", bc_s)?;
+        limits::BC_Y.check("bc_y", bc_y)?;
         if !(T::ONE - k * bc_y > T::ZERO) {
             return Err(Error::invalid(
                 "bc_y",

@@ -1,0 +1,158 @@
+//! The valid range of every parameter, in one place.
+//!
+//! Each range is a [`Range`]: the constructors of the validated types check their inputs against
+//! these constants, the errors quote their text, and tests read them instead of repeating the
+//! numbers. The bounds are chosen so that every validated problem can be computed in `f32` without
+//! overflow or underflow: for example q ≥ 1e-6 m²/s, K ≤ 1e4 and g ≥ 0.01 m/s² keep the critical
+//! depth (q²/(K g))^(1/3) above 2e-5 m.
+
+use crate::{Error, Real};
+
+/// An interval of valid values with the words that describe it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower bound.
+    pub lo: f64,
+    /// Whether `lo` itself is valid.
+    pub lo_inclusive: bool,
+    /// Upper bound.
+    pub hi: f64,
+    /// Whether `hi` itself is valid.
+    pub hi_inclusive: bool,
+    /// The range in words and symbols, as error messages print it.
+    pub valid: &'static str,
+}
+
+impl Range {
+    /// `true` if `value`, compared in the scalar `T` (bounds rounded to `T`), is inside.
+    pub fn contains<T: Real>(&self, value: T) -> bool {
+        let v = value.to_f64();
+        let lo = T::from_f64(self.lo).to_f64();
+        let hi = T::from_f64(self.hi).to_f64();
+        let above = if self.lo_inclusive { v >= lo } else { v > lo };
+        let below = if self.hi_inclusive { v <= hi } else { v < hi };
+        v.is_finite() && above && below
+    }
+
+    /// `value` if it is inside, else [`Error::InvalidParameter`] naming `name`.
+    pub fn check<T: Real>(&self, name: &'static str, value: T) -> Result<T, Error> {
+        if self.contains(value) {
+            Ok(value)
+        } else {
+            Err(Error::invalid(name, value.to_f64(), self.valid))
+        }
+    }
+}
+
+const fn closed(lo: f64, hi: f64, valid: &'static str) -> Range {
+    Range {
+        lo,
+        lo_inclusive: true,
+        hi,
+        hi_inclusive: true,
+        valid,
+    }
+}
+
+const fn open_closed(lo: f64, hi: f64, valid: &'static str) -> Range {
+    Range {
+        lo,
+        lo_inclusive: false,
+        hi,
+        hi_inclusive: true,
+        valid,
+    }
+}
+
+const fn open(lo: f64, hi: f64, valid: &'static str) -> Range {
+    Range {
+        lo,
+        lo_inclusive: false,
+        hi,
+        hi_inclusive: false,
+        valid,
+    }
+}
+
+/// Earth pressure coefficient K (–); water is 1.
+pub const K: Range = closed(1e-4, 1e4, "1e-4 <= K <= 1e4 (K = 1 for water)");
+/// Dispersion coefficient α (–): 3 for the paper's theory, 4 for Denlinger & Iverson.
+pub const ALPHA: Range = closed(
+    1e-2,
+    1e2,
+    "0.01 <= alpha <= 100 (3: the paper's theory; 4: Denlinger & Iverson)",
+);
+/// Undisturbed Froude number F0 of a solitary wave (–).
+pub const FROUDE: Range = open_closed(0.0, 1e3, "0 < froude <= 1e3");
+/// Internal friction angle φ_int (rad).
+pub const PHI_INT: Range = open(
+    0.0,
+    core::f64::consts::FRAC_PI_2,
+    "0 < phi_int < pi/2 rad (0 to 90 degrees)",
+);
+/// Friction angle φ of eq. (68) (rad).
+pub const PHI: Range = Range {
+    lo: 0.0,
+    lo_inclusive: true,
+    hi: core::f64::consts::FRAC_PI_2,
+    hi_inclusive: false,
+    valid: "0 <= phi < pi/2 rad (0 to 90 degrees)",
+};
+/// Bed friction angle φ_bed (rad); the upper bound is φ_int, checked separately.
+pub const PHI_BED_TEXT: &str = "0 <= phi_bed <= phi_int (a bed rougher than the internal friction angle has no real K, eq. 41)";
+/// Discharge per unit width q (m²/s).
+pub const Q: Range = closed(1e-6, 1e4, "1e-6 <= q <= 1e4 m^2/s");
+/// Gravity g (m/s²).
+pub const G: Range = closed(1e-2, 1e2, "0.01 <= g <= 100 m/s^2");
+/// Amplitude a of a Gaussian bed (m); a hump problem needs a > 0 (a crest).
+pub const AMPLITUDE: Range = closed(0.0, 1e4, "0 <= amplitude <= 1e4 m");
+/// Width σ of a Gaussian bed (m).
+pub const SIGMA: Range = closed(1e-6, 1e6, "1e-6 <= sigma <= 1e6 m");
+/// Abscissa of a boundary point of the overfall, s = x/h_c (–).
+pub const BC_S: Range = closed(-1e4, 1e4, "-1e4 <= s <= 1e4");
+/// Depth of the boundary point of the overfall, y = h/h_c (–); also y < 1/K, checked separately.
+pub const BC_Y: Range = open(
+    0.0,
+    1.0,
+    "0 < y < 1 (the depth falls below critical towards the brink)",
+);
+/// First abscissa χ of a solitary-wave profile (–), measured from the crest.
+pub const CHI: Range = closed(0.0, 1e6, "0 <= chi <= 1e6 (from the crest)");
+/// Upstream depth h0 of a shot (m).
+pub const H0: Range = open_closed(0.0, 1e6, "0 < h0 <= 1e6 m");
+/// Start and end of a hump domain (m), relative to nothing: any finite abscissa up to 1e6 m.
+pub const X: Range = closed(-1e6, 1e6, "-1e6 <= x <= 1e6 m");
+/// Relative tolerance of Dormand-Prince: the lower bound is 4 ε of the scalar, checked separately.
+pub const RTOL_MAX: f64 = 0.1;
+/// Text of the relative tolerance's range.
+pub const RTOL_TEXT: &str = "4 x the scalar's epsilon <= rtol <= 0.1 (f64: 8.9e-16, f32: 4.8e-7)";
+/// Absolute tolerance of Dormand-Prince, in the units of the state.
+pub const ATOL: Range = open_closed(0.0, f64::MAX, "a finite atol > 0");
+/// RK4 step and Dormand-Prince step limits, in the units of the abscissa.
+pub const STEP: Range = open_closed(0.0, f64::MAX, "a finite step > 0");
+/// Collapse floor of the shooting method, as a fraction of h_c.
+pub const FLOOR: Range = open(0.0, 1.0, "0 < floor < 1 (a fraction of h_c)");
+/// Profile tolerance of the shooting method, as a fraction of h_c.
+pub const PROFILE_TOL: Range = open_closed(0.0, 1.0, "0 < profile_tol <= 1 (a fraction of h_c)");
+/// Shot budget of the shooting method.
+pub const MAX_SHOTS: Range = closed(4.0, 128.0, "4 <= max_shots <= 128");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_are_compared_in_the_scalar() {
+        // 0.1 is not exact in f32; the f32 value nearest to it is inside [.., 0.1].
+        let r = closed(0.0, 0.1, "x");
+        assert!(r.contains(0.1_f32));
+        assert!(r.contains(0.1_f64));
+        assert!(!r.contains(0.1000001_f64));
+        assert!(!r.contains(f64::NAN));
+        assert!(!open(0.0, 1.0, "x").contains(1.0_f32));
+        assert!(matches!(
+            K.check("k", 0.0_f64),
+            Err(Error::InvalidParameter { name: "k", .. })
+        ));
+    }
+}
