@@ -85,13 +85,13 @@ pub struct OverfallArgs {
 #[derive(Debug, Clone, Args)]
 pub struct HumpArgs {
     /// Discharge per unit width q (m²/s).
-    #[arg(long, default_value_t = 0.11197, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = talus_kernel::flow::SIVAKUMARAN_Q, allow_hyphen_values = true)]
     pub q: f64,
     /// Hump amplitude a (m): z_b = a exp(-½ (x/σ)²).
-    #[arg(long, default_value_t = 0.20, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = talus_kernel::bed::SIVAKUMARAN_AMPLITUDE, allow_hyphen_values = true)]
     pub amplitude: f64,
     /// Hump width σ (m).
-    #[arg(long, default_value_t = 0.24, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = talus_kernel::bed::SIVAKUMARAN_SIGMA, allow_hyphen_values = true)]
     pub sigma: f64,
     /// Theory.
     #[arg(long, value_enum, default_value_t = HumpModel::Boussinesq)]
@@ -103,7 +103,7 @@ pub struct HumpArgs {
     #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
     pub alpha: f64,
     /// Gravity g (m/s²).
-    #[arg(long, default_value_t = 9.81, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = talus_kernel::flow::G, allow_hyphen_values = true)]
     pub g: f64,
     /// Start of the domain (m); default 10 h_c upstream of the crest, h_c = (q²/g)^(1/3).
     #[arg(long, allow_hyphen_values = true)]

@@ -26,27 +26,29 @@ fn is_f32(n: &Numerics) -> bool {
     n.scalar == ScalarKind::F32
 }
 
+/// Runs `$body` with `$m` bound to the method of `$n` in the scalar `$n.scalar` selects (the
+/// kernel's functions infer the scalar from the method).
+macro_rules! per_scalar {
+    ($n:expr, $step:expr, |$m:ident| $body:expr) => {
+        match $n.scalar {
+            ScalarKind::F64 => {
+                let $m = &$n.method::<f64>($step)?;
+                $body
+            }
+            ScalarKind::F32 => {
+                let $m = &$n.method::<f32>($step)?;
+                $body
+            }
+        }
+    };
+}
+
 /// `talus solitary`.
 pub fn solitary(a: &SolitaryArgs) -> Result<(), Failure> {
     let n = &a.numerics;
-    let p = match n.scalar {
-        ScalarKind::F64 => steady::solitary::<f64, _>(
-            a.froude,
-            a.k,
-            a.alpha,
-            a.chi_max,
-            a.points,
-            &n.method(DIMENSIONLESS_STEP)?,
-        ),
-        ScalarKind::F32 => steady::solitary::<f32, _>(
-            a.froude,
-            a.k,
-            a.alpha,
-            a.chi_max,
-            a.points,
-            &n.method(DIMENSIONLESS_STEP)?,
-        ),
-    }?;
+    let p = per_scalar!(n, DIMENSIONLESS_STEP, |m| steady::solitary(
+        a.froude, a.k, a.alpha, a.chi_max, a.points, m
+    ))?;
     emit(a.out.as_deref(), &profile_csv(["chi", "y"], &p, is_f32(n)))
 }
 
@@ -54,26 +56,9 @@ pub fn solitary(a: &SolitaryArgs) -> Result<(), Failure> {
 pub fn overfall(a: &OverfallArgs) -> Result<(), Failure> {
     let n = &a.numerics;
     let (s, y) = a.bc;
-    let p = match n.scalar {
-        ScalarKind::F64 => steady::overfall::<f64, _>(
-            a.k,
-            a.alpha,
-            s,
-            y,
-            a.to,
-            a.points,
-            &n.method(DIMENSIONLESS_STEP)?,
-        ),
-        ScalarKind::F32 => steady::overfall::<f32, _>(
-            a.k,
-            a.alpha,
-            s,
-            y,
-            a.to,
-            a.points,
-            &n.method(DIMENSIONLESS_STEP)?,
-        ),
-    }?;
+    let p = per_scalar!(n, DIMENSIONLESS_STEP, |m| steady::overfall(
+        a.k, a.alpha, s, y, a.to, a.points, m
+    ))?;
     emit(a.out.as_deref(), &profile_csv(["s", "y"], &p, is_f32(n)))
 }
 
@@ -96,10 +81,9 @@ pub fn hump_inputs(a: &HumpArgs) -> HumpInputs {
 pub fn hump_run(a: &HumpArgs) -> Result<HumpRun, Failure> {
     let inputs = hump_inputs(a);
     let n = &a.numerics;
-    Ok(match n.scalar {
-        ScalarKind::F64 => steady::hump::<f64>(&inputs, a.model, &n.method(HUMP_STEP)?),
-        ScalarKind::F32 => steady::hump::<f32>(&inputs, a.model, &n.method(HUMP_STEP)?),
-    }?)
+    Ok(per_scalar!(n, HUMP_STEP, |m| steady::hump(
+        &inputs, a.model, m
+    ))?)
 }
 
 /// `talus hump`.

@@ -147,9 +147,9 @@ impl Default for HumpInputs {
     /// The Sivakumaran et al. (1983) case of Figure 6.
     fn default() -> Self {
         HumpInputs {
-            q: 0.11197,
-            amplitude: 0.20,
-            sigma: 0.24,
+            q: talus_kernel::flow::SIVAKUMARAN_Q,
+            amplitude: talus_kernel::bed::SIVAKUMARAN_AMPLITUDE,
+            sigma: talus_kernel::bed::SIVAKUMARAN_SIGMA,
             k: 1.0,
             alpha: 3.0,
             g: G,

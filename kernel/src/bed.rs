@@ -24,6 +24,11 @@ pub trait Bed<T: Real> {
     fn crest(&self) -> T;
 }
 
+/// Amplitude of the Sivakumaran et al. (1983) hump (m).
+pub const SIVAKUMARAN_AMPLITUDE: f64 = 0.20;
+/// Width σ of the Sivakumaran et al. (1983) hump (m).
+pub const SIVAKUMARAN_SIGMA: f64 = 0.24;
+
 /// The Gaussian hump of eq. (73), z_b = a exp(−b x²), written with b = 1/(2σ²):
 /// z_b = a exp(−½ (x/σ)²). Sivakumaran et al. (1983): a = 0.20 m, σ = 0.24 m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,8 +48,8 @@ impl<T: Real> GaussianHump<T> {
     /// The hump of Sivakumaran et al. (1983): a = 0.20 m, σ = 0.24 m.
     pub fn sivakumaran() -> Self {
         GaussianHump {
-            amplitude: T::from_f64(0.20),
-            sigma: T::from_f64(0.24),
+            amplitude: T::from_f64(SIVAKUMARAN_AMPLITUDE),
+            sigma: T::from_f64(SIVAKUMARAN_SIGMA),
         }
     }
 

@@ -31,6 +31,10 @@ use crate::{Error, Real, limits};
 /// Standard gravity used by the paper's cases (m/s²).
 pub const G: f64 = 9.81;
 
+/// Discharge per unit width of the Sivakumaran et al. (1983) experiment, Figure 6 (m²/s);
+/// h_c = (q²/g)^(1/3) = 0.1085 m.
+pub const SIVAKUMARAN_Q: f64 = 0.11197;
+
 /// A steady 1-D flow: discharge, gravity, earth pressure and dispersion coefficient, validated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyFlow<T> {

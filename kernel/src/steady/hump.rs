@@ -38,7 +38,7 @@
 use crate::bed::{Bed, BedPoint};
 use crate::error::{EndReason, check_range};
 use crate::flow::SteadyFlow;
-use crate::ode::{FnOutput, Method, OdeSystem, State, Stop, integrate};
+use crate::ode::{FnOutput, Method, OdeSystem, Output, Run, State, Stop, integrate};
 use crate::{Error, NoSolution, Real, limits};
 use heapless::Vec;
 
@@ -394,8 +394,6 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
             prev = x;
         }
         let _ = x_last;
-        // Every pass runs to the same end, so it retraces the classification shots step by step.
-        let x_probe = self.x_probe();
 
         let mut shots: Vec<Shot<T>, MAX_SHOTS> = Vec::new();
         let mut evaluations: u64 = 0;
@@ -513,15 +511,7 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                     }
                 },
             };
-            let run = integrate(
-                method,
-                &ode,
-                self.x_start,
-                self.start(hi),
-                x_probe,
-                xs,
-                &mut sink,
-            )?;
+            let run = self.pass(method, &ode, hi, xs, &mut sink)?;
             evaluations += run.evaluations as u64;
             first_pass = first_pass.max(run.written);
         }
@@ -539,15 +529,7 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                     }
                 },
             };
-            let run = integrate(
-                method,
-                &ode,
-                self.x_start,
-                self.start(lo),
-                x_probe,
-                xs,
-                &mut sink,
-            )?;
+            let run = self.pass(method, &ode, lo, xs, &mut sink)?;
             evaluations += run.evaluations as u64;
             valid = valid.min(run.written);
         }
@@ -559,15 +541,7 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         // The crest, from the low shot.
         let crest_x = self.bed.crest();
         let mut crest_state = [State::<T, 3>::from_element(T::ZERO)];
-        let run = integrate(
-            method,
-            &ode,
-            self.x_start,
-            self.start(lo),
-            x_probe,
-            &[crest_x],
-            &mut crest_state,
-        )?;
+        let run = self.pass(method, &ode, lo, &[crest_x], &mut crest_state)?;
         evaluations += run.evaluations as u64;
         let crest = match (
             run.written,
@@ -595,6 +569,28 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
             x_valid,
             evaluations,
         })
+    }
+
+    /// One profile pass from upstream depth `h0`, with output at `xs`. Every pass runs to
+    /// [`Self::x_probe`], the end of the classification shots, so it retraces them step by step
+    /// (RK4 divides the interval evenly: another end would mean other steps).
+    fn pass<M: Method<T>, O: Output<T, 3> + ?Sized>(
+        &self,
+        method: &M,
+        ode: &HumpOde<'_, T, B>,
+        h0: T,
+        xs: &[T],
+        out: &mut O,
+    ) -> Result<Run<T, 3, HumpEvent>, Error> {
+        integrate(
+            method,
+            ode,
+            self.x_start,
+            self.start(h0),
+            self.x_probe(),
+            xs,
+            out,
+        )
     }
 
     /// The Saint-Venant energy E = (3/2) h_c + z_b(crest) of the transcritical flow (m).
