@@ -375,7 +375,7 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
                 provided: out.len(),
             });
         }
-        let (Some(&x_first), Some(&x_last)) = (xs.first(), xs.last()) else {
+        let Some(&x_first) = xs.first() else {
             return Err(Error::Storage {
                 what: "hump profile",
                 needed: 1,
@@ -393,7 +393,6 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
             }
             prev = x;
         }
-        let _ = x_last;
 
         let mut shots: Vec<Shot<T>, MAX_SHOTS> = Vec::new();
         let mut evaluations: u64 = 0;
