@@ -19,10 +19,11 @@
 //! (τ_zz)_b / (ρ g) = h + U²/(2g) [ 2 h z_bxx + h h_xx − h_x² − 2 h_x z_bx ],   U = q/h     (75)
 //! ```
 //!
-//! and the momentum balance is dM/dx = −(τ_xx)_b z_bx / ρ = −K g p_b z_bx (eq. 74 with the source
-//! of eq. 26; the paper's case K = 1 is D6). Dropping the dispersive terms gives the hydrostatic
-//! (Saint-Venant) limit M = K g h²/2 + q²/h, eq. (43), whose steady form conserves the specific
-//! energy E = h + q²/(2 g K h²) + z_b.
+//! and the momentum balance is dM/dx = −(τ_zz)_b z_bx / ρ = −g p_b z_bx, eq. (74) (D6 for K = 1).
+//! The bed-slope source carries the basal normal stress without K, as in the hydrostatic granular
+//! model (40), (43): that is what makes Coulomb friction hold a mass at rest on any slope gentler
+//! than φ_bed. Dropping the dispersive terms gives the hydrostatic (Saint-Venant) limit
+//! M = K g h²/2 + q²/h, eq. (43), whose steady form conserves E = K h + q²/(2 g h²) + z_b.
 
 use crate::bed::BedPoint;
 use crate::material::check_k;
@@ -83,9 +84,10 @@ impl<T: Real> SteadyFlow<T> {
         self.k * self.g * h.sq() / T::from_u32(2) + self.q.sq() / h
     }
 
-    /// Specific energy of the hydrostatic limit, h + q²/(2 g K h²) (m), without the bed.
+    /// Specific energy of the hydrostatic limit, K h + q²/(2 g h²) (m), without the bed: the
+    /// steady form of (43), (K g h − q²/h²) h_x = −g h z_bx, is d/dx (K h + q²/(2 g h²) + z_b) = 0.
     pub fn specific_energy(&self, h: T) -> T {
-        h + self.q.sq() / (T::from_u32(2) * self.g * self.k * h.sq())
+        self.k * h + self.q.sq() / (T::from_u32(2) * self.g * h.sq())
     }
 
     /// Momentum function M of eqs. (57) and (74) (m³/s²).

@@ -1360,7 +1360,7 @@ fn build_hump<T: Real>(
 
 /// Saint-Venant: storage of the wrong length and non-finite abscissae are errors; an Ok solution
 /// is finite everywhere, hydrostatic (p_b = h, η = z_b + h), and — for moderate inputs — conserves
-/// the specific energy E = h + q²/(2 g K h²) + z_b to 64 ε E (the depths are bisected to
+/// the specific energy E = K h + q²/(2 g h²) + z_b (the steady form of eq. 43) to 64 ε E (the depths are bisected to
 /// neighbouring numbers, and |E′(h) h| ≤ 2 on both branches near the solution), with the
 /// subcritical branch upstream of the crest and the supercritical one downstream.
 fn saint_venant_case<T: Real>(h: &HumpSpec, grid: &GridSpec, delta: i8) -> R {
@@ -1419,7 +1419,7 @@ fn saint_venant_case<T: Real>(h: &HumpSpec, grid: &GridSpec, delta: i8) -> R {
             if x.abs() > 100.0 {
                 continue;
             }
-            let ep = hv + q * q / (2.0 * g * k * hv * hv) + zb;
+            let ep = k * hv + q * q / (2.0 * g * hv * hv) + zb;
             prop_assert!(
                 (ep - e).abs() <= 64.0 * eps * e,
                 "energy {ep} vs {e} at x = {x}, h = {hv}"

@@ -6,7 +6,7 @@
 //! The state is (M, h, h_x) along x (section 5.4):
 //!
 //! ```text
-//! dM/dx   = −K g p_b z_bx                       (74), (D6), p_b the bed pressure head (75)
+//! dM/dx   = −g p_b z_bx                         (74), (D6), p_b the bed pressure head (75)
 //! dh/dx   = h_x
 //! dh_x/dx = h_xx(M, h, h_x, z_b)                 (74) solved for h_xx, see [`SteadyFlow::hxx`]
 //! ```
@@ -30,8 +30,8 @@
 //! # The Saint-Venant problem
 //!
 //! Without the dispersive terms the steady equations conserve the specific energy
-//! E = h + q²/(2 g K h²) + z_b, and the transcritical solution is critical at the crest:
-//! E = (3/2) h_c + z_b(crest) with h_c = (q²/(K g))^(1/3). [`HumpProblem::solve_saint_venant`]
+//! E = K h + q²/(2 g h²) + z_b, and the transcritical solution is critical at the crest:
+//! E = (3/2) K h_c + z_b(crest) with h_c = (q²/(K g))^(1/3). [`HumpProblem::solve_saint_venant`]
 //! solves E(h) = E for the subcritical root upstream of the crest and the supercritical root
 //! downstream, by bisection to full precision. The bed pressure is hydrostatic, p_b = h.
 
@@ -146,7 +146,7 @@ pub struct HumpSolution<T> {
 pub struct SaintVenantSolution<T> {
     /// Upstream depth (m) at x_start.
     pub upstream_depth: T,
-    /// Specific energy E = h + q²/(2gKh²) + z_b (m), constant along the flow.
+    /// Specific energy E = K h + q²/(2 g h²) + z_b (m), constant along the flow.
     pub energy: T,
     /// The state at the crest (critical).
     pub crest: HumpPoint<T>,
@@ -193,7 +193,7 @@ impl<T: Real, B: Bed<T>> OdeSystem<T, 3> for HumpOde<'_, T, B> {
         let (m, h, hx) = (s.x, s.y, s.z);
         let hxx = self.flow.hxx(m, h, hx, &bed)?;
         let pb = self.flow.bed_pressure_head(h, hx, hxx, &bed);
-        let dm = -self.flow.k() * self.flow.g() * pb * bed.zbx;
+        let dm = -self.flow.g() * pb * bed.zbx;
         Some(State::<T, 3>::new(dm, hx, hxx))
     }
 
@@ -592,10 +592,10 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         )
     }
 
-    /// The Saint-Venant energy E = (3/2) h_c + z_b(crest) of the transcritical flow (m).
+    /// The Saint-Venant energy E = (3/2) K h_c + z_b(crest) of the transcritical flow (m).
     fn critical_energy(&self) -> T {
         let crest = self.bed.at(self.bed.crest());
-        T::from_f64(1.5) * self.flow.critical_depth() + crest.zb
+        T::from_f64(1.5) * self.flow.k() * self.flow.critical_depth() + crest.zb
     }
 
     /// The hydrostatic upstream depth of the transcritical flow at x_start (m).
@@ -624,10 +624,11 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         }
         // E(h) − target is negative at h_c and positive at both ends of the bracket.
         let (mut lo, mut hi) = if x < crest {
-            (hc, target.max(hc) * T::from_u32(2))
+            // Above h_c: K h > target for h > target/K.
+            (hc, (target / self.flow.k()).max(hc) * T::from_u32(2))
         } else {
-            // Below h_c: q²/(2gKh²) > target for h < (q²/(2gK target))^½.
-            let a = self.flow.q().sq() / (T::from_u32(2) * self.flow.g() * self.flow.k());
+            // Below h_c: q²/(2gh²) > target for h < (q²/(2g target))^½.
+            let a = self.flow.q().sq() / (T::from_u32(2) * self.flow.g());
             ((a / target).sqrt() / T::from_u32(2), hc)
         };
         let two = T::from_u32(2);
@@ -680,13 +681,13 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
         let bed: BedPoint<T> = self.bed.at(x);
         let k = self.flow.k();
         let f2 = self.flow.q().sq() / (self.flow.g() * h * h * h);
-        // (K − q²/(g h³)) h_x = −K z_bx; at the critical point (0/0) the limit
-        // h_x = −(−z_bxx h_c / 3)^½ of the differentiated relation.
+        // (K − q²/(g h³)) h_x = −z_bx; at the critical point (0/0) the limit
+        // h_x = −(−z_bxx h_c / (3K))^½ of the differentiated relation.
         let den = k - f2;
         let hx = if den.abs() > T::EPSILON.sqrt() * k {
-            -k * bed.zbx / den
+            -bed.zbx / den
         } else {
-            -((-bed.zbxx).max(T::ZERO) * self.flow.critical_depth() / T::from_u32(3)).sqrt()
+            -((-bed.zbxx).max(T::ZERO) * self.flow.critical_depth() / (T::from_u32(3) * k)).sqrt()
         };
         Ok(HumpPoint {
             x,
