@@ -77,6 +77,11 @@ pub enum NoSolution {
         /// Position (m).
         at: f64,
     },
+    /// An unsteady step produced a non-finite state (the step was undone).
+    NonFinite {
+        /// Time at the start of the step (s).
+        time: f64,
+    },
 }
 
 /// What ended a profile early.
@@ -164,6 +169,11 @@ impl fmt::Display for NoSolution {
                 "no transcritical flow found after {shots} shots with upstream depths in [{}, {}] m",
                 Number(*lowest),
                 Number(*highest)
+            ),
+            NoSolution::NonFinite { time } => write!(
+                f,
+                "the step from t = {} s produced a non-finite state and was undone",
+                Number(*time)
             ),
             NoSolution::NoHydrostaticDepth { at } => write!(
                 f,

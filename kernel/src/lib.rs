@@ -22,6 +22,7 @@
 //! | [`flow`] | steady 1-D momentum function, bed pressure, hydrostatic limit | (43), (57), (74), (75), (D5)-(D7) |
 //! | [`ode`] | RK4 and Dormand-Prince 5(4) with events, on caller storage | section 5 |
 //! | [`steady`] | solitary wave, free overfall, flow over a hump | (66), (70), (74)-(75) |
+//! | [`fv`] | the 2-D finite-volume step: fluxes, reconstruction, friction, boundaries, fixed-size grid | (24)-(26), (39)-(43), section 7 |
 //! | [`exact`] | closed forms: the truth the profiles are tested against | (67), (71), (72) |
 //!
 //! A firmware build uses the layers it needs: a station that only checks a channel's steady
@@ -43,6 +44,7 @@ pub mod bed;
 pub mod error;
 pub mod exact;
 pub mod flow;
+pub mod fv;
 pub mod limits;
 pub mod material;
 pub mod ode;

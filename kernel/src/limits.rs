@@ -137,6 +137,28 @@ pub const PROFILE_TOL: Range = open_closed(0.0, 1.0, "0 < profile_tol <= 1 (a fr
 /// Shot budget of the shooting method.
 pub const MAX_SHOTS: Range = closed(4.0, 128.0, "4 <= max_shots <= 128");
 
+/// tan φ_bed of Coulomb bed friction (–): φ_bed from 0 to about 89.4°.
+pub const TAN_PHI: Range = closed(0.0, 1e2, "0 <= tan(phi_bed) <= 100");
+/// Velocity difference over which the active/passive switch of K is regularised (m/s).
+pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
+/// Depth below which a cell is dry (m): it keeps its mass but carries no velocity.
+pub const H_DRY: Range = open_closed(0.0, 1e-2, "0 < h_dry <= 0.01 m");
+/// Courant number of the finite-volume step: positivity of the hydrostatic reconstruction needs
+/// Δt (λ_x/Δx + λ_y/Δy) ≤ 1/2.
+pub const CFL: Range = open_closed(0.0, 0.5, "0 < cfl <= 0.5");
+/// Cell size of a grid (m).
+pub const DX: Range = closed(1e-6, 1e6, "1e-6 <= dx <= 1e6 m");
+/// Depth of a cell or of an inflow (m).
+pub const DEPTH: Range = closed(0.0, 1e4, "0 <= h <= 1e4 m");
+/// Discharge per unit width of an inflow (m²/s).
+pub const DISCHARGE: Range = closed(0.0, 1e4, "0 <= q <= 1e4 m^2/s");
+/// Velocity of a cell or of an inflow (m/s).
+pub const SPEED: Range = closed(-1e4, 1e4, "-1e4 <= u <= 1e4 m/s");
+/// Bed elevation (m).
+pub const ELEVATION: Range = closed(-1e6, 1e6, "-1e6 <= z_b <= 1e6 m");
+/// Time (s).
+pub const TIME: Range = closed(-1e12, 1e12, "a finite time, |t| <= 1e12 s");
+
 #[cfg(test)]
 mod tests {
     use super::*;

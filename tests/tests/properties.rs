@@ -502,6 +502,7 @@ fn check_error(e: &Error) -> R {
                     lowest, highest, ..
                 } => vec![lowest, highest],
                 NoSolution::NoHydrostaticDepth { at } => vec![at],
+                NoSolution::NonFinite { time } => vec![time],
             };
             prop_assert!(
                 numbers.iter().all(|v| v.is_finite()),

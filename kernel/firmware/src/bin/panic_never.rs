@@ -11,6 +11,10 @@ use core::hint::black_box;
 use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
+use talus_kernel::fv::{
+    Bc, Boundaries, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph,
+    Minmod, Muscl, Physics, Scheme, Superbee, VanLeer, Water,
+};
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
 use talus_kernel::steady::{HumpPoint, HumpProblem, Overfall, Shooting, SolitaryWave};
@@ -98,10 +102,54 @@ fn exercise<T: Real>(base: usize) {
     }
 }
 
+fn exercise_fv<T: Real>(base: usize) {
+    let mut zb = [[T::ZERO; 8]; 4];
+    zb[1][3] = black_box(T::from_f64(0.2));
+    let Ok(mut g) = Grid::<T, 8, 4>::new(black_box(T::from_f64(0.5)), T::from_f64(0.5), zb) else {
+        return;
+    };
+    let _ = g.set(black_box(2), 1, Cell::at_rest(black_box(T::from_f64(0.4))));
+    let bcs = Boundaries {
+        west: Hydrograph::constant(black_box(T::from_f64(0.1)), T::from_f64(0.2))
+            .map_or(Bc::Wall, Bc::Inflow),
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Wall,
+    };
+    let d = T::from_f64(core::f64::consts::PI / 180.0);
+    let water = Physics::new(T::from_f64(9.81), Water, Frictionless, T::from_f64(1e-6));
+    let granular = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)
+        .and_then(|e| Ok((e, Coulomb::new(black_box(T::from_f64(0.5)))?)))
+        .and_then(|(e, c)| Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6)));
+    let cfl = black_box(T::from_f64(0.45));
+    if let (Ok(w), Ok(s1), Ok(s2)) = (
+        water,
+        Scheme::new(Hllc, Muscl(Minmod), cfl),
+        Scheme::new(Hll, FirstOrder, cfl),
+    ) {
+        let r = g.step(&s1, &w, &bcs, T::ZERO, black_box(T::from_f64(0.01)));
+        sink(base, r.map_or(-1.0, |r| r.dt.to_f64()));
+        let r = g.step(&s2, &w, &bcs, T::ZERO, T::from_f64(0.01));
+        sink(base + 1, r.map_or(-1.0, |r| r.dt.to_f64()));
+    }
+    if let (Ok(p), Ok(s1), Ok(s2)) = (
+        granular,
+        Scheme::new(Hll, Muscl(Superbee), cfl),
+        Scheme::new(Hllc, Muscl(VanLeer), cfl),
+    ) {
+        let r = g.step(&s1, &p, &bcs, T::ZERO, T::from_f64(0.01));
+        sink(base + 2, r.map_or(-1.0, |r| r.dt.to_f64()));
+        let r = g.step(&s2, &p, &bcs, T::ZERO, T::from_f64(0.01));
+        sink(base + 3, r.map_or(-1.0, |_| g.volume().to_f64()));
+    }
+}
+
 #[cortex_m_rt::entry]
 fn main() -> ! {
     exercise::<f32>(0);
     exercise::<f64>(8);
+    exercise_fv::<f32>(4);
+    exercise_fv::<f64>(12);
     loop {
         cortex_m::asm::wfi();
     }

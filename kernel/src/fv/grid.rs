@@ -1,0 +1,308 @@
+//! The kernel's fixed-size grid and its step: all storage in the type, sized at compile time.
+
+use super::boundary::Boundaries;
+use super::cell::{Axis, Cell};
+use super::ops::{
+    CellSource, FaceFlux, Scheme, advance, average, cell_rate, rub, time_step, x_face, y_face,
+};
+use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::reconstruct::Reconstruction;
+use super::riemann::Riemann;
+use crate::{Error, NoSolution, Real, limits};
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport<T> {
+    /// The time step taken (s).
+    pub dt: T,
+    /// The Courant number of the first stage, Δt (s_x/Δx + s_y/Δy).
+    pub courant: T,
+    /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
+    pub clamped: u32,
+}
+
+/// A grid of NX × NY cells of size dx × dy with its bed, state and scratch storage.
+///
+/// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). `size_of::<Grid<f32, NX, NY>>()` is
+/// 40 NX NY bytes plus a few words: the state, a copy of it for the two-stage step, the rate, the
+/// bed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid<T, const NX: usize, const NY: usize> {
+    cells: [[Cell<T>; NX]; NY],
+    zb: [[T; NX]; NY],
+    start: [[Cell<T>; NX]; NY],
+    rate: [[[T; 3]; NX]; NY],
+    dx: T,
+    dy: T,
+}
+
+/// Read-only view of a state with its bed and the state at the start of the step.
+struct View<'a, T, const NX: usize, const NY: usize> {
+    cells: &'a [[Cell<T>; NX]; NY],
+    zb: &'a [[T; NX]; NY],
+    start: &'a [[Cell<T>; NX]; NY],
+}
+
+impl<T: Real, const NX: usize, const NY: usize> CellSource<T> for View<'_, T, NX, NY> {
+    fn nx(&self) -> usize {
+        NX
+    }
+    fn ny(&self) -> usize {
+        NY
+    }
+    #[inline]
+    fn cell(&self, i: usize, j: usize) -> Cell<T> {
+        self.cells
+            .get(j)
+            .and_then(|r| r.get(i))
+            .copied()
+            .unwrap_or_default()
+    }
+    #[inline]
+    fn zb(&self, i: usize, j: usize) -> T {
+        self.zb
+            .get(j)
+            .and_then(|r| r.get(i))
+            .copied()
+            .unwrap_or_default()
+    }
+    #[inline]
+    fn at_rest(&self, i: usize, j: usize) -> bool {
+        self.start
+            .get(j)
+            .and_then(|r| r.get(i))
+            .is_some_and(|c| c.hu == T::ZERO && c.hv == T::ZERO)
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> CellSource<T> for Grid<T, NX, NY> {
+    fn nx(&self) -> usize {
+        NX
+    }
+    fn ny(&self) -> usize {
+        NY
+    }
+    fn cell(&self, i: usize, j: usize) -> Cell<T> {
+        self.view().cell(i, j)
+    }
+    fn zb(&self, i: usize, j: usize) -> T {
+        self.view().zb(i, j)
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
+    /// A dry grid with cells `dx` × `dy` (m) over the bed `zb` (m), `zb[j][i]` at cell (i, j).
+    pub fn new(dx: T, dy: T, zb: [[T; NX]; NY]) -> Result<Self, Error> {
+        if NX == 0 || NY == 0 {
+            return Err(Error::Storage {
+                what: "grid cells",
+                needed: 1,
+                provided: 0,
+            });
+        }
+        limits::DX.check("dx", dx)?;
+        limits::DX.check("dy", dy)?;
+        for row in zb.iter() {
+            for &z in row.iter() {
+                limits::ELEVATION.check("zb", z)?;
+            }
+        }
+        let dry = [[Cell::default(); NX]; NY];
+        Ok(Grid {
+            cells: dry,
+            zb,
+            start: dry,
+            rate: [[[T::ZERO; 3]; NX]; NY],
+            dx,
+            dy,
+        })
+    }
+
+    fn view(&self) -> View<'_, T, NX, NY> {
+        View {
+            cells: &self.cells,
+            zb: &self.zb,
+            start: &self.cells,
+        }
+    }
+
+    /// Sets cell (i, j): depth in [`limits::DEPTH`], momenta giving velocities in
+    /// [`limits::SPEED`].
+    pub fn set(&mut self, i: usize, j: usize, c: Cell<T>) -> Result<(), Error> {
+        limits::DEPTH.check("h", c.h)?;
+        if c.h > T::ZERO {
+            limits::SPEED.check("u", c.hu / c.h)?;
+            limits::SPEED.check("v", c.hv / c.h)?;
+        } else if c.hu != T::ZERO || c.hv != T::ZERO {
+            return Err(Error::invalid(
+                "hu",
+                c.hu.to_f64(),
+                "no momentum in a cell without depth",
+            ));
+        }
+        let Some(slot) = self.cells.get_mut(j).and_then(|r| r.get_mut(i)) else {
+            return Err(Error::invalid(
+                "i",
+                i as f64,
+                "a cell index inside the grid",
+            ));
+        };
+        *slot = c;
+        Ok(())
+    }
+
+    /// The state, `cells()[j][i]` for cell (i, j).
+    pub fn cells(&self) -> &[[Cell<T>; NX]; NY] {
+        &self.cells
+    }
+
+    /// The bed, `zb()[j][i]` for cell (i, j).
+    pub fn bed(&self) -> &[[T; NX]; NY] {
+        &self.zb
+    }
+
+    /// Cell size (dx, dy) (m).
+    pub fn spacing(&self) -> (T, T) {
+        (self.dx, self.dy)
+    }
+
+    /// Total volume Σ h dx dy (m³).
+    pub fn volume(&self) -> T {
+        let mut s = T::ZERO;
+        for row in self.cells.iter() {
+            for c in row.iter() {
+                s += c.h;
+            }
+        }
+        s * self.dx * self.dy
+    }
+
+    /// One SSP-RK2 step from time `t`, of at most `dt_max` (s), then friction (see [`super`]).
+    ///
+    /// On error (a non-finite state, which the CFL condition should exclude) the grid is left as
+    /// it was before the step.
+    pub fn step<R, Rc, E, F>(
+        &mut self,
+        scheme: &Scheme<T, R, Rc>,
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        dt_max: T,
+    ) -> Result<StepReport<T>, Error>
+    where
+        R: Riemann<T>,
+        Rc: Reconstruction<T>,
+        E: EarthPressureLaw<T>,
+        F: FrictionLaw<T>,
+    {
+        limits::TIME.check("t", t)?;
+        limits::STEP.check("dt_max", dt_max)?;
+        self.start = self.cells;
+        let spacing = (self.dx, self.dy);
+        let hd = phys.h_dry();
+        let view = View {
+            cells: &self.cells,
+            zb: &self.zb,
+            start: &self.start,
+        };
+        let speeds = rates(&view, &mut self.rate, scheme, phys, bcs, t, spacing);
+        let dt = time_step(scheme.cfl(), speeds, spacing, dt_max);
+        let courant = dt * (speeds.0 / self.dx + speeds.1 / self.dy);
+        let mut clamped = 0u32;
+        for (row, (r0, rr)) in self
+            .cells
+            .iter_mut()
+            .zip(self.start.iter().zip(self.rate.iter()))
+        {
+            for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
+                let (next, cl) = advance(c0, rate, dt, hd);
+                *c = next;
+                clamped += cl as u32;
+            }
+        }
+        let view = View {
+            cells: &self.cells,
+            zb: &self.zb,
+            start: &self.start,
+        };
+        rates(&view, &mut self.rate, scheme, phys, bcs, t + dt, spacing);
+        let mut finite = true;
+        for (row, (r0, rr)) in self
+            .cells
+            .iter_mut()
+            .zip(self.start.iter().zip(self.rate.iter()))
+        {
+            for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
+                let (u2, cl) = advance(c, rate, dt, hd);
+                clamped += cl as u32;
+                *c = rub(&average(c0, &u2, hd), phys, dt);
+                finite &= c.is_finite();
+            }
+        }
+        if !finite {
+            self.cells = self.start;
+            return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
+        }
+        Ok(StepReport {
+            dt,
+            courant,
+            clamped,
+        })
+    }
+}
+
+/// The rate dU/dt of every cell into `rate`; returns the largest x- and y-face wave speeds. Each
+/// face is computed once: a line's faces roll along it, the previous one reused.
+fn rates<T, S, R, Rc, E, F, const NX: usize, const NY: usize>(
+    src: &S,
+    rate: &mut [[[T; 3]; NX]; NY],
+    scheme: &Scheme<T, R, Rc>,
+    phys: &Physics<T, E, F>,
+    bcs: &Boundaries<T>,
+    t: T,
+    spacing: (T, T),
+) -> (T, T)
+where
+    T: Real,
+    S: CellSource<T>,
+    R: Riemann<T>,
+    Rc: Reconstruction<T>,
+    E: EarthPressureLaw<T>,
+    F: FrictionLaw<T>,
+{
+    // The x and y fluxes of each cell first go into scratch rows, so that the cell rate sees all
+    // four faces at once.
+    let (mut sx, mut sy) = (T::ZERO, T::ZERO);
+    let mut south: [FaceFlux<T>; NX] = [FaceFlux::default(); NX];
+    for (i, s) in south.iter_mut().enumerate() {
+        *s = y_face(src, bcs, scheme, phys, i, 0, t);
+        sy = sy.max(s.speed);
+    }
+    for (j, rrow) in rate.iter_mut().enumerate() {
+        let mut west = x_face(src, bcs, scheme, phys, 0, j, t);
+        sx = sx.max(west.speed);
+        for (i, (r, s)) in rrow.iter_mut().zip(south.iter_mut()).enumerate() {
+            let east = x_face(src, bcs, scheme, phys, i + 1, j, t);
+            let north = y_face(src, bcs, scheme, phys, i, j + 1, t);
+            sx = sx.max(east.speed);
+            sy = sy.max(north.speed);
+            *r = cell_rate(
+                src,
+                bcs,
+                scheme,
+                phys,
+                (i, j),
+                t,
+                spacing,
+                [&west, &east, s, &north],
+            );
+            west = east;
+            *s = north;
+        }
+    }
+    let _ = Axis::X;
+    (sx, sy)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,241 @@
+use super::*;
+extern crate std;
+use crate::fv::{
+    Bc, Boundaries, Coulomb, FirstOrder, Frictionless, Granular, Hll, Hllc, Minmod, Muscl, Physics,
+    Scheme, Superbee, VanLeer, Water,
+};
+
+const G: f64 = 9.81;
+
+fn walls() -> Boundaries<f64> {
+    Boundaries::all(Bc::Wall)
+}
+
+#[test]
+fn a_lake_at_rest_with_islands_stays_at_rest() {
+    // Bumps rising above the still-water level η = 0.5 m: wet/dry margins all around them.
+    const NX: usize = 24;
+    const NY: usize = 16;
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+            *z = 0.8 * libm::exp(-((x - 8.0).powi(2) + (y - 8.0).powi(2)) / 8.0)
+                + 0.4 * libm::exp(-((x - 17.0).powi(2) + (y - 5.0).powi(2)) / 4.0)
+                + 0.02 * x;
+        }
+    }
+    let phys = Physics::new(G, Water, Frictionless, 1e-12).unwrap();
+    fn run<R: Riemann<f64>, Rc: Reconstruction<f64>>(
+        zb: [[f64; NX]; NY],
+        scheme: Scheme<f64, R, Rc>,
+        phys: &Physics<f64, Water, Frictionless>,
+    ) {
+        let mut g = Grid::<f64, NX, NY>::new(0.5, 0.5, zb).unwrap();
+        let mut dry = 0;
+        for (j, row) in zb.iter().enumerate() {
+            for (i, z) in row.iter().enumerate() {
+                let h = (0.5 - z).max(0.0);
+                dry += (h == 0.0) as usize;
+                g.set(i, j, Cell::at_rest(h)).unwrap();
+            }
+        }
+        assert!(dry > 10 && dry < NX * NY / 2, "{dry} dry cells");
+        let v0 = g.volume();
+        let mut t = 0.0;
+        for _ in 0..200 {
+            let r = g.step(&scheme, phys, &walls(), t, 0.05).unwrap();
+            t += r.dt;
+        }
+        let worst = g
+            .cells()
+            .iter()
+            .flatten()
+            .map(|c| {
+                if c.h > 0.0 {
+                    (c.hu.abs() + c.hv.abs()) / c.h
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{} {}: |u| {worst:e}", R::NAME, Rc::NAME);
+        assert!(((g.volume() - v0) / v0).abs() < 1e-13);
+    }
+    run(zb, Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(), &phys);
+    run(zb, Scheme::new(Hll, Muscl(Superbee), 0.45).unwrap(), &phys);
+    run(zb, Scheme::new(Hllc, Muscl(VanLeer), 0.45).unwrap(), &phys);
+    run(zb, Scheme::new(Hll, FirstOrder, 0.45).unwrap(), &phys);
+}
+
+/// Ritter (1892): the dam break of depth h0 onto a dry bed,
+/// h = (2 c0 − x/t)² / (9 g) for −c0 ≤ x/t ≤ 2 c0, c0 = (g h0)^½.
+fn ritter(h0: f64, x: f64, t: f64) -> f64 {
+    let c0 = (G * h0).sqrt();
+    let xi = x / t;
+    if xi <= -c0 {
+        h0
+    } else if xi >= 2.0 * c0 {
+        0.0
+    } else {
+        (2.0 * c0 - xi).powi(2) / (9.0 * G)
+    }
+}
+
+fn dam_break_l1<const NX: usize>() -> f64 {
+    let dx = 20.0 / NX as f64;
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap();
+    for i in 0..NX / 2 {
+        g.set(i, 0, Cell::at_rest(1.0)).unwrap();
+    }
+    let phys = Physics::new(G, Water, Frictionless, 1e-12).unwrap();
+    let scheme = Scheme::new(Hllc, Muscl(VanLeer), 0.45).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Open,
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Wall,
+    };
+    let (mut t, t_end) = (0.0, 1.0);
+    for _ in 0..100_000 {
+        if t >= t_end {
+            break;
+        }
+        let r = g.step(&scheme, &phys, &bcs, t, t_end - t).unwrap();
+        t += r.dt;
+    }
+    g.cells()[0]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.h - ritter(1.0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
+        .sum()
+}
+
+#[test]
+fn the_ritter_dam_break_converges() {
+    // The exact solution has a kink at the rarefaction head and a square-root front: first order
+    // in L1 is what any scheme achieves; the error must fall by at least 1.6 per halving.
+    let (e1, e2, e3) = (
+        dam_break_l1::<100>(),
+        dam_break_l1::<200>(),
+        dam_break_l1::<400>(),
+    );
+    std::println!("Ritter L1: {e1:e} {e2:e} {e3:e}");
+    assert!(e1 < 0.1, "{e1}");
+    assert!(e1 / e2 > 1.6 && e2 / e3 > 1.6, "{e1} {e2} {e3}");
+}
+
+fn slope_grid<const NX: usize>(tan: f64) -> Grid<f64, NX, 1> {
+    let dx = 0.1;
+    let mut zb = [[0.0; NX]; 1];
+    for (i, z) in zb[0].iter_mut().enumerate() {
+        *z = -tan * (i as f64 + 0.5) * dx + 10.0;
+    }
+    let mut g = Grid::new(dx, dx, zb).unwrap();
+    // A layer 0.1 m deep with ends tapering over 2 m: the surface slope there adds at most
+    // K 0.05 to the bed slope, which keeps the 20° case below tan 30°.
+    for i in 5..NX - 5 {
+        let h = 0.1 * ((i - 4).min(NX - 5 - i) as f64 / 20.0).min(1.0);
+        g.set(i, 0, Cell::at_rest(h)).unwrap();
+    }
+    g
+}
+
+#[test]
+fn coulomb_friction_holds_a_mass_on_a_gentler_slope_and_lets_it_go_on_a_steeper_one() {
+    const NX: usize = 60;
+    let d = core::f64::consts::PI / 180.0;
+    // φ_bed = 30°: tan = 0.577. The slope 20° (tan 0.364) holds, 40° (tan 0.839) does not.
+    let phys = Physics::new(
+        G,
+        Granular::from_angles(35.0 * d, 30.0 * d).unwrap(),
+        Coulomb::new(libm::tan(30.0 * d)).unwrap(),
+        1e-9,
+    )
+    .unwrap();
+    let scheme = Scheme::new(Hll, Muscl(Minmod), 0.4).unwrap();
+    for (deg, moves) in [(20.0, false), (40.0, true)] {
+        let mut g = slope_grid::<NX>(libm::tan(deg * d));
+        let v0 = g.volume();
+        let before = *g.cells();
+        let mut t = 0.0;
+        for _ in 0..300 {
+            t += g.step(&scheme, &phys, &walls(), t, 0.01).unwrap().dt;
+        }
+        let moved = g.cells()[0]
+            .iter()
+            .zip(before[0].iter())
+            .any(|(a, b)| a.hu != 0.0 || a.h != b.h);
+        assert_eq!(moved, moves, "slope {deg}");
+        if !moves {
+            // Exactly at rest: bit for bit the initial state.
+            assert_eq!(g.cells(), &before);
+        }
+        assert!(((g.volume() - v0) / v0).abs() < 1e-13);
+    }
+}
+
+#[test]
+fn a_front_advances_over_a_dry_bed_and_depths_stay_positive() {
+    const NX: usize = 80;
+    let mut g = Grid::<f32, NX, 1>::new(0.05, 0.05, [[0.0; NX]; 1]).unwrap();
+    for i in 0..20 {
+        g.set(i, 0, Cell::at_rest(0.5)).unwrap();
+    }
+    let phys = Physics::new(9.81f32, Water, Frictionless, 1e-6).unwrap();
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let mut t = 0.0f32;
+    for _ in 0..60 {
+        let r = g
+            .step(&scheme, &phys, &Boundaries::all(Bc::<f32>::Wall), t, 0.01)
+            .unwrap();
+        assert_eq!(r.clamped, 0);
+        t += r.dt;
+    }
+    let wet = g.cells()[0].iter().rposition(|c| c.h > 1e-4).unwrap();
+    // The front has moved beyond the dam (cell 20) but not past 2 c0 t.
+    let front = (wet as f32 + 0.5) * 0.05 - 1.0;
+    assert!(
+        front > 0.3 && front < 2.0 * (9.81f32 * 0.5).sqrt() * t,
+        "{front} at t {t}"
+    );
+    assert!(g.cells()[0].iter().all(|c| c.h >= 0.0));
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    assert!(Grid::<f64, 4, 4>::new(0.0, 1.0, [[0.0; 4]; 4]).is_err());
+    assert!(Grid::<f64, 4, 4>::new(1.0, 1.0, [[f64::NAN; 4]; 4]).is_err());
+    let mut g = Grid::<f64, 4, 4>::new(1.0, 1.0, [[0.0; 4]; 4]).unwrap();
+    assert!(
+        g.set(
+            0,
+            0,
+            Cell {
+                h: -1.0,
+                hu: 0.0,
+                hv: 0.0
+            }
+        )
+        .is_err()
+    );
+    assert!(g.set(9, 0, Cell::at_rest(1.0)).is_err());
+    assert!(
+        g.set(
+            0,
+            0,
+            Cell {
+                h: 0.0,
+                hu: 1.0,
+                hv: 0.0
+            }
+        )
+        .is_err()
+    );
+    assert!(Scheme::new(Hll, FirstOrder, 0.6).is_err());
+    assert!(Physics::new(G, Water, Frictionless, 0.0).is_err());
+    let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
+    let s = Scheme::new(Hll, FirstOrder, 0.4).unwrap();
+    assert!(g.step(&s, &phys, &walls(), 0.0, -1.0).is_err());
+    assert!(g.step(&s, &phys, &walls(), f64::NAN, 1.0).is_err());
+}

@@ -1,0 +1,56 @@
+//! The 2-D finite-volume step of the unsteady depth-averaged model (section 7).
+//!
+//! The equations are the conservation laws (24)-(26) with the hydrostatic granular closure
+//! (39)-(43), over a bed z_b(x, y) on a horizontal Cartesian grid:
+//!
+//! ```text
+//! ∂U/∂t + ∂F/∂x + ∂G/∂y = S,    U = (h, hU, hV)
+//! F = (hU, hU² + K_x g h²/2, hUV),   G = (hV, hUV, hV² + K_y g h²/2)
+//! S = (0, −g h ∂z_b/∂x − τ_x/ρ, −g h ∂z_b/∂y − τ_y/ρ)
+//! ```
+//!
+//! with K_x, K_y active or passive by the signs of ∂U/∂x and ∂V/∂y (eq. 39, [`physics`]) and the
+//! Coulomb basal shear τ/ρ = tan φ_bed g h u/|u| (eqs. 41, 43). Water is K = 1 without friction.
+//!
+//! # The scheme
+//!
+//! * Fluxes: an approximate Riemann solver per face, [`riemann::Hll`] or [`riemann::Hllc`], with
+//!   wave speeds u ± c, c² = K g h, and the exact front speed u ± 2c next to a dry bed.
+//! * Reconstruction: first order or MUSCL with minmod, van Leer or superbee ([`reconstruct`]) of
+//!   h, η = h + z_b, u and v.
+//! * Well balancing and positivity: the hydrostatic reconstruction of Audusse et al. (2004)
+//!   ([`ops`]). A lake at rest stays at rest to round-off, wet/dry margins included, and h never
+//!   becomes negative under the CFL condition.
+//! * Dry cells (h ≤ h_dry) keep their mass and carry no velocity, so no spurious velocity appears
+//!   in a nearly dry cell; fronts advance over a dry bed at the Riemann solvers' dry-front speeds.
+//! * Time: SSP-RK2 (Heun), Δt = cfl / (s_x/Δx + s_y/Δy) from the largest face wave speeds of the
+//!   first stage, cfl ≤ ½. Bed friction follows the two stages as its own operator over Δt (Lie
+//!   splitting): the Coulomb threshold then stops a mass exactly, holds it exactly and never
+//!   reverses it, and a mass on a slope gentler than φ_bed never starts.
+//! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]).
+//!
+//! # Kernel and host
+//!
+//! The formulas live once, in [`ops`], over the [`ops::CellSource`] trait. The kernel's
+//! [`Grid`] holds every array in its type (NX × NY const generics: no heap) and steps them in one
+//! thread; the host's solver runs the same operations over `Vec` storage on all cores. Every
+//! physics term is a type parameter of [`Physics`] and [`ops::Scheme`], so a firmware build for a
+//! water scene contains neither the earth-pressure switch nor friction.
+
+pub mod boundary;
+pub mod cell;
+mod grid;
+pub mod ops;
+pub mod physics;
+pub mod reconstruct;
+pub mod riemann;
+
+pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
+pub use cell::{Axis, Cell, LineCell};
+pub use grid::{Grid, StepReport};
+pub use ops::{CellSource, FaceFlux, Scheme};
+pub use physics::{
+    ConstantK, Coulomb, EarthPressureLaw, FrictionLaw, Frictionless, Granular, Physics, Water,
+};
+pub use reconstruct::{FirstOrder, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer};
+pub use riemann::{Hll, Hllc, Riemann, Side};

@@ -1,0 +1,261 @@
+//! The physics terms of the unsteady model, each a small type chosen at compile time: a scene
+//! without friction compiles no friction code, a water scene no earth-pressure switching.
+//!
+//! * Earth pressure, eq. (39): τ_xx = K_x τ_zz and τ_yy = K_y τ_zz, with K_x active where the mass
+//!   extends along x (∂U/∂x > 0) and passive where it is compressed, likewise K_y from ∂V/∂y;
+//!   [`Water`] is K = 1, [`ConstantK`] a fixed K, [`Granular`] the switch of eq. (41).
+//! * Bed friction, eqs. (41), (43): the Coulomb law τ_b = −tan φ_bed (τ_zz)_b u/|u|, here with the
+//!   hydrostatic basal normal stress (τ_zz)_b = ρ g h. [`Coulomb`] applies it as a threshold
+//!   (Mangeney-Castelnau et al. 2003): within one step the friction impulse tan φ_bed g h Δt can
+//!   stop a mass and then holds it; it never reverses the velocity. [`Frictionless`] is water
+//!   without bed resistance (the paper's pseudo-uniform cases).
+
+use super::cell::Cell;
+use crate::material::EarthPressure;
+use crate::{Error, Real, limits};
+
+/// How K follows the deformation (eq. 39).
+pub trait EarthPressureLaw<T: Real>: Copy {
+    /// K for a cell whose velocity along the direction changes by `du` across it
+    /// (u(i+1) − u(i−1): only the sign matters).
+    fn k(&self, du: T) -> T;
+    /// The largest K the law gives (for wave-speed bounds).
+    fn k_max(&self) -> T;
+}
+
+/// Water: isotropic stress, K = 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Water;
+
+impl<T: Real> EarthPressureLaw<T> for Water {
+    #[inline]
+    fn k(&self, _du: T) -> T {
+        T::ONE
+    }
+    fn k_max(&self) -> T {
+        T::ONE
+    }
+}
+
+/// A fixed earth pressure coefficient, validated against [`limits::K`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstantK<T>(T);
+
+impl<T: Real> ConstantK<T> {
+    /// K, in [`limits::K`].
+    pub fn new(k: T) -> Result<Self, Error> {
+        Ok(ConstantK(limits::K.check("k", k)?))
+    }
+}
+
+impl<T: Real> EarthPressureLaw<T> for ConstantK<T> {
+    #[inline]
+    fn k(&self, _du: T) -> T {
+        self.0
+    }
+    fn k_max(&self) -> T {
+        self.0
+    }
+}
+
+/// The Savage-Hutter switch of eqs. (39), (41): K_act where the mass extends, K_pas where it is
+/// compressed.
+///
+/// The sign of ∂U/∂x is regularised over a velocity difference δ:
+///
+/// ```text
+/// K = (K_act + K_pas)/2 + (K_act − K_pas)/2 · Δu/(Δu² + δ²)^½,   Δu = u(i+1) − u(i−1)
+/// ```
+///
+/// which is the switch of (39) wherever |Δu| ≫ δ. Without it a uniformly moving mass, whose Δu
+/// is rounding noise, would jump between K_act and K_pas from cell to cell and feel pressure
+/// gradients of (K_pas − K_act) g h²/(2Δx) that are not there (measured: enough to start a mass
+/// that friction holds). At rest, and in a uniform flow, K is the mean of the two, a choice inside
+/// the indeterminate range of a Coulomb material at rest. Only + − × ÷ and sqrt.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Granular<T> {
+    ep: EarthPressure<T>,
+    delta: T,
+}
+
+impl<T: Real> Granular<T> {
+    /// From the internal and bed friction angles (radians), eq. (41), with the regularisation
+    /// δ = 1e-3 m/s ([`Self::with_delta`]).
+    pub fn from_angles(phi_int: T, phi_bed: T) -> Result<Self, Error> {
+        let ep = EarthPressure::from_angles(phi_int, phi_bed)?;
+        limits::K.check("k", ep.passive)?;
+        limits::K.check("k", ep.active)?;
+        Ok(Granular {
+            ep,
+            delta: T::from_f64(1e-3),
+        })
+    }
+
+    /// The same with the regularisation velocity difference `delta` (m/s) in
+    /// [`limits::K_DELTA`].
+    pub fn with_delta(self, delta: T) -> Result<Self, Error> {
+        limits::K_DELTA.check("k_delta", delta)?;
+        Ok(Granular { delta, ..self })
+    }
+
+    /// The coefficients.
+    pub fn coefficients(&self) -> EarthPressure<T> {
+        self.ep
+    }
+}
+
+impl<T: Real> EarthPressureLaw<T> for Granular<T> {
+    #[inline]
+    fn k(&self, du: T) -> T {
+        let two = T::from_u32(2);
+        let (a, p) = (self.ep.active, self.ep.passive);
+        let s = du / (du * du + self.delta * self.delta).sqrt();
+        (a + p) / two + (a - p) / two * s
+    }
+    fn k_max(&self) -> T {
+        self.ep.passive.max(self.ep.active)
+    }
+}
+
+/// Bed resistance.
+pub trait FrictionLaw<T: Real>: Copy {
+    /// `true` if the law never changes the momentum (lets the step skip it).
+    const NONE: bool;
+    /// The momentum (m_x, m_y) after the friction of one step `dt` acting on a cell whose basal
+    /// normal stress per unit density is `normal` = (τ_zz)_b/ρ (m²/s²).
+    fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T);
+}
+
+/// No bed friction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Frictionless;
+
+impl<T: Real> FrictionLaw<T> for Frictionless {
+    const NONE: bool = true;
+    #[inline]
+    fn apply(&self, mx: T, my: T, _normal: T, _dt: T) -> (T, T) {
+        (mx, my)
+    }
+}
+
+/// Coulomb friction with bed friction angle φ_bed, as a threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coulomb<T> {
+    tan_phi: T,
+}
+
+impl<T: Real> Coulomb<T> {
+    /// From tan φ_bed ≥ 0.
+    pub fn new(tan_phi_bed: T) -> Result<Self, Error> {
+        Ok(Coulomb {
+            tan_phi: limits::TAN_PHI.check("tan_phi_bed", tan_phi_bed)?,
+        })
+    }
+
+    /// tan φ_bed.
+    pub fn tan_phi(&self) -> T {
+        self.tan_phi
+    }
+}
+
+impl<T: Real> FrictionLaw<T> for Coulomb<T> {
+    const NONE: bool = false;
+    #[inline]
+    fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T) {
+        // The friction impulse per unit area over dt, tan φ (τ_zz)_b/ρ Δt, opposes the momentum
+        // the other forces left; if it is at least that momentum the mass stops and stays.
+        let impulse = self.tan_phi * normal.max(T::ZERO) * dt;
+        let mag = (mx * mx + my * my).sqrt();
+        if !(mag > impulse) {
+            (T::ZERO, T::ZERO)
+        } else {
+            let scale = (mag - impulse) / mag;
+            (mx * scale, my * scale)
+        }
+    }
+}
+
+/// The physics of a scene: gravity, earth pressure, friction and the dry threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Physics<T, E, F> {
+    g: T,
+    earth: E,
+    friction: F,
+    h_dry: T,
+}
+
+impl<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>> Physics<T, E, F> {
+    /// Gravity `g` (m/s²), the two laws, and the depth `h_dry` (m) below which a cell is dry: it
+    /// keeps its mass but carries no velocity.
+    pub fn new(g: T, earth: E, friction: F, h_dry: T) -> Result<Self, Error> {
+        limits::G.check("g", g)?;
+        limits::H_DRY.check("h_dry", h_dry)?;
+        Ok(Physics {
+            g,
+            earth,
+            friction,
+            h_dry,
+        })
+    }
+
+    /// Gravity (m/s²).
+    #[inline]
+    pub fn g(&self) -> T {
+        self.g
+    }
+    /// The earth pressure law.
+    #[inline]
+    pub fn earth(&self) -> &E {
+        &self.earth
+    }
+    /// The friction law.
+    #[inline]
+    pub fn friction(&self) -> &F {
+        &self.friction
+    }
+    /// The dry threshold (m).
+    #[inline]
+    pub fn h_dry(&self) -> T {
+        self.h_dry
+    }
+
+    /// Bed pressure head (τ_zz)_b/(ρ g) of a cell (m): hydrostatic, h.
+    #[inline]
+    pub fn bed_pressure_head(&self, c: &Cell<T>) -> T {
+        c.h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coulomb_stops_holds_and_never_reverses() {
+        let c = Coulomb::new(0.5_f64).unwrap();
+        // Impulse 0.5 · 9.81 · 0.1 = 0.4905: a momentum of 0.3 stops, |m| = 1 drops to 0.5095.
+        assert_eq!(c.apply(0.3, 0.0, 9.81, 0.1), (0.0, 0.0));
+        let (mx, my) = c.apply(0.6, 0.8, 9.81, 0.1);
+        let scale = 1.0 - 0.4905;
+        assert!((mx - 0.6 * scale).abs() < 1e-12 && (my - 0.8 * scale).abs() < 1e-12);
+        assert!(mx > 0.0 && my > 0.0);
+        assert_eq!(c.apply(0.0, 0.0, 9.81, 0.1), (0.0, 0.0));
+        assert!(Coulomb::new(-0.1_f64).is_err());
+    }
+
+    #[test]
+    fn granular_switch_follows_the_deformation() {
+        let d = core::f64::consts::PI / 180.0;
+        let g = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
+        let ep = g.coefficients();
+        // |Δu| = 1 m/s ≫ δ = 1e-3 m/s: the switch of (39) to 1e-6.
+        assert!((g.k(1.0) - ep.active).abs() < 1e-6 * ep.passive);
+        assert!((g.k(-1.0) - ep.passive).abs() < 1e-6 * ep.passive);
+        // Rounding noise in Δu gives the mean, not a jump.
+        let mean = (ep.active + ep.passive) / 2.0;
+        assert!((g.k(1e-15) - mean).abs() < 1e-9 && (g.k(-1e-15) - mean).abs() < 1e-9);
+        assert!(g.with_delta(-1.0).is_err());
+        assert_eq!(g.k_max(), ep.passive);
+        assert_eq!(EarthPressureLaw::<f64>::k(&Water, -3.0), 1.0);
+    }
+}

@@ -1,0 +1,159 @@
+//! Reconstruction of face values from cell averages: first order, and MUSCL with a slope limiter.
+//!
+//! MUSCL (van Leer 1979) gives cell b a linear profile with slope σ limited from the one-sided
+//! differences Δ⁻ = b − a and Δ⁺ = c − b, and evaluates it at the faces: b ∓ σ/2. The limiters are
+//! TVD (Sweby's region), so a face value stays between the neighbouring averages: depths stay
+//! non-negative, and a side whose difference is zero (a flat lake, a dry neighbour) gets no slope.
+//! One limiter per type:
+//!
+//! ```text
+//! minmod    σ = sgn · min(|Δ⁻|, |Δ⁺|)                              (most diffusive)
+//! van Leer  σ = 2 Δ⁻ Δ⁺ / (Δ⁻ + Δ⁺)
+//! superbee  σ = sgn · max(min(2|Δ⁻|, |Δ⁺|), min(|Δ⁻|, 2|Δ⁺|))       (most compressive)
+//! ```
+//!
+//! all zero where Δ⁻ Δ⁺ ≤ 0 (an extremum).
+
+use crate::Real;
+
+/// A slope limiter: σ from the one-sided differences.
+pub trait Limiter<T: Real>: Copy {
+    /// Name for reports.
+    const NAME: &'static str;
+    /// The limited slope (per cell) from Δ⁻ = b − a and Δ⁺ = c − b.
+    fn slope(&self, dl: T, dr: T) -> T;
+}
+
+/// minmod.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Minmod;
+
+/// van Leer's harmonic limiter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VanLeer;
+
+/// Roe's superbee.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Superbee;
+
+impl<T: Real> Limiter<T> for Minmod {
+    const NAME: &'static str = "minmod";
+    #[inline]
+    fn slope(&self, dl: T, dr: T) -> T {
+        if !(dl * dr > T::ZERO) {
+            T::ZERO
+        } else if dl > T::ZERO {
+            dl.min(dr)
+        } else {
+            dl.max(dr)
+        }
+    }
+}
+
+impl<T: Real> Limiter<T> for VanLeer {
+    const NAME: &'static str = "van-leer";
+    #[inline]
+    fn slope(&self, dl: T, dr: T) -> T {
+        if !(dl * dr > T::ZERO) {
+            T::ZERO
+        } else {
+            T::from_u32(2) * dl * dr / (dl + dr)
+        }
+    }
+}
+
+impl<T: Real> Limiter<T> for Superbee {
+    const NAME: &'static str = "superbee";
+    #[inline]
+    fn slope(&self, dl: T, dr: T) -> T {
+        if !(dl * dr > T::ZERO) {
+            return T::ZERO;
+        }
+        let two = T::from_u32(2);
+        let (a, b) = (dl.abs(), dr.abs());
+        let s = (two * a).min(b).max(a.min(two * b));
+        if dl > T::ZERO { s } else { -s }
+    }
+}
+
+/// How face values are obtained from cell averages.
+pub trait Reconstruction<T: Real>: Copy {
+    /// Name for reports.
+    const NAME: &'static str;
+    /// Formal order in space (1 or 2).
+    const ORDER: u32;
+    /// The values of cell `b` at its left and right faces, from its neighbours `a` and `c`.
+    fn faces(&self, a: T, b: T, c: T) -> (T, T);
+}
+
+/// First order: the face value is the cell average (Godunov).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FirstOrder;
+
+impl<T: Real> Reconstruction<T> for FirstOrder {
+    const NAME: &'static str = "first-order";
+    const ORDER: u32 = 1;
+    #[inline]
+    fn faces(&self, _a: T, b: T, _c: T) -> (T, T) {
+        (b, b)
+    }
+}
+
+/// MUSCL: linear reconstruction with the limiter `L`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Muscl<L>(pub L);
+
+impl<T: Real, L: Limiter<T>> Reconstruction<T> for Muscl<L> {
+    const NAME: &'static str = L::NAME;
+    const ORDER: u32 = 2;
+    #[inline]
+    fn faces(&self, a: T, b: T, c: T) -> (T, T) {
+        let half = self.0.slope(b - a, c - b) / T::from_u32(2);
+        (b - half, b + half)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bounded<L: Limiter<f64>>(l: L) {
+        // TVD: face values stay between the neighbours; extrema get no slope.
+        let cases = [
+            (0.0, 1.0, 3.0),
+            (3.0, 1.0, 0.0),
+            (1.0, 2.0, 2.5),
+            (0.0, 1.0, 0.5),
+        ];
+        for (a, b, c) in cases {
+            let (l_, r_) = Muscl(l).faces(a, b, c);
+            let (lo, hi) = (a.min(c).min(b), a.max(c).max(b));
+            assert!(
+                l_ >= lo && l_ <= hi && r_ >= lo && r_ <= hi,
+                "{a} {b} {c}: {l_} {r_}"
+            );
+        }
+        assert_eq!(Muscl(l).faces(0.0, 1.0, 0.5), (1.0, 1.0));
+        assert_eq!(Muscl(l).faces(1.0, 1.0, 5.0), (1.0, 1.0));
+    }
+
+    #[test]
+    fn limiters_are_tvd_and_ordered() {
+        bounded(Minmod);
+        bounded(VanLeer);
+        bounded(Superbee);
+        // On Δ⁻ = 1, Δ⁺ = 3: minmod 1, van Leer 1.5, superbee 2.
+        assert_eq!(Limiter::<f64>::slope(&Minmod, 1.0, 3.0), 1.0);
+        assert_eq!(Limiter::<f64>::slope(&VanLeer, 1.0, 3.0), 1.5);
+        assert_eq!(Limiter::<f64>::slope(&Superbee, 1.0, 3.0), 2.0);
+        assert_eq!(Limiter::<f64>::slope(&Superbee, -1.0, -3.0), -2.0);
+        // Linear data is reconstructed exactly by every limiter.
+        for s in [
+            Limiter::<f64>::slope(&Minmod, 2.0, 2.0),
+            Limiter::<f64>::slope(&VanLeer, 2.0, 2.0),
+            Limiter::<f64>::slope(&Superbee, 2.0, 2.0),
+        ] {
+            assert_eq!(s, 2.0);
+        }
+    }
+}
