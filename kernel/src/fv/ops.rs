@@ -203,7 +203,11 @@ where
     let half_g = g / T::from_u32(2);
     let [f0, f1, f2] = f;
     // Static faces (module documentation): only with a friction law that can hold a mass.
-    let f0 = if is_static && !F::NONE { T::ZERO } else { f0 };
+    let f0 = if is_static && !phys.friction().none() {
+        T::ZERO
+    } else {
+        f0
+    };
     FaceFlux {
         left: [f0, f1 + half_g * (h_l * h_l - hl_s * hl_s), f2],
         right: [f0, f1 + half_g * (h_r * h_r - hr_s * hr_s), f2],
@@ -330,7 +334,7 @@ where
             *r = -(n - s) / dy;
         }
     }
-    if Rc::ORDER > 1 {
+    if rc.order() > 1 {
         rx[1] += bed_source_along(&cx(ii - 1), &cx(ii), &cx(ii + 1), rc, g, dx);
         ry[1] += bed_source_along(&cy(jj - 1), &cy(jj), &cy(jj + 1), rc, g, dy);
     }
@@ -379,7 +383,7 @@ pub fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     phys: &Physics<T, E, F>,
     dt: T,
 ) -> Cell<T> {
-    if F::NONE {
+    if phys.friction().none() {
         return *c;
     }
     let normal = phys.g() * phys.bed_pressure_head(c);

@@ -119,8 +119,9 @@ impl<T: Real> EarthPressureLaw<T> for Granular<T> {
 
 /// Bed resistance.
 pub trait FrictionLaw<T: Real>: Copy {
-    /// `true` if the law never changes the momentum (lets the step skip it).
-    const NONE: bool;
+    /// `true` if the law never changes the momentum (lets the step skip it; for a concrete
+    /// type the answer is a constant and the skipped code is not compiled in).
+    fn none(&self) -> bool;
     /// The momentum (m_x, m_y) after the friction of one step `dt` acting on a cell whose basal
     /// normal stress per unit density is `normal` = (τ_zz)_b/ρ (m²/s²).
     fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T);
@@ -131,7 +132,10 @@ pub trait FrictionLaw<T: Real>: Copy {
 pub struct Frictionless;
 
 impl<T: Real> FrictionLaw<T> for Frictionless {
-    const NONE: bool = true;
+    #[inline]
+    fn none(&self) -> bool {
+        true
+    }
     #[inline]
     fn apply(&self, mx: T, my: T, _normal: T, _dt: T) -> (T, T) {
         (mx, my)
@@ -159,7 +163,10 @@ impl<T: Real> Coulomb<T> {
 }
 
 impl<T: Real> FrictionLaw<T> for Coulomb<T> {
-    const NONE: bool = false;
+    #[inline]
+    fn none(&self) -> bool {
+        false
+    }
     #[inline]
     fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T) {
         // The friction impulse per unit area over dt, tan φ (τ_zz)_b/ρ Δt, opposes the momentum

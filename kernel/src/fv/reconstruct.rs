@@ -19,7 +19,7 @@ use crate::Real;
 /// A slope limiter: σ from the one-sided differences.
 pub trait Limiter<T: Real>: Copy {
     /// Name for reports.
-    const NAME: &'static str;
+    fn name(&self) -> &'static str;
     /// The limited slope (per cell) from Δ⁻ = b − a and Δ⁺ = c − b.
     fn slope(&self, dl: T, dr: T) -> T;
 }
@@ -37,7 +37,9 @@ pub struct VanLeer;
 pub struct Superbee;
 
 impl<T: Real> Limiter<T> for Minmod {
-    const NAME: &'static str = "minmod";
+    fn name(&self) -> &'static str {
+        "minmod"
+    }
     #[inline]
     fn slope(&self, dl: T, dr: T) -> T {
         if !(dl * dr > T::ZERO) {
@@ -51,7 +53,9 @@ impl<T: Real> Limiter<T> for Minmod {
 }
 
 impl<T: Real> Limiter<T> for VanLeer {
-    const NAME: &'static str = "van-leer";
+    fn name(&self) -> &'static str {
+        "van-leer"
+    }
     #[inline]
     fn slope(&self, dl: T, dr: T) -> T {
         if !(dl * dr > T::ZERO) {
@@ -63,7 +67,9 @@ impl<T: Real> Limiter<T> for VanLeer {
 }
 
 impl<T: Real> Limiter<T> for Superbee {
-    const NAME: &'static str = "superbee";
+    fn name(&self) -> &'static str {
+        "superbee"
+    }
     #[inline]
     fn slope(&self, dl: T, dr: T) -> T {
         if !(dl * dr > T::ZERO) {
@@ -79,9 +85,9 @@ impl<T: Real> Limiter<T> for Superbee {
 /// How face values are obtained from cell averages.
 pub trait Reconstruction<T: Real>: Copy {
     /// Name for reports.
-    const NAME: &'static str;
+    fn name(&self) -> &'static str;
     /// Formal order in space (1 or 2).
-    const ORDER: u32;
+    fn order(&self) -> u32;
     /// The values of cell `b` at its left and right faces, from its neighbours `a` and `c`.
     fn faces(&self, a: T, b: T, c: T) -> (T, T);
 }
@@ -91,8 +97,12 @@ pub trait Reconstruction<T: Real>: Copy {
 pub struct FirstOrder;
 
 impl<T: Real> Reconstruction<T> for FirstOrder {
-    const NAME: &'static str = "first-order";
-    const ORDER: u32 = 1;
+    fn name(&self) -> &'static str {
+        "first-order"
+    }
+    fn order(&self) -> u32 {
+        1
+    }
     #[inline]
     fn faces(&self, _a: T, b: T, _c: T) -> (T, T) {
         (b, b)
@@ -104,8 +114,12 @@ impl<T: Real> Reconstruction<T> for FirstOrder {
 pub struct Muscl<L>(pub L);
 
 impl<T: Real, L: Limiter<T>> Reconstruction<T> for Muscl<L> {
-    const NAME: &'static str = L::NAME;
-    const ORDER: u32 = 2;
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn order(&self) -> u32 {
+        2
+    }
     #[inline]
     fn faces(&self, a: T, b: T, c: T) -> (T, T) {
         let half = self.0.slope(b - a, c - b) / T::from_u32(2);

@@ -59,7 +59,8 @@ fn a_lake_at_rest_with_islands_stays_at_rest() {
                 }
             })
             .fold(0.0, f64::max);
-        assert!(worst < 1e-12, "{} {}: |u| {worst:e}", R::NAME, Rc::NAME);
+        let names = (scheme.riemann().name(), scheme.recon().name());
+        assert!(worst < 1e-12, "{names:?}: |u| {worst:e}");
         assert!(((g.volume() - v0) / v0).abs() < 1e-13);
     }
     run(zb, Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(), &phys);

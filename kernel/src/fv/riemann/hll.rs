@@ -19,7 +19,9 @@ use crate::Real;
 pub struct Hll;
 
 impl<T: Real> Riemann<T> for Hll {
-    const NAME: &'static str = "hll";
+    fn name(&self) -> &'static str {
+        "hll"
+    }
 
     #[inline]
     fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {

@@ -19,7 +19,9 @@ use crate::Real;
 pub struct Hllc;
 
 impl<T: Real> Riemann<T> for Hllc {
-    const NAME: &'static str = "hllc";
+    fn name(&self) -> &'static str {
+        "hllc"
+    }
 
     #[inline]
     fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {

@@ -60,7 +60,7 @@ impl<T: Real> Side<T> {
 /// An approximate Riemann solver.
 pub trait Riemann<T: Real>: Copy {
     /// Name for reports.
-    const NAME: &'static str;
+    fn name(&self) -> &'static str;
     /// The numerical flux through the face between `l` and `r`, and the largest |wave speed|.
     fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T);
 }
@@ -134,7 +134,7 @@ mod tests {
             assert!(
                 (f[k] - exact[k]).abs() < 1e-14,
                 "{}: {f:?} vs {exact:?}",
-                R::NAME
+                r.name()
             );
         }
         assert!((speed - (0.3 + (9.81f64 * 0.7).sqrt())).abs() < 1e-12);
