@@ -27,6 +27,11 @@ pub enum Command {
     Paper(crate::paper::PaperArgs),
     /// Error against run time of the steady problems (integrators, tolerances, scalars).
     Report(crate::report::ReportArgs),
+    /// Prints a canonical scene as TOML, or lists them with --list.
+    Case(crate::cases::CaseArgs),
+    /// Runs a scene: writes summary.json, probes.csv, final.csv, max_depth.asc, final_depth.asc and
+    /// a map into the output directory.
+    Run(crate::simulate::RunArgs),
 }
 
 /// Flags of `talus solitary`.

@@ -11,22 +11,32 @@
 //! | [`commands`] | `solitary`, `overfall`, `hump` |
 //! | [`steady`] | the kernel's steady solvers with `Vec` storage, in f64 or f32 |
 //! | [`numerics`] | run-time choice of method and scalar |
+//! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
 //! | [`output`] | atomic files, CSV tables |
 //! | [`failure`] | exit statuses and one-line messages |
 //! | [`data`] | embedded laboratory data and comparisons |
 //! | [`paper`] | `talus paper`: the paper's figures |
 //! | [`plot`] | figure helpers: axes, lines, points, the embedded font |
 //! | [`report`] | `talus report`: error against run time |
+//! | [`scene`] | scene files (TOML): terrain, material, release, boundaries, numerics, run |
+//! | [`raster`] | ESRI ASCII grids: DEMs in, depth maps out |
+//! | [`cases`] | `talus case`: the canonical scenes of the tests |
+//! | [`simulate`] | `talus run`: an unsteady run and its outputs |
 
+pub mod cases;
 pub mod cli;
 pub mod commands;
 pub mod data;
 pub mod failure;
+pub mod fv;
 pub mod numerics;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod raster;
 pub mod report;
+pub mod scene;
+pub mod simulate;
 pub mod steady;
 
 use cli::{Cli, Command};
@@ -40,5 +50,7 @@ pub fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Hump(a) => commands::hump(a),
         Command::Paper(a) => paper::run(a),
         Command::Report(a) => report::run(a),
+        Command::Case(a) => cases::run(a),
+        Command::Run(a) => simulate::run(a),
     }
 }
