@@ -22,6 +22,7 @@
 //! | [`raster`] | ESRI ASCII grids: DEMs in, depth maps out |
 //! | [`cases`] | `talus case`: the canonical scenes of the tests |
 //! | [`simulate`] | `talus run`: an unsteady run and its outputs |
+//! | [`maps`] | PNG maps: maximum depth over a hillshade |
 
 pub mod cases;
 pub mod cli;
@@ -29,6 +30,7 @@ pub mod commands;
 pub mod data;
 pub mod failure;
 pub mod fv;
+pub mod maps;
 pub mod numerics;
 pub mod output;
 pub mod paper;

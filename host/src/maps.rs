@@ -1,0 +1,1 @@
+//! Maps: maximum depth over a hillshade (to be written).
