@@ -278,15 +278,16 @@ y = 0.025              # (m)
 "#;
 
 const CYLINDER: &str = r#"# Collapse of a granular cylinder (radius 1 m, height 1 m) on a flat bed. The problem is
-# radially symmetric; on the Cartesian grid the solution must stay symmetric about x = 3 m,
-# y = 3 m and the diagonals, and come to rest as a deposit.
+# radially symmetric; on the Cartesian grid the solution must stay symmetric about x = 4.5 m,
+# y = 4.5 m and the diagonals, and come to rest as a deposit (radius about 3.2 m, inside the
+# 9 m box).
 name = "cylinder-collapse" # the scene's name
 description = "collapse of a granular cylinder on a flat bed: the deposit keeps its radial symmetry" # what it shows, in one line
 
 [grid]
-nx = 120               # 6 m x 6 m in cells of 5 cm
+nx = 120               # 9 m x 9 m in cells of 7.5 cm
 ny = 120               # cells along y (1: a 1-D case)
-dx = 0.05              # cell size along x (m); dy defaults to dx
+dx = 0.075             # cell size along x (m); dy defaults to dx
 
 [terrain]
 kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
@@ -300,8 +301,8 @@ g = 9.81               # gravity (m/s^2)
 
 [[release]]
 shape = "cylinder"     # "box", "cylinder", "lake" or "raster"
-x = 3.0                # centre (m)
-y = 3.0                # centre y (m)
+x = 4.5               # centre (m)
+y = 4.5               # centre y (m)
 radius = 1.0           # (m)
 depth = 1.0            # (m)
 
@@ -324,13 +325,13 @@ dt_max = 0.01          # largest time step (s)
 
 [[probe]]
 name = "centre"        # name in probes.csv
-x = 3.0                # (m)
-y = 3.0                # (m)
+x = 4.5                # (m)
+y = 4.5                # (m)
 
 [[probe]]
 name = "rim"           # name in probes.csv
-x = 4.0                # (m)
-y = 3.0                # (m)
+x = 5.5                # (m)
+y = 4.5                # (m)
 "#;
 
 #[cfg(test)]

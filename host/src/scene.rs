@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 use talus_kernel::fv::{
     Bc, Boundaries, Cell, ConstantK, Coulomb, Granular, Hydrograph, Physics, Scheme,
 };
-use talus_kernel::{Error, limits};
+use talus_kernel::{Error, Real, limits};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -190,6 +190,9 @@ pub enum Material {
         /// Regularisation of the active/passive switch (m/s).
         #[serde(default)]
         k_delta: Option<f64>,
+        /// Speed below which K relaxes to its at-rest value (m/s).
+        #[serde(default)]
+        k_rest_speed: Option<f64>,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
@@ -545,9 +548,8 @@ impl Scene {
                 grid.set(i, j, c)?;
             }
         }
-        let nm = &self.numerics;
-        let scheme = Scheme::new(nm.flux, nm.reconstruction, nm.cfl)?;
-        let physics = self.physics()?;
+        let scheme = self.scheme::<f64>()?;
+        let physics = self.physics::<f64>()?;
         let boundaries = Boundaries {
             west: bc(&self.boundaries.west)?,
             east: bc(&self.boundaries.east)?,
@@ -583,40 +585,54 @@ impl Scene {
         })
     }
 
-    fn physics(&self) -> Result<Physics<f64, AnyEarth<f64>, AnyFriction<f64>>, Failure> {
-        let h_dry = self.numerics.h_dry;
+    /// The physics of the scene's material and numerics in the scalar `T` (angles converted
+    /// from degrees in f64, then rounded to `T`): [`Scene::build`] uses it for f64, a kernel run in
+    /// f32 for f32, so both get the same material.
+    pub fn physics<T: Real>(&self) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Failure> {
+        let f = T::from_f64;
+        let h_dry = f(self.numerics.h_dry);
+        let coulomb = |phi_bed_deg: f64| -> Result<Coulomb<T>, Failure> {
+            limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
+            Ok(Coulomb::new(f((phi_bed_deg * DEG).tan()))?)
+        };
         Ok(match self.material {
-            Material::Water { g } => Physics::new(g, AnyEarth::Water, AnyFriction::None, h_dry)?,
+            Material::Water { g } => Physics::new(f(g), AnyEarth::Water, AnyFriction::None, h_dry)?,
             Material::Granular {
                 phi_int_deg,
                 phi_bed_deg,
                 k_delta,
+                k_rest_speed,
                 g,
             } => {
-                let mut e = Granular::from_angles(phi_int_deg * DEG, phi_bed_deg * DEG)?;
+                let mut e = Granular::from_angles(f(phi_int_deg * DEG), f(phi_bed_deg * DEG))?;
                 if let Some(d) = k_delta {
-                    e = e.with_delta(d)?;
+                    e = e.with_delta(f(d))?;
                 }
-                let f = Coulomb::new((phi_bed_deg * DEG).tan())?;
-                Physics::new(g, AnyEarth::Granular(e), AnyFriction::Coulomb(f), h_dry)?
+                if let Some(r) = k_rest_speed {
+                    e = e.with_rest_speed(f(r))?;
+                }
+                let c = coulomb(phi_bed_deg)?;
+                Physics::new(f(g), AnyEarth::Granular(e), AnyFriction::Coulomb(c), h_dry)?
             }
-            Material::Coulomb { k, phi_bed_deg, g } => {
-                limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
-                let f = Coulomb::new((phi_bed_deg * DEG).tan())?;
-                Physics::new(
-                    g,
-                    AnyEarth::Constant(ConstantK::new(k)?),
-                    AnyFriction::Coulomb(f),
-                    h_dry,
-                )?
-            }
+            Material::Coulomb { k, phi_bed_deg, g } => Physics::new(
+                f(g),
+                AnyEarth::Constant(ConstantK::new(f(k))?),
+                AnyFriction::Coulomb(coulomb(phi_bed_deg)?),
+                h_dry,
+            )?,
             Material::ConstantK { k, g } => Physics::new(
-                g,
-                AnyEarth::Constant(ConstantK::new(k)?),
+                f(g),
+                AnyEarth::Constant(ConstantK::new(f(k))?),
                 AnyFriction::None,
                 h_dry,
             )?,
         })
+    }
+
+    /// The scheme of the scene in the scalar `T`.
+    pub fn scheme<T: Real>(&self) -> Result<Scheme<T, AnyRiemann, AnyRecon>, Failure> {
+        let n = &self.numerics;
+        Ok(Scheme::new(n.flux, n.reconstruction, T::from_f64(n.cfl))?)
     }
 
     /// (nx, ny, georef, dy, z_b row-major from the south).

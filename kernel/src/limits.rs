@@ -141,6 +141,8 @@ pub const MAX_SHOTS: Range = closed(4.0, 128.0, "4 <= max_shots <= 128");
 pub const TAN_PHI: Range = closed(0.0, 1e2, "0 <= tan(phi_bed) <= 100");
 /// Velocity difference over which the active/passive switch of K is regularised (m/s).
 pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
+/// Speed below which K relaxes to its at-rest value (m/s); 0: never.
+pub const K_REST_SPEED: Range = closed(0.0, 1e2, "0 <= k_rest_speed <= 100 m/s");
 /// Depth below which a cell is dry (m): it keeps its mass but carries no velocity.
 pub const H_DRY: Range = open_closed(0.0, 1e-2, "0 < h_dry <= 0.01 m");
 /// Courant number of the finite-volume step: positivity of the hydrostatic reconstruction needs

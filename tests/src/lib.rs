@@ -6,6 +6,7 @@
 //! those comparisons share: error norms, a log-log slope fit, a bisection root finder and the
 //! spacing of floating-point numbers. None of them contains any physics.
 
+pub mod fv;
 use talus_kernel::Real;
 
 /// Largest `|ys[i] − truth(xs[i])|` over a profile (`xs`, `ys`).

@@ -88,11 +88,11 @@ pub enum AnyEarth<T> {
 
 impl<T: Real> EarthPressureLaw<T> for AnyEarth<T> {
     #[inline]
-    fn k(&self, du: T) -> T {
+    fn k(&self, du: T, speed2: T) -> T {
         match self {
-            AnyEarth::Water => Water.k(du),
-            AnyEarth::Constant(c) => c.k(du),
-            AnyEarth::Granular(g) => g.k(du),
+            AnyEarth::Water => Water.k(du, speed2),
+            AnyEarth::Constant(c) => c.k(du, speed2),
+            AnyEarth::Granular(g) => g.k(du, speed2),
         }
     }
     fn k_max(&self) -> T {

@@ -25,7 +25,7 @@
 //! (h + z_b constant, u = v = 0, K = 1) at rest to round-off, wet/dry margins included.
 //!
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
-//! face normal, K(u(i+1) − u(i−1)) (eq. 39), so K_x and K_y switch independently.
+//! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
 //!
 //! # Static faces
 //!
@@ -190,13 +190,13 @@ where
         h: hl_s,
         u: u_l,
         v: v_l,
-        k: earth.k(u2 - u0),
+        k: earth.k(u2 - u0, u1 * u1 + v(c1) * v(c1)),
     };
     let right = Side {
         h: hr_s,
         u: u_r,
         v: v_r,
-        k: earth.k(u3 - u1),
+        k: earth.k(u3 - u1, u2 * u2 + v(c2) * v(c2)),
     };
     let g = phys.g();
     let (f, speed) = scheme.riemann().flux(&left, &right, g);

@@ -16,9 +16,9 @@ use crate::{Error, Real, limits};
 
 /// How K follows the deformation (eq. 39).
 pub trait EarthPressureLaw<T: Real>: Copy {
-    /// K for a cell whose velocity along the direction changes by `du` across it
-    /// (u(i+1) − u(i−1): only the sign matters).
-    fn k(&self, du: T) -> T;
+    /// K for a cell moving at speed² `speed2` (m²/s²) whose velocity along the direction changes
+    /// by `du` across it (u(i+1) − u(i−1), m/s).
+    fn k(&self, du: T, speed2: T) -> T;
     /// The largest K the law gives (for wave-speed bounds).
     fn k_max(&self) -> T;
 }
@@ -29,7 +29,7 @@ pub struct Water;
 
 impl<T: Real> EarthPressureLaw<T> for Water {
     #[inline]
-    fn k(&self, _du: T) -> T {
+    fn k(&self, _du: T, _speed2: T) -> T {
         T::ONE
     }
     fn k_max(&self) -> T {
@@ -50,7 +50,7 @@ impl<T: Real> ConstantK<T> {
 
 impl<T: Real> EarthPressureLaw<T> for ConstantK<T> {
     #[inline]
-    fn k(&self, _du: T) -> T {
+    fn k(&self, _du: T, _speed2: T) -> T {
         self.0
     }
     fn k_max(&self) -> T {
@@ -59,28 +59,44 @@ impl<T: Real> EarthPressureLaw<T> for ConstantK<T> {
 }
 
 /// The Savage-Hutter switch of eqs. (39), (41): K_act where the mass extends, K_pas where it is
-/// compressed.
-///
-/// The sign of ∂U/∂x is regularised over a velocity difference δ:
+/// compressed, for a mass that flows.
 ///
 /// ```text
-/// K = (K_act + K_pas)/2 + (K_act − K_pas)/2 · Δu/(Δu² + δ²)^½,   Δu = u(i+1) − u(i−1)
+/// K = K_act + w (K_sw − K_act)
+/// K_sw = (K_act + K_pas)/2 + (K_act − K_pas)/2 · Δu/(Δu² + δ²)^½,   Δu = u(i+1) − u(i−1)
+/// w = |u|²/(|u|² + u_r²)
 /// ```
 ///
-/// which is the switch of (39) wherever |Δu| ≫ δ. Without it a uniformly moving mass, whose Δu
-/// is rounding noise, would jump between K_act and K_pas from cell to cell and feel pressure
-/// gradients of (K_pas − K_act) g h²/(2Δx) that are not there (measured: enough to start a mass
-/// that friction holds). At rest, and in a uniform flow, K is the mean of the two, a choice inside
-/// the indeterminate range of a Coulomb material at rest. Only + − × ÷ and sqrt.
+/// Two regularisations, each with a physical scale and independent of the grid:
+///
+/// * δ (default 1e-3 m/s) smooths the sign of Δu, so that a rounding-noise Δu in a uniform flow
+///   gives the mean of the two states and not a jump;
+/// * u_r (default 1 m/s) lets K relax to K_act as the mass comes to rest. A Coulomb material at
+///   rest has an indeterminate lateral stress between the two states; a resting pile is on the
+///   verge of failing by spreading, which is the active state, so K_act is the lateral stress its
+///   friction resists (a surface slope up to tan φ_bed / K_act holds). Without the relaxation,
+///   grid-scale velocity noise in a mass that friction is stopping flips K between neighbours, and
+///   the pressure jump (K_pas − K_act) g h²/(2Δx), about ten times the friction on a 5 cm grid,
+///   drives the noise on: measured, the granular-stop case never came to rest (±0.05 m/s at 30 s)
+///   and a collapsing cylinder lost its mirror symmetry, rounding amplified ×1.18 a step. With the
+///   relaxation both come exactly to rest and stay there, symmetric to 1e-13; relaxing to the mean
+///   instead of K_act left deposit slopes steeper than tan φ_bed / K̄ creeping. A flowing avalanche
+///   (several m/s and more) has w ≈ 1: the switch of (39).
+///
+/// The law is per direction, as (39) asks (K_x from ∂U/∂x, K_y from ∂V/∂y), so it is not
+/// invariant under rotation: a radially spreading mass can be passive along x and active along y
+/// on an axis, and see the same strain rate in both directions on a diagonal. Only + − × ÷ and
+/// sqrt.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Granular<T> {
     ep: EarthPressure<T>,
     delta: T,
+    rest_speed: T,
 }
 
 impl<T: Real> Granular<T> {
-    /// From the internal and bed friction angles (radians), eq. (41), with the regularisation
-    /// δ = 1e-3 m/s ([`Self::with_delta`]).
+    /// From the internal and bed friction angles (radians), eq. (41), with δ = 1e-3 m/s and
+    /// u_r = 1 m/s ([`Self::with_delta`], [`Self::with_rest_speed`]).
     pub fn from_angles(phi_int: T, phi_bed: T) -> Result<Self, Error> {
         let ep = EarthPressure::from_angles(phi_int, phi_bed)?;
         limits::K.check("k", ep.passive)?;
@@ -88,6 +104,7 @@ impl<T: Real> Granular<T> {
         Ok(Granular {
             ep,
             delta: T::from_f64(1e-3),
+            rest_speed: T::ONE,
         })
     }
 
@@ -98,6 +115,13 @@ impl<T: Real> Granular<T> {
         Ok(Granular { delta, ..self })
     }
 
+    /// The same with the at-rest speed u_r (m/s) in [`limits::K_REST_SPEED`]; 0 turns the
+    /// relaxation off (K follows the switch at any speed).
+    pub fn with_rest_speed(self, rest_speed: T) -> Result<Self, Error> {
+        limits::K_REST_SPEED.check("k_rest_speed", rest_speed)?;
+        Ok(Granular { rest_speed, ..self })
+    }
+
     /// The coefficients.
     pub fn coefficients(&self) -> EarthPressure<T> {
         self.ep
@@ -106,11 +130,14 @@ impl<T: Real> Granular<T> {
 
 impl<T: Real> EarthPressureLaw<T> for Granular<T> {
     #[inline]
-    fn k(&self, du: T) -> T {
+    fn k(&self, du: T, speed2: T) -> T {
         let two = T::from_u32(2);
         let (a, p) = (self.ep.active, self.ep.passive);
         let s = du / (du * du + self.delta * self.delta).sqrt();
-        (a + p) / two + (a - p) / two * s
+        let switch = (a + p) / two + (a - p) / two * s;
+        let den = speed2 + self.rest_speed * self.rest_speed;
+        let w = if den > T::ZERO { speed2 / den } else { T::ONE };
+        a + w * (switch - a)
     }
     fn k_max(&self) -> T {
         self.ep.passive.max(self.ep.active)
@@ -255,14 +282,23 @@ mod tests {
         let d = core::f64::consts::PI / 180.0;
         let g = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
         let ep = g.coefficients();
-        // |Δu| = 1 m/s ≫ δ = 1e-3 m/s: the switch of (39) to 1e-6.
-        assert!((g.k(1.0) - ep.active).abs() < 1e-6 * ep.passive);
-        assert!((g.k(-1.0) - ep.passive).abs() < 1e-6 * ep.passive);
-        // Rounding noise in Δu gives the mean, not a jump.
         let mean = (ep.active + ep.passive) / 2.0;
-        assert!((g.k(1e-15) - mean).abs() < 1e-9 && (g.k(-1e-15) - mean).abs() < 1e-9);
+        // A fast flow (|u| = 1e4 u_r) with |Δu| = 1 m/s ≫ δ: the switch of (39) to 1e-6.
+        let fast = 1e8;
+        assert!((g.k(1.0, fast) - ep.active).abs() < 1e-6 * ep.passive);
+        assert!((g.k(-1.0, fast) - ep.passive).abs() < 1e-6 * ep.passive);
+        // Rounding noise in Δu gives the mean, not a jump.
+        assert!((g.k(1e-15, fast) - mean).abs() < 1e-6 * ep.passive);
+        assert!((g.k(-1e-15, fast) - mean).abs() < 1e-6 * ep.passive);
+        // At rest: K_act, whatever Δu; at |u| = u_r, halfway to the switch.
+        assert_eq!(g.k(-1.0, 0.0), ep.active);
+        assert!((g.k(-1.0, 1.0) - (ep.active + ep.passive) / 2.0).abs() < 1e-6);
+        assert!((g.k(0.0, fast) - mean).abs() < 1e-6);
         assert!(g.with_delta(-1.0).is_err());
+        assert!(g.with_rest_speed(-1.0).is_err());
+        let sharp = g.with_rest_speed(0.0).unwrap();
+        assert!((sharp.k(1.0, 1e-12) - ep.active).abs() < 1e-6);
         assert_eq!(g.k_max(), ep.passive);
-        assert_eq!(EarthPressureLaw::<f64>::k(&Water, -3.0), 1.0);
+        assert_eq!(EarthPressureLaw::<f64>::k(&Water, -3.0, 1.0), 1.0);
     }
 }

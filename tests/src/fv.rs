@@ -1,0 +1,431 @@
+//! Helpers for the comparison tests of the 2-D finite-volume solver (`tests/tests/fv.rs`).
+//!
+//! They hold the bookkeeping those tests share, and no physics: a [`Sim`] bundles a grid (the
+//! host's [`HostGrid`] or the kernel's fixed-size [`Grid`]) with its scheme, physics and
+//! boundaries; [`run_to`] steps any of them to an end time with the last step landing exactly on
+//! it and a bounded step count; [`kernel_grid`] copies a host grid's bed and state into a kernel
+//! grid of any scalar; [`physics_for`] and [`boundaries_for`] make a scene's physics and
+//! boundaries in another scalar than the host's f64; [`cell_average`] averages a piecewise closed
+//! form over a cell (exactly for piecewise cubics); [`last_crossing`], [`symmetry_errors`] and
+//! [`radius_classes`] measure profiles and 2-D fields.
+
+use std::path::Path;
+use talus_host::failure::Failure;
+use talus_host::fv::HostGrid;
+use talus_host::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_host::scene::{Built, Scene};
+use talus_kernel::fv::{
+    Bc, Boundaries, Cell, EarthPressureLaw, FrictionLaw, Grid, Physics, Reconstruction, Riemann,
+    Scheme, StepReport,
+};
+use talus_kernel::{Error, Real};
+
+/// A grid with everything its step needs.
+#[derive(Debug, Clone)]
+pub struct Sim<G, T, R, Rc, E, F> {
+    /// The grid and its state.
+    pub grid: G,
+    /// Riemann solver, reconstruction, Courant number.
+    pub scheme: Scheme<T, R, Rc>,
+    /// Gravity, earth pressure, friction, dry threshold.
+    pub phys: Physics<T, E, F>,
+    /// The four boundaries.
+    pub bcs: Boundaries<T>,
+}
+
+/// The host's solver on a built scene, with the scene's run-time choices.
+pub type HostSim = Sim<HostGrid<f64>, f64, AnyRiemann, AnyRecon, AnyEarth<f64>, AnyFriction<f64>>;
+
+/// The kernel's fixed-size grid with run-time choices in the scalar `T`.
+pub type KernelSim<T, const NX: usize, const NY: usize> =
+    Sim<Grid<T, NX, NY>, T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyFriction<T>>;
+
+impl HostSim {
+    /// The host simulation of a built scene.
+    pub fn from_built(b: Built) -> Self {
+        Sim {
+            grid: b.grid,
+            scheme: b.scheme,
+            phys: b.physics,
+            bcs: b.boundaries,
+        }
+    }
+
+    /// Builds `scene` (relative paths against the working directory) and returns its host
+    /// simulation.
+    pub fn from_scene(scene: &Scene) -> Result<Self, Failure> {
+        Ok(Self::from_built(scene.build(Path::new("."))?))
+    }
+}
+
+/// What [`run_to`] steps: one step of at most `dt_max` from `t`, and read access to the state.
+pub trait Stepper {
+    /// The scalar.
+    type T: Real;
+    /// One step from `t` of at most `dt_max` (s).
+    fn step(&mut self, t: Self::T, dt_max: Self::T) -> Result<StepReport<Self::T>, Error>;
+    /// Cells along x and y.
+    fn size(&self) -> (usize, usize);
+    /// The state, row-major from the south (cell (i, j) at `j * nx + i`).
+    fn state(&self) -> Vec<Cell<Self::T>>;
+    /// The grid's own volume Σ h dx dy (m³).
+    fn volume(&self) -> Self::T;
+}
+
+impl<T, R, Rc, E, F> Stepper for Sim<HostGrid<T>, T, R, Rc, E, F>
+where
+    T: Real + Send + Sync,
+    R: Riemann<T> + Send + Sync,
+    Rc: Reconstruction<T> + Send + Sync,
+    E: EarthPressureLaw<T> + Send + Sync,
+    F: FrictionLaw<T> + Send + Sync,
+    Boundaries<T>: Sync,
+{
+    type T = T;
+    fn step(&mut self, t: T, dt_max: T) -> Result<StepReport<T>, Error> {
+        self.grid
+            .step(&self.scheme, &self.phys, &self.bcs, t, dt_max)
+    }
+    fn size(&self) -> (usize, usize) {
+        self.grid.size()
+    }
+    fn state(&self) -> Vec<Cell<T>> {
+        self.grid.cells().to_vec()
+    }
+    fn volume(&self) -> T {
+        self.grid.volume()
+    }
+}
+
+impl<T, R, Rc, E, F, const NX: usize, const NY: usize> Stepper
+    for Sim<Grid<T, NX, NY>, T, R, Rc, E, F>
+where
+    T: Real,
+    R: Riemann<T>,
+    Rc: Reconstruction<T>,
+    E: EarthPressureLaw<T>,
+    F: FrictionLaw<T>,
+{
+    type T = T;
+    fn step(&mut self, t: T, dt_max: T) -> Result<StepReport<T>, Error> {
+        self.grid
+            .step(&self.scheme, &self.phys, &self.bcs, t, dt_max)
+    }
+    fn size(&self) -> (usize, usize) {
+        (NX, NY)
+    }
+    fn state(&self) -> Vec<Cell<T>> {
+        self.grid.cells().iter().flatten().copied().collect()
+    }
+    fn volume(&self) -> T {
+        self.grid.volume()
+    }
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run<T> {
+    /// The time reached (s): t_end exactly.
+    pub t: T,
+    /// Steps taken.
+    pub steps: usize,
+    /// The time step of each step (s).
+    pub dts: Vec<T>,
+    /// Cells clamped to zero depth, summed over the steps (expected: 0).
+    pub clamped: u64,
+    /// The largest Courant number of any step.
+    pub max_courant: T,
+}
+
+/// Why a run did not reach its end time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RunError {
+    /// A step failed.
+    Step {
+        /// Steps completed before it.
+        steps: usize,
+        /// Its start time (s).
+        t: f64,
+        /// The solver's error.
+        error: Error,
+    },
+    /// The step budget ran out first.
+    StepLimit {
+        /// The budget.
+        steps: usize,
+        /// The time reached (s).
+        t: f64,
+    },
+    /// The times do not make a run (t_end ≤ t0, dt_max ≤ 0, or not finite).
+    BadTimes,
+}
+
+/// Steps `sim` from `t0` to `t_end` with steps of at most `dt_max` (the CFL condition may make
+/// them smaller), in at most `max_steps` steps. The last step is capped at the time left and the
+/// clock then set to `t_end` itself, so the run ends exactly on it. After every step `observe`
+/// sees the simulation, the time reached and the step's report.
+pub fn run_to<S: Stepper>(
+    sim: &mut S,
+    t0: S::T,
+    t_end: S::T,
+    dt_max: S::T,
+    max_steps: usize,
+    mut observe: impl FnMut(&S, S::T, &StepReport<S::T>),
+) -> Result<Run<S::T>, RunError> {
+    if !(t0.is_finite() && t_end.is_finite() && t_end > t0 && dt_max > S::T::ZERO) {
+        return Err(RunError::BadTimes);
+    }
+    let mut run = Run {
+        t: t0,
+        steps: 0,
+        dts: Vec::new(),
+        clamped: 0,
+        max_courant: S::T::ZERO,
+    };
+    while run.t < t_end {
+        if run.steps >= max_steps {
+            return Err(RunError::StepLimit {
+                steps: max_steps,
+                t: run.t.to_f64(),
+            });
+        }
+        let left = t_end - run.t;
+        let r = sim
+            .step(run.t, dt_max.min(left))
+            .map_err(|error| RunError::Step {
+                steps: run.steps,
+                t: run.t.to_f64(),
+                error,
+            })?;
+        // A step capped at the time left ends the run on t_end, whatever t + Δt rounds to.
+        run.t = if r.dt >= left || run.t + r.dt >= t_end {
+            t_end
+        } else {
+            run.t + r.dt
+        };
+        run.steps += 1;
+        run.dts.push(r.dt);
+        run.clamped += u64::from(r.clamped);
+        run.max_courant = run.max_courant.max(r.courant);
+        observe(sim, run.t, &r);
+    }
+    Ok(run)
+}
+
+/// Steps `sim` from `t0` with the prescribed step sizes `dts` (each as `dt_max`) and returns the
+/// reports, so that the caller can check which steps the CFL condition made smaller.
+pub fn run_with_steps<S: Stepper>(
+    sim: &mut S,
+    t0: S::T,
+    dts: &[S::T],
+) -> Result<Vec<StepReport<S::T>>, RunError> {
+    let mut t = t0;
+    let mut reports = Vec::with_capacity(dts.len());
+    for (k, &dt) in dts.iter().enumerate() {
+        let r = sim.step(t, dt).map_err(|error| RunError::Step {
+            steps: k,
+            t: t.to_f64(),
+            error,
+        })?;
+        t += r.dt;
+        reports.push(r);
+    }
+    Ok(reports)
+}
+
+/// A kernel grid of `NX` × `NY` cells with the bed and the state of a host grid, converted to
+/// the scalar `T` (rounded to nearest).
+pub fn kernel_grid<T: Real, const NX: usize, const NY: usize>(
+    host: &HostGrid<f64>,
+) -> Result<Grid<T, NX, NY>, Error> {
+    let (nx, ny) = host.size();
+    if (nx, ny) != (NX, NY) {
+        return Err(Error::Storage {
+            what: "kernel grid cells",
+            needed: nx * ny,
+            provided: NX * NY,
+        });
+    }
+    let mut zb = [[T::ZERO; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            *z = T::from_f64(host.bed()[j * nx + i]);
+        }
+    }
+    let (dx, dy) = host.spacing();
+    let mut g = Grid::new(T::from_f64(dx), T::from_f64(dy), zb)?;
+    for j in 0..NY {
+        for i in 0..NX {
+            let c = host.cells()[j * nx + i];
+            g.set(i, j, convert(c))?;
+        }
+    }
+    Ok(g)
+}
+
+/// A cell in another scalar (a dry cell stays exactly dry).
+pub fn convert<T: Real>(c: Cell<f64>) -> Cell<T> {
+    Cell {
+        h: T::from_f64(c.h),
+        hu: T::from_f64(c.hu),
+        hv: T::from_f64(c.hv),
+    }
+}
+
+/// The physics of `scene` in the scalar `T` ([`Scene::physics`]).
+pub fn physics_for<T: Real>(
+    scene: &Scene,
+) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, talus_host::failure::Failure> {
+    scene.physics::<T>()
+}
+
+/// The scheme of `scene` in the scalar `T` ([`Scene::scheme`]).
+pub fn scheme_for<T: Real>(
+    scene: &Scene,
+) -> Result<Scheme<T, AnyRiemann, AnyRecon>, talus_host::failure::Failure> {
+    scene.scheme::<T>()
+}
+
+/// Built boundaries in the scalar `T`: walls and open edges only (an inflow's hydrograph has no
+/// public points to convert; none of the canonical cases has one).
+pub fn boundaries_for<T: Real>(b: &Boundaries<f64>) -> Option<Boundaries<T>> {
+    let one = |bc: &Bc<f64>| match bc {
+        Bc::Wall => Some(Bc::Wall),
+        Bc::Open => Some(Bc::Open),
+        Bc::Inflow(_) => None,
+    };
+    Some(Boundaries {
+        west: one(&b.west)?,
+        east: one(&b.east)?,
+        south: one(&b.south)?,
+        north: one(&b.north)?,
+    })
+}
+
+/// The kernel simulation of a built scene in the scalar `T` on an `NX` × `NY` grid: the built
+/// bed and initial state, the scene's scheme and physics made in `T`.
+pub fn kernel_sim<T: Real, const NX: usize, const NY: usize>(
+    built: &Built,
+) -> Result<KernelSim<T, NX, NY>, Failure> {
+    let bcs = boundaries_for(&built.boundaries).ok_or(Failure::from(Error::invalid(
+        "boundaries",
+        0.0,
+        "walls and open edges (no inflow) for a kernel copy",
+    )))?;
+    Ok(Sim {
+        grid: kernel_grid(&built.grid)?,
+        scheme: scheme_for(&built.scene)?,
+        phys: physics_for(&built.scene)?,
+        bcs,
+    })
+}
+
+/// The mean of `f` over [a, b], exact (to rounding) for an `f` that is a polynomial of degree
+/// ≤ 3 between consecutive `breaks`: two-point Gauss-Legendre on each piece, whose nodes lie
+/// inside the piece, so a jump or a kink at a break never leaks in.
+pub fn cell_average(f: impl Fn(f64) -> f64, a: f64, b: f64, breaks: &[f64]) -> f64 {
+    let mut cuts: Vec<f64> = breaks.iter().copied().filter(|&x| x > a && x < b).collect();
+    cuts.sort_by(f64::total_cmp);
+    let node = 0.5 / 3f64.sqrt();
+    let mut s = 0.0;
+    let mut lo = a;
+    for &hi in cuts.iter().chain(std::iter::once(&b)) {
+        let (w, mid) = (hi - lo, 0.5 * (lo + hi));
+        s += 0.5 * w * (f(mid - node * w) + f(mid + node * w));
+        lo = hi;
+    }
+    s / (b - a)
+}
+
+/// Where a profile `hs` sampled at increasing `xs` last falls through `level`: linear
+/// interpolation between the last sample above `level` and the next one (the last sample itself
+/// if it is the last of the profile); `None` if no sample is above `level`.
+pub fn last_crossing(xs: &[f64], hs: &[f64], level: f64) -> Option<f64> {
+    let i = hs.iter().rposition(|&h| h > level)?;
+    match (xs.get(i), xs.get(i + 1), hs.get(i), hs.get(i + 1)) {
+        (Some(&x0), Some(&x1), Some(&a), Some(&b)) => Some(x0 + (x1 - x0) * (a - level) / (a - b)),
+        (Some(&x0), ..) => Some(x0),
+        _ => None,
+    }
+}
+
+/// The largest differences of a field `v` on an `n` × `n` grid (row-major, `v[j * n + i]`) from
+/// its mirror images: (about the middle of x, about the middle of y, about the diagonal i = j).
+pub fn symmetry_errors(v: &[f64], n: usize) -> (f64, f64, f64) {
+    let at = |i: usize, j: usize| v.get(j * n + i).copied().unwrap_or(f64::NAN);
+    let (mut mx, mut my, mut md) = (0.0f64, 0.0f64, 0.0f64);
+    for j in 0..n {
+        for i in 0..n {
+            let c = at(i, j);
+            // NaN-safe: a NaN anywhere makes the error infinite.
+            let d = |o: f64| {
+                let e = (c - o).abs();
+                if e.is_nan() { f64::INFINITY } else { e }
+            };
+            mx = mx.max(d(at(n - 1 - i, j)));
+            my = my.max(d(at(i, n - 1 - j)));
+            md = md.max(d(at(j, i)));
+        }
+    }
+    (mx, my, md)
+}
+
+/// The cells of an `n` × `n` grid grouped by their exact distance from the grid's centre, keeping
+/// only the groups that the grid's own mirror symmetries do not make equal: groups holding cells
+/// at two or more different offsets (|Δi|, |Δj|) up to order (e.g. offsets (1, 7) and (5, 5) in
+/// half-cells, both at radius √50). Each group: (squared radius in half-cells², row-major cell
+/// indices).
+pub fn radius_classes(n: usize) -> Vec<(u64, Vec<usize>)> {
+    use std::collections::BTreeMap;
+    let mut classes: BTreeMap<u64, Vec<(u64, u64, usize)>> = BTreeMap::new();
+    for j in 0..n {
+        for i in 0..n {
+            // Offsets of the centre from the grid's centre in half cells: odd integers.
+            let di = (2 * i + 1).abs_diff(n) as u64;
+            let dj = (2 * j + 1).abs_diff(n) as u64;
+            classes
+                .entry(di * di + dj * dj)
+                .or_default()
+                .push((di.min(dj), di.max(dj), j * n + i));
+        }
+    }
+    classes
+        .into_iter()
+        .filter(|(_, v)| v.iter().any(|c| (c.0, c.1) != (v[0].0, v[0].1)))
+        .map(|(r2, v)| (r2, v.into_iter().map(|c| c.2).collect()))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cell_averages_of_piecewise_quadratics_are_exact() {
+        // x² on [0, 1) and 5 beyond: the mean over [0, 2] is (1/3 + 5)/2.
+        let f = |x: f64| if x < 1.0 { x * x } else { 5.0 };
+        let m = cell_average(f, 0.0, 2.0, &[1.0]);
+        assert!((m - (1.0 / 3.0 + 5.0) / 2.0).abs() < 1e-15, "{m}");
+        assert!((cell_average(|x| x * x * x, 1.0, 3.0, &[]) - 10.0).abs() < 1e-13);
+    }
+
+    #[test]
+    fn crossings_symmetries_and_radius_classes() {
+        let xs = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(last_crossing(&xs, &[4.0, 3.0, 1.0, 0.0], 2.0), Some(1.5));
+        assert_eq!(last_crossing(&xs, &[4.0, 3.0, 2.0, 3.0], 2.0), Some(3.0));
+        assert_eq!(last_crossing(&xs, &[0.0; 4], 2.0), None);
+        // A field symmetric about x only.
+        let v = [
+            1.0, 2.0, 2.0, 1.0, 5.0, 6.0, 6.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        ];
+        let (mx, my, md) = symmetry_errors(&v, 4);
+        assert_eq!(mx, 0.0);
+        assert!(my > 0.0 && md > 0.0);
+        // On 8 × 8 cells, offsets up to 7 half cells: 1² + 7² = 5² + 5² = 50 is the only tie.
+        let c = radius_classes(8);
+        assert_eq!(c.len(), 1);
+        assert_eq!(c[0].0, 50);
+        assert_eq!(c[0].1.len(), 12);
+    }
+}
