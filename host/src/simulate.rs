@@ -147,6 +147,8 @@ pub struct RunResult {
     pub dt_max: f64,
     /// Cells clamped to h = 0 by round-off, summed over all steps and stages (expected: 0).
     pub clamped: u64,
+    /// Steps redone with a smaller Δt because the second stage was too fast, summed over the run.
+    pub retries: u64,
     /// Maximum depth of every cell over the run, t = 0 included (m), row-major from the south.
     pub max_depth: Vec<f64>,
     /// Probe records in time order, probes in scene order within one time.
@@ -303,7 +305,7 @@ fn step_loop(
     let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let mass_initial = built.grid.volume();
     let (mut t, mut steps, mut next) = (0.0_f64, 0_u64, 1_u64);
-    let (mut max_courant, mut clamped) = (0.0_f64, 0_u64);
+    let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
     let mut last_report = started;
     while t < t_end {
@@ -325,6 +327,7 @@ fn step_loop(
         t = if landed { target } else { t + report.dt };
         max_courant = max_courant.max(report.courant);
         clamped += u64::from(report.clamped);
+        retries += u64::from(report.retries);
         dt_max = dt_max.max(report.dt);
         if landed && limit < run.dt_max {
             dt_min_landing = dt_min_landing.min(report.dt);
@@ -361,6 +364,7 @@ fn step_loop(
         dt_min,
         dt_max,
         clamped,
+        retries,
         max_depth,
         probes,
         wall_seconds: started.elapsed().as_secs_f64(),
@@ -525,6 +529,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "dt_mean": r.t_end / r.steps.max(1) as f64,
         "max_courant": r.max_courant,
         "clamped_cells": r.clamped,
+        "step_retries": r.retries,
         "mass_initial": r.mass_initial,
         "mass_final": r.mass_final,
         "mass_relative_change": relative,

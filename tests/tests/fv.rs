@@ -992,7 +992,6 @@ struct CylinderRun {
     label: &'static str,
     dx: f64,
     t_end: f64,
-    h_dry: f64,
     obs: Vec<CylinderObs>,
     rest_since: Option<f64>,
     changed_after_rest: usize,
@@ -1111,7 +1110,6 @@ fn cylinder_run(label: &'static str, sc: &Scene) -> CylinderRun {
         label,
         dx,
         t_end,
-        h_dry: sc.numerics.h_dry,
         obs,
         rest_since,
         changed_after_rest: changed,
@@ -1146,12 +1144,17 @@ fn cylinder_fixed_k() -> &'static CylinderRun {
 ///   less than one cell between directions (measured ≤ 0.68 of it with K = 1, 0.73 with the
 ///   switch); the front (h = 1 mm) along an axis and along a diagonal within 2 cells (measured
 ///   ≤ 1.64 cells at 2 s with K = 1, 1.38 with the switch: ~3% of the runout).
-/// * The premise: the mass does not reach the walls (h ≤ h_dry in every wall cell).
+/// * The premise: the mass does not reach the walls. The dry-bed front of the Riemann solvers
+///   runs ahead of the deposit as a film thinning towards h_dry = 1e-10 m, and such a film may
+///   touch the walls (measured ≤ 1.7e-10 m with K = 1); what must hold is that the walls reflect
+///   nothing into the deposit: h ≤ 1 µm in every wall cell, whose pressure g h²/2 is 1e-12 of the
+///   deposit's.
 fn check_symmetry(r: &CylinderRun) {
+    const WALL_FILM: f64 = 1e-6;
     for o in &r.obs {
         let (l, t) = (r.label, o.t);
         assert!(
-            o.at_walls <= r.h_dry,
+            o.at_walls <= WALL_FILM,
             "{l} t {t}: {} m at the walls",
             o.at_walls
         );

@@ -32,11 +32,19 @@ use talus_kernel::{Error, NoSolution, Real};
 
 type R = Result<(), TestCaseError>;
 
-/// `cases` random cases, nothing persisted to disk.
+/// `cases` random cases, nothing persisted to disk. The seed is fixed so that every run (CI
+/// included) tests the same cases; set `PROPTEST_RNG_SEED` to another number, or to `random`, to
+/// explore further.
 fn config(cases: u32) -> ProptestConfig {
+    let base = ProptestConfig::with_cases(cases);
+    let rng_seed = match std::env::var_os("PROPTEST_RNG_SEED") {
+        Some(_) => base.rng_seed,
+        None => proptest::test_runner::RngSeed::Fixed(2015),
+    };
     ProptestConfig {
         failure_persistence: None,
-        ..ProptestConfig::with_cases(cases)
+        rng_seed,
+        ..base
     }
 }
 
@@ -1120,8 +1128,12 @@ fn fine_spec(rtol_min: f64) -> BoxedStrategy<Spec> {
 
 /// A wave that exists is computable: over χ in [0, 2] every valid, fine setting gives `Ok`, and
 /// the profile matches the closed form of eq. (66), y = 1 + (F0² − K)/K sech²(κχ) (eq. 67 for
-/// K = 1). Errors are amplified along the saddle at y = 1 by at most e^(2κ) ≈ 220 here (κ ≤ 2.7),
-/// so 1e3 × (rtol, or 1e-5 for RK4 with h ≤ 0.02 where h⁴κ⁵ ≲ 2e-5), plus 1e3 ε of round-off,
+/// K = 1). Errors are amplified along the saddle at y = 1 by at most e^(2κ) ≈ 220 here (κ ≤ 2.7).
+/// Error control is local, and in one dimension the embedded estimate vanishes where the pair's
+/// principal error term changes sign: a step up to the growth cap (5×) too long is then accepted
+/// now and again, and the continuous extension inside it is the weak point (measured: 1.04e3 rtol
+/// for F0 2.11, K 1.33, α 4.5, rtol 2.4e-13, in `solitary_wave_dense_output_after_a_blind_step`).
+/// So 1e4 × (rtol, or 1e-5 for RK4 with h ≤ 0.02 where h⁴κ⁵ ≲ 2e-5), plus 1e3 ε of round-off,
 /// relative to the crest, bounds the error.
 fn solitary_accuracy_case<T: Real>(wave: (f64, f64, f64), spec: &Spec, n: usize) -> R {
     let (f, k, a) = wave;
@@ -1133,7 +1145,7 @@ fn solitary_accuracy_case<T: Real>(wave: (f64, f64, f64), spec: &Spec, n: usize)
     let r = w.profile(&spec.build::<T>(), &chi, &mut y);
     prop_assert!(r.is_ok(), "F0 {f}, K {k}, alpha {a}, {spec:?}: {r:?}");
     let tol = match *spec {
-        Spec::Dopri { rtol, .. } => 1e3 * rtol,
+        Spec::Dopri { rtol, .. } => 1e4 * rtol,
         Spec::Rk4 { .. } => 1e-5,
     } + 1e3 * T::EPSILON.to_f64();
     let crest = f * f / k;
@@ -2808,4 +2820,36 @@ fn first_step_with_a_small_atol<T: Real>(atol: f64) {
 fn dormand_prince_first_step_is_not_below_the_minimum_step() {
     first_step_with_a_small_atol::<f64>(1e-30);
     first_step_with_a_small_atol::<f32>(1e-12);
+}
+
+/// The case that found the blind spot of local error control (see
+/// `solitary_accuracy_case`): one step 3.7 times too long is accepted at χ ≈ 0.24 because the
+/// embedded estimate happens to vanish there. The error stays inside the stated bound, and a
+/// neighbouring atol, which rejects that step, is 1000 times more accurate.
+#[test]
+fn solitary_wave_dense_output_after_a_blind_step() {
+    let (f, k, a) = (2.1125786729725173, 1.3295831278899992, 4.499710514497667);
+    let w = SolitaryWave::new(f, k, a).unwrap();
+    let chi: Vec<f64> = (0..8).map(|i| 2.0 * f64::from(i) / 7.0).collect();
+    let rtol = 2.427036492518012e-13;
+    let crest = f * f / k;
+    let error = |atol: f64| {
+        let mut y = vec![0.0; chi.len()];
+        let m = DormandPrince {
+            rtol,
+            atol,
+            h_max: f64::MAX,
+            h_init: None,
+            max_steps: 200_000,
+        };
+        w.profile(&m, &chi, &mut y).unwrap();
+        chi.iter()
+            .zip(&y)
+            .map(|(c, v)| (v - talus_kernel::exact::solitary(f, k, a, *c)).abs())
+            .fold(0.0, f64::max)
+            / (rtol * crest)
+    };
+    let (blind, normal) = (error(6.449375128217802e-14), error(6.4e-14));
+    assert!(blind > 100.0 && blind < 1e4, "blind step: {blind} rtol");
+    assert!(normal < 10.0, "normal steps: {normal} rtol");
 }

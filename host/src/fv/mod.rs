@@ -13,7 +13,8 @@ pub mod any;
 
 use rayon::prelude::*;
 use talus_kernel::fv::ops::{
-    CellSource, FaceFlux, Scheme, advance, average, cell_rate, rub, time_step, x_face, y_face,
+    COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
+    first_stage, retry_cap, rub, sum, time_step, x_face, y_face,
 };
 use talus_kernel::fv::{
     Boundaries, Cell, EarthPressureLaw, FrictionLaw, Physics, Reconstruction, Riemann, StepReport,
@@ -182,28 +183,52 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         limits::STEP.check("dt_max", dt_max)?;
         self.start.copy_from_slice(&self.cells);
         let spacing = (self.dx, self.dy);
-        let speeds = self.rates(scheme, phys, bcs, t);
-        let dt = time_step(scheme.cfl(), speeds, spacing, dt_max);
-        let courant = dt * (speeds.0 / self.dx + speeds.1 / self.dy);
         let hd = phys.h_dry();
-        let clamped: u32 = self
-            .cells
-            .par_iter_mut()
-            .zip(self.start.par_iter().zip(self.rate.par_iter()))
-            .map(|(c, (c0, rate))| {
-                let (next, cl) = advance(c0, rate, dt, hd);
-                *c = next;
-                cl as u32
-            })
-            .sum();
-        self.rates(scheme, phys, bcs, t + dt);
+        let limit = T::from_f64(COURANT_LIMIT);
+        let mut dt_cap = dt_max;
+        let mut report = StepReport {
+            dt: dt_max,
+            courant: T::ZERO,
+            clamped: 0,
+            retries: 0,
+        };
+        for attempt in 0..=MAX_RETRIES {
+            self.cells.copy_from_slice(&self.start);
+            let speeds = self.rates(scheme, phys, bcs, t, false);
+            let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
+            let clamped: u32 = self
+                .cells
+                .par_iter_mut()
+                .zip(self.start.par_iter().zip(self.rate.par_iter()))
+                .map(|(c, (c0, rate))| {
+                    let (next, cl) = first_stage(c0, rate, dt, phys);
+                    *c = next;
+                    cl as u32
+                })
+                .sum();
+            let speeds2 = self.rates(scheme, phys, bcs, t + dt, true);
+            let courant = courant_number(dt, speeds, spacing);
+            let courant2 = courant_number(dt, speeds2, spacing);
+            report = StepReport {
+                dt,
+                courant: courant.max(courant2),
+                clamped,
+                retries: attempt,
+            };
+            match retry_cap(dt, courant2, limit, scheme.cfl()) {
+                Some(cap) if attempt < MAX_RETRIES => dt_cap = cap,
+                _ => break,
+            }
+        }
+        let dt = report.dt;
+        let half = T::from_f64(0.5);
         let (clamped2, finite) = self
             .cells
             .par_iter_mut()
             .zip(self.start.par_iter().zip(self.rate.par_iter()))
             .map(|(c, (c0, rate))| {
-                let (u2, cl) = advance(c, rate, dt, hd);
-                *c = rub(&average(c0, &u2, hd), phys, dt);
+                let (next, cl) = advance(c0, rate, half * dt, hd);
+                *c = rub(&next, phys, dt);
                 (cl as u32, c.is_finite())
             })
             .reduce(|| (0, true), |a, b| (a.0 + b.0, a.1 && b.1));
@@ -211,11 +236,8 @@ impl<T: Real + Send + Sync> HostGrid<T> {
             self.cells.copy_from_slice(&self.start);
             return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
         }
-        Ok(StepReport {
-            dt,
-            courant,
-            clamped: clamped + clamped2,
-        })
+        report.clamped += clamped2;
+        Ok(report)
     }
 
     /// The rate of every cell; returns the largest x- and y-face wave speeds.
@@ -225,6 +247,7 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         t: T,
+        accumulate: bool,
     ) -> (T, T)
     where
         R: Riemann<T> + Send + Sync,
@@ -281,7 +304,9 @@ impl<T: Real + Send + Sync> HostGrid<T> {
                         fy.get((j + 1) * nx + i),
                     );
                     if let (Some(w), Some(e), Some(s), Some(n)) = faces {
-                        *r = cell_rate(&view, bcs, scheme, phys, (i, j), t, spacing, [w, e, s, n]);
+                        let rate =
+                            cell_rate(&view, bcs, scheme, phys, (i, j), t, spacing, [w, e, s, n]);
+                        *r = if accumulate { sum(r, &rate) } else { rate };
                     }
                 }
             });

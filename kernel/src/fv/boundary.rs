@@ -7,7 +7,9 @@
 //! * [`Bc::Wall`]: the mirror image, with the normal momentum reversed: no flow through the wall,
 //!   free slip along it;
 //! * [`Bc::Open`]: a copy of the edge cell in both layers (zero gradient, transmissive), which lets
-//!   waves and the mass leave;
+//!   waves and the mass leave; the normal momentum of the ghost is kept only where it points out of
+//!   the domain, so an edge cell flowing inwards does not draw mass in through the boundary (a copy
+//!   would: on a DEM crop whose edge cells flowed inwards a run ended with 97 times its volume);
 //! * [`Bc::Inflow`]: a prescribed depth h(t) and discharge per unit width q(t) into the domain, from
 //!   a [`Hydrograph`], on the edge cell's bed.
 
@@ -168,7 +170,14 @@ impl<T: Real> Boundaries<T> {
                 qn: -mirror.qn,
                 ..mirror
             },
-            Bc::Open => edge_cell,
+            Bc::Open => {
+                // Outflow only: the outward normal is −n at the west/south edges, +n east/north.
+                let qn = match edge {
+                    Edge::West | Edge::South => edge_cell.qn.min(T::ZERO),
+                    Edge::East | Edge::North => edge_cell.qn.max(T::ZERO),
+                };
+                LineCell { qn, ..edge_cell }
+            }
             Bc::Inflow(hg) => {
                 let (q, h) = hg.at(t);
                 // Into the domain: +n at the west/south edges, −n at the east/north edges.
@@ -215,6 +224,12 @@ mod tests {
         };
         let g = b.ghost(Edge::West, c, c, 0.0, Axis::X);
         assert_eq!((g.h, g.qn, g.qt, g.z), (1.0, -0.5, 0.2, 0.1));
+        // Open: outflow kept, inflow cut.
+        let b = Boundaries::all(Bc::<f64>::Open);
+        assert_eq!(b.ghost(Edge::West, c, c, 0.0, Axis::X).qn, 0.0);
+        assert_eq!(b.ghost(Edge::East, c, c, 0.0, Axis::X).qn, 0.5);
+        let out = LineCell { qn: -0.5, ..c };
+        assert_eq!(b.ghost(Edge::West, out, out, 0.0, Axis::X).qn, -0.5);
         let b = Boundaries::all(Bc::Inflow(Hydrograph::constant(2.0, 1.0).unwrap()));
         assert_eq!(b.ghost(Edge::East, c, c, 3.0, Axis::X).qn, -2.0);
         assert_eq!(b.ghost(Edge::South, c, c, 3.0, Axis::Y).qn, 2.0);

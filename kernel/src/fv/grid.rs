@@ -1,9 +1,10 @@
 //! The kernel's fixed-size grid and its step: all storage in the type, sized at compile time.
 
 use super::boundary::Boundaries;
-use super::cell::{Axis, Cell};
+use super::cell::Cell;
 use super::ops::{
-    CellSource, FaceFlux, Scheme, advance, average, cell_rate, rub, time_step, x_face, y_face,
+    COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
+    first_stage, retry_cap, rub, sum, time_step, x_face, y_face,
 };
 use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
 use super::reconstruct::Reconstruction;
@@ -15,10 +16,12 @@ use crate::{Error, NoSolution, Real, limits};
 pub struct StepReport<T> {
     /// The time step taken (s).
     pub dt: T,
-    /// The Courant number of the first stage, Δt (s_x/Δx + s_y/Δy).
+    /// The larger Courant number Δt (s_x/Δx + s_y/Δy) of the two stages.
     pub courant: T,
     /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
     pub clamped: u32,
+    /// How many times the step was redone with a smaller Δt (see [`Grid::step`]).
+    pub retries: u32,
 }
 
 /// A grid of NX × NY cells of size dx × dy with its bed, state and scratch storage.
@@ -179,6 +182,12 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
 
     /// One SSP-RK2 step from time `t`, of at most `dt_max` (s), then friction (see [`super`]).
     ///
+    /// The step is sized by the wave speeds of the start state. If the first stage's state is
+    /// faster, so that Δt would give a Courant number above [`COURANT_LIMIT`] in the second stage
+    /// (a dam-break front reaching dry ground, a mass released on a steep slope), the step is
+    /// redone from the start with Δt scaled down to the second stage's speeds, at most
+    /// [`MAX_RETRIES`] times; [`StepReport::retries`] counts them.
+    ///
     /// On error (a non-finite state, which the CFL condition should exclude) the grid is left as
     /// it was before the step.
     pub fn step<R, Rc, E, F>(
@@ -200,32 +209,65 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
         self.start = self.cells;
         let spacing = (self.dx, self.dy);
         let hd = phys.h_dry();
-        let view = View {
-            cells: &self.cells,
-            zb: &self.zb,
-            start: &self.start,
+        let limit = T::from_f64(COURANT_LIMIT);
+        let mut dt_cap = dt_max;
+        let mut report = StepReport {
+            dt: dt_max,
+            courant: T::ZERO,
+            clamped: 0,
+            retries: 0,
         };
-        let speeds = rates(&view, &mut self.rate, scheme, phys, bcs, t, spacing);
-        let dt = time_step(scheme.cfl(), speeds, spacing, dt_max);
-        let courant = dt * (speeds.0 / self.dx + speeds.1 / self.dy);
-        let mut clamped = 0u32;
-        for (row, (r0, rr)) in self
-            .cells
-            .iter_mut()
-            .zip(self.start.iter().zip(self.rate.iter()))
-        {
-            for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
-                let (next, cl) = advance(c0, rate, dt, hd);
-                *c = next;
-                clamped += cl as u32;
+        for attempt in 0..=MAX_RETRIES {
+            self.cells = self.start;
+            let view = View {
+                cells: &self.cells,
+                zb: &self.zb,
+                start: &self.start,
+            };
+            let speeds = rates(&view, &mut self.rate, scheme, phys, bcs, t, spacing, false);
+            let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
+            let mut clamped = 0u32;
+            for (row, (r0, rr)) in self
+                .cells
+                .iter_mut()
+                .zip(self.start.iter().zip(self.rate.iter()))
+            {
+                for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
+                    let (next, cl) = first_stage(c0, rate, dt, phys);
+                    *c = next;
+                    clamped += cl as u32;
+                }
+            }
+            let view = View {
+                cells: &self.cells,
+                zb: &self.zb,
+                start: &self.start,
+            };
+            let speeds2 = rates(
+                &view,
+                &mut self.rate,
+                scheme,
+                phys,
+                bcs,
+                t + dt,
+                spacing,
+                true,
+            );
+            let courant = courant_number(dt, speeds, spacing);
+            let courant2 = courant_number(dt, speeds2, spacing);
+            report = StepReport {
+                dt,
+                courant: courant.max(courant2),
+                clamped,
+                retries: attempt,
+            };
+            match retry_cap(dt, courant2, limit, scheme.cfl()) {
+                Some(cap) if attempt < MAX_RETRIES => dt_cap = cap,
+                _ => break,
             }
         }
-        let view = View {
-            cells: &self.cells,
-            zb: &self.zb,
-            start: &self.start,
-        };
-        rates(&view, &mut self.rate, scheme, phys, bcs, t + dt, spacing);
+        let dt = report.dt;
+        let half = T::from_f64(0.5);
         let mut finite = true;
         for (row, (r0, rr)) in self
             .cells
@@ -233,9 +275,9 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
             .zip(self.start.iter().zip(self.rate.iter()))
         {
             for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
-                let (u2, cl) = advance(c, rate, dt, hd);
-                clamped += cl as u32;
-                *c = rub(&average(c0, &u2, hd), phys, dt);
+                let (next, cl) = advance(c0, rate, half * dt, hd);
+                report.clamped += cl as u32;
+                *c = rub(&next, phys, dt);
                 finite &= c.is_finite();
             }
         }
@@ -243,16 +285,14 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
             self.cells = self.start;
             return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
         }
-        Ok(StepReport {
-            dt,
-            courant,
-            clamped,
-        })
+        Ok(report)
     }
 }
 
 /// The rate dU/dt of every cell into `rate`; returns the largest x- and y-face wave speeds. Each
-/// face is computed once: a line's faces roll along it, the previous one reused.
+/// face is computed once: a line's faces roll along it, the previous one reused. With
+/// `accumulate` the rate is added to what `rate` holds (Heun's second stage).
+#[allow(clippy::too_many_arguments)] // the step's context, as in `ops::cell_rate`
 fn rates<T, S, R, Rc, E, F, const NX: usize, const NY: usize>(
     src: &S,
     rate: &mut [[[T; 3]; NX]; NY],
@@ -261,6 +301,7 @@ fn rates<T, S, R, Rc, E, F, const NX: usize, const NY: usize>(
     bcs: &Boundaries<T>,
     t: T,
     spacing: (T, T),
+    accumulate: bool,
 ) -> (T, T)
 where
     T: Real,
@@ -286,7 +327,7 @@ where
             let north = y_face(src, bcs, scheme, phys, i, j + 1, t);
             sx = sx.max(east.speed);
             sy = sy.max(north.speed);
-            *r = cell_rate(
+            let rate = cell_rate(
                 src,
                 bcs,
                 scheme,
@@ -296,11 +337,11 @@ where
                 spacing,
                 [&west, &east, s, &north],
             );
+            *r = if accumulate { sum(r, &rate) } else { rate };
             west = east;
             *s = north;
         }
     }
-    let _ = Axis::X;
     (sx, sy)
 }
 

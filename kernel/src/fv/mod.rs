@@ -18,15 +18,21 @@
 //!   wave speeds u ± c, c² = K g h, and the exact front speed u ± 2c next to a dry bed.
 //! * Reconstruction: first order or MUSCL with minmod, van Leer or superbee ([`reconstruct`]) of
 //!   h, η = h + z_b, u and v.
-//! * Well balancing and positivity: the hydrostatic reconstruction of Audusse et al. (2004)
-//!   ([`ops`]). A lake at rest stays at rest to round-off, wet/dry margins included, and h never
-//!   becomes negative under the CFL condition.
+//! * Well balancing and positivity: the subcell hydrostatic reconstruction of Chen & Noelle
+//!   (2017), with first-order h, u, v but reconstructed η next to dry cells ([`ops`]). A lake at
+//!   rest stays at rest to round-off, wet/dry margins included, h never becomes negative under
+//!   the CFL condition, and a thin layer on a steep coarse slope feels the full gravity drive.
 //! * Dry cells (h ≤ h_dry) keep their mass and carry no velocity, so no spurious velocity appears
 //!   in a nearly dry cell; fronts advance over a dry bed at the Riemann solvers' dry-front speeds.
-//! * Time: SSP-RK2 (Heun), Δt = cfl / (s_x/Δx + s_y/Δy) from the largest face wave speeds of the
-//!   first stage, cfl ≤ ½. Bed friction follows the two stages as its own operator over Δt (Lie
-//!   splitting): the Coulomb threshold then stops a mass exactly, holds it exactly and never
-//!   reverses it, and a mass on a slope gentler than φ_bed never starts.
+//! * Time: SSP-RK2 (Heun) in sum form, U¹ = U⁰ + Δt L(U⁰), Uⁿ⁺¹ = U⁰ + Δt (L(U⁰) + L(U¹))/2,
+//!   with Δt = cfl / (s_x/Δx + s_y/Δy) from the largest face wave speeds of the first stage,
+//!   cfl ≤ ½. Bed friction is its own operator over Δt after the second stage (Lie splitting):
+//!   the Coulomb threshold then stops a mass exactly, holds it exactly and never reverses it. A
+//!   cell at rest when the step begins is also rubbed after the first stage, so whether a resting
+//!   mass starts does not depend on Δt, and a mass on a slope gentler than φ_bed never starts.
+//! * Step retry: a step whose second stage would exceed a Courant number of ½ (a dam opening
+//!   onto a dry bed accelerates within the step) is redone from its start with the Δt the second
+//!   stage allows, at most three times; [`StepReport`] counts the retries.
 //! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]).
 //!
 //! # Kernel and host

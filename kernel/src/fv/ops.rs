@@ -3,26 +3,49 @@
 //!
 //! A step needs, for every face, the numerical flux ([`x_face`], [`y_face`]), and for every cell,
 //! the rate of change from its four faces and its bed ([`cell_rate`]), an Euler stage
-//! ([`advance`]), the SSP-RK2 average ([`average`]) and friction ([`rub`]). The grid is read
-//! through [`CellSource`]; cells beyond the edges are the ghosts of [`Boundaries`].
+//! ([`advance`], [`first_stage`]), the Heun sum of two rates ([`sum`]), friction ([`rub`]) and the
+//! stage-2 Courant check that makes a step retry ([`courant_number`], [`retry_cap`]). The grid is
+//! read through [`CellSource`]; cells beyond the edges are the ghosts of [`Boundaries`].
 //!
-//! # The face flux with hydrostatic reconstruction
+//! # The face flux with subcell hydrostatic reconstruction
 //!
-//! At the face between cells L and R (Audusse, Bouchut, Bristeau, Klein & Perthame 2004):
-//! reconstruct h, η = h + z_b, u and v to the face from each side (the [`Reconstruction`]), so
-//! z_b,L = η_L − h_L and z_b,R = η_R − h_R; then
+//! At the face between cells L and R: reconstruct h, η = h + z_b, u and v to the face from each
+//! side (the [`Reconstruction`]; see wet/dry margins below for h, u, v near a dry cell), so
+//! z_b,L = η_L − h_L and z_b,R = η_R − h_R; then (Chen & Noelle 2017, *SIAM J. Numer. Anal.* 55)
 //!
 //! ```text
-//! z* = max(z_b,L, z_b,R),   h*_L = max(0, η_L − z*),   h*_R = max(0, η_R − z*)
-//! F* = F(h*_L, u_L, v_L; h*_R, u_R, v_R)             the Riemann solver
-//! F_L = F* + (0, g (h_L² − h*_L²)/2, 0)               flux leaving cell L
-//! F_R = F* + (0, g (h_R² − h*_R²)/2, 0)               flux entering cell R
+//! z* = min(max(z_b,L, z_b,R), min(η_L, η_R))
+//! h*_L = min(η_L − z*, h_L),   h*_R = min(η_R − z*, h_R)
+//! F* = F(h*_L, u_L, v_L; h*_R, u_R, v_R)                   the Riemann solver
+//! F_L = F* + (0, g (h_L + h*_L)(z* − z_b,L)/2, 0)          flux leaving cell L
+//! F_R = F* + (0, g (h_R + h*_R)(z* − z_b,R)/2, 0)          flux entering cell R
 //! ```
 //!
 //! and each cell adds the centred bed-slope source −g (h_w + h_e)/2 (z_e − z_w)/Δx of its own
-//! reconstructed face values (zero at first order). The scheme keeps h ≥ 0 under the CFL
+//! reconstructed face values (zero at first order). Where the bed rises across the face by less
+//! than the depth this is the hydrostatic reconstruction of Audusse, Bouchut, Bristeau, Klein &
+//! Perthame (2004), whose correction g (h² − h*²)/2 the product form equals; where the bed falls
+//! across the face by more than the depth (a steep slope on a coarse grid, the normal case on a
+//! 5 m DEM) the interface bed is lowered to the lower surface and the cell is pushed down the
+//! drop by g h (z_b − z*): Audusse's scheme caps that force at g h²/(2Δx) and a 1 m mass on a 40°
+//! slope of 5 m cells never moves against friction. The scheme keeps h ≥ 0 under the CFL
 //! condition, is consistent with the source −g h ∂z_b/∂x of eq. (43), and keeps a lake at rest
 //! (h + z_b constant, u = v = 0, K = 1) at rest to round-off, wet/dry margins included.
+//!
+//! # Wet/dry margins
+//!
+//! Where any of the four cells of a face's stencil is dry, h, u and v at that face are the
+//! cell's own values (first order), but η is always reconstructed (η = z_b in a dry cell), so the
+//! face bed z_b = η − h follows the terrain's slope. Three things need this rule:
+//! * h at first order: a limited slope of h between a mass and a dry bed on a steep slope lets
+//!   the centred source accelerate a thin margin cell whose faces carry no mass away (measured
+//!   before this rule: margin cells reaching 1000 m/s on the avaKot DEM);
+//! * η reconstructed: the lake at rest still balances at its shore, and a thin cell with dry
+//!   ground upslope gets the full drive g h sin θ (with η at first order its uphill face bed is
+//!   the cell's own, and it saw half the drive: a 1 cm layer on a 35° slope stayed stuck against
+//!   δ = 28° friction);
+//! * the bed source of a cell takes a five-cell line because its face
+//!   values depend on the margin test of both neighbours' stencils.
 //!
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
 //! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
@@ -151,6 +174,40 @@ pub fn line_cell<T: Real, S: CellSource<T> + ?Sized>(
     bcs.ghost(edge, at(mirror), at(edge_index), t, axis)
 }
 
+/// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
+/// (west, east). The surface η is always reconstructed (η = z_b in a dry cell); h, u and v are
+/// the cell's own values at a face whose flag in `first_order` (west, east) is set. The flags
+/// must be set whenever `a`, `b` or `c` is dry (see [`margin`]).
+#[inline]
+fn faces<T: Real, Rc: Reconstruction<T>>(
+    [a, b, c]: [&LineCell<T>; 3],
+    rc: &Rc,
+    hd: T,
+    (first_w, first_e): (bool, bool),
+) -> [(T, T); 4] {
+    let u = |x: &LineCell<T>| velocity(x.qn, x.h, hd);
+    let v = |x: &LineCell<T>| velocity(x.qt, x.h, hd);
+    let eta = rc.faces(a.h + a.z, b.h + b.z, c.h + c.z);
+    let (ub, vb) = (u(b), v(b));
+    if first_w && first_e {
+        return [(b.h, b.h), eta, (ub, ub), (vb, vb)];
+    }
+    let pick = |(w, e): (T, T), x: T| (if first_w { x } else { w }, if first_e { x } else { e });
+    [
+        pick(rc.faces(a.h, b.h, c.h), b.h),
+        eta,
+        pick(rc.faces(u(a), ub, u(c)), ub),
+        pick(rc.faces(v(a), vb, v(c)), vb),
+    ]
+}
+
+/// Whether the face between the middle two of four consecutive cells is a margin face,
+/// reconstructed at first order on both sides: one of the four cells is dry.
+#[inline]
+fn margin<T: Real>(cells: [&LineCell<T>; 4], hd: T) -> bool {
+    !cells.iter().all(|c| c.h > hd)
+}
+
 /// The face flux from the stencil of the four cells around the face, in the line frame.
 #[inline]
 pub fn face_flux<T, R, Rc, E, F>(
@@ -172,19 +229,14 @@ where
     let v = |c: &LineCell<T>| velocity(c.qt, c.h, hd);
     let (u0, u1, u2, u3) = (u(c0), u(c1), u(c2), u(c3));
     let rc = scheme.recon();
-    let eta = |c: &LineCell<T>| c.h + c.z;
-    // The right face of c1 and the left face of c2.
-    let (_, h_l) = rc.faces(c0.h, c1.h, c2.h);
-    let (_, eta_l) = rc.faces(eta(c0), eta(c1), eta(c2));
-    let (_, u_l) = rc.faces(u0, u1, u2);
-    let (_, v_l) = rc.faces(v(c0), v(c1), v(c2));
-    let (h_r, _) = rc.faces(c1.h, c2.h, c3.h);
-    let (eta_r, _) = rc.faces(eta(c1), eta(c2), eta(c3));
-    let (u_r, _) = rc.faces(u1, u2, u3);
-    let (v_r, _) = rc.faces(v(c1), v(c2), v(c3));
-    let z_star = (eta_l - h_l).max(eta_r - h_r);
-    let hl_s = (eta_l - z_star).max(T::ZERO);
-    let hr_s = (eta_r - z_star).max(T::ZERO);
+    // The east face of c1 and the west face of c2.
+    let first = margin([c0, c1, c2, c3], hd);
+    let [(_, h_l), (_, eta_l), (_, u_l), (_, v_l)] = faces([c0, c1, c2], rc, hd, (first, first));
+    let [(h_r, _), (eta_r, _), (u_r, _), (v_r, _)] = faces([c1, c2, c3], rc, hd, (first, first));
+    let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
+    let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
+    let hl_s = (eta_l - z_star).min(h_l).max(T::ZERO);
+    let hr_s = (eta_r - z_star).min(h_r).max(T::ZERO);
     let earth = phys.earth();
     let left = Side {
         h: hl_s,
@@ -209,8 +261,8 @@ where
         f0
     };
     FaceFlux {
-        left: [f0, f1 + half_g * (h_l * h_l - hl_s * hl_s), f2],
-        right: [f0, f1 + half_g * (h_r * h_r - hr_s * hr_s), f2],
+        left: [f0, f1 + half_g * (h_l + hl_s) * (z_star - z_l), f2],
+        right: [f0, f1 + half_g * (h_r + hr_s) * (z_star - z_r), f2],
         speed,
     }
 }
@@ -278,18 +330,18 @@ where
 }
 
 /// The centred bed-slope source of a cell along one line, −g (h_w + h_e)/2 (z_e − z_w)/Δ, from its
-/// own reconstructed face values (zero at first order), as the normal-momentum rate.
+/// own reconstructed face values (zero at first order), as the normal-momentum rate; `line` is
+/// the cell with two neighbours on each side.
 #[inline]
 fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
-    a: &LineCell<T>,
-    b: &LineCell<T>,
-    c: &LineCell<T>,
+    line: [&LineCell<T>; 5],
     rc: &Rc,
-    g: T,
+    (g, hd): (T, T),
     delta: T,
 ) -> T {
-    let (h_w, h_e) = rc.faces(a.h, b.h, c.h);
-    let (eta_w, eta_e) = rc.faces(a.h + a.z, b.h + b.z, c.h + c.z);
+    let [a2, a, b, c, c2] = line;
+    let first = (margin([a2, a, b, c], hd), margin([a, b, c, c2], hd));
+    let [(h_w, h_e), (eta_w, eta_e), _, _] = faces([a, b, c], rc, hd, first);
     let (z_w, z_e) = (eta_w - h_w, eta_e - h_e);
     -g * (h_w + h_e) / T::from_u32(2) * (z_e - z_w) / delta
 }
@@ -335,8 +387,14 @@ where
         }
     }
     if rc.order() > 1 {
-        rx[1] += bed_source_along(&cx(ii - 1), &cx(ii), &cx(ii + 1), rc, g, dx);
-        ry[1] += bed_source_along(&cy(jj - 1), &cy(jj), &cy(jj + 1), rc, g, dy);
+        let gh = (g, phys.h_dry());
+        let (x, y) = (
+            [-2, -1, 0, 1, 2].map(|d| cx(ii + d)),
+            [-2, -1, 0, 1, 2].map(|d| cy(jj + d)),
+        );
+        let (x, y) = (x.each_ref(), y.each_ref());
+        rx[1] += bed_source_along(x, rc, gh, dx);
+        ry[1] += bed_source_along(y, rc, gh, dy);
     }
     let (gx, gy) = (to_grid(rx, Axis::X), to_grid(ry, Axis::Y));
     [gx[0] + gy[0], gx[1] + gy[1], gx[2] + gy[2]]
@@ -359,19 +417,29 @@ pub fn advance<T: Real>(c: &Cell<T>, rate: &[T; 3], dt: T, h_dry: T) -> (Cell<T>
     (Cell { h, hu, hv }, clamped)
 }
 
-/// The SSP-RK2 (Heun) average ½ (U⁰ + U²) (Shu & Osher 1988), with the dry rule applied.
+/// The component-wise sum a + b of two rates: the second stage of the step adds its rate to the
+/// first's, so that the step is U⁰ + ½Δt (L(U⁰) + L(U¹)) (Heun; SSP-RK2, Shu & Osher 1988).
 #[inline]
-pub fn average<T: Real>(u0: &Cell<T>, u2: &Cell<T>, h_dry: T) -> Cell<T> {
-    let half = T::from_f64(0.5);
-    let h = half * (u0.h + u2.h);
-    if h > h_dry {
-        Cell {
-            h,
-            hu: half * (u0.hu + u2.hu),
-            hv: half * (u0.hv + u2.hv),
-        }
+pub fn sum<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// The first stage U¹ = U⁰ + Δt L(U⁰) of a step ([`advance`]). A cell that was at rest gets the
+/// step's friction ([`rub`]) already here: if friction holds it, U¹ is at rest too and the second
+/// stage sees the same forces, so whether a resting mass starts to move depends on the forces
+/// alone, not on Δt. A moving cell gets its friction once, after the second stage.
+#[inline]
+pub fn first_stage<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+    c0: &Cell<T>,
+    rate: &[T; 3],
+    dt: T,
+    phys: &Physics<T, E, F>,
+) -> (Cell<T>, bool) {
+    let (next, clamped) = advance(c0, rate, dt, phys.h_dry());
+    if c0.hu == T::ZERO && c0.hv == T::ZERO {
+        (rub(&next, phys, dt), clamped)
     } else {
-        Cell::at_rest(h)
+        (next, clamped)
     }
 }
 
@@ -400,5 +468,29 @@ pub fn time_step<T: Real>(cfl: T, (sx, sy): (T, T), (dx, dy): (T, T), dt_max: T)
         (cfl / rate).min(dt_max)
     } else {
         dt_max
+    }
+}
+
+/// The largest second-stage Courant number a step accepts before it is redone with a smaller
+/// Δt: the positivity bound of the hydrostatic reconstruction (the upper end of
+/// [`crate::limits::CFL`]).
+pub const COURANT_LIMIT: f64 = 0.5;
+
+/// The most times one step is redone. Each retry scales Δt by cfl / (second-stage Courant
+/// number), so three retries cover speeds growing tenfold within a step.
+pub const MAX_RETRIES: u32 = 3;
+
+/// Δt (s_x/Δx + s_y/Δy).
+pub fn courant_number<T: Real>(dt: T, speeds: (T, T), spacing: (T, T)) -> T {
+    dt * (speeds.0 / spacing.0 + speeds.1 / spacing.1)
+}
+
+/// The capped Δt for a retry when the second stage's Courant number exceeds `limit`, else
+/// `None`.
+pub fn retry_cap<T: Real>(dt: T, courant2: T, limit: T, cfl: T) -> Option<T> {
+    if courant2 > limit {
+        Some(dt * cfl / courant2)
+    } else {
+        None
     }
 }

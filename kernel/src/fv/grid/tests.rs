@@ -240,3 +240,175 @@ fn bad_settings_are_errors() {
     assert!(g.step(&s, &phys, &walls(), 0.0, -1.0).is_err());
     assert!(g.step(&s, &phys, &walls(), f64::NAN, 1.0).is_err());
 }
+
+/// A layer of uniform depth on an inclined plane (periodic in effect: far from its ends) moves
+/// as a block at the acceleration a = g (tan θ − tan δ) of eq. (43). The interior cells must
+/// show it after one step, on a mild slope and on one whose drop per cell exceeds the depth.
+fn slope_acceleration<Rc: Reconstruction<f64>>(rc: Rc, deg: f64, dx: f64, h: f64) -> (f64, f64) {
+    const NX: usize = 80;
+    let d = core::f64::consts::PI / 180.0;
+    let tan = libm::tan(deg * d);
+    let mut zb = [[0.0; NX]; 1];
+    for (i, z) in zb[0].iter_mut().enumerate() {
+        *z = -tan * (i as f64 + 0.5) * dx + 1000.0;
+    }
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, zb).unwrap();
+    for i in 0..NX {
+        g.set(i, 0, Cell::at_rest(h)).unwrap();
+    }
+    let mu = libm::tan(15.0 * d);
+    let phys = Physics::new(G, Water, Coulomb::new(mu).unwrap(), 1e-9).unwrap();
+    let scheme = Scheme::new(Hll, rc, 0.4).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Open,
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Wall,
+    };
+    let mut t = 0.0;
+    // Two steps: the first moves momentum only (static faces), the second the mass as well.
+    for _ in 0..2 {
+        t += g.step(&scheme, &phys, &bcs, t, 1e-3).unwrap().dt;
+    }
+    let c = g.cells()[0][NX / 2];
+    (c.hu / c.h / t, G * (tan - mu))
+}
+
+#[test]
+fn a_uniform_layer_slides_at_the_exact_acceleration_even_on_steep_coarse_slopes() {
+    // Mild (drop per cell 0.036 m < h) and steep (drop 0.84 m and 7.1 m > h): the hydrostatic
+    // reconstruction of Audusse et al. caps the bed force at g h^2/(2 dx) when the drop exceeds
+    // the depth, and the steep cases would not move at all against friction.
+    for (deg, dx, h) in [(20.0, 0.1, 0.5), (40.0, 1.0, 0.5), (55.0, 5.0, 1.0)] {
+        // Second order: the centred source carries the whole slope: within 2 %.
+        let (a, exact) = slope_acceleration(Muscl(Minmod), deg, dx, h);
+        assert!(
+            (a - exact).abs() < 0.02 * exact,
+            "{deg} deg, dx {dx}: {a} vs {exact}"
+        );
+        // First order: its bed force is low by about drop/(2h) where the drop per cell is below
+        // the depth and by about h/(2 drop) above it, so it converges at first order only once
+        // the drop per cell is below the depth (the mild case); on the steep ones it must move.
+        let (a1, _) = slope_acceleration(FirstOrder, deg, dx, h);
+        assert!(
+            a1 > 0.3 * exact,
+            "{deg} deg, dx {dx}: first order moves at {a1} of {exact}"
+        );
+        let drop = libm::tan(deg * core::f64::consts::PI / 180.0) * dx;
+        if drop < h {
+            let (a2, _) = slope_acceleration(FirstOrder, deg, dx / 2.0, h);
+            let order = libm::log2((a1 - exact).abs() / (a2 - exact).abs());
+            assert!(
+                (order - 1.0).abs() < 0.2,
+                "{deg} deg, dx {dx}: order {order}"
+            );
+        }
+    }
+}
+
+/// A granular mass with Coulomb friction on a flat bed, at rest with the surface slope
+/// ∂h/∂x = 0.2 x/L rising from 0 to 0.2. At rest K is K_act (the relaxation of [`Granular`]),
+/// and a cell's pressure force K_act g h ∂h/∂x exceeds the friction μ g h where the slope
+/// exceeds μ/K_act, set to 0.1: in the middle. Which cells start must not depend on the time
+/// step.
+fn started_cells(dt_max: f64) -> ([bool; 60], f64) {
+    const NX: usize = 60;
+    let (dx, len) = (0.05, 3.0);
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap();
+    for i in 0..NX {
+        let x = (i as f64 + 0.5) * dx;
+        g.set(i, 0, Cell::at_rest(1.0 + 0.1 * x * x / len)).unwrap();
+    }
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 30.0 * d).unwrap();
+    let mu = 0.1 * earth.coefficients().active;
+    let phys = Physics::new(G, earth, Coulomb::new(mu).unwrap(), 1e-9).unwrap();
+    let scheme = Scheme::new(Hll, Muscl(Minmod), 0.45).unwrap();
+    let r = g.step(&scheme, &phys, &walls(), 0.0, dt_max).unwrap();
+    let mut moved = [false; NX];
+    for (m, c) in moved.iter_mut().zip(g.cells()[0].iter()) {
+        *m = c.hu != 0.0;
+    }
+    (moved, r.dt)
+}
+
+#[test]
+fn whether_a_resting_cell_starts_does_not_depend_on_the_time_step() {
+    let (reference, _) = started_cells(1e-6);
+    // The threshold K_act |∂h/∂x| = μ lies at x = L/2 = 1.5 m, cell 30: the first moving interior
+    // cell is within two cells of it, and the walls' cells (their force is the wall's) aside,
+    // nothing below it moves.
+    let first = reference[1..59].iter().position(|&m| m).unwrap() + 1;
+    assert!((28..=32).contains(&first), "first moving cell {first}");
+    assert!(reference[first..59].iter().all(|&m| m));
+    for dt in [1e-5, 1e-4, 1e-3, 1.0] {
+        let (moved, taken) = started_cells(dt);
+        assert_eq!(moved, reference, "dt_max {dt} (took {taken})");
+    }
+}
+
+#[test]
+fn a_step_whose_second_stage_is_too_fast_is_retried() {
+    // A 1 m layer released from rest on a 55° slope of 5 m cells (a DEM's resolution): the start
+    // state's speed is c = 3.1 m/s, so cfl 0.45 allows Δt = 0.72 s, in which gravity adds
+    // g (tan θ − tan δ) Δt ≈ 8 m/s: the second stage's Courant number would be near 1.7.
+    const NX: usize = 40;
+    let d = core::f64::consts::PI / 180.0;
+    let (dx, tan) = (5.0, libm::tan(55.0 * d));
+    let mut zb = [[0.0; NX]; 1];
+    for (i, z) in zb[0].iter_mut().enumerate() {
+        *z = -tan * (i as f64 + 0.5) * dx + 1000.0;
+    }
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, zb).unwrap();
+    for i in 10..30 {
+        g.set(i, 0, Cell::at_rest(1.0)).unwrap();
+    }
+    let phys = Physics::new(G, Water, Coulomb::new(libm::tan(15.0 * d)).unwrap(), 1e-9).unwrap();
+    let scheme = Scheme::new(Hll, Muscl(Minmod), 0.45).unwrap();
+    let mut t = 0.0;
+    for n in 0..20 {
+        let r = g.step(&scheme, &phys, &walls(), t, 10.0).unwrap();
+        assert!(
+            r.courant <= COURANT_LIMIT,
+            "step {n}: Courant {}",
+            r.courant
+        );
+        if n == 0 {
+            assert!(r.retries >= 1 && r.dt < 0.5, "{r:?}");
+        }
+        t += r.dt;
+    }
+}
+
+#[test]
+fn a_thin_strip_between_dry_ground_slides_at_the_exact_acceleration() {
+    // A 2 cm strip 2 m long on a 35° slope of 0.1 m cells (drop 7 cm a cell, above the depth),
+    // dry ground above and below, δ = 28°: its centre of mass accelerates at g (tan θ − tan δ)
+    // (eq. 43 summed over the mass: the pressure forces cancel), margins included.
+    const NX: usize = 200;
+    let d = core::f64::consts::PI / 180.0;
+    let (dx, tan, mu) = (0.1, libm::tan(35.0 * d), libm::tan(28.0 * d));
+    let mut zb = [[0.0; NX]; 1];
+    for (i, z) in zb[0].iter_mut().enumerate() {
+        *z = -tan * (i as f64 + 0.5) * dx + 100.0;
+    }
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, zb).unwrap();
+    for i in 20..40 {
+        g.set(i, 0, Cell::at_rest(0.02)).unwrap();
+    }
+    let earth = Granular::from_angles(35.0 * d, 28.0 * d).unwrap();
+    let phys = Physics::new(G, earth, Coulomb::new(mu).unwrap(), 1e-9).unwrap();
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let (mut t, t_end) = (0.0, 1.0);
+    for _ in 0..10_000 {
+        if t >= t_end {
+            break;
+        }
+        t += g.step(&scheme, &phys, &walls(), t, t_end - t).unwrap().dt;
+    }
+    let (m, p) = g.cells()[0]
+        .iter()
+        .fold((0.0, 0.0), |(m, p), c| (m + c.h, p + c.hu));
+    let (u, exact) = (p / m, G * (tan - mu) * t);
+    assert!((u - exact).abs() < 0.02 * exact, "{u} vs {exact} m/s");
+}
