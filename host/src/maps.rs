@@ -91,6 +91,8 @@ pub struct DepthMap<'a> {
     pub dy: f64,
     /// Bed elevation, row-major from the south (m).
     pub zb: &'a [f64],
+    /// Wall cells (no terrain: a DEM's NODATA), drawn blank; empty for none.
+    pub solid: &'a [bool],
     /// The depth mapped (the maximum over the run), row-major from the south (m).
     pub depth: &'a [f64],
     /// The depth at the end of the run, drawn too in a 1-D profile (m).
@@ -395,7 +397,42 @@ where
         .y_label_formatter(&|v| coord_label(*v, y1 - y0))
         .draw()
         .map_err(e)?;
-    let grey = stretch(&hillshade(map.nx, map.ny, map.dx, map.dy, map.zb));
+    // Walls stand far above the terrain: shade the terrain with each wall cell at the mean of
+    // its valid neighbours' beds, so the cliff does not dominate the shading, then blank them.
+    let wall = |k: usize| map.solid.get(k).copied().unwrap_or(false);
+    let zb_shaded: Vec<f64> = (0..map.zb.len())
+        .map(|k| {
+            if !wall(k) {
+                return map.zb[k];
+            }
+            let (i, j) = (k % map.nx, k / map.nx);
+            let mut sum = (0.0, 0);
+            for (di, dj) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
+                let (a, b) = (i as i64 + di, j as i64 + dj);
+                if a >= 0 && b >= 0 && (a as usize) < map.nx && (b as usize) < map.ny {
+                    let n = b as usize * map.nx + a as usize;
+                    if !wall(n) {
+                        sum = (sum.0 + map.zb[n], sum.1 + 1);
+                    }
+                }
+            }
+            if sum.1 > 0 {
+                sum.0 / sum.1 as f64
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
+    let floor = zb_shaded
+        .iter()
+        .copied()
+        .filter(|z| z.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    let zb_shaded: Vec<f64> = zb_shaded
+        .into_iter()
+        .map(|z| if z.is_finite() { z } else { floor })
+        .collect();
+    let grey = stretch(&hillshade(map.nx, map.ny, map.dx, map.dy, &zb_shaded));
     let top = scale_top(
         map.depth
             .iter()
@@ -426,7 +463,9 @@ where
                 }
             }
             let g = grey[jc * map.nx + ic];
-            let (r, gr, b) = if h > map.threshold {
+            let (r, gr, b) = if wall(jc * map.nx + ic) {
+                (255, 255, 255)
+            } else if h > map.threshold {
                 let f = scale_position(h, top);
                 let (cr, cg, cb) = ramp(f);
                 let a = (ALPHA_MIN + (1.0 - ALPHA_MIN) * f / ALPHA_FULL).min(1.0);

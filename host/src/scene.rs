@@ -153,8 +153,28 @@ pub enum Terrain {
         /// [i0, i1, j0, j1].
         #[serde(default)]
         crop: Option<[usize; 4]>,
+        /// What NODATA cells inside the grid are (default: an error).
+        #[serde(default)]
+        nodata: Nodata,
     },
 }
+
+/// What a DEM's NODATA cells inside the grid become.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Nodata {
+    /// NODATA inside the grid is an error (crop it away).
+    #[default]
+    Reject,
+    /// Solid rock: the bed there is [`WALL_RISE`] above the highest valid cell, so that a flow
+    /// meets a reflecting wall (the hydrostatic reconstruction lets no mass onto a bed above its
+    /// surface). Releases skip these cells, and the output rasters write them as NODATA.
+    Wall,
+}
+
+/// How far above the highest valid DEM cell a NODATA wall stands (m): far more than any flow's
+/// run-up u²/(2g) (1000 m is 140 m/s).
+pub const WALL_RISE: f64 = 1000.0;
 
 /// One Gaussian bump.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -417,10 +437,48 @@ pub struct Built {
     pub physics: Physics<f64, AnyEarth<f64>, AnyFriction<f64>>,
     /// The boundaries.
     pub boundaries: Boundaries<f64>,
+    /// Cells that are walls (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
+    pub solid: Vec<bool>,
 }
 
-fn invalid(name: &'static str, value: f64, valid: &'static str) -> Failure {
-    Failure::from(Error::invalid(name, value, valid))
+fn invalid(name: &'static str, value: f64, valid: &'static str) -> Keyed {
+    Keyed::from(Error::invalid(name, value, valid))
+}
+
+/// A failure while building a scene. A bad value the kernel rejects is named by its key in the
+/// scene file (`invalid depth in the scene: ...`), not by a command-line flag as
+/// [`Failure`]'s conversion of a kernel [`Error`] does for the steady commands.
+#[derive(Debug)]
+struct Keyed(Failure);
+
+impl From<Error> for Keyed {
+    fn from(e: Error) -> Self {
+        Keyed(match e {
+            Error::InvalidParameter { name, value, valid } => Failure::input(format!(
+                "invalid {name} in the scene: {} (valid: {valid})",
+                talus_kernel::error::Number(value)
+            )),
+            other => Failure::from(other),
+        })
+    }
+}
+
+impl Keyed {
+    fn input(message: impl Into<String>) -> Self {
+        Keyed(Failure::input(message))
+    }
+}
+
+impl From<Failure> for Keyed {
+    fn from(f: Failure) -> Self {
+        Keyed(f)
+    }
+}
+
+impl From<Keyed> for Failure {
+    fn from(k: Keyed) -> Self {
+        k.0
+    }
 }
 
 impl Scene {
@@ -446,7 +504,11 @@ impl Scene {
 
     /// Validates the scene and sets it up; relative paths are resolved against `base`.
     pub fn build(&self, base: &Path) -> Result<Built, Failure> {
-        let (nx, ny, georef, dy, zb) = self.terrain(base)?;
+        Ok(self.build_keyed(base)?)
+    }
+
+    fn build_keyed(&self, base: &Path) -> Result<Built, Keyed> {
+        let (nx, ny, georef, dy, zb, solid) = self.terrain(base)?;
         let mut grid = HostGrid::new(nx, ny, georef.cellsize, dy, zb)?;
         let centre = |i: usize, j: usize| {
             (
@@ -520,7 +582,7 @@ impl Scene {
                         || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
                         || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize
                     {
-                        return Err(Failure::input(format!(
+                        return Err(Keyed::input(format!(
                             "{}: the release raster is not on the terrain's grid",
                             p.display()
                         )));
@@ -532,6 +594,10 @@ impl Scene {
                     }
                 }
             }
+        }
+        // No release on a wall.
+        for (k, _) in solid.iter().enumerate().filter(|(_, s)| **s) {
+            (h[k], mu[k], mv[k]) = (0.0, 0.0, 0.0);
         }
         for j in 0..ny {
             for i in 0..nx {
@@ -568,7 +634,7 @@ impl Scene {
                 && p.y >= georef.yll
                 && p.y <= georef.yll + ny as f64 * dy;
             if !inside {
-                return Err(Failure::input(format!(
+                return Err(Keyed::input(format!(
                     "invalid probe {}: ({}, {}) is outside the grid",
                     p.name, p.x, p.y
                 )));
@@ -582,6 +648,7 @@ impl Scene {
             scheme,
             physics,
             boundaries,
+            solid,
         })
     }
 
@@ -589,9 +656,13 @@ impl Scene {
     /// from degrees in f64, then rounded to `T`): [`Scene::build`] uses it for f64, a kernel run in
     /// f32 for f32, so both get the same material.
     pub fn physics<T: Real>(&self) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Failure> {
+        Ok(self.physics_keyed()?)
+    }
+
+    fn physics_keyed<T: Real>(&self) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Keyed> {
         let f = T::from_f64;
         let h_dry = f(self.numerics.h_dry);
-        let coulomb = |phi_bed_deg: f64| -> Result<Coulomb<T>, Failure> {
+        let coulomb = |phi_bed_deg: f64| -> Result<Coulomb<T>, Keyed> {
             limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
             Ok(Coulomb::new(f((phi_bed_deg * DEG).tan()))?)
         };
@@ -632,27 +703,56 @@ impl Scene {
     /// The scheme of the scene in the scalar `T`.
     pub fn scheme<T: Real>(&self) -> Result<Scheme<T, AnyRiemann, AnyRecon>, Failure> {
         let n = &self.numerics;
-        Ok(Scheme::new(n.flux, n.reconstruction, T::from_f64(n.cfl))?)
+        Scheme::new(n.flux, n.reconstruction, T::from_f64(n.cfl)).map_err(|e| Keyed::from(e).0)
     }
 
-    /// (nx, ny, georef, dy, z_b row-major from the south).
-    fn terrain(&self, base: &Path) -> Result<(usize, usize, Georef, f64, Vec<f64>), Failure> {
-        if let Terrain::Dem { path, crop } = &self.terrain {
+    /// (nx, ny, georef, dy, z_b row-major from the south, the wall mask).
+    #[allow(clippy::type_complexity)]
+    fn terrain(
+        &self,
+        base: &Path,
+    ) -> Result<(usize, usize, Georef, f64, Vec<f64>, Vec<bool>), Keyed> {
+        if let Terrain::Dem { path, crop, nodata } = &self.terrain {
             let p = base.join(path);
             let mut r = Raster::read(&p)?;
             if let Some([i0, i1, j0, j1]) = crop {
                 r = r.crop((*i0, *i1), (*j0, *j1))?;
             }
-            if let Some(k) = r.data.iter().position(|v| !v.is_finite()) {
-                return Err(Failure::input(format!(
-                    "{}: NODATA at column {}, row {} inside the grid (crop it away)",
-                    p.display(),
-                    k % r.ncols,
-                    k / r.ncols
-                )));
+            let solid: Vec<bool> = r.data.iter().map(|v| !v.is_finite()).collect();
+            if let Some(k) = solid.iter().position(|&s| s) {
+                match nodata {
+                    Nodata::Reject => {
+                        return Err(Keyed::input(format!(
+                            "{}: NODATA at column {}, row {} inside the grid (crop it away, or \
+                             set terrain.nodata = \"wall\")",
+                            p.display(),
+                            k % r.ncols,
+                            k / r.ncols
+                        )));
+                    }
+                    Nodata::Wall => {
+                        let top = r
+                            .data
+                            .iter()
+                            .copied()
+                            .filter(|v| v.is_finite())
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        if !top.is_finite() {
+                            return Err(Keyed::input(format!(
+                                "{}: the grid holds no valid elevation",
+                                p.display()
+                            )));
+                        }
+                        for (z, s) in r.data.iter_mut().zip(&solid) {
+                            if *s {
+                                *z = top + WALL_RISE;
+                            }
+                        }
+                    }
+                }
             }
             let dy = r.georef.cellsize;
-            return Ok((r.ncols, r.nrows, r.georef, dy, r.data));
+            return Ok((r.ncols, r.nrows, r.georef, dy, r.data, solid));
         }
         let g = self.grid;
         if g.nx == 0 || g.ny == 0 || g.nx * g.ny > 50_000_000 {
@@ -678,12 +778,16 @@ impl Scene {
                 zb.push(self.bed_at(x, y)?);
             }
         }
-        Ok((g.nx, g.ny, georef, dy, zb))
+        Ok((g.nx, g.ny, georef, dy, zb, vec![false; g.nx * g.ny]))
     }
 
     /// z_b of an analytic terrain at (x, y) (m).
     pub fn bed_at(&self, x: f64, y: f64) -> Result<f64, Failure> {
-        let slope = |deg: f64, name: &'static str| -> Result<f64, Failure> {
+        Ok(self.bed_at_keyed(x, y)?)
+    }
+
+    fn bed_at_keyed(&self, x: f64, y: f64) -> Result<f64, Keyed> {
+        let slope = |deg: f64, name: &'static str| -> Result<f64, Keyed> {
             if deg.is_finite() && deg.abs() < 89.0 {
                 Ok((deg * DEG).tan())
             } else {
@@ -718,7 +822,7 @@ impl Scene {
                 z
             }
             Terrain::Dem { .. } => {
-                return Err(Failure::input(
+                return Err(Keyed::input(
                     "bed_at: a DEM terrain has no analytic bed".to_string(),
                 ));
             }
@@ -726,7 +830,7 @@ impl Scene {
     }
 }
 
-fn bc(spec: &BcSpec) -> Result<Bc<f64>, Failure> {
+fn bc(spec: &BcSpec) -> Result<Bc<f64>, Keyed> {
     Ok(match spec {
         BcSpec::Named(BcName::Wall) => Bc::Wall,
         BcSpec::Named(BcName::Open) => Bc::Open,
@@ -785,5 +889,78 @@ y = 0.25
         let bad =
             Scene::from_toml(&RITTER.replace("[0.0, 0.5, 0.2]", "[0.0, 0.5, 0.0]"), "t").unwrap();
         assert!(bad.build(Path::new(".")).is_err());
+    }
+
+    /// A DEM with a NODATA block: rejected by default with a message that names the key to
+    /// set; with `nodata = "wall"` the block is solid. A dam break inside walls then conserves
+    /// its volume to round-off, no water enters the block, and the output raster writes the
+    /// block as NODATA.
+    #[test]
+    fn nodata_is_rejected_or_becomes_a_wall() {
+        let dir = std::env::temp_dir().join(format!("talus-nodata-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut rows = Vec::new();
+        for j in 0..6 {
+            let row: Vec<&str> = (0..12)
+                .map(|i| {
+                    if (5..7).contains(&i) && j < 4 {
+                        "-9999"
+                    } else {
+                        "0"
+                    }
+                })
+                .collect();
+            rows.push(row.join(" "));
+        }
+        let dem = format!(
+            "ncols 12\nnrows 6\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n{}\n",
+            rows.join("\n")
+        );
+        std::fs::write(dir.join("dem.asc"), dem).unwrap();
+        let scene = |nodata: &str| {
+            format!(
+                "name = \"w\"\n[terrain]\nkind = \"dem\"\npath = \"dem.asc\"\n{nodata}\n\
+                 [material]\nkind = \"water\"\n[[release]]\nshape = \"box\"\nx_min = 0.0\n\
+                 x_max = 6.0\ny_min = 0.0\ny_max = 6.0\ndepth = 1.0\n[boundaries]\n\
+                 west = \"wall\"\neast = \"wall\"\nsouth = \"wall\"\nnorth = \"wall\"\n\
+                 [run]\nt_end = 2.0\n"
+            )
+        };
+        let e = Scene::from_toml(&scene(""), "t")
+            .unwrap()
+            .build(&dir)
+            .err()
+            .unwrap();
+        assert!(e.message.contains("terrain.nodata"), "{}", e.message);
+        let s = Scene::from_toml(&scene("nodata = \"wall\""), "t").unwrap();
+        let mut b = s.build(&dir).unwrap();
+        let (nx, _) = b.grid.size();
+        let walls: Vec<usize> = (0..b.solid.len()).filter(|&k| b.solid[k]).collect();
+        assert_eq!(walls.len(), 8);
+        // The release box covers columns 0..6: the wall cells in it hold nothing.
+        assert!(walls.iter().all(|&k| b.grid.cells()[k].h == 0.0));
+        let v0: f64 = b.grid.cells().iter().map(|c| c.h).sum();
+        let mut t = 0.0;
+        for _ in 0..400 {
+            t += b
+                .grid
+                .step(&b.scheme, &b.physics, &b.boundaries, t, 0.05)
+                .unwrap()
+                .dt;
+        }
+        let v1: f64 = b.grid.cells().iter().map(|c| c.h).sum();
+        assert!((v1 - v0).abs() < 1e-12 * v0, "{v0} -> {v1}");
+        assert!(walls.iter().all(|&k| b.grid.cells()[k].h == 0.0));
+        // The water went round the block through the gap (rows 4 and 5) to the east.
+        assert!(
+            b.grid.cells()[nx - 1].h > 0.1,
+            "{}",
+            b.grid.cells()[nx - 1].h
+        );
+        let depth: Vec<f64> = b.grid.cells().iter().map(|c| c.h).collect();
+        let r = crate::simulate::depth_raster(&b, &depth);
+        assert!(walls.iter().all(|&k| r.data[k].is_nan()));
+        assert!(r.to_asc().contains("-9999"));
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

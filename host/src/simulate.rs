@@ -37,7 +37,8 @@
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
 //! [`bed_pressure_head`](talus_kernel::fv::Physics::bed_pressure_head) (hydrostatic: h). In the
 //! `.asc` files a dry cell (h ≤ h_dry) is 0, not NODATA, so that a GIS shows the extent of the
-//! flow against a defined background; the files have no NODATA cells. The ESRI ASCII format has
+//! flow against a defined background; only wall cells (a DEM's NODATA with `nodata = "wall"`) are
+//! NODATA, as in the input, and `final.csv` gives them their wall elevation. The ESRI ASCII format has
 //! one cell size: on a grid with dy ≠ dx it is dx (a note says so).
 
 use crate::failure::Failure;
@@ -596,7 +597,12 @@ pub fn depth_raster(built: &Built, depth: &[f64]) -> Raster {
         georef: built.georef,
         data: depth
             .iter()
-            .map(|&h| if h > hd { h } else { 0.0 })
+            .zip(&built.solid)
+            .map(|(&h, &wall)| match (wall, h > hd) {
+                (true, _) => f64::NAN,
+                (false, true) => h,
+                (false, false) => 0.0,
+            })
             .collect(),
     }
 }
@@ -638,6 +644,7 @@ pub fn render_outputs(
         dx: built.georef.cellsize,
         dy: built.dy,
         zb: built.grid.bed(),
+        solid: &built.solid,
         depth: &r.max_depth,
         final_depth: &depth,
         threshold: stats.threshold,

@@ -35,8 +35,9 @@
 //! # Wet/dry margins
 //!
 //! Where any of the four cells of a face's stencil is dry, h, u and v at that face are the
-//! cell's own values (first order), but η is always reconstructed (η = z_b in a dry cell), so the
-//! face bed z_b = η − h follows the terrain's slope. Three things need this rule:
+//! cell's own values (first order), but η is reconstructed (η = z_b in a dry cell), so the face
+//! bed z_b = η − h follows the terrain's slope, except on the wet side of a face whose dry cell
+//! lies below the wet surface. The reasons, one per part of the rule:
 //! * h at first order: a limited slope of h between a mass and a dry bed on a steep slope lets
 //!   the centred source accelerate a thin margin cell whose faces carry no mass away (measured
 //!   before this rule: margin cells reaching 1000 m/s on the avaKot DEM);
@@ -44,8 +45,16 @@
 //!   ground upslope gets the full drive g h sin θ (with η at first order its uphill face bed is
 //!   the cell's own, and it saw half the drive: a 1 cm layer on a 35° slope stayed stuck against
 //!   δ = 28° friction);
+//! * the wet side's own η where it faces a dry cell lying below its surface: the reconstructed
+//!   surface there can dip to the dry side's reconstructed face bed (on terrain that steepens
+//!   downhill both limiters pick the same difference, and the face value is then identical),
+//!   which blocks the outflow completely, h* = 0, while the centred source keeps accelerating
+//!   the cell. Measured before this rule on the avaKot DEM: an isolated 9 cm cell that never
+//!   lost mass while its speed grew by 12 m/s² to 2500 m/s. With its own η the wet side drains
+//!   at h* = min(η − z*, h), as a first-order scheme would. A lake's shore is not affected: its
+//!   dry neighbours lie above the surface;
 //! * the bed source of a cell takes a five-cell line because its face
-//!   values depend on the margin test of both neighbours' stencils.
+//!   values depend on the rules of both of its faces.
 //!
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
 //! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
@@ -175,19 +184,26 @@ pub fn line_cell<T: Real, S: CellSource<T> + ?Sized>(
 }
 
 /// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
-/// (west, east). The surface η is always reconstructed (η = z_b in a dry cell); h, u and v are
-/// the cell's own values at a face whose flag in `first_order` (west, east) is set. The flags
-/// must be set whenever `a`, `b` or `c` is dry (see [`margin`]).
+/// (west, east), by the rules of the two faces ([`face_rule`]): h, u and v are the cell's own
+/// values at a margin face, and η is reconstructed (η = z_b in a dry cell) unless the rule gives
+/// `b` its own η there.
 #[inline]
 fn faces<T: Real, Rc: Reconstruction<T>>(
     [a, b, c]: [&LineCell<T>; 3],
     rc: &Rc,
     hd: T,
-    (first_w, first_e): (bool, bool),
+    (west, east): (FaceRule, FaceRule),
 ) -> [(T, T); 4] {
+    let (first_w, first_e) = (west.margin, east.margin);
     let u = |x: &LineCell<T>| velocity(x.qn, x.h, hd);
     let v = |x: &LineCell<T>| velocity(x.qt, x.h, hd);
-    let eta = rc.faces(a.h + a.z, b.h + b.z, c.h + c.z);
+    let eta_b = b.h + b.z;
+    let (eta_w, eta_e) = rc.faces(a.h + a.z, eta_b, c.h + c.z);
+    // b is the right cell of its west face and the left cell of its east face.
+    let eta = (
+        if west.eta_first.1 { eta_b } else { eta_w },
+        if east.eta_first.0 { eta_b } else { eta_e },
+    );
     let (ub, vb) = (u(b), v(b));
     if first_w && first_e {
         return [(b.h, b.h), eta, (ub, ub), (vb, vb)];
@@ -201,11 +217,39 @@ fn faces<T: Real, Rc: Reconstruction<T>>(
     ]
 }
 
-/// Whether the face between the middle two of four consecutive cells is a margin face,
-/// reconstructed at first order on both sides: one of the four cells is dry.
+/// How the face between the middle two of four consecutive cells is reconstructed: whether it
+/// is a margin face (one of the four cells is dry: h, u, v at first order on both sides), and
+/// whether the left and the right cell take their own η there instead of the reconstructed one
+/// (a wet cell facing a dry one that lies below its surface; see wet/dry margins in the module
+/// documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct FaceRule {
+    margin: bool,
+    eta_first: (bool, bool),
+}
+
 #[inline]
-fn margin<T: Real>(cells: [&LineCell<T>; 4], hd: T) -> bool {
-    !cells.iter().all(|c| c.h > hd)
+fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, hd: T) -> FaceRule {
+    let margin = !cells.iter().all(|c| c.h > hd);
+    if !margin {
+        return FaceRule {
+            margin,
+            eta_first: (false, false),
+        };
+    }
+    let [c0, c1, c2, c3] = cells;
+    let eta = |c: &LineCell<T>| c.h + c.z;
+    let (_, eta_l) = rc.faces(eta(c0), eta(c1), eta(c2));
+    let (eta_r, _) = rc.faces(eta(c1), eta(c2), eta(c3));
+    let (wet_l, wet_r) = (c1.h > hd, c2.h > hd);
+    // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
+    // its outflow (h* < h) although its own surface stands above that bed: take its own η.
+    let first_l = wet_l && !wet_r && eta_r > eta_l - c1.h && eta(c1) > eta_r;
+    let first_r = wet_r && !wet_l && eta_l > eta_r - c2.h && eta(c2) > eta_l;
+    FaceRule {
+        margin,
+        eta_first: (first_l, first_r),
+    }
 }
 
 /// The face flux from the stencil of the four cells around the face, in the line frame.
@@ -229,10 +273,11 @@ where
     let v = |c: &LineCell<T>| velocity(c.qt, c.h, hd);
     let (u0, u1, u2, u3) = (u(c0), u(c1), u(c2), u(c3));
     let rc = scheme.recon();
-    // The east face of c1 and the west face of c2.
-    let first = margin([c0, c1, c2, c3], hd);
-    let [(_, h_l), (_, eta_l), (_, u_l), (_, v_l)] = faces([c0, c1, c2], rc, hd, (first, first));
-    let [(h_r, _), (eta_r, _), (u_r, _), (v_r, _)] = faces([c1, c2, c3], rc, hd, (first, first));
+    // The east face of c1 and the west face of c2. Only the rule of this face matters for the
+    // values at it; the other face of each cell gets the same rule, unused.
+    let rule = face_rule([c0, c1, c2, c3], rc, hd);
+    let [(_, h_l), (_, eta_l), (_, u_l), (_, v_l)] = faces([c0, c1, c2], rc, hd, (rule, rule));
+    let [(h_r, _), (eta_r, _), (u_r, _), (v_r, _)] = faces([c1, c2, c3], rc, hd, (rule, rule));
     let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
     let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
     let hl_s = (eta_l - z_star).min(h_l).max(T::ZERO);
@@ -340,8 +385,11 @@ fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
     delta: T,
 ) -> T {
     let [a2, a, b, c, c2] = line;
-    let first = (margin([a2, a, b, c], hd), margin([a, b, c, c2], hd));
-    let [(h_w, h_e), (eta_w, eta_e), _, _] = faces([a, b, c], rc, hd, first);
+    let rules = (
+        face_rule([a2, a, b, c], rc, hd),
+        face_rule([a, b, c, c2], rc, hd),
+    );
+    let [(h_w, h_e), (eta_w, eta_e), _, _] = faces([a, b, c], rc, hd, rules);
     let (z_w, z_e) = (eta_w - h_w, eta_e - h_e);
     -g * (h_w + h_e) / T::from_u32(2) * (z_e - z_w) / delta
 }

@@ -412,3 +412,39 @@ fn a_thin_strip_between_dry_ground_slides_at_the_exact_acceleration() {
     let (u, exact) = (p / m, G * (tan - mu) * t);
     assert!((u - exact).abs() < 0.02 * exact, "{u} vs {exact} m/s");
 }
+
+#[test]
+fn a_thin_cell_above_a_lower_dry_cell_drains_on_terrain_that_steepens_downhill() {
+    // A row of the avaKot DEM (5 m cells) where both cells' limited slopes pick the same
+    // difference: without the wet/dry η rule the reconstructed surface of the 9 cm cell met
+    // the dry cell's face bed exactly, h* = 0, and the cell kept its mass while the bed source
+    // accelerated it without bound (2500 m/s measured).
+    let zb = [[1731.4, 1727.1, 1720.1, 1709.7, 1700.4, 1686.7, 1678.5]];
+    let mut g = Grid::<f64, 7, 1>::new(5.0, 5.0, zb).unwrap();
+    g.set(
+        3,
+        0,
+        Cell {
+            h: 0.088,
+            hu: 0.088 * 124.0,
+            hv: 0.0,
+        },
+    )
+    .unwrap();
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 25.0 * d).unwrap();
+    let phys = Physics::new(G, earth, Coulomb::new(libm::tan(25.0 * d)).unwrap(), 1e-3).unwrap();
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let bcs = Boundaries::all(Bc::Open);
+    let mut t = 0.0;
+    for _ in 0..2 {
+        t += g.step(&scheme, &phys, &bcs, t, 1.0).unwrap().dt;
+    }
+    // Two steps at a Courant number near 0.45: a first-order upwind cell would keep
+    // (1 − 0.45)² = 30 % of its mass; the outflow face's h* = min(η − z*, h) may throttle it
+    // somewhat, but a third must have left (blocked, all of it stayed, and the blocked face's
+    // zero wave speed let Δt grow to 1 s).
+    let c = g.cells()[0][3];
+    assert!(c.h < 0.67 * 0.088, "h {} after {t} s", c.h);
+    assert!(c.hu / c.h < 130.0, "u {}", c.hu / c.h);
+}
