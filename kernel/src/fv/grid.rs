@@ -2,6 +2,7 @@
 
 use super::boundary::Boundaries;
 use super::cell::Cell;
+use super::nh::{Dispersion, Hydrostatic};
 use super::ops::{
     COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
     first_stage, retry_cap, rub, sum, time_step, x_face, y_face,
@@ -204,6 +205,33 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
         E: EarthPressureLaw<T>,
         F: FrictionLaw<T>,
     {
+        self.step_dispersive(scheme, phys, &Hydrostatic, &mut (), bcs, t, dt_max)
+    }
+
+    /// [`Self::step`] with the dispersive part `disp` ([`super::nh`]): each Heun stage's rate
+    /// gains the momentum rate h·D of that stage's state, solved in `scratch`. With
+    /// [`Hydrostatic`] this is [`Self::step`], bit for bit.
+    ///
+    /// On error (a non-finite state, or a dispersive solve that met a zero pivot) the grid is left
+    /// as it was before the step.
+    #[allow(clippy::too_many_arguments)] // the step's context and the dispersive part's
+    pub fn step_dispersive<R, Rc, E, F, D>(
+        &mut self,
+        scheme: &Scheme<T, R, Rc>,
+        phys: &Physics<T, E, F>,
+        disp: &D,
+        scratch: &mut D::Scratch,
+        bcs: &Boundaries<T>,
+        t: T,
+        dt_max: T,
+    ) -> Result<StepReport<T>, Error>
+    where
+        R: Riemann<T>,
+        Rc: Reconstruction<T>,
+        E: EarthPressureLaw<T>,
+        F: FrictionLaw<T>,
+        D: Dispersion<T, NX, NY>,
+    {
         limits::TIME.check("t", t)?;
         limits::STEP.check("dt_max", dt_max)?;
         self.start = self.cells;
@@ -225,6 +253,16 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 start: &self.start,
             };
             let speeds = rates(&view, &mut self.rate, scheme, phys, bcs, t, spacing, false);
+            disp.add_rate(
+                &self.cells,
+                &self.zb,
+                spacing,
+                phys,
+                bcs,
+                t,
+                scratch,
+                &mut self.rate,
+            )?;
             let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
             let mut clamped = 0u32;
             for (row, (r0, rr)) in self
@@ -253,6 +291,19 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 spacing,
                 true,
             );
+            if let Err(e) = disp.add_rate(
+                &self.cells,
+                &self.zb,
+                spacing,
+                phys,
+                bcs,
+                t + dt,
+                scratch,
+                &mut self.rate,
+            ) {
+                self.cells = self.start;
+                return Err(e);
+            }
             let courant = courant_number(dt, speeds, spacing);
             let courant2 = courant_number(dt, speeds2, spacing);
             report = StepReport {

@@ -34,6 +34,9 @@
 //!   onto a dry bed accelerates within the step) is redone from its start with the Δt the second
 //!   stage allows, at most three times; [`StepReport`] counts the retries.
 //! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]).
+//! * Dispersion (optional, a type parameter of [`Grid::step_dispersive`]): the Boussinesq-type
+//!   correction of eqs. (29)-(32), an elliptic solve for the nonhydrostatic acceleration in each
+//!   stage ([`nh`]); [`Hydrostatic`] compiles none of it.
 //!
 //! # Kernel and host
 //!
@@ -46,6 +49,7 @@
 pub mod boundary;
 pub mod cell;
 mod grid;
+pub mod nh;
 pub mod ops;
 pub mod physics;
 pub mod reconstruct;
@@ -54,6 +58,7 @@ pub mod riemann;
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use grid::{Grid, StepReport};
+pub use nh::{Boussinesq, Dispersion, Hydrostatic, NhScratch};
 pub use ops::{CellSource, FaceFlux, Scheme};
 pub use physics::{
     ConstantK, Coulomb, EarthPressureLaw, FrictionLaw, Frictionless, Granular, Physics, Water,

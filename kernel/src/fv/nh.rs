@@ -1,0 +1,973 @@
+//! The nonhydrostatic (Boussinesq-type) correction of the 2-D step: the dispersive part of the
+//! vertical stress, eqs. (29), (31), (32), as a compile-time choice.
+//!
+//! # The model
+//!
+//! With the depth-uniform horizontal velocity u = (U, V) of eq. (28), the vertical velocity of
+//! eq. (29), w = −∇·[u (z − z_b)], and τ_xx = K τ_zz including the nonhydrostatic part (eq. 39
+//! applied to the whole of eq. 32), the momentum balance (25) becomes, friction aside,
+//!
+//! ```text
+//! h Du/Dt = −K ∇(g h²/2 + P) − (g h + p_nh) ∇z_b
+//! P    = h³ Γ/α + h² Λ/2        depth-integrated nonhydrostatic pressure / ρ
+//! p_nh = h² Γ/2 + h Λ           nonhydrostatic bed pressure / ρ
+//! Γ = Q1 − ∇·a,  Q1 = (∇·u)² + tr((∇u)²)
+//! Λ = a·∇z_b + Q2,  Q2 = uᵀ H(z_b) u
+//! ```
+//!
+//! with a = Du/Dt; α = 3 is the paper's theory and α = 4 Denlinger & Iverson's enhanced gravity
+//! (eq. 62). In 1-D over a flat bed P = h³ (U_x² − U_xt − U U_xx)/α, the dispersive term of
+//! Serre's momentum function (38) for α = 3, and a travelling wave satisfies eq. (62), whose
+//! solitary waves are eq. (66).
+//!
+//! Split a = a_h + D with the hydrostatic acceleration a_h = −g (K ∇h + ∇z_b). The correction D
+//! solves the linear elliptic system
+//!
+//! ```text
+//! L(D) ≡ h D − (K/α) ∇(h³ ∇·D) + (K/2) ∇(h² ∇z_b·D) − (h²/2) ∇z_b (∇·D) + h ∇z_b (∇z_b·D)
+//!      = −K ∇P₀ − p₀ ∇z_b
+//! ```
+//!
+//! where P₀, p₀ are P, p_nh with a = a_h. The step adds h·D to the momentum rates of each Heun
+//! stage, from that stage's state (as Basilisk's `green-naghdi.h` does). Flat bed, linear:
+//! a − (K h²/α) ∂²a = a_h, so ω² = K g h k² / (1 + K h² k²/α).
+//!
+//! # The discretisation
+//!
+//! D lives at cell centres. The right-hand side is written with the same discrete operator as the
+//! left, L(D) = h a_h + S_Q − L(a_h), S_Q = −K ∇P_Q − p_Q ∇z_b with P_Q, p_Q the parts of P, p_nh
+//! quadratic in u (Q1, Q2), so that the discrete total acceleration a = a_h + D satisfies
+//! L(a) = h a_h + S_Q exactly, whatever the discretisation of a_h.
+//!
+//! * ∂_n(h³ ∂_n D_n) (n the line's direction) is compact: h³ at a face is the mean of its two
+//!   cells, so a line's equations for D_n are tridiagonal; every other derivative is centred over
+//!   two cells (∂_x f ≈ (f_{i+1} − f_{i−1})/(2Δx)), second derivatives of z_b over three.
+//! * Boundaries: at a wall D·n = 0 (the ghost's normal component is the mirror's, reversed; its
+//!   tangential one the mirror's), the velocity the same; scalars (h, z_b, h² ∇z_b·D, h³ ∇·D, P)
+//!   are mirrored. Open and inflow edges copy the edge cell (zero gradient) for everything.
+//! * The local switch-off: D = 0 (the cell is hydrostatic) where the cell or one of its four
+//!   neighbours has h ≤ max(h_dry, [`Boussinesq::with_switch_off`]'s depth), and where the
+//!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
+//!   depth-averaged dispersive theory does not hold across a bore, and its correction there only
+//!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
+//! * The solve: line sweeps. An x-sweep solves every row's tridiagonal system for D_x (Thomas)
+//!   with D_y lagged, then a y-sweep every column's for D_y with the new D_x; a fixed number of
+//!   sweeps ([`Boussinesq::with_sweeps`], at most [`MAX_SWEEPS`]), warm-started from the previous
+//!   solve. With NY = 1 one x-sweep is the exact solve. The residual after the sweeps,
+//!   max |L(D) − rhs| / max |rhs| over the switched-on cells, is kept in [`NhScratch`].
+//!
+//! # Known limits
+//!
+//! * K multiplies ∇P from outside the gradient, per cell and direction (K_x in the x row, K_y in
+//!   the y row, from the scene's [`EarthPressureLaw`] as in the hydrostatic part). For a constant
+//!   K this is the model; where the granular switch makes K jump, K∇P and ∇(KP) differ.
+//! * At open and inflow edges the zero-gradient ghost of D is not the flow's: on the steady
+//!   transcritical flow over a hump the momentum-rate error it makes decays into the domain like
+//!   e^(−d/ℓ), ℓ = h/√3, from O(1) m²/s² at a supercritical outflow edge. Walls are exact.
+//! * The sweeps converge by about a factor 3-5 each where Δx ≈ h/4 (a cold start); warm-started
+//!   in a run, 4 sweeps keep the residual near 1e-2 to 1e-3 on such grids. Where Δx ≫ h the
+//!   system is nearly diagonal and one sweep suffices.
+
+use super::boundary::{Bc, Boundaries, Edge};
+use super::cell::{Axis, Cell, velocity};
+use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use crate::{Error, NoSolution, Real, limits};
+
+/// The largest number of line sweeps of one solve.
+pub const MAX_SWEEPS: u32 = 64;
+
+/// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
+/// [`Boussinesq`] (the correction of the module documentation).
+pub trait Dispersion<T: Real, const NX: usize, const NY: usize> {
+    /// The storage the correction needs, made by the caller: `()` for [`Hydrostatic`].
+    type Scratch;
+
+    /// Adds the momentum rate h·D of the state `cells` over the bed `zb` to `rate`.
+    #[allow(clippy::too_many_arguments)] // the step's context
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+        &self,
+        cells: &[[Cell<T>; NX]; NY],
+        zb: &[[T; NX]; NY],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        scratch: &mut Self::Scratch,
+        rate: &mut [[[T; 3]; NX]; NY],
+    ) -> Result<(), Error>;
+}
+
+/// Hydrostatic vertical stress: no correction, no storage, no code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Hydrostatic;
+
+impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Hydrostatic {
+    type Scratch = ();
+
+    #[inline(always)]
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+        &self,
+        _cells: &[[Cell<T>; NX]; NY],
+        _zb: &[[T; NX]; NY],
+        _spacing: (T, T),
+        _phys: &Physics<T, E, F>,
+        _bcs: &Boundaries<T>,
+        _t: T,
+        _scratch: &mut (),
+        _rate: &mut [[[T; 3]; NX]; NY],
+    ) -> Result<(), Error> {
+        Ok(())
+    }
+}
+
+/// The Boussinesq-type correction of eqs. (29)-(32) with dispersion coefficient α (eq. 62) and K
+/// from the scene's earth-pressure law (per cell and direction, as the hydrostatic part).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boussinesq<T> {
+    alpha: T,
+    h_off: T,
+    froude_off: T,
+    sweeps: u32,
+}
+
+impl<T: Real> Boussinesq<T> {
+    /// α in [`limits::ALPHA`] (3: the paper's theory; 4: Denlinger & Iverson), switched off at dry
+    /// margins only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 7e-3 with 4,
+    /// 2e-7 with 16: the `line_sweeps_converge_in_2d` test).
+    pub fn new(alpha: T) -> Result<Self, Error> {
+        Ok(Boussinesq {
+            alpha: limits::ALPHA.check("alpha", alpha)?,
+            h_off: T::ZERO,
+            froude_off: T::from_f64(limits::FROUDE.hi),
+            sweeps: 4,
+        })
+    }
+
+    /// The same, switched off (D = 0) where a cell or one of its neighbours is not deeper than
+    /// `depth` (m, in [`limits::DEPTH`]; below h_dry it is h_dry) or where the cell's Froude
+    /// number exceeds `froude` (in [`limits::FROUDE`]).
+    pub fn with_switch_off(self, depth: T, froude: T) -> Result<Self, Error> {
+        Ok(Boussinesq {
+            h_off: limits::DEPTH.check("nh_depth", depth)?,
+            froude_off: limits::FROUDE.check("nh_froude", froude)?,
+            ..self
+        })
+    }
+
+    /// The same with `sweeps` line sweeps per solve, 1 ≤ sweeps ≤ [`MAX_SWEEPS`].
+    pub fn with_sweeps(self, sweeps: u32) -> Result<Self, Error> {
+        if sweeps == 0 || sweeps > MAX_SWEEPS {
+            return Err(Error::invalid(
+                "nh_sweeps",
+                sweeps as f64,
+                "1 <= nh_sweeps <= 64",
+            ));
+        }
+        Ok(Boussinesq { sweeps, ..self })
+    }
+
+    /// α.
+    pub fn alpha(&self) -> T {
+        self.alpha
+    }
+}
+
+/// What the correction keeps of one cell.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct NhCell<T> {
+    /// The correction D (m/s²).
+    d: [T; 2],
+    /// The right-hand side of L(D) = rhs.
+    rhs: [T; 2],
+    /// The hydrostatic acceleration a_h (m/s²).
+    ah: [T; 2],
+    /// Depth (m).
+    h: T,
+    /// ∇z_b.
+    gb: [T; 2],
+    /// (K_x, K_y).
+    k: [T; 2],
+    /// (P_Q, p_Q): the parts of P and p_nh quadratic in u.
+    pq: [T; 2],
+    /// Whether D is solved for here (else D = 0).
+    on: bool,
+}
+
+/// The caller-made storage of [`Boussinesq`]: D and the fields of its solve for every cell, and
+/// the line solver's rows. About 17 NX NY words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NhScratch<T, const NX: usize, const NY: usize> {
+    cells: [[NhCell<T>; NX]; NY],
+    line_x: [[T; 2]; NX],
+    line_y: [[T; 2]; NY],
+    last: T,
+    worst: T,
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
+    /// Zeroed storage.
+    pub fn new() -> Self {
+        NhScratch {
+            cells: [[NhCell::default(); NX]; NY],
+            line_x: [[T::ZERO; 2]; NX],
+            line_y: [[T::ZERO; 2]; NY],
+            last: T::ZERO,
+            worst: T::ZERO,
+        }
+    }
+
+    /// The correction D = (D_x, D_y) (m/s²) of cell (i, j) from the latest solve.
+    pub fn correction(&self, i: usize, j: usize) -> [T; 2] {
+        self.cells
+            .get(j)
+            .and_then(|r| r.get(i))
+            .map_or([T::ZERO; 2], |c| c.d)
+    }
+
+    /// Whether cell (i, j) was switched on in the latest solve.
+    pub fn is_on(&self, i: usize, j: usize) -> bool {
+        self.cells
+            .get(j)
+            .and_then(|r| r.get(i))
+            .is_some_and(|c| c.on)
+    }
+
+    /// The relative residual max |L(D) − rhs| / max |rhs| of the latest solve.
+    pub fn residual(&self) -> T {
+        self.last
+    }
+
+    /// The largest relative residual since the last [`Self::reset_residual`].
+    pub fn worst_residual(&self) -> T {
+        self.worst
+    }
+
+    /// Forgets the largest residual.
+    pub fn reset_residual(&mut self) {
+        self.worst = T::ZERO;
+    }
+}
+
+/// Which field the operator acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Field {
+    D,
+    Ah,
+}
+
+impl<T: Copy> NhCell<T> {
+    #[inline]
+    fn f(&self, which: Field) -> [T; 2] {
+        match which {
+            Field::D => self.d,
+            Field::Ah => self.ah,
+        }
+    }
+}
+
+/// One row of L along a line: L_n(F) = lower F_n(k−1) + diag F_n(k) + upper F_n(k+1) + rest,
+/// the boundary ghosts folded into `diag`.
+#[derive(Debug, Clone, Copy)]
+struct Row<T> {
+    lower: T,
+    diag: T,
+    upper: T,
+    rest: T,
+}
+
+/// The sign the normal component of a vector takes in the ghost beyond `edge`: −1 at a wall.
+#[inline]
+fn ghost_sign<T: Real>(bcs: &Boundaries<T>, edge: Edge) -> T {
+    match bcs.on(edge) {
+        Bc::Wall => -T::ONE,
+        _ => T::ONE,
+    }
+}
+
+/// The grid's geometry and boundaries, as the operator reads them.
+struct Ctx<'a, T, const NX: usize, const NY: usize> {
+    cells: &'a [[NhCell<T>; NX]; NY],
+    d: (T, T),
+    /// Ghost signs (west, east, south, north).
+    sign: [T; 4],
+    alpha: T,
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
+    #[inline]
+    fn at(&self, i: usize, j: usize) -> NhCell<T> {
+        self.cells
+            .get(j)
+            .and_then(|r| r.get(i))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The neighbour of (i, j) one cell along `axis` up (`up`) or down, clamped at the edges,
+    /// and the ghost sign of the normal component if it is a ghost.
+    #[inline]
+    fn nb(&self, axis: Axis, (i, j): (usize, usize), up: bool) -> (NhCell<T>, Option<T>) {
+        let [west, east, south, north] = self.sign;
+        let (n, k) = match axis {
+            Axis::X => (NX, i),
+            Axis::Y => (NY, j),
+        };
+        let (m, ghost) = if up {
+            if k + 1 < n {
+                (k + 1, None)
+            } else {
+                (
+                    k,
+                    Some(match axis {
+                        Axis::X => east,
+                        Axis::Y => north,
+                    }),
+                )
+            }
+        } else if k > 0 {
+            (k - 1, None)
+        } else {
+            (
+                k,
+                Some(match axis {
+                    Axis::X => west,
+                    Axis::Y => south,
+                }),
+            )
+        };
+        let c = match axis {
+            Axis::X => self.at(m, j),
+            Axis::Y => self.at(i, m),
+        };
+        (c, ghost)
+    }
+
+    /// ∂_t F_t at (i, j) along the transverse axis `axis`, centred, with the ghosts of walls.
+    #[inline]
+    fn div_along(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> T {
+        let t = comp(axis);
+        let own = pick(self.at(i, j).f(which), t);
+        let val = |(c, g): (NhCell<T>, Option<T>)| match g {
+            Some(s) => s * own,
+            None => pick(c.f(which), t),
+        };
+        let hi = val(self.nb(axis, (i, j), true));
+        let lo = val(self.nb(axis, (i, j), false));
+        (hi - lo) / (T::from_u32(2) * spacing(self.d, axis))
+    }
+
+    /// The row of L's component along `axis` at cell (i, j), acting on `which`.
+    fn row(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> Row<T> {
+        let (n, t) = (comp(axis), comp(other(axis)));
+        let tr = other(axis);
+        let dn = spacing(self.d, axis);
+        let two = T::from_u32(2);
+        let c = self.at(i, j);
+        let (w, gw) = self.nb(axis, (i, j), false);
+        let (e, ge) = self.nb(axis, (i, j), true);
+        let (wi, ei) = match axis {
+            Axis::X => (
+                (i.saturating_sub(1), j),
+                ((i + 1).min(NX.saturating_sub(1)), j),
+            ),
+            Axis::Y => (
+                (i, j.saturating_sub(1)),
+                (i, (j + 1).min(NY.saturating_sub(1))),
+            ),
+        };
+        let k = pick(c.k, n);
+        let cube = |x: &NhCell<T>| x.h * x.h * x.h;
+        let sq = |x: &NhCell<T>| x.h * x.h;
+        let (h3c, h3w, h3e) = (cube(&c), cube(&w), cube(&e));
+        let kd = k / self.alpha / (dn * dn);
+        let (f3w, f3e) = ((h3c + h3w) / two, (h3c + h3e) / two);
+        let (gn, gt) = (pick(c.gb, n), pick(c.gb, t));
+        // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
+        let mut diag = c.h + c.h * gn * gn;
+        // −(K/α) ∂_n(h³ ∂_n D_n), compact; and −(h²/2) ∂_n z_b ∂_n D_n, centred: both act on the
+        // vector's normal component, whose wall ghost is reversed.
+        diag += kd * (f3w + f3e);
+        let half_h2g = sq(&c) * gn / two / (two * dn);
+        let lo_v = -kd * f3w + half_h2g;
+        let up_v = -kd * f3e - half_h2g;
+        // (K/2) ∂_n(h² ∂_n z_b D_n), centred: a scalar product, mirrored at a ghost.
+        let q = k / two / (two * dn);
+        let lo_s = -q * sq(&w) * pick(w.gb, n);
+        let up_s = q * sq(&e) * pick(e.gb, n);
+        let mut lower = lo_s;
+        let mut upper = up_s;
+        match gw {
+            Some(s) => {
+                diag += lo_s + s * lo_v;
+                lower = T::ZERO;
+            }
+            None => lower += lo_v,
+        }
+        match ge {
+            Some(s) => {
+                diag += up_s + s * up_v;
+                upper = T::ZERO;
+            }
+            None => upper += up_v,
+        }
+        // The transverse component's terms.
+        let div_w = self.div_along(which, tr, wi);
+        let div_e = self.div_along(which, tr, ei);
+        let div_c = self.div_along(which, tr, (i, j));
+        let ft = |x: &NhCell<T>| pick(x.f(which), t);
+        let rest = -k / self.alpha * (h3e * div_e - h3w * div_w) / (two * dn)
+            + q * (sq(&e) * pick(e.gb, t) * ft(&e) - sq(&w) * pick(w.gb, t) * ft(&w))
+            - sq(&c) / two * gn * div_c
+            + c.h * gn * gt * ft(&c);
+        Row {
+            lower,
+            diag,
+            upper,
+            rest,
+        }
+    }
+
+    /// L_n(F) at (i, j).
+    fn apply(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> T {
+        let n = comp(axis);
+        let r = self.row(which, axis, (i, j));
+        let (w, gw) = self.nb(axis, (i, j), false);
+        let (e, ge) = self.nb(axis, (i, j), true);
+        let own = pick(self.at(i, j).f(which), n);
+        let fw = if gw.is_some() {
+            T::ZERO
+        } else {
+            pick(w.f(which), n)
+        };
+        let fe = if ge.is_some() {
+            T::ZERO
+        } else {
+            pick(e.f(which), n)
+        };
+        r.lower * fw + r.diag * own + r.upper * fe + r.rest
+    }
+}
+
+#[inline]
+fn comp(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+    }
+}
+
+#[inline]
+fn other(axis: Axis) -> Axis {
+    match axis {
+        Axis::X => Axis::Y,
+        Axis::Y => Axis::X,
+    }
+}
+
+#[inline]
+fn pick<T: Copy + Default>(v: [T; 2], k: usize) -> T {
+    v.get(k).copied().unwrap_or_default()
+}
+
+#[inline]
+fn spacing<T: Copy>((dx, dy): (T, T), axis: Axis) -> T {
+    match axis {
+        Axis::X => dx,
+        Axis::Y => dy,
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussinesq<T> {
+    type Scratch = NhScratch<T, NX, NY>;
+
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+        &self,
+        cells: &[[Cell<T>; NX]; NY],
+        zb: &[[T; NX]; NY],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        scratch: &mut NhScratch<T, NX, NY>,
+        rate: &mut [[[T; 3]; NX]; NY],
+    ) -> Result<(), Error> {
+        self.solve(cells, zb, spacing, phys, bcs, t, scratch)?;
+        for (rr, sr) in rate.iter_mut().zip(scratch.cells.iter()) {
+            for (r, s) in rr.iter_mut().zip(sr.iter()) {
+                if s.on {
+                    r[1] += s.h * s.d[0];
+                    r[2] += s.h * s.d[1];
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> Boussinesq<T> {
+    /// Solves L(D) = rhs (module documentation) for the state `cells` over the bed `zb` into
+    /// `scratch`, and returns the relative residual after the sweeps.
+    ///
+    /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
+    /// the depth that L loses its diagonal dominance) or the state is not finite.
+    #[allow(clippy::too_many_arguments)] // the step's context
+    pub fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, const NX: usize, const NY: usize>(
+        &self,
+        cells: &[[Cell<T>; NX]; NY],
+        zb: &[[T; NX]; NY],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        scratch: &mut NhScratch<T, NX, NY>,
+    ) -> Result<T, Error> {
+        let fail = || Error::from(NoSolution::NonFinite { time: t.to_f64() });
+        let sign = [
+            ghost_sign(bcs, Edge::West),
+            ghost_sign(bcs, Edge::East),
+            ghost_sign(bcs, Edge::South),
+            ghost_sign(bcs, Edge::North),
+        ];
+        self.fields(cells, zb, spacing, phys, sign, scratch);
+        // The right-hand side h a_h + S_Q − L(a_h).
+        let mut rhs_max = T::ZERO;
+        for j in 0..NY {
+            for i in 0..NX {
+                let ctx = Ctx {
+                    cells: &scratch.cells,
+                    d: spacing,
+                    sign,
+                    alpha: self.alpha,
+                };
+                let c = ctx.at(i, j);
+                let mut rhs = [T::ZERO; 2];
+                if c.on {
+                    for axis in [Axis::X, Axis::Y] {
+                        let n = comp(axis);
+                        let (w, _) = ctx.nb(axis, (i, j), false);
+                        let (e, _) = ctx.nb(axis, (i, j), true);
+                        let two_d = T::from_u32(2) * self::spacing(spacing, axis);
+                        let sq =
+                            -pick(c.k, n) * (e.pq[0] - w.pq[0]) / two_d - c.pq[1] * pick(c.gb, n);
+                        let v = c.h * pick(c.ah, n) + sq - ctx.apply(Field::Ah, axis, (i, j));
+                        if let Some(r) = rhs.get_mut(n) {
+                            *r = v;
+                        }
+                        rhs_max = rhs_max.max(v.abs());
+                    }
+                }
+                if let Some(s) = scratch.cells.get_mut(j).and_then(|r| r.get_mut(i)) {
+                    s.rhs = rhs;
+                    if !c.on {
+                        s.d = [T::ZERO; 2];
+                    }
+                }
+            }
+        }
+        if !rhs_max.is_finite() {
+            return Err(fail());
+        }
+        for _ in 0..self.sweeps {
+            for j in 0..NY {
+                self.line(Axis::X, j, spacing, sign, scratch)
+                    .ok_or_else(fail)?;
+            }
+            if NY > 1 {
+                for i in 0..NX {
+                    self.line(Axis::Y, i, spacing, sign, scratch)
+                        .ok_or_else(fail)?;
+                }
+            }
+        }
+        let ctx = Ctx {
+            cells: &scratch.cells,
+            d: spacing,
+            sign,
+            alpha: self.alpha,
+        };
+        let mut res = T::ZERO;
+        for (j, row) in scratch.cells.iter().enumerate() {
+            for (i, c) in row.iter().enumerate() {
+                if c.on {
+                    for axis in [Axis::X, Axis::Y] {
+                        let r = ctx.apply(Field::D, axis, (i, j)) - pick(c.rhs, comp(axis));
+                        res = res.max(r.abs());
+                    }
+                }
+            }
+        }
+        let rel = if rhs_max > T::ZERO {
+            res / rhs_max
+        } else {
+            res
+        };
+        if !rel.is_finite() {
+            return Err(fail());
+        }
+        scratch.last = rel;
+        scratch.worst = scratch.worst.max(rel);
+        Ok(rel)
+    }
+
+    /// Pass 1: depth, bed gradient, K, a_h, P_Q, p_Q and the switch of every cell.
+    fn fields<E: EarthPressureLaw<T>, F: FrictionLaw<T>, const NX: usize, const NY: usize>(
+        &self,
+        cells: &[[Cell<T>; NX]; NY],
+        zb: &[[T; NX]; NY],
+        (dx, dy): (T, T),
+        phys: &Physics<T, E, F>,
+        [sw, se, ss, sn]: [T; 4],
+        scratch: &mut NhScratch<T, NX, NY>,
+    ) {
+        let hd = phys.h_dry();
+        let g = phys.g();
+        let h_on = self.h_off.max(hd);
+        let two = T::from_u32(2);
+        let cell = |i: usize, j: usize| {
+            cells
+                .get(j)
+                .and_then(|r| r.get(i))
+                .copied()
+                .unwrap_or_default()
+        };
+        let bed = |i: usize, j: usize| {
+            zb.get(j)
+                .and_then(|r| r.get(i))
+                .copied()
+                .unwrap_or_default()
+        };
+        let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
+        for j in 0..NY {
+            let (jm, jp) = (j.saturating_sub(1), (j + 1).min(NY.saturating_sub(1)));
+            for i in 0..NX {
+                let (im, ip) = (i.saturating_sub(1), (i + 1).min(NX.saturating_sub(1)));
+                let c = cell(i, j);
+                let (u, v) = vel(c);
+                // Neighbour velocities with the walls' ghosts (normal component reversed).
+                let (uw, vw) = if i == 0 {
+                    (sw * u, v)
+                } else {
+                    vel(cell(im, j))
+                };
+                let (ue, ve) = if i + 1 == NX {
+                    (se * u, v)
+                } else {
+                    vel(cell(ip, j))
+                };
+                let (us, vs) = if j == 0 {
+                    (u, ss * v)
+                } else {
+                    vel(cell(i, jm))
+                };
+                let (un, vn) = if j + 1 == NY {
+                    (u, sn * v)
+                } else {
+                    vel(cell(i, jp))
+                };
+                let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
+                let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
+                let b = bed(i, j);
+                let (bw, be, bs, bn) = (bed(im, j), bed(ip, j), bed(i, jm), bed(i, jp));
+                let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
+                let bxx = (be - two * b + bw) / (dx * dx);
+                let byy = (bn - two * b + bs) / (dy * dy);
+                let bxy = (bed(ip, jp) - bed(ip, jm) - bed(im, jp) + bed(im, jm))
+                    / (T::from_u32(4) * dx * dy);
+                let h = c.h;
+                let (hw, he, hs, hn) = (cell(im, j).h, cell(ip, j).h, cell(i, jm).h, cell(i, jp).h);
+                let earth = phys.earth();
+                let speed2 = u * u + v * v;
+                let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
+                let ah = [
+                    -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
+                    -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
+                ];
+                let div = ux + vy;
+                let q1 = div * div + ux * ux + two * uy * vx + vy * vy;
+                let q2 = u * u * bxx + two * u * v * bxy + v * v * byy;
+                let h2 = h * h;
+                let pq = [
+                    h2 * h * q1 / self.alpha + h2 * q2 / two,
+                    h2 * q1 / two + h * q2,
+                ];
+                let deep = [h, hw, he, hs, hn].iter().all(|&x| x > h_on);
+                let froude_ok = deep && speed2 <= self.froude_off * self.froude_off * g * h;
+                if let Some(s) = scratch.cells.get_mut(j).and_then(|r| r.get_mut(i)) {
+                    s.h = h;
+                    s.gb = gb;
+                    s.k = k;
+                    s.ah = ah;
+                    s.pq = pq;
+                    s.on = deep && froude_ok;
+                }
+            }
+        }
+    }
+
+    /// One line's tridiagonal solve for D_n along `axis` (line `l`: row j for x, column i for
+    /// y), the transverse component lagged. `None` on a zero or non-finite pivot.
+    fn line<const NX: usize, const NY: usize>(
+        &self,
+        axis: Axis,
+        l: usize,
+        spacing: (T, T),
+        sign: [T; 4],
+        scratch: &mut NhScratch<T, NX, NY>,
+    ) -> Option<()> {
+        let n = comp(axis);
+        let NhScratch {
+            cells,
+            line_x,
+            line_y,
+            ..
+        } = scratch;
+        let buf: &mut [[T; 2]] = match axis {
+            Axis::X => line_x,
+            Axis::Y => line_y,
+        };
+        let at = |k: usize| match axis {
+            Axis::X => (k, l),
+            Axis::Y => (l, k),
+        };
+        {
+            let ctx = Ctx {
+                cells,
+                d: spacing,
+                sign,
+                alpha: self.alpha,
+            };
+            let (mut cp, mut dp) = (T::ZERO, T::ZERO);
+            for (k, slot) in buf.iter_mut().enumerate() {
+                let (i, j) = at(k);
+                let c = ctx.at(i, j);
+                let (lo, di, up, rhs) = if c.on {
+                    let r = ctx.row(Field::D, axis, (i, j));
+                    (r.lower, r.diag, r.upper, pick(c.rhs, n) - r.rest)
+                } else {
+                    (T::ZERO, T::ONE, T::ZERO, T::ZERO)
+                };
+                let den = di - lo * cp;
+                if !(den.abs() > T::ZERO) || !den.is_finite() {
+                    return None;
+                }
+                cp = up / den;
+                dp = (rhs - lo * dp) / den;
+                *slot = [cp, dp];
+            }
+        }
+        let mut next = T::ZERO;
+        for (k, &[cp, dp]) in buf.iter().enumerate().rev() {
+            let (i, j) = at(k);
+            let x = dp - cp * next;
+            if !x.is_finite() {
+                return None;
+            }
+            if let Some(s) = cells.get_mut(j).and_then(|r| r.get_mut(i))
+                && let Some(d) = s.d.get_mut(n)
+            {
+                *d = x;
+            }
+            next = x;
+        }
+        Some(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    extern crate std;
+    use crate::fv::{Frictionless, Grid, Hllc, Minmod, Muscl, Scheme, Water};
+    use std::boxed::Box;
+
+    const G: f64 = 9.81;
+
+    fn phys() -> Physics<f64, Water, Frictionless> {
+        Physics::new(G, Water, Frictionless, 1e-6).unwrap()
+    }
+
+    /// A wavy state over a wavy bed along one axis: depth, momentum and bed at abscissa x.
+    fn wavy(x: f64) -> (f64, f64, f64) {
+        let s = 2.0 * core::f64::consts::PI * x / 8.0;
+        (
+            1.0 + 0.1 * libm::cos(s),
+            0.3 * libm::sin(s) + 0.1,
+            0.05 * libm::cos(2.0 * s + 0.3),
+        )
+    }
+
+    #[test]
+    fn x_and_y_lines_agree() {
+        // The same 1-D problem along x (32 × 1) and along y (1 × 32): the x-sweep and the y-sweep
+        // solve the same equations.
+        const N: usize = 32;
+        let (d, wide) = (0.25, 1e3);
+        let mut cx = [[Cell::default(); N]; 1];
+        let mut cy = [[Cell::default(); 1]; N];
+        let (mut zx, mut zy) = ([[0.0; N]; 1], [[0.0; 1]; N]);
+        for k in 0..N {
+            let (h, q, b) = wavy((k as f64 + 0.5) * d);
+            cx[0][k] = Cell { h, hu: q, hv: 0.0 };
+            cy[k][0] = Cell { h, hu: 0.0, hv: q };
+            zx[0][k] = b;
+            zy[k][0] = b;
+        }
+        let bcs = Boundaries::all(Bc::Wall);
+        let nh = Boussinesq::new(3.0).unwrap().with_sweeps(1).unwrap();
+        let mut sx = Box::new(NhScratch::<f64, N, 1>::new());
+        let mut sy = Box::new(NhScratch::<f64, 1, N>::new());
+        let rx = nh
+            .solve(&cx, &zx, (d, wide), &phys(), &bcs, 0.0, &mut sx)
+            .unwrap();
+        let ry = nh
+            .solve(&cy, &zy, (wide, d), &phys(), &bcs, 0.0, &mut sy)
+            .unwrap();
+        std::println!("residuals {rx:.1e} {ry:.1e}");
+        assert!(rx < 1e-12 && ry < 1e-12);
+        let mut scale = 0.0_f64;
+        for k in 0..N {
+            scale = scale.max(sx.correction(k, 0)[0].abs());
+        }
+        assert!(scale > 1e-3);
+        for k in 0..N {
+            let (a, b) = (sx.correction(k, 0), sy.correction(0, k));
+            assert!((a[0] - b[1]).abs() < 1e-12 * scale, "{k}: {a:?} {b:?}");
+            assert!(a[1].abs() < 1e-12 * scale && b[0].abs() < 1e-12 * scale);
+        }
+    }
+
+    #[test]
+    fn line_sweeps_converge_in_2d() {
+        // An oblique wave over a bump: the cross terms couple D_x and D_y.
+        const N: usize = 24;
+        let d = 0.25;
+        let mut cells = [[Cell::default(); N]; N];
+        let mut zb = [[0.0; N]; N];
+        for j in 0..N {
+            for i in 0..N {
+                let (x, y) = ((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                let (h, q, _) = wavy(0.8 * x + 0.6 * y);
+                let r2 = (x - 3.0).powi(2) + (y - 3.0).powi(2);
+                zb[j][i] = 0.1 * libm::exp(-r2);
+                cells[j][i] = Cell {
+                    h,
+                    hu: 0.8 * q,
+                    hv: 0.6 * q,
+                };
+            }
+        }
+        let bcs = Boundaries::all(Bc::Wall);
+        let mut last = f64::INFINITY;
+        for sweeps in [1, 2, 4, 8, 16, 32] {
+            let nh = Boussinesq::new(3.0).unwrap().with_sweeps(sweeps).unwrap();
+            let mut s = Box::new(NhScratch::<f64, N, N>::new());
+            let r = nh
+                .solve(&cells, &zb, (d, d), &phys(), &bcs, 0.0, &mut s)
+                .unwrap();
+            std::println!("{sweeps} sweeps: residual {r:.2e}");
+            assert!(r < last);
+            last = r;
+        }
+        assert!(last < 1e-6, "{last}");
+    }
+
+    #[test]
+    fn dry_margins_are_hydrostatic() {
+        const N: usize = 16;
+        let mut cells = [[Cell::default(); N]; 1];
+        for (k, c) in cells[0].iter_mut().enumerate() {
+            if k < 10 {
+                let (h, q, _) = wavy(k as f64 * 0.25);
+                *c = Cell { h, hu: q, hv: 0.0 };
+            }
+        }
+        let zb = [[0.0; N]; 1];
+        let nh = Boussinesq::new(3.0).unwrap();
+        let mut s = Box::new(NhScratch::<f64, N, 1>::new());
+        nh.solve(
+            &cells,
+            &zb,
+            (0.25, 1e3),
+            &phys(),
+            &Boundaries::all(Bc::Wall),
+            0.0,
+            &mut s,
+        )
+        .unwrap();
+        for k in 0..N {
+            assert_eq!(s.is_on(k, 0), k < 9, "{k}");
+            if k >= 9 {
+                assert_eq!(s.correction(k, 0), [0.0, 0.0]);
+            }
+        }
+        assert!(s.correction(4, 0)[0] != 0.0);
+        // A shallower switch-off depth than the wave's trough switches the whole wave off.
+        let nh = nh.with_switch_off(2.0, 1e3).unwrap();
+        nh.solve(
+            &cells,
+            &zb,
+            (0.25, 1e3),
+            &phys(),
+            &Boundaries::all(Bc::Wall),
+            0.0,
+            &mut s,
+        )
+        .unwrap();
+        assert!((0..N).all(|k| !s.is_on(k, 0) && s.correction(k, 0) == [0.0, 0.0]));
+        assert!(Boussinesq::new(3.0).unwrap().with_sweeps(0).is_err());
+        assert!(
+            Boussinesq::new(3.0)
+                .unwrap()
+                .with_sweeps(MAX_SWEEPS + 1)
+                .is_err()
+        );
+        assert!(Boussinesq::new(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn a_lake_at_rest_over_a_bump_stays_at_rest() {
+        const NX: usize = 20;
+        const NY: usize = 12;
+        let mut zb = [[0.0; NX]; NY];
+        for (j, row) in zb.iter_mut().enumerate() {
+            for (i, z) in row.iter_mut().enumerate() {
+                let (x, y) = (i as f64 - 9.5, j as f64 - 5.5);
+                *z = 0.4 * libm::exp(-(x * x + y * y) / 8.0);
+            }
+        }
+        let mut grid = Box::new(Grid::<f64, NX, NY>::new(1.0, 1.0, zb).unwrap());
+        for (j, row) in zb.iter().enumerate() {
+            for (i, z) in row.iter().enumerate() {
+                grid.set(i, j, Cell::at_rest(1.0 - z)).unwrap();
+            }
+        }
+        let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+        let nh = Boussinesq::new(3.0).unwrap().with_sweeps(4).unwrap();
+        let mut s = Box::new(NhScratch::<f64, NX, NY>::new());
+        let bcs = Boundaries::all(Bc::Wall);
+        let mut t = 0.0;
+        for _ in 0..50 {
+            let r = grid
+                .step_dispersive(&scheme, &phys(), &nh, &mut *s, &bcs, t, 1.0)
+                .unwrap();
+            t += r.dt;
+        }
+        let mut worst = 0.0_f64;
+        for (row, zr) in grid.cells().iter().zip(zb.iter()) {
+            for (c, z) in row.iter().zip(zr.iter()) {
+                worst = worst
+                    .max((c.h + z - 1.0).abs())
+                    .max(c.hu.abs())
+                    .max(c.hv.abs());
+            }
+        }
+        std::println!("lake at rest after 50 steps: {worst:.1e}");
+        assert!(worst < 1e-12, "{worst}");
+    }
+}

@@ -1,0 +1,536 @@
+//! The nonhydrostatic (Boussinesq-type) step against truths that do not come from it: the linear
+//! dispersion relation ω² = K g h k² / (1 + K h² k²/α) of the model (`talus_kernel::fv::nh`),
+//! the exact solitary wave of Serre-Green-Naghdi (K = 1, α = 3), and the granular solitary waves
+//! of eq. (66) (`talus_kernel::exact::solitary`), and, for the bed terms, the steady transcritical
+//! flow over the Sivakumaran hump of eqs. (74)-(75) (`talus_kernel::steady::hump`, an ODE
+//! integrated by shooting: no code shared with the finite-volume step).
+//!
+//! All runs are 1-D: the kernel grid with NY = 1 (one x-line, so that one sweep is the exact
+//! solve), walls at both ends, no friction, HLLC with MUSCL. Every test prints what it measured
+//! (`--nocapture`) before it asserts.
+
+#![allow(clippy::unwrap_used)]
+
+use talus_kernel::bed::{Bed, GaussianHump};
+use talus_kernel::exact;
+use talus_kernel::flow::{SIVAKUMARAN_Q, SteadyFlow};
+use talus_kernel::fv::{
+    Bc, Boundaries, Boussinesq, Cell, ConstantK, EarthPressureLaw, Frictionless, Grid, Hllc,
+    Hydrograph, Minmod, Muscl, NhScratch, Physics, Scheme, Water,
+};
+use talus_kernel::ode::DormandPrince;
+use talus_kernel::steady::{HumpPoint, HumpProblem, Shooting};
+use talus_tests::loglog_slope;
+
+const G: f64 = 9.81;
+const H0: f64 = 1.0;
+/// The y spacing of the 1-D runs: so large that the y faces (walls, no flow) add nothing to the
+/// Courant number.
+const DY: f64 = 1e3;
+
+/// Runs a 1-D channel of NX cells of size `dx` from the state `init(x) = (h, hu)` to `t_end`,
+/// hydrostatic (`alpha` = None) or with the Boussinesq correction of α, calling `observe` with
+/// the time and the state after every step. Runs in a thread with a large stack (the grid is a
+/// stack array).
+fn run<const NX: usize, E>(
+    dx: f64,
+    earth: E,
+    alpha: Option<f64>,
+    init: impl Fn(f64) -> (f64, f64) + Send + 'static,
+    t_end: f64,
+    mut observe: impl FnMut(f64, &[Cell<f64>]) + Send + 'static,
+) -> (Vec<Cell<f64>>, f64)
+where
+    E: EarthPressureLaw<f64> + Send + 'static,
+{
+    std::thread::Builder::new()
+        .stack_size(512 << 20)
+        .spawn(move || {
+            let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, DY, [[0.0; NX]; 1]).unwrap());
+            for i in 0..NX {
+                let (h, hu) = init((i as f64 + 0.5) * dx);
+                grid.set(i, 0, Cell { h, hu, hv: 0.0 }).unwrap();
+            }
+            let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+            let phys = Physics::new(G, earth, Frictionless, 1e-4).unwrap();
+            let bcs = Boundaries::all(Bc::Wall);
+            let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
+            let disp = alpha.map(|a| Boussinesq::new(a).unwrap().with_sweeps(1).unwrap());
+            let (mut t, mut worst) = (0.0, 0.0_f64);
+            let mut steps = 0usize;
+            while t < t_end {
+                assert!(steps < 1_000_000, "step budget");
+                let left = t_end - t;
+                let r = match &disp {
+                    Some(d) => {
+                        let r = grid
+                            .step_dispersive(&scheme, &phys, d, &mut *scratch, &bcs, t, left)
+                            .unwrap();
+                        worst = worst.max(scratch.residual());
+                        r
+                    }
+                    None => grid.step(&scheme, &phys, &bcs, t, left).unwrap(),
+                };
+                t = if r.dt >= left { t_end } else { t + r.dt };
+                steps += 1;
+                observe(t, &grid.cells()[0]);
+            }
+            (grid.cells()[0].to_vec(), worst)
+        })
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+/// The period of the dispersion relation ω² = K g h k² / (1 + K h² k²/α) (s); α = ∞ is the
+/// hydrostatic one.
+fn period(k_earth: f64, alpha: f64, kh: f64) -> f64 {
+    let k = kh / H0;
+    let w2 = k_earth * G * H0 * k * k / (1.0 + k_earth * H0 * H0 * k * k / alpha);
+    2.0 * std::f64::consts::PI / w2.sqrt()
+}
+
+/// The measured period of a standing wave η = A cos(k x) in a walled channel of one wavelength
+/// (NX cells), from the zero crossings of its mode amplitude Σ η_i cos(k x_i) over about three
+/// periods.
+fn measured_period<const NX: usize>(k_earth: f64, alpha: Option<f64>, kh: f64) -> f64 {
+    let k = kh / H0;
+    let len = 2.0 * std::f64::consts::PI / k;
+    let dx = len / NX as f64;
+    let amp = 1e-3 * H0;
+    let t_end = 3.3 * period(k_earth, alpha.unwrap_or(f64::INFINITY), kh);
+    let crossings = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let cr = crossings.clone();
+    let mut last: Option<(f64, f64)> = Some((0.0, amp * NX as f64 / 2.0));
+    run::<NX, _>(
+        dx,
+        ConstantK::new(k_earth).unwrap(),
+        alpha,
+        move |x| (H0 + amp * (k * x).cos(), 0.0),
+        t_end,
+        move |t, cells| {
+            let a: f64 = cells
+                .iter()
+                .enumerate()
+                .map(|(i, c)| (c.h - H0) * (k * (i as f64 + 0.5) * dx).cos())
+                .sum();
+            if let Some((t0, a0)) = last
+                && a0 * a < 0.0
+            {
+                cr.lock().unwrap().push(t0 + (t - t0) * a0 / (a0 - a));
+            }
+            last = Some((t, a));
+        },
+    );
+    let c = crossings.lock().unwrap();
+    assert!(c.len() >= 3, "crossings {c:?}");
+    2.0 * (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64
+}
+
+#[test]
+fn linear_dispersion_relation() {
+    let mut worst = 0.0_f64;
+    for &k_earth in &[1.0, 5.0 / 3.0] {
+        for &alpha in &[3.0, 4.0] {
+            for &kh in &[0.5, 1.0, 2.0] {
+                let t = measured_period::<200>(k_earth, Some(alpha), kh);
+                let te = period(k_earth, alpha, kh);
+                let err = (t - te) / te;
+                println!(
+                    "K {k_earth:.3} alpha {alpha} kh {kh}: period {t:.5} s, relation {te:.5} s, \
+                     error {err:+.2e}"
+                );
+                worst = worst.max(err.abs());
+            }
+        }
+    }
+    // Hydrostatic at kh = 2: far from the dispersive period, close to its own.
+    let th = measured_period::<200>(1.0, None, 2.0);
+    let (te, th_e) = (period(1.0, 3.0, 2.0), period(1.0, f64::INFINITY, 2.0));
+    println!(
+        "hydrostatic kh 2: period {th:.5} s, dispersive relation {te:.5} s, hydrostatic {th_e:.5} s"
+    );
+    println!("worst relative period error (dispersive) {worst:.2e}");
+    assert!(worst < 0.01, "{worst}");
+    assert!((th - te).abs() / te > 0.3);
+    assert!((th - th_e).abs() / th_e < 0.01);
+}
+
+/// L∞ and L1 errors of the depth against `exact(x)` (m), and the crest speed (m/s) from a
+/// least-squares line through the crest positions (parabola through the highest three cells)
+/// over the second half of the run.
+#[derive(Debug, Clone, Copy)]
+struct WaveRun {
+    linf: f64,
+    l1: f64,
+    speed: f64,
+    residual: f64,
+}
+
+fn crest(cells: &[Cell<f64>], dx: f64) -> f64 {
+    let (m, _) = cells.iter().enumerate().fold(
+        (0, f64::MIN),
+        |b, (i, c)| if c.h > b.1 { (i, c.h) } else { b },
+    );
+    let m = m.clamp(1, cells.len() - 2);
+    let (a, b, c) = (cells[m - 1].h, cells[m].h, cells[m + 1].h);
+    let off = 0.5 * (a - c) / (a - 2.0 * b + c);
+    (m as f64 + 0.5 + off) * dx
+}
+
+/// A solitary wave of depth profile `depth(ξ)` (ξ = x − x_crest, m) and speed c, started at x0,
+/// run to t_end in a channel of length `len`, hydrostatic K and α as given.
+#[allow(clippy::too_many_arguments)]
+fn solitary<const NX: usize>(
+    len: f64,
+    k_earth: f64,
+    alpha: f64,
+    depth: fn(f64, [f64; 3]) -> f64,
+    params: [f64; 3],
+    c: f64,
+    x0: f64,
+    t_end: f64,
+) -> WaveRun {
+    let dx = len / NX as f64;
+    let crests = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let cr = crests.clone();
+    let (cells, residual) = run::<NX, _>(
+        dx,
+        ConstantK::new(k_earth).unwrap(),
+        Some(alpha),
+        move |x| {
+            let h = depth(x - x0, params);
+            (h, c * (h - H0))
+        },
+        t_end,
+        move |t, cells| {
+            if t > 0.5 * t_end {
+                cr.lock().unwrap().push((t, crest(cells, dx)));
+            }
+        },
+    );
+    let (mut linf, mut l1) = (0.0_f64, 0.0);
+    for (i, cl) in cells.iter().enumerate() {
+        let x = (i as f64 + 0.5) * dx;
+        let e = (cl.h - depth(x - x0 - c * t_end, params)).abs();
+        linf = linf.max(e);
+        l1 += e * dx;
+    }
+    let p = crests.lock().unwrap();
+    let n = p.len() as f64;
+    let (st, sx) = p.iter().fold((0.0, 0.0), |a, &(t, x)| (a.0 + t, a.1 + x));
+    let (mt, mx) = (st / n, sx / n);
+    let (num, den) = p.iter().fold((0.0, 0.0), |a, &(t, x)| {
+        (a.0 + (t - mt) * (x - mx), a.1 + (t - mt) * (t - mt))
+    });
+    WaveRun {
+        linf,
+        l1,
+        speed: num / den,
+        residual,
+    }
+}
+
+/// Serre-Green-Naghdi: η = A sech²(κ ξ), κ² = 3A/(4 h0² (h0 + A)); params = [A, κ, _].
+fn sgn_depth(xi: f64, [a, kappa, _]: [f64; 3]) -> f64 {
+    H0 + a / (kappa * xi).cosh().powi(2)
+}
+
+#[test]
+fn sgn_solitary_wave_converges_at_second_order() {
+    // The K = 1, α = 3 case of eq. (66) is this wave (checked here on the closed forms).
+    let a = 0.2 * H0;
+    let kappa = (3.0 * a / (4.0 * H0 * H0 * (H0 + a))).sqrt();
+    let c = (G * (H0 + a)).sqrt();
+    let f0 = c / (G * H0).sqrt();
+    let x0 = exact::solitary_length_scale(f0) * H0;
+    for i in 0..40 {
+        let xi = i as f64 * 0.25;
+        let y66 = exact::solitary(f0, 1.0, 3.0, xi / x0);
+        assert!((y66 * H0 - sgn_depth(xi, [a, kappa, 0.0])).abs() < 1e-12);
+    }
+    let _ = Water;
+    let (len, xs, t_end) = (80.0, 20.0, 8.0);
+    let p = [a, kappa, 0.0];
+    let runs = [
+        solitary::<400>(len, 1.0, 3.0, sgn_depth, p, c, xs, t_end),
+        solitary::<800>(len, 1.0, 3.0, sgn_depth, p, c, xs, t_end),
+        solitary::<1600>(len, 1.0, 3.0, sgn_depth, p, c, xs, t_end),
+    ];
+    let dxs = [len / 400.0, len / 800.0, len / 1600.0];
+    for (r, dx) in runs.iter().zip(dxs) {
+        println!(
+            "SGN dx {dx:.3}: Linf {:.3e} m, L1 {:.3e} m², speed {:.5} m/s (c {c:.5}), \
+             residual {:.1e}",
+            r.linf, r.l1, r.speed, r.residual
+        );
+    }
+    let linf: Vec<f64> = runs.iter().map(|r| r.linf).collect();
+    let l1: Vec<f64> = runs.iter().map(|r| r.l1).collect();
+    let (o_inf, o_1) = (loglog_slope(&dxs, &linf), loglog_slope(&dxs, &l1));
+    println!("observed order: Linf {o_inf:.2}, L1 {o_1:.2}");
+    assert!(o_inf >= 1.6 && o_1 >= 1.6, "{o_inf} {o_1}");
+    let fine = runs[2];
+    assert!((fine.speed - c).abs() / c < 0.01);
+    assert!(fine.linf < 0.05 * a);
+}
+
+/// Eq. (66): y = h/h0 against χ = x/x0; params = [F0, K, α].
+fn granular_depth(xi: f64, [f0, k, alpha]: [f64; 3]) -> f64 {
+    let x0 = exact::solitary_length_scale(f0) * H0;
+    H0 * exact::solitary(f0, k, alpha, xi.abs() / x0)
+}
+
+#[test]
+fn granular_solitary_waves_of_66_keep_speed_and_shape() {
+    let k: f64 = 5.0 / 3.0; // eq. (68) with φ = 30°
+    let y_max: f64 = 1.2;
+    let f0 = (y_max * k).sqrt();
+    let c = f0 * (G * H0).sqrt();
+    for &alpha in &[3.0, 4.0] {
+        let r = solitary::<1600>(80.0, k, alpha, granular_depth, [f0, k, alpha], c, 20.0, 8.0);
+        let amp = (y_max - 1.0) * H0;
+        println!(
+            "eq. (66) K {k:.4} alpha {alpha}: F0 {f0:.4}, c {c:.4} m/s, measured speed {:.4} m/s \
+             ({:+.2e}), Linf {:.3e} m ({:.2e} of A), residual {:.1e}",
+            r.speed,
+            (r.speed - c) / c,
+            r.linf,
+            r.linf / amp,
+            r.residual
+        );
+        assert!((r.speed - c).abs() / c < 0.01);
+        assert!(r.linf < 0.05 * amp);
+    }
+}
+
+/// The momentum rate d(hu)/dt (m²/s²) of the 1-D step, hydrostatic or with α, on the steady
+/// Boussinesq profile of the Sivakumaran hump (eqs. 74-75, K = 1, α = `alpha_ode`) at NX cells over
+/// [−2, 0.6] m: the largest |rate| over the cells with −1.8 m < x < 0.3 m.
+///
+/// Why that window: the correction's open-boundary condition (a zero-gradient ghost) is not the
+/// steady flow's, and its error decays into the domain like e^(−d/ℓ), ℓ = h/√3 the length of
+/// L's homogeneous solutions. Upstream the flow is uniform (h_x = 0 on a flat bed at x = −2 m,
+/// where D = 0 is exact); downstream, where h ≈ 0.05 m and ℓ ≈ 3 cm, the window ends 10 ℓ
+/// before the edge.
+fn hump_rate<const NX: usize>(alpha_ode: f64, alpha: Option<f64>) -> f64 {
+    let (x_start, x_end) = (-2.0, 0.6);
+    let dx = (x_end - x_start) / NX as f64;
+    let hump = GaussianHump::<f64>::sivakumaran();
+    let flow = SteadyFlow::new(SIVAKUMARAN_Q, G, 1.0, alpha_ode).unwrap();
+    let problem = HumpProblem::new(flow, hump, x_start, x_end).unwrap();
+    let xs: Vec<f64> = (0..NX).map(|i| x_start + (i as f64 + 0.5) * dx).collect();
+    let mut out = vec![HumpPoint::default(); NX];
+    let sol = problem
+        .solve_boussinesq(
+            &DormandPrince::new(1e-12, 1e-14),
+            &Shooting::default(),
+            &xs,
+            &mut out,
+        )
+        .unwrap();
+    let (h0, valid) = (sol.upstream_depth, sol.valid);
+    assert!(sol.x_valid > 0.3 && valid == NX, "{} {valid}", sol.x_valid);
+    std::thread::Builder::new()
+        .stack_size(64 << 20)
+        .spawn(move || {
+            let mut zb = [[0.0; NX]; 1];
+            for (z, &x) in zb[0].iter_mut().zip(xs.iter()) {
+                *z = hump.at(x).zb;
+            }
+            let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, DY, zb).unwrap());
+            for (i, p) in out.iter().enumerate().take(valid) {
+                let hu = SIVAKUMARAN_Q;
+                grid.set(
+                    i,
+                    0,
+                    Cell {
+                        h: p.h,
+                        hu,
+                        hv: 0.0,
+                    },
+                )
+                .unwrap();
+            }
+            let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+            let phys = Physics::new(G, Water, Frictionless, 1e-4).unwrap();
+            let bcs = Boundaries {
+                west: Bc::Inflow(Hydrograph::constant(SIVAKUMARAN_Q, h0).unwrap()),
+                east: Bc::Open,
+                south: Bc::Wall,
+                north: Bc::Wall,
+            };
+            let dt = 1e-7;
+            let before = grid.cells()[0];
+            match alpha {
+                Some(a) => {
+                    let nh = Boussinesq::new(a).unwrap().with_sweeps(1).unwrap();
+                    let mut s = Box::new(NhScratch::<f64, NX, 1>::new());
+                    let r = grid
+                        .step_dispersive(&scheme, &phys, &nh, &mut *s, &bcs, 0.0, dt)
+                        .unwrap();
+                    assert_eq!(r.dt, dt);
+                }
+                None => {
+                    let r = grid.step(&scheme, &phys, &bcs, 0.0, dt).unwrap();
+                    assert_eq!(r.dt, dt);
+                }
+            }
+            let mut worst = 0.0_f64;
+            for (i, (c0, c1)) in before.iter().zip(grid.cells()[0].iter()).enumerate() {
+                let x = xs[i];
+                if i < valid && x > -1.8 && x < 0.3 {
+                    worst = worst.max(((c1.hu - c0.hu) / dt).abs());
+                }
+            }
+            worst
+        })
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+#[test]
+fn steady_flow_over_a_hump_is_steady_with_the_bed_terms() {
+    // The paper's steady profile is a steady state of the Boussinesq step up to its truncation
+    // error, and not of the hydrostatic step.
+    let dxs = [2.6 / 130.0, 2.6 / 260.0, 2.6 / 520.0];
+    for alpha in [3.0, 4.0] {
+        let nh = [
+            hump_rate::<130>(alpha, Some(alpha)),
+            hump_rate::<260>(alpha, Some(alpha)),
+            hump_rate::<520>(alpha, Some(alpha)),
+        ];
+        let sv = [
+            hump_rate::<130>(alpha, None),
+            hump_rate::<260>(alpha, None),
+            hump_rate::<520>(alpha, None),
+        ];
+        for ((dx, a), b) in dxs.iter().zip(nh).zip(sv) {
+            println!(
+                "hump alpha {alpha} dx {dx:.4} m: max |d(hu)/dt| Boussinesq {a:.3e}, \
+                 hydrostatic {b:.3e} m²/s²"
+            );
+        }
+        let order = loglog_slope(&dxs, &nh);
+        println!("alpha {alpha}: observed order of the Boussinesq steady residual {order:.2}");
+        assert!(order >= 1.6, "{order}");
+        assert!(sv[2] > 100.0 * nh[2]);
+    }
+}
+
+/// The period of the standing wave η = A cos(k_x x) cos(k_y y), k_x = k_y = k/√2 (kh = 1), in a
+/// walled N × N box of one wavelength each way, with `sweeps` line sweeps per solve: the y-sweeps
+/// and the cross terms ∂_x(h³ ∂_y D_y), ∂_y(h³ ∂_x D_x) at work.
+fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64) {
+    let k = 1.0 / H0;
+    let kx = k / 2f64.sqrt();
+    let len = 2.0 * std::f64::consts::PI / kx;
+    let d = len / N as f64;
+    let amp = 1e-3 * H0;
+    let t_end = 3.3 * period(1.0, 3.0, 1.0);
+    std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(move || {
+            let mut grid = Box::new(Grid::<f64, N, N>::new(d, d, [[0.0; N]; N]).unwrap());
+            let mode = |i: usize, j: usize| {
+                (kx * (i as f64 + 0.5) * d).cos() * (kx * (j as f64 + 0.5) * d).cos()
+            };
+            for j in 0..N {
+                for i in 0..N {
+                    grid.set(i, j, Cell::at_rest(H0 + amp * mode(i, j)))
+                        .unwrap();
+                }
+            }
+            let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+            let phys = Physics::new(G, Water, Frictionless, 1e-4).unwrap();
+            let bcs = Boundaries::all(Bc::Wall);
+            let nh = Boussinesq::new(3.0).unwrap().with_sweeps(sweeps).unwrap();
+            let mut s = Box::new(NhScratch::<f64, N, N>::new());
+            let (mut t, mut last, mut crossings) = (0.0, amp, Vec::new());
+            let mut steps = 0;
+            while t < t_end {
+                assert!(steps < 100_000);
+                let r = grid
+                    .step_dispersive(&scheme, &phys, &nh, &mut *s, &bcs, t, t_end - t)
+                    .unwrap();
+                let t1 = t + r.dt;
+                let a: f64 = (0..N)
+                    .flat_map(|j| (0..N).map(move |i| (i, j)))
+                    .map(|(i, j)| (grid.cells()[j][i].h - H0) * mode(i, j))
+                    .sum::<f64>()
+                    / (N * N) as f64
+                    * 4.0;
+                if last * a < 0.0 {
+                    crossings.push(t + r.dt * last / (last - a));
+                }
+                (t, last) = (t1, a);
+                steps += 1;
+            }
+            assert!(crossings.len() >= 3, "{crossings:?}");
+            let n = crossings.len();
+            (
+                2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as f64,
+                s.worst_residual(),
+            )
+        })
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+#[test]
+fn oblique_standing_wave_in_2d() {
+    let te = period(1.0, 3.0, 1.0);
+    for sweeps in [2, 4] {
+        let (t, res) = oblique_period::<48>(sweeps);
+        let err = (t - te) / te;
+        println!(
+            "2-D, kh 1 along the diagonal, {sweeps} sweeps: period {t:.5} s, relation {te:.5} s, \
+             error {err:+.2e}, worst residual {res:.1e}"
+        );
+        assert!(err.abs() < 0.01, "{err}");
+    }
+}
+
+#[test]
+fn dam_breaks_stay_bounded_with_the_correction() {
+    // Onto a dry bed (the front is switched off: dry cells and their neighbours are hydrostatic)
+    // and onto a wet bed of half the depth (an undular bore): the run ends, the volume is kept
+    // (the correction only changes momenta), the speed stays below Ritter's front speed 2 c0.
+    let c0 = (G * H0).sqrt();
+    for h_right in [0.0, 0.5 * H0] {
+        let dx = 0.05;
+        let max_u = std::sync::Arc::new(std::sync::Mutex::new(0.0_f64));
+        let mu = max_u.clone();
+        let (cells, res) = run::<800, _>(
+            dx,
+            Water,
+            Some(3.0),
+            move |x| (if x < 20.0 { H0 } else { h_right }, 0.0),
+            4.0,
+            move |_, cells| {
+                let u = cells
+                    .iter()
+                    .filter(|c| c.h > 1e-3)
+                    .map(|c| (c.hu / c.h).abs())
+                    .fold(0.0, f64::max);
+                let mut m = mu.lock().unwrap();
+                *m = m.max(u);
+            },
+        );
+        let vol: f64 = cells.iter().map(|c| c.h * dx).sum();
+        let vol0 = 20.0 * H0 + 20.0 * h_right;
+        let u = *max_u.lock().unwrap();
+        let h_max = cells.iter().map(|c| c.h).fold(0.0, f64::max);
+        println!(
+            "dam break onto h = {h_right}: volume error {:.1e}, max |u| {u:.3} m/s (2 c0 = \
+             {:.3}), max h at 4 s {h_max:.4} m, worst residual {res:.1e}",
+            (vol - vol0) / vol0,
+            2.0 * c0
+        );
+        assert!(((vol - vol0) / vol0).abs() < 1e-12);
+        assert!(u < 2.0 * c0);
+        assert!(h_max < 1.0001 * H0);
+    }
+}
