@@ -12,8 +12,8 @@ use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph,
-    Minmod, Muscl, Physics, Scheme, Superbee, VanLeer, Water,
+    Bc, Boundaries, Boussinesq, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc,
+    Hydrograph, Minmod, Muscl, NhScratch, Physics, Scheme, Superbee, VanLeer, Water,
 };
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
@@ -131,6 +131,15 @@ fn exercise_fv<T: Real>(base: usize) {
         sink(base, r.map_or(-1.0, |r| r.dt.to_f64()));
         let r = g.step(&s2, &w, &bcs, T::ZERO, T::from_f64(0.01));
         sink(base + 1, r.map_or(-1.0, |r| r.dt.to_f64()));
+        // The nonhydrostatic step, α and the sweep budget unknown to the optimiser.
+        let nh = Boussinesq::new(black_box(T::from_f64(3.0)))
+            .and_then(|b| b.with_sweeps(black_box(4)))
+            .and_then(|b| b.with_switch_off(black_box(T::from_f64(1e-3)), T::from_f64(2.0)));
+        if let Ok(nh) = nh {
+            let mut scratch = NhScratch::<T, 8, 4>::new();
+            let r = g.step_dispersive(&s1, &w, &nh, &mut scratch, &bcs, T::ZERO, T::from_f64(0.01));
+            sink(base + 1, r.map_or(-1.0, |_| scratch.residual().to_f64()));
+        }
     }
     if let (Ok(p), Ok(s1), Ok(s2)) = (
         granular,
