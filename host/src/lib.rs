@@ -39,6 +39,7 @@ pub mod raster;
 pub mod report;
 pub mod scene;
 pub mod simulate;
+pub mod stability;
 pub mod steady;
 
 use cli::{Cli, Command};

@@ -970,6 +970,8 @@ pub fn render_csv(rows: &[Row]) -> Vec<u8> {
 pub enum Topic {
     /// Error against run time of the steady problems, eqs. (66), (70), (74)-(75).
     Ode,
+    /// The stability matrix on stiff and extreme cases (markdown only).
+    Stability,
 }
 
 /// Output format of a report table.
@@ -1022,6 +1024,12 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                 }
                 Format::Csv => render_csv(&rows),
             };
+            output::emit(args.out.as_deref(), &bytes)
+        }
+        Topic::Stability => {
+            let steps = if args.quick { 10_000 } else { 1_000_000 };
+            let rows = crate::stability::matrix(steps);
+            let bytes = crate::stability::render_markdown(&rows).into_bytes();
             output::emit(args.out.as_deref(), &bytes)
         }
     }
