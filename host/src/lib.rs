@@ -30,6 +30,7 @@ pub mod commands;
 pub mod data;
 pub mod failure;
 pub mod fv;
+pub mod fv_report;
 pub mod maps;
 pub mod numerics;
 pub mod output;

@@ -972,6 +972,8 @@ pub enum Topic {
     Ode,
     /// The stability matrix on stiff and extreme cases (markdown only).
     Stability,
+    /// Error against run time of the 2-D step on the Ritter dam break (markdown only).
+    Fv,
 }
 
 /// Output format of a report table.
@@ -1024,6 +1026,11 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                 }
                 Format::Csv => render_csv(&rows),
             };
+            output::emit(args.out.as_deref(), &bytes)
+        }
+        Topic::Fv => {
+            let rows = crate::fv_report::measure(args.quick)?;
+            let bytes = crate::fv_report::render_markdown(&rows).into_bytes();
             output::emit(args.out.as_deref(), &bytes)
         }
         Topic::Stability => {

@@ -1,0 +1,287 @@
+//! Error against run time of the 2-D step (`talus report fv`): the Ritter dam break (K = 1, dry
+//! bed; Ritter 1892, the closed form) with every flux and reconstruction, at four resolutions, in
+//! the kernel's fixed-size grid in f64 and f32.
+//!
+//! The error is the L1 norm of h − h_Ritter at t = 1 s over the 20 m channel (m²), the run time
+//! the median of three runs of the whole integration (one thread). The dam is 1 m deep at the
+//! channel's middle; walls at both ends, which the waves do not reach by t = 1 s.
+
+use crate::report::format_time;
+use std::time::Instant;
+use talus_kernel::fv::{
+    Bc, Boundaries, Cell, FirstOrder, Frictionless, Grid, Hll, Hllc, Minmod, Muscl, Physics,
+    Reconstruction, Riemann, Scheme, Superbee, VanLeer, Water,
+};
+use talus_kernel::{Error, Real};
+
+const G: f64 = 9.81;
+
+/// One measured configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FvRow {
+    /// "hll" or "hllc".
+    pub flux: &'static str,
+    /// "first-order", "minmod", "van-leer" or "superbee".
+    pub reconstruction: &'static str,
+    /// "f64" or "f32".
+    pub scalar: &'static str,
+    /// Cells.
+    pub nx: usize,
+    /// Steps taken.
+    pub steps: usize,
+    /// L1 error of h at t = 1 s (m²).
+    pub l1: f64,
+    /// Median wall time of the run (s).
+    pub seconds: f64,
+}
+
+fn ritter(x: f64, t: f64) -> f64 {
+    let c0 = G.sqrt();
+    if x <= -c0 * t {
+        1.0
+    } else if x >= 2.0 * c0 * t {
+        0.0
+    } else {
+        let c = (2.0 * c0 - x / t) / 3.0;
+        c * c / G
+    }
+}
+
+fn run<T: Real, R: Riemann<T>, Rc: Reconstruction<T>, const NX: usize>(
+    riemann: R,
+    recon: Rc,
+) -> Result<(usize, f64), Error> {
+    let dx = 20.0 / NX as f64;
+    let mut g = Box::new(Grid::<T, NX, 1>::new(
+        T::from_f64(dx),
+        T::from_f64(dx),
+        [[T::ZERO; NX]; 1],
+    )?);
+    for i in 0..NX / 2 {
+        g.set(i, 0, Cell::at_rest(T::ONE))?;
+    }
+    let phys = Physics::new(T::from_f64(G), Water, Frictionless, T::from_f64(1e-6))?;
+    let scheme = Scheme::new(riemann, recon, T::from_f64(0.45))?;
+    let bcs = Boundaries::all(Bc::Wall);
+    let t_end = T::ONE;
+    let mut t = T::ZERO;
+    let mut steps = 0;
+    while t < t_end && steps < 100_000 {
+        t += g.step(&scheme, &phys, &bcs, t, t_end - t)?.dt;
+        steps += 1;
+    }
+    let l1 = g.cells()[0]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c.h.to_f64() - ritter((i as f64 + 0.5) * dx - 10.0, t.to_f64())).abs() * dx)
+        .sum();
+    Ok((steps, l1))
+}
+
+fn timed<F: Fn() -> Result<(usize, f64), Error>>(f: F) -> Result<(usize, f64, f64), Error> {
+    let mut times = Vec::new();
+    let mut out = (0, 0.0);
+    for _ in 0..3 {
+        let start = Instant::now();
+        out = f()?;
+        times.push(start.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    Ok((out.0, out.1, times[1]))
+}
+
+macro_rules! sizes {
+    ($rows:ident, $t:ty, $scalar:expr, $flux:expr, $fname:expr, $recon:expr, $rname:expr, $quick:expr) => {
+        let mut push = |nx: usize, r: Result<(usize, f64, f64), Error>| -> Result<(), Error> {
+            let (steps, l1, seconds) = r?;
+            $rows.push(FvRow {
+                flux: $fname,
+                reconstruction: $rname,
+                scalar: $scalar,
+                nx,
+                steps,
+                l1,
+                seconds,
+            });
+            Ok(())
+        };
+        push(100, timed(|| run::<$t, _, _, 100>($flux, $recon)))?;
+        push(200, timed(|| run::<$t, _, _, 200>($flux, $recon)))?;
+        if !$quick {
+            push(400, timed(|| run::<$t, _, _, 400>($flux, $recon)))?;
+            push(800, timed(|| run::<$t, _, _, 800>($flux, $recon)))?;
+        }
+    };
+}
+
+macro_rules! recons {
+    ($rows:ident, $t:ty, $scalar:expr, $flux:expr, $fname:expr, $quick:expr) => {
+        sizes!(
+            $rows,
+            $t,
+            $scalar,
+            $flux,
+            $fname,
+            FirstOrder,
+            "first-order",
+            $quick
+        );
+        sizes!(
+            $rows,
+            $t,
+            $scalar,
+            $flux,
+            $fname,
+            Muscl(Minmod),
+            "minmod",
+            $quick
+        );
+        sizes!(
+            $rows,
+            $t,
+            $scalar,
+            $flux,
+            $fname,
+            Muscl(VanLeer),
+            "van-leer",
+            $quick
+        );
+        sizes!(
+            $rows,
+            $t,
+            $scalar,
+            $flux,
+            $fname,
+            Muscl(Superbee),
+            "superbee",
+            $quick
+        );
+    };
+}
+
+/// Every configuration; `quick` keeps the two coarse grids only.
+pub fn measure(quick: bool) -> Result<Vec<FvRow>, Error> {
+    let mut rows = Vec::new();
+    recons!(rows, f64, "f64", Hll, "hll", quick);
+    recons!(rows, f64, "f64", Hllc, "hllc", quick);
+    recons!(rows, f32, "f32", Hllc, "hllc", quick);
+    Ok(rows)
+}
+
+/// The observed L1 order between successive resolutions of one configuration.
+pub fn orders(rows: &[FvRow]) -> Vec<(String, f64)> {
+    rows.windows(2)
+        .filter(|w| {
+            w[0].flux == w[1].flux
+                && w[0].reconstruction == w[1].reconstruction
+                && w[0].scalar == w[1].scalar
+        })
+        .map(|w| {
+            (
+                format!(
+                    "{} {} {} {}→{}",
+                    w[0].flux, w[0].reconstruction, w[0].scalar, w[0].nx, w[1].nx
+                ),
+                (w[0].l1 / w[1].l1).log2() / (w[1].nx as f64 / w[0].nx as f64).log2(),
+            )
+        })
+        .collect()
+}
+
+/// The table as markdown.
+pub fn render_markdown(rows: &[FvRow]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Error against run time of the 2-D step\n");
+    let _ = writeln!(
+        s,
+        "Written by `talus report fv`. The Ritter dam break (1 m of water onto a dry bed, K = 1) \
+         in a 20 m channel to t = 1 s, in the kernel's fixed-size grid (one thread, cfl 0.45): L1 \
+         error of h against Ritter's closed form, and the median wall time of three runs. Times \
+         vary by ±30 % between runs on a shared machine; the errors are deterministic.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| flux | reconstruction | scalar | cells | steps | L1 error (m²) | run time | order |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    let mut prev: Option<&FvRow> = None;
+    for r in rows {
+        let order = match prev {
+            Some(p)
+                if p.flux == r.flux
+                    && p.reconstruction == r.reconstruction
+                    && p.scalar == r.scalar =>
+            {
+                format!(
+                    "{:.2}",
+                    (p.l1 / r.l1).log2() / (r.nx as f64 / p.nx as f64).log2()
+                )
+            }
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.3e} | {} | {} |",
+            r.flux,
+            r.reconstruction,
+            r.scalar,
+            r.nx,
+            r.steps,
+            r.l1,
+            format_time(r.seconds),
+            order
+        );
+        prev = Some(r);
+    }
+    // For each error level, the fastest configuration that reaches it.
+    let _ = writeln!(s, "\nFastest configuration reaching an L1 error:\n");
+    for target in [5e-2, 2e-2, 1e-2] {
+        let best = rows
+            .iter()
+            .filter(|r| r.l1 <= target)
+            .min_by(|a, b| a.seconds.total_cmp(&b.seconds));
+        let _ = match best {
+            Some(r) => writeln!(
+                s,
+                "- ≤ {target:e} m²: {} {} {} on {} cells, {} (L1 {:.3e})",
+                r.flux,
+                r.reconstruction,
+                r.scalar,
+                r.nx,
+                format_time(r.seconds),
+                r.l1
+            ),
+            None => writeln!(s, "- ≤ {target:e} m²: none of these"),
+        };
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The errors fall under refinement for every configuration, and second order beats first
+    /// order at equal resolution; f32 stays within 1e-5 m² of f64 (the errors are ~1e-2).
+    #[test]
+    fn errors_fall_and_muscl_beats_first_order() {
+        let rows = measure(true).unwrap();
+        for (name, p) in orders(&rows) {
+            assert!(p > 0.4, "{name}: order {p}");
+        }
+        let find = |f: &str, r: &str, sc: &str, nx: usize| {
+            rows.iter()
+                .find(|x| x.flux == f && x.reconstruction == r && x.scalar == sc && x.nx == nx)
+                .unwrap()
+                .l1
+        };
+        assert!(
+            find("hllc", "van-leer", "f64", 200) < 0.5 * find("hllc", "first-order", "f64", 200)
+        );
+        assert!(
+            (find("hllc", "minmod", "f32", 200) - find("hllc", "minmod", "f64", 200)).abs() < 1e-5
+        );
+        assert!(render_markdown(&rows).contains("| order |"));
+    }
+}
