@@ -6,6 +6,7 @@
 //! the median of three runs of the whole integration (one thread). The dam is 1 m deep at the
 //! channel's middle; walls at both ends, which the waves do not reach by t = 1 s.
 
+use crate::plot::{Axis, LineChart, PALETTE, Series};
 use crate::report::format_time;
 use std::time::Instant;
 use talus_kernel::fv::{
@@ -256,6 +257,50 @@ pub fn render_markdown(rows: &[FvRow]) -> String {
         };
     }
     s
+}
+
+/// L1 error against Δx for HLLC in f64, one line per reconstruction, with reference slopes 1
+/// and ½ on logarithmic axes.
+pub fn convergence_chart(rows: &[FvRow]) -> LineChart {
+    let mut chart = LineChart::new(
+        "Ritter dam break: L1 error of h at t = 1 s",
+        Axis::new("Δx (m)").log(),
+        Axis::new("L1 error (m²)").log(),
+    )
+    .subtitle("HLLC, f64, cfl 0.45; dashed: slopes 1 and 1/2");
+    let recons = ["first-order", "minmod", "van-leer", "superbee"];
+    let mut finest = (f64::INFINITY, 0.0);
+    for (k, r) in recons.iter().enumerate() {
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|x| x.flux == "hllc" && x.scalar == "f64" && x.reconstruction == *r)
+            .map(|x| (20.0 / x.nx as f64, x.l1))
+            .collect();
+        for &(dx, e) in &points {
+            if dx < finest.0 {
+                finest = (dx, e);
+            }
+        }
+        chart.push(Series::line(*r, points, PALETTE[(k + 1) % PALETTE.len()]));
+    }
+    if finest.0.is_finite() {
+        let (dx, e) = finest;
+        chart.push(Series::reference_slope(
+            "slope 1",
+            (dx, 0.5 * e),
+            8.0 * dx,
+            1.0,
+            PALETTE[7],
+        ));
+        chart.push(Series::reference_slope(
+            "slope 1/2",
+            (dx, 2.0 * e),
+            8.0 * dx,
+            0.5,
+            PALETTE[0],
+        ));
+    }
+    chart
 }
 
 #[cfg(test)]

@@ -974,6 +974,8 @@ pub enum Topic {
     Stability,
     /// Error against run time of the 2-D step on the Ritter dam break (markdown only).
     Fv,
+    /// Everything above in one report: `--out DIR` gets `report.md` and its plots.
+    All,
 }
 
 /// Output format of a report table.
@@ -1027,6 +1029,37 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                 Format::Csv => render_csv(&rows),
             };
             output::emit(args.out.as_deref(), &bytes)
+        }
+        Topic::All => {
+            let Some(dir) = args.out.as_deref() else {
+                return Err(Failure::input(
+                    "talus report all needs --out DIR (a directory for report.md and its plots)",
+                ));
+            };
+            std::fs::create_dir_all(dir)
+                .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
+            let ode = measure(&cases(args.quick), args.repeats);
+            let check = hump_reference_check();
+            let fv = crate::fv_report::measure(args.quick)?;
+            let steps = if args.quick { 10_000 } else { 1_000_000 };
+            let stability = crate::stability::matrix(steps);
+            let demote = |md: String| md.replacen("# ", "## ", 1);
+            let text = format!(
+                "# Talus report\n\nWritten by `talus report all --out DIR{}`. Every number below \
+                 comes from this run; the errors are deterministic, the times vary between runs.\n\n\
+                 ## Error against run time of the steady problems\n\n{}\n{}\n\
+                 ![L1 error against Δx](fv_convergence.png)\n\n{}",
+                if args.quick { " --quick" } else { "" },
+                render_markdown(&ode, args.repeats, Some(&check)),
+                demote(crate::fv_report::render_markdown(&fv)),
+                demote(crate::stability::render_markdown(&stability)),
+            );
+            let plot = crate::fv_report::convergence_chart(&fv).stage(
+                &dir.join("fv_convergence.png"),
+                crate::plot::ImageFormat::Png,
+            )?;
+            crate::plot::Staged::bytes(&dir.join("report.md"), text.into_bytes()).commit()?;
+            plot.commit()
         }
         Topic::Fv => {
             let rows = crate::fv_report::measure(args.quick)?;
