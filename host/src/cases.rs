@@ -44,6 +44,21 @@ pub const CASES: &[Case] = &[
         description: "collapse of a granular cylinder on a flat bed: the deposit keeps its radial symmetry",
         toml: CYLINDER,
     },
+    Case {
+        name: "solitary-water",
+        description: "a solitary wave of Serre-Green-Naghdi (K = 1, alpha = 3, amplitude 0.2 m on 1 m) keeps its speed and shape",
+        toml: SOLITARY_WATER,
+    },
+    Case {
+        name: "solitary-granular",
+        description: "a granular solitary wave of eq. (66) (constant K = 1.667, alpha = 3, F0 = 1.414) keeps its speed and shape",
+        toml: SOLITARY_GRANULAR,
+    },
+    Case {
+        name: "hump-unsteady",
+        description: "water flowing over Sivakumaran's hump (q = 0.11197 m^2/s) to its steady transcritical state, Boussinesq alpha = 3",
+        toml: HUMP_UNSTEADY,
+    },
 ];
 
 /// The case called `name`.
@@ -332,6 +347,194 @@ y = 4.5                # (m)
 name = "rim"           # name in probes.csv
 x = 5.5                # (m)
 y = 4.5                # (m)
+"#;
+
+const SOLITARY_WATER: &str = r#"# A solitary wave of Serre-Green-Naghdi, eta = A sech^2(kappa (x - c t)), A = 0.2 m on h0 = 1 m,
+# kappa^2 = 3 A / (4 h0^2 (h0 + A)), c = (g (h0 + A))^(1/2) = 3.431 m/s: the K = 1, alpha = 3 case of
+# eq. (66) (F0 = 1.2^(1/2)). The Boussinesq step keeps its speed and shape (the hydrostatic one
+# steepens it into a bore). Walls far from the wave.
+name = "solitary-water" # the scene's name
+description = "a Serre-Green-Naghdi solitary wave keeps its speed and shape" # one line
+
+[grid]
+nx = 800               # 80 m in cells of 10 cm
+ny = 1                 # one cell wide: 1-D
+dx = 0.1               # (m)
+
+[terrain]
+kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
+elevation = 0.0        # bed elevation (m)
+
+[material]
+kind = "water"         # "water", "granular", "coulomb" or "constant-k"
+g = 9.81               # gravity (m/s^2)
+
+[[release]]
+shape = "solitary"     # eq. (66): crest at x, on still water of depth h0
+x = 20.0               # crest (m)
+depth = 1.0            # h0 (m)
+froude = 1.0954451150103321 # F0 = c / (g h0)^(1/2) = 1.2^(1/2): A = (F0^2 - 1) h0 = 0.2 m
+k = 1.0                # K of eq. (66): water
+alpha = 3.0            # alpha of eq. (66)
+
+[boundaries]
+west = "wall"          # x = x0
+east = "wall"          # x = x0 + nx dx
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hllc"          # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-4           # depth below which a cell is dry (m)
+pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)
+alpha = 3.0            # dispersion coefficient (3: the paper's theory)
+nh_sweeps = 1          # line sweeps per elliptic solve (1-D: one sweep is the exact solve)
+
+[run]
+t_end = 8.0            # (s)
+probe_interval = 0.5   # probes are recorded every this many seconds
+
+[[probe]]
+name = "start"         # name in probes.csv
+x = 20.0               # (m)
+y = 0.05               # (m)
+
+[[probe]]
+name = "end"           # name in probes.csv: the crest passes here near t_end
+x = 47.45                # (m)
+y = 0.05               # (m)
+"#;
+
+const SOLITARY_GRANULAR: &str = r#"# A granular solitary wave of eq. (66) with a constant K = 1.667 (eq. 68 with phi = 30 degrees),
+# alpha = 3 and F0 = 2^(1/2) on h0 = 1 m: crest y_max = F0^2 / K = 1.2, speed c = F0 (g h0)^(1/2)
+# = 4.429 m/s, no friction (a dispersive test of the K-scaled model, not a real avalanche).
+name = "solitary-granular" # the scene's name
+description = "a granular solitary wave of eq. (66) keeps its speed and shape" # one line
+
+[grid]
+nx = 800               # 80 m in cells of 10 cm
+ny = 1                 # one cell wide: 1-D
+dx = 0.1               # (m)
+
+[terrain]
+kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
+elevation = 0.0        # bed elevation (m)
+
+[material]
+kind = "constant-k"    # a constant earth pressure coefficient, no friction
+k = 1.6666666666666667 # K = (1 + sin^2 phi) / (1 - sin^2 phi) at phi = 30 degrees, eq. (68)
+g = 9.81               # gravity (m/s^2)
+
+[[release]]
+shape = "solitary"     # eq. (66): crest at x, on still layer of depth h0
+x = 20.0               # crest (m)
+depth = 1.0            # h0 (m)
+froude = 1.4142135623730951 # F0 = 2^(1/2): y_max = F0^2 / K = 1.2
+k = 1.6666666666666667 # K of eq. (66), as in the material
+alpha = 3.0            # alpha of eq. (66), as in the numerics
+
+[boundaries]
+west = "wall"          # x = x0
+east = "wall"          # x = x0 + nx dx
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hllc"          # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-4           # depth below which a cell is dry (m)
+pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)
+alpha = 3.0            # dispersion coefficient (3: the paper's theory)
+nh_sweeps = 1          # line sweeps per elliptic solve (1-D: one sweep is the exact solve)
+
+[run]
+t_end = 8.0            # (s)
+probe_interval = 0.5   # probes are recorded every this many seconds
+
+[[probe]]
+name = "start"         # name in probes.csv
+x = 20.0               # (m)
+y = 0.05               # (m)
+
+[[probe]]
+name = "end"           # name in probes.csv: the crest passes here near t_end
+x = 55.43                # (m)
+y = 0.05               # (m)
+"#;
+
+const HUMP_UNSTEADY: &str = r#"# Steady transcritical water flow over the Gaussian hump of Sivakumaran, Tingsanchali & Hosking
+# (1983), z_b = 0.2 exp(-x^2 / (2 0.24^2)) m, q = 0.11197 m^2/s, reached as the end of an unsteady
+# run: still water upstream, the discharge let in at the west edge, free outflow east.
+# With the Boussinesq correction (alpha = 3) the steady state is that of the 1-D ODE of eqs.
+# (74)-(75) (`talus hump`), whose free surface and bed pressure match the laboratory's; the
+# hydrostatic model (pressure = "hydrostatic") over-predicts the bed pressure over the crest.
+# A 1-D case: one cell wide, walls north and south.
+name = "hump-unsteady" # the scene's name
+description = "water over Sivakumaran's hump to its steady transcritical state, Boussinesq alpha = 3" # one line
+
+[grid]
+nx = 280               # 2.8 m in cells of 1 cm
+ny = 1                 # one cell wide: 1-D
+dx = 0.01              # (m)
+x0 = -2.0              # the inflow edge, 8.3 hump widths upstream of the crest at x = 0 (m)
+y0 = 0.0               # (m)
+
+[terrain]
+kind = "bumps"         # a base plane plus Gaussian bumps z = height exp(-r^2 / (2 radius^2))
+elevation = 0.0        # base plane (m)
+slope_x_deg = 0.0      # horizontal
+bumps = [              # the hump, centred on the row of cell centres (y = dy/2), so r = |x|
+  { x = 0.0, y = 0.005, height = 0.2, radius = 0.24 },
+]
+
+[material]
+kind = "water"         # "water", "granular", "coulomb" or "constant-k"
+g = 9.81               # gravity (m/s^2)
+
+[[release]]
+shape = "box"          # still water upstream of the hump, a dry bed downstream: the flow becomes
+x_min = -2.0           # transcritical over the crest (a lake over the whole channel would stay
+x_max = -0.5           # drowned: the open edge holds any subcritical level) (m)
+depth = 0.343396       # the upstream depth of the ODE's steady Boussinesq flow, alpha = 3 (m)
+
+[boundaries]
+west = { inflow = [[0.0, 0.11197, 0.343396]] } # Sivakumaran's discharge (m^2/s) with the upstream depth (m)
+east = "open"          # free (supercritical) outflow
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hllc"          # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-6           # depth below which a cell is dry (m)
+pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)
+alpha = 3.0            # dispersion coefficient (3: the paper's theory; 4: Denlinger & Iverson)
+nh_sweeps = 1          # line sweeps per elliptic solve (1-D: one sweep is the exact solve)
+nh_off_depth = 0.0     # no switch-off but at dry margins (m)
+nh_off_froude = 1000.0 # no Froude switch-off
+
+[run]
+t_end = 40.0           # (s): the transients have (nearly) left by then
+probe_interval = 1.0   # probes are recorded every this many seconds
+
+[[probe]]
+name = "upstream"      # name in probes.csv
+x = -1.0               # (m)
+y = 0.005              # (m)
+
+[[probe]]
+name = "crest"         # name in probes.csv
+x = 0.0                # (m)
+y = 0.005              # (m)
+
+[[probe]]
+name = "downstream"    # name in probes.csv
+x = 0.4                # (m)
+y = 0.005              # (m)
 "#;
 
 #[cfg(test)]

@@ -11,10 +11,10 @@
 //! kind = "flat"
 //! [material]      # kind = "water" | "granular" | "coulomb" | "constant-k"
 //! kind = "water"
-//! [[release]]     # shape = "box" | "cylinder" | "lake" | "raster"; any number
+//! [[release]]     # shape = "box" | "solitary" | "cylinder" | "lake" | "raster"; any number
 //! shape = "box"
 //! [boundaries]    # "wall" | "open" | { inflow = [[t, q, h], ...] } for west, east, south, north
-//! [numerics]      # flux, reconstruction, cfl, h_dry
+//! [numerics]      # flux, reconstruction, cfl, h_dry; pressure, alpha, nh_sweeps, nh_off_*
 //! [run]           # t_end, max_steps, probe_interval, map
 //! [[probe]]       # name, x, y
 //! ```
@@ -25,13 +25,13 @@
 //! ignored. [`Scene::build`] validates everything through the kernel's validated types.
 
 use crate::failure::Failure;
-use crate::fv::HostGrid;
 use crate::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use crate::fv::{HostGrid, HostNhScratch};
 use crate::raster::{Georef, Raster};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, ConstantK, Coulomb, Granular, Hydrograph, Physics, Scheme,
+    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Granular, Hydrograph, Physics, Scheme,
 };
 use talus_kernel::{Error, Real, limits};
 
@@ -266,6 +266,25 @@ pub enum Release {
         #[serde(default)]
         v: f64,
     },
+    /// A solitary wave of eq. (66) travelling towards +x, crest at `x`, on still water of depth
+    /// `depth`: h = depth y(χ), χ = |x − x_c|/x0, hu = c (h − depth), c = F0 (g depth)^½, with
+    /// the Froude number F0 (F0² > K, F0 > 1), the earth pressure coefficient `k` (default 1:
+    /// Serre-Green-Naghdi's wave for α = 3) and α (default 3): `talus_kernel::exact::solitary`.
+    /// It is added over the whole grid (a 1-D wave; y is not used).
+    Solitary {
+        /// Crest (m).
+        x: f64,
+        /// Depth of the still water (m).
+        depth: f64,
+        /// F0 = c / (g depth)^½.
+        froude: f64,
+        /// K of eq. (66).
+        #[serde(default = "one")]
+        k: f64,
+        /// α of eq. (66).
+        #[serde(default = "three")]
+        alpha: f64,
+    },
     /// Depth `depth` within `radius` of (x, y).
     Cylinder {
         /// Centre (m).
@@ -361,6 +380,52 @@ pub struct Numerics {
     /// Depth below which a cell is dry (m).
     #[serde(default = "default_h_dry")]
     pub h_dry: f64,
+    /// The vertical stress: `hydrostatic` (default) or `boussinesq` (the nonhydrostatic
+    /// correction of eqs. 29-32, [`talus_kernel::fv::nh`]).
+    #[serde(default)]
+    pub pressure: Pressure,
+    /// The dispersion coefficient α of the Boussinesq correction (eq. 62; 3: the paper's theory,
+    /// 4: Denlinger & Iverson), 0.01 ≤ α ≤ 100.
+    #[serde(default = "default_alpha")]
+    pub alpha: f64,
+    /// Line sweeps per elliptic solve, 1 ≤ nh_sweeps ≤ 64.
+    #[serde(default = "default_nh_sweeps")]
+    pub nh_sweeps: u32,
+    /// The correction is switched off where a cell or a neighbour is not deeper than this (m);
+    /// default: at dry margins only.
+    #[serde(default)]
+    pub nh_off_depth: f64,
+    /// ... and where the Froude number |u|/(g h)^½ exceeds this (a breaking front); default:
+    /// never (1000).
+    #[serde(default = "default_nh_off_froude")]
+    pub nh_off_froude: f64,
+}
+
+/// The vertical stress of a scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Pressure {
+    /// Hydrostatic (the shallow-water closure).
+    #[default]
+    Hydrostatic,
+    /// With the Boussinesq-type nonhydrostatic correction.
+    Boussinesq,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn three() -> f64 {
+    3.0
+}
+fn default_alpha() -> f64 {
+    3.0
+}
+fn default_nh_sweeps() -> u32 {
+    4
+}
+fn default_nh_off_froude() -> f64 {
+    limits::FROUDE.hi
 }
 
 fn default_cfl() -> f64 {
@@ -377,6 +442,11 @@ impl Default for Numerics {
             reconstruction: AnyRecon::default(),
             cfl: default_cfl(),
             h_dry: default_h_dry(),
+            pressure: Pressure::default(),
+            alpha: default_alpha(),
+            nh_sweeps: default_nh_sweeps(),
+            nh_off_depth: 0.0,
+            nh_off_froude: default_nh_off_froude(),
         }
     }
 }
@@ -439,6 +509,40 @@ pub struct Built {
     pub boundaries: Boundaries<f64>,
     /// Cells that are walls (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
     pub solid: Vec<bool>,
+    /// The Boussinesq correction and its storage, with `pressure = "boussinesq"`.
+    pub nh: Option<(Boussinesq<f64>, HostNhScratch<f64>)>,
+}
+
+impl Built {
+    /// The bed pressure head (τ_zz)_b/(ρ g) (m) of every cell of the current state, row-major:
+    /// h, and with the Boussinesq correction (g h + p_nh)/g with p_nh solved for the current
+    /// state (eq. 32 at the bed, clamped at 0: [`Physics::bed_pressure`]) on a copy of the run's
+    /// storage, so that the run does not depend on what is recorded.
+    pub fn bed_pressure_heads(&self, t: f64) -> Result<Vec<f64>, Failure> {
+        let cells = self.grid.cells();
+        let Some((nh, scratch)) = &self.nh else {
+            return Ok(cells
+                .iter()
+                .map(|c| self.physics.bed_pressure_head(c))
+                .collect());
+        };
+        let mut s = scratch.clone();
+        s.solve(
+            nh,
+            cells,
+            self.grid.bed(),
+            self.grid.spacing(),
+            &self.physics,
+            &self.boundaries,
+            t,
+        )?;
+        let g = self.physics.g();
+        Ok(cells
+            .iter()
+            .zip(s.bed_pressure_nh())
+            .map(|(c, &p)| self.physics.bed_pressure(c, p) / g)
+            .collect())
+    }
 }
 
 fn invalid(name: &'static str, value: f64, valid: &'static str) -> Keyed {
@@ -545,6 +649,47 @@ impl Scene {
                         }
                     }
                 }
+                Release::Solitary {
+                    x: xc,
+                    depth,
+                    froude,
+                    k,
+                    alpha,
+                } => {
+                    limits::DEPTH.check("depth", *depth)?;
+                    limits::ALPHA.check("alpha", *alpha)?;
+                    if !(k.is_finite() && *k > 0.0 && *k <= 100.0) {
+                        return Err(invalid("k", *k, "0 < k <= 100"));
+                    }
+                    if !(froude.is_finite()
+                        && *froude > 1.0
+                        && froude * froude > *k
+                        && *froude < 10.0)
+                    {
+                        return Err(invalid(
+                            "froude",
+                            *froude,
+                            "1 < froude < 10 and froude^2 > k (eq. 66)",
+                        ));
+                    }
+                    let g = self.physics_keyed::<f64>()?.g();
+                    let c = froude * (g * depth).sqrt();
+                    let x0 = talus_kernel::exact::solitary_length_scale(*froude) * depth;
+                    for j in 0..ny {
+                        for i in 0..nx {
+                            let (x, _) = centre(i, j);
+                            let y = talus_kernel::exact::solitary(
+                                *froude,
+                                *k,
+                                *alpha,
+                                (x - xc).abs() / x0,
+                            );
+                            let k = j * nx + i;
+                            h[k] += depth * y;
+                            mu[k] += c * depth * (y - 1.0);
+                        }
+                    }
+                }
                 Release::Cylinder {
                     x: xc,
                     y: yc,
@@ -640,7 +785,14 @@ impl Scene {
                 )));
             }
         }
+        let n = &self.numerics;
+        // Validated whatever the pressure, so that a typo in a value never waits for the switch.
+        let nh = Boussinesq::new(n.alpha)?
+            .with_sweeps(n.nh_sweeps)?
+            .with_switch_off(n.nh_off_depth, n.nh_off_froude)?;
+        let nh = (n.pressure == Pressure::Boussinesq).then(|| (nh, HostNhScratch::new(nx, ny)));
         Ok(Built {
+            nh,
             scene: self.clone(),
             grid,
             georef,
@@ -867,6 +1019,45 @@ name = "dam"
 x = 2.5
 y = 0.25
 "#;
+
+    #[test]
+    fn the_pressure_keys_switch_and_are_validated_by_name() {
+        let s = Scene::from_toml(RITTER, "t").unwrap();
+        assert_eq!(s.numerics.pressure, Pressure::Hydrostatic);
+        assert!(s.build(Path::new(".")).unwrap().nh.is_none());
+        let with = |keys: &str| {
+            Scene::from_toml(
+                &RITTER.replace("[run]", &format!("[numerics]\n{keys}\n[run]")),
+                "t",
+            )
+            .unwrap()
+            .build(Path::new("."))
+        };
+        let b = with("pressure = \"boussinesq\"\nalpha = 4.0\nnh_sweeps = 2").unwrap();
+        let (nh, _) = b.nh.as_ref().unwrap();
+        assert_eq!((nh.alpha(), nh.sweeps()), (4.0, 2));
+        for (keys, name) in [
+            ("alpha = 0.0", "alpha"),
+            ("nh_sweeps = 0", "nh_sweeps"),
+            ("nh_sweeps = 65", "nh_sweeps"),
+            ("nh_off_depth = -1.0", "nh_off_depth"),
+            ("nh_off_froude = 0.0", "nh_off_froude"),
+        ] {
+            let e = with(&format!("pressure = \"boussinesq\"\n{keys}"))
+                .err()
+                .unwrap();
+            assert!(e.message.contains(name), "{keys}: {}", e.message);
+            // Validated whatever the pressure.
+            assert!(with(keys).is_err(), "{keys}");
+        }
+        assert!(
+            Scene::from_toml(
+                &RITTER.replace("[run]", "[numerics]\npressure = \"nh\"\n[run]"),
+                "t"
+            )
+            .is_err()
+        );
+    }
 
     #[test]
     fn a_scene_builds_and_rejects_what_is_wrong() {

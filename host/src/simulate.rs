@@ -5,7 +5,8 @@
 //! line and the step loop does no I/O:
 //!
 //! 1. [`simulate`] steps a [`Built`] scene with [`HostGrid::step`](crate::fv::HostGrid::step)
-//!    from t = 0 to `run.t_end` on a rayon pool of the requested size, recording the probes, the
+//!    (or [`HostGrid::step_dispersive`](crate::fv::HostGrid::step_dispersive) with
+//!    `pressure = "boussinesq"`, `summary.json`'s `nh_worst_residual` its worst residual) from t = 0 to `run.t_end` on a rayon pool of the requested size, recording the probes, the
 //!    maximum depth of every cell and the step statistics into a [`RunResult`];
 //! 2. [`render_outputs`] renders every output file in memory (the PNG map through a temporary
 //!    file, see [`crate::maps`]);
@@ -35,7 +36,8 @@
 //!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
-//! [`bed_pressure_head`](talus_kernel::fv::Physics::bed_pressure_head) (hydrostatic: h). In the
+//! [`Built::bed_pressure_heads`](crate::scene::Built::bed_pressure_heads) (hydrostatic: h; with
+//! `pressure = "boussinesq"`, (g h + p_nh)/g of eq. 32 at the bed, clamped at 0). In the
 //! `.asc` files a dry cell (h ≤ h_dry) is 0, not NODATA, so that a GIS shows the extent of the
 //! flow against a defined background; only wall cells (a DEM's NODATA with `nodata = "wall"`) are
 //! NODATA, as in the input, and `final.csv` gives them their wall elevation. The ESRI ASCII format has
@@ -154,6 +156,9 @@ pub struct RunResult {
     pub max_depth: Vec<f64>,
     /// Probe records in time order, probes in scene order within one time.
     pub probes: Vec<ProbeSample>,
+    /// With the Boussinesq correction: the largest relative residual of its elliptic solves over
+    /// the run (`pressure = "boussinesq"`; a measure of what the fixed sweep budget left).
+    pub nh_worst_residual: Option<f64>,
     /// Wall-clock time of the step loop (s).
     pub wall_seconds: f64,
 }
@@ -181,7 +186,16 @@ pub fn velocities(built: &Built, c: &Cell<f64>) -> (f64, f64) {
     (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd))
 }
 
-fn record(built: &Built, cells: &[usize], t: f64, out: &mut Vec<ProbeSample>) {
+fn record(
+    built: &Built,
+    cells: &[usize],
+    t: f64,
+    out: &mut Vec<ProbeSample>,
+) -> Result<(), Failure> {
+    if cells.is_empty() {
+        return Ok(());
+    }
+    let pb = built.bed_pressure_heads(t)?;
     for (probe, &k) in cells.iter().enumerate() {
         let c = built.grid.cells().get(k).copied().unwrap_or_default();
         let (u, v) = velocities(built, &c);
@@ -191,9 +205,10 @@ fn record(built: &Built, cells: &[usize], t: f64, out: &mut Vec<ProbeSample>) {
             h: c.h,
             u,
             v,
-            pb: built.physics.bed_pressure_head(&c),
+            pb: pb.get(k).copied().unwrap_or_default(),
         });
     }
+    Ok(())
 }
 
 /// Progress reporting on stderr.
@@ -302,13 +317,14 @@ fn step_loop(
         if tk < merge_after { tk } else { t_end }
     };
     let mut probes = Vec::new();
-    record(built, &probe_cells, 0.0, &mut probes);
+    record(built, &probe_cells, 0.0, &mut probes)?;
     let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let mass_initial = built.grid.volume();
     let (mut t, mut steps, mut next) = (0.0_f64, 0_u64, 1_u64);
     let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
     let mut last_report = started;
+    let mut nh_worst: Option<f64> = None;
     while t < t_end {
         if steps >= run.max_steps {
             return Err(Failure::no_solution(format!(
@@ -319,10 +335,25 @@ fn step_loop(
         let target = record_time(next);
         let remaining = target - t;
         let limit = run.dt_max.min(remaining);
-        let report = built
-            .grid
-            .step(&built.scheme, &built.physics, &built.boundaries, t, limit)
-            .map_err(Failure::from)?;
+        let report = match &mut built.nh {
+            Some((nh, scratch)) => {
+                let r = built.grid.step_dispersive(
+                    &built.scheme,
+                    &built.physics,
+                    nh,
+                    scratch,
+                    &built.boundaries,
+                    t,
+                    limit,
+                );
+                nh_worst = Some(scratch.worst_residual());
+                r
+            }
+            None => built
+                .grid
+                .step(&built.scheme, &built.physics, &built.boundaries, t, limit),
+        }
+        .map_err(Failure::from)?;
         steps += 1;
         let landed = report.dt >= remaining;
         t = if landed { target } else { t + report.dt };
@@ -344,7 +375,7 @@ fn step_loop(
                 }
             });
         if landed {
-            record(built, &probe_cells, t, &mut probes);
+            record(built, &probe_cells, t, &mut probes)?;
             next += 1;
         }
         if last_report.elapsed() >= PROGRESS_EVERY {
@@ -368,6 +399,7 @@ fn step_loop(
         retries,
         max_depth,
         probes,
+        nh_worst_residual: nh_worst,
         wall_seconds: started.elapsed().as_secs_f64(),
     })
 }
@@ -543,6 +575,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "max_speed_final": stats.max_speed_final,
         "mean_speed_final": stats.mean_speed_final,
         "moving_volume_final": stats.moving_volume_final,
+        "nh_worst_residual": r.nh_worst_residual,
         "probes": s.probes.len(),
         "wall_seconds": r.wall_seconds,
         "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy), m^2 (areas)",
@@ -574,17 +607,19 @@ pub fn probes_csv(scene: &Scene, r: &RunResult) -> Vec<u8> {
 
 /// `final.csv`: `x,y,zb,h,u,v,pb` for every cell of the grid's current state, rows from south to
 /// north, x fastest.
-pub fn final_csv(built: &Built) -> Vec<u8> {
+pub fn final_csv(built: &Built, t_end: f64) -> Result<Vec<u8>, Failure> {
     let (nx, _) = built.grid.size();
     let g = &built.georef;
+    let pb = built.bed_pressure_heads(t_end)?;
     let mut t = Table::new(&["x", "y", "zb", "h", "u", "v", "pb"], false);
-    for (k, (c, zb)) in built.grid.cells().iter().zip(built.grid.bed()).enumerate() {
+    let cells = built.grid.cells().iter().zip(built.grid.bed()).zip(&pb);
+    for (k, ((c, zb), pb)) in cells.enumerate() {
         let x = g.xll + ((k % nx) as f64 + 0.5) * g.cellsize;
         let y = g.yll + ((k / nx) as f64 + 0.5) * built.dy;
         let (u, v) = velocities(built, c);
-        t.row(&[x, y, *zb, c.h, u, v, built.physics.bed_pressure_head(c)]);
+        t.row(&[x, y, *zb, c.h, u, v, *pb]);
     }
-    t.into_bytes()
+    Ok(t.into_bytes())
 }
 
 /// A depth field as a raster on the scene's grid and georeference, dry cells (h ≤ h_dry) 0.
@@ -653,7 +688,7 @@ pub fn render_outputs(
     let mut files = vec![
         (OUTPUTS[0], summary),
         (OUTPUTS[1], probes_csv(&built.scene, r)),
-        (OUTPUTS[2], final_csv(built)),
+        (OUTPUTS[2], final_csv(built, r.t_end)?),
         (
             OUTPUTS[3],
             depth_raster(built, &r.max_depth).to_asc().into_bytes(),

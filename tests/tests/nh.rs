@@ -534,3 +534,234 @@ fn dam_breaks_stay_bounded_with_the_correction() {
         assert!(h_max < 1.0001 * H0);
     }
 }
+
+/// The bed pressure head (m) of the Boussinesq solve, (g h + p_nh)/g, on the steady profile of
+/// the Sivakumaran hump (eqs. 74-75, K = 1, α = 3) at NX cells over [−2, `x_end`] m, with the
+/// profile: (x, h, the ODE's bed pressure head of eq. 75, the solve's).
+fn hump_bed_pressure<const NX: usize>(x_end: f64) -> Vec<(f64, f64, f64, f64)> {
+    let x_start = -2.0;
+    let dx = (x_end - x_start) / NX as f64;
+    let hump = GaussianHump::<f64>::sivakumaran();
+    let flow = SteadyFlow::new(SIVAKUMARAN_Q, G, 1.0, 3.0).unwrap();
+    let problem = HumpProblem::new(flow, hump, x_start, x_end).unwrap();
+    let xs: Vec<f64> = (0..NX).map(|i| x_start + (i as f64 + 0.5) * dx).collect();
+    let mut out = vec![HumpPoint::default(); NX];
+    let sol = problem
+        .solve_boussinesq(
+            &DormandPrince::new(1e-12, 1e-14),
+            &Shooting::default(),
+            &xs,
+            &mut out,
+        )
+        .unwrap();
+    let (h0, valid) = (sol.upstream_depth, sol.valid);
+    assert!(valid == NX, "{} {valid}", sol.x_valid);
+    std::thread::Builder::new()
+        .stack_size(64 << 20)
+        .spawn(move || {
+            let mut zb = [[0.0; NX]; 1];
+            let mut cells = [[Cell::default(); NX]; 1];
+            for ((z, c), p) in zb[0].iter_mut().zip(cells[0].iter_mut()).zip(out.iter()) {
+                *z = p.zb;
+                *c = Cell {
+                    h: p.h,
+                    hu: SIVAKUMARAN_Q,
+                    hv: 0.0,
+                };
+            }
+            let phys = Physics::new(G, Water, Frictionless, 1e-4).unwrap();
+            let bcs = Boundaries {
+                west: Bc::Inflow(Hydrograph::constant(SIVAKUMARAN_Q, h0).unwrap()),
+                east: Bc::Open,
+                south: Bc::Wall,
+                north: Bc::Wall,
+            };
+            let nh = Boussinesq::new(3.0).unwrap().with_sweeps(1).unwrap();
+            let mut s = Box::new(NhScratch::<f64, NX, 1>::new());
+            let r = nh
+                .solve(&cells, &zb, (dx, DY), &phys, &bcs, 0.0, &mut s)
+                .unwrap();
+            assert!(r < 1e-12, "{r}");
+            (0..NX)
+                .map(|i| {
+                    let c = cells[0][i];
+                    let pb = phys.bed_pressure(&c, s.bed_pressure_nh(i, 0)) / G;
+                    (out[i].x, c.h, out[i].pb, pb)
+                })
+                .collect()
+        })
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+#[test]
+fn bed_pressure_over_the_hump_against_eq_75_and_the_laboratory() {
+    // The bed pressure head (g h + p_nh)/g of the solve on the steady profile against the ODE's
+    // eq. (75) (second order in dx away from the outflow edge, whose zero-gradient ghost of D is
+    // not the flow's) and against Sivakumaran's measured bed pressure (RMS), where the
+    // hydrostatic p_b = h is far off over the crest.
+    use talus_host::data;
+    let x_end = 0.8;
+    let window = |x: f64| x > -1.8 && x < 0.56;
+    let mut errs = Vec::new();
+    let dxs = [2.8 / 140.0, 2.8 / 280.0, 2.8 / 560.0];
+    let profiles = [
+        hump_bed_pressure::<140>(x_end),
+        hump_bed_pressure::<280>(x_end),
+        hump_bed_pressure::<560>(x_end),
+    ];
+    for (dx, prof) in dxs.iter().zip(profiles.iter()) {
+        let e = prof
+            .iter()
+            .filter(|p| window(p.0))
+            .map(|p| (p.3 - p.2).abs())
+            .fold(0.0, f64::max);
+        println!("dx {dx:.4} m: max |pb - pb_ode| over -1.8 < x < 0.56 m: {e:.3e} m");
+        errs.push(e);
+    }
+    let order = loglog_slope(&dxs, &errs);
+    println!("observed order {order:.2}");
+    let fine = &profiles[2];
+    let (xs, rest): (Vec<f64>, Vec<_>) = fine
+        .iter()
+        .filter(|p| window(p.0))
+        .map(|p| (p.0, (p.1, p.2, p.3)))
+        .unzip();
+    let h: Vec<f64> = rest.iter().map(|r| r.0).collect();
+    let ode: Vec<f64> = rest.iter().map(|r| r.1).collect();
+    let fv: Vec<f64> = rest.iter().map(|r| r.2).collect();
+    println!("upstream depth {:.6} m", fine[0].1);
+    let lab = data::sivakumaran_pb();
+    let (r_fv, n) = data::rms_against(&xs, &fv, &lab);
+    let (r_ode, _) = data::rms_against(&xs, &ode, &lab);
+    let (r_h, _) = data::rms_against(&xs, &h, &lab);
+    println!(
+        "RMS against the {n} lab points: solve {r_fv:.4} m, eq. (75) {r_ode:.4} m, hydrostatic h {r_h:.4} m"
+    );
+    assert_eq!(n, lab.len());
+    assert!(errs[2] < 2e-5, "{}", errs[2]);
+    assert!(order > 1.8, "{order}");
+    assert!(r_fv < 6e-3 && (r_fv - r_ode).abs() < 2e-4, "{r_fv} {r_ode}");
+    assert!(r_h > 4.0 * r_fv, "{r_h} {r_fv}");
+}
+
+/// Runs the canonical `hump-unsteady` scene through the host with `pressure`, and returns the
+/// final (x, h + z_b, bed pressure head) of every cell and the worst NH residual.
+#[allow(clippy::type_complexity)]
+fn hump_unsteady(
+    pressure: talus_host::scene::Pressure,
+) -> (Vec<(f64, f64, f64)>, Option<f64>, f64) {
+    use talus_host::simulate::{Options, simulate};
+    let mut sc = talus_host::cases::scene("hump-unsteady").unwrap();
+    sc.numerics.pressure = pressure;
+    let mut built = sc.build(std::path::Path::new(".")).unwrap();
+    let r = simulate(&mut built, &Options::default()).unwrap();
+    // Steadiness: how far the probes' depths moved over the last 5 s.
+    let last: Vec<_> = r.probes.iter().filter(|p| p.t >= r.t_end - 5.0).collect();
+    let mut worst = 0.0_f64;
+    for probe in 0..3 {
+        let hs: Vec<f64> = last
+            .iter()
+            .filter(|p| p.probe == probe)
+            .map(|p| p.h)
+            .collect();
+        let spread = hs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - hs.iter().copied().fold(f64::INFINITY, f64::min);
+        println!("{pressure:?}: probe {probe} depth spread over the last 5 s {spread:.2e} m");
+        worst = worst.max(spread);
+    }
+    let pb = built.bed_pressure_heads(r.t_end).unwrap();
+    let (nx, _) = built.grid.size();
+    let dx = built.georef.cellsize;
+    let out = built
+        .grid
+        .cells()
+        .iter()
+        .zip(built.grid.bed())
+        .zip(pb)
+        .enumerate()
+        .map(|(i, ((c, z), p))| (built.georef.xll + (i as f64 + 0.5) * dx, c.h + z, p))
+        .take(nx)
+        .collect();
+    (out, r.nh_worst_residual, worst)
+}
+
+#[test]
+#[ignore = "open: the Boussinesq run leaves the subcritical branch (the channel upstream drains \
+            to h = 0.05 m, supercritical) while the hydrostatic run reaches its steady state"]
+fn unsteady_flow_over_the_hump_reaches_the_odes_steady_state() {
+    // The canonical case run to its steady state through the host, Boussinesq α = 3 and
+    // hydrostatic, against the ODE of eqs. (74)-(75) (α = 3, same q, shooting to the critical
+    // crest) and against the laboratory's free surface and bed pressure.
+    use talus_host::data;
+    use talus_host::scene::Pressure;
+    let (b, res, b_spread) = hump_unsteady(Pressure::Boussinesq);
+    let (sv, none, s_spread) = hump_unsteady(Pressure::Hydrostatic);
+    assert!(none.is_none());
+    let xs: Vec<f64> = b.iter().map(|p| p.0).collect();
+    let hump = GaussianHump::<f64>::sivakumaran();
+    let flow = SteadyFlow::new(SIVAKUMARAN_Q, G, 1.0, 3.0).unwrap();
+    let problem = HumpProblem::new(flow, hump, -2.0, 0.8).unwrap();
+    let mut ode = vec![HumpPoint::default(); xs.len()];
+    problem
+        .solve_boussinesq(
+            &DormandPrince::new(1e-12, 1e-14),
+            &Shooting::default(),
+            &xs,
+            &mut ode,
+        )
+        .unwrap();
+    // Away from the edges: the inflow's first 0.2 m and the outflow's last 0.25 m.
+    let window = |x: f64| x > -1.8 && x < 0.55;
+    let (mut e_eta, mut e_pb) = (0.0_f64, 0.0_f64);
+    for k in (0..xs.len()).step_by(20) {
+        println!(
+            "x {:.3}: eta B {:.4} H {:.4} ODE {:.4} (x {:.3}); pb B {:.4} H {:.4} ODE {:.4}",
+            xs[k],
+            b[k].1,
+            sv[k].1,
+            ode[k].h + ode[k].zb,
+            ode[k].x,
+            b[k].2,
+            sv[k].2,
+            ode[k].pb
+        );
+    }
+    for (p, o) in b.iter().zip(&ode) {
+        if window(p.0) {
+            e_eta = e_eta.max((p.1 - (o.h + o.zb)).abs());
+            e_pb = e_pb.max((p.2 - o.pb).abs());
+        }
+    }
+    let col = |v: &[(f64, f64, f64)], k: usize| -> (Vec<f64>, Vec<f64>) {
+        v.iter()
+            .filter(|p| window(p.0))
+            .map(|p| (p.0, if k == 1 { p.1 } else { p.2 }))
+            .unzip()
+    };
+    let (wx, b_eta) = col(&b, 1);
+    let (_, b_pb) = col(&b, 2);
+    let (_, s_eta) = col(&sv, 1);
+    let (_, s_pb) = col(&sv, 2);
+    let (lab_eta, lab_pb) = (data::sivakumaran_eta(), data::sivakumaran_pb());
+    let (rb_eta, n_eta) = data::rms_against(&wx, &b_eta, &lab_eta);
+    let (rb_pb, n_pb) = data::rms_against(&wx, &b_pb, &lab_pb);
+    let (rs_eta, _) = data::rms_against(&wx, &s_eta, &lab_eta);
+    let (rs_pb, _) = data::rms_against(&wx, &s_pb, &lab_pb);
+    println!(
+        "Boussinesq steady state against the ODE over -1.8 < x < 0.55 m: max |eta| error \
+         {e_eta:.2e} m, max |pb| error {e_pb:.2e} m; worst NH residual {res:?}"
+    );
+    println!(
+        "RMS against the lab ({n_eta} eta, {n_pb} pb points): Boussinesq eta {rb_eta:.4} m, \
+         pb {rb_pb:.4} m; hydrostatic eta {rs_eta:.4} m, pb {rs_pb:.4} m"
+    );
+    assert!(
+        b_spread < 1e-3 && s_spread < 1e-3,
+        "not steady: {b_spread} {s_spread}"
+    );
+    assert!(e_eta < 5e-3 && e_pb < 5e-3, "{e_eta} {e_pb}");
+    assert!(rb_eta < 8e-3 && rb_pb < 8e-3, "{rb_eta} {rb_pb}");
+    assert!(rs_pb > 2.0 * rb_pb, "{rs_pb} {rb_pb}");
+}

@@ -10,14 +10,18 @@
 //! the kernel's traits by delegation.
 
 pub mod any;
+pub mod nh;
+
+pub use nh::HostNhScratch;
 
 use rayon::prelude::*;
 use talus_kernel::fv::ops::{
     COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
-    first_stage, retry_cap, rub, sum, time_step, x_face, y_face,
+    first_stage_nh, retry_cap, rub_nh, sum, time_step, x_face, y_face,
 };
 use talus_kernel::fv::{
-    Boundaries, Cell, EarthPressureLaw, FrictionLaw, Physics, Reconstruction, Riemann, StepReport,
+    Boundaries, Boussinesq, Cell, EarthPressureLaw, FrictionLaw, Physics, Reconstruction, Riemann,
+    StepReport,
 };
 use talus_kernel::{Error, NoSolution, Real, limits};
 
@@ -179,6 +183,79 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         F: FrictionLaw<T> + Send + Sync,
         Boundaries<T>: Sync,
     {
+        self.step_with(scheme, phys, None, bcs, t, dt_max)
+    }
+
+    /// [`Self::step`] with the Boussinesq correction `nh` solved in `scratch` (made for this
+    /// grid's size): the kernel's
+    /// [`Grid::step_dispersive`](talus_kernel::fv::Grid::step_dispersive), over all cores, with
+    /// the bed friction pressing with g h + p_nh.
+    #[allow(clippy::too_many_arguments)] // the step's context and the dispersive part's
+    pub fn step_dispersive<R, Rc, E, F>(
+        &mut self,
+        scheme: &Scheme<T, R, Rc>,
+        phys: &Physics<T, E, F>,
+        nh: &Boussinesq<T>,
+        scratch: &mut HostNhScratch<T>,
+        bcs: &Boundaries<T>,
+        t: T,
+        dt_max: T,
+    ) -> Result<StepReport<T>, Error>
+    where
+        R: Riemann<T> + Send + Sync,
+        Rc: Reconstruction<T> + Send + Sync,
+        E: EarthPressureLaw<T> + Send + Sync,
+        F: FrictionLaw<T> + Send + Sync,
+        Boundaries<T>: Sync,
+    {
+        if scratch.size() != (self.nx, self.ny) {
+            return Err(Error::Storage {
+                what: "nonhydrostatic scratch cells",
+                needed: self.nx * self.ny,
+                provided: scratch.size().0 * scratch.size().1,
+            });
+        }
+        self.step_with(scheme, phys, Some((nh, scratch)), bcs, t, dt_max)
+    }
+
+    /// The dispersive part's rate (if any) of the current state, added to the rate.
+    fn add_dispersion<E, F>(
+        &mut self,
+        nh: &mut Option<(&Boussinesq<T>, &mut HostNhScratch<T>)>,
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+    ) -> Result<(), Error>
+    where
+        E: EarthPressureLaw<T> + Send + Sync,
+        F: FrictionLaw<T> + Send + Sync,
+        Boundaries<T>: Sync,
+    {
+        if let Some((nh, s)) = nh {
+            let spacing = (self.dx, self.dy);
+            s.solve(nh, &self.cells, &self.zb, spacing, phys, bcs, t)?;
+            s.add_rate(&mut self.rate);
+        }
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)] // the step's context and the dispersive part's
+    fn step_with<R, Rc, E, F>(
+        &mut self,
+        scheme: &Scheme<T, R, Rc>,
+        phys: &Physics<T, E, F>,
+        mut nh: Option<(&Boussinesq<T>, &mut HostNhScratch<T>)>,
+        bcs: &Boundaries<T>,
+        t: T,
+        dt_max: T,
+    ) -> Result<StepReport<T>, Error>
+    where
+        R: Riemann<T> + Send + Sync,
+        Rc: Reconstruction<T> + Send + Sync,
+        E: EarthPressureLaw<T> + Send + Sync,
+        F: FrictionLaw<T> + Send + Sync,
+        Boundaries<T>: Sync,
+    {
         limits::TIME.check("t", t)?;
         limits::STEP.check("dt_max", dt_max)?;
         self.start.copy_from_slice(&self.cells);
@@ -195,18 +272,26 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         for attempt in 0..=MAX_RETRIES {
             self.cells.copy_from_slice(&self.start);
             let speeds = self.rates(scheme, phys, bcs, t, false);
+            self.add_dispersion(&mut nh, phys, bcs, t)?;
             let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
+            let pnh = nh.as_ref().map(|(_, s)| s.bed_pressure_nh());
             let clamped: u32 = self
                 .cells
                 .par_iter_mut()
                 .zip(self.start.par_iter().zip(self.rate.par_iter()))
-                .map(|(c, (c0, rate))| {
-                    let (next, cl) = first_stage(c0, rate, dt, phys);
+                .enumerate()
+                .map(|(k, (c, (c0, rate)))| {
+                    let p = pnh.and_then(|p| p.get(k)).copied().unwrap_or(T::ZERO);
+                    let (next, cl) = first_stage_nh(c0, rate, dt, phys, p);
                     *c = next;
                     cl as u32
                 })
                 .sum();
             let speeds2 = self.rates(scheme, phys, bcs, t + dt, true);
+            if let Err(e) = self.add_dispersion(&mut nh, phys, bcs, t + dt) {
+                self.cells.copy_from_slice(&self.start);
+                return Err(e);
+            }
             let courant = courant_number(dt, speeds, spacing);
             let courant2 = courant_number(dt, speeds2, spacing);
             report = StepReport {
@@ -222,13 +307,16 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         }
         let dt = report.dt;
         let half = T::from_f64(0.5);
+        let pnh = nh.as_ref().map(|(_, s)| s.bed_pressure_nh());
         let (clamped2, finite) = self
             .cells
             .par_iter_mut()
             .zip(self.start.par_iter().zip(self.rate.par_iter()))
-            .map(|(c, (c0, rate))| {
+            .enumerate()
+            .map(|(k, (c, (c0, rate)))| {
                 let (next, cl) = advance(c0, rate, half * dt, hd);
-                *c = rub(&next, phys, dt);
+                let p = pnh.and_then(|p| p.get(k)).copied().unwrap_or(T::ZERO);
+                *c = rub_nh(&next, phys, dt, p);
                 (cl as u32, c.is_finite())
             })
             .reduce(|| (0, true), |a, b| (a.0 + b.0, a.1 && b.1));
@@ -370,6 +458,99 @@ mod tests {
         let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
         assert_eq!(kc, h.cells());
         assert!(kc.iter().any(|c| c.hu != 0.0), "nothing moved");
+        assert_eq!(k.volume(), h.volume());
+    }
+}
+
+#[cfg(test)]
+mod nh_tests {
+    use super::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+    use super::*;
+    use talus_kernel::fv::{Bc, Coulomb, Granular, Grid, Hllc, Minmod, Muscl, NhScratch};
+
+    #[test]
+    fn host_and_kernel_dispersive_steps_agree_to_the_last_bit() {
+        // A granular mound slumping over a bump, the Boussinesq correction with 2 sweeps and
+        // Coulomb friction pressing with g h + p_nh, stepped by the kernel (concrete types) and
+        // the host (run-time enums, parallel line solves).
+        const NX: usize = 20;
+        const NY: usize = 14;
+        let mut zb = [[0.0; NX]; NY];
+        for (j, row) in zb.iter_mut().enumerate() {
+            for (i, z) in row.iter_mut().enumerate() {
+                let (x, y) = (i as f64 - 11.0, j as f64 - 6.0);
+                *z = 0.3 - 0.01 * i as f64 + 0.05 * (-(x * x + y * y) / 10.0).exp();
+            }
+        }
+        let d = core::f64::consts::PI / 180.0;
+        let earth = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
+        let fric = Coulomb::new((20.0 * d).tan()).unwrap();
+        let bcs = Boundaries {
+            west: Bc::Wall,
+            east: Bc::Open,
+            south: Bc::Wall,
+            north: Bc::Open,
+        };
+        let dx = 0.05;
+        let mut k = Box::new(Grid::<f64, NX, NY>::new(dx, dx, zb).unwrap());
+        let mut h = HostGrid::new(NX, NY, dx, dx, zb.iter().flatten().copied().collect()).unwrap();
+        for j in 0..NY {
+            for i in 0..NX {
+                let (x, y) = (i as f64 - 6.0, j as f64 - 7.0);
+                let c = Cell {
+                    h: 0.05 + 0.1 * (-(x * x + y * y) / 12.0).exp(),
+                    hu: 0.01,
+                    hv: 0.0,
+                };
+                k.set(i, j, c).unwrap();
+                h.set(i, j, c).unwrap();
+            }
+        }
+        let nh = Boussinesq::new(3.0).unwrap().with_sweeps(2).unwrap();
+        let mut ks_nh = Box::new(NhScratch::<f64, NX, NY>::new());
+        let mut hs_nh = HostNhScratch::new(NX, NY);
+        let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+        let kp = Physics::new(9.81, earth, fric, 1e-8).unwrap();
+        let hs = Scheme::new(AnyRiemann::Hllc, AnyRecon::Minmod, 0.45).unwrap();
+        let hp = Physics::new(
+            9.81,
+            AnyEarth::Granular(earth),
+            AnyFriction::Coulomb(fric),
+            1e-8,
+        )
+        .unwrap();
+        let mut t = 0.0;
+        let mut pnh_max = 0.0_f64;
+        for _ in 0..30 {
+            let a = k
+                .step_dispersive(&ks, &kp, &nh, &mut *ks_nh, &bcs, t, 0.01)
+                .unwrap();
+            let b = h
+                .step_dispersive(&hs, &hp, &nh, &mut hs_nh, &bcs, t, 0.01)
+                .unwrap();
+            assert_eq!(a, b);
+            assert_eq!(ks_nh.residual(), hs_nh.residual());
+            for j in 0..NY {
+                for i in 0..NX {
+                    assert_eq!(ks_nh.correction(i, j), hs_nh.correction(i, j));
+                    let p = ks_nh.bed_pressure_nh(i, j);
+                    assert_eq!(p, hs_nh.bed_pressure_nh()[j * NX + i]);
+                    pnh_max = pnh_max.max(p.abs());
+                }
+            }
+            t += a.dt;
+        }
+        let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
+        assert_eq!(kc, h.cells());
+        println!(
+            "max |p_nh| {pnh_max:.3e} m²/s², residual {:.2e}",
+            hs_nh.residual()
+        );
+        assert!(pnh_max > 1e-4, "the correction did nothing");
+        assert!(
+            kc.iter().any(|c| (c.hu - 0.01).abs() > 1e-3),
+            "nothing moved"
+        );
         assert_eq!(k.volume(), h.volume());
     }
 }

@@ -5,7 +5,7 @@ use super::cell::Cell;
 use super::nh::{Dispersion, Hydrostatic};
 use super::ops::{
     COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
-    first_stage, retry_cap, rub, sum, time_step, x_face, y_face,
+    first_stage_nh, retry_cap, rub_nh, sum, time_step, x_face, y_face,
 };
 use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
 use super::reconstruct::Reconstruction;
@@ -209,8 +209,11 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
     }
 
     /// [`Self::step`] with the dispersive part `disp` ([`super::nh`]): each Heun stage's rate
-    /// gains the momentum rate h·D of that stage's state, solved in `scratch`. With
-    /// [`Hydrostatic`] this is [`Self::step`], bit for bit.
+    /// gains the momentum rate h·D of that stage's state, solved in `scratch`, and the bed
+    /// friction presses with g h + p_nh (eq. 32 at the bed): a cell resting at the start with the
+    /// p_nh of the start state, every cell after the second stage with that of the first-stage
+    /// state U¹ (the step's last solve). With [`Hydrostatic`] this is [`Self::step`], bit for
+    /// bit.
     ///
     /// On error (a non-finite state, or a dispersive solve that met a zero pivot) the grid is left
     /// as it was before the step.
@@ -265,13 +268,16 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
             )?;
             let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
             let mut clamped = 0u32;
-            for (row, (r0, rr)) in self
+            for (j, (row, (r0, rr))) in self
                 .cells
                 .iter_mut()
                 .zip(self.start.iter().zip(self.rate.iter()))
+                .enumerate()
             {
-                for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
-                    let (next, cl) = first_stage(c0, rate, dt, phys);
+                for (i, (c, (c0, rate))) in row.iter_mut().zip(r0.iter().zip(rr.iter())).enumerate()
+                {
+                    let p_nh = disp.bed_pressure_nh(scratch, i, j);
+                    let (next, cl) = first_stage_nh(c0, rate, dt, phys, p_nh);
                     *c = next;
                     clamped += cl as u32;
                 }
@@ -320,15 +326,16 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
         let dt = report.dt;
         let half = T::from_f64(0.5);
         let mut finite = true;
-        for (row, (r0, rr)) in self
+        for (j, (row, (r0, rr))) in self
             .cells
             .iter_mut()
             .zip(self.start.iter().zip(self.rate.iter()))
+            .enumerate()
         {
-            for (c, (c0, rate)) in row.iter_mut().zip(r0.iter().zip(rr.iter())) {
+            for (i, (c, (c0, rate))) in row.iter_mut().zip(r0.iter().zip(rr.iter())).enumerate() {
                 let (next, cl) = advance(c0, rate, half * dt, hd);
                 report.clamped += cl as u32;
-                *c = rub(&next, phys, dt);
+                *c = rub_nh(&next, phys, dt, disp.bed_pressure_nh(scratch, i, j));
                 finite &= c.is_finite();
             }
         }

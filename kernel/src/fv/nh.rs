@@ -45,6 +45,7 @@
 //! * Boundaries: at a wall D·n = 0 (the ghost's normal component is the mirror's, reversed; its
 //!   tangential one the mirror's), the velocity the same; scalars (h, z_b, h² ∇z_b·D, h³ ∇·D, P)
 //!   are mirrored. Open and inflow edges copy the edge cell (zero gradient) for everything.
+//! * Open and inflow edges: the [`OPEN_EDGE_BUFFER`] cells next to them are hydrostatic.
 //! * The local switch-off: D = 0 (the cell is hydrostatic) where the cell or one of its four
 //!   neighbours has h ≤ max(h_dry, [`Boussinesq::with_switch_off`]'s depth), and where the
 //!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
@@ -55,6 +56,18 @@
 //!   sweeps ([`Boussinesq::with_sweeps`], at most [`MAX_SWEEPS`]), warm-started from the previous
 //!   solve. With NY = 1 one x-sweep is the exact solve. The residual after the sweeps,
 //!   max |L(D) − rhs| / max |rhs| over the switched-on cells, is kept in [`NhScratch`].
+//!
+//! # Bed pressure and friction
+//!
+//! After the solve, p_nh = p_Q − (h²/2) ∇·a + h a·∇z_b with a = a_h + D (eq. 32 at the bed,
+//! [`Boussinesq::bed_pressure_at`]) is kept per cell; the bed friction of a dispersive step
+//! presses with p_b = g h + p_nh, clamped at 0 ([`Physics::bed_pressure`]).
+//!
+//! # Kernel and host
+//!
+//! The solve's passes work on flat row-major slices ([`FlatState`], [`NhSystem`]): the kernel
+//! hands them its arrays with `as_flattened()`, the host (`talus_host::fv::nh`) its `Vec`s, and
+//! runs the rows and columns in parallel, bit-identical in f64.
 //!
 //! # Known limits
 //!
@@ -76,6 +89,12 @@ use crate::{Error, NoSolution, Real, limits};
 /// The largest number of line sweeps of one solve.
 pub const MAX_SWEEPS: u32 = 64;
 
+/// The cells next to an open or inflow edge, this many deep, are hydrostatic (D = 0): the
+/// edge's state is the hyperbolic part's (a prescribed inflow, a zero-gradient outflow), which
+/// the correction's ghost cannot follow; without the buffer an unsteady inflow onto still water
+/// drove the correction at the inflow cell unbounded.
+pub const OPEN_EDGE_BUFFER: usize = 2;
+
 /// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
 /// [`Boussinesq`] (the correction of the module documentation).
 pub trait Dispersion<T: Real, const NX: usize, const NY: usize> {
@@ -95,6 +114,11 @@ pub trait Dispersion<T: Real, const NX: usize, const NY: usize> {
         scratch: &mut Self::Scratch,
         rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error>;
+
+    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s², eq. 32 at the bed) of cell (i, j) from the
+    /// latest [`Self::add_rate`]: what the bed friction adds to g h (see
+    /// [`Physics::bed_pressure`]). 0 for [`Hydrostatic`].
+    fn bed_pressure_nh(&self, scratch: &Self::Scratch, i: usize, j: usize) -> T;
 }
 
 /// Hydrostatic vertical stress: no correction, no storage, no code.
@@ -117,6 +141,11 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Hydros
         _rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error> {
         Ok(())
+    }
+
+    #[inline(always)]
+    fn bed_pressure_nh(&self, _scratch: &(), _i: usize, _j: usize) -> T {
+        T::ZERO
     }
 }
 
@@ -148,8 +177,8 @@ impl<T: Real> Boussinesq<T> {
     /// number exceeds `froude` (in [`limits::FROUDE`]).
     pub fn with_switch_off(self, depth: T, froude: T) -> Result<Self, Error> {
         Ok(Boussinesq {
-            h_off: limits::DEPTH.check("nh_depth", depth)?,
-            froude_off: limits::FROUDE.check("nh_froude", froude)?,
+            h_off: limits::DEPTH.check("nh_off_depth", depth)?,
+            froude_off: limits::FROUDE.check("nh_off_froude", froude)?,
             ..self
         })
     }
@@ -170,15 +199,23 @@ impl<T: Real> Boussinesq<T> {
     pub fn alpha(&self) -> T {
         self.alpha
     }
+
+    /// Line sweeps per solve.
+    pub fn sweeps(&self) -> u32 {
+        self.sweeps
+    }
+
+    /// The switch-off depth (m) and Froude number of [`Self::with_switch_off`].
+    pub fn switch_off(&self) -> (T, T) {
+        (self.h_off, self.froude_off)
+    }
 }
 
-/// What the correction keeps of one cell.
+/// What the correction keeps of one cell besides D, its right-hand side and its bed pressure:
+/// the fields of pass 1 of the solve ([`Boussinesq::field`]). Public so that the host can hold
+/// them in its own storage; the fields themselves are the kernel's business.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct NhCell<T> {
-    /// The correction D (m/s²).
-    d: [T; 2],
-    /// The right-hand side of L(D) = rhs.
-    rhs: [T; 2],
+pub struct NhField<T> {
     /// The hydrostatic acceleration a_h (m/s²).
     ah: [T; 2],
     /// Depth (m).
@@ -193,65 +230,51 @@ struct NhCell<T> {
     on: bool,
 }
 
-/// The caller-made storage of [`Boussinesq`]: D and the fields of its solve for every cell, and
-/// the line solver's rows. About 17 NX NY words.
-#[derive(Debug, Clone, PartialEq)]
-pub struct NhScratch<T, const NX: usize, const NY: usize> {
-    cells: [[NhCell<T>; NX]; NY],
-    line_x: [[T; 2]; NX],
-    line_y: [[T; 2]; NY],
-    last: T,
-    worst: T,
-}
-
-impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY> {
-    fn default() -> Self {
-        Self::new()
+impl<T: Real> NhField<T> {
+    /// Whether D is solved for in this cell (else the cell is hydrostatic, D = 0).
+    pub fn is_on(&self) -> bool {
+        self.on
     }
-}
 
-impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
-    /// Zeroed storage.
-    pub fn new() -> Self {
-        NhScratch {
-            cells: [[NhCell::default(); NX]; NY],
-            line_x: [[T::ZERO; 2]; NX],
-            line_y: [[T::ZERO; 2]; NY],
-            last: T::ZERO,
-            worst: T::ZERO,
+    /// Adds the momentum rate h·D of the correction `d` (m/s²) to a cell's `rate` (nothing in a
+    /// switched-off cell).
+    #[inline]
+    pub fn add_rate(&self, d: [T; 2], rate: &mut [T; 3]) {
+        if self.on {
+            rate[1] += self.h * d[0];
+            rate[2] += self.h * d[1];
         }
     }
+}
 
-    /// The correction D = (D_x, D_y) (m/s²) of cell (i, j) from the latest solve.
-    pub fn correction(&self, i: usize, j: usize) -> [T; 2] {
-        self.cells
-            .get(j)
-            .and_then(|r| r.get(i))
-            .map_or([T::ZERO; 2], |c| c.d)
-    }
+/// A state on flat row-major storage, cell (i, j) at `j * nx + i`: what the kernel's arrays give
+/// with `as_flattened()` and what the host stores.
+#[derive(Debug, Clone, Copy)]
+pub struct FlatState<'a, T> {
+    /// The state.
+    pub cells: &'a [Cell<T>],
+    /// The bed (m).
+    pub zb: &'a [T],
+    /// Cells along x and y.
+    pub size: (usize, usize),
+    /// Cell size (dx, dy) (m).
+    pub spacing: (T, T),
+}
 
-    /// Whether cell (i, j) was switched on in the latest solve.
-    pub fn is_on(&self, i: usize, j: usize) -> bool {
-        self.cells
-            .get(j)
-            .and_then(|r| r.get(i))
-            .is_some_and(|c| c.on)
-    }
-
-    /// The relative residual max |L(D) − rhs| / max |rhs| of the latest solve.
-    pub fn residual(&self) -> T {
-        self.last
-    }
-
-    /// The largest relative residual since the last [`Self::reset_residual`].
-    pub fn worst_residual(&self) -> T {
-        self.worst
-    }
-
-    /// Forgets the largest residual.
-    pub fn reset_residual(&mut self) {
-        self.worst = T::ZERO;
-    }
+/// The linear system L(D) = rhs on flat row-major storage: the fields of pass 1, the right-hand
+/// side and D = (D_x, D_y). Made by [`Boussinesq::system`]; a component of D may be left empty
+/// (`&[]`, read as 0) where it is not read (the normal component during its own line sweep).
+#[derive(Debug, Clone, Copy)]
+pub struct NhSystem<'a, T> {
+    fields: &'a [NhField<T>],
+    rhs: &'a [[T; 2]],
+    d: [&'a [T]; 2],
+    nx: usize,
+    ny: usize,
+    spacing: (T, T),
+    /// Ghost signs (west, east, south, north).
+    sign: [T; 4],
+    alpha: T,
 }
 
 /// Which field the operator acts on.
@@ -259,16 +282,6 @@ impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
 enum Field {
     D,
     Ah,
-}
-
-impl<T: Copy> NhCell<T> {
-    #[inline]
-    fn f(&self, which: Field) -> [T; 2] {
-        match which {
-            Field::D => self.d,
-            Field::Ah => self.ah,
-        }
-    }
 }
 
 /// One row of L along a line: L_n(F) = lower F_n(k−1) + diag F_n(k) + upper F_n(k+1) + rest,
@@ -290,21 +303,52 @@ fn ghost_sign<T: Real>(bcs: &Boundaries<T>, edge: Edge) -> T {
     }
 }
 
-/// The grid's geometry and boundaries, as the operator reads them.
-struct Ctx<'a, T, const NX: usize, const NY: usize> {
-    cells: &'a [[NhCell<T>; NX]; NY],
-    d: (T, T),
-    /// Ghost signs (west, east, south, north).
-    sign: [T; 4],
-    alpha: T,
+/// The four ghost signs (west, east, south, north).
+fn ghost_signs<T: Real>(bcs: &Boundaries<T>) -> [T; 4] {
+    [
+        ghost_sign(bcs, Edge::West),
+        ghost_sign(bcs, Edge::East),
+        ghost_sign(bcs, Edge::South),
+        ghost_sign(bcs, Edge::North),
+    ]
 }
 
-impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
+impl<T: Real> NhSystem<'_, T> {
     #[inline]
-    fn at(&self, i: usize, j: usize) -> NhCell<T> {
-        self.cells
-            .get(j)
-            .and_then(|r| r.get(i))
+    fn idx(&self, (i, j): (usize, usize)) -> Option<usize> {
+        (i < self.nx && j < self.ny).then_some(j * self.nx + i)
+    }
+
+    #[inline]
+    fn at(&self, ij: (usize, usize)) -> NhField<T> {
+        self.idx(ij)
+            .and_then(|k| self.fields.get(k))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The vector `which` at cell (i, j).
+    #[inline]
+    fn f(&self, which: Field, ij: (usize, usize)) -> [T; 2] {
+        match which {
+            Field::Ah => self.at(ij).ah,
+            Field::D => {
+                let get = |c: usize| {
+                    self.idx(ij)
+                        .and_then(|k| self.d.get(c).and_then(|d| d.get(k)))
+                        .copied()
+                        .unwrap_or_default()
+                };
+                [get(0), get(1)]
+            }
+        }
+    }
+
+    /// The right-hand side at cell (i, j).
+    #[inline]
+    fn b(&self, ij: (usize, usize)) -> [T; 2] {
+        self.idx(ij)
+            .and_then(|k| self.rhs.get(k))
             .copied()
             .unwrap_or_default()
     }
@@ -312,11 +356,11 @@ impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
     /// The neighbour of (i, j) one cell along `axis` up (`up`) or down, clamped at the edges,
     /// and the ghost sign of the normal component if it is a ghost.
     #[inline]
-    fn nb(&self, axis: Axis, (i, j): (usize, usize), up: bool) -> (NhCell<T>, Option<T>) {
+    fn nb(&self, axis: Axis, (i, j): (usize, usize), up: bool) -> ((usize, usize), Option<T>) {
         let [west, east, south, north] = self.sign;
         let (n, k) = match axis {
-            Axis::X => (NX, i),
-            Axis::Y => (NY, j),
+            Axis::X => (self.nx, i),
+            Axis::Y => (self.ny, j),
         };
         let (m, ghost) = if up {
             if k + 1 < n {
@@ -341,49 +385,40 @@ impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
                 }),
             )
         };
-        let c = match axis {
-            Axis::X => self.at(m, j),
-            Axis::Y => self.at(i, m),
+        let at = match axis {
+            Axis::X => (m, j),
+            Axis::Y => (i, m),
         };
-        (c, ghost)
+        (at, ghost)
     }
 
-    /// ∂_t F_t at (i, j) along the transverse axis `axis`, centred, with the ghosts of walls.
+    /// ∂_a F_a at (i, j) along `axis` (a its component), centred, with the ghosts of walls.
     #[inline]
-    fn div_along(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> T {
+    fn div_along(&self, which: Field, axis: Axis, ij: (usize, usize)) -> T {
         let t = comp(axis);
-        let own = pick(self.at(i, j).f(which), t);
-        let val = |(c, g): (NhCell<T>, Option<T>)| match g {
+        let own = pick(self.f(which, ij), t);
+        let val = |(c, g): ((usize, usize), Option<T>)| match g {
             Some(s) => s * own,
-            None => pick(c.f(which), t),
+            None => pick(self.f(which, c), t),
         };
-        let hi = val(self.nb(axis, (i, j), true));
-        let lo = val(self.nb(axis, (i, j), false));
-        (hi - lo) / (T::from_u32(2) * spacing(self.d, axis))
+        let hi = val(self.nb(axis, ij, true));
+        let lo = val(self.nb(axis, ij, false));
+        (hi - lo) / (T::from_u32(2) * spacing(self.spacing, axis))
     }
 
     /// The row of L's component along `axis` at cell (i, j), acting on `which`.
     fn row(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> Row<T> {
         let (n, t) = (comp(axis), comp(other(axis)));
         let tr = other(axis);
-        let dn = spacing(self.d, axis);
+        let dn = spacing(self.spacing, axis);
         let two = T::from_u32(2);
-        let c = self.at(i, j);
-        let (w, gw) = self.nb(axis, (i, j), false);
-        let (e, ge) = self.nb(axis, (i, j), true);
-        let (wi, ei) = match axis {
-            Axis::X => (
-                (i.saturating_sub(1), j),
-                ((i + 1).min(NX.saturating_sub(1)), j),
-            ),
-            Axis::Y => (
-                (i, j.saturating_sub(1)),
-                (i, (j + 1).min(NY.saturating_sub(1))),
-            ),
-        };
+        let c = self.at((i, j));
+        let (wi, gw) = self.nb(axis, (i, j), false);
+        let (ei, ge) = self.nb(axis, (i, j), true);
+        let (w, e) = (self.at(wi), self.at(ei));
         let k = pick(c.k, n);
-        let cube = |x: &NhCell<T>| x.h * x.h * x.h;
-        let sq = |x: &NhCell<T>| x.h * x.h;
+        let cube = |x: &NhField<T>| x.h * x.h * x.h;
+        let sq = |x: &NhField<T>| x.h * x.h;
         let (h3c, h3w, h3e) = (cube(&c), cube(&w), cube(&e));
         let kd = k / self.alpha / (dn * dn);
         let (f3w, f3e) = ((h3c + h3w) / two, (h3c + h3e) / two);
@@ -420,11 +455,11 @@ impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
         let div_w = self.div_along(which, tr, wi);
         let div_e = self.div_along(which, tr, ei);
         let div_c = self.div_along(which, tr, (i, j));
-        let ft = |x: &NhCell<T>| pick(x.f(which), t);
+        let ft = |x: (usize, usize)| pick(self.f(which, x), t);
         let rest = -k / self.alpha * (h3e * div_e - h3w * div_w) / (two * dn)
-            + q * (sq(&e) * pick(e.gb, t) * ft(&e) - sq(&w) * pick(w.gb, t) * ft(&w))
+            + q * (sq(&e) * pick(e.gb, t) * ft(ei) - sq(&w) * pick(w.gb, t) * ft(wi))
             - sq(&c) / two * gn * div_c
-            + c.h * gn * gt * ft(&c);
+            + c.h * gn * gt * ft((i, j));
         Row {
             lower,
             diag,
@@ -434,21 +469,21 @@ impl<T: Real, const NX: usize, const NY: usize> Ctx<'_, T, NX, NY> {
     }
 
     /// L_n(F) at (i, j).
-    fn apply(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> T {
+    fn apply(&self, which: Field, axis: Axis, ij: (usize, usize)) -> T {
         let n = comp(axis);
-        let r = self.row(which, axis, (i, j));
-        let (w, gw) = self.nb(axis, (i, j), false);
-        let (e, ge) = self.nb(axis, (i, j), true);
-        let own = pick(self.at(i, j).f(which), n);
+        let r = self.row(which, axis, ij);
+        let (wi, gw) = self.nb(axis, ij, false);
+        let (ei, ge) = self.nb(axis, ij, true);
+        let own = pick(self.f(which, ij), n);
         let fw = if gw.is_some() {
             T::ZERO
         } else {
-            pick(w.f(which), n)
+            pick(self.f(which, wi), n)
         };
         let fe = if ge.is_some() {
             T::ZERO
         } else {
-            pick(e.f(which), n)
+            pick(self.f(which, ei), n)
         };
         r.lower * fw + r.diag * own + r.upper * fe + r.rest
     }
@@ -483,6 +518,101 @@ fn spacing<T: Copy>((dx, dy): (T, T), axis: Axis) -> T {
     }
 }
 
+/// The relative residual max |L(D) − rhs| / max |rhs| from its two maxima (the absolute one
+/// where the right-hand side vanishes), `None` if it is not finite.
+pub fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
+    let rel = if rhs_max > T::ZERO {
+        res / rhs_max
+    } else {
+        res
+    };
+    rel.is_finite().then_some(rel)
+}
+
+/// The caller-made storage of [`Boussinesq`] in the kernel: D, the fields of its solve, the
+/// right-hand side and the nonhydrostatic bed pressure for every cell, and the line solver's
+/// rows. About 16 NX NY words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NhScratch<T, const NX: usize, const NY: usize> {
+    fields: [[NhField<T>; NX]; NY],
+    rhs: [[[T; 2]; NX]; NY],
+    /// D_x and D_y.
+    d: [[[T; NX]; NY]; 2],
+    pnh: [[T; NX]; NY],
+    line_x: [[T; 2]; NX],
+    line_y: [[T; 2]; NY],
+    last: T,
+    worst: T,
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
+    /// Zeroed storage.
+    pub fn new() -> Self {
+        NhScratch {
+            fields: [[NhField::default(); NX]; NY],
+            rhs: [[[T::ZERO; 2]; NX]; NY],
+            d: [[[T::ZERO; NX]; NY]; 2],
+            pnh: [[T::ZERO; NX]; NY],
+            line_x: [[T::ZERO; 2]; NX],
+            line_y: [[T::ZERO; 2]; NY],
+            last: T::ZERO,
+            worst: T::ZERO,
+        }
+    }
+
+    /// The correction D = (D_x, D_y) (m/s²) of cell (i, j) from the latest solve.
+    pub fn correction(&self, i: usize, j: usize) -> [T; 2] {
+        let get = |c: usize| {
+            self.d
+                .get(c)
+                .and_then(|d| d.get(j))
+                .and_then(|r| r.get(i))
+                .copied()
+                .unwrap_or_default()
+        };
+        [get(0), get(1)]
+    }
+
+    /// The nonhydrostatic bed pressure p_nh / ρ (m²/s², eq. 32 at the bed) of cell (i, j) from
+    /// the latest solve: 0 in a switched-off cell.
+    pub fn bed_pressure_nh(&self, i: usize, j: usize) -> T {
+        self.pnh
+            .get(j)
+            .and_then(|r| r.get(i))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// Whether cell (i, j) was switched on in the latest solve.
+    pub fn is_on(&self, i: usize, j: usize) -> bool {
+        self.fields
+            .get(j)
+            .and_then(|r| r.get(i))
+            .is_some_and(|c| c.on)
+    }
+
+    /// The relative residual max |L(D) − rhs| / max |rhs| of the latest solve.
+    pub fn residual(&self) -> T {
+        self.last
+    }
+
+    /// The largest relative residual since the last [`Self::reset_residual`].
+    pub fn worst_residual(&self) -> T {
+        self.worst
+    }
+
+    /// Forgets the largest residual.
+    pub fn reset_residual(&mut self) {
+        self.worst = T::ZERO;
+    }
+}
+
 impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussinesq<T> {
     type Scratch = NhScratch<T, NX, NY>;
 
@@ -498,21 +628,32 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussi
         rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error> {
         self.solve(cells, zb, spacing, phys, bcs, t, scratch)?;
-        for (rr, sr) in rate.iter_mut().zip(scratch.cells.iter()) {
-            for (r, s) in rr.iter_mut().zip(sr.iter()) {
-                if s.on {
-                    r[1] += s.h * s.d[0];
-                    r[2] += s.h * s.d[1];
-                }
-            }
+        let rate = rate.as_flattened_mut().iter_mut();
+        let fields = scratch.fields.as_flattened().iter();
+        let d = scratch.d[0]
+            .as_flattened()
+            .iter()
+            .zip(scratch.d[1].as_flattened());
+        for (r, (f, (&dx, &dy))) in rate.zip(fields.zip(d)) {
+            f.add_rate([dx, dy], r);
         }
         Ok(())
+    }
+
+    #[inline]
+    fn bed_pressure_nh(&self, scratch: &NhScratch<T, NX, NY>, i: usize, j: usize) -> T {
+        scratch.bed_pressure_nh(i, j)
     }
 }
 
 impl<T: Real> Boussinesq<T> {
     /// Solves L(D) = rhs (module documentation) for the state `cells` over the bed `zb` into
-    /// `scratch`, and returns the relative residual after the sweeps.
+    /// `scratch`, then the nonhydrostatic bed pressure, and returns the relative residual after
+    /// the sweeps.
+    ///
+    /// The passes are [`Self::field`], [`Self::rhs`], the sweeps of [`Self::line`], then
+    /// [`Self::residual_at`] and [`Self::bed_pressure_at`] of every cell: the host runs the same
+    /// passes over its own storage, in parallel.
     ///
     /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
     /// the depth that L loses its diagonal dominance) or the state is not finite.
@@ -528,254 +669,306 @@ impl<T: Real> Boussinesq<T> {
         scratch: &mut NhScratch<T, NX, NY>,
     ) -> Result<T, Error> {
         let fail = || Error::from(NoSolution::NonFinite { time: t.to_f64() });
-        let sign = [
-            ghost_sign(bcs, Edge::West),
-            ghost_sign(bcs, Edge::East),
-            ghost_sign(bcs, Edge::South),
-            ghost_sign(bcs, Edge::North),
-        ];
-        self.fields(cells, zb, spacing, phys, sign, scratch);
-        // The right-hand side h a_h + S_Q − L(a_h).
+        let size = (NX, NY);
+        let state = FlatState {
+            cells: cells.as_flattened(),
+            zb: zb.as_flattened(),
+            size,
+            spacing,
+        };
+        let NhScratch {
+            fields,
+            rhs,
+            d: [dx, dy],
+            pnh,
+            line_x,
+            line_y,
+            last,
+            worst,
+        } = scratch;
+        for (j, row) in fields.iter_mut().enumerate() {
+            for (i, f) in row.iter_mut().enumerate() {
+                *f = self.field(&state, phys, bcs, (i, j));
+            }
+        }
+        let (fields, dx, dy, rhs) = (
+            fields.as_flattened(),
+            dx.as_flattened_mut(),
+            dy.as_flattened_mut(),
+            rhs.as_flattened_mut(),
+        );
         let mut rhs_max = T::ZERO;
-        for j in 0..NY {
-            for i in 0..NX {
-                let ctx = Ctx {
-                    cells: &scratch.cells,
-                    d: spacing,
-                    sign,
-                    alpha: self.alpha,
-                };
-                let c = ctx.at(i, j);
-                let mut rhs = [T::ZERO; 2];
-                if c.on {
-                    for axis in [Axis::X, Axis::Y] {
-                        let n = comp(axis);
-                        let (w, _) = ctx.nb(axis, (i, j), false);
-                        let (e, _) = ctx.nb(axis, (i, j), true);
-                        let two_d = T::from_u32(2) * self::spacing(spacing, axis);
-                        let sq =
-                            -pick(c.k, n) * (e.pq[0] - w.pq[0]) / two_d - c.pq[1] * pick(c.gb, n);
-                        let v = c.h * pick(c.ah, n) + sq - ctx.apply(Field::Ah, axis, (i, j));
-                        if let Some(r) = rhs.get_mut(n) {
-                            *r = v;
-                        }
-                        rhs_max = rhs_max.max(v.abs());
-                    }
-                }
-                if let Some(s) = scratch.cells.get_mut(j).and_then(|r| r.get_mut(i)) {
-                    s.rhs = rhs;
-                    if !c.on {
-                        s.d = [T::ZERO; 2];
-                    }
+        {
+            let sys = self.system(fields, &[], [&[], &[]], size, spacing, bcs);
+            for (k, (b, f)) in rhs.iter_mut().zip(fields.iter()).enumerate() {
+                *b = self.rhs(&sys, (k % NX, k / NX));
+                rhs_max = rhs_max.max(b[0].abs()).max(b[1].abs());
+                if !f.on
+                    && let (Some(x), Some(y)) = (dx.get_mut(k), dy.get_mut(k))
+                {
+                    (*x, *y) = (T::ZERO, T::ZERO);
                 }
             }
         }
         if !rhs_max.is_finite() {
             return Err(fail());
         }
+        let rhs: &[[T; 2]] = rhs;
         for _ in 0..self.sweeps {
-            for j in 0..NY {
-                self.line(Axis::X, j, spacing, sign, scratch)
-                    .ok_or_else(fail)?;
+            for (j, row) in dx.chunks_mut(NX).enumerate() {
+                let sys = self.system(fields, rhs, [&[], dy], size, spacing, bcs);
+                self.line(&sys, Axis::X, j, line_x, |k, x| {
+                    if let Some(s) = row.get_mut(k) {
+                        *s = x;
+                    }
+                })
+                .ok_or_else(fail)?;
             }
             if NY > 1 {
                 for i in 0..NX {
-                    self.line(Axis::Y, i, spacing, sign, scratch)
-                        .ok_or_else(fail)?;
+                    let sys = self.system(fields, rhs, [dx, &[]], size, spacing, bcs);
+                    self.line(&sys, Axis::Y, i, line_y, |k, x| {
+                        if let Some(s) = dy.get_mut(k * NX + i) {
+                            *s = x;
+                        }
+                    })
+                    .ok_or_else(fail)?;
                 }
             }
         }
-        let ctx = Ctx {
-            cells: &scratch.cells,
-            d: spacing,
-            sign,
-            alpha: self.alpha,
-        };
+        let sys = self.system(fields, rhs, [dx, dy], size, spacing, bcs);
         let mut res = T::ZERO;
-        for (j, row) in scratch.cells.iter().enumerate() {
-            for (i, c) in row.iter().enumerate() {
-                if c.on {
-                    for axis in [Axis::X, Axis::Y] {
-                        let r = ctx.apply(Field::D, axis, (i, j)) - pick(c.rhs, comp(axis));
-                        res = res.max(r.abs());
-                    }
-                }
-            }
+        for (k, p) in pnh.as_flattened_mut().iter_mut().enumerate() {
+            let ij = (k % NX, k / NX);
+            res = res.max(self.residual_at(&sys, ij));
+            *p = self.bed_pressure_at(&sys, ij);
         }
-        let rel = if rhs_max > T::ZERO {
-            res / rhs_max
-        } else {
-            res
-        };
-        if !rel.is_finite() {
-            return Err(fail());
-        }
-        scratch.last = rel;
-        scratch.worst = scratch.worst.max(rel);
+        let rel = relative_residual(res, rhs_max).ok_or_else(fail)?;
+        *last = rel;
+        *worst = (*worst).max(rel);
         Ok(rel)
     }
 
-    /// Pass 1: depth, bed gradient, K, a_h, P_Q, p_Q and the switch of every cell.
-    fn fields<E: EarthPressureLaw<T>, F: FrictionLaw<T>, const NX: usize, const NY: usize>(
+    /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]).
+    pub fn system<'a>(
         &self,
-        cells: &[[Cell<T>; NX]; NY],
-        zb: &[[T; NX]; NY],
-        (dx, dy): (T, T),
+        fields: &'a [NhField<T>],
+        rhs: &'a [[T; 2]],
+        d: [&'a [T]; 2],
+        (nx, ny): (usize, usize),
+        spacing: (T, T),
+        bcs: &Boundaries<T>,
+    ) -> NhSystem<'a, T> {
+        NhSystem {
+            fields,
+            rhs,
+            d,
+            nx,
+            ny,
+            spacing,
+            sign: ghost_signs(bcs),
+            alpha: self.alpha,
+        }
+    }
+
+    /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h, P_Q, p_Q and the switch.
+    pub fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+        &self,
+        s: &FlatState<'_, T>,
         phys: &Physics<T, E, F>,
-        [sw, se, ss, sn]: [T; 4],
-        scratch: &mut NhScratch<T, NX, NY>,
-    ) {
+        bcs: &Boundaries<T>,
+        (i, j): (usize, usize),
+    ) -> NhField<T> {
+        let [sw, se, ss, sn] = ghost_signs(bcs);
+        let (nx, ny) = s.size;
+        let (dx, dy) = s.spacing;
         let hd = phys.h_dry();
         let g = phys.g();
         let h_on = self.h_off.max(hd);
         let two = T::from_u32(2);
+        let inside = |i: usize, j: usize| (i < nx && j < ny).then_some(j * nx + i);
         let cell = |i: usize, j: usize| {
-            cells
-                .get(j)
-                .and_then(|r| r.get(i))
+            inside(i, j)
+                .and_then(|k| s.cells.get(k))
                 .copied()
                 .unwrap_or_default()
         };
         let bed = |i: usize, j: usize| {
-            zb.get(j)
-                .and_then(|r| r.get(i))
+            inside(i, j)
+                .and_then(|k| s.zb.get(k))
                 .copied()
                 .unwrap_or_default()
         };
         let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
-        for j in 0..NY {
-            let (jm, jp) = (j.saturating_sub(1), (j + 1).min(NY.saturating_sub(1)));
-            for i in 0..NX {
-                let (im, ip) = (i.saturating_sub(1), (i + 1).min(NX.saturating_sub(1)));
-                let c = cell(i, j);
-                let (u, v) = vel(c);
-                // Neighbour velocities with the walls' ghosts (normal component reversed).
-                let (uw, vw) = if i == 0 {
-                    (sw * u, v)
-                } else {
-                    vel(cell(im, j))
-                };
-                let (ue, ve) = if i + 1 == NX {
-                    (se * u, v)
-                } else {
-                    vel(cell(ip, j))
-                };
-                let (us, vs) = if j == 0 {
-                    (u, ss * v)
-                } else {
-                    vel(cell(i, jm))
-                };
-                let (un, vn) = if j + 1 == NY {
-                    (u, sn * v)
-                } else {
-                    vel(cell(i, jp))
-                };
-                let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
-                let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
-                let b = bed(i, j);
-                let (bw, be, bs, bn) = (bed(im, j), bed(ip, j), bed(i, jm), bed(i, jp));
-                let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
-                let bxx = (be - two * b + bw) / (dx * dx);
-                let byy = (bn - two * b + bs) / (dy * dy);
-                let bxy = (bed(ip, jp) - bed(ip, jm) - bed(im, jp) + bed(im, jm))
-                    / (T::from_u32(4) * dx * dy);
-                let h = c.h;
-                let (hw, he, hs, hn) = (cell(im, j).h, cell(ip, j).h, cell(i, jm).h, cell(i, jp).h);
-                let earth = phys.earth();
-                let speed2 = u * u + v * v;
-                let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
-                let ah = [
-                    -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
-                    -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
-                ];
-                let div = ux + vy;
-                let q1 = div * div + ux * ux + two * uy * vx + vy * vy;
-                let q2 = u * u * bxx + two * u * v * bxy + v * v * byy;
-                let h2 = h * h;
-                let pq = [
-                    h2 * h * q1 / self.alpha + h2 * q2 / two,
-                    h2 * q1 / two + h * q2,
-                ];
-                let deep = [h, hw, he, hs, hn].iter().all(|&x| x > h_on);
-                let froude_ok = deep && speed2 <= self.froude_off * self.froude_off * g * h;
-                if let Some(s) = scratch.cells.get_mut(j).and_then(|r| r.get_mut(i)) {
-                    s.h = h;
-                    s.gb = gb;
-                    s.k = k;
-                    s.ah = ah;
-                    s.pq = pq;
-                    s.on = deep && froude_ok;
-                }
-            }
+        let (jm, jp) = (j.saturating_sub(1), (j + 1).min(ny.saturating_sub(1)));
+        let (im, ip) = (i.saturating_sub(1), (i + 1).min(nx.saturating_sub(1)));
+        let c = cell(i, j);
+        let (u, v) = vel(c);
+        // Neighbour velocities with the walls' ghosts (normal component reversed).
+        let (uw, vw) = if i == 0 {
+            (sw * u, v)
+        } else {
+            vel(cell(im, j))
+        };
+        let (ue, ve) = if i + 1 == nx {
+            (se * u, v)
+        } else {
+            vel(cell(ip, j))
+        };
+        let (us, vs) = if j == 0 {
+            (u, ss * v)
+        } else {
+            vel(cell(i, jm))
+        };
+        let (un, vn) = if j + 1 == ny {
+            (u, sn * v)
+        } else {
+            vel(cell(i, jp))
+        };
+        let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
+        let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
+        let b = bed(i, j);
+        let (bw, be, bs, bn) = (bed(im, j), bed(ip, j), bed(i, jm), bed(i, jp));
+        let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
+        let bxx = (be - two * b + bw) / (dx * dx);
+        let byy = (bn - two * b + bs) / (dy * dy);
+        let bxy =
+            (bed(ip, jp) - bed(ip, jm) - bed(im, jp) + bed(im, jm)) / (T::from_u32(4) * dx * dy);
+        let h = c.h;
+        let (hw, he, hs, hn) = (cell(im, j).h, cell(ip, j).h, cell(i, jm).h, cell(i, jp).h);
+        let earth = phys.earth();
+        let speed2 = u * u + v * v;
+        let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
+        let ah = [
+            -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
+            -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
+        ];
+        let div = ux + vy;
+        let q1 = div * div + ux * ux + two * uy * vx + vy * vy;
+        let q2 = u * u * bxx + two * u * v * bxy + v * v * byy;
+        let h2 = h * h;
+        let pq = [
+            h2 * h * q1 / self.alpha + h2 * q2 / two,
+            h2 * q1 / two + h * q2,
+        ];
+        let deep = [h, hw, he, hs, hn].iter().all(|&x| x > h_on);
+        let froude_ok = deep && speed2 <= self.froude_off * self.froude_off * g * h;
+        let b = OPEN_EDGE_BUFFER;
+        let near_open = (sw > T::ZERO && i < b)
+            || (se > T::ZERO && i + b >= nx)
+            || (ss > T::ZERO && j < b)
+            || (sn > T::ZERO && j + b >= ny);
+        NhField {
+            ah,
+            h,
+            gb,
+            k,
+            pq,
+            on: deep && froude_ok && !near_open,
         }
     }
 
+    /// Pass 2 at cell (i, j): the right-hand side h a_h + S_Q − L(a_h) (0 where switched off).
+    /// Reads the fields only.
+    pub fn rhs(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> [T; 2] {
+        let c = sys.at(ij);
+        let mut rhs = [T::ZERO; 2];
+        if c.on {
+            for axis in [Axis::X, Axis::Y] {
+                let n = comp(axis);
+                let (w, _) = sys.nb(axis, ij, false);
+                let (e, _) = sys.nb(axis, ij, true);
+                let two_d = T::from_u32(2) * spacing(sys.spacing, axis);
+                let sq = -pick(c.k, n) * (sys.at(e).pq[0] - sys.at(w).pq[0]) / two_d
+                    - c.pq[1] * pick(c.gb, n);
+                let v = c.h * pick(c.ah, n) + sq - sys.apply(Field::Ah, axis, ij);
+                if let Some(r) = rhs.get_mut(n) {
+                    *r = v;
+                }
+            }
+        }
+        rhs
+    }
+
     /// One line's tridiagonal solve for D_n along `axis` (line `l`: row j for x, column i for
-    /// y), the transverse component lagged. `None` on a zero or non-finite pivot.
-    fn line<const NX: usize, const NY: usize>(
+    /// y), the transverse component lagged: reads the fields, the right-hand side and the
+    /// transverse component of D only, and hands D_n of the line's k-th cell to `put(k, D_n)`.
+    /// `buf` holds the elimination (at least the line's length). `None` on a zero or non-finite
+    /// pivot, or a `buf` too short.
+    pub fn line(
         &self,
+        sys: &NhSystem<'_, T>,
         axis: Axis,
         l: usize,
-        spacing: (T, T),
-        sign: [T; 4],
-        scratch: &mut NhScratch<T, NX, NY>,
+        buf: &mut [[T; 2]],
+        mut put: impl FnMut(usize, T),
     ) -> Option<()> {
         let n = comp(axis);
-        let NhScratch {
-            cells,
-            line_x,
-            line_y,
-            ..
-        } = scratch;
-        let buf: &mut [[T; 2]] = match axis {
-            Axis::X => line_x,
-            Axis::Y => line_y,
+        let len = match axis {
+            Axis::X => sys.nx,
+            Axis::Y => sys.ny,
         };
+        let buf = buf.get_mut(..len)?;
         let at = |k: usize| match axis {
             Axis::X => (k, l),
             Axis::Y => (l, k),
         };
-        {
-            let ctx = Ctx {
-                cells,
-                d: spacing,
-                sign,
-                alpha: self.alpha,
+        let (mut cp, mut dp) = (T::ZERO, T::ZERO);
+        for (k, slot) in buf.iter_mut().enumerate() {
+            let ij = at(k);
+            let (lo, di, up, rhs) = if sys.at(ij).on {
+                let r = sys.row(Field::D, axis, ij);
+                (r.lower, r.diag, r.upper, pick(sys.b(ij), n) - r.rest)
+            } else {
+                (T::ZERO, T::ONE, T::ZERO, T::ZERO)
             };
-            let (mut cp, mut dp) = (T::ZERO, T::ZERO);
-            for (k, slot) in buf.iter_mut().enumerate() {
-                let (i, j) = at(k);
-                let c = ctx.at(i, j);
-                let (lo, di, up, rhs) = if c.on {
-                    let r = ctx.row(Field::D, axis, (i, j));
-                    (r.lower, r.diag, r.upper, pick(c.rhs, n) - r.rest)
-                } else {
-                    (T::ZERO, T::ONE, T::ZERO, T::ZERO)
-                };
-                let den = di - lo * cp;
-                if !(den.abs() > T::ZERO) || !den.is_finite() {
-                    return None;
-                }
-                cp = up / den;
-                dp = (rhs - lo * dp) / den;
-                *slot = [cp, dp];
+            let den = di - lo * cp;
+            if !(den.abs() > T::ZERO) || !den.is_finite() {
+                return None;
             }
+            cp = up / den;
+            dp = (rhs - lo * dp) / den;
+            *slot = [cp, dp];
         }
         let mut next = T::ZERO;
         for (k, &[cp, dp]) in buf.iter().enumerate().rev() {
-            let (i, j) = at(k);
             let x = dp - cp * next;
             if !x.is_finite() {
                 return None;
             }
-            if let Some(s) = cells.get_mut(j).and_then(|r| r.get_mut(i))
-                && let Some(d) = s.d.get_mut(n)
-            {
-                *d = x;
-            }
+            put(k, x);
             next = x;
         }
         Some(())
+    }
+
+    /// max over the two components of |L(D) − rhs| at cell (i, j) (0 where switched off).
+    pub fn residual_at(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> T {
+        let mut res = T::ZERO;
+        if sys.at(ij).on {
+            for axis in [Axis::X, Axis::Y] {
+                let r = sys.apply(Field::D, axis, ij) - pick(sys.b(ij), comp(axis));
+                res = res.max(r.abs());
+            }
+        }
+        res
+    }
+
+    /// The nonhydrostatic bed pressure p_nh/ρ = h²Γ/2 + hΛ (m²/s², eq. 32 at the bed, module
+    /// documentation) at cell (i, j) with a = a_h + D: p_Q − (h²/2) ∇·a + h a·∇z_b, the
+    /// divergence centred as in L. 0 where switched off (the cell is hydrostatic).
+    pub fn bed_pressure_at(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> T {
+        let c = sys.at(ij);
+        if !c.on {
+            return T::ZERO;
+        }
+        let mut div = T::ZERO;
+        for axis in [Axis::X, Axis::Y] {
+            div += sys.div_along(Field::Ah, axis, ij) + sys.div_along(Field::D, axis, ij);
+        }
+        let d = sys.f(Field::D, ij);
+        let a = [c.ah[0] + d[0], c.ah[1] + d[1]];
+        c.pq[1] - c.h * c.h / T::from_u32(2) * div + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
     }
 }
 

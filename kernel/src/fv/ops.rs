@@ -483,9 +483,22 @@ pub fn first_stage<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     dt: T,
     phys: &Physics<T, E, F>,
 ) -> (Cell<T>, bool) {
+    first_stage_nh(c0, rate, dt, phys, T::ZERO)
+}
+
+/// [`first_stage`] with the nonhydrostatic bed pressure `p_nh` (m²/s²) of the start state in the
+/// friction of a resting cell ([`rub_nh`]).
+#[inline]
+pub fn first_stage_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+    c0: &Cell<T>,
+    rate: &[T; 3],
+    dt: T,
+    phys: &Physics<T, E, F>,
+    p_nh: T,
+) -> (Cell<T>, bool) {
     let (next, clamped) = advance(c0, rate, dt, phys.h_dry());
     if c0.hu == T::ZERO && c0.hv == T::ZERO {
-        (rub(&next, phys, dt), clamped)
+        (rub_nh(&next, phys, dt, p_nh), clamped)
     } else {
         (next, clamped)
     }
@@ -499,10 +512,22 @@ pub fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     phys: &Physics<T, E, F>,
     dt: T,
 ) -> Cell<T> {
+    rub_nh(c, phys, dt, T::ZERO)
+}
+
+/// [`rub`] with the normal stress of the bed pressure g h + p_nh ([`Physics::bed_pressure`],
+/// eq. 32 at the bed) of a dispersive step; `p_nh` = 0 is [`rub`].
+#[inline]
+pub fn rub_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+    c: &Cell<T>,
+    phys: &Physics<T, E, F>,
+    dt: T,
+    p_nh: T,
+) -> Cell<T> {
     if phys.friction().none() {
         return *c;
     }
-    let normal = phys.g() * phys.bed_pressure_head(c);
+    let normal = phys.bed_pressure(c, p_nh);
     let (hu, hv) = phys.friction().apply(c.hu, c.hv, normal, dt);
     Cell { h: c.h, hu, hv }
 }

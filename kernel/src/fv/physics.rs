@@ -258,6 +258,15 @@ impl<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>> Physics<T, E, F> {
     pub fn bed_pressure_head(&self, c: &Cell<T>) -> T {
         c.h
     }
+
+    /// Bed pressure (τ_zz)_b/ρ of a cell (m²/s²) with the nonhydrostatic part `p_nh` (m²/s²,
+    /// [`super::nh`]): p_b = g h + p_nh, eq. (32) at the bed. Clamped at 0: a bed pressure below
+    /// zero would be a tension the grains (or the water, short of cavitation) cannot carry, and
+    /// the Coulomb friction it sets must not change sign. With p_nh = 0 it is g h exactly.
+    #[inline]
+    pub fn bed_pressure(&self, c: &Cell<T>, p_nh: T) -> T {
+        (self.g * self.bed_pressure_head(c) + p_nh).max(T::ZERO)
+    }
 }
 
 #[cfg(test)]
