@@ -765,3 +765,57 @@ fn unsteady_flow_over_the_hump_reaches_the_odes_steady_state() {
     assert!(rb_eta < 8e-3 && rb_pb < 8e-3, "{rb_eta} {rb_pb}");
     assert!(rs_pb > 2.0 * rb_pb, "{rs_pb} {rb_pb}");
 }
+
+/// The canonical solitary scenes through the host's whole run (`talus run`'s code): the crest
+/// after t_end is where eq. (66) puts it, x0 + F0 (g h0)^½ t_end, within 2 cells, and keeps its
+/// height within 1.5 % of the amplitude (the scenes' Δx = h0/10; the SGN convergence test above
+/// measures an L∞ error of 0.85 % of A at that resolution); the volume is conserved to round-off.
+#[test]
+fn solitary_cases_run_through_the_host() {
+    use talus_host::simulate::{Options, simulate};
+    for name in ["solitary-water", "solitary-granular"] {
+        let scene = talus_host::cases::scene(name).unwrap();
+        let mut built = scene.build(std::path::Path::new(".")).unwrap();
+        let (x0, h0, f0) = match scene.releases.first() {
+            Some(talus_host::scene::Release::Solitary {
+                x, depth, froude, ..
+            }) => (*x, *depth, *froude),
+            other => panic!("{name}: {other:?}"),
+        };
+        let opts = Options {
+            threads: Some(1),
+            progress: false,
+        };
+        let r = simulate(&mut built, &opts).unwrap();
+        let cells = built.grid.cells();
+        let (k, crest) =
+            cells.iter().enumerate().fold(
+                (0, 0.0),
+                |(k, m), (i, c)| if c.h > m { (i, c.h) } else { (k, m) },
+            );
+        let dx = built.georef.cellsize;
+        let x = built.georef.xll + (k as f64 + 0.5) * dx;
+        let expected = x0 + f0 * (9.81 * h0).sqrt() * r.t_end;
+        let k_eff = match scene.releases.first() {
+            Some(talus_host::scene::Release::Solitary { k, .. }) => *k,
+            _ => 1.0,
+        };
+        let amp = (f0 * f0 - k_eff) / k_eff * h0;
+        eprintln!(
+            "{name}: crest {crest:.5} m at x = {x:.3} m at t = {} s; eq. (66): {:.5} m at {expected:.3} m; residual {:.1e}",
+            r.t_end,
+            h0 + amp,
+            r.nh_worst_residual.unwrap_or(0.0)
+        );
+        assert!(
+            (x - expected).abs() <= 2.0 * dx,
+            "{name}: {x} vs {expected}"
+        );
+        assert!(
+            (crest - h0 - amp).abs() <= 1.5e-2 * amp,
+            "{name}: crest {crest}"
+        );
+        let v0 = r.mass_initial;
+        assert!(((r.mass_final - v0) / v0).abs() < 1e-12);
+    }
+}
