@@ -819,3 +819,67 @@ fn solitary_cases_run_through_the_host() {
         assert!(((r.mass_final - v0) / v0).abs() < 1e-12);
     }
 }
+
+/// The steady state of eqs. (74)-(75) holds under the unsteady Boussinesq model: the canonical
+/// `hump-unsteady` scene started from the ODE's profile (h, hu = q) and run 20 s keeps its
+/// upstream depth within 2 mm of the ODE's, while the hydrostatic run moves at least twice as far
+/// (to its own, Saint-Venant-like, state). Measured: 0.3443 against 0.3434 m, hydrostatic 0.3494 m.
+/// (The start from still water is the open `#[ignore]`d test above.)
+#[test]
+fn the_odes_hump_profile_persists_under_the_unsteady_boussinesq_model() {
+    use talus_host::scene::Pressure;
+    use talus_host::simulate::{Options, simulate};
+    let mut off = Vec::new();
+    for p in [Pressure::Boussinesq, Pressure::Hydrostatic] {
+        let mut sc = talus_host::cases::scene("hump-unsteady").unwrap();
+        sc.numerics.pressure = p;
+        sc.run.t_end = 20.0;
+        let mut built = sc.build(std::path::Path::new(".")).unwrap();
+        let (nx, _) = built.grid.size();
+        let dx = built.georef.cellsize;
+        let xs: Vec<f64> = (0..nx)
+            .map(|i| built.georef.xll + (i as f64 + 0.5) * dx)
+            .collect();
+        let flow = SteadyFlow::new(SIVAKUMARAN_Q, G, 1.0, 3.0).unwrap();
+        let (x0, x1) = (xs[0], xs[nx - 1]);
+        let problem = HumpProblem::new(flow, GaussianHump::<f64>::sivakumaran(), x0, x1).unwrap();
+        let mut ode = vec![HumpPoint::default(); nx];
+        let _ = problem.solve_boussinesq(
+            &DormandPrince::new(1e-12, 1e-14),
+            &Shooting::default(),
+            &xs,
+            &mut ode,
+        );
+        // Past the precision limit of the separatrix the last valid depth is continued.
+        let valid = ode.iter().position(|o| !(o.h > 0.0)).unwrap_or(nx);
+        assert!(valid > nx / 2);
+        for i in 0..nx {
+            let h = ode[i.min(valid - 1)].h;
+            let c = Cell {
+                h,
+                hu: SIVAKUMARAN_Q,
+                hv: 0.0,
+            };
+            built.grid.set(i, 0, c).unwrap();
+        }
+        let opts = Options {
+            threads: Some(1),
+            progress: false,
+        };
+        let r = simulate(&mut built, &opts).unwrap();
+        let h_up = built.grid.cells()[10].h;
+        eprintln!(
+            "{p:?} from the ODE profile, 20 s: upstream depth {h_up:.4} m (ODE {:.4} m), residual {:?}",
+            ode[10].h, r.nh_worst_residual
+        );
+        assert!(r.mass_final.is_finite());
+        off.push((h_up - ode[10].h).abs());
+    }
+    assert!(off[0] < 2e-3, "Boussinesq moved {} m", off[0]);
+    assert!(
+        off[1] > 2.0 * off[0],
+        "hydrostatic {} vs Boussinesq {}",
+        off[1],
+        off[0]
+    );
+}

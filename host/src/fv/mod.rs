@@ -16,8 +16,8 @@ pub use nh::HostNhScratch;
 
 use rayon::prelude::*;
 use talus_kernel::fv::ops::{
-    COURANT_LIMIT, CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, courant_number,
-    first_stage_nh, retry_cap, rub_nh, sum, time_step, x_face, y_face,
+    CellSource, FaceFlux, MAX_RETRIES, Scheme, advance, cell_rate, first_stage_nh, rub_nh, sum,
+    time_step, x_face, y_face,
 };
 use talus_kernel::fv::{
     Boundaries, Boussinesq, Cell, EarthPressureLaw, FrictionLaw, Physics, Reconstruction, Riemann,
@@ -261,7 +261,6 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         self.start.copy_from_slice(&self.cells);
         let spacing = (self.dx, self.dy);
         let hd = phys.h_dry();
-        let limit = T::from_f64(COURANT_LIMIT);
         let mut dt_cap = dt_max;
         let mut report = StepReport {
             dt: dt_max,
@@ -292,17 +291,19 @@ impl<T: Real + Send + Sync> HostGrid<T> {
                 self.cells.copy_from_slice(&self.start);
                 return Err(e);
             }
-            let courant = courant_number(dt, speeds, spacing);
-            let courant2 = courant_number(dt, speeds2, spacing);
-            report = StepReport {
+            let (r, next) = StepReport::of_attempt(
                 dt,
-                courant: courant.max(courant2),
+                speeds,
+                speeds2,
+                spacing,
                 clamped,
-                retries: attempt,
-            };
-            match retry_cap(dt, courant2, limit, scheme.cfl()) {
-                Some(cap) if attempt < MAX_RETRIES => dt_cap = cap,
-                _ => break,
+                attempt,
+                scheme.cfl(),
+            );
+            report = r;
+            match next {
+                Some(cap) => dt_cap = cap,
+                None => break,
             }
         }
         let dt = report.dt;

@@ -25,6 +25,34 @@ pub struct StepReport<T> {
     pub retries: u32,
 }
 
+impl<T: Real> StepReport<T> {
+    /// The report of step attempt `attempt` with Δt `dt`, the largest face wave speeds of its two
+    /// stages and `clamped` cells, and the Δt cap of the next attempt if this one must be redone
+    /// (its second stage exceeds [`COURANT_LIMIT`] and the [`MAX_RETRIES`] are not spent). Kernel
+    /// and host both conclude an attempt with it.
+    #[allow(clippy::too_many_arguments)] // the attempt's measurements
+    pub fn of_attempt(
+        dt: T,
+        speeds: (T, T),
+        speeds2: (T, T),
+        spacing: (T, T),
+        clamped: u32,
+        attempt: u32,
+        cfl: T,
+    ) -> (Self, Option<T>) {
+        let courant2 = courant_number(dt, speeds2, spacing);
+        let report = StepReport {
+            dt,
+            courant: courant_number(dt, speeds, spacing).max(courant2),
+            clamped,
+            retries: attempt,
+        };
+        let next = retry_cap(dt, courant2, T::from_f64(COURANT_LIMIT), cfl)
+            .filter(|_| attempt < MAX_RETRIES);
+        (report, next)
+    }
+}
+
 /// A grid of NX × NY cells of size dx × dy with its bed, state and scratch storage.
 ///
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). `size_of::<Grid<f32, NX, NY>>()` is
@@ -240,7 +268,6 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
         self.start = self.cells;
         let spacing = (self.dx, self.dy);
         let hd = phys.h_dry();
-        let limit = T::from_f64(COURANT_LIMIT);
         let mut dt_cap = dt_max;
         let mut report = StepReport {
             dt: dt_max,
@@ -310,17 +337,19 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 self.cells = self.start;
                 return Err(e);
             }
-            let courant = courant_number(dt, speeds, spacing);
-            let courant2 = courant_number(dt, speeds2, spacing);
-            report = StepReport {
+            let (r, next) = StepReport::of_attempt(
                 dt,
-                courant: courant.max(courant2),
+                speeds,
+                speeds2,
+                spacing,
                 clamped,
-                retries: attempt,
-            };
-            match retry_cap(dt, courant2, limit, scheme.cfl()) {
-                Some(cap) if attempt < MAX_RETRIES => dt_cap = cap,
-                _ => break,
+                attempt,
+                scheme.cfl(),
+            );
+            report = r;
+            match next {
+                Some(cap) => dt_cap = cap,
+                None => break,
             }
         }
         let dt = report.dt;

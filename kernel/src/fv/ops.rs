@@ -164,22 +164,20 @@ pub fn line_cell<T: Real, S: CellSource<T> + ?Sized>(
     if k >= 0 && (k as usize) < n {
         return at(k as usize);
     }
-    let (edge, layer, mirror, edge_index) = if k < 0 {
-        let layer = k.unsigned_abs();
+    let (edge, mirror, edge_index) = if k < 0 {
         let edge = match axis {
             Axis::X => Edge::West,
             Axis::Y => Edge::South,
         };
-        (edge, layer, layer - 1, 0)
+        (edge, k.unsigned_abs() - 1, 0)
     } else {
         let layer = k as usize + 1 - n;
         let edge = match axis {
             Axis::X => Edge::East,
             Axis::Y => Edge::North,
         };
-        (edge, layer, n.saturating_sub(layer), n.saturating_sub(1))
+        (edge, n.saturating_sub(layer), n.saturating_sub(1))
     };
-    let _ = layer;
     bcs.ghost(edge, at(mirror), at(edge_index), t, axis)
 }
 
