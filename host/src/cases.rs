@@ -518,7 +518,7 @@ nh_off_depth = 0.0     # no switch-off but at dry margins (m)
 nh_off_froude = 1000.0 # no Froude switch-off
 
 [run]
-t_end = 40.0           # (s): the transients have (nearly) left by then
+t_end = 90.0           # (s): the start-up's seiche between the inflow and the crest has decayed by then
 probe_interval = 1.0   # probes are recorded every this many seconds
 
 [[probe]]

@@ -687,9 +687,12 @@ fn hump_unsteady(
     (out, r.nh_worst_residual, worst)
 }
 
+/// The canonical `hump-unsteady` scene from still water (a dam break onto the hump) run 90 s to its
+/// steady state through the host, Boussinesq α = 3 and hydrostatic, against the ODE of eqs.
+/// (74)-(75) (α = 3, the same q, shooting to the critical crest) and the laboratory's free surface
+/// and bed pressure. Measured: max |η − η_ODE| 2.1e-4 m, max |p_b − p_b,ODE| 1.3e-4 m; lab RMS
+/// η 2.2 mm, p_b 4.7 mm against the hydrostatic run's 8.8 mm and 23.0 mm.
 #[test]
-#[ignore = "open: the Boussinesq run leaves the subcritical branch (the channel upstream drains \
-            to h = 0.05 m, supercritical) while the hydrostatic run reaches its steady state"]
 fn unsteady_flow_over_the_hump_reaches_the_odes_steady_state() {
     // The canonical case run to its steady state through the host, Boussinesq α = 3 and
     // hydrostatic, against the ODE of eqs. (74)-(75) (α = 3, same q, shooting to the critical
@@ -822,9 +825,9 @@ fn solitary_cases_run_through_the_host() {
 
 /// The steady state of eqs. (74)-(75) holds under the unsteady Boussinesq model: the canonical
 /// `hump-unsteady` scene started from the ODE's profile (h, hu = q) and run 20 s keeps its
-/// upstream depth within 2 mm of the ODE's, while the hydrostatic run moves at least twice as far
-/// (to its own, Saint-Venant-like, state). Measured: 0.3443 against 0.3434 m, hydrostatic 0.3494 m.
-/// (The start from still water is the open `#[ignore]`d test above.)
+/// upstream depth within 0.5 mm of the ODE's, while the hydrostatic run moves at least twice as
+/// far (to its own, Saint-Venant-like, state). Measured: 0.3434 against 0.3434 m, hydrostatic
+/// 0.3494 m.
 #[test]
 fn the_odes_hump_profile_persists_under_the_unsteady_boussinesq_model() {
     use talus_host::scene::Pressure;
@@ -875,7 +878,7 @@ fn the_odes_hump_profile_persists_under_the_unsteady_boussinesq_model() {
         assert!(r.mass_final.is_finite());
         off.push((h_up - ode[10].h).abs());
     }
-    assert!(off[0] < 2e-3, "Boussinesq moved {} m", off[0]);
+    assert!(off[0] < 5e-4, "Boussinesq moved {} m", off[0]);
     assert!(
         off[1] > 2.0 * off[0],
         "hydrostatic {} vs Boussinesq {}",

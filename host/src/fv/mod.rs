@@ -225,6 +225,7 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         t: T,
+        second: bool,
     ) -> Result<(), Error>
     where
         E: EarthPressureLaw<T> + Send + Sync,
@@ -233,8 +234,17 @@ impl<T: Real + Send + Sync> HostGrid<T> {
     {
         if let Some((nh, s)) = nh {
             let spacing = (self.dx, self.dy);
-            s.solve(nh, &self.cells, &self.zb, spacing, phys, bcs, t)?;
-            s.add_rate(&mut self.rate);
+            s.add_step_rate(
+                nh,
+                &self.cells,
+                &self.zb,
+                spacing,
+                phys,
+                bcs,
+                t,
+                second,
+                &mut self.rate,
+            )?;
         }
         Ok(())
     }
@@ -271,7 +281,7 @@ impl<T: Real + Send + Sync> HostGrid<T> {
         for attempt in 0..=MAX_RETRIES {
             self.cells.copy_from_slice(&self.start);
             let speeds = self.rates(scheme, phys, bcs, t, false);
-            self.add_dispersion(&mut nh, phys, bcs, t)?;
+            self.add_dispersion(&mut nh, phys, bcs, t, false)?;
             let dt = time_step(scheme.cfl(), speeds, spacing, dt_cap);
             let pnh = nh.as_ref().map(|(_, s)| s.bed_pressure_nh());
             let clamped: u32 = self
@@ -287,7 +297,7 @@ impl<T: Real + Send + Sync> HostGrid<T> {
                 })
                 .sum();
             let speeds2 = self.rates(scheme, phys, bcs, t + dt, true);
-            if let Err(e) = self.add_dispersion(&mut nh, phys, bcs, t + dt) {
+            if let Err(e) = self.add_dispersion(&mut nh, phys, bcs, t + dt, true) {
                 self.cells.copy_from_slice(&self.start);
                 return Err(e);
             }

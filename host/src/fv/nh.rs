@@ -28,6 +28,9 @@ pub struct HostNhScratch<T> {
     /// D_y column-major, the y-sweep's output.
     cols: Vec<T>,
     pnh: Vec<T>,
+    /// The hyperbolic rates of the state being solved for, then the first stage's whole rate
+    /// (as the kernel's scratch).
+    hyper: Vec<[T; 3]>,
     last: T,
     worst: T,
 }
@@ -45,6 +48,7 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             dy: vec![T::ZERO; n],
             cols: vec![T::ZERO; n],
             pnh: vec![T::ZERO; n],
+            hyper: vec![[T::ZERO; 3]; n],
             last: T::ZERO,
             worst: T::ZERO,
         }
@@ -103,6 +107,69 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
         F: FrictionLaw<T> + Send + Sync,
         Boundaries<T>: Sync,
     {
+        self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, false)
+    }
+
+    /// The step's dispersive rate, as the kernel's `Dispersion::add_rate` for [`Boussinesq`]:
+    /// `rate` holds the hyperbolic rate of the state (first stage) or the first stage's whole
+    /// rate plus it (`second`); solves with the hyperbolic part's a_h and adds h·D to `rate`.
+    #[allow(clippy::too_many_arguments)] // the step's context
+    pub fn add_step_rate<E, F>(
+        &mut self,
+        nh: &Boussinesq<T>,
+        cells: &[Cell<T>],
+        zb: &[T],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        second: bool,
+        rate: &mut [[T; 3]],
+    ) -> Result<T, Error>
+    where
+        E: EarthPressureLaw<T> + Send + Sync,
+        F: FrictionLaw<T> + Send + Sync,
+        Boundaries<T>: Sync,
+    {
+        self.hyper
+            .par_iter_mut()
+            .zip(rate.par_iter())
+            .for_each(|(h, r)| {
+                *h = if second {
+                    [r[0] - h[0], r[1] - h[1], r[2] - h[2]]
+                } else {
+                    *r
+                };
+            });
+        let res = self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, true)?;
+        rate.par_iter_mut()
+            .zip(self.hyper.par_iter_mut())
+            .zip(self.fields.par_iter())
+            .zip(self.dx.par_iter().zip(self.dy.par_iter()))
+            .for_each(|(((r, h), f), (&x, &y))| {
+                f.add_rate([x, y], r);
+                *h = *r;
+            });
+        Ok(res)
+    }
+
+    #[allow(clippy::too_many_arguments)] // the step's context
+    fn solve_inner<E, F>(
+        &mut self,
+        nh: &Boussinesq<T>,
+        cells: &[Cell<T>],
+        zb: &[T],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        with_rates: bool,
+    ) -> Result<T, Error>
+    where
+        E: EarthPressureLaw<T> + Send + Sync,
+        F: FrictionLaw<T> + Send + Sync,
+        Boundaries<T>: Sync,
+    {
         let fail = || Error::from(NoSolution::NonFinite { time: t.to_f64() });
         let (nx, ny) = (self.nx, self.ny);
         if cells.len() != nx * ny || zb.len() != nx * ny {
@@ -118,6 +185,7 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             zb,
             size,
             spacing,
+            rate: if with_rates { &self.hyper } else { &[] },
         };
         self.fields
             .par_chunks_mut(nx)
@@ -226,13 +294,5 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
         self.last = rel;
         self.worst = self.worst.max(rel);
         Ok(rel)
-    }
-
-    /// Adds the momentum rate h·D of the latest solve to `rate` (row-major).
-    pub fn add_rate(&self, rate: &mut [[T; 3]]) {
-        rate.par_iter_mut()
-            .zip(self.fields.par_iter())
-            .zip(self.dx.par_iter().zip(self.dy.par_iter()))
-            .for_each(|((r, f), (&x, &y))| f.add_rate([x, y], r));
     }
 }

@@ -290,6 +290,7 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 phys,
                 bcs,
                 t,
+                false,
                 scratch,
                 &mut self.rate,
             )?;
@@ -331,6 +332,7 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 phys,
                 bcs,
                 t + dt,
+                true,
                 scratch,
                 &mut self.rate,
             ) {

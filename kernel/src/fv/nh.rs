@@ -39,6 +39,17 @@
 //! quadratic in u (Q1, Q2), so that the discrete total acceleration a = a_h + D satisfies
 //! L(a) = h a_h + S_Q exactly, whatever the discretisation of a_h.
 //!
+//! * a_h is the hyperbolic part's own acceleration: from the finite-volume rates R of the same
+//!   stage, a_h = (R_hu − u R_h)/h + (u·∇)u (centred ∇u), the Lagrangian acceleration the
+//!   hydrostatic step alone would give ([`FlatState::rate`]). For short waves (k h ≫ 1) the
+//!   correction cancels a_h (L⁻¹(h ·) → 0), so what the momentum keeps is the hyperbolic part's
+//!   rate minus a_h. With the centred −g (K ∇h + ∇z_b) in its place that remainder was the upwind
+//!   pressure gradient minus the centred one, an anti-diffusion coupled to the continuity
+//!   equation: a uniform flow on a flat bed at 0.8 < F < 1.2 grew a 1 ‰ bump 50- to 80-fold in
+//!   5 s, and the steady transcritical flow over a hump broke into grid-scale waves at the crest.
+//!   With the hyperbolic part's own a_h the remainder is the centred advection, and both stay
+//!   put (the bump decays to 1e-9 of h in 40 s at F = 1.13; `tests/tests/nh.rs` runs the hump to
+//!   its steady state). Without rates (a solve for outputs only) a_h is the centred form.
 //! * ∂_n(h³ ∂_n D_n) (n the line's direction) is compact: h³ at a face is the mean of its two
 //!   cells, so a line's equations for D_n are tridiagonal; every other derivative is centred over
 //!   two cells (∂_x f ≈ (f_{i+1} − f_{i−1})/(2Δx)), second derivatives of z_b over three.
@@ -91,9 +102,12 @@ pub const MAX_SWEEPS: u32 = 64;
 
 /// The cells next to an open or inflow edge, this many deep, are hydrostatic (D = 0): the
 /// edge's state is the hyperbolic part's (a prescribed inflow, a zero-gradient outflow), which
-/// the correction's ghost cannot follow; without the buffer an unsteady inflow onto still water
-/// drove the correction at the inflow cell unbounded.
-pub const OPEN_EDGE_BUFFER: usize = 2;
+/// the correction's ghost cannot follow. Without the buffer an unsteady inflow onto still water
+/// drove the correction at the inflow cell unbounded; with 2 cells the dam break of the
+/// `hump-unsteady` case still drained the channel upstream of the hump onto the supercritical
+/// branch (the inflow cell's correction pushed the flow away from the edge), with 4 to 12 it
+/// reaches the ODE's subcritical state. The cost: over the buffer the flow is Saint-Venant's.
+pub const OPEN_EDGE_BUFFER: usize = 6;
 
 /// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
 /// [`Boussinesq`] (the correction of the module documentation).
@@ -101,7 +115,10 @@ pub trait Dispersion<T: Real, const NX: usize, const NY: usize> {
     /// The storage the correction needs, made by the caller: `()` for [`Hydrostatic`].
     type Scratch;
 
-    /// Adds the momentum rate h·D of the state `cells` over the bed `zb` to `rate`.
+    /// Adds the momentum rate h·D of the state `cells` over the bed `zb` to `rate`, which holds
+    /// the hyperbolic part's rate of that state (first stage) or, in the `second` stage of the
+    /// step, the first stage's whole rate plus the hyperbolic part's rate of the stage's state
+    /// (the step's sum form, [`super::ops::sum`]).
     #[allow(clippy::too_many_arguments)] // the step's context
     fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
@@ -111,6 +128,7 @@ pub trait Dispersion<T: Real, const NX: usize, const NY: usize> {
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         t: T,
+        second: bool,
         scratch: &mut Self::Scratch,
         rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error>;
@@ -137,6 +155,7 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Hydros
         _phys: &Physics<T, E, F>,
         _bcs: &Boundaries<T>,
         _t: T,
+        _second: bool,
         _scratch: &mut (),
         _rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error> {
@@ -259,6 +278,10 @@ pub struct FlatState<'a, T> {
     pub size: (usize, usize),
     /// Cell size (dx, dy) (m).
     pub spacing: (T, T),
+    /// The hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per cell, or empty.
+    /// Given, the hydrostatic acceleration a_h of the right-hand side is the hyperbolic part's
+    /// own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; empty, the centred −g (K ∇h + ∇z_b).
+    pub rate: &'a [[T; 3]],
 }
 
 /// The linear system L(D) = rhs on flat row-major storage: the fields of pass 1, the right-hand
@@ -541,6 +564,8 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     pnh: [[T; NX]; NY],
     line_x: [[T; 2]; NX],
     line_y: [[T; 2]; NY],
+    /// The hyperbolic rates of the state being solved for, then the first stage's whole rate.
+    hyper: [[[T; 3]; NX]; NY],
     last: T,
     worst: T,
 }
@@ -561,6 +586,7 @@ impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
             pnh: [[T::ZERO; NX]; NY],
             line_x: [[T::ZERO; 2]; NX],
             line_y: [[T::ZERO; 2]; NY],
+            hyper: [[[T::ZERO; 3]; NX]; NY],
             last: T::ZERO,
             worst: T::ZERO,
         }
@@ -624,18 +650,37 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussi
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         t: T,
+        second: bool,
         scratch: &mut NhScratch<T, NX, NY>,
         rate: &mut [[[T; 3]; NX]; NY],
     ) -> Result<(), Error> {
-        self.solve(cells, zb, spacing, phys, bcs, t, scratch)?;
-        let rate = rate.as_flattened_mut().iter_mut();
+        // The hyperbolic rate of this stage's state: `rate` itself in the first stage, `rate`
+        // less the first stage's whole rate (kept from then) in the second.
+        for (h, r) in scratch
+            .hyper
+            .as_flattened_mut()
+            .iter_mut()
+            .zip(rate.as_flattened())
+        {
+            *h = if second {
+                [r[0] - h[0], r[1] - h[1], r[2] - h[2]]
+            } else {
+                *r
+            };
+        }
+        self.solve_inner(cells, zb, spacing, phys, bcs, t, true, scratch)?;
+        let rate_all = rate.as_flattened_mut().iter_mut();
         let fields = scratch.fields.as_flattened().iter();
         let d = scratch.d[0]
             .as_flattened()
             .iter()
             .zip(scratch.d[1].as_flattened());
-        for (r, (f, (&dx, &dy))) in rate.zip(fields.zip(d)) {
+        for ((r, h), (f, (&dx, &dy))) in rate_all
+            .zip(scratch.hyper.as_flattened_mut())
+            .zip(fields.zip(d))
+        {
             f.add_rate([dx, dy], r);
+            *h = *r;
         }
         Ok(())
     }
@@ -668,14 +713,25 @@ impl<T: Real> Boussinesq<T> {
         t: T,
         scratch: &mut NhScratch<T, NX, NY>,
     ) -> Result<T, Error> {
+        self.solve_inner(cells, zb, spacing, phys, bcs, t, false, scratch)
+    }
+
+    /// [`Self::solve`], with the hyperbolic part's rates of the state in `scratch` (see
+    /// [`FlatState::rate`]) if `with_rates`: what the step uses.
+    #[allow(clippy::too_many_arguments)] // the step's context
+    fn solve_inner<E: EarthPressureLaw<T>, F: FrictionLaw<T>, const NX: usize, const NY: usize>(
+        &self,
+        cells: &[[Cell<T>; NX]; NY],
+        zb: &[[T; NX]; NY],
+        spacing: (T, T),
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        t: T,
+        with_rates: bool,
+        scratch: &mut NhScratch<T, NX, NY>,
+    ) -> Result<T, Error> {
         let fail = || Error::from(NoSolution::NonFinite { time: t.to_f64() });
         let size = (NX, NY);
-        let state = FlatState {
-            cells: cells.as_flattened(),
-            zb: zb.as_flattened(),
-            size,
-            spacing,
-        };
         let NhScratch {
             fields,
             rhs,
@@ -683,9 +739,21 @@ impl<T: Real> Boussinesq<T> {
             pnh,
             line_x,
             line_y,
+            hyper,
             last,
             worst,
         } = scratch;
+        let state = FlatState {
+            cells: cells.as_flattened(),
+            zb: zb.as_flattened(),
+            size,
+            spacing,
+            rate: if with_rates {
+                hyper.as_flattened()
+            } else {
+                &[]
+            },
+        };
         for (j, row) in fields.iter_mut().enumerate() {
             for (i, f) in row.iter_mut().enumerate() {
                 *f = self.field(&state, phys, bcs, (i, j));
@@ -839,10 +907,6 @@ impl<T: Real> Boussinesq<T> {
         let earth = phys.earth();
         let speed2 = u * u + v * v;
         let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
-        let ah = [
-            -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
-            -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
-        ];
         let div = ux + vy;
         let q1 = div * div + ux * ux + two * uy * vx + vy * vy;
         let q2 = u * u * bxx + two * u * v * bxy + v * v * byy;
@@ -858,13 +922,27 @@ impl<T: Real> Boussinesq<T> {
             || (se > T::ZERO && i + b >= nx)
             || (ss > T::ZERO && j < b)
             || (sn > T::ZERO && j + b >= ny);
+        let on = deep && froude_ok && !near_open;
+        // The hyperbolic part's own acceleration where the correction is on (module
+        // documentation); the centred form elsewhere, at dry margins above all, where the rates
+        // over a thin depth are not an acceleration of the flow.
+        let ah = match inside(i, j).and_then(|k| s.rate.get(k)) {
+            Some(r) if on && speed2 <= T::from_u32(4) * g * h => [
+                (r[1] - u * r[0]) / h + u * ux + v * uy,
+                (r[2] - v * r[0]) / h + u * vx + v * vy,
+            ],
+            _ => [
+                -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
+                -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
+            ],
+        };
         NhField {
             ah,
             h,
             gb,
             k,
             pq,
-            on: deep && froude_ok && !near_open,
+            on,
         }
     }
 
