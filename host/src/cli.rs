@@ -32,6 +32,9 @@ pub enum Command {
     /// Runs a scene: writes summary.json, probes.csv, final.csv, max_depth.asc, final_depth.asc and
     /// a map into the output directory.
     Run(crate::simulate::RunArgs),
+    /// Replays recorded gauge readings (CSV t,depth,velocity) through the station loop: per
+    /// reading its flag, the prediction at the target and the warning level.
+    Replay(crate::replay::ReplayArgs),
 }
 
 /// Flags of `talus solitary`.

@@ -23,6 +23,7 @@
 //! | [`cases`] | `talus case`: the canonical scenes of the tests |
 //! | [`simulate`] | `talus run`: an unsteady run and its outputs |
 //! | [`maps`] | PNG maps: maximum depth over a hillshade |
+//! | [`replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
 
 pub mod cases;
 pub mod cli;
@@ -37,6 +38,7 @@ pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod raster;
+pub mod replay;
 pub mod report;
 pub mod scene;
 pub mod simulate;
@@ -56,5 +58,6 @@ pub fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Report(a) => report::run(a),
         Command::Case(a) => cases::run(a),
         Command::Run(a) => simulate::run(a),
+        Command::Replay(a) => replay::run_command(a),
     }
 }

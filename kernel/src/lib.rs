@@ -24,6 +24,7 @@
 //! | [`steady`] | solitary wave, free overfall, flow over a hump | (66), (70), (74)-(75) |
 //! | [`fv`] | the 2-D finite-volume step: fluxes, reconstruction, friction, boundaries, fixed-size grid | (24)-(26), (39)-(43), section 7 |
 //! | [`exact`] | closed forms: the truth the profiles are tested against | (67), (71), (72) |
+//! | [`station`] | the monitoring-station loop: gauge readings checked, routed down a channel with [`fv`], arrival, peak depth and basal pressure downstream, warning level | (24)-(26), (32), (39)-(43) |
 //!
 //! A firmware build uses the layers it needs: a station that only checks a channel's steady
 //! profile links [`flow`], [`ode`] and [`steady`]; nothing else is compiled into it.
@@ -49,6 +50,7 @@ pub mod limits;
 pub mod material;
 pub mod ode;
 pub mod scalar;
+pub mod station;
 pub mod steady;
 
 pub use error::{EndReason, Error, NoSolution};
