@@ -766,8 +766,9 @@ where
     }
 
     /// Takes one reading: flags it and, if it is accepted, routes the channel to its time and
-    /// forecasts (module documentation). A skipped reading changes nothing. An error (a step
-    /// that produced a non-finite state) also leaves the station as it was.
+    /// forecasts (module documentation). A skipped reading changes nothing. An error of the
+    /// advance (a step that produced a non-finite state) leaves the station as it was; an error
+    /// of the forecast leaves the reading routed and the previous prediction standing.
     pub fn push(&mut self, r: Reading<T>) -> Result<Update<T>, Error> {
         let skip = |flag| {
             Ok(Update {
