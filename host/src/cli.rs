@@ -32,6 +32,9 @@ pub enum Command {
     /// Runs a scene: writes summary.json, probes.csv, final.csv, max_depth.asc, final_depth.asc and
     /// a map into the output directory.
     Run(crate::simulate::RunArgs),
+    /// Writes a scene as a Rust module for a firmware build: terrain and initial state as
+    /// constant tables, the physics as types.
+    ExportFirmware(crate::export::ExportArgs),
 }
 
 /// Flags of `talus solitary`.

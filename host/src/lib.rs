@@ -14,6 +14,7 @@
 //! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
 //! | [`output`] | atomic files, CSV tables |
 //! | [`failure`] | exit statuses and one-line messages |
+//! | [`export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
 //! | [`data`] | embedded laboratory data and comparisons |
 //! | [`paper`] | `talus paper`: the paper's figures |
 //! | [`plot`] | figure helpers: axes, lines, points, the embedded font |
@@ -28,6 +29,7 @@ pub mod cases;
 pub mod cli;
 pub mod commands;
 pub mod data;
+pub mod export;
 pub mod failure;
 pub mod fv;
 pub mod fv_report;
@@ -56,5 +58,6 @@ pub fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Report(a) => report::run(a),
         Command::Case(a) => cases::run(a),
         Command::Run(a) => simulate::run(a),
+        Command::ExportFirmware(a) => export::run(a),
     }
 }

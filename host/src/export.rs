@@ -1,0 +1,383 @@
+//! `talus export-firmware`: a scene as a Rust module for a firmware build.
+//!
+//! The module holds the scene's terrain and initial state as constant tables (`ZB`, `H`, `HU`,
+//! `HV`, `zb[j][i]` at cell (i, j), row 0 at the south edge), its grid as constants (`NX`, `NY`,
+//! `DX`, `DY`) and its physics chosen as types: the kernel's Riemann solver, reconstruction,
+//! earth-pressure law, friction law and dispersion ([`talus_kernel::fv::Grid::step_dispersive`]'s
+//! type parameters) become `type` aliases, with functions that build the validated values. A
+//! firmware binary that includes the module steps `Grid<T, NX, NY>` with exactly those types, so
+//! it compiles only the parts of the kernel the scene uses: a water scene has neither the
+//! earth-pressure switch nor friction nor the nonhydrostatic solve in its flash.
+//!
+//! The scene is built by [`Scene::build`] first, so the tables are the host's terrain and
+//! releases, value for value (rounded to the firmware's scalar), and every parameter is checked
+//! as it is for `talus run`. The module's functions validate again on the device: they return
+//! the kernel's [`talus_kernel::Error`], never panic.
+
+use crate::cases;
+use crate::failure::Failure;
+use crate::fv::any::{AnyRecon, AnyRiemann};
+use crate::numerics::ScalarKind;
+use crate::output::write_atomic;
+use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The largest grid a firmware scene may have: 64 × 64 cells (a `Grid<f32, 64, 64>` is 160 KiB).
+pub const MAX_CELLS: usize = 64 * 64;
+
+/// Flags of `talus export-firmware`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ExportArgs {
+    /// The scene: a scene file (TOML), or the name of a canonical case (`talus case --list`).
+    pub scene: String,
+    /// The Rust module to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// The scalar of the tables and of the firmware's arithmetic.
+    #[arg(long, value_enum, default_value_t = ScalarKind::F32)]
+    pub scalar: ScalarKind,
+}
+
+/// The scene called `arg` with the directory its relative paths are resolved against: a file if
+/// one exists at that path, otherwise a canonical case.
+pub fn load(arg: &str) -> Result<(Scene, PathBuf), Failure> {
+    let path = Path::new(arg);
+    if path.is_file() {
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        return Ok((Scene::read(path)?, base));
+    }
+    match cases::scene(arg) {
+        Some(s) => Ok((s, PathBuf::from("."))),
+        None => Err(Failure::input(format!(
+            "no scene file {arg} and no case of that name (talus case --list)"
+        ))),
+    }
+}
+
+/// A number as a Rust literal of the scalar: rounded to it, printed as the shortest text that
+/// reads back to the same value.
+fn lit(v: f64, scalar: ScalarKind) -> String {
+    // Debug prints a float with a point or an exponent (`2.0`, `1e-10`), so the text is a float
+    // literal, never an integer one.
+    match scalar {
+        ScalarKind::F32 => format!("{:?}", v as f32),
+        ScalarKind::F64 => format!("{v:?}"),
+    }
+}
+
+fn table(out: &mut String, name: &str, doc: &str, values: &[f64], nx: usize, s: ScalarKind) {
+    let _ = writeln!(out, "/// {doc}");
+    let _ = writeln!(out, "pub static {name}: [[T; NX]; NY] = [");
+    for row in values.chunks(nx) {
+        let items: Vec<String> = row.iter().map(|&v| lit(v, s)).collect();
+        let _ = writeln!(out, "    [{}],", items.join(", "));
+    }
+    let _ = writeln!(out, "];");
+}
+
+fn bc_expr(spec: &BcSpec, s: ScalarKind) -> String {
+    match spec {
+        BcSpec::Named(BcName::Wall) => "Bc::Wall".into(),
+        BcSpec::Named(BcName::Open) => "Bc::Open".into(),
+        BcSpec::Inflow { inflow } => {
+            let pts: Vec<String> = inflow
+                .iter()
+                .map(|[t, q, h]| format!("[{}, {}, {}]", lit(*t, s), lit(*q, s), lit(*h, s)))
+                .collect();
+            format!("Bc::Inflow(Hydrograph::new(&[{}])?)", pts.join(", "))
+        }
+    }
+}
+
+/// The module text of `scene` (relative paths against `base`) in the scalar `scalar`.
+pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, Failure> {
+    let built = scene.build(base)?;
+    let (nx, ny) = built.grid.size();
+    if nx * ny > MAX_CELLS {
+        return Err(Failure::input(format!(
+            "invalid grid in the scene: {nx} x {ny} = {} cells (valid: nx * ny <= {MAX_CELLS}, \
+             64 x 64, for a firmware grid)",
+            nx * ny
+        )));
+    }
+    let s = scalar;
+    let l = |v: f64| lit(v, s);
+    let n = &scene.numerics;
+    let (flux, flux_value) = match n.flux {
+        AnyRiemann::Hll => ("Hll", "Hll"),
+        AnyRiemann::Hllc => ("Hllc", "Hllc"),
+    };
+    let (recon, recon_value) = match n.reconstruction {
+        AnyRecon::FirstOrder => ("FirstOrder", "FirstOrder"),
+        AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)"),
+        AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)"),
+        AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)"),
+    };
+    // The friction coefficient as the host computes it (tan φ_bed in f64), then rounded.
+    let tan_phi = || -> Result<String, Failure> {
+        match built.physics.friction() {
+            crate::fv::any::AnyFriction::Coulomb(c) => Ok(l(c.tan_phi())),
+            crate::fv::any::AnyFriction::None => Err(Failure::input(
+                "export-firmware: the material has no friction coefficient".to_string(),
+            )),
+        }
+    };
+    const DEG: f64 = std::f64::consts::PI / 180.0;
+    let (earth, friction, g, earth_value, friction_value) = match scene.material {
+        Material::Water { g } => (
+            "Water".to_string(),
+            "Frictionless".to_string(),
+            g,
+            "Water".to_string(),
+            "Frictionless".to_string(),
+        ),
+        Material::Granular {
+            phi_int_deg,
+            phi_bed_deg,
+            k_delta,
+            k_rest_speed,
+            g,
+        } => {
+            let mut e = format!(
+                "Granular::from_angles({}, {})?",
+                l(phi_int_deg * DEG),
+                l(phi_bed_deg * DEG)
+            );
+            if let Some(d) = k_delta {
+                e = format!("{e}.with_delta({})?", l(d));
+            }
+            if let Some(r) = k_rest_speed {
+                e = format!("{e}.with_rest_speed({})?", l(r));
+            }
+            (
+                "Granular<T>".to_string(),
+                "Coulomb<T>".to_string(),
+                g,
+                e,
+                format!("Coulomb::new({})?", tan_phi()?),
+            )
+        }
+        Material::Coulomb { k, g, .. } => (
+            "ConstantK<T>".to_string(),
+            "Coulomb<T>".to_string(),
+            g,
+            format!("ConstantK::new({})?", l(k)),
+            format!("Coulomb::new({})?", tan_phi()?),
+        ),
+        Material::ConstantK { k, g } => (
+            "ConstantK<T>".to_string(),
+            "Frictionless".to_string(),
+            g,
+            format!("ConstantK::new({})?", l(k)),
+            "Frictionless".to_string(),
+        ),
+    };
+    let boussinesq = n.pressure == Pressure::Boussinesq;
+    let (dx, dy) = built.grid.spacing();
+    let scalar_name = match s {
+        ScalarKind::F32 => "f32",
+        ScalarKind::F64 => "f64",
+    };
+
+    let mut o = String::new();
+    let w = &mut o;
+    let _ = writeln!(
+        w,
+        "//! The scene `{}` for a firmware build, written by `talus export-firmware` (export it\n\
+         //! again rather than edit it): {}.\n\
+         //!\n\
+         //! Tables are `[[T; NX]; NY]`, `ZB[j][i]` at cell (i, j), row 0 at the south edge; the\n\
+         //! physics are types, so a build compiles only the kernel's parts this scene uses.",
+        scene.name,
+        scene.description.trim()
+    );
+    let _ = writeln!(w);
+    let mut uses = vec![
+        "Bc",
+        "Boundaries",
+        "Cell",
+        "Grid",
+        "Physics",
+        "Scheme",
+        flux,
+        match n.reconstruction {
+            AnyRecon::FirstOrder => "FirstOrder",
+            _ => "Muscl",
+        },
+    ];
+    match n.reconstruction {
+        AnyRecon::Minmod => uses.push("Minmod"),
+        AnyRecon::VanLeer => uses.push("VanLeer"),
+        AnyRecon::Superbee => uses.push("Superbee"),
+        AnyRecon::FirstOrder => {}
+    }
+    for word in [&earth, &friction] {
+        let base = word.trim_end_matches("<T>");
+        if !uses.contains(&base) {
+            uses.push(base);
+        }
+    }
+    uses.push(if boussinesq { "Boussinesq" } else { "Hydrostatic" });
+    if boussinesq {
+        uses.push("NhScratch");
+    }
+    let b = &scene.boundaries;
+    if [&b.west, &b.east, &b.south, &b.north]
+        .iter()
+        .any(|bc| matches!(bc, BcSpec::Inflow { .. }))
+    {
+        uses.push("Hydrograph");
+    }
+    uses.sort_unstable();
+    uses.dedup();
+    let _ = writeln!(w, "use talus_kernel::Error;");
+    let _ = writeln!(w, "use talus_kernel::fv::{{{}}};", uses.join(", "));
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The scalar of the tables and of the arithmetic.");
+    let _ = writeln!(w, "pub type T = {scalar_name};");
+    let _ = writeln!(w, "/// The scene's name.");
+    let _ = writeln!(w, "pub const NAME: &str = {:?};", scene.name);
+    let _ = writeln!(w, "/// Cells along x.");
+    let _ = writeln!(w, "pub const NX: usize = {nx};");
+    let _ = writeln!(w, "/// Cells along y.");
+    let _ = writeln!(w, "pub const NY: usize = {ny};");
+    let _ = writeln!(w, "/// Cell size along x (m).");
+    let _ = writeln!(w, "pub const DX: T = {};", l(dx));
+    let _ = writeln!(w, "/// Cell size along y (m).");
+    let _ = writeln!(w, "pub const DY: T = {};", l(dy));
+    let _ = writeln!(w, "/// x of the grid's lower-left corner in the scene's frame (m).");
+    let _ = writeln!(w, "pub const X0: T = {};", l(built.georef.xll));
+    let _ = writeln!(w, "/// y of the grid's lower-left corner (m).");
+    let _ = writeln!(w, "pub const Y0: T = {};", l(built.georef.yll));
+    let _ = writeln!(w, "/// End time of the scene's run (s).");
+    let _ = writeln!(w, "pub const T_END: T = {};", l(scene.run.t_end));
+    let _ = writeln!(w, "/// Largest time step (s).");
+    let _ = writeln!(w, "pub const DT_MAX: T = {};", l(scene.run.dt_max));
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The approximate Riemann solver.");
+    let _ = writeln!(w, "pub type Flux = {flux};");
+    let _ = writeln!(w, "/// The reconstruction.");
+    let _ = writeln!(w, "pub type Recon = {recon};");
+    let _ = writeln!(w, "/// The earth-pressure law (eqs. 39, 41).");
+    let _ = writeln!(w, "pub type Earth = {earth};");
+    let _ = writeln!(w, "/// The bed friction law (eqs. 41, 43).");
+    let _ = writeln!(w, "pub type Friction = {friction};");
+    let _ = writeln!(
+        w,
+        "/// The vertical stress: hydrostatic, or the Boussinesq correction of eqs. (29)-(32)."
+    );
+    let disp_ty = if boussinesq { "Boussinesq<T>" } else { "Hydrostatic" };
+    let _ = writeln!(w, "pub type Disp = {disp_ty};");
+    let _ = writeln!(w, "/// The storage of the dispersive part.");
+    let scratch_ty = if boussinesq {
+        "NhScratch<T, NX, NY>"
+    } else {
+        "()"
+    };
+    let _ = writeln!(w, "pub type Scratch = {scratch_ty};");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The scheme: flux, reconstruction, Courant number.");
+    let _ = writeln!(
+        w,
+        "pub fn scheme() -> Result<Scheme<T, Flux, Recon>, Error> {{\n    Scheme::new({flux_value}, {recon_value}, {})\n}}",
+        l(n.cfl)
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// Gravity, earth pressure, friction and the dry threshold.");
+    let _ = writeln!(
+        w,
+        "pub fn physics() -> Result<Physics<T, Earth, Friction>, Error> {{\n    Physics::new({}, {earth_value}, {friction_value}, {})\n}}",
+        l(g),
+        l(n.h_dry)
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The dispersive part.");
+    if boussinesq {
+        let _ = writeln!(
+            w,
+            "pub fn dispersion() -> Result<Disp, Error> {{\n    Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})\n}}",
+            l(n.alpha),
+            n.nh_sweeps,
+            l(n.nh_off_depth),
+            l(n.nh_off_froude)
+        );
+        let _ = writeln!(w);
+        let _ = writeln!(w, "/// Zeroed storage of the dispersive part.");
+        let _ = writeln!(w, "pub fn scratch() -> Scratch {{\n    NhScratch::new()\n}}");
+    } else {
+        let _ = writeln!(
+            w,
+            "pub fn dispersion() -> Result<Disp, Error> {{\n    Ok(Hydrostatic)\n}}"
+        );
+        let _ = writeln!(w);
+        let _ = writeln!(w, "/// Storage of the dispersive part: none.");
+        let _ = writeln!(w, "pub fn scratch() -> Scratch {{}}");
+    }
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The four boundaries.");
+    let _ = writeln!(
+        w,
+        "pub fn boundaries() -> Result<Boundaries<T>, Error> {{\n    Ok(Boundaries {{\n        west: {},\n        east: {},\n        south: {},\n        north: {},\n    }})\n}}",
+        bc_expr(&b.west, s),
+        bc_expr(&b.east, s),
+        bc_expr(&b.south, s),
+        bc_expr(&b.north, s)
+    );
+    let _ = writeln!(w);
+    let _ = writeln!(
+        w,
+        "/// The grid over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`]."
+    );
+    let _ = writeln!(
+        w,
+        "pub fn grid() -> Result<Grid<T, NX, NY>, Error> {{\n    let mut g = Grid::new(DX, DY, ZB)?;\n    for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            g.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(g)\n}}"
+    );
+    let _ = writeln!(w);
+    let cells = built.grid.cells();
+    table(w, "ZB", "Bed elevation z_b (m).", built.grid.bed(), nx, s);
+    let h: Vec<f64> = cells.iter().map(|c| c.h).collect();
+    let hu: Vec<f64> = cells.iter().map(|c| c.hu).collect();
+    let hv: Vec<f64> = cells.iter().map(|c| c.hv).collect();
+    table(w, "H", "Initial depth h (m).", &h, nx, s);
+    table(w, "HU", "Initial momentum hu (m²/s).", &hu, nx, s);
+    table(w, "HV", "Initial momentum hv (m²/s).", &hv, nx, s);
+    Ok(o)
+}
+
+/// `talus export-firmware`.
+pub fn run(a: &ExportArgs) -> Result<(), Failure> {
+    let (scene, base) = load(&a.scene)?;
+    let text = render(&scene, &base, a.scalar)?;
+    write_atomic(&a.out, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn literals_read_back_to_the_rounded_value() {
+        for v in [0.1, -0.0, 1e-10, 3.0, 1.0 / 3.0, 2.5e-3, -123.456, 1e20] {
+            let t = lit(v, ScalarKind::F32);
+            assert!(t.contains('.') || t.contains('e'), "{t}");
+            assert_eq!(t.parse::<f32>().unwrap(), v as f32, "{t}");
+            let t = lit(v, ScalarKind::F64);
+            assert!(t.contains('.') || t.contains('e'), "{t}");
+            assert_eq!(t.parse::<f64>().unwrap(), v, "{t}");
+        }
+    }
+
+    #[test]
+    fn a_grid_too_large_for_a_microcontroller_is_an_error_naming_the_grid() {
+        // lake-at-rest is 60 x 40 = 2400 cells: fits; made 65 x 64 it does not.
+        let (mut scene, base) = load("lake-at-rest").unwrap();
+        assert!(render(&scene, &base, ScalarKind::F32).is_ok());
+        scene.grid.nx = 65;
+        scene.grid.ny = 64;
+        let e = render(&scene, &base, ScalarKind::F32).err().unwrap();
+        assert_eq!(e.code, 2);
+        assert!(e.message.contains("grid") && e.message.contains("4096"), "{}", e.message);
+        assert!(load("no-such-scene").is_err());
+    }
+}
