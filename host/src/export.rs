@@ -218,7 +218,11 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
             uses.push(base);
         }
     }
-    uses.push(if boussinesq { "Boussinesq" } else { "Hydrostatic" });
+    uses.push(if boussinesq {
+        "Boussinesq"
+    } else {
+        "Hydrostatic"
+    });
     if boussinesq {
         uses.push("NhScratch");
     }
@@ -246,7 +250,10 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w, "pub const DX: T = {};", l(dx));
     let _ = writeln!(w, "/// Cell size along y (m).");
     let _ = writeln!(w, "pub const DY: T = {};", l(dy));
-    let _ = writeln!(w, "/// x of the grid's lower-left corner in the scene's frame (m).");
+    let _ = writeln!(
+        w,
+        "/// x of the grid's lower-left corner in the scene's frame (m)."
+    );
     let _ = writeln!(w, "pub const X0: T = {};", l(built.georef.xll));
     let _ = writeln!(w, "/// y of the grid's lower-left corner (m).");
     let _ = writeln!(w, "pub const Y0: T = {};", l(built.georef.yll));
@@ -267,7 +274,11 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         w,
         "/// The vertical stress: hydrostatic, or the Boussinesq correction of eqs. (29)-(32)."
     );
-    let disp_ty = if boussinesq { "Boussinesq<T>" } else { "Hydrostatic" };
+    let disp_ty = if boussinesq {
+        "Boussinesq<T>"
+    } else {
+        "Hydrostatic"
+    };
     let _ = writeln!(w, "pub type Disp = {disp_ty};");
     let _ = writeln!(w, "/// The storage of the dispersive part.");
     let scratch_ty = if boussinesq {
@@ -284,7 +295,10 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         l(n.cfl)
     );
     let _ = writeln!(w);
-    let _ = writeln!(w, "/// Gravity, earth pressure, friction and the dry threshold.");
+    let _ = writeln!(
+        w,
+        "/// Gravity, earth pressure, friction and the dry threshold."
+    );
     let _ = writeln!(
         w,
         "pub fn physics() -> Result<Physics<T, Earth, Friction>, Error> {{\n    Physics::new({}, {earth_value}, {friction_value}, {})\n}}",
@@ -304,7 +318,10 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         );
         let _ = writeln!(w);
         let _ = writeln!(w, "/// Zeroed storage of the dispersive part.");
-        let _ = writeln!(w, "pub fn scratch() -> Scratch {{\n    NhScratch::new()\n}}");
+        let _ = writeln!(
+            w,
+            "pub fn scratch() -> Scratch {{\n    NhScratch::new()\n}}"
+        );
     } else {
         let _ = writeln!(
             w,
@@ -377,7 +394,11 @@ mod tests {
         scene.grid.ny = 64;
         let e = render(&scene, &base, ScalarKind::F32).err().unwrap();
         assert_eq!(e.code, 2);
-        assert!(e.message.contains("grid") && e.message.contains("4096"), "{}", e.message);
+        assert!(
+            e.message.contains("grid") && e.message.contains("4096"),
+            "{}",
+            e.message
+        );
         assert!(load("no-such-scene").is_err());
     }
 }

@@ -14,8 +14,8 @@
 //! The QEMU comparison needs the firmware's output, which `scripts/check` makes (it runs the
 //! demo under `qemu-system-arm` and passes the file in `TALUS_FIRMWARE_OUTPUT`), so it is
 //! `#[ignore]`d in a plain `cargo test`; with the variable unset it fails rather than pass.
+#![allow(clippy::unwrap_used)]
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use talus_host::cli::HumpArgs;
 use talus_host::commands::hump_run;
@@ -97,12 +97,21 @@ macro_rules! check_export {
         // The grid the module builds holds the tables.
         let g = $m::grid().unwrap();
         assert_eq!(g.bed(), &$m::ZB);
-        assert!(g.cells().iter().flatten().zip($m::H.iter().flatten()).all(|(c, &h)| c.h == h));
+        assert!(
+            g.cells()
+                .iter()
+                .flatten()
+                .zip($m::H.iter().flatten())
+                .all(|(c, &h)| c.h == h)
+        );
         // Physics and scheme: the values the host makes in f32 for the same scene.
         let host = sc.physics::<f32>().unwrap();
         let phys = $m::physics().unwrap();
         assert_eq!((phys.g(), phys.h_dry()), (host.g(), host.h_dry()));
-        assert_eq!($m::scheme().unwrap().cfl(), sc.scheme::<f32>().unwrap().cfl());
+        assert_eq!(
+            $m::scheme().unwrap().cfl(),
+            sc.scheme::<f32>().unwrap().cfl()
+        );
         (sc, host, phys)
     }};
 }
@@ -250,8 +259,16 @@ fn hump_against_host<T: Real>(out: &Output) {
     check("crest_eta", s.crest_eta);
     check("x_valid", s.x_valid);
     assert_eq!(out.uint(&key("shots"), 0), s.shots as u64, "{name} shots");
-    assert_eq!(out.uint(&key("evaluations"), 0), s.evaluations, "{name} evaluations");
-    assert_eq!(out.uint(&key("valid"), 0), run.points.len() as u64, "{name} valid");
+    assert_eq!(
+        out.uint(&key("evaluations"), 0),
+        s.evaluations,
+        "{name} evaluations"
+    );
+    assert_eq!(
+        out.uint(&key("valid"), 0),
+        run.points.len() as u64,
+        "{name} valid"
+    );
     for (i, p) in run.points.iter().enumerate() {
         let line = out
             .lines

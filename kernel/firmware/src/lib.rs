@@ -12,6 +12,10 @@
 #![no_std]
 
 use cortex_m_semihosting::{debug, hio};
+use talus_kernel::fv::{
+    Boundaries, Dispersion, EarthPressureLaw, FrictionLaw, Grid, Physics, Reconstruction, Riemann,
+    Scheme,
+};
 
 /// One output line under construction, written with [`Line::end`].
 pub struct Line {
@@ -143,9 +147,10 @@ pub extern "C" fn bench_marker(id: u32) {
     core::hint::black_box(id);
 }
 
-/// A measured region: marker hit `index` (counting from 0) closes it; `units` is what the
-/// instructions of the region are divided by (`what` names it). Printed as
-/// `region INDEX NAME UNITS`, so that the measuring script needs no knowledge of the binary.
+/// Measured regions: each [`Regions::close`] hits the marker, and the instructions between two
+/// hits are a region, numbered by the closing hit (from 1). [`Regions::report`] names a region
+/// and what its count is divided by, so that the measuring script needs no knowledge of the
+/// binary.
 pub struct Regions {
     hits: u32,
 }
@@ -170,13 +175,17 @@ impl Regions {
         self.hits - 1
     }
 
-    /// Prints `region INDEX NAME UNITS` for a closed region.
-    pub fn report(index: u32, name: &str, units: u64) {
-        Line::new("region")
-            .uint(u64::from(index))
-            .text(name)
-            .uint(units)
-            .end();
+    /// Prints `region INDEX NAME PER UNITS` for a closed region: NAME is the words of `name`
+    /// joined by `-`, PER what the region's instructions are counted per, UNITS how many.
+    pub fn report(index: u32, name: &[&str], per: &str, units: u64) {
+        let mut l = Line::new("region").uint(u64::from(index)).text("");
+        for (k, w) in name.iter().enumerate() {
+            if k > 0 {
+                l.bytes(b"-");
+            }
+            l.bytes(w.as_bytes());
+        }
+        l.text(per).uint(units).end();
     }
 }
 
@@ -220,9 +229,66 @@ pub fn stack_high_water() -> u32 {
     top - p as u32
 }
 
-/// Prints `stack_bytes N` (the painted high-water mark) and `ram_top`'s distance to `.bss`.
+/// Prints `stack_bytes N`, the painted high-water mark.
 pub fn report_stack() {
     Line::new("stack_bytes")
         .uint(u64::from(stack_high_water()))
         .end();
+}
+
+/// Steps an exported scene `steps` times with its own CFL steps of at most `dt_max` (s) and
+/// prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`, `scene_volume V0 V1`,
+/// `scene_bytes GRID SCRATCH` and the region of the steps, counted per cell update. `true` if
+/// every step succeeded and, with walls all round, the volume stayed within its rounding bound
+/// (steps + cells) ε V0 of the start.
+#[allow(clippy::too_many_arguments)] // the step's context, as `Grid::step_dispersive` takes it
+pub fn run_scene<R, Rc, E, F, D, const NX: usize, const NY: usize>(
+    name: &str,
+    grid: &mut Grid<f32, NX, NY>,
+    scheme: &Scheme<f32, R, Rc>,
+    phys: &Physics<f32, E, F>,
+    disp: &D,
+    scratch: &mut D::Scratch,
+    bcs: &Boundaries<f32>,
+    steps: usize,
+    dt_max: f32,
+) -> bool
+where
+    R: Riemann<f32>,
+    Rc: Reconstruction<f32>,
+    E: EarthPressureLaw<f32>,
+    F: FrictionLaw<f32>,
+    D: Dispersion<f32, NX, NY>,
+{
+    Line::new("scene").text(name).end();
+    let v0 = grid.volume();
+    let (mut t, mut retries) = (0.0f32, 0u64);
+    let mut regions = Regions::new();
+    for _ in 0..steps {
+        match grid.step_dispersive(scheme, phys, disp, scratch, bcs, t, dt_max) {
+            Ok(r) => {
+                t += r.dt;
+                retries += u64::from(r.retries);
+            }
+            Err(_) => {
+                Line::new("scene_error").end();
+                return false;
+            }
+        }
+    }
+    let k = regions.close();
+    Regions::report(k, &[name, "step"], "cell-update", (steps * NX * NY) as u64);
+    let v1 = grid.volume();
+    Line::new("scene_steps")
+        .uint(steps as u64)
+        .f32(t)
+        .uint(retries)
+        .end();
+    Line::new("scene_volume").f32(v0).f32(v1).end();
+    Line::new("scene_bytes")
+        .uint(core::mem::size_of::<Grid<f32, NX, NY>>() as u64)
+        .uint(core::mem::size_of::<D::Scratch>() as u64)
+        .end();
+    let bound = ((steps + NX * NY) as f32) * f32::EPSILON * v0;
+    (v1 - v0).abs() <= bound
 }

@@ -76,7 +76,12 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
         line("error").end();
         return false;
     };
-    Regions::report(solve, "hump_solve_per_evaluation", sol.evaluations);
+    Regions::report(
+        solve,
+        &["hump", T::NAME, "dopri-solve"],
+        "evaluation",
+        sol.evaluations,
+    );
     line("upstream_depth").real(sol.upstream_depth).end();
     line("residual").real(sol.residual).end();
     line("crest_depth").real(sol.crest.h).end();
@@ -92,11 +97,23 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
     // One RK4 shot from the converged depth: (evaluations − 1)/4 steps (one evaluation at the
     // start, four per step).
     regions.close();
-    let shot = problem.shoot(&Rk4::new(f(RK4_STEP)), &Shooting::default(), sol.upstream_depth);
+    let shot = problem.shoot(
+        &Rk4::new(f(RK4_STEP)),
+        &Shooting::default(),
+        sol.upstream_depth,
+    );
     let rk4 = regions.close();
     if let Ok((s, evaluations)) = shot {
-        line("rk4_shot").real(s.x_end).uint(u64::from(evaluations)).end();
-        Regions::report(rk4, "hump_rk4_per_step", u64::from(evaluations.saturating_sub(1) / 4));
+        line("rk4_shot")
+            .real(s.x_end)
+            .uint(u64::from(evaluations))
+            .end();
+        Regions::report(
+            rk4,
+            &["hump", T::NAME, "rk4-shot"],
+            "step",
+            u64::from(evaluations.saturating_sub(1) / 4),
+        );
     }
     // A bracket of a few ulps of h0: the shooting converged to the scalar's precision.
     let ulps = sol.residual / (T::EPSILON * sol.upstream_depth);
@@ -106,9 +123,12 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
 /// Steps the exported scene and prints its depths; `true` if every step took Δt and the volume
 /// stayed within round-off of the start (walls all round).
 fn dam_break(regions: &mut Regions) -> bool {
-    let (Ok(mut grid), Ok(scheme), Ok(phys), Ok(bcs)) =
-        (scene::grid(), scene::scheme(), scene::physics(), scene::boundaries())
-    else {
+    let (Ok(mut grid), Ok(scheme), Ok(phys), Ok(bcs)) = (
+        scene::grid(),
+        scene::scheme(),
+        scene::physics(),
+        scene::boundaries(),
+    ) else {
         Line::new("dam error").end();
         return false;
     };
@@ -129,7 +149,12 @@ fn dam_break(regions: &mut Regions) -> bool {
         }
     }
     let steps = regions.close();
-    Regions::report(steps, "dam_step_per_cell", (STEPS * scene::NX * scene::NY) as u64);
+    Regions::report(
+        steps,
+        &[scene::NAME, "step"],
+        "cell-update",
+        (STEPS * scene::NX * scene::NY) as u64,
+    );
     let v1 = grid.volume();
     Line::new("dam steps").uint(STEPS as u64).f32(DT).end();
     Line::new("dam volume").f32(v0).f32(v1).end();
