@@ -238,7 +238,9 @@ pub fn report_stack() {
 
 /// Steps an exported scene `steps` times with its own CFL steps of at most `dt_max` (s) and
 /// prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`, `scene_volume V0 V1`,
-/// `scene_bytes GRID SCRATCH` and the region of the steps, counted per cell update. `true` if
+/// `scene_bytes GRID SCRATCH`, `scene_stack_at_step_bytes N` (the stack in use where the steps
+/// begin: the callers' frames, which hold the grid) and the region of the steps, counted per
+/// cell update. `true` if
 /// every step succeeded and, with walls all round, the volume stayed within its rounding bound
 /// (steps + cells) ε V0 of the start.
 #[allow(clippy::too_many_arguments)] // the step's context, as `Grid::step_dispersive` takes it
@@ -261,6 +263,9 @@ where
     D: Dispersion<f32, NX, NY>,
 {
     Line::new("scene").text(name).end();
+    // The stack in use when stepping starts: the callers' frames, which hold the grid.
+    let top = core::ptr::addr_of_mut!(_stack_start) as u32;
+    let entry = top.saturating_sub(cortex_m::register::msp::read());
     let v0 = grid.volume();
     let (mut t, mut retries) = (0.0f32, 0u64);
     let mut regions = Regions::new();
@@ -288,6 +293,9 @@ where
     Line::new("scene_bytes")
         .uint(core::mem::size_of::<Grid<f32, NX, NY>>() as u64)
         .uint(core::mem::size_of::<D::Scratch>() as u64)
+        .end();
+    Line::new("scene_stack_at_step_bytes")
+        .uint(u64::from(entry))
         .end();
     let bound = ((steps + NX * NY) as f32) * f32::EPSILON * v0;
     (v1 - v0).abs() <= bound
