@@ -35,6 +35,9 @@ pub enum Command {
     /// Replays recorded gauge readings (CSV t,depth,velocity) through the station loop: per
     /// reading its flag, the prediction at the target and the warning level.
     Replay(crate::replay::ReplayArgs),
+    /// Writes a scene as a Rust module for a firmware build: terrain and initial state as
+    /// constant tables, the physics as types.
+    ExportFirmware(crate::export::ExportArgs),
 }
 
 /// Flags of `talus solitary`.
