@@ -39,6 +39,10 @@ macro_rules! per_scalar {
                 let $m = &$n.method::<f32>($step)?;
                 $body
             }
+            ScalarKind::Fixed => {
+                let $m = &$n.method::<talus_kernel::scalar::Fx32>($step)?;
+                $body
+            }
         }
     };
 }
@@ -97,10 +101,7 @@ pub fn hump(a: &HumpArgs) -> Result<(), Failure> {
     let mut summary = serde_json::to_value(&run.summary)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
     if let Some(obj) = summary.as_object_mut() {
-        obj.insert(
-            "method".into(),
-            a.numerics.describe(HUMP_STEP, is_f32(&a.numerics)).into(),
-        );
+        obj.insert("method".into(), a.numerics.describe(HUMP_STEP).into());
     }
     let json = serde_json::to_vec_pretty(&summary)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;

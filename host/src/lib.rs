@@ -38,6 +38,7 @@ pub mod paper;
 pub mod plot;
 pub mod raster;
 pub mod report;
+pub mod scalar_report;
 pub mod scene;
 pub mod simulate;
 pub mod stability;

@@ -26,6 +26,31 @@ pub enum ScalarKind {
     F64,
     /// 32-bit IEEE float, as on a Cortex-M4F.
     F32,
+    /// Fixed point I32F32 (the kernel's `Fx32`), for chips without an FPU: range ±2.1e9,
+    /// resolution 2.3e-10, overflow reported as an error.
+    Fixed,
+}
+
+impl ScalarKind {
+    /// The default Dormand-Prince rtol in this scalar: 1e-12 (f64), 1e-6 (f32), 1e-7 (fixed
+    /// point, whose atol = rtol/100 = 1e-9 is still 4 units of its resolution).
+    pub fn default_rtol(self) -> f64 {
+        match self {
+            ScalarKind::F64 => 1e-12,
+            ScalarKind::F32 => 1e-6,
+            ScalarKind::Fixed => 1e-7,
+        }
+    }
+
+    /// The scalar whose [`Real::NAME`] is `name` (`None` for the kernel's other types).
+    pub fn of_name(name: &str) -> Option<Self> {
+        match name {
+            "f64" => Some(ScalarKind::F64),
+            "f32" => Some(ScalarKind::F32),
+            "i32f32" => Some(ScalarKind::Fixed),
+            _ => None,
+        }
+    }
 }
 
 /// Integrator flags shared by the steady commands.
@@ -55,9 +80,8 @@ impl Numerics {
     /// `--rtol` with `--method rk4` is still an error, not silently ignored.
     pub fn method<T: Real>(&self, default_step: f64) -> Result<AnyMethod<T>, Error> {
         let rk4 = Rk4::new(T::from_f64(self.step.unwrap_or(default_step)));
-        let rtol = self
-            .rtol
-            .unwrap_or(if T::NAME == "f32" { 1e-6 } else { 1e-12 });
+        let scalar = ScalarKind::of_name(T::NAME).unwrap_or(ScalarKind::F64);
+        let rtol = self.rtol.unwrap_or(scalar.default_rtol());
         let atol = self.atol.unwrap_or(rtol / 100.0);
         let dopri = DormandPrince::new(T::from_f64(rtol), T::from_f64(atol));
         if self.step.is_some() {
@@ -73,13 +97,11 @@ impl Numerics {
     }
 
     /// A short description for summaries: `dopri(rtol=1e-12, atol=1e-14)` or `rk4(step=0.001)`.
-    pub fn describe(&self, default_step: f64, scalar_is_f32: bool) -> String {
+    pub fn describe(&self, default_step: f64) -> String {
         match self.method {
             MethodKind::Rk4 => format!("rk4(step={})", self.step.unwrap_or(default_step)),
             MethodKind::Dopri => {
-                let rtol = self
-                    .rtol
-                    .unwrap_or(if scalar_is_f32 { 1e-6 } else { 1e-12 });
+                let rtol = self.rtol.unwrap_or(self.scalar.default_rtol());
                 format!(
                     "dopri(rtol={rtol:e}, atol={:e})",
                     self.atol.unwrap_or(rtol / 100.0)

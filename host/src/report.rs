@@ -65,6 +65,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Instant;
 use talus_kernel::ode::{DormandPrince, Rk4};
+use talus_kernel::scalar::Fx32;
 use talus_kernel::{Error, Real, exact, material};
 
 /// Froude number F0 of both solitary waves (eq. 66).
@@ -106,6 +107,10 @@ const RTOL_F64: &[f64] = &[
 ];
 /// Dormand-Prince tolerances in f32 (rtol ≥ 4 ε = 4.8e-7).
 const RTOL_F32: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6, 5e-7];
+/// Dormand-Prince tolerances in fixed point (atol = rtol/100 ≥ 1e-9, 4 units of I32F32).
+const RTOL_FIXED: &[f64] = &[1e-3, 1e-4, 1e-5, 1e-6, 1e-7];
+/// Dormand-Prince tolerances in fixed point, quick sweep.
+const RTOL_FIXED_QUICK: &[f64] = &[1e-3, 1e-5];
 /// Dormand-Prince tolerances in f64, quick sweep.
 const RTOL_F64_QUICK: &[f64] = &[1e-3, 1e-6, 1e-9];
 /// Dormand-Prince tolerances in f32, quick sweep.
@@ -124,6 +129,7 @@ pub fn represent(scalar: ScalarKind, value: f64) -> f64 {
     match scalar {
         ScalarKind::F64 => value,
         ScalarKind::F32 => value as f32 as f64,
+        ScalarKind::Fixed => Fx32::from_f64(value).to_f64(),
     }
 }
 
@@ -132,8 +138,12 @@ pub fn scalar_name(scalar: ScalarKind) -> &'static str {
     match scalar {
         ScalarKind::F64 => "f64",
         ScalarKind::F32 => "f32",
+        ScalarKind::Fixed => "i32f32",
     }
 }
+
+/// The scalars of the sweep, in report order.
+pub const SCALARS: [ScalarKind; 3] = [ScalarKind::F64, ScalarKind::F32, ScalarKind::Fixed];
 
 /// The spelling of a method in tables.
 pub fn method_name(method: MethodKind) -> &'static str {
@@ -225,6 +235,8 @@ impl Problem {
             (ScalarKind::F64, true) => RTOL_F64_QUICK,
             (ScalarKind::F32, false) => RTOL_F32,
             (ScalarKind::F32, true) => RTOL_F32_QUICK,
+            (ScalarKind::Fixed, false) => RTOL_FIXED,
+            (ScalarKind::Fixed, true) => RTOL_FIXED_QUICK,
         }
     }
 }
@@ -243,12 +255,12 @@ pub struct Case {
 }
 
 /// The whole sweep (`quick`: a reduced one, for tests): for each problem, RK4 over its steps and
-/// Dormand-Prince over its tolerances, each in f64 and f32.
+/// Dormand-Prince over its tolerances, each in f64, f32 and fixed point (I32F32).
 pub fn cases(quick: bool) -> Vec<Case> {
     let mut all = Vec::new();
     for problem in Problem::ALL {
         for method in [MethodKind::Rk4, MethodKind::Dopri] {
-            for scalar in [ScalarKind::F64, ScalarKind::F32] {
+            for scalar in SCALARS {
                 let settings = match method {
                     MethodKind::Rk4 => problem.steps(quick),
                     MethodKind::Dopri => problem.tolerances(scalar, quick),
@@ -340,6 +352,7 @@ impl Case {
         match self.scalar {
             ScalarKind::F64 => self.run_in::<f64>(),
             ScalarKind::F32 => self.run_in::<f32>(),
+            ScalarKind::Fixed => self.run_in::<Fx32>(),
         }
     }
 
@@ -450,9 +463,14 @@ pub fn accuracy(case: &Case, out: &Outcome) -> Result<Accuracy, Error> {
 /// a run's error: the f32-input truth against the f64-input truth (for the hump, the two
 /// references). An f32 run, exact for its own inputs, is this far from the f64 problem.
 pub fn f32_input_rounding(problem: Problem) -> Result<f64, Error> {
+    input_rounding(problem, ScalarKind::F32)
+}
+
+/// [`f32_input_rounding`] for any scalar.
+pub fn input_rounding(problem: Problem, scalar: ScalarKind) -> Result<f64, Error> {
     match problem {
         Problem::Hump => {
-            let r32 = &hump_reference(ScalarKind::F32)?.run;
+            let r32 = &hump_reference(scalar)?.run;
             let r64 = &hump_reference(ScalarKind::F64)?.run;
             let x: Vec<f64> = r32.points.iter().map(|p| p.x).collect();
             let h: Vec<f64> = r32.points.iter().map(|p| p.h).collect();
@@ -466,7 +484,7 @@ pub fn f32_input_rounding(problem: Problem) -> Result<f64, Error> {
             let x = steady::linspace::<f64>(a, b, PROFILE_POINTS);
             let y: Vec<f64> = x
                 .iter()
-                .map(|&v| closed_form(p, ScalarKind::F32, v).unwrap_or(f64::NAN))
+                .map(|&v| closed_form(p, scalar, v).unwrap_or(f64::NAN))
                 .collect();
             Ok(profile_accuracy(&x, &y, |v| closed_form(p, ScalarKind::F64, v)).error)
         }
@@ -592,9 +610,11 @@ pub fn hump_reference_at(scalar: ScalarKind, rtol: f64) -> Result<HumpReference,
 pub fn hump_reference(scalar: ScalarKind) -> Result<&'static HumpReference, Error> {
     static F64: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
     static F32: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
+    static FIXED: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
     let cell = match scalar {
         ScalarKind::F64 => &F64,
         ScalarKind::F32 => &F32,
+        ScalarKind::Fixed => &FIXED,
     };
     cell.get_or_init(|| hump_reference_at(scalar, HUMP_REFERENCE_RTOL))
         .as_ref()
@@ -727,6 +747,8 @@ pub struct Summary {
     pub fastest: Option<(Case, Measured)>,
     /// The f32 case with the smallest error (the f32 floor), with its measurement.
     pub f32_floor: Option<(Case, Measured)>,
+    /// The fixed-point case with the smallest error (the I32F32 floor), with its measurement.
+    pub fixed_floor: Option<(Case, Measured)>,
 }
 
 /// The summary of each problem present in `rows`.
@@ -744,13 +766,15 @@ pub fn summarize(rows: &[Row]) -> Vec<Summary> {
             let fastest = ok()
                 .filter(|(_, m)| m.accuracy.error <= TARGET_ERROR)
                 .min_by(|a, b| a.1.timing.median.total_cmp(&b.1.timing.median));
-            let f32_floor = ok()
-                .filter(|(c, _)| c.scalar == ScalarKind::F32)
-                .min_by(|a, b| a.1.accuracy.error.total_cmp(&b.1.accuracy.error));
+            let floor = |scalar: ScalarKind| {
+                ok().filter(move |(c, _)| c.scalar == scalar)
+                    .min_by(|a, b| a.1.accuracy.error.total_cmp(&b.1.accuracy.error))
+            };
             Summary {
                 problem,
                 fastest,
-                f32_floor,
+                f32_floor: floor(ScalarKind::F32),
+                fixed_floor: floor(ScalarKind::Fixed),
             }
         })
         .collect()
@@ -863,7 +887,8 @@ pub fn render_markdown(
         let _ = writeln!(
             s,
             "\nHump: h compared at the output points with x ≤ {HUMP_PROFILE_END} m, \
-             x ∈ [{x0:.4}, {full:.4}] m{except}. The f32 profiles are valid to x ≈ 0.24 m at best."
+             x ∈ [{x0:.4}, {full:.4}] m{except}. The f32 profiles are valid to x ≈ 0.24 m at best, \
+             the I32F32 profiles to x ≈ 0.43 m."
         );
     }
     match check {
@@ -913,7 +938,21 @@ pub fn render_markdown(
             ),
             None => "no f32 run succeeded".to_string(),
         };
-        let _ = writeln!(s, "- {}: {fastest}; {floor}.", sum.problem.title());
+        let fixed = match sum.fixed_floor {
+            Some((c, m)) => {
+                let rounding = match input_rounding(sum.problem, ScalarKind::Fixed) {
+                    Ok(e) => format!("; rounding the inputs to I32F32 moves the truth by {e:.1e}"),
+                    Err(_) => String::new(),
+                };
+                format!(
+                    "; I32F32 floor {:.2e} ({}{rounding})",
+                    m.accuracy.error,
+                    case_short(&c)
+                )
+            }
+            None => String::new(),
+        };
+        let _ = writeln!(s, "- {}: {fastest}; {floor}{fixed}.", sum.problem.title());
     }
     s
 }
@@ -974,6 +1013,9 @@ pub enum Topic {
     Stability,
     /// Error against run time of the 2-D step on the Ritter dam break (markdown only).
     Fv,
+    /// The scalar backends (f32, micromath, fixed point): error of sqrt, exp, cos and of the
+    /// steady problems (markdown only).
+    Scalar,
     /// Everything above in one report: `--out DIR` gets `report.md` and its plots.
     All,
 }
@@ -1043,16 +1085,21 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             let fv = crate::fv_report::measure(args.quick)?;
             let steps = if args.quick { 10_000 } else { 1_000_000 };
             let stability = crate::stability::matrix(steps);
+            let scalar = crate::scalar_report::render_markdown(
+                &crate::scalar_report::function_errors(),
+                &crate::scalar_report::physics_errors(),
+            );
             let demote = |md: String| md.replacen("# ", "## ", 1);
             let text = format!(
                 "# Talus report\n\nWritten by `talus report all --out DIR{}`. Every number below \
                  comes from this run; the errors are deterministic, the times vary between runs.\n\n\
                  ## Error against run time of the steady problems\n\n{}\n{}\n\
-                 ![L1 error against Δx](fv_convergence.png)\n\n{}",
+                 ![L1 error against Δx](fv_convergence.png)\n\n{}\n{}",
                 if args.quick { " --quick" } else { "" },
                 render_markdown(&ode, args.repeats, Some(&check)),
                 demote(crate::fv_report::render_markdown(&fv)),
                 demote(crate::stability::render_markdown(&stability)),
+                demote(scalar),
             );
             let plot = crate::fv_report::convergence_chart(&fv).stage(
                 &dir.join("fv_convergence.png"),
@@ -1064,6 +1111,14 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
         Topic::Fv => {
             let rows = crate::fv_report::measure(args.quick)?;
             let bytes = crate::fv_report::render_markdown(&rows).into_bytes();
+            output::emit(args.out.as_deref(), &bytes)
+        }
+        Topic::Scalar => {
+            let bytes = crate::scalar_report::render_markdown(
+                &crate::scalar_report::function_errors(),
+                &crate::scalar_report::physics_errors(),
+            )
+            .into_bytes();
             output::emit(args.out.as_deref(), &bytes)
         }
         Topic::Stability => {

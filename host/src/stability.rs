@@ -9,18 +9,20 @@
 //! Steady cases use the translation-wave and hump solvers (eqs. 66, 70, 74-75) against the closed
 //! forms (66), (67), (72) or the f64 solution; unsteady cases the kernel's 2-D step against
 //! Ritter's solution, the exact sliding acceleration g (tan θ − tan δ) of eq. (43), the Coulomb
-//! stopping time u/(g tan δ), and conservation. Fixed-point cases come with the fixed-point scalar.
+//! stopping time u/(g tan δ), and conservation. Fixed-point cases run the hump's separatrix in
+//! I32F32 and check that cases beyond a format's range come back as errors.
 
 use crate::numerics::{AnyMethod, ScalarKind};
-use crate::report::{hump_inputs, hump_reference};
+use crate::report::{hump_inputs, hump_reference, scalar_name};
 use crate::steady::{self, HumpModel};
 use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, Cell, Coulomb, Frictionless, Grid, Hll, Hllc, Minmod, Muscl,
     NhScratch, Physics, Scheme, VanLeer, Water,
 };
 use talus_kernel::ode::DormandPrince;
+use talus_kernel::scalar::{Fx16, Fx32};
 use talus_kernel::steady::{Overfall, SolitaryWave};
-use talus_kernel::{Error, NoSolution, exact};
+use talus_kernel::{Error, NoSolution, Real, exact};
 
 const G: f64 = 9.81;
 
@@ -199,33 +201,64 @@ fn steady_rows(rows: &mut Vec<Row>) {
             verdict: Verdict::Unstable,
         },
     });
-    // The hump's separatrix in f32: how far the profile is valid, and its error there.
+    // The hump's separatrix in f32 and in fixed point: how far the profile is valid, and its
+    // error there.
+    rows.push(separatrix::<f32>(ScalarKind::F32, 1e-6));
+    rows.push(separatrix::<Fx32>(ScalarKind::Fixed, 1e-7));
+}
+
+/// The hump's separatrix computed in `T` (Dormand-Prince at `rtol`, atol = rtol/100) against the
+/// f64 solution: how far the profile is valid, and its largest error there.
+fn separatrix<T: Real>(scalar: ScalarKind, rtol: f64) -> Row {
     let reference = hump_reference(ScalarKind::F64);
-    let f32_run = steady::hump::<f32>(
-        &hump_inputs(ScalarKind::F32),
+    let run = steady::hump::<T>(
+        &hump_inputs(scalar),
         HumpModel::Boussinesq,
-        &AnyMethod::Dopri(DormandPrince::new(1e-6, 1e-8)),
+        &AnyMethod::Dopri(DormandPrince::new(
+            T::from_f64(rtol),
+            T::from_f64(rtol / 100.0),
+        )),
     );
-    rows.push(match (reference, f32_run) {
+    let name = if scalar == ScalarKind::F32 {
+        "the hump's separatrix"
+    } else {
+        "the hump's separatrix in fixed point"
+    };
+    match (reference, run) {
         (Ok(reference), Ok(run)) => {
             let r = &reference.run;
+            // The run's abscissae are the f64 grid rounded to T: compare with the nearest
+            // reference point, carried to the run's abscissa with its own slope.
             let err = run
                 .points
                 .iter()
                 .map(|p| {
-                    let k = r.points.partition_point(|q| q.x < p.x).min(r.points.len() - 1);
-                    (p.h - r.points[k].h).abs()
+                    let k = r
+                        .points
+                        .partition_point(|q| q.x < p.x)
+                        .min(r.points.len() - 1);
+                    let q =
+                        if k > 0 && (r.points[k - 1].x - p.x).abs() < (r.points[k].x - p.x).abs() {
+                            &r.points[k - 1]
+                        } else {
+                            &r.points[k]
+                        };
+                    (p.h - (q.h + q.hx * (p.x - q.x))).abs()
                 })
                 .fold(0.0, f64::max);
             let ok = run.summary.x_valid >= 0.55 && err < 1e-5;
             Row {
-                group: "the hump's separatrix",
-                case: "Sivakumaran hump, α = 3, f32 (Dormand-Prince rtol 1e-6)".into(),
+                group: name,
+                case: format!(
+                    "Sivakumaran hump, α = 3, {} (Dormand-Prince rtol {rtol:e})",
+                    scalar_name(scalar)
+                ),
                 measured: format!(
                     "profile valid to x = {:.3} m (f64: {:.3} m); max |h − h_f64| there {err:.1e} m",
                     run.summary.x_valid, r.summary.x_valid
                 ),
-                truth: "the f64 solution; accurate: valid over the data (to 0.55 m) within 1e-5 m".into(),
+                truth: "the f64 solution; accurate: valid over the data (to 0.55 m) within 1e-5 m"
+                    .into(),
                 verdict: if !err.is_finite() {
                     Verdict::Unstable
                 } else if ok {
@@ -236,13 +269,63 @@ fn steady_rows(rows: &mut Vec<Row>) {
             }
         }
         (a, b) => Row {
-            group: "the hump's separatrix",
-            case: "f32".into(),
+            group: name,
+            case: scalar_name(scalar).into(),
             measured: format!("{:?} / {:?}", a.err(), b.err()),
             truth: String::new(),
             verdict: Verdict::Unstable,
         },
+    }
+}
+
+/// Fixed-point overflow: a case each format holds (judged against its truth) and cases beyond
+/// its range, which must come back as errors, never as wrapped numbers.
+fn fixed_point_rows(rows: &mut Vec<Row>) {
+    let group = "fixed-point overflow";
+    // Inside the I32F32 range: the 100 m dam break (g h²/2 = 4.9e4, h u² up to 4e6).
+    let truth = "Ritter (1892): accurate if L1 ≤ 0.5 h0 Δx, h ≥ 0 and |u| ≤ 2c0";
+    rows.push(match ritter_scaled_in::<Fx32>(100.0, 1e-9) {
+        Ok((l1, min_h, umax)) => Row {
+            group,
+            case: "Ritter dam break of 100 m in I32F32 (range ±2.1e9)".into(),
+            measured: format!(
+                "L1 error {l1:.3} h0 Δx; min h {min_h:.1e} h0; max |u| {umax:.3} of 2c0"
+            ),
+            truth: truth.into(),
+            verdict: if min_h < 0.0 || umax > 1.0 + 1e-9 {
+                Verdict::Unstable
+            } else {
+                judge(l1, 0.5, 5.0)
+            },
+        },
+        Err(e) => rejected_row(group, "100 m in I32F32".into(), truth, Err(e)),
     });
+    // Beyond it: a 10 km dam break (h u² reaches 4e9), the 100 m one in I16F16 (g h²/2 = 4.9e4
+    // against a range of 32768), a solitary wave whose crest F0²/K = 1e10 is not representable.
+    let overflow = |r: Result<(f64, f64, f64), Error>| r.map(|(l1, _, _)| l1);
+    rows.push(rejected_row(
+        group,
+        "Ritter dam break of 10 km in I32F32".into(),
+        "h u² = 4e9 exceeds 2.1e9: an error, not a wrapped number",
+        overflow(ritter_scaled_in::<Fx32>(1e4, 1e-9)),
+    ));
+    rows.push(rejected_row(
+        group,
+        "Ritter dam break of 100 m in I16F16 (range ±32768)".into(),
+        "g h²/2 = 4.9e4 exceeds 32768: an error, not a wrapped number",
+        overflow(ritter_scaled_in::<Fx16>(100.0, 1e-4)),
+    ));
+    rows.push(rejected_row(
+        group,
+        "solitary wave F0 = 1000, K = 1e-4 in I32F32".into(),
+        "crest F0²/K = 1e10 exceeds 2.1e9: an error naming froude",
+        SolitaryWave::<Fx32>::new(
+            Fx32::from_f64(1000.0),
+            Fx32::from_f64(1e-4),
+            Fx32::from_f64(3.0),
+        )
+        .map(|w| w.crest().to_f64()),
+    ));
 }
 
 /// Ritter's depth for a dam of depth h0 at x = 0 (water left), time t.
@@ -261,14 +344,19 @@ fn ritter(h0: f64, x: f64, t: f64) -> f64 {
 /// The Ritter dam break of depth `h0` on 200 cells of a 20 m channel, run to the time the 1 m
 /// case reaches at 1 s (t = (1 m / h0)^½ s): L1 error in units of h0 Δx, min h / h0, max speed / 2c0.
 fn ritter_scaled(h0: f64) -> Result<(f64, f64, f64), Error> {
+    ritter_scaled_in::<f64>(h0, 1e-12 * h0.min(1.0))
+}
+
+/// [`ritter_scaled`] in the scalar `T` with dry depth `h_dry` (m).
+fn ritter_scaled_in<T: Real>(h0: f64, h_dry: f64) -> Result<(f64, f64, f64), Error> {
     const NX: usize = 200;
-    let dx = 0.1;
-    let mut g = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1])?);
+    let dx = T::from_f64(0.1);
+    let mut g = Box::new(Grid::<T, NX, 1>::new(dx, dx, [[T::ZERO; NX]; 1])?);
     for i in 0..NX / 2 {
-        g.set(i, 0, Cell::at_rest(h0))?;
+        g.set(i, 0, Cell::at_rest(T::from_f64(h0)))?;
     }
-    let phys = Physics::new(G, Water, Frictionless, 1e-12 * h0.min(1.0))?;
-    let scheme = Scheme::new(Hllc, Muscl(VanLeer), 0.45)?;
+    let phys = Physics::new(T::from_f64(G), Water, Frictionless, T::from_f64(h_dry))?;
+    let scheme = Scheme::new(Hllc, Muscl(VanLeer), T::from_f64(0.45))?;
     let bcs = Boundaries::all(Bc::Wall);
     let t_end = (1.0 / h0).sqrt();
     let mut t = 0.0;
@@ -277,18 +365,23 @@ fn ritter_scaled(h0: f64) -> Result<(f64, f64, f64), Error> {
         if t >= t_end {
             break;
         }
-        t += g.step(&scheme, &phys, &bcs, t, t_end - t)?.dt;
+        t += g
+            .step(&scheme, &phys, &bcs, T::from_f64(t), T::from_f64(t_end - t))?
+            .dt
+            .to_f64();
         for c in g.cells()[0].iter() {
-            min_h = min_h.min(c.h);
-            if c.h > 0.0 {
-                max_u = max_u.max((c.hu / c.h).abs());
+            let h = c.h.to_f64();
+            min_h = min_h.min(h);
+            if h > 0.0 {
+                max_u = max_u.max((c.hu.to_f64() / h).abs());
             }
         }
     }
+    let dx = dx.to_f64();
     let l1: f64 = g.cells()[0]
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.h - ritter(h0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
+        .map(|(i, c)| (c.h.to_f64() - ritter(h0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
         .sum();
     Ok((l1 / (h0 * dx), min_h / h0, max_u / (2.0 * (G * h0).sqrt())))
 }
@@ -595,6 +688,7 @@ pub fn matrix(long_steps: usize) -> Vec<Row> {
     let mut rows = Vec::new();
     steady_rows(&mut rows);
     unsteady_rows(&mut rows, long_steps);
+    fixed_point_rows(&mut rows);
     rows
 }
 
@@ -606,8 +700,8 @@ pub fn render_markdown(rows: &[Row]) -> String {
     let _ = writeln!(
         s,
         "Written by `talus report stability`. Each case runs through the kernel and is judged \
-         against the truth in its row (see `host/src/stability.rs`). Fixed-point cases are added \
-         with the fixed-point scalar.\n"
+         against the truth in its row (see `host/src/stability.rs`). Fixed-point cases run in \
+         the kernel's I32F32 scalar (`Fx32`), and in I16F16 to show its range.\n"
     );
     let _ = writeln!(
         s,
@@ -654,7 +748,19 @@ mod tests {
             .iter()
             .filter(|r| r.verdict == Verdict::Rejected)
             .count();
-        assert_eq!(rejected, 3, "{rows:#?}");
+        // 3 steady cases without a solution, 3 beyond the fixed-point range.
+        assert_eq!(rejected, 6, "{rows:#?}");
+        // The fixed-point overflows are reported as non-finite states or invalid inputs.
+        let overflows: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.group == "fixed-point overflow" && r.verdict == Verdict::Rejected)
+            .collect();
+        assert_eq!(overflows.len(), 3, "{overflows:#?}");
+        assert!(
+            overflows[0].measured.contains("non-finite"),
+            "{overflows:#?}"
+        );
+        assert!(overflows[2].measured.contains("froude"), "{overflows:#?}");
         let md = render_markdown(&rows);
         assert!(md.contains("| verdict |"));
     }

@@ -1,4 +1,6 @@
-//! The kernel's scalar: one small trait, implemented for `f64` and `f32` through `libm`.
+//! The kernel's scalar: one small trait, implemented for `f64` and `f32` through `libm`, and
+//! behind cargo features for fixed point ([`Fx32`], [`Fx16`], feature `fixed-point`) and for an
+//! f32 with micromath's functions ([`Mf32`], feature `micromath`, measured and rejected).
 //!
 //! Everything numerical in the kernel is generic over [`Real`]. The trait asks for what the
 //! numerics use and nothing more, so that a fixed-point type (the `fixed` crate's `I16F16` or
@@ -16,6 +18,15 @@
 
 use core::fmt::Debug;
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+#[cfg(feature = "fixed-point")]
+mod fixed_point;
+#[cfg(feature = "fixed-point")]
+pub use fixed_point::{Fx16, Fx32};
+#[cfg(feature = "micromath")]
+mod micro;
+#[cfg(feature = "micromath")]
+pub use micro::Mf32;
 
 /// A real number type the kernel computes with.
 ///

@@ -418,6 +418,12 @@ where
             // leave a sliver of less than 1/1000 of a step.
             h = remaining;
         }
+        if !h.is_finite() {
+            // A step size that overflowed (a fixed-point scalar's poison, or a float NaN): no
+            // smaller step can be derived from it.
+            run.stop = Stop::Singular;
+            return Ok(run);
+        }
         let x_min_step = T::from_u32(16) * T::EPSILON * run.x.abs().max(T::ONE);
         if h.abs() < x_min_step {
             run.stop = if singular_retry {
@@ -555,6 +561,11 @@ fn first_non_finite<T: Real, const N: usize>(y: &State<T, N>) -> f64 {
 }
 
 /// Weighted RMS norm ‖e / (atol + rtol·max(|a|, |b|))‖ used for error control.
+///
+/// Where the sum of squares overflows the scalar but the weighted components do not (a
+/// fixed-point scalar: 1e5 squared is beyond I32F32's range, and Hairer's starting-step heuristic
+/// takes the norm of the state itself), it is recomputed scaled by the largest component, so only
+/// a norm that is itself beyond the range is reported as not finite.
 pub(crate) fn error_norm<T: Real, const N: usize>(
     e: &State<T, N>,
     a: &State<T, N>,
@@ -562,12 +573,32 @@ pub(crate) fn error_norm<T: Real, const N: usize>(
     rtol: T,
     atol: T,
 ) -> T {
+    let weighted = |i: usize| -> T {
+        match (e.get(i), a.get(i), b.get(i)) {
+            (Some(&ei), Some(ai), Some(bi)) => ei / (atol + rtol * ai.abs().max(bi.abs())),
+            _ => T::ZERO,
+        }
+    };
+    let n = T::from_u32(N as u32);
     let mut sum = T::ZERO;
-    for ((ei, ai), bi) in e.iter().zip(a.iter()).zip(b.iter()) {
-        let sc = atol + rtol * ai.abs().max(bi.abs());
-        sum += (*ei / sc).sq();
+    for i in 0..N {
+        sum += weighted(i).sq();
     }
-    (sum / T::from_u32(N as u32)).sqrt()
+    if sum.is_finite() {
+        return (sum / n).sqrt();
+    }
+    let mut largest = T::ZERO;
+    for i in 0..N {
+        largest = largest.max(weighted(i).abs());
+    }
+    if !(largest > T::ZERO) {
+        return largest / largest; // not finite: a component is
+    }
+    let mut sum = T::ZERO;
+    for i in 0..N {
+        sum += (weighted(i) / largest).sq();
+    }
+    largest * (sum / n).sqrt()
 }
 
 #[cfg(test)]

@@ -95,7 +95,7 @@ impl<T: Real> Method<T> for Rk4<T> {
         h: T,
     ) -> Attempt<T, N> {
         let half = T::from_f64(0.5);
-        let sixth = T::ONE / T::from_u32(6);
+        let six = T::from_u32(6);
         let two = T::from_u32(2);
         let xm = x + h * half;
         let x1 = x + h;
@@ -103,7 +103,10 @@ impl<T: Real> Method<T> for Rk4<T> {
             let k2 = eval(sys, xm, &(y + k1 * (h * half)))?;
             let k3 = eval(sys, xm, &(y + k2 * (h * half)))?;
             let k4 = eval(sys, x1, &(y + k3 * h))?;
-            let y1 = y + (k1 + (k2 + k3) * two + k4) * (h * sixth);
+            // h (Σ)/6 rather than (h/6) Σ: in fixed point h/6 has only the absolute resolution
+            // of the scalar (1.2e-10 of h/6 = 1.7e-4 is a relative error of 7e-7 in every
+            // increment, which adds up over the steps); the product keeps it relative.
+            let y1 = y + (k1 + (k2 + k3) * two + k4) * h / six;
             let f1 = eval(sys, x1, &y1)?;
             Some((y1, f1))
         })();

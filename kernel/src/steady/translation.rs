@@ -226,6 +226,14 @@ impl<T: Real> SolitaryWave<T> {
             }
             .into());
         }
+        // A fixed-point scalar cannot hold every valid crest (F0 = 1e3, K = 1e-4: 1e10).
+        if !(f2 / k).is_finite() {
+            return Err(Error::invalid(
+                "froude",
+                froude.to_f64(),
+                "a crest height F0^2/K inside the scalar's range (fixed point I32F32: 2.1e9)",
+            ));
+        }
         Ok(SolitaryWave { froude, k, alpha })
     }
 
