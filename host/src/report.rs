@@ -16,8 +16,9 @@
 //! | hump, the Sivakumaran case of Figure 6 ([`HumpInputs::default`]) | (74)-(75) | converged f64 reference, [`hump_reference`] |
 //!
 //! Each problem is solved by RK4 over a range of steps and by Dormand-Prince 5(4) over a range of
-//! relative tolerances (absolute tolerance rtol/100, the command line's default), in f64 and in
-//! f32. The solitary wave and the overfall are written at [`PROFILE_POINTS`] evenly spaced
+//! relative tolerances (absolute tolerance rtol/100, the command line's default), in f64, in
+//! f32 and in fixed point I32F32 (the kernel's `Fx32`; its tolerances stop at 1e-7, where
+//! atol = 1e-9 is 4 units of its resolution). The solitary wave and the overfall are written at [`PROFILE_POINTS`] evenly spaced
 //! abscissae; their error is the largest relative error |y − y_exact|/|y_exact| over those
 //! points, the closed form evaluated at the abscissa the run used and with the inputs as the run's
 //! scalar represents them (so an f32 error measures the integration in f32, not the rounding of
@@ -941,6 +942,7 @@ pub fn render_markdown(
         let fixed = match sum.fixed_floor {
             Some((c, m)) => {
                 let rounding = match input_rounding(sum.problem, ScalarKind::Fixed) {
+                    Ok(0.0) => "; the inputs are exact in I32F32".to_string(),
                     Ok(e) => format!("; rounding the inputs to I32F32 moves the truth by {e:.1e}"),
                     Err(_) => String::new(),
                 };

@@ -14,7 +14,7 @@
 //!
 //! | module | what it holds | paper |
 //! |---|---|---|
-//! | [`scalar`] | the [`Real`] trait: f64, f32 (and later fixed point) | |
+//! | [`scalar`] | the [`Real`] trait: f64, f32; fixed point I32F32 (feature `fixed-point`), a micromath f32 (feature `micromath`, rejected) | |
 //! | [`error`] | [`Error`]: what was wrong, with which value | |
 //! | [`limits`] | the valid range of every parameter | |
 //! | [`material`] | earth pressure K from friction angles | (39), (41), (68) |

@@ -1,6 +1,6 @@
 //! The kernel's scalar: one small trait, implemented for `f64` and `f32` through `libm`, and
-//! behind cargo features for fixed point ([`Fx32`], [`Fx16`], feature `fixed-point`) and for an
-//! f32 with micromath's functions ([`Mf32`], feature `micromath`, measured and rejected).
+//! behind cargo features for fixed point (`Fx32`, `Fx16`, feature `fixed-point`) and for an
+//! f32 with micromath's functions (`Mf32`, feature `micromath`, measured and rejected).
 //!
 //! Everything numerical in the kernel is generic over [`Real`]. The trait asks for what the
 //! numerics use and nothing more, so that a fixed-point type (the `fixed` crate's `I16F16` or

@@ -27,6 +27,8 @@
 //! The bounds of the translation waves add to the f64 run's own error against the closed form
 //! (the truncation error of RK4, the same steps in both scalars).
 
+#![allow(clippy::unwrap_used)]
+
 use talus_host::numerics::AnyMethod;
 use talus_host::steady::{self, HumpInputs, HumpModel};
 use talus_kernel::Real;
@@ -317,7 +319,7 @@ fn functions_of_each_backend_over_the_kernels_ranges() {
     let exp_x: Vec<f64> = (0..=4000)
         .map(|i| -30.0 + 30.0 * i as f64 / 4000.0)
         .collect();
-    let cos_x: Vec<f64> = (0..=4000).map(|i| 1.5707963 * i as f64 / 4000.0).collect();
+    let cos_x: Vec<f64> = (0..=4000).map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / 4000.0).collect();
     // I32F32: correctly rounded to within one unit (ε = 2.3e-10) in absolute terms.
     let (_, a) = fn_error::<Fx32>(&sqrt_x, |x| x.sqrt(), f64::sqrt);
     assert!(a <= 0.5 * EPS * 1.0001, "sqrt {a:e}");

@@ -592,7 +592,7 @@ pub(crate) fn error_norm<T: Real, const N: usize>(
         largest = largest.max(weighted(i).abs());
     }
     if !(largest > T::ZERO) {
-        return largest / largest; // not finite: a component is
+        return sum; // not finite: a component is
     }
     let mut sum = T::ZERO;
     for i in 0..N {
