@@ -339,8 +339,8 @@ mod tests {
         let x = Function::Sqrt.inputs(5);
         assert!((x[0] - 1e-6).abs() < 1e-20 && (x[4] - 1e6).abs() < 1e-6);
         assert_eq!(Function::Exp.inputs(3), vec![-30.0, -15.0, 0.0]);
-        // f64 against itself: no error, and the measure sees a NaN as infinite.
+        // libm's f64 cos against std's: within one unit of the last place.
         let e = function_error(Function::Cos, Backend::F64, 11);
-        assert_eq!((e.relative, e.absolute), (0.0, 0.0));
+        assert!(e.relative <= f64::EPSILON && e.absolute <= f64::EPSILON, "{e:?}");
     }
 }
