@@ -341,6 +341,9 @@ mod tests {
         assert_eq!(Function::Exp.inputs(3), vec![-30.0, -15.0, 0.0]);
         // libm's f64 cos against std's: within one unit of the last place.
         let e = function_error(Function::Cos, Backend::F64, 11);
-        assert!(e.relative <= f64::EPSILON && e.absolute <= f64::EPSILON, "{e:?}");
+        assert!(
+            e.relative <= f64::EPSILON && e.absolute <= f64::EPSILON,
+            "{e:?}"
+        );
     }
 }

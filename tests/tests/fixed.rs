@@ -319,7 +319,9 @@ fn functions_of_each_backend_over_the_kernels_ranges() {
     let exp_x: Vec<f64> = (0..=4000)
         .map(|i| -30.0 + 30.0 * i as f64 / 4000.0)
         .collect();
-    let cos_x: Vec<f64> = (0..=4000).map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / 4000.0).collect();
+    let cos_x: Vec<f64> = (0..=4000)
+        .map(|i| std::f64::consts::FRAC_PI_2 * i as f64 / 4000.0)
+        .collect();
     // I32F32: correctly rounded to within one unit (ε = 2.3e-10) in absolute terms.
     let (_, a) = fn_error::<Fx32>(&sqrt_x, |x| x.sqrt(), f64::sqrt);
     assert!(a <= 0.5 * EPS * 1.0001, "sqrt {a:e}");
