@@ -42,6 +42,7 @@ pub mod plot;
 pub mod raster;
 pub mod replay;
 pub mod report;
+pub mod scalar_report;
 pub mod scene;
 pub mod simulate;
 pub mod stability;
