@@ -62,7 +62,8 @@ fn lit(v: f64, scalar: ScalarKind) -> String {
     // literal, never an integer one.
     match scalar {
         ScalarKind::F32 => format!("{:?}", v as f32),
-        ScalarKind::F64 => format!("{v:?}"),
+        // `render` refuses fixed point before writing anything.
+        ScalarKind::F64 | ScalarKind::Fixed => format!("{v:?}"),
     }
 }
 
@@ -100,6 +101,13 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
              64 x 64, for a firmware grid)",
             nx * ny
         )));
+    }
+    if scalar == ScalarKind::Fixed {
+        return Err(Failure::input(
+            "invalid --scalar fixed for export-firmware (valid: f32 or f64; a fixed-point \
+             scene's tables are not written yet: `Fx32` has no float literals)"
+                .to_string(),
+        ));
     }
     let s = scalar;
     let l = |v: f64| lit(v, s);
@@ -177,7 +185,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let (dx, dy) = built.grid.spacing();
     let scalar_name = match s {
         ScalarKind::F32 => "f32",
-        ScalarKind::F64 => "f64",
+        ScalarKind::F64 | ScalarKind::Fixed => "f64",
     };
 
     let mut o = String::new();

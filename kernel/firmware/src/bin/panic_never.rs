@@ -1,157 +1,16 @@
 //! Link-time proof that no panic path survives in the kernel.
 //!
 //! Every public entry point of the kernel is called here with inputs the optimiser cannot see
-//! (`black_box`), in f32 and f64. The panic handler refers to a symbol that does not exist, so if
+//! (`black_box`), in f32 and f64, plus the station loop (fixed point: `panic_never_fixed.rs`, which would not fit the same flash). The panic handler refers to a symbol that does not exist, so if
 //! any panic path is still reachable after optimisation, the link fails with the message below.
 //! A successful `cargo build --release` of this binary is the proof.
 #![no_std]
 #![no_main]
 
+#[path = "../panic_paths.rs"]
+mod panic_paths;
 use core::hint::black_box;
-use talus_kernel::Real;
-use talus_kernel::bed::GaussianHump;
-use talus_kernel::flow::SteadyFlow;
-use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc,
-    Hydrograph, Minmod, Muscl, NhScratch, Physics, Scheme, Superbee, VanLeer, Water,
-};
-use talus_kernel::material::{EarthPressure, k_equal_friction};
-use talus_kernel::ode::{DormandPrince, Rk4};
-use talus_kernel::steady::{HumpPoint, HumpProblem, Overfall, Shooting, SolitaryWave};
-
-static mut SINK: [u64; 16] = [0; 16];
-
-fn sink(i: usize, v: f64) {
-    // SAFETY-free: volatile write through a raw pointer to keep results alive.
-    let p = core::ptr::addr_of_mut!(SINK) as *mut u64;
-    if i < 16 {
-        #[allow(unsafe_code)]
-        unsafe {
-            p.add(i).write_volatile(v.to_bits())
-        };
-    }
-}
-
-fn exercise<T: Real>(base: usize) {
-    let ep = EarthPressure::from_angles(black_box(T::from_f64(0.6)), black_box(T::from_f64(0.5)));
-    sink(base, ep.map_or(-1.0, |e| e.active.to_f64()));
-    sink(
-        base + 1,
-        k_equal_friction(black_box(T::from_f64(0.5))).map_or(-1.0, |k| k.to_f64()),
-    );
-
-    let chi = [T::ZERO, T::from_f64(0.5), black_box(T::from_f64(2.0))];
-    let mut y = [T::ZERO; 3];
-    if let Ok(w) = SolitaryWave::new(
-        black_box(T::from_f64(1.5)),
-        black_box(T::ONE),
-        black_box(T::from_f64(3.0)),
-    ) {
-        let r = w.profile(&Rk4::new(black_box(T::from_f64(0.01))), &chi, &mut y);
-        sink(base + 2, r.map_or(-1.0, |_| y[2].to_f64()));
-        let r = w.profile(
-            &DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-6)),
-            &chi,
-            &mut y,
-        );
-        sink(base + 3, r.map_or(-1.0, |_| y[2].to_f64()));
-    }
-    let s = [T::from_f64(-3.5), T::from_f64(-1.0), black_box(T::ZERO)];
-    if let Ok(o) = Overfall::new(
-        black_box(T::from_f64(0.6)),
-        black_box(T::from_f64(4.0)),
-        T::from_f64(-3.5),
-        black_box(T::from_f64(0.998)),
-    ) {
-        let r = o.profile(
-            &DormandPrince::new(T::from_f64(1e-5), T::from_f64(1e-6)),
-            &s,
-            &mut y,
-        );
-        sink(base + 4, r.map_or(-1.0, |_| y[2].to_f64()));
-    }
-    let flow = SteadyFlow::new(
-        black_box(T::from_f64(0.11197)),
-        T::from_f64(9.81),
-        T::ONE,
-        black_box(T::from_f64(3.0)),
-    );
-    let bed = GaussianHump::new(black_box(T::from_f64(0.2)), T::from_f64(0.24));
-    if let (Ok(flow), Ok(bed)) = (flow, bed) {
-        if let Ok(p) = HumpProblem::new(
-            flow,
-            bed,
-            T::from_f64(-1.085),
-            black_box(T::from_f64(1.085)),
-        ) {
-            let xs = [T::from_f64(-1.085), T::ZERO, T::from_f64(0.5)];
-            let mut out = [HumpPoint::default(); 3];
-            let m = DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-7));
-            let r = p.solve_boussinesq(&m, &Shooting::default(), &xs, &mut out);
-            sink(base + 5, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
-            let r = p.solve_boussinesq(
-                &Rk4::new(T::from_f64(0.005)),
-                &Shooting::default(),
-                &xs,
-                &mut out,
-            );
-            sink(base + 6, r.map_or(-1.0, |s| s.crest.pb.to_f64()));
-            let r = p.solve_saint_venant(&xs, &mut out);
-            sink(base + 7, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
-        }
-    }
-}
-
-fn exercise_fv<T: Real>(base: usize) {
-    let mut zb = [[T::ZERO; 8]; 4];
-    zb[1][3] = black_box(T::from_f64(0.2));
-    let Ok(mut g) = Grid::<T, 8, 4>::new(black_box(T::from_f64(0.5)), T::from_f64(0.5), zb) else {
-        return;
-    };
-    let _ = g.set(black_box(2), 1, Cell::at_rest(black_box(T::from_f64(0.4))));
-    let bcs = Boundaries {
-        west: Hydrograph::constant(black_box(T::from_f64(0.1)), T::from_f64(0.2))
-            .map_or(Bc::Wall, Bc::Inflow),
-        east: Bc::Open,
-        south: Bc::Wall,
-        north: Bc::Wall,
-    };
-    let d = T::from_f64(core::f64::consts::PI / 180.0);
-    let water = Physics::new(T::from_f64(9.81), Water, Frictionless, T::from_f64(1e-6));
-    let granular = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)
-        .and_then(|e| Ok((e, Coulomb::new(black_box(T::from_f64(0.5)))?)))
-        .and_then(|(e, c)| Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6)));
-    let cfl = black_box(T::from_f64(0.45));
-    if let (Ok(w), Ok(s1), Ok(s2)) = (
-        water,
-        Scheme::new(Hllc, Muscl(Minmod), cfl),
-        Scheme::new(Hll, FirstOrder, cfl),
-    ) {
-        let r = g.step(&s1, &w, &bcs, T::ZERO, black_box(T::from_f64(0.01)));
-        sink(base, r.map_or(-1.0, |r| r.dt.to_f64()));
-        let r = g.step(&s2, &w, &bcs, T::ZERO, T::from_f64(0.01));
-        sink(base + 1, r.map_or(-1.0, |r| r.dt.to_f64()));
-        // The nonhydrostatic step, α and the sweep budget unknown to the optimiser.
-        let nh = Boussinesq::new(black_box(T::from_f64(3.0)))
-            .and_then(|b| b.with_sweeps(black_box(4)))
-            .and_then(|b| b.with_switch_off(black_box(T::from_f64(1e-3)), T::from_f64(2.0)));
-        if let Ok(nh) = nh {
-            let mut scratch = NhScratch::<T, 8, 4>::new();
-            let r = g.step_dispersive(&s1, &w, &nh, &mut scratch, &bcs, T::ZERO, T::from_f64(0.01));
-            sink(base + 1, r.map_or(-1.0, |_| scratch.residual().to_f64()));
-        }
-    }
-    if let (Ok(p), Ok(s1), Ok(s2)) = (
-        granular,
-        Scheme::new(Hll, Muscl(Superbee), cfl),
-        Scheme::new(Hllc, Muscl(VanLeer), cfl),
-    ) {
-        let r = g.step(&s1, &p, &bcs, T::ZERO, T::from_f64(0.01));
-        sink(base + 2, r.map_or(-1.0, |r| r.dt.to_f64()));
-        let r = g.step(&s2, &p, &bcs, T::ZERO, T::from_f64(0.01));
-        sink(base + 3, r.map_or(-1.0, |_| g.volume().to_f64()));
-    }
-}
+use panic_paths::{exercise, exercise_fv, sink};
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
@@ -159,6 +18,19 @@ fn main() -> ! {
     exercise::<f64>(8);
     exercise_fv::<f32>(4);
     exercise_fv::<f64>(12);
+    let readings: [[f32; 3]; 4] = black_box([
+        [0.0, 0.2, 1.0],
+        [10.0, 0.5, f32::NAN],
+        [5.0, -1.0, 2.0],
+        [20.0, 1.0, 3.0],
+    ]);
+    sink(
+        28,
+        match talus_kernel::station::station_demo_entry(&readings) {
+            Ok(level) => level as u8 as f64,
+            Err(_) => -1.0,
+        },
+    );
     loop {
         cortex_m::asm::wfi();
     }

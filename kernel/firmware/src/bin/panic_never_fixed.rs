@@ -1,0 +1,34 @@
+//! Link-time proof that no panic path survives in the kernel.
+//!
+//! Every public entry point of the kernel is called here with inputs the optimiser cannot see
+//! (`black_box`), in the fixed-point scalar `Fx32` (I32F32). The panic handler refers to a symbol that does not exist, so if
+//! any panic path is still reachable after optimisation, the link fails with the message below.
+//! A successful `cargo build --release` of this binary is the proof.
+#![no_std]
+#![no_main]
+
+#[path = "../panic_paths.rs"]
+mod panic_paths;
+use panic_paths::{exercise, exercise_fv};
+use talus_kernel::scalar::Fx32;
+
+#[cortex_m_rt::entry]
+fn main() -> ! {
+    exercise::<Fx32>(16);
+    exercise_fv::<Fx32>(20);
+    loop {
+        cortex_m::asm::wfi();
+    }
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    unsafe extern "Rust" {
+        #[link_name = "\n\nERROR: a panic path survived optimisation in the Talus kernel (panic-never check)\n"]
+        fn panic_path_survived() -> !;
+    }
+    #[allow(unsafe_code)]
+    unsafe {
+        panic_path_survived()
+    }
+}
