@@ -300,3 +300,53 @@ where
     let bound = ((steps + NX * NY) as f32) * f32::EPSILON * v0;
     (v1 - v0).abs() <= bound
 }
+
+/// The link-time panic check as a binary's panic handler: the handler calls a function that
+/// exists nowhere, named by `$what`, so the binary links only if the optimiser removed every path
+/// to it (no panic path survives).
+#[macro_export]
+macro_rules! panic_never_handler {
+    ($what:literal) => {
+        #[panic_handler]
+        fn panic(_: &core::panic::PanicInfo) -> ! {
+            unsafe extern "Rust" {
+                #[link_name = $what]
+                fn panic_path_survived() -> !;
+            }
+            #[allow(unsafe_code)]
+            unsafe {
+                panic_path_survived()
+            }
+        }
+    };
+}
+
+/// The `main` of a scene binary: runs the exported module `scene` (in scope at the call site)
+/// for `$steps` steps through [`run_scene`] with the stack painted, and exits with the verdict.
+#[macro_export]
+macro_rules! scene_main {
+    ($steps:expr) => {
+        #[cortex_m_rt::entry]
+        fn main() -> ! {
+            $crate::paint_stack();
+            let run = || -> Result<bool, talus_kernel::Error> {
+                let mut grid = scene::grid()?;
+                let mut scratch = scene::scratch();
+                Ok($crate::run_scene(
+                    scene::NAME,
+                    &mut grid,
+                    &scene::scheme()?,
+                    &scene::physics()?,
+                    &scene::dispersion()?,
+                    &mut scratch,
+                    &scene::boundaries()?,
+                    $steps,
+                    scene::DT_MAX,
+                ))
+            };
+            let ok = run();
+            $crate::report_stack();
+            $crate::exit(ok == Ok(true))
+        }
+    };
+}

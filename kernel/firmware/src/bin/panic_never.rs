@@ -36,14 +36,6 @@ fn main() -> ! {
     }
 }
 
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    unsafe extern "Rust" {
-        #[link_name = "\n\nERROR: a panic path survived optimisation in the Talus kernel (panic-never check)\n"]
-        fn panic_path_survived() -> !;
-    }
-    #[allow(unsafe_code)]
-    unsafe {
-        panic_path_survived()
-    }
-}
+talus_firmware::panic_never_handler!(
+    "\n\nERROR: a panic path survived optimisation in the Talus kernel (panic-never check)\n"
+);

@@ -6,7 +6,6 @@
 #![no_std]
 #![no_main]
 
-use talus_firmware::{exit, paint_stack, report_stack, run_scene};
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the binary uses what a step needs
@@ -16,37 +15,8 @@ mod scene;
 /// Steps taken (each the scene's CFL step, at most its `dt_max`).
 const STEPS: usize = 20;
 
-#[cortex_m_rt::entry]
-fn main() -> ! {
-    paint_stack();
-    let run = || -> Result<bool, talus_kernel::Error> {
-        let mut grid = scene::grid()?;
-        let mut scratch = scene::scratch();
-        Ok(run_scene(
-            scene::NAME,
-            &mut grid,
-            &scene::scheme()?,
-            &scene::physics()?,
-            &scene::dispersion()?,
-            &mut scratch,
-            &scene::boundaries()?,
-            STEPS,
-            scene::DT_MAX,
-        ))
-    };
-    let ok = run();
-    report_stack();
-    exit(ok == Ok(true))
-}
+talus_firmware::scene_main!(STEPS);
 
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    unsafe extern "Rust" {
-        #[link_name = "\n\nERROR: a panic path survived optimisation in a firmware scene (panic-never check)\n"]
-        fn panic_path_survived() -> !;
-    }
-    #[allow(unsafe_code)]
-    unsafe {
-        panic_path_survived()
-    }
-}
+talus_firmware::panic_never_handler!(
+    "\n\nERROR: a panic path survived optimisation in a firmware scene (panic-never check)\n"
+);
