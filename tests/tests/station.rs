@@ -184,9 +184,9 @@ fn arrival_time_converges_to_the_rarefaction_front() {
     ];
     for (errs, richardson) in cases {
         assert!(errs[2].abs() < 0.04, "finest error {:e}", errs[2]);
-        // Each halving of dx shrinks the error at least 1.5 times, and the first-order
+        // Refining dx fourfold shrinks the error at least fourfold, and the first-order
         // Richardson extrapolation of the two finest runs is within 0.5 % of the closed form.
-        assert!(errs[1].abs() < errs[0].abs() / 1.5 && errs[2].abs() < errs[1].abs() / 1.5);
+        assert!(errs[2].abs() < errs[0].abs() / 4.0, "{errs:?}");
         assert!(richardson.abs() < 5e-3, "Richardson {richardson:e}");
     }
 }
@@ -281,22 +281,15 @@ fn peak_depth_and_bed_pressure_reach_the_steady_flow() {
 }
 
 /// The same with Coulomb friction on a 10° slope, tan δ = tan θ: the steady flow is uniform at
-/// the inflow depth. The model does not reach it: the inflow edge chokes the flow (measured, from
-/// a uniform start at dx = 5 m: the edge cell at 1.46 m and 1.70 m/s against 1 m and 4.70 m/s,
-/// while cells far from the edge keep the uniform flow exactly). The inflow ghost stands on the
-/// edge cell's bed, so minmod zeroes the edge cell's η slope, and with it its centred bed
-/// source; friction then outweighs the remaining drive. Peak depth at 500 m: 0.364 / 0.497 /
-/// 0.580 m at dx = 10 / 5 / 2.5 m. A ghost that continues the bed's slope is the fix
-/// (`kernel/src/fv/boundary.rs`, not part of the station).
+/// the inflow depth. The inflow's rarefaction tail moves at u0 − c0 = 1.57 m/s and passes 500 m
+/// after 318 s, so the horizon is 600 s. (Before the open and inflow ghosts continued the bed's
+/// slope, the edges choked this flow: 0.364 / 0.497 / 0.580 m at dx = 10 / 5 / 2.5 m.)
 #[test]
-#[ignore = "the inflow edge chokes a Coulomb flow on a slope (see the doc comment)"]
 fn peak_depth_reaches_the_uniform_flow_on_a_coulomb_slope() {
     let d = 10f64.to_radians().tan();
-    // 150 s: the front passes 500 m after 55 s; the far end's backwater (the open edge chokes
-    // the flow as the inflow edge does) has not come back yet.
     let (errs, rich) = steady_errors(
         "10 degrees, tan delta = tan theta",
-        150.0,
+        600.0,
         d,
         Coulomb::new(d).unwrap(),
         |_| 1.0,

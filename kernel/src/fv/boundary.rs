@@ -6,12 +6,21 @@
 //!
 //! * [`Bc::Wall`]: the mirror image, with the normal momentum reversed: no flow through the wall,
 //!   free slip along it;
-//! * [`Bc::Open`]: a copy of the edge cell in both layers (zero gradient, transmissive), which lets
-//!   waves and the mass leave; the normal momentum of the ghost is kept only where it points out of
+//! * [`Bc::Open`]: a copy of the edge cell's depth and momenta in both layers (zero gradient,
+//!   transmissive), which lets waves and the mass leave; the normal momentum of the ghost is kept only where it points out of
 //!   the domain, so an edge cell flowing inwards does not draw mass in through the boundary (a copy
 //!   would: on a DEM crop whose edge cells flowed inwards a run ended with 97 times its volume);
 //! * [`Bc::Inflow`]: a prescribed depth h(t) and discharge per unit width q(t) into the domain, from
-//!   a [`Hydrograph`], on the edge cell's bed.
+//!   a [`Hydrograph`].
+//!
+//! The bed of an open or inflow ghost continues the edge cell's slope (layer k at
+//! z_edge + k (z_edge − z_inner)). On a flat ghost (the edge cell's bed, as before 2026-12-15) the
+//! limiter zeroed the edge cell's η slope and with it its bed drive: a Coulomb flow down a 10°
+//! slope with tan δ = tan θ, which is steady and uniform, choked at the inflow edge (1.46 m at
+//! 1.70 m/s instead of 1 m at 4.70 m/s) and backed up at the outflow edge. Now it passes both
+//! (`tests/tests/station.rs`: the depth downstream converges to the uniform 1 m at first order).
+//! The cost: a lake at rest against an open edge on a sloping bed is not at rest there (the
+//! ghost's surface follows the bed), which an open edge does not promise anyway.
 
 use super::cell::{Axis, LineCell};
 use crate::{Error, Real, limits};
@@ -155,12 +164,15 @@ impl<T: Real> Boundaries<T> {
 
     /// The ghost cell beyond `edge` built from the interior cell `mirror` (the cell k − 1 away from
     /// the edge for ghost layer k; the edge cell itself for open and inflow boundaries, which the
-    /// caller passes as `edge_cell`), at time `t`, in the line frame of `axis`.
+    /// caller passes as `edge_cell`), at time `t`, in the line frame of `axis`. `z_out` is the bed
+    /// of an open or inflow ghost (m): the caller continues the edge cell's bed slope, so that a
+    /// uniform flow down a slope passes the edge (a wall's ghost mirrors its bed).
     pub fn ghost(
         &self,
         edge: Edge,
         mirror: LineCell<T>,
         edge_cell: LineCell<T>,
+        z_out: T,
         t: T,
         axis: Axis,
     ) -> LineCell<T> {
@@ -176,7 +188,11 @@ impl<T: Real> Boundaries<T> {
                     Edge::West | Edge::South => edge_cell.qn.min(T::ZERO),
                     Edge::East | Edge::North => edge_cell.qn.max(T::ZERO),
                 };
-                LineCell { qn, ..edge_cell }
+                LineCell {
+                    qn,
+                    z: z_out,
+                    ..edge_cell
+                }
             }
             Bc::Inflow(hg) => {
                 let (q, h) = hg.at(t);
@@ -189,7 +205,7 @@ impl<T: Real> Boundaries<T> {
                     h,
                     qn,
                     qt: T::ZERO,
-                    z: edge_cell.z,
+                    z: z_out,
                 }
             }
         }
@@ -222,16 +238,16 @@ mod tests {
             qt: 0.2,
             z: 0.1,
         };
-        let g = b.ghost(Edge::West, c, c, 0.0, Axis::X);
+        let g = b.ghost(Edge::West, c, c, c.z, 0.0, Axis::X);
         assert_eq!((g.h, g.qn, g.qt, g.z), (1.0, -0.5, 0.2, 0.1));
         // Open: outflow kept, inflow cut.
         let b = Boundaries::all(Bc::<f64>::Open);
-        assert_eq!(b.ghost(Edge::West, c, c, 0.0, Axis::X).qn, 0.0);
-        assert_eq!(b.ghost(Edge::East, c, c, 0.0, Axis::X).qn, 0.5);
+        assert_eq!(b.ghost(Edge::West, c, c, c.z, 0.0, Axis::X).qn, 0.0);
+        assert_eq!(b.ghost(Edge::East, c, c, c.z, 0.0, Axis::X).qn, 0.5);
         let out = LineCell { qn: -0.5, ..c };
-        assert_eq!(b.ghost(Edge::West, out, out, 0.0, Axis::X).qn, -0.5);
+        assert_eq!(b.ghost(Edge::West, out, out, out.z, 0.0, Axis::X).qn, -0.5);
         let b = Boundaries::all(Bc::Inflow(Hydrograph::constant(2.0, 1.0).unwrap()));
-        assert_eq!(b.ghost(Edge::East, c, c, 3.0, Axis::X).qn, -2.0);
-        assert_eq!(b.ghost(Edge::South, c, c, 3.0, Axis::Y).qn, 2.0);
+        assert_eq!(b.ghost(Edge::East, c, c, c.z, 3.0, Axis::X).qn, -2.0);
+        assert_eq!(b.ghost(Edge::South, c, c, c.z, 3.0, Axis::Y).qn, 2.0);
     }
 }

@@ -164,21 +164,34 @@ pub fn line_cell<T: Real, S: CellSource<T> + ?Sized>(
     if k >= 0 && (k as usize) < n {
         return at(k as usize);
     }
-    let (edge, mirror, edge_index) = if k < 0 {
+    let (edge, mirror, edge_index, inner, layer) = if k < 0 {
         let edge = match axis {
             Axis::X => Edge::West,
             Axis::Y => Edge::South,
         };
-        (edge, k.unsigned_abs() - 1, 0)
+        let layer = k.unsigned_abs();
+        (edge, layer - 1, 0, 1, layer)
     } else {
         let layer = k as usize + 1 - n;
         let edge = match axis {
             Axis::X => Edge::East,
             Axis::Y => Edge::North,
         };
-        (edge, n.saturating_sub(layer), n.saturating_sub(1))
+        let last = n.saturating_sub(1);
+        (
+            edge,
+            n.saturating_sub(layer),
+            last,
+            last.saturating_sub(1),
+            layer,
+        )
     };
-    bcs.ghost(edge, at(mirror), at(edge_index), t, axis)
+    // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
+    // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
+    // uniform flow down a slope chokes at the edge.
+    let (e, i) = (at(edge_index).z, at(inner).z);
+    let z_out = e + T::from_u32(layer.min(8) as u32) * (e - i);
+    bcs.ghost(edge, at(mirror), at(edge_index), z_out, t, axis)
 }
 
 /// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
