@@ -5,13 +5,20 @@
 //! The error is the L1 norm of h − h_Ritter at t = 1 s over the 20 m channel (m²), the run time
 //! the median of three runs of the whole integration (one thread). The dam is 1 m deep at the
 //! channel's middle; walls at both ends, which the waves do not reach by t = 1 s.
+//!
+//! The dispersive family ([`measure_dispersive`]): the water solitary wave of eq. (66) (K = 1,
+//! A = 0.2 h0, h0 = 1 m) carried 8 s along an 80 m channel by the hydrostatic step and by the
+//! Boussinesq step with α = 4 and α = 3, at three resolutions. Each Boussinesq run is measured
+//! against eq. (66) with its own α (for α = 3 the exact Serre-Green-Naghdi wave); the hydrostatic
+//! run, which has no solitary wave, against the α = 3 one, the physical wave.
 
 use crate::plot::{Axis, LineChart, PALETTE, Series};
 use crate::report::format_time;
 use std::time::Instant;
+use talus_kernel::exact;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, FirstOrder, Frictionless, Grid, Hll, Hllc, Minmod, Muscl, Physics,
-    Reconstruction, Riemann, Scheme, Superbee, VanLeer, Water,
+    Bc, Boundaries, Boussinesq, Cell, FirstOrder, Frictionless, Grid, Hll, Hllc, Minmod, Muscl,
+    NhScratch, Physics, Reconstruction, Riemann, Scheme, Superbee, VanLeer, Water,
 };
 use talus_kernel::{Error, Real};
 
@@ -167,6 +174,160 @@ pub fn measure(quick: bool) -> Result<Vec<FvRow>, Error> {
     recons!(rows, f64, "f64", Hllc, "hllc", quick);
     recons!(rows, f32, "f32", Hllc, "hllc", quick);
     Ok(rows)
+}
+
+/// One run of the dispersive family.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NhRow {
+    /// "hydrostatic", "boussinesq α = 4" or "boussinesq α = 3".
+    pub model: &'static str,
+    /// The α of the eq. (66) wave the error is measured against.
+    pub truth_alpha: f64,
+    /// Cells.
+    pub nx: usize,
+    /// Steps taken.
+    pub steps: usize,
+    /// L∞ error of h at t = 8 s (m).
+    pub linf: f64,
+    /// Median wall time of the run (s).
+    pub seconds: f64,
+}
+
+/// The solitary wave's amplitude over h0 = 1 m, its crest's start (m) and the run's end (s).
+const NH_AMPLITUDE: f64 = 0.2;
+const NH_START: f64 = 20.0;
+const NH_T_END: f64 = 8.0;
+const NH_LENGTH: f64 = 80.0;
+
+/// h of eq. (66) (K = 1, h0 = 1 m) for dispersion `alpha`, crest at `xc` (m).
+fn solitary_h(x: f64, xc: f64, alpha: f64) -> f64 {
+    let f0 = (1.0 + NH_AMPLITUDE).sqrt();
+    exact::solitary(
+        f0,
+        1.0,
+        alpha,
+        (x - xc).abs() / exact::solitary_length_scale(f0),
+    )
+}
+
+fn run_solitary<const NX: usize>(
+    alpha: Option<f64>,
+    truth_alpha: f64,
+) -> Result<(usize, f64), Error> {
+    let dx = NH_LENGTH / NX as f64;
+    let c = (G * (1.0 + NH_AMPLITUDE)).sqrt();
+    let mut g = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1])?);
+    for i in 0..NX {
+        let x = (i as f64 + 0.5) * dx;
+        let h = solitary_h(x, NH_START, truth_alpha);
+        g.set(
+            i,
+            0,
+            Cell {
+                h,
+                hu: c * (h - 1.0),
+                hv: 0.0,
+            },
+        )?;
+    }
+    let phys = Physics::new(G, Water, Frictionless, 1e-4)?;
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45)?;
+    let bcs = Boundaries::all(Bc::Wall);
+    let disp = alpha
+        .map(|a| Boussinesq::new(a).and_then(|b| b.with_sweeps(1)))
+        .transpose()?;
+    let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
+    let (mut t, mut steps) = (0.0, 0);
+    while t < NH_T_END && steps < 100_000 {
+        let left = NH_T_END - t;
+        let r = match &disp {
+            Some(d) => g.step_dispersive(&scheme, &phys, d, &mut *scratch, &bcs, t, left)?,
+            None => g.step(&scheme, &phys, &bcs, t, left)?,
+        };
+        t = if r.dt >= left { NH_T_END } else { t + r.dt };
+        steps += 1;
+    }
+    let xc = NH_START + c * t;
+    let linf = g.cells()[0]
+        .iter()
+        .enumerate()
+        .map(|(i, cell)| (cell.h - solitary_h((i as f64 + 0.5) * dx, xc, truth_alpha)).abs())
+        .fold(0.0, f64::max);
+    Ok((steps, linf))
+}
+
+/// The dispersive family: hydrostatic, α = 4 and α = 3 on 400, 800 and 1600 cells (`quick`:
+/// the two coarse grids).
+pub fn measure_dispersive(quick: bool) -> Result<Vec<NhRow>, Error> {
+    let mut rows = Vec::new();
+    let models: [(&'static str, Option<f64>, f64); 3] = [
+        ("hydrostatic", None, 3.0),
+        ("boussinesq α = 4", Some(4.0), 4.0),
+        ("boussinesq α = 3", Some(3.0), 3.0),
+    ];
+    for (model, alpha, truth_alpha) in models {
+        let mut push = |nx: usize, r: Result<(usize, f64, f64), Error>| -> Result<(), Error> {
+            let (steps, linf, seconds) = r?;
+            rows.push(NhRow {
+                model,
+                truth_alpha,
+                nx,
+                steps,
+                linf,
+                seconds,
+            });
+            Ok(())
+        };
+        push(400, timed(|| run_solitary::<400>(alpha, truth_alpha)))?;
+        push(800, timed(|| run_solitary::<800>(alpha, truth_alpha)))?;
+        if !quick {
+            push(1600, timed(|| run_solitary::<1600>(alpha, truth_alpha)))?;
+        }
+    }
+    Ok(rows)
+}
+
+/// The dispersive family's table as markdown (a section of the 2-D step's report).
+pub fn render_dispersive(rows: &[NhRow]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## The dispersive family: a solitary wave\n");
+    let _ = writeln!(
+        s,
+        "The water solitary wave of eq. (66) (K = 1, amplitude {NH_AMPLITUDE} h0, h0 = 1 m), \
+         {NH_T_END} s along an {NH_LENGTH} m channel (HLLC, MUSCL-minmod, cfl 0.45, one line sweep: \
+         the exact solve in 1-D). L∞ error of h against eq. (66) with the α named (α = 3 is the \
+         exact Serre-Green-Naghdi wave; the hydrostatic model has no solitary wave and is measured \
+         against the physical, α = 3, one), and the median wall time of three runs.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| model | truth | cells | steps | L∞ error (m) | run time | order |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
+    let mut prev: Option<&NhRow> = None;
+    for r in rows {
+        let order = match prev {
+            Some(p) if p.model == r.model => format!(
+                "{:.2}",
+                (p.linf / r.linf).log2() / (r.nx as f64 / p.nx as f64).log2()
+            ),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | eq. (66), α = {} | {} | {} | {:.3e} | {} | {} |",
+            r.model,
+            r.truth_alpha,
+            r.nx,
+            r.steps,
+            r.linf,
+            format_time(r.seconds),
+            order
+        );
+        prev = Some(r);
+    }
+    s
 }
 
 /// The observed L1 order between successive resolutions of one configuration.
@@ -328,5 +489,26 @@ mod tests {
             (find("hllc", "minmod", "f32", 200) - find("hllc", "minmod", "f64", 200)).abs() < 1e-5
         );
         assert!(render_markdown(&rows).contains("| order |"));
+    }
+
+    /// The Boussinesq runs converge to their own eq. (66) wave (the nh tests measure order 2 on
+    /// the finer grids; here at least 1.5 between 400 and 800 cells), while the hydrostatic run
+    /// stays far from the physical wave: its error does not fall below a tenth of the amplitude.
+    #[test]
+    fn dispersive_family_converges_and_hydrostatic_does_not() {
+        let rows = measure_dispersive(true).unwrap();
+        let get = |m: &str, nx: usize| {
+            rows.iter()
+                .find(|r| r.model == m && r.nx == nx)
+                .unwrap()
+                .linf
+        };
+        for m in ["boussinesq α = 4", "boussinesq α = 3"] {
+            let order = (get(m, 400) / get(m, 800)).log2();
+            assert!(order > 1.5, "{m}: order {order}");
+            assert!(get(m, 800) < 0.05 * NH_AMPLITUDE, "{m}");
+        }
+        assert!(get("hydrostatic", 800) > 0.1 * NH_AMPLITUDE);
+        assert!(render_dispersive(&rows).contains("| model |"));
     }
 }

@@ -1085,6 +1085,7 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             let ode = measure(&cases(args.quick), args.repeats);
             let check = hump_reference_check();
             let fv = crate::fv_report::measure(args.quick)?;
+            let nh = crate::fv_report::measure_dispersive(args.quick)?;
             let steps = if args.quick { 10_000 } else { 1_000_000 };
             let stability = crate::stability::matrix(steps);
             let scalar = crate::scalar_report::render_markdown(
@@ -1096,10 +1097,11 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                 "# Talus report\n\nWritten by `talus report all --out DIR{}`. Every number below \
                  comes from this run; the errors are deterministic, the times vary between runs.\n\n\
                  ## Error against run time of the steady problems\n\n{}\n{}\n\
-                 ![L1 error against Δx](fv_convergence.png)\n\n{}\n{}",
+                 ![L1 error against Δx](fv_convergence.png)\n{}\n{}\n{}",
                 if args.quick { " --quick" } else { "" },
                 render_markdown(&ode, args.repeats, Some(&check)),
                 demote(crate::fv_report::render_markdown(&fv)),
+                demote(crate::fv_report::render_dispersive(&nh)),
                 demote(crate::stability::render_markdown(&stability)),
                 demote(scalar),
             );
@@ -1112,7 +1114,10 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
         }
         Topic::Fv => {
             let rows = crate::fv_report::measure(args.quick)?;
-            let bytes = crate::fv_report::render_markdown(&rows).into_bytes();
+            let nh = crate::fv_report::measure_dispersive(args.quick)?;
+            let mut text = crate::fv_report::render_markdown(&rows);
+            text.push_str(&crate::fv_report::render_dispersive(&nh));
+            let bytes = text.into_bytes();
             output::emit(args.out.as_deref(), &bytes)
         }
         Topic::Scalar => {
