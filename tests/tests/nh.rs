@@ -646,6 +646,57 @@ fn bed_pressure_over_the_hump_against_eq_75_and_the_laboratory() {
     assert!(r_h > 4.0 * r_fv, "{r_h} {r_fv}");
 }
 
+/// A uniform flow near critical (h0 = 0.1 m, q = 0.11197 m²/s: F = 1.13; and h0 = 0.12 m:
+/// F = 0.86) on a flat, frictionless 2.8 m channel with a 1 % bump of depth, inflow (h0, q) west,
+/// open east, Boussinesq α = 3, 5 s: the bump must not grow (uniform flow is linearly neutral in
+/// the continuous model). With the centred a_h of before 2026-12-15 this set-up grew it 50- to
+/// 80-fold; with the hyperbolic part's own a_h it decays. Measured: 3.6e-4 m at F = 1.13 and
+/// 3.3e-4 m at F = 0.86, from 1.0e-3 m and 1.2e-3 m.
+#[test]
+fn near_critical_uniform_flow_stays_uniform() {
+    const NX: usize = 280;
+    let (q, dx) = (SIVAKUMARAN_Q, 0.01);
+    for h0 in [0.1, 0.12] {
+        let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap());
+        for i in 0..NX {
+            let x = (i as f64 - 100.0) / 10.0;
+            let h = h0 * (1.0 + 0.01 * (-x * x).exp());
+            grid.set(i, 0, Cell { h, hu: q, hv: 0.0 }).unwrap();
+        }
+        let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+        let phys = Physics::new(G, Water, Frictionless, 1e-6).unwrap();
+        let bcs = Boundaries {
+            west: Bc::Inflow(Hydrograph::constant(q, h0).unwrap()),
+            east: Bc::Open,
+            south: Bc::Wall,
+            north: Bc::Wall,
+        };
+        let nh = Boussinesq::new(3.0).unwrap().with_sweeps(1).unwrap();
+        let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
+        let (mut t, t_end) = (0.0, 5.0);
+        for _ in 0..100_000 {
+            if t >= t_end {
+                break;
+            }
+            let r = grid
+                .step_dispersive(&scheme, &phys, &nh, &mut *scratch, &bcs, t, t_end - t)
+                .unwrap();
+            t += r.dt;
+        }
+        let dev = grid.cells()[0][20..NX - 20]
+            .iter()
+            .map(|c| (c.h - h0).abs())
+            .fold(0.0, f64::max);
+        let f = q / h0 / (G * h0).sqrt();
+        println!(
+            "uniform flow F = {f:.2}: max |h - h0| after 5 s {dev:.2e} m (initial {:.1e} m)",
+            0.01 * h0
+        );
+        assert!(t >= t_end);
+        assert!(dev < 0.01 * h0, "F = {f}: the bump grew to {dev} m");
+    }
+}
+
 /// Runs the canonical `hump-unsteady` scene through the host with `pressure`, and returns the
 /// final (x, h + z_b, bed pressure head) of every cell and the worst NH residual.
 #[allow(clippy::type_complexity)]

@@ -45,11 +45,12 @@
 //!   correction cancels a_h (L⁻¹(h ·) → 0), so what the momentum keeps is the hyperbolic part's
 //!   rate minus a_h. With the centred −g (K ∇h + ∇z_b) in its place that remainder was the upwind
 //!   pressure gradient minus the centred one, an anti-diffusion coupled to the continuity
-//!   equation: a uniform flow on a flat bed at 0.8 < F < 1.2 grew a 1 ‰ bump 50- to 80-fold in
-//!   5 s, and the steady transcritical flow over a hump broke into grid-scale waves at the crest.
-//!   With the hyperbolic part's own a_h the remainder is the centred advection, and both stay
-//!   put (the bump decays to 1e-9 of h in 40 s at F = 1.13; `tests/tests/nh.rs` runs the hump to
-//!   its steady state). Without rates (a solve for outputs only) a_h is the centred form.
+//!   equation: a uniform flow on a flat bed at F = 0.86 and 1.13 (not at 0.68 or 1.58) grew a
+//!   1 % bump of depth 50- to 80-fold in 5 s, and the steady transcritical flow over a hump broke
+//!   into grid-scale waves at the crest. With the hyperbolic part's own a_h the remainder is the
+//!   centred advection, and both stay put (`near_critical_uniform_flow_stays_uniform` and the
+//!   unsteady hump in `tests/tests/nh.rs`). Above [`RATES_FROUDE_MAX`] and in switched-off cells,
+//!   and without rates (a solve for outputs only), a_h is the centred form.
 //! * ∂_n(h³ ∂_n D_n) (n the line's direction) is compact: h³ at a face is the mean of its two
 //!   cells, so a line's equations for D_n are tridiagonal; every other derivative is centred over
 //!   two cells (∂_x f ≈ (f_{i+1} − f_{i−1})/(2Δx)), second derivatives of z_b over three.
@@ -100,13 +101,19 @@ use crate::{Error, NoSolution, Real, limits};
 /// The largest number of line sweeps of one solve.
 pub const MAX_SWEEPS: u32 = 64;
 
+/// Above this Froude number (fronts) a_h is the centred form even where the correction is on:
+/// there the hyperbolic rates over a thin depth are not an acceleration of the flow (with the
+/// rates everywhere, a dam break onto a dry bed reached 33 m/s against Ritter's 6.3 m/s).
+pub const RATES_FROUDE_MAX: u32 = 2;
+
 /// The cells next to an open or inflow edge, this many deep, are hydrostatic (D = 0): the
 /// edge's state is the hyperbolic part's (a prescribed inflow, a zero-gradient outflow), which
 /// the correction's ghost cannot follow. Without the buffer an unsteady inflow onto still water
 /// drove the correction at the inflow cell unbounded; with 2 cells the dam break of the
 /// `hump-unsteady` case still drained the channel upstream of the hump onto the supercritical
-/// branch (the inflow cell's correction pushed the flow away from the edge), with 4 to 12 it
-/// reaches the ODE's subcritical state. The cost: over the buffer the flow is Saint-Venant's.
+/// branch (the inflow cell's correction pushed the flow away from the edge); with 6 it reaches
+/// the ODE's subcritical state (`tests/tests/nh.rs`). The cost: over the buffer the flow is
+/// Saint-Venant's.
 pub const OPEN_EDGE_BUFFER: usize = 6;
 
 /// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
@@ -927,7 +934,7 @@ impl<T: Real> Boussinesq<T> {
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
         // over a thin depth are not an acceleration of the flow.
         let ah = match inside(i, j).and_then(|k| s.rate.get(k)) {
-            Some(r) if on && speed2 <= T::from_u32(4) * g * h => [
+            Some(r) if on && speed2 <= T::from_u32(RATES_FROUDE_MAX.pow(2)) * g * h => [
                 (r[1] - u * r[0]) / h + u * ux + v * uy,
                 (r[2] - v * r[0]) / h + u * vx + v * vy,
             ],
