@@ -1,32 +1,37 @@
 //! The host's storage for the Boussinesq correction ([`talus_kernel::fv::nh`]) and its solve over
 //! all cores.
 //!
-//! The passes are the kernel's ([`Boussinesq::field`], [`Boussinesq::rhs`], [`Boussinesq::line`],
-//! [`Boussinesq::residual_at`], [`Boussinesq::bed_pressure_at`]) over `Vec` storage: pass 1, 2 and
-//! the last one per row in parallel; the x-sweep's rows in parallel (a row's solve reads D_y and
-//! writes its own D_x only); the y-sweep's columns in parallel into a column-major buffer, then
-//! copied into D_y. Every cell sees the same operations in the same order as in the kernel, so in
-//! f64 the host and the kernel agree to the last bit (a test checks it).
+//! The passes are the kernel's ([`Boussinesq::field`], [`Boussinesq::factor`],
+//! [`Boussinesq::sweep`], [`Boussinesq::finish`]) over `Vec` storage, each over its cells or lines
+//! in parallel: the fields per row, the x lines (rows, row-major) and the y lines (columns, whose
+//! rows and D_y are stored column-major, so a column is one contiguous chunk) each in parallel; a
+//! line reads the other component of D and writes its own only. Every cell sees the same
+//! operations in the same order as in the kernel, so in f64 the host and the kernel agree to the
+//! last bit (a test checks it).
 
 use rayon::prelude::*;
 use talus_kernel::fv::nh::relative_residual;
 use talus_kernel::fv::{
-    Axis, Boundaries, Boussinesq, Cell, EarthPressureLaw, FlatState, FrictionLaw, NhField, Physics,
+    Axis, Boundaries, Boussinesq, Cell, EarthPressureLaw, FlatState, FrictionLaw, LineRow, NhField,
+    Physics,
 };
 use talus_kernel::{Error, NoSolution, Real};
 
-/// The host's storage of the correction for an `nx` × `ny` grid, row-major: about 16 words per
-/// cell.
+/// The host's storage of the correction for an `nx` × `ny` grid (as the kernel's `NhScratch`):
+/// about 26 words per cell.
 #[derive(Debug, Clone)]
 pub struct HostNhScratch<T> {
     nx: usize,
     ny: usize,
     fields: Vec<NhField<T>>,
-    rhs: Vec<[T; 2]>,
+    /// The x rows, row-major.
+    rows_x: Vec<LineRow<T>>,
+    /// The y rows, column-major.
+    rows_y: Vec<LineRow<T>>,
+    /// D_x, row-major.
     dx: Vec<T>,
+    /// D_y, column-major.
     dy: Vec<T>,
-    /// D_y column-major, the y-sweep's output.
-    cols: Vec<T>,
     pnh: Vec<T>,
     /// The hyperbolic rates of the state being solved for, then the first stage's whole rate
     /// (as the kernel's scratch).
@@ -43,10 +48,10 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             nx,
             ny,
             fields: vec![NhField::default(); n],
-            rhs: vec![[T::ZERO; 2]; n],
+            rows_x: vec![LineRow::default(); n],
+            rows_y: vec![LineRow::default(); n],
             dx: vec![T::ZERO; n],
             dy: vec![T::ZERO; n],
-            cols: vec![T::ZERO; n],
             pnh: vec![T::ZERO; n],
             hyper: vec![[T::ZERO; 3]; n],
             last: T::ZERO,
@@ -61,10 +66,9 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
 
     /// The correction D (m/s²) of cell (i, j) from the latest solve.
     pub fn correction(&self, i: usize, j: usize) -> [T; 2] {
-        let k = j * self.nx + i;
         [
-            self.dx.get(k).copied().unwrap_or_default(),
-            self.dy.get(k).copied().unwrap_or_default(),
+            self.dx.get(j * self.nx + i).copied().unwrap_or_default(),
+            self.dy.get(i * self.ny + j).copied().unwrap_or_default(),
         ]
     }
 
@@ -142,13 +146,18 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
                 };
             });
         let res = self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, true)?;
-        rate.par_iter_mut()
-            .zip(self.hyper.par_iter_mut())
-            .zip(self.fields.par_iter())
-            .zip(self.dx.par_iter().zip(self.dy.par_iter()))
-            .for_each(|(((r, h), f), (&x, &y))| {
-                f.add_rate([x, y], r);
-                *h = *r;
+        let (nx, ny, dy) = (self.nx, self.ny, &self.dy);
+        rate.par_chunks_mut(nx)
+            .zip(self.hyper.par_chunks_mut(nx))
+            .zip(self.fields.par_chunks(nx).zip(self.dx.par_chunks(nx)))
+            .enumerate()
+            .for_each(|(j, ((r, h), (f, dx)))| {
+                let cells = r.iter_mut().zip(h.iter_mut()).zip(f.iter().zip(dx.iter()));
+                for (i, ((r, h), (f, &x))) in cells.enumerate() {
+                    let y = dy.get(i * ny + j).copied().unwrap_or_default();
+                    f.add_rate([x, y], r);
+                    *h = *r;
+                }
             });
         Ok(res)
     }
@@ -196,100 +205,62 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
                 }
             });
         let fields = &self.fields;
-        let sys = nh.system(fields, &[], [&[], &[]], size, spacing, bcs);
-        let rhs_max = self
-            .rhs
-            .par_chunks_mut(nx)
-            .zip(self.dx.par_chunks_mut(nx).zip(self.dy.par_chunks_mut(nx)))
-            .enumerate()
-            .map(|(j, (row, (dxr, dyr)))| {
-                let mut m = T::ZERO;
-                for (i, (b, (x, y))) in row
-                    .iter_mut()
-                    .zip(dxr.iter_mut().zip(dyr.iter_mut()))
-                    .enumerate()
-                {
-                    *b = nh.rhs(&sys, (i, j));
-                    m = m.max(b[0].abs()).max(b[1].abs());
-                    if !fields.get(j * nx + i).is_some_and(|f| f.is_on()) {
-                        (*x, *y) = (T::ZERO, T::ZERO);
-                    }
-                }
-                m
-            })
-            .reduce(|| T::ZERO, |a, b| a.max(b));
-        if !rhs_max.is_finite() {
-            return Err(fail());
-        }
-        let rhs = &self.rhs;
-        for _ in 0..nh.sweeps() {
-            let dy = &self.dy;
-            let sys = nh.system(fields, rhs, [&[], dy], size, spacing, bcs);
-            let ok = self
-                .dx
-                .par_chunks_mut(nx)
+        let sys = nh.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
+        // Each line's largest |rhs|, or NaN where its elimination failed.
+        let factor = |axis: Axis, len: usize, rows: &mut [LineRow<T>], d: &mut [T]| {
+            rows.par_chunks_mut(len)
+                .zip(d.par_chunks_mut(len))
                 .enumerate()
                 .map_init(
-                    || vec![[T::ZERO; 2]; nx],
-                    |buf, (j, row)| {
-                        nh.line(&sys, Axis::X, j, buf, |k, x| {
-                            if let Some(s) = row.get_mut(k) {
-                                *s = x;
-                            }
-                        })
-                        .is_some()
+                    || vec![[T::ZERO; 3]; len],
+                    |buf, (l, (r, d))| nh.factor(&sys, axis, l, buf, r, d),
+                )
+                .try_reduce(|| T::ZERO, |a, b| Some(a.max(b)))
+        };
+        let mx = factor(Axis::X, nx, &mut self.rows_x, &mut self.dx).ok_or_else(fail)?;
+        let my = factor(Axis::Y, ny, &mut self.rows_y, &mut self.dy).ok_or_else(fail)?;
+        let rhs_max = mx.max(my);
+        let rows = [&self.rows_x[..], &self.rows_y[..]];
+        let sweeps = nh.sweeps_for(size);
+        for sweep in 1..=sweeps {
+            let dy = &self.dy;
+            let sys = nh.system(fields, rows, [&[], dy], size, spacing, bcs);
+            self.dx
+                .par_chunks_mut(nx)
+                .zip(self.pnh.par_chunks_mut(nx))
+                .enumerate()
+                .map_init(
+                    || vec![[T::ZERO; 3]; nx],
+                    |buf, (j, (row, keep))| {
+                        let keep = (sweep == sweeps).then_some(keep);
+                        nh.sweep(&sys, Axis::X, j, buf, row, keep)
                     },
                 )
-                .all(|ok| ok);
-            if !ok {
-                return Err(fail());
-            }
-            if ny > 1 {
-                let dx = &self.dx;
-                let sys = nh.system(fields, rhs, [dx, &[]], size, spacing, bcs);
-                let ok = self
-                    .cols
-                    .par_chunks_mut(ny)
-                    .enumerate()
-                    .map_init(
-                        || vec![[T::ZERO; 2]; ny],
-                        |buf, (i, col)| {
-                            nh.line(&sys, Axis::Y, i, buf, |k, x| {
-                                if let Some(s) = col.get_mut(k) {
-                                    *s = x;
-                                }
-                            })
-                            .is_some()
-                        },
-                    )
-                    .all(|ok| ok);
-                if !ok {
-                    return Err(fail());
-                }
-                let cols = &self.cols;
-                self.dy.par_chunks_mut(nx).enumerate().for_each(|(j, row)| {
-                    for (i, y) in row.iter_mut().enumerate() {
-                        if let Some(&v) = cols.get(i * ny + j) {
-                            *y = v;
-                        }
-                    }
-                });
-            }
+                .collect::<Option<()>>()
+                .ok_or_else(fail)?;
+            let dx = &self.dx;
+            let sys = nh.system(fields, rows, [dx, &[]], size, spacing, bcs);
+            self.dy
+                .par_chunks_mut(ny)
+                .enumerate()
+                .map_init(
+                    || vec![[T::ZERO; 3]; ny],
+                    |buf, (i, col)| nh.sweep(&sys, Axis::Y, i, buf, col, None),
+                )
+                .collect::<Option<()>>()
+                .ok_or_else(fail)?;
         }
-        let sys = nh.system(fields, rhs, [&self.dx, &self.dy], size, spacing, bcs);
+        let sys = nh.system(fields, rows, [&self.dx, &self.dy], size, spacing, bcs);
         let res = self
             .pnh
             .par_chunks_mut(nx)
             .enumerate()
-            .map(|(j, row)| {
-                let mut m = T::ZERO;
-                for (i, p) in row.iter_mut().enumerate() {
-                    m = m.max(nh.residual_at(&sys, (i, j)));
-                    *p = nh.bed_pressure_at(&sys, (i, j));
-                }
-                m
-            })
-            .reduce(|| T::ZERO, |a, b| a.max(b));
+            .map_init(
+                || vec![[T::ZERO; 3]; nx],
+                |buf, (j, p)| nh.finish(&sys, j, buf, p),
+            )
+            .try_reduce(|| T::ZERO, |a, b| Some(a.max(b)))
+            .ok_or_else(fail)?;
         let rel = relative_residual(res, rhs_max).ok_or_else(fail)?;
         self.last = rel;
         self.worst = self.worst.max(rel);

@@ -58,7 +58,9 @@ pub mod riemann;
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use grid::{Grid, StepReport};
-pub use nh::{Boussinesq, Dispersion, FlatState, Hydrostatic, NhField, NhScratch, NhSystem};
+pub use nh::{
+    Boussinesq, Dispersion, FlatState, Hydrostatic, LineRow, NhField, NhScratch, NhSystem,
+};
 pub use ops::{CellSource, FaceFlux, Scheme};
 pub use physics::{
     ConstantK, Coulomb, EarthPressureLaw, FrictionLaw, Frictionless, Granular, Physics, Water,

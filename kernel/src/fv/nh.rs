@@ -63,16 +63,28 @@
 //!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
 //!   depth-averaged dispersive theory does not hold across a bore, and its correction there only
 //!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
-//! * The solve: line sweeps. An x-sweep solves every row's tridiagonal system for D_x (Thomas)
-//!   with D_y lagged, then a y-sweep every column's for D_y with the new D_x; a fixed number of
-//!   sweeps ([`Boussinesq::with_sweeps`], at most [`MAX_SWEEPS`]), warm-started from the previous
-//!   solve. With NY = 1 one x-sweep is the exact solve. The residual after the sweeps,
-//!   max |L(D) − rhs| / max |rhs| over the switched-on cells, is kept in [`NhScratch`].
+//! * The solve: line sweeps. A line's equations for its own component D_n are tridiagonal and
+//!   depend on the fields only, so each line is factored once per solve ([`Boussinesq::factor`]:
+//!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
+//!   solves every row for D_x with D_y lagged, a y-sweep every column for D_y with the new D_x
+//!   ([`Boussinesq::sweep`]: the terms of the transverse component, one forward and one back
+//!   substitution); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
+//!   [`MAX_SWEEPS`]), warm-started from the previous solve. On a single row or column (NX = 1
+//!   or NY = 1) every cross term has a derivative across the line, 0 there, the two components
+//!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]).
+//! * The residual after the sweeps, max |L(D) − rhs| / max |rhs| over the switched-on cells, is
+//!   kept in [`NhScratch`]. The last y-sweep solves the y rows exactly, and the last x-sweep the
+//!   x rows with the D_y it saw, so L(D) − rhs is the change of the D_y terms of the x rows
+//!   since then: [`Boussinesq::finish`] computes those terms once more, no second application
+//!   of L (the test `the_solved_acceleration_satisfies_the_model_equations` checks the solved
+//!   a = a_h + D against the equations written out independently).
+//! * Storage: D_x and the x rows are row-major, D_y and the y rows column-major, so that each
+//!   line's own data are contiguous (see [`NhSystem`]).
 //!
 //! # Bed pressure and friction
 //!
 //! After the solve, p_nh = p_Q − (h²/2) ∇·a + h a·∇z_b with a = a_h + D (eq. 32 at the bed,
-//! [`Boussinesq::bed_pressure_at`]) is kept per cell; the bed friction of a dispersive step
+//! [`Boussinesq::finish`]) is kept per cell; the bed friction of a dispersive step
 //! presses with p_b = g h + p_nh, clamped at 0 ([`Physics::bed_pressure`]).
 //!
 //! # Kernel and host
@@ -231,6 +243,13 @@ impl<T: Real> Boussinesq<T> {
         self.sweeps
     }
 
+    /// The sweeps a solve of `size` = (nx, ny) cells makes: [`Self::sweeps`], or 1 where a
+    /// line of cells (nx = 1 or ny = 1) decouples D_x from D_y (every cross term has a
+    /// derivative across the line, 0 there) and one sweep is the exact solve.
+    pub fn sweeps_for(&self, (nx, ny): (usize, usize)) -> u32 {
+        if nx == 1 || ny == 1 { 1 } else { self.sweeps }
+    }
+
     /// The switch-off depth (m) and Froude number of [`Self::with_switch_off`].
     pub fn switch_off(&self) -> (T, T) {
         (self.h_off, self.froude_off)
@@ -291,37 +310,45 @@ pub struct FlatState<'a, T> {
     pub rate: &'a [[T; 3]],
 }
 
-/// The linear system L(D) = rhs on flat row-major storage: the fields of pass 1, the right-hand
-/// side and D = (D_x, D_y). Made by [`Boussinesq::system`]; a component of D may be left empty
-/// (`&[]`, read as 0) where it is not read (the normal component during its own line sweep).
+/// The linear system L(D) = rhs on flat storage, as one pass of the solve reads it. The fields
+/// of pass 1 are row-major (cell (i, j) at j nx + i); each axis' own arrays, its factored rows
+/// ([`LineRow`]) and its component of D, are line-major: x row-major, y column-major (cell
+/// (i, j) at i ny + j), so that a line's own data are contiguous. Made by
+/// [`Boussinesq::system`]; an array a pass does not read may be left empty (`&[]`, read as 0).
 #[derive(Debug, Clone, Copy)]
 pub struct NhSystem<'a, T> {
     fields: &'a [NhField<T>],
-    rhs: &'a [[T; 2]],
+    rows: [&'a [LineRow<T>]; 2],
     d: [&'a [T]; 2],
     nx: usize,
     ny: usize,
-    spacing: (T, T),
     /// Ghost signs (west, east, south, north).
     sign: [T; 4],
-    alpha: T,
+    /// 1/α, 1/(2Δx), 1/(2Δy): the sweeps multiply where the formulas divide.
+    inv_alpha: T,
+    inv_2d: [T; 2],
 }
 
-/// Which field the operator acts on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Field {
-    D,
-    Ah,
-}
-
-/// One row of L along a line: L_n(F) = lower F_n(k−1) + diag F_n(k) + upper F_n(k+1) + rest,
-/// the boundary ghosts folded into `diag`.
-#[derive(Debug, Clone, Copy)]
-struct Row<T> {
+/// One cell's row of its line's tridiagonal system for D_n (n the line's direction), factored
+/// once per solve ([`Boussinesq::factor`]): the sub-diagonal, the super-diagonal after the
+/// elimination (Thomas' c′) and the pivot's inverse, and the right-hand side
+/// h a_h + S_Q − L(a_h) of the cell's n-component. Public so that the host can hold it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LineRow<T> {
     lower: T,
-    diag: T,
-    upper: T,
-    rest: T,
+    cp: T,
+    inv: T,
+    rhs: T,
+}
+
+/// A cell and its two neighbours along a line (the cell itself beyond an edge), with the ghost
+/// sign of the vector's normal component where a neighbour is a ghost.
+struct Stencil<'a, T> {
+    c: &'a NhField<T>,
+    w: &'a NhField<T>,
+    e: &'a NhField<T>,
+    gw: Option<T>,
+    ge: Option<T>,
 }
 
 /// The sign the normal component of a vector takes in the ghost beyond `edge`: −1 at a wall.
@@ -343,182 +370,221 @@ fn ghost_signs<T: Real>(bcs: &Boundaries<T>) -> [T; 4] {
     ]
 }
 
-impl<T: Real> NhSystem<'_, T> {
+impl<'a, T: Real> NhSystem<'a, T> {
+    /// Cells along `axis`.
     #[inline]
-    fn idx(&self, (i, j): (usize, usize)) -> Option<usize> {
-        (i < self.nx && j < self.ny).then_some(j * self.nx + i)
-    }
-
-    #[inline]
-    fn at(&self, ij: (usize, usize)) -> NhField<T> {
-        self.idx(ij)
-            .and_then(|k| self.fields.get(k))
-            .copied()
-            .unwrap_or_default()
-    }
-
-    /// The vector `which` at cell (i, j).
-    #[inline]
-    fn f(&self, which: Field, ij: (usize, usize)) -> [T; 2] {
-        match which {
-            Field::Ah => self.at(ij).ah,
-            Field::D => {
-                let get = |c: usize| {
-                    self.idx(ij)
-                        .and_then(|k| self.d.get(c).and_then(|d| d.get(k)))
-                        .copied()
-                        .unwrap_or_default()
-                };
-                [get(0), get(1)]
-            }
+    fn len(&self, axis: Axis) -> usize {
+        match axis {
+            Axis::X => self.nx,
+            Axis::Y => self.ny,
         }
     }
 
-    /// The right-hand side at cell (i, j).
+    /// The ghost signs of the normal component beyond the lower and the upper edge of `axis`.
     #[inline]
-    fn b(&self, ij: (usize, usize)) -> [T; 2] {
-        self.idx(ij)
-            .and_then(|k| self.rhs.get(k))
-            .copied()
-            .unwrap_or_default()
-    }
-
-    /// The neighbour of (i, j) one cell along `axis` up (`up`) or down, clamped at the edges,
-    /// and the ghost sign of the normal component if it is a ghost.
-    #[inline]
-    fn nb(&self, axis: Axis, (i, j): (usize, usize), up: bool) -> ((usize, usize), Option<T>) {
+    fn ghosts(&self, axis: Axis) -> [T; 2] {
         let [west, east, south, north] = self.sign;
-        let (n, k) = match axis {
-            Axis::X => (self.nx, i),
-            Axis::Y => (self.ny, j),
-        };
-        let (m, ghost) = if up {
-            if k + 1 < n {
-                (k + 1, None)
-            } else {
-                (
-                    k,
-                    Some(match axis {
-                        Axis::X => east,
-                        Axis::Y => north,
-                    }),
-                )
-            }
-        } else if k > 0 {
-            (k - 1, None)
-        } else {
-            (
-                k,
-                Some(match axis {
-                    Axis::X => west,
-                    Axis::Y => south,
-                }),
-            )
-        };
-        let at = match axis {
-            Axis::X => (m, j),
-            Axis::Y => (i, m),
-        };
-        (at, ghost)
+        match axis {
+            Axis::X => [west, east],
+            Axis::Y => [south, north],
+        }
     }
-
-    /// ∂_a F_a at (i, j) along `axis` (a its component), centred, with the ghosts of walls.
-    #[inline]
-    fn div_along(&self, which: Field, axis: Axis, ij: (usize, usize)) -> T {
-        let t = comp(axis);
-        let own = pick(self.f(which, ij), t);
-        let val = |(c, g): ((usize, usize), Option<T>)| match g {
-            Some(s) => s * own,
-            None => pick(self.f(which, c), t),
-        };
-        let hi = val(self.nb(axis, ij, true));
-        let lo = val(self.nb(axis, ij, false));
-        (hi - lo) / (T::from_u32(2) * spacing(self.spacing, axis))
-    }
-
-    /// The row of L's component along `axis` at cell (i, j), acting on `which`.
-    fn row(&self, which: Field, axis: Axis, (i, j): (usize, usize)) -> Row<T> {
-        let (n, t) = (comp(axis), comp(other(axis)));
-        let tr = other(axis);
-        let dn = spacing(self.spacing, axis);
-        let two = T::from_u32(2);
-        let c = self.at((i, j));
-        let (wi, gw) = self.nb(axis, (i, j), false);
-        let (ei, ge) = self.nb(axis, (i, j), true);
-        let (w, e) = (self.at(wi), self.at(ei));
+    /// The tridiagonal part (lower, diag, upper) of L's component along `axis` (n): the terms in
+    /// the normal component F_n, the boundary ghosts folded into `diag`.
+    fn tri(&self, axis: Axis, s: &Stencil<'_, T>) -> (T, T, T) {
+        let n = comp(axis);
+        let inv_2dn = pick(self.inv_2d, n);
+        let half = T::from_f64(0.5);
+        let (c, w, e) = (s.c, s.w, s.e);
         let k = pick(c.k, n);
         let cube = |x: &NhField<T>| x.h * x.h * x.h;
-        let sq = |x: &NhField<T>| x.h * x.h;
-        let (h3c, h3w, h3e) = (cube(&c), cube(&w), cube(&e));
-        let kd = k / self.alpha / (dn * dn);
-        let (f3w, f3e) = ((h3c + h3w) / two, (h3c + h3e) / two);
-        let (gn, gt) = (pick(c.gb, n), pick(c.gb, t));
+        let (h3c, h3w, h3e) = (cube(c), cube(w), cube(e));
+        // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
+        let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
+        let (f3w, f3e) = ((h3c + h3w) * half, (h3c + h3e) * half);
+        let gn = pick(c.gb, n);
         // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
         let mut diag = c.h + c.h * gn * gn;
         // −(K/α) ∂_n(h³ ∂_n D_n), compact; and −(h²/2) ∂_n z_b ∂_n D_n, centred: both act on the
         // vector's normal component, whose wall ghost is reversed.
         diag += kd * (f3w + f3e);
-        let half_h2g = sq(&c) * gn / two / (two * dn);
+        let half_h2g = c.h * c.h * gn * half * inv_2dn;
         let lo_v = -kd * f3w + half_h2g;
         let up_v = -kd * f3e - half_h2g;
         // (K/2) ∂_n(h² ∂_n z_b D_n), centred: a scalar product, mirrored at a ghost.
-        let q = k / two / (two * dn);
-        let lo_s = -q * sq(&w) * pick(w.gb, n);
-        let up_s = q * sq(&e) * pick(e.gb, n);
-        let mut lower = lo_s;
-        let mut upper = up_s;
-        match gw {
-            Some(s) => {
-                diag += lo_s + s * lo_v;
+        let q = k * half * inv_2dn;
+        let lo_s = -q * (w.h * w.h) * pick(w.gb, n);
+        let up_s = q * (e.h * e.h) * pick(e.gb, n);
+        let (mut lower, mut upper) = (lo_s, up_s);
+        match s.gw {
+            Some(g) => {
+                diag += lo_s + g * lo_v;
                 lower = T::ZERO;
             }
             None => lower += lo_v,
         }
-        match ge {
-            Some(s) => {
-                diag += up_s + s * up_v;
+        match s.ge {
+            Some(g) => {
+                diag += up_s + g * up_v;
                 upper = T::ZERO;
             }
             None => upper += up_v,
         }
-        // The transverse component's terms.
-        let div_w = self.div_along(which, tr, wi);
-        let div_e = self.div_along(which, tr, ei);
-        let div_c = self.div_along(which, tr, (i, j));
-        let ft = |x: (usize, usize)| pick(self.f(which, x), t);
-        let rest = -k / self.alpha * (h3e * div_e - h3w * div_w) / (two * dn)
-            + q * (sq(&e) * pick(e.gb, t) * ft(ei) - sq(&w) * pick(w.gb, t) * ft(wi))
-            - sq(&c) / two * gn * div_c
-            + c.h * gn * gt * ft((i, j));
-        Row {
-            lower,
-            diag,
-            upper,
-            rest,
-        }
+        (lower, diag, upper)
     }
 
-    /// L_n(F) at (i, j).
-    fn apply(&self, which: Field, axis: Axis, ij: (usize, usize)) -> T {
-        let n = comp(axis);
-        let r = self.row(which, axis, ij);
-        let (wi, gw) = self.nb(axis, ij, false);
-        let (ei, ge) = self.nb(axis, ij, true);
-        let own = pick(self.f(which, ij), n);
-        let fw = if gw.is_some() {
-            T::ZERO
-        } else {
-            pick(self.f(which, wi), n)
-        };
-        let fe = if ge.is_some() {
-            T::ZERO
-        } else {
-            pick(self.f(which, ei), n)
-        };
-        r.lower * fw + r.diag * own + r.upper * fe + r.rest
+    /// The rest of L's component along `axis` (n): the terms in the transverse component F_t,
+    /// from F_t and its transverse derivative ∂_t F_t at the stencil's three cells (w, c, e).
+    fn rest(&self, axis: Axis, s: &Stencil<'_, T>, ft: [T; 3], div: [T; 3]) -> T {
+        let (n, t) = (comp(axis), comp(other(axis)));
+        let inv_2dn = pick(self.inv_2d, n);
+        let half = T::from_f64(0.5);
+        let (c, w, e) = (s.c, s.w, s.e);
+        let k = pick(c.k, n);
+        let [fw, fc, fe] = ft;
+        let [dw, dc, de] = div;
+        let (gn, gt) = (pick(c.gb, n), pick(c.gb, t));
+        let (h2w, h2e) = (w.h * w.h, e.h * e.h);
+        // −(K/α) ∂_n(h³ ∂_t F_t) + (K/2) ∂_n(h² ∂_t z_b F_t), centred.
+        let across = -k * self.inv_alpha * (h2e * e.h * de - h2w * w.h * dw)
+            + k * half * (h2e * pick(e.gb, t) * fe - h2w * pick(w.gb, t) * fw);
+        // − (h²/2) ∂_n z_b ∂_t F_t + h ∂_n z_b ∂_t z_b F_t.
+        across * inv_2dn - c.h * c.h * half * gn * dc + c.h * gn * gt * fc
     }
 }
 
+/// One line of the system as the line passes walk it: row `l` (x) or column `l` (y), its cells
+/// by position p, its neighbour lines, and the ghost signs at its ends and beyond its
+/// neighbours.
+struct LineView<'s, 'a, T> {
+    sys: &'s NhSystem<'a, T>,
+    axis: Axis,
+    l: usize,
+    len: usize,
+    /// Lines across (the other axis' length).
+    across: usize,
+    /// Ghost signs of the line's normal component at its two ends.
+    end: [T; 2],
+    /// Ghost signs of the transverse component beyond the lines below and above.
+    side: [T; 2],
+}
+
+impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
+    fn new(sys: &'s NhSystem<'a, T>, axis: Axis, l: usize) -> Self {
+        LineView {
+            sys,
+            axis,
+            l,
+            len: sys.len(axis),
+            across: sys.len(other(axis)),
+            end: sys.ghosts(axis),
+            side: sys.ghosts(other(axis)),
+        }
+    }
+
+    /// The field of position `p` on line `line` (row-major storage).
+    #[inline]
+    fn field_on(&self, line: usize, p: usize) -> Option<&'a NhField<T>> {
+        let k = match self.axis {
+            Axis::X => line.checked_mul(self.sys.nx)?.checked_add(p)?,
+            Axis::Y => p.checked_mul(self.sys.nx)?.checked_add(line)?,
+        };
+        self.sys.fields.get(k)
+    }
+
+    #[inline]
+    fn field(&self, p: usize) -> Option<&'a NhField<T>> {
+        self.field_on(self.l, p)
+    }
+
+    /// The stencil of position `p` (its neighbours clamped at the line's ends).
+    #[inline]
+    fn stencil(&self, p: usize) -> Option<Stencil<'a, T>> {
+        let c = self.field(p)?;
+        let (w, gw) = match p.checked_sub(1) {
+            Some(q) => (self.field(q)?, None),
+            None => (c, Some(self.end[0])),
+        };
+        let (e, ge) = if p + 1 < self.len {
+            (self.field(p + 1)?, None)
+        } else {
+            (c, Some(self.end[1]))
+        };
+        Some(Stencil { c, w, e, gw, ge })
+    }
+
+    /// ∂_t f_t across the line, centred, from the cell's `own` value and those of the lines
+    /// below and above (`None` beyond an edge: the ghost's is `own` times its sign).
+    #[inline]
+    fn across_div(&self, own: T, lo: Option<T>, hi: Option<T>) -> T {
+        let lo = lo.unwrap_or(self.side[0] * own);
+        let hi = hi.unwrap_or(self.side[1] * own);
+        (hi - lo) * pick(self.sys.inv_2d, comp(other(self.axis)))
+    }
+
+    /// ∂_n f_n along the line at position `p`, centred, from the values at p − 1, p, p + 1
+    /// (`None` beyond an end: the ghost's is `own` times its sign).
+    #[inline]
+    fn along_div(&self, own: T, lo: Option<T>, hi: Option<T>) -> T {
+        let lo = lo.unwrap_or(self.end[0] * own);
+        let hi = hi.unwrap_or(self.end[1] * own);
+        (hi - lo) * pick(self.sys.inv_2d, comp(self.axis))
+    }
+
+    /// The transverse component of a_h at every position of the line and its derivative
+    /// across, into `buf[p][1..3]`.
+    fn across_ah(&self, buf: &mut [[T; 3]]) -> Option<()> {
+        let t = comp(other(self.axis));
+        let lo_line = self.l.checked_sub(1);
+        let hi_line = (self.l + 1 < self.across).then_some(self.l + 1);
+        let get = |line: Option<usize>, p: usize| {
+            line.and_then(|m| self.field_on(m, p))
+                .map(|f| pick(f.ah, t))
+        };
+        for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
+            let own = pick(self.field(p)?.ah, t);
+            b[1] = own;
+            b[2] = self.across_div(own, get(lo_line, p), get(hi_line, p));
+        }
+        Some(())
+    }
+
+    /// The transverse component of D at every position of the line and its derivative across,
+    /// into `buf[p][1..3]` (0 where D_t is not given).
+    fn across_d(&self, buf: &mut [[T; 3]]) -> Option<()> {
+        let d = self
+            .sys
+            .d
+            .get(comp(other(self.axis)))
+            .copied()
+            .unwrap_or(&[]);
+        let (l, across) = (self.l, self.across);
+        for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
+            // D_t is line-major for its own axis: position p of this line is line p there.
+            let base = p * across + l;
+            let own = d.get(base).copied().unwrap_or_default();
+            let lo = l
+                .checked_sub(1)
+                .map(|_| d.get(base - 1).copied().unwrap_or_default());
+            let hi = (l + 1 < across).then(|| d.get(base + 1).copied().unwrap_or_default());
+            b[1] = own;
+            b[2] = self.across_div(own, lo, hi);
+        }
+        Some(())
+    }
+
+    /// The terms of the transverse component in the row of position `p`, from `buf[..][1..3]`.
+    #[inline]
+    fn rest(&self, s: &Stencil<'_, T>, buf: &[[T; 3]], p: usize) -> Option<T> {
+        let w = buf.get(p.wrapping_sub(1)).or(buf.get(p))?;
+        let c = buf.get(p)?;
+        let e = buf.get(p + 1).or(buf.get(p))?;
+        Some(
+            self.sys
+                .rest(self.axis, s, [w[1], c[1], e[1]], [w[2], c[2], e[2]]),
+        )
+    }
+}
 #[inline]
 fn comp(axis: Axis) -> usize {
     match axis {
@@ -540,14 +606,6 @@ fn pick<T: Copy + Default>(v: [T; 2], k: usize) -> T {
     v.get(k).copied().unwrap_or_default()
 }
 
-#[inline]
-fn spacing<T: Copy>((dx, dy): (T, T), axis: Axis) -> T {
-    match axis {
-        Axis::X => dx,
-        Axis::Y => dy,
-    }
-}
-
 /// The relative residual max |L(D) − rhs| / max |rhs| from its two maxima (the absolute one
 /// where the right-hand side vanishes), `None` if it is not finite.
 pub fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
@@ -559,18 +617,23 @@ pub fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
     rel.is_finite().then_some(rel)
 }
 
-/// The caller-made storage of [`Boussinesq`] in the kernel: D, the fields of its solve, the
-/// right-hand side and the nonhydrostatic bed pressure for every cell, and the line solver's
-/// rows. About 16 NX NY words.
+/// The caller-made storage of [`Boussinesq`] in the kernel: the fields of the solve, the lines'
+/// factored rows, D, the nonhydrostatic bed pressure and the stage rates for every cell, and
+/// the line solver's buffers. About 26 NX NY words (f64: 208 bytes per cell).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
-    rhs: [[[T; 2]; NX]; NY],
-    /// D_x and D_y.
-    d: [[[T; NX]; NY]; 2],
+    /// The x rows, row-major.
+    rows_x: [[LineRow<T>; NX]; NY],
+    /// The y rows, column-major.
+    rows_y: [[LineRow<T>; NY]; NX],
+    /// D_x, row-major.
+    dx: [[T; NX]; NY],
+    /// D_y, column-major.
+    dy: [[T; NY]; NX],
     pnh: [[T; NX]; NY],
-    line_x: [[T; 2]; NX],
-    line_y: [[T; 2]; NY],
+    line_x: [[T; 3]; NX],
+    line_y: [[T; 3]; NY],
     /// The hyperbolic rates of the state being solved for, then the first stage's whole rate.
     hyper: [[[T; 3]; NX]; NY],
     last: T,
@@ -588,11 +651,13 @@ impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
     pub fn new() -> Self {
         NhScratch {
             fields: [[NhField::default(); NX]; NY],
-            rhs: [[[T::ZERO; 2]; NX]; NY],
-            d: [[[T::ZERO; NX]; NY]; 2],
+            rows_x: [[LineRow::default(); NX]; NY],
+            rows_y: [[LineRow::default(); NY]; NX],
+            dx: [[T::ZERO; NX]; NY],
+            dy: [[T::ZERO; NY]; NX],
             pnh: [[T::ZERO; NX]; NY],
-            line_x: [[T::ZERO; 2]; NX],
-            line_y: [[T::ZERO; 2]; NY],
+            line_x: [[T::ZERO; 3]; NX],
+            line_y: [[T::ZERO; 3]; NY],
             hyper: [[[T::ZERO; 3]; NX]; NY],
             last: T::ZERO,
             worst: T::ZERO,
@@ -601,15 +666,11 @@ impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
 
     /// The correction D = (D_x, D_y) (m/s²) of cell (i, j) from the latest solve.
     pub fn correction(&self, i: usize, j: usize) -> [T; 2] {
-        let get = |c: usize| {
-            self.d
-                .get(c)
-                .and_then(|d| d.get(j))
-                .and_then(|r| r.get(i))
-                .copied()
-                .unwrap_or_default()
-        };
-        [get(0), get(1)]
+        [
+            self.dx.get(j).and_then(|r| r.get(i)),
+            self.dy.get(i).and_then(|c| c.get(j)),
+        ]
+        .map(|x| x.copied().unwrap_or_default())
     }
 
     /// The nonhydrostatic bed pressure p_nh / ρ (m²/s², eq. 32 at the bed) of cell (i, j) from
@@ -676,18 +737,22 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussi
             };
         }
         self.solve_inner(cells, zb, spacing, phys, bcs, t, true, scratch)?;
-        let rate_all = rate.as_flattened_mut().iter_mut();
-        let fields = scratch.fields.as_flattened().iter();
-        let d = scratch.d[0]
-            .as_flattened()
-            .iter()
-            .zip(scratch.d[1].as_flattened());
-        for ((r, h), (f, (&dx, &dy))) in rate_all
-            .zip(scratch.hyper.as_flattened_mut())
-            .zip(fields.zip(d))
-        {
-            f.add_rate([dx, dy], r);
-            *h = *r;
+        let rows = rate
+            .iter_mut()
+            .zip(scratch.hyper.iter_mut())
+            .zip(scratch.fields.iter().zip(scratch.dx.iter()));
+        for (j, ((r, h), (f, dx))) in rows.enumerate() {
+            let cells = r.iter_mut().zip(h.iter_mut()).zip(f.iter().zip(dx.iter()));
+            for (i, ((r, h), (f, &x))) in cells.enumerate() {
+                let y = scratch
+                    .dy
+                    .get(i)
+                    .and_then(|c| c.get(j))
+                    .copied()
+                    .unwrap_or_default();
+                f.add_rate([x, y], r);
+                *h = *r;
+            }
         }
         Ok(())
     }
@@ -703,9 +768,9 @@ impl<T: Real> Boussinesq<T> {
     /// `scratch`, then the nonhydrostatic bed pressure, and returns the relative residual after
     /// the sweeps.
     ///
-    /// The passes are [`Self::field`], [`Self::rhs`], the sweeps of [`Self::line`], then
-    /// [`Self::residual_at`] and [`Self::bed_pressure_at`] of every cell: the host runs the same
-    /// passes over its own storage, in parallel.
+    /// The passes are [`Self::field`] of every cell, [`Self::factor`] of every line, the sweeps
+    /// of [`Self::sweep`], then [`Self::finish`] of every row (the residual and the bed
+    /// pressure): the host runs the same passes over its own storage, in parallel.
     ///
     /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
     /// the depth that L loses its diagonal dominance) or the state is not finite.
@@ -741,8 +806,10 @@ impl<T: Real> Boussinesq<T> {
         let size = (NX, NY);
         let NhScratch {
             fields,
-            rhs,
-            d: [dx, dy],
+            rows_x,
+            rows_y,
+            dx,
+            dy,
             pnh,
             line_x,
             line_y,
@@ -766,57 +833,39 @@ impl<T: Real> Boussinesq<T> {
                 *f = self.field(&state, phys, bcs, (i, j));
             }
         }
-        let (fields, dx, dy, rhs) = (
-            fields.as_flattened(),
-            dx.as_flattened_mut(),
-            dy.as_flattened_mut(),
-            rhs.as_flattened_mut(),
-        );
+        let fields = fields.as_flattened();
         let mut rhs_max = T::ZERO;
         {
-            let sys = self.system(fields, &[], [&[], &[]], size, spacing, bcs);
-            for (k, (b, f)) in rhs.iter_mut().zip(fields.iter()).enumerate() {
-                *b = self.rhs(&sys, (k % NX, k / NX));
-                rhs_max = rhs_max.max(b[0].abs()).max(b[1].abs());
-                if !f.on
-                    && let (Some(x), Some(y)) = (dx.get_mut(k), dy.get_mut(k))
-                {
-                    (*x, *y) = (T::ZERO, T::ZERO);
-                }
+            let sys = self.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
+            for (j, (r, d)) in rows_x.iter_mut().zip(dx.iter_mut()).enumerate() {
+                let m = self.factor(&sys, Axis::X, j, line_x, r, d);
+                rhs_max = rhs_max.max(m.ok_or_else(fail)?);
+            }
+            for (i, (r, d)) in rows_y.iter_mut().zip(dy.iter_mut()).enumerate() {
+                let m = self.factor(&sys, Axis::Y, i, line_y, r, d);
+                rhs_max = rhs_max.max(m.ok_or_else(fail)?);
             }
         }
-        if !rhs_max.is_finite() {
-            return Err(fail());
-        }
-        let rhs: &[[T; 2]] = rhs;
-        for _ in 0..self.sweeps {
-            for (j, row) in dx.chunks_mut(NX).enumerate() {
-                let sys = self.system(fields, rhs, [&[], dy], size, spacing, bcs);
-                self.line(&sys, Axis::X, j, line_x, |k, x| {
-                    if let Some(s) = row.get_mut(k) {
-                        *s = x;
-                    }
-                })
-                .ok_or_else(fail)?;
-            }
-            if NY > 1 {
-                for i in 0..NX {
-                    let sys = self.system(fields, rhs, [dx, &[]], size, spacing, bcs);
-                    self.line(&sys, Axis::Y, i, line_y, |k, x| {
-                        if let Some(s) = dy.get_mut(k * NX + i) {
-                            *s = x;
-                        }
-                    })
+        let rows = [rows_x.as_flattened(), rows_y.as_flattened()];
+        let (dx, dy) = (dx.as_flattened_mut(), dy.as_flattened_mut());
+        let sweeps = self.sweeps_for(size);
+        for sweep in 1..=sweeps {
+            let sys = self.system(fields, rows, [&[], dy], size, spacing, bcs);
+            for (j, (row, keep)) in dx.chunks_mut(NX).zip(pnh.iter_mut()).enumerate() {
+                let keep = (sweep == sweeps).then_some(&mut keep[..]);
+                self.sweep(&sys, Axis::X, j, line_x, row, keep)
                     .ok_or_else(fail)?;
-                }
+            }
+            let sys = self.system(fields, rows, [dx, &[]], size, spacing, bcs);
+            for (i, col) in dy.chunks_mut(NY).enumerate() {
+                self.sweep(&sys, Axis::Y, i, line_y, col, None)
+                    .ok_or_else(fail)?;
             }
         }
-        let sys = self.system(fields, rhs, [dx, dy], size, spacing, bcs);
+        let sys = self.system(fields, rows, [dx, dy], size, spacing, bcs);
         let mut res = T::ZERO;
-        for (k, p) in pnh.as_flattened_mut().iter_mut().enumerate() {
-            let ij = (k % NX, k / NX);
-            res = res.max(self.residual_at(&sys, ij));
-            *p = self.bed_pressure_at(&sys, ij);
+        for (j, p) in pnh.iter_mut().enumerate() {
+            res = res.max(self.finish(&sys, j, line_x, p).ok_or_else(fail)?);
         }
         let rel = relative_residual(res, rhs_max).ok_or_else(fail)?;
         *last = rel;
@@ -824,11 +873,12 @@ impl<T: Real> Boussinesq<T> {
         Ok(rel)
     }
 
-    /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]).
+    /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
+    /// the x and y rows and D_x and D_y.
     pub fn system<'a>(
         &self,
         fields: &'a [NhField<T>],
-        rhs: &'a [[T; 2]],
+        rows: [&'a [LineRow<T>]; 2],
         d: [&'a [T]; 2],
         (nx, ny): (usize, usize),
         spacing: (T, T),
@@ -836,16 +886,18 @@ impl<T: Real> Boussinesq<T> {
     ) -> NhSystem<'a, T> {
         NhSystem {
             fields,
-            rhs,
+            rows,
             d,
             nx,
             ny,
-            spacing,
             sign: ghost_signs(bcs),
-            alpha: self.alpha,
+            inv_alpha: T::ONE / self.alpha,
+            inv_2d: [
+                T::ONE / (T::from_u32(2) * spacing.0),
+                T::ONE / (T::from_u32(2) * spacing.1),
+            ],
         }
     }
-
     /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h, P_Q, p_Q and the switch.
     pub fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
@@ -953,107 +1005,171 @@ impl<T: Real> Boussinesq<T> {
         }
     }
 
-    /// Pass 2 at cell (i, j): the right-hand side h a_h + S_Q − L(a_h) (0 where switched off).
-    /// Reads the fields only.
-    pub fn rhs(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> [T; 2] {
-        let c = sys.at(ij);
-        let mut rhs = [T::ZERO; 2];
-        if c.on {
-            for axis in [Axis::X, Axis::Y] {
-                let n = comp(axis);
-                let (w, _) = sys.nb(axis, ij, false);
-                let (e, _) = sys.nb(axis, ij, true);
-                let two_d = T::from_u32(2) * spacing(sys.spacing, axis);
-                let sq = -pick(c.k, n) * (sys.at(e).pq[0] - sys.at(w).pq[0]) / two_d
-                    - c.pq[1] * pick(c.gb, n);
-                let v = c.h * pick(c.ah, n) + sq - sys.apply(Field::Ah, axis, ij);
-                if let Some(r) = rhs.get_mut(n) {
-                    *r = v;
-                }
-            }
-        }
-        rhs
-    }
-
-    /// One line's tridiagonal solve for D_n along `axis` (line `l`: row j for x, column i for
-    /// y), the transverse component lagged: reads the fields, the right-hand side and the
-    /// transverse component of D only, and hands D_n of the line's k-th cell to `put(k, D_n)`.
-    /// `buf` holds the elimination (at least the line's length). `None` on a zero or non-finite
-    /// pivot, or a `buf` too short.
-    pub fn line(
+    /// Pass 2, line `l` along `axis` (row j for x, column i for y): the line's rows of L for
+    /// D_n (n the line's direction), their right-hand side h a_h + S_Q − L(a_h) (0 where
+    /// switched off) and their Thomas elimination, into `rows` (the line's, line-major; see
+    /// [`NhSystem`]); D_n is set to 0 in the switched-off cells of `d` (the line's D_n). Reads
+    /// the fields only; `buf` (at least the line's length) is work space. Returns the largest
+    /// |rhs| of the line; `None` on a zero or non-finite pivot or right-hand side, or storage
+    /// too short.
+    pub fn factor(
         &self,
         sys: &NhSystem<'_, T>,
         axis: Axis,
         l: usize,
-        buf: &mut [[T; 2]],
-        mut put: impl FnMut(usize, T),
-    ) -> Option<()> {
+        buf: &mut [[T; 3]],
+        rows: &mut [LineRow<T>],
+        d: &mut [T],
+    ) -> Option<T> {
         let n = comp(axis);
-        let len = match axis {
-            Axis::X => sys.nx,
-            Axis::Y => sys.ny,
-        };
-        let buf = buf.get_mut(..len)?;
-        let at = |k: usize| match axis {
-            Axis::X => (k, l),
-            Axis::Y => (l, k),
-        };
-        let (mut cp, mut dp) = (T::ZERO, T::ZERO);
-        for (k, slot) in buf.iter_mut().enumerate() {
-            let ij = at(k);
-            let (lo, di, up, rhs) = if sys.at(ij).on {
-                let r = sys.row(Field::D, axis, ij);
-                (r.lower, r.diag, r.upper, pick(sys.b(ij), n) - r.rest)
+        let v = LineView::new(sys, axis, l);
+        let inv_2dn = pick(sys.inv_2d, n);
+        v.across_ah(buf)?;
+        let (mut cp, mut most) = (T::ZERO, T::ZERO);
+        for (p, (row, dn)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
+            let s = v.stencil(p)?;
+            let (lower, diag, upper, rhs) = if s.c.on {
+                let (lo, di, up) = sys.tri(axis, &s);
+                let fw = if s.gw.is_some() {
+                    T::ZERO
+                } else {
+                    pick(s.w.ah, n)
+                };
+                let fe = if s.ge.is_some() {
+                    T::ZERO
+                } else {
+                    pick(s.e.ah, n)
+                };
+                let l_ah = lo * fw + di * pick(s.c.ah, n) + up * fe + v.rest(&s, buf, p)?;
+                let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
+                    - s.c.pq[1] * pick(s.c.gb, n);
+                (lo, di, up, s.c.h * pick(s.c.ah, n) + sq - l_ah)
             } else {
+                *dn = T::ZERO;
                 (T::ZERO, T::ONE, T::ZERO, T::ZERO)
             };
-            let den = di - lo * cp;
-            if !(den.abs() > T::ZERO) || !den.is_finite() {
+            let den = diag - lower * cp;
+            if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
                 return None;
             }
-            cp = up / den;
-            dp = (rhs - lo * dp) / den;
-            *slot = [cp, dp];
+            let inv = T::ONE / den;
+            cp = upper * inv;
+            *row = LineRow {
+                lower,
+                cp,
+                inv,
+                rhs,
+            };
+            most = most.max(rhs.abs());
+        }
+        Some(most)
+    }
+
+    /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored rows
+    /// ([`Self::factor`]) for D_n with the transverse component lagged, into `d` (the line's
+    /// D_n, line-major), and keeps the terms of D_t in each row (the rest, 0 where switched
+    /// off) in `keep` if given (what [`Self::finish`] needs from the last x-sweep). Reads the
+    /// fields, the axis' rows and D_t only; `buf` (at least the line's length) is work space.
+    /// `None` on a non-finite D_n or storage too short.
+    pub fn sweep(
+        &self,
+        sys: &NhSystem<'_, T>,
+        axis: Axis,
+        l: usize,
+        buf: &mut [[T; 3]],
+        d: &mut [T],
+        mut keep: Option<&mut [T]>,
+    ) -> Option<()> {
+        let v = LineView::new(sys, axis, l);
+        let start = l.checked_mul(v.len)?;
+        let rows = sys
+            .rows
+            .get(comp(axis))?
+            .get(start..start.checked_add(v.len)?)?;
+        let buf = buf.get_mut(..v.len)?;
+        v.across_d(buf)?;
+        let mut dp = T::ZERO;
+        for (p, row) in rows.iter().enumerate() {
+            let s = v.stencil(p)?;
+            let rest = if s.c.on { v.rest(&s, buf, p)? } else { T::ZERO };
+            if let Some(k) = keep.as_deref_mut() {
+                *k.get_mut(p)? = rest;
+            }
+            let b = if s.c.on { row.rhs - rest } else { T::ZERO };
+            dp = (b - row.lower * dp) * row.inv;
+            buf.get_mut(p)?[0] = dp;
         }
         let mut next = T::ZERO;
-        for (k, &[cp, dp]) in buf.iter().enumerate().rev() {
-            let x = dp - cp * next;
-            if !x.is_finite() {
+        for ((row, b), x) in rows.iter().zip(buf.iter()).zip(d.iter_mut()).rev() {
+            let v = b[0] - row.cp * next;
+            if !v.is_finite() {
                 return None;
             }
-            put(k, x);
-            next = x;
+            *x = v;
+            next = v;
         }
         Some(())
     }
 
-    /// max over the two components of |L(D) − rhs| at cell (i, j) (0 where switched off).
-    pub fn residual_at(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> T {
-        let mut res = T::ZERO;
-        if sys.at(ij).on {
-            for axis in [Axis::X, Axis::Y] {
-                let r = sys.apply(Field::D, axis, ij) - pick(sys.b(ij), comp(axis));
-                res = res.max(r.abs());
+    /// Pass 4, row `j`: the largest residual |L_x(D) − rhs_x| of the row's switched-on cells,
+    /// and the nonhydrostatic bed pressure p_nh/ρ = h²Γ/2 + hΛ (m²/s², eq. 32 at the bed, module
+    /// documentation) with a = a_h + D: p_Q − (h²/2) ∇·a + h a·∇z_b, the divergence centred as
+    /// in L, 0 where switched off (the cell is hydrostatic), into `pnh` (the row's).
+    ///
+    /// On entry `pnh` holds the terms of D_y in each x row as the last x-sweep saw them
+    /// ([`Self::sweep`]'s `keep`). That sweep solved the x rows exactly with those terms, and the
+    /// y-sweep after it the y rows with the final D_x, so L(D) − rhs is the change of those terms
+    /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
+    /// application of L. Reads everything; `buf` (at least the row's length) is work space.
+    /// `None` on a non-finite result or storage too short.
+    pub fn finish(
+        &self,
+        sys: &NhSystem<'_, T>,
+        j: usize,
+        buf: &mut [[T; 3]],
+        pnh: &mut [T],
+    ) -> Option<T> {
+        let v = LineView::new(sys, Axis::X, j);
+        let start = j.checked_mul(v.len)?;
+        let own = sys.d.first()?.get(start..start.checked_add(v.len)?)?;
+        let buf = buf.get_mut(..v.len)?;
+        // ∂_y a_h,y first, kept in buf[..][0]; then D_y and ∂_y D_y in buf[..][1..3].
+        v.across_ah(buf)?;
+        for b in buf.iter_mut() {
+            b[0] = b[2];
+        }
+        v.across_d(buf)?;
+        let mut most = T::ZERO;
+        for (p, (&dx, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
+            let s = v.stencil(p)?;
+            let c = s.c;
+            let val = if c.on {
+                let r = v.rest(&s, buf, p)? - *out;
+                if !r.is_finite() {
+                    return None;
+                }
+                most = most.max(r.abs());
+                let (lo, hi) = (s.gw.is_none(), s.ge.is_none());
+                let ah = v.along_div(c.ah[0], lo.then_some(s.w.ah[0]), hi.then_some(s.e.ah[0]));
+                let dd = v.along_div(
+                    dx,
+                    lo.then(|| own.get(p.wrapping_sub(1)).copied().unwrap_or_default()),
+                    hi.then(|| own.get(p + 1).copied().unwrap_or_default()),
+                );
+                let b = buf.get(p)?;
+                let div = T::ZERO + (ah + dd) + (b[0] + b[2]);
+                let a = [c.ah[0] + dx, c.ah[1] + b[1]];
+                c.pq[1] - c.h * c.h * T::from_f64(0.5) * div
+                    + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
+            } else {
+                T::ZERO
+            };
+            if !val.is_finite() {
+                return None;
             }
+            *out = val;
         }
-        res
-    }
-
-    /// The nonhydrostatic bed pressure p_nh/ρ = h²Γ/2 + hΛ (m²/s², eq. 32 at the bed, module
-    /// documentation) at cell (i, j) with a = a_h + D: p_Q − (h²/2) ∇·a + h a·∇z_b, the
-    /// divergence centred as in L. 0 where switched off (the cell is hydrostatic).
-    pub fn bed_pressure_at(&self, sys: &NhSystem<'_, T>, ij: (usize, usize)) -> T {
-        let c = sys.at(ij);
-        if !c.on {
-            return T::ZERO;
-        }
-        let mut div = T::ZERO;
-        for axis in [Axis::X, Axis::Y] {
-            div += sys.div_along(Field::Ah, axis, ij) + sys.div_along(Field::D, axis, ij);
-        }
-        let d = sys.f(Field::D, ij);
-        let a = [c.ah[0] + d[0], c.ah[1] + d[1]];
-        c.pq[1] - c.h * c.h / T::from_u32(2) * div + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
+        Some(most)
     }
 }
 
@@ -1153,6 +1269,92 @@ mod tests {
             last = r;
         }
         assert!(last < 1e-6, "{last}");
+    }
+
+    #[test]
+    fn the_solved_acceleration_satisfies_the_model_equations() {
+        // Independent of the line passes: in the interior, a = a_h + D from a converged solve
+        // satisfies L(a) = h a_h + S_Q (module documentation) written out here from the
+        // formulas, with centred differences and the compact ∂_n(h³ ∂_n a_n).
+        const N: usize = 24;
+        let d = 0.25;
+        let mut cells = [[Cell::default(); N]; N];
+        let mut zb = [[0.0; N]; N];
+        for j in 0..N {
+            for i in 0..N {
+                let (x, y) = ((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                let (h, q, _) = wavy(0.8 * x + 0.6 * y);
+                let r2 = (x - 3.0).powi(2) + (y - 3.0).powi(2);
+                zb[j][i] = 0.1 * libm::exp(-r2);
+                cells[j][i] = Cell {
+                    h,
+                    hu: 0.8 * q,
+                    hv: 0.6 * q,
+                };
+            }
+        }
+        let alpha = 3.0;
+        let nh = Boussinesq::new(alpha).unwrap().with_sweeps(40).unwrap();
+        let mut s = Box::new(NhScratch::<f64, N, N>::new());
+        let bcs = Boundaries::all(Bc::Wall);
+        let r = nh
+            .solve(&cells, &zb, (d, d), &phys(), &bcs, 0.0, &mut s)
+            .unwrap();
+        assert!(r < 1e-12, "{r}");
+        let h = |i: usize, j: usize| cells[j][i].h;
+        let a = |i: usize, j: usize| {
+            let (f, c) = (s.fields[j][i], s.correction(i, j));
+            [f.ah[0] + c[0], f.ah[1] + c[1]]
+        };
+        let gb = |i: usize, j: usize| {
+            [
+                (zb[j][i + 1] - zb[j][i - 1]) / (2.0 * d),
+                (zb[j + 1][i] - zb[j - 1][i]) / (2.0 * d),
+            ]
+        };
+        let (mut worst, mut scale) = (0.0_f64, 0.0_f64);
+        for j in 3..N - 3 {
+            for i in 3..N - 3 {
+                // ∂_x a_x, ∂_y a_y, centred, at a cell.
+                let dax = |i: usize, j: usize| (a(i + 1, j)[0] - a(i - 1, j)[0]) / (2.0 * d);
+                let day = |i: usize, j: usize| (a(i, j + 1)[1] - a(i, j - 1)[1]) / (2.0 * d);
+                let div = dax(i, j) + day(i, j);
+                let s_b = |i: usize, j: usize| {
+                    let (g, v) = (gb(i, j), a(i, j));
+                    h(i, j).powi(2) * (g[0] * v[0] + g[1] * v[1])
+                };
+                let h3 = |i: usize, j: usize| h(i, j).powi(3);
+                let (g, v, hc) = (gb(i, j), a(i, j), h(i, j));
+                let f = s.fields[j][i];
+                let pq = |i: usize, j: usize| s.fields[j][i].pq;
+                let compact_x = ((h3(i + 1, j) + h3(i, j)) / 2.0 * (a(i + 1, j)[0] - v[0])
+                    - (h3(i, j) + h3(i - 1, j)) / 2.0 * (v[0] - a(i - 1, j)[0]))
+                    / (d * d)
+                    + (h3(i + 1, j) * day(i + 1, j) - h3(i - 1, j) * day(i - 1, j)) / (2.0 * d);
+                let compact_y = ((h3(i, j + 1) + h3(i, j)) / 2.0 * (a(i, j + 1)[1] - v[1])
+                    - (h3(i, j) + h3(i, j - 1)) / 2.0 * (v[1] - a(i, j - 1)[1]))
+                    / (d * d)
+                    + (h3(i, j + 1) * dax(i, j + 1) - h3(i, j - 1) * dax(i, j - 1)) / (2.0 * d);
+                let gdot = g[0] * v[0] + g[1] * v[1];
+                let lx = hc * v[0] - compact_x / alpha
+                    + 0.5 * (s_b(i + 1, j) - s_b(i - 1, j)) / (2.0 * d)
+                    - hc * hc / 2.0 * g[0] * div
+                    + hc * g[0] * gdot;
+                let ly = hc * v[1] - compact_y / alpha
+                    + 0.5 * (s_b(i, j + 1) - s_b(i, j - 1)) / (2.0 * d)
+                    - hc * hc / 2.0 * g[1] * div
+                    + hc * g[1] * gdot;
+                let rx =
+                    hc * f.ah[0] - (pq(i + 1, j)[0] - pq(i - 1, j)[0]) / (2.0 * d) - f.pq[1] * g[0];
+                let ry =
+                    hc * f.ah[1] - (pq(i, j + 1)[0] - pq(i, j - 1)[0]) / (2.0 * d) - f.pq[1] * g[1];
+                worst = worst.max((lx - rx).abs()).max((ly - ry).abs());
+                scale = scale.max(rx.abs()).max(ry.abs());
+            }
+        }
+        std::println!("model equations: {worst:.1e} against {scale:.1e}");
+        assert!(scale > 1e-2);
+        assert!(worst < 1e-10 * scale, "{worst} {scale}");
     }
 
     #[test]
