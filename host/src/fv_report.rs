@@ -12,7 +12,7 @@
 //! against eq. (66) with its own α (for α = 3 the exact Serre-Green-Naghdi wave); the hydrostatic
 //! run, which has no solitary wave, against the α = 3 one, the physical wave.
 
-use crate::plot::{Axis, LineChart, PALETTE, Series};
+use crate::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
 use crate::report::format_time;
 use std::time::Instant;
 use talus_kernel::exact;
@@ -429,9 +429,8 @@ pub fn convergence_chart(rows: &[FvRow]) -> LineChart {
         Axis::new("L1 error (m²)").log(),
     )
     .subtitle("HLLC, f64, cfl 0.45; dashed: slopes 1 and 1/2");
-    let recons = ["first-order", "minmod", "van-leer", "superbee"];
     let mut finest = (f64::INFINITY, 0.0);
-    for (k, r) in recons.iter().enumerate() {
+    for (k, r) in RECONSTRUCTIONS.iter().enumerate() {
         let points: Vec<(f64, f64)> = rows
             .iter()
             .filter(|x| x.flux == "hllc" && x.scalar == "f64" && x.reconstruction == *r)
@@ -458,6 +457,114 @@ pub fn convergence_chart(rows: &[FvRow]) -> LineChart {
             (dx, 2.0 * e),
             8.0 * dx,
             0.5,
+            PALETTE[0],
+        ));
+    }
+    chart
+}
+
+/// The reconstructions of the sweep, in table order.
+const RECONSTRUCTIONS: [&str; 4] = ["first-order", "minmod", "van-leer", "superbee"];
+
+/// L1 error against run time (the work-precision diagram of the Ritter sweep) on logarithmic
+/// axes: one series per flux × reconstruction × scalar (colour: the reconstruction; solid with
+/// circles: HLLC f64, dashed with squares: HLL f64, dotted with triangles: HLLC f32), and the
+/// reference slope −½: an order-1 scheme in 1-D, whose cost grows like Δx⁻² (cells × steps).
+pub fn work_precision_chart(rows: &[FvRow]) -> LineChart {
+    let mut chart = LineChart::new(
+        "Ritter dam break: L1 error of h against run time",
+        Axis::new("median run time (s)").log(),
+        Axis::new("L1 error (m²)").log(),
+    )
+    .subtitle(
+        "kernel Grid, one thread, cfl 0.45, t = 1 s, 100 to 800 cells; dashed black: slope −1/2 \
+         (order 1 in Δx at a cost ∝ Δx⁻²)",
+    );
+    let styles: [(&str, &str, Line, Marker); 3] = [
+        ("hllc", "f64", Line::Solid, Marker::Circle),
+        ("hll", "f64", Line::Dashed, Marker::Square),
+        ("hllc", "f32", Line::Dotted, Marker::Triangle),
+    ];
+    let mut anchor: Option<(f64, f64)> = None;
+    for (k, recon) in RECONSTRUCTIONS.iter().enumerate() {
+        for (flux, scalar, line, marker) in styles {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.flux == flux && r.scalar == scalar && r.reconstruction == *recon)
+                .map(|r| (r.seconds, r.l1))
+                .collect();
+            if points.is_empty() {
+                continue;
+            }
+            if flux == "hllc" && scalar == "f64" && *recon == "superbee" {
+                anchor = points.first().copied();
+            }
+            chart.push(
+                Series::line(format!("{flux} {recon} {scalar}"), points, PALETTE[1 + k])
+                    .with_line(line)
+                    .with_marker(marker),
+            );
+        }
+    }
+    if let Some((t, e)) = anchor {
+        chart.push(Series::reference_slope(
+            "slope −1/2",
+            (t, 0.5 * e),
+            64.0 * t,
+            -0.5,
+            PALETTE[0],
+        ));
+    }
+    // Room on the right for the legend of twelve series: the time axis runs on past the slowest
+    // run.
+    let times = rows.iter().map(|r| r.seconds).filter(|t| *t > 0.0);
+    let (lo, hi) = times.fold((f64::INFINITY, 0.0_f64), |(a, b), t| (a.min(t), b.max(t)));
+    if hi > 0.0 {
+        chart.x = chart.x.range(lo / 1.5, hi * 40.0);
+    }
+    chart
+}
+
+/// The dispersive family's L∞ error against run time on logarithmic axes, one series per model,
+/// and the reference slope −1: order 2 in Δx at a cost ∝ Δx⁻² (the measured step counts grow
+/// like 1/Δx).
+pub fn dispersive_chart(rows: &[NhRow]) -> LineChart {
+    let mut chart = LineChart::new(
+        "Solitary wave of eq. (66): L∞ error of h against run time",
+        Axis::new("median run time (s)").log(),
+        Axis::new("L∞ error of h (m)").log(),
+    )
+    .subtitle(format!(
+        "A = {NH_AMPLITUDE} h0, {NH_T_END} s along {NH_LENGTH} m, 400 to 1600 cells; against \
+         eq. (66) with its α (hydrostatic: α = 3)"
+    ))
+    .subtitle("dashed black: slope −1 (order 2 in Δx at a cost ∝ Δx⁻²)")
+    .legend(LegendPosition::LowerLeft);
+    let mut anchor: Option<(f64, f64)> = None;
+    let mut model = None;
+    let mut k = 0;
+    for r in rows {
+        if model != Some(r.model) {
+            model = Some(r.model);
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|x| x.model == r.model)
+                .map(|x| (x.seconds, x.linf))
+                .collect();
+            if r.model == "boussinesq α = 3" {
+                anchor = points.first().copied();
+            }
+            let markers = [Marker::Square, Marker::Circle, Marker::Triangle];
+            chart.push(Series::line(r.model, points, PALETTE[1 + k]).with_marker(markers[k % 3]));
+            k += 1;
+        }
+    }
+    if let Some((t, e)) = anchor {
+        chart.push(Series::reference_slope(
+            "slope −1",
+            (t, 0.5 * e),
+            16.0 * t,
+            -1.0,
             PALETTE[0],
         ));
     }

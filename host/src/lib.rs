@@ -34,6 +34,7 @@ pub mod export;
 pub mod failure;
 pub mod fv;
 pub mod fv_report;
+pub mod kernel_host;
 pub mod maps;
 pub mod numerics;
 pub mod output;

@@ -30,7 +30,7 @@ use talus_kernel::bed::{Bed, GaussianHump};
 use talus_kernel::material::k_equal_friction;
 use talus_kernel::ode::DormandPrince;
 use talus_kernel::steady::SolitaryWave;
-use talus_kernel::{Error, NoSolution};
+use talus_kernel::{Error, NoSolution, exact};
 
 /// Flags of `talus paper`.
 #[derive(Debug, Clone, Args)]
@@ -70,35 +70,102 @@ const OVERFALL_POINTS: usize = 3501;
 /// A profile that ends before the brink is drawn up to this distance (in s) before its end.
 const END_MARGIN: f64 = 1e-5;
 
+/// Closed-form markers on a solitary wave: every this many of its 2 × 401 − 1 points (21 a wave).
+const MARKER_EVERY: usize = 40;
+/// Closed-form markers on an overfall: every this many of its 3501 points (21 a profile).
+const OVERFALL_MARKER_EVERY: usize = 175;
+
+/// The largest |y − truth(x)| over a profile; a point without a truth counts as infinite.
+fn max_deviation(p: &Profile, truth: impl Fn(f64) -> Option<f64>) -> f64 {
+    p.x.iter().zip(&p.y).fold(0.0_f64, |worst, (&x, &y)| {
+        let d = truth(x).map_or(f64::INFINITY, |t| (y - t).abs());
+        if d.is_nan() {
+            f64::INFINITY
+        } else {
+            worst.max(d)
+        }
+    })
+}
+
+/// The legend entry of the closed-form markers (a series without points).
+fn closed_form_key(equation: &str) -> Series {
+    Series::markers(
+        format!("closed form, {equation}"),
+        Vec::new(),
+        PALETTE[0],
+        Marker::Circle,
+    )
+}
+
 /// The integrator of every figure: Dormand-Prince 5(4), rtol 1e-12, atol 1e-14, in f64.
 fn method() -> AnyMethod<f64> {
     AnyMethod::Dopri(DormandPrince::new(RTOL, ATOL))
 }
 
-/// `talus paper`.
-pub fn run(args: &PaperArgs) -> Result<(), Failure> {
+/// The figures and the key numbers of `talus paper`, computed in this run (also drawn by
+/// `talus report all`, which calls [`figures`]).
+#[derive(Debug, Clone)]
+pub struct Figures {
+    /// (file stem, chart) for Figures 2 to 6, in the order of the module table.
+    pub charts: Vec<(&'static str, LineChart)>,
+    /// The table of key numbers (`key-numbers.md`), markdown.
+    pub key_numbers: String,
+    /// RMS difference (m) of the Boussinesq (α = 3) hump's η and of its bed pressure head p_b
+    /// from the data of Sivakumaran et al. (1983), with the number of points compared.
+    pub hump_rms: [(f64, usize); 2],
+    /// The largest |y − closed form| of any solitary wave or overfall of Figures 2 to 5
+    /// (eqs. 66-67, 71, 72), over their profiles' points.
+    pub closed_form_worst: f64,
+}
+
+/// Computes every figure of the paper and the key numbers.
+pub fn figures() -> Result<Figures, Error> {
     let results = Results::compute()?;
-    std::fs::create_dir_all(&args.out).map_err(|e| {
-        Failure::io(format!(
-            "cannot create directory {}: {e}",
-            args.out.display()
-        ))
-    })?;
-    let figures = [
+    let charts = vec![
         ("fig2_solitary_isotropic", figure2(&results)),
         ("fig3_solitary_granular", figure3(&results)),
         ("fig4_overfall_isotropic", figure4(&results)),
         ("fig5_overfall_granular", figure5(&results)),
         ("fig6_hump", figure6(&results)),
     ];
-    let mut files = Vec::with_capacity(figures.len() + 1);
-    for (name, chart) in &figures {
+    let boussinesq = &results.humps[0];
+    let solitary = results
+        .isotropic
+        .iter()
+        .chain(&results.granular)
+        .chain(&results.granular_reference)
+        .map(Solitary::closed_form_error);
+    let overfall = results
+        .overfall_isotropic
+        .iter()
+        .chain(&results.overfall_granular)
+        .map(Overfall::closed_form_error);
+    let closed_form_worst = solitary.chain(overfall).fold(0.0, f64::max);
+    Ok(Figures {
+        closed_form_worst,
+        charts,
+        key_numbers: key_numbers(&results),
+        hump_rms: [boussinesq.rms_eta, boussinesq.rms_pb],
+    })
+}
+
+/// `talus paper`.
+pub fn run(args: &PaperArgs) -> Result<(), Failure> {
+    let figures = figures()?;
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        Failure::io(format!(
+            "cannot create directory {}: {e}",
+            args.out.display()
+        ))
+    })?;
+    let mut files = Vec::with_capacity(figures.charts.len() + 1);
+    for (name, chart) in &figures.charts {
         let path = args.out.join(format!("{name}.{}", args.format.extension()));
         files.push(chart.stage(&path, args.format)?);
     }
     files.push(Staged::bytes(
         &args.out.join("key-numbers.md"),
-        key_numbers(&results).into_bytes(),
+        figures.key_numbers.into_bytes(),
     ));
     commit_all(files)
 }
@@ -129,6 +196,30 @@ impl Solitary {
             crest,
             profile,
         })
+    }
+
+    /// The closed form at χ: eq. (67) for K = 1, else the general form of eq. (66)
+    /// ([`exact::solitary`]).
+    fn closed_form(&self, chi: f64) -> f64 {
+        if self.k == 1.0 {
+            exact::solitary_k1(self.froude, self.alpha, chi)
+        } else {
+            exact::solitary(self.froude, self.k, self.alpha, chi)
+        }
+    }
+
+    /// The largest |y − y_closed form| over the profile's points.
+    fn closed_form_error(&self) -> f64 {
+        max_deviation(&self.profile, |chi| Some(self.closed_form(chi)))
+    }
+
+    /// The closed form at every [`MARKER_EVERY`]-th point of both sides, `f` applied to y.
+    fn closed_form_markers(&self, f: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
+        self.both_sides(|y| y)
+            .iter()
+            .step_by(MARKER_EVERY)
+            .map(|&(chi, _)| (chi, f(self.closed_form(chi.abs()))))
+            .collect()
     }
 
     /// Both sides of the crest (the wave is symmetric), with `f` applied to y.
@@ -175,6 +266,27 @@ impl Overfall {
 
     fn points(&self) -> Vec<(f64, f64)> {
         pairs(&self.profile.x, &self.profile.y)
+    }
+
+    /// Eq. (71) for K = 1, eq. (72) for K < 1, through the same boundary point.
+    fn closed_form(&self, s: f64) -> Option<f64> {
+        exact::overfall(self.k, self.alpha, self.bc.0, self.bc.1, s)
+    }
+
+    /// The largest |y − y_closed form| over the profile's points (infinite where the closed form
+    /// has no depth).
+    fn closed_form_error(&self) -> f64 {
+        max_deviation(&self.profile, |s| self.closed_form(s))
+    }
+
+    /// The closed form at every [`OVERFALL_MARKER_EVERY`]-th point of the profile.
+    fn closed_form_markers(&self) -> Vec<(f64, f64)> {
+        self.profile
+            .x
+            .iter()
+            .step_by(OVERFALL_MARKER_EVERY)
+            .filter_map(|&s| self.closed_form(s).map(|y| (s, y)))
+            .collect()
     }
 
     /// y(0), or `None` when the profile ends before the brink.
@@ -314,16 +426,23 @@ fn figure2(r: &Results) -> LineChart {
         Axis::new("χ = x/x₀ [–]").range(-CHI_MAX, CHI_MAX),
         Axis::new("Y = (y − 1)/(yₘₐₓ − 1) [–]").range(0.0, 1.08),
     )
-    .subtitle("Eq. (66) integrated from the crest χ = 0, mirrored")
+    .subtitle("Eq. (66) integrated from the crest χ = 0, mirrored; circles: the closed form (67)")
     .subtitle(format!(
         "In this scaling (eq. 67) the curves do not depend on F₀: computed with F₀ = \
          {FROUDE_ISOTROPIC}"
     ));
     for (i, w) in r.isotropic.iter().enumerate() {
         let label = format!("α = {}{}", w.alpha, alpha_name(w.alpha));
-        let scaled = w.both_sides(|y| (y - 1.0) / (w.crest - 1.0));
-        chart.push(Series::line(label, scaled, color(i)));
+        let scale = |y: f64| (y - 1.0) / (w.crest - 1.0);
+        chart.push(Series::line(label, w.both_sides(scale), color(i)));
+        chart.push(Series::markers(
+            "",
+            w.closed_form_markers(scale),
+            color(i),
+            Marker::Circle,
+        ));
     }
+    chart.push(closed_form_key("eq. (67)"));
     chart
 }
 
@@ -352,15 +471,25 @@ fn figure3(r: &Results) -> LineChart {
          {:.1} drawn, crest yₘₐₓ = F₀²/K",
         FROUDE_GRANULAR[0], FROUDE_GRANULAR[1]
     ))
-    .subtitle("Dashed: the isotropic waves (K = 1) of the same F₀ and α, for reference");
+    .subtitle(
+        "Dashed: the isotropic waves (K = 1) of the same F₀ and α; circles: the closed form of \
+         eq. (66)",
+    );
     for (i, w) in r.granular.iter().enumerate() {
         let label = format!("K = {:.3}, F₀ = {:.1}, α = {}", w.k, w.froude, w.alpha);
         chart.push(Series::line(label, w.both_sides(|y| y), color(i)));
+        chart.push(Series::markers(
+            "",
+            w.closed_form_markers(|y| y),
+            color(i),
+            Marker::Circle,
+        ));
     }
     for (i, w) in r.granular_reference.iter().enumerate() {
         let label = format!("K = 1, F₀ = {:.1}, α = {}", w.froude, w.alpha);
         chart.push(Series::dashed(label, w.both_sides(|y| y), color(i)));
     }
+    chart.push(closed_form_key("eq. (66)"));
     chart
 }
 
@@ -376,8 +505,10 @@ fn figure4(r: &Results) -> LineChart {
         "Eq. (70) integrated from the boundary point y({}) = {y} to the brink s = 0",
         minus(&s.to_string())
     ))
+    .subtitle("Circles: the closed form (71)")
     .legend(LegendPosition::LowerLeft);
     overfall_series(&mut chart, &r.overfall_isotropic);
+    chart.push(closed_form_key("eq. (71)"));
     chart
 }
 
@@ -393,8 +524,10 @@ fn figure5(r: &Results) -> LineChart {
         "Eq. (70) integrated from the boundary point y({}) = {y} towards the brink s = 0",
         minus(&s.to_string())
     ))
+    .subtitle("Circles: the closed form (72)")
     .legend(LegendPosition::LowerLeft);
     overfall_series(&mut chart, &r.overfall_granular);
+    chart.push(closed_form_key("eq. (72)"));
     chart
 }
 
@@ -402,6 +535,12 @@ fn overfall_series(chart: &mut LineChart, cases: &[Overfall]) {
     for (i, o) in cases.iter().enumerate() {
         let label = format!("K = {}, α = {}: {}", o.k, o.alpha, o.outcome(3));
         chart.push(Series::line(label, o.points(), color(i)));
+        chart.push(Series::markers(
+            "",
+            o.closed_form_markers(),
+            color(i),
+            Marker::Circle,
+        ));
         if let (Some(at), Some(&(x, y))) = (o.ends_at, o.points().last()) {
             chart.annotate(Annotation {
                 at: (x, y),
@@ -563,11 +702,16 @@ fn key_numbers(r: &Results) -> String {
     let _ = writeln!(
         md,
         "K = 1.667 from eq. (68) with φ_int = φ_bed = {PHI_DEGREES}°: K = {:.6}. Profiles for \
-         χ = 0 to {CHI_MAX}, mirrored.\n",
+         χ = 0 to {CHI_MAX}, mirrored; the last column is the largest difference from the closed \
+         form over the profile's {SOLITARY_POINTS} points (eq. 67 for K = 1, the general form of \
+         eq. 66 otherwise, `talus_kernel::exact`).\n",
         r.k_granular
     );
-    let _ = writeln!(md, "| figure | K | F0 | α | crest y_max = F0²/K |");
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| figure | K | F0 | α | crest y_max = F0²/K | max \\|y − closed form\\| |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
     let rows = r
         .isotropic
         .iter()
@@ -577,18 +721,27 @@ fn key_numbers(r: &Results) -> String {
     for (fig, w) in rows {
         let _ = writeln!(
             md,
-            "| {fig} | {:.4} | {:.1} | {} | {:.6} |",
-            w.k, w.froude, w.alpha, w.crest
+            "| {fig} | {:.4} | {:.1} | {} | {:.6} | {:.1e} |",
+            w.k,
+            w.froude,
+            w.alpha,
+            w.crest,
+            w.closed_form_error()
         );
     }
 
     let _ = writeln!(md, "\n## Free overfall (Figures 4 and 5)\n");
     let _ = writeln!(
         md,
-        "Eq. (70) from the boundary point to the brink s = 0 (s = x/h_c, y = h/h_c).\n"
+        "Eq. (70) from the boundary point to the brink s = 0 (s = x/h_c, y = h/h_c); the last \
+         column is the largest difference from the closed form through the same boundary point \
+         (eq. 71 for K = 1, eq. 72 for K < 1) over the profile's points.\n"
     );
-    let _ = writeln!(md, "| figure | K | α | boundary point | brink depth y(0) |");
-    let _ = writeln!(md, "|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| figure | K | α | boundary point | brink depth y(0) | max \\|y − closed form\\| |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|");
     let rows = r
         .overfall_isotropic
         .iter()
@@ -601,8 +754,12 @@ fn key_numbers(r: &Results) -> String {
         };
         let _ = writeln!(
             md,
-            "| {fig} | {} | {} | y({}) = {} | {outcome} |",
-            o.k, o.alpha, o.bc.0, o.bc.1
+            "| {fig} | {} | {} | y({}) = {} | {outcome} | {:.1e} |",
+            o.k,
+            o.alpha,
+            o.bc.0,
+            o.bc.1,
+            o.closed_form_error()
         );
     }
     md
@@ -701,6 +858,16 @@ mod tests {
         let brink: f64 = line.split('|').nth(5).unwrap().trim().parse().unwrap();
         assert!((brink - exact).abs() < 2e-5, "brink {brink} vs {exact}");
         std::fs::remove_dir_all(dir.parent().unwrap()).unwrap();
+    }
+
+    /// The numerical profiles of Figures 2 to 5 against the closed forms (66)-(67), (71), (72):
+    /// integrated at rtol 1e-12, they are within 1e-9 of them (the profiles are O(1)); a wrong
+    /// closed form, K or boundary point in a figure would be off by more than 1e-3.
+    #[test]
+    fn the_drawn_profiles_match_the_closed_forms() {
+        let f = figures().unwrap();
+        assert!(f.closed_form_worst < 1e-9, "{}", f.closed_form_worst);
+        assert!(f.closed_form_worst > 0.0);
     }
 
     #[test]

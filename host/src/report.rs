@@ -59,6 +59,7 @@
 use crate::failure::Failure;
 use crate::numerics::{AnyMethod, MethodKind, ScalarKind};
 use crate::output;
+use crate::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
 use crate::steady::{self, HumpInputs, HumpModel, HumpRun};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
@@ -184,6 +185,16 @@ impl Problem {
             Problem::SolitaryWater => "solitary-k1",
             Problem::Overfall => "overfall-k0.75",
             Problem::Hump => "hump",
+        }
+    }
+
+    /// The stem of its work-precision diagram in `talus report all` (`ode_hump` → `ode_hump.png`).
+    pub fn file_stem(&self) -> &'static str {
+        match self {
+            Problem::SolitaryGranular => "ode_solitary_granular",
+            Problem::SolitaryWater => "ode_solitary_water",
+            Problem::Overfall => "ode_overfall",
+            Problem::Hump => "ode_hump",
         }
     }
 
@@ -959,6 +970,68 @@ pub fn render_markdown(
     s
 }
 
+/// The work-precision diagram of `problem`: error against median run time on logarithmic axes,
+/// one series per integrator × scalar (colour: the scalar; solid with circles: RK4 over its steps,
+/// dashed with triangles: Dormand-Prince over its tolerances), and the summary's target error
+/// dotted. Failed runs and errors of exactly 0 (not drawable on a logarithmic axis) are left out.
+pub fn work_precision_chart(rows: &[Row], problem: Problem) -> LineChart {
+    let mut chart = LineChart::new(
+        format!("{}: error against run time", problem.id()),
+        Axis::new("median run time (s)").log(),
+        Axis::new(match problem {
+            Problem::Hump => "relative error of h0 and h (–)",
+            _ => "largest relative error of the depth (–)",
+        })
+        .log(),
+    )
+    .subtitle(problem.title())
+    .subtitle(format!(
+        "against the {}; RK4 over its steps, Dormand-Prince over rtol (atol = rtol/100)",
+        problem.truth()
+    ))
+    .legend(LegendPosition::LowerLeft);
+    let (mut t_lo, mut t_hi) = (f64::INFINITY, 0.0_f64);
+    for method in [MethodKind::Rk4, MethodKind::Dopri] {
+        for (k, scalar) in SCALARS.iter().enumerate() {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| {
+                    r.case.problem == problem && r.case.method == method && r.case.scalar == *scalar
+                })
+                .filter_map(|r| r.result.as_ref().ok())
+                .map(|m| (m.timing.median, m.accuracy.error))
+                .filter(|&(t, e)| t > 0.0 && e > 0.0 && t.is_finite() && e.is_finite())
+                .collect();
+            if points.is_empty() {
+                continue;
+            }
+            for &(t, _) in &points {
+                t_lo = t_lo.min(t);
+                t_hi = t_hi.max(t);
+            }
+            let label = format!("{} {}", method_name(method), scalar_name(*scalar));
+            let color = PALETTE[1 + k];
+            chart.push(match method {
+                MethodKind::Rk4 => Series::line(label, points, color).with_marker(Marker::Circle),
+                MethodKind::Dopri => {
+                    Series::dashed(label, points, color).with_marker(Marker::Triangle)
+                }
+            });
+        }
+    }
+    if t_hi > 0.0 {
+        chart.push(
+            Series::line(
+                format!("target {TARGET_ERROR:e}"),
+                vec![(t_lo, TARGET_ERROR), (t_hi, TARGET_ERROR)],
+                PALETTE[7],
+            )
+            .with_line(Line::Dotted),
+        );
+    }
+    chart
+}
+
 /// The table as CSV: `problem,method,scalar,setting_kind,setting,error,truth,median_time_s,
 /// evaluations,failure` (error and time empty for a failed run).
 pub fn render_csv(rows: &[Row]) -> Vec<u8> {
@@ -1080,37 +1153,7 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                     "talus report all needs --out DIR (a directory for report.md and its plots)",
                 ));
             };
-            std::fs::create_dir_all(dir)
-                .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
-            let ode = measure(&cases(args.quick), args.repeats);
-            let check = hump_reference_check();
-            let fv = crate::fv_report::measure(args.quick)?;
-            let nh = crate::fv_report::measure_dispersive(args.quick)?;
-            let steps = if args.quick { 10_000 } else { 1_000_000 };
-            let stability = crate::stability::matrix(steps);
-            let scalar = crate::scalar_report::render_markdown(
-                &crate::scalar_report::function_errors(),
-                &crate::scalar_report::physics_errors(),
-            );
-            let demote = |md: String| md.replacen("# ", "## ", 1);
-            let text = format!(
-                "# Talus report\n\nWritten by `talus report all --out DIR{}`. Every number below \
-                 comes from this run; the errors are deterministic, the times vary between runs.\n\n\
-                 ## Error against run time of the steady problems\n\n{}\n{}\n\
-                 ![L1 error against Δx](fv_convergence.png)\n{}\n{}\n{}",
-                if args.quick { " --quick" } else { "" },
-                render_markdown(&ode, args.repeats, Some(&check)),
-                demote(crate::fv_report::render_markdown(&fv)),
-                demote(crate::fv_report::render_dispersive(&nh)),
-                demote(crate::stability::render_markdown(&stability)),
-                demote(scalar),
-            );
-            let plot = crate::fv_report::convergence_chart(&fv).stage(
-                &dir.join("fv_convergence.png"),
-                crate::plot::ImageFormat::Png,
-            )?;
-            crate::plot::Staged::bytes(&dir.join("report.md"), text.into_bytes()).commit()?;
-            plot.commit()
+            write_all(dir, args.repeats, args.quick)
         }
         Topic::Fv => {
             let rows = crate::fv_report::measure(args.quick)?;
@@ -1135,6 +1178,202 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             output::emit(args.out.as_deref(), &bytes)
         }
     }
+}
+
+/// The case of the report's map of maximum depth: a built-in case the host runs in about a
+/// second (`quick`: on a 40 × 40 grid of the same 9 m box).
+pub const MAP_CASE: &str = "cylinder-collapse";
+
+/// The plots `talus report all` writes next to `report.md`, in the order the report shows them
+/// (the paper's figures, `fig2_*` to `fig6_*`, are listed by [`crate::paper::figures`]).
+pub fn plot_files() -> Vec<&'static str> {
+    let mut names: Vec<&'static str> = Problem::ALL.iter().map(|p| p.file_stem()).collect();
+    names.extend([
+        "fv_work_precision",
+        "fv_convergence",
+        "nh_work_precision",
+        "kernel_host",
+        "max_depth",
+    ]);
+    names
+}
+
+/// Runs [`MAP_CASE`] on the host and draws its maximum depth (`simulate`'s map). Returns the PNG
+/// and the report's paragraph on it: steps, volume, and the symmetry of the maximum depth about
+/// the box's middle lines and its diagonal (the problem is radially symmetric).
+fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
+    let mut scene = crate::cases::scene(MAP_CASE)
+        .ok_or_else(|| Failure::input(format!("invalid case: {MAP_CASE}")))?;
+    if quick {
+        scene.grid.nx = 40;
+        scene.grid.ny = 40;
+        scene.grid.dx = 0.225;
+    }
+    let mut built = scene.build(std::path::Path::new("."))?;
+    let opts = crate::simulate::Options {
+        threads: None,
+        progress: false,
+    };
+    let r = crate::simulate::simulate(&mut built, &opts)?;
+    let png = crate::simulate::max_depth_png(&built, &r)?;
+    let stats = crate::simulate::depth_stats(&built, &r);
+    let (nx, ny) = built.grid.size();
+    let at = |i: usize, j: usize| r.max_depth.get(j * nx + i).copied().unwrap_or(f64::NAN);
+    let (mut mirror, mut diagonal) = (0.0_f64, 0.0_f64);
+    for j in 0..ny {
+        for i in 0..nx {
+            mirror = mirror.max((at(i, j) - at(nx - 1 - i, j)).abs());
+            if nx == ny {
+                diagonal = diagonal.max((at(i, j) - at(j, i)).abs());
+            }
+        }
+    }
+    let volume = if r.mass_initial > 0.0 {
+        (r.mass_final - r.mass_initial) / r.mass_initial
+    } else {
+        0.0
+    };
+    let extent = match stats.extent {
+        Some(e) => format!(
+            "x ∈ [{:.2}, {:.2}] m, y ∈ [{:.2}, {:.2}] m",
+            e.x_min, e.x_max, e.y_min, e.y_max
+        ),
+        None => "none".to_string(),
+    };
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "## A map of maximum depth
+"
+    );
+    let _ = writeln!(
+        s,
+        "The built-in case `{MAP_CASE}` (`talus case {MAP_CASE}`: a granular cylinder of radius \
+         1 m and height 1 m collapsing on a flat bed, φ_int = 30°, φ_bed = 22°), {nx} × {ny} cells \
+         of {} m, run by the host to t = {} s on {} threads: {} steps in {:.1} s; volume change \
+         {volume:+.1e} (relative); reached (maximum depth above {} m) {extent}. The problem is \
+         radially symmetric: the largest difference of the maximum depth between mirror cells \
+         about x = 4.5 m is {mirror:.1e} m, between cells mirrored about the diagonal {diagonal:.1e} m \
+         (of a largest depth {:.3} m).\n",
+        scene.grid.dx,
+        r.t_end,
+        r.threads,
+        r.steps,
+        r.wall_seconds,
+        crate::maps::short(stats.threshold),
+        stats.max_depth,
+    );
+    let _ = writeln!(
+        s,
+        "![Maximum depth of the cylinder collapse](max_depth.png)"
+    );
+    Ok((png, s))
+}
+
+/// `talus report all --out DIR`: `report.md` and its plots in DIR (module [`crate::report`] and
+/// the sections it calls); nothing is written until every section and plot is computed.
+pub fn write_all(dir: &std::path::Path, repeats: usize, quick: bool) -> Result<(), Failure> {
+    use crate::plot::{ImageFormat, Staged};
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
+    let started = Instant::now();
+    let ode = measure(&cases(quick), repeats);
+    let check = hump_reference_check();
+    let fv = crate::fv_report::measure(quick)?;
+    let nh = crate::fv_report::measure_dispersive(quick)?;
+    let kh = crate::kernel_host::measure(quick)?;
+    let paper = crate::paper::figures()?;
+    let (map_png, map_md) = map_section(quick)?;
+    let steps = if quick { 10_000 } else { 1_000_000 };
+    let stability = crate::stability::matrix(steps);
+    let scalar = crate::scalar_report::render_markdown(
+        &crate::scalar_report::function_errors(),
+        &crate::scalar_report::physics_errors(),
+    );
+    let demote = |md: String| md.replacen("# ", "## ", 1);
+    let png = |stem: &str| format!("{stem}.png");
+
+    let mut files: Vec<Staged> = Vec::new();
+    let mut stage = |stem: &str, chart: &LineChart| -> Result<(), Failure> {
+        files.push(chart.stage(&dir.join(png(stem)), ImageFormat::Png)?);
+        Ok(())
+    };
+    let mut ode_plots = String::new();
+    for problem in Problem::ALL {
+        stage(problem.file_stem(), &work_precision_chart(&ode, problem))?;
+        let _ = writeln!(
+            ode_plots,
+            "![{}: error against run time]({})\n",
+            problem.id(),
+            png(problem.file_stem())
+        );
+    }
+    stage(
+        "fv_work_precision",
+        &crate::fv_report::work_precision_chart(&fv),
+    )?;
+    stage("fv_convergence", &crate::fv_report::convergence_chart(&fv))?;
+    stage(
+        "nh_work_precision",
+        &crate::fv_report::dispersive_chart(&nh),
+    )?;
+    stage("kernel_host", &crate::kernel_host::chart(&kh))?;
+    let mut profiles = String::new();
+    let _ = writeln!(
+        profiles,
+        "## Profiles against data and against the paper
+"
+    );
+    let [(rms_eta, n_eta), (rms_pb, n_pb)] = paper.hump_rms;
+    let _ = writeln!(
+        profiles,
+        "The paper's Figures 2 to 6 drawn by the code of `talus paper` (Dormand-Prince f64, \
+         rtol 1e-12). Figure 6 sets the hump's free surface η and bed piezometric line \
+         z_b + p_b against the laboratory data of Sivakumaran et al. (1983) (host/data, \
+         digitised, ±2 mm): RMS difference of the Boussinesq (α = 3) profile {rms_eta:.4} m in η \
+         (n = {n_eta}) and {rms_pb:.4} m in p_b (n = {n_pb}), at the data points inside its valid \
+         range. Figures 2 to 5 are the solitary waves (eq. 66) and free overfalls (eq. 70) as the \
+         paper draws them, integrated, with the paper's closed forms (67), (66), (71) and (72) as \
+         circles: the largest difference of any profile from its closed form is {:.1e} (per \
+         profile in the key numbers below).\n",
+        paper.closed_form_worst
+    );
+    for (stem, chart) in &paper.charts {
+        stage(stem, chart)?;
+        let _ = writeln!(profiles, "![{stem}]({})\n", png(stem));
+    }
+    let _ = writeln!(
+        profiles,
+        "{}",
+        paper.key_numbers.replace("\n## ", "\n#### ").replacen(
+            "# Key numbers of `talus paper`",
+            "### Key numbers",
+            1
+        )
+    );
+    files.push(Staged::bytes(&dir.join(png("max_depth")), map_png));
+
+    let text = format!(
+        "# Talus report\n\nWritten by `talus report all --out DIR{}` in {:.0} s. Every number \
+         below comes from this run; the errors are deterministic, the times vary between runs.\n\n\
+         ## Error against run time of the steady problems\n\n{}\n{}\n{}\n\
+         ![L1 error against run time](fv_work_precision.png)\n\n\
+         ![L1 error against Δx](fv_convergence.png)\n{}\n\
+         ![L∞ error against run time](nh_work_precision.png)\n\n{}\n{}\n{}\n{}\n{}",
+        if quick { " --quick" } else { "" },
+        started.elapsed().as_secs_f64(),
+        render_markdown(&ode, repeats, Some(&check)),
+        ode_plots,
+        demote(crate::fv_report::render_markdown(&fv)),
+        demote(crate::fv_report::render_dispersive(&nh)),
+        crate::kernel_host::render_markdown(&kh, Some("kernel_host.png")),
+        profiles,
+        map_md,
+        demote(crate::stability::render_markdown(&stability)),
+        demote(scalar),
+    );
+    files.push(Staged::bytes(&dir.join("report.md"), text.into_bytes()));
+    crate::plot::commit_all(files)
 }
 
 #[cfg(test)]
@@ -1378,6 +1617,40 @@ mod tests {
         let mut args = cli.args.clone();
         args.repeats = 0;
         assert_eq!(run(&args).unwrap_err().code, 2);
+    }
+
+    /// `talus report all --quick`: every plot the report links is in DIR as a PNG of more than a
+    /// few bytes, nothing else is left there, and the kernel-against-host section states what its
+    /// numbers show (bit-identical, within Ritter's bound; asserted on the numbers themselves in
+    /// `kernel_host::tests`).
+    #[test]
+    fn the_quick_full_report_writes_every_plot_it_links() {
+        let dir = std::env::temp_dir().join(format!("talus-report-all-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        write_all(&dir, 1, true).unwrap();
+        let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
+        let paper: Vec<&str> = crate::paper::figures()
+            .unwrap()
+            .charts
+            .iter()
+            .map(|(stem, _)| *stem)
+            .collect();
+        assert_eq!(paper.len(), 5);
+        let stems: Vec<&str> = plot_files().into_iter().chain(paper).collect();
+        for stem in &stems {
+            let name = format!("{stem}.png");
+            let bytes = std::fs::read(dir.join(&name)).unwrap();
+            assert!(bytes.len() > 10_000, "{name}: {} bytes", bytes.len());
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name} is not a PNG");
+            assert!(text.contains(&format!("]({name})")), "{name} is not linked");
+        }
+        // Every link points at one of these files, and nothing else is in DIR.
+        assert_eq!(text.matches("](").count(), stems.len(), "{text}");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), stems.len() + 1);
+        assert!(text.contains("bit-identical to the kernel's"), "{text}");
+        assert!(text.contains("Every error is within the bound"), "{text}");
+        assert!(!text.contains("failed"), "{text}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -355,7 +355,9 @@ fn step_loop(
         }
         .map_err(Failure::from)?;
         steps += 1;
-        let landed = report.dt >= remaining;
+        // Landed also when a step capped by run.dt_max, shorter than `remaining`, reaches the
+        // record time by the rounding of t + Δt: the next step would otherwise get Δt_max = 0.
+        let landed = report.dt >= remaining || t + report.dt >= target;
         t = if landed { target } else { t + report.dt };
         max_courant = max_courant.max(report.courant);
         clamped += u64::from(report.clamped);
@@ -661,6 +663,28 @@ pub fn render_outputs(
     let summary = serde_json::to_vec_pretty(&summary(built, r)?)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+    let png = max_depth_png(built, r)?;
+    let mut files = vec![
+        (OUTPUTS[0], summary),
+        (OUTPUTS[1], probes_csv(&built.scene, r)),
+        (OUTPUTS[2], final_csv(built, r.t_end)?),
+        (
+            OUTPUTS[3],
+            depth_raster(built, &r.max_depth).to_asc().into_bytes(),
+        ),
+        (
+            OUTPUTS[4],
+            depth_raster(built, &depth).to_asc().into_bytes(),
+        ),
+    ];
+    files.push((OUTPUTS[5], png));
+    Ok(files)
+}
+
+/// The map of the maximum depth of the run `r` over the hillshade of the bed (`max_depth.png`,
+/// see [`crate::maps`]); the grid must hold the state at the end of the run.
+pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
+    let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let (nx, ny) = built.grid.size();
     let stats = depth_stats(built, r);
     let title = format!("{}: maximum depth", built.scene.name);
@@ -684,22 +708,7 @@ pub fn render_outputs(
         final_depth: &depth,
         threshold: stats.threshold,
     };
-    let png = maps::render(&map)?;
-    let mut files = vec![
-        (OUTPUTS[0], summary),
-        (OUTPUTS[1], probes_csv(&built.scene, r)),
-        (OUTPUTS[2], final_csv(built, r.t_end)?),
-        (
-            OUTPUTS[3],
-            depth_raster(built, &r.max_depth).to_asc().into_bytes(),
-        ),
-        (
-            OUTPUTS[4],
-            depth_raster(built, &depth).to_asc().into_bytes(),
-        ),
-    ];
-    files.push((OUTPUTS[5], png));
-    Ok(files)
+    maps::render(&map)
 }
 
 /// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all six
@@ -768,4 +777,37 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cylinder collapse on 40 × 40 cells of 0.225 m takes steps capped at run.dt_max =
+    /// 0.01 s once the flow slows down; some of them add up, by rounding, to a probe time exactly
+    /// or just past it while shorter than the time left to it. Such a step lands on the probe
+    /// time, and the probes are recorded at exactly k × probe_interval, once each, to t_end (before
+    /// the fix the next step was asked for Δt_max = 0 and the run failed).
+    #[test]
+    fn steps_that_round_onto_a_record_time_land_on_it() {
+        let mut scene = crate::cases::scene("cylinder-collapse").unwrap();
+        scene.grid.nx = 40;
+        scene.grid.ny = 40;
+        scene.grid.dx = 0.225;
+        assert_eq!((scene.run.t_end, scene.run.probe_interval), (2.0, 0.1));
+        let mut built = scene.build(Path::new(".")).unwrap();
+        let opts = Options {
+            threads: Some(1),
+            progress: false,
+        };
+        let r = simulate(&mut built, &opts).unwrap();
+        let times: Vec<f64> = r
+            .probes
+            .iter()
+            .filter(|p| p.probe == 0)
+            .map(|p| p.t)
+            .collect();
+        let expected: Vec<f64> = (0..=20).map(|k| k as f64 * 0.1).collect();
+        assert_eq!(times, expected);
+    }
 }
