@@ -5,7 +5,7 @@
 //! [`Boussinesq::sweep`], [`Boussinesq::finish`]) over `Vec` storage, each over its cells or lines
 //! in parallel: the fields per row, the x lines (rows, row-major) and the y lines (columns, whose
 //! rows and D_y are stored column-major, so a column is one contiguous chunk) each in parallel; a
-//! line reads the other component of D and writes its own only. Every cell sees the same
+//! line reads the other component of a and writes its own only. Every cell sees the same
 //! operations in the same order as in the kernel, so in f64 the host and the kernel agree to the
 //! last bit (a test checks it).
 
@@ -28,9 +28,9 @@ pub struct HostNhScratch<T> {
     rows_x: Vec<LineRow<T>>,
     /// The y rows, column-major.
     rows_y: Vec<LineRow<T>>,
-    /// D_x, row-major.
+    /// a_x during a solve, D_x after it, row-major.
     dx: Vec<T>,
-    /// D_y, column-major.
+    /// a_y during a solve, D_y after it, column-major.
     dy: Vec<T>,
     pnh: Vec<T>,
     /// The hyperbolic rates of the state being solved for, then the first stage's whole rate
@@ -111,7 +111,53 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
         F: FrictionLaw<T> + Send + Sync,
         Boundaries<T>: Sync,
     {
-        self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, false)
+        let rel = self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, false)?;
+        self.corrections(None);
+        Ok(rel)
+    }
+
+    /// After a solve, as the kernel's: the solved acceleration a into the correction
+    /// D = a − a_h, and, given the step's `rate`, h·D added to it and the whole rate kept.
+    fn corrections(&mut self, rate: Option<&mut [[T; 3]]>) {
+        let (nx, ny) = (self.nx, self.ny);
+        let fields = &self.fields;
+        self.dy.par_chunks_mut(ny).enumerate().for_each(|(i, col)| {
+            for (j, y) in col.iter_mut().enumerate() {
+                if let Some(f) = fields.get(j * nx + i) {
+                    Boussinesq::to_correction(f, Axis::Y, y);
+                }
+            }
+        });
+        let dy = &self.dy;
+        let rows = self
+            .dx
+            .par_chunks_mut(nx)
+            .zip(self.hyper.par_chunks_mut(nx))
+            .zip(fields.par_chunks(nx));
+        let add = |j: usize,
+                   xs: &mut [T],
+                   f: &[NhField<T>],
+                   mut rh: Option<(&mut [[T; 3]], &mut [[T; 3]])>| {
+            for (i, (x, f)) in xs.iter_mut().zip(f).enumerate() {
+                Boussinesq::to_correction(f, Axis::X, x);
+                if let Some((r, h)) = rh.as_mut()
+                    && let (Some(r), Some(h)) = (r.get_mut(i), h.get_mut(i))
+                {
+                    let dy = dy.get(i * ny + j).copied().unwrap_or_default();
+                    f.add_rate([*x, dy], r);
+                    *h = *r;
+                }
+            }
+        };
+        match rate {
+            Some(rate) => rows
+                .zip(rate.par_chunks_mut(nx))
+                .enumerate()
+                .for_each(|(j, (((xs, h), f), r))| add(j, xs, f, Some((r, h)))),
+            None => rows
+                .enumerate()
+                .for_each(|(j, ((xs, _), f))| add(j, xs, f, None)),
+        }
     }
 
     /// The step's dispersive rate, as the kernel's `Dispersion::add_rate` for [`Boussinesq`]:
@@ -146,19 +192,7 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
                 };
             });
         let res = self.solve_inner(nh, cells, zb, spacing, phys, bcs, t, true)?;
-        let (nx, ny, dy) = (self.nx, self.ny, &self.dy);
-        rate.par_chunks_mut(nx)
-            .zip(self.hyper.par_chunks_mut(nx))
-            .zip(self.fields.par_chunks(nx).zip(self.dx.par_chunks(nx)))
-            .enumerate()
-            .for_each(|(j, ((r, h), (f, dx)))| {
-                let cells = r.iter_mut().zip(h.iter_mut()).zip(f.iter().zip(dx.iter()));
-                for (i, ((r, h), (f, &x))) in cells.enumerate() {
-                    let y = dy.get(i * ny + j).copied().unwrap_or_default();
-                    f.add_rate([x, y], r);
-                    *h = *r;
-                }
-            });
+        self.corrections(Some(rate));
         Ok(res)
     }
 
@@ -206,15 +240,12 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             });
         let fields = &self.fields;
         let sys = nh.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
-        // Each line's largest |rhs|, or NaN where its elimination failed.
+        // Each line's largest |rhs|, or `None` where its elimination failed.
         let factor = |axis: Axis, len: usize, rows: &mut [LineRow<T>], d: &mut [T]| {
             rows.par_chunks_mut(len)
                 .zip(d.par_chunks_mut(len))
                 .enumerate()
-                .map_init(
-                    || vec![[T::ZERO; 3]; len],
-                    |buf, (l, (r, d))| nh.factor(&sys, axis, l, buf, r, d),
-                )
+                .map(|(l, (r, d))| nh.factor(&sys, axis, l, r, d))
                 .try_reduce(|| T::ZERO, |a, b| Some(a.max(b)))
         };
         let mx = factor(Axis::X, nx, &mut self.rows_x, &mut self.dx).ok_or_else(fail)?;

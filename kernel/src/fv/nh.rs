@@ -34,10 +34,12 @@
 //!
 //! # The discretisation
 //!
-//! D lives at cell centres. The right-hand side is written with the same discrete operator as the
-//! left, L(D) = h a_h + S_Q − L(a_h), S_Q = −K ∇P_Q − p_Q ∇z_b with P_Q, p_Q the parts of P, p_nh
-//! quadratic in u (Q1, Q2), so that the discrete total acceleration a = a_h + D satisfies
-//! L(a) = h a_h + S_Q exactly, whatever the discretisation of a_h.
+//! D lives at cell centres. L is linear, so L(D) = −K ∇P₀ − p₀ ∇z_b is L(a) = h a_h + S_Q for the
+//! total acceleration a = a_h + D, S_Q = −K ∇P_Q − p_Q ∇z_b with P_Q, p_Q the parts of P, p_nh
+//! quadratic in u (Q1, Q2): the solve is for a, with this right-hand side and a = a_h in
+//! switched-off cells, and D = a − a_h after it ([`Boussinesq::to_correction`]). Solving for a
+//! rather than D spares the discrete L(a_h) and holds whatever the discretisation of a_h; the
+//! iterates are those of a solve for D from the same start (a = a_h + the previous D).
 //!
 //! * a_h is the hyperbolic part's own acceleration: from the finite-volume rates R of the same
 //!   stage, a_h = (R_hu − u R_h)/h + (u·∇)u (centred ∇u), the Lagrangian acceleration the
@@ -51,8 +53,8 @@
 //!   centred advection, and both stay put (`near_critical_uniform_flow_stays_uniform` and the
 //!   unsteady hump in `tests/tests/nh.rs`). Above [`RATES_FROUDE_MAX`] and in switched-off cells,
 //!   and without rates (a solve for outputs only), a_h is the centred form.
-//! * ∂_n(h³ ∂_n D_n) (n the line's direction) is compact: h³ at a face is the mean of its two
-//!   cells, so a line's equations for D_n are tridiagonal; every other derivative is centred over
+//! * ∂_n(h³ ∂_n a_n) (n the line's direction) is compact: h³ at a face is the mean of its two
+//!   cells, so a line's equations for a_n are tridiagonal; every other derivative is centred over
 //!   two cells (∂_x f ≈ (f_{i+1} − f_{i−1})/(2Δx)), second derivatives of z_b over three.
 //! * Boundaries: at a wall D·n = 0 (the ghost's normal component is the mirror's, reversed; its
 //!   tangential one the mirror's), the velocity the same; scalars (h, z_b, h² ∇z_b·D, h³ ∇·D, P)
@@ -63,23 +65,24 @@
 //!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
 //!   depth-averaged dispersive theory does not hold across a bore, and its correction there only
 //!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
-//! * The solve: line sweeps. A line's equations for its own component D_n are tridiagonal and
+//! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve ([`Boussinesq::factor`]:
 //!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
-//!   solves every row for D_x with D_y lagged, a y-sweep every column for D_y with the new D_x
+//!   solves every row for a_x with a_y lagged, a y-sweep every column for a_y with the new a_x
 //!   ([`Boussinesq::sweep`]: the terms of the transverse component, one forward and one back
 //!   substitution); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
 //!   [`MAX_SWEEPS`]), warm-started from the previous solve. On a single row or column (NX = 1
 //!   or NY = 1) every cross term has a derivative across the line, 0 there, the two components
 //!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]).
-//! * The residual after the sweeps, max |L(D) − rhs| / max |rhs| over the switched-on cells, is
-//!   kept in [`NhScratch`]. The last y-sweep solves the y rows exactly, and the last x-sweep the
-//!   x rows with the D_y it saw, so L(D) − rhs is the change of the D_y terms of the x rows
-//!   since then: [`Boussinesq::finish`] computes those terms once more, no second application
-//!   of L (the test `the_solved_acceleration_satisfies_the_model_equations` checks the solved
-//!   a = a_h + D against the equations written out independently).
-//! * Storage: D_x and the x rows are row-major, D_y and the y rows column-major, so that each
-//!   line's own data are contiguous (see [`NhSystem`]).
+//! * The residual after the sweeps, max |L(a) − rhs| / max |rhs| over the switched-on cells (the
+//!   system's error relative to its forcing h a_h + S_Q), is kept in [`NhScratch`]. The last
+//!   y-sweep solves the y rows exactly, and the last x-sweep the x rows with the a_y it saw, so
+//!   L(a) − rhs is the change of the a_y terms of the x rows since then: [`Boussinesq::finish`]
+//!   computes those terms once more, no second application of L (the test
+//!   `the_solved_acceleration_satisfies_the_model_equations` checks the solved a against the
+//!   equations written out independently).
+//! * Storage: a_x (then D_x) and the x rows are row-major, a_y (D_y) and the y rows
+//!   column-major, so that each line's own data are contiguous (see [`NhSystem`]).
 //!
 //! # Bed pressure and friction
 //!
@@ -310,9 +313,9 @@ pub struct FlatState<'a, T> {
     pub rate: &'a [[T; 3]],
 }
 
-/// The linear system L(D) = rhs on flat storage, as one pass of the solve reads it. The fields
+/// The linear system L(a) = rhs on flat storage, as one pass of the solve reads it. The fields
 /// of pass 1 are row-major (cell (i, j) at j nx + i); each axis' own arrays, its factored rows
-/// ([`LineRow`]) and its component of D, are line-major: x row-major, y column-major (cell
+/// ([`LineRow`]) and its component of a, are line-major: x row-major, y column-major (cell
 /// (i, j) at i ny + j), so that a line's own data are contiguous. Made by
 /// [`Boussinesq::system`]; an array a pass does not read may be left empty (`&[]`, read as 0).
 #[derive(Debug, Clone, Copy)]
@@ -329,10 +332,10 @@ pub struct NhSystem<'a, T> {
     inv_2d: [T; 2],
 }
 
-/// One cell's row of its line's tridiagonal system for D_n (n the line's direction), factored
+/// One cell's row of its line's tridiagonal system for a_n (n the line's direction), factored
 /// once per solve ([`Boussinesq::factor`]): the sub-diagonal, the super-diagonal after the
-/// elimination (Thomas' c′) and the pivot's inverse, and the right-hand side
-/// h a_h + S_Q − L(a_h) of the cell's n-component. Public so that the host can hold it.
+/// elimination (Thomas' c′) and the pivot's inverse, and the right-hand side h a_h + S_Q of the
+/// cell's n-component (a_h,n where switched off). Public so that the host can hold it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LineRow<T> {
     lower: T,
@@ -531,27 +534,9 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         (hi - lo) * pick(self.sys.inv_2d, comp(self.axis))
     }
 
-    /// The transverse component of a_h at every position of the line and its derivative
-    /// across, into `buf[p][1..3]`.
-    fn across_ah(&self, buf: &mut [[T; 3]]) -> Option<()> {
-        let t = comp(other(self.axis));
-        let lo_line = self.l.checked_sub(1);
-        let hi_line = (self.l + 1 < self.across).then_some(self.l + 1);
-        let get = |line: Option<usize>, p: usize| {
-            line.and_then(|m| self.field_on(m, p))
-                .map(|f| pick(f.ah, t))
-        };
-        for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
-            let own = pick(self.field(p)?.ah, t);
-            b[1] = own;
-            b[2] = self.across_div(own, get(lo_line, p), get(hi_line, p));
-        }
-        Some(())
-    }
-
-    /// The transverse component of D at every position of the line and its derivative across,
-    /// into `buf[p][1..3]` (0 where D_t is not given).
-    fn across_d(&self, buf: &mut [[T; 3]]) -> Option<()> {
+    /// The transverse component of a at every position of the line and its derivative across,
+    /// into `buf[p][1..3]` (0 where a_t is not given).
+    fn across(&self, buf: &mut [[T; 3]]) -> Option<()> {
         let d = self
             .sys
             .d
@@ -560,7 +545,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
             .unwrap_or(&[]);
         let (l, across) = (self.l, self.across);
         for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
-            // D_t is line-major for its own axis: position p of this line is line p there.
+            // a_t is line-major for its own axis: position p of this line is line p there.
             let base = p * across + l;
             let own = d.get(base).copied().unwrap_or_default();
             let lo = l
@@ -627,9 +612,9 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     rows_x: [[LineRow<T>; NX]; NY],
     /// The y rows, column-major.
     rows_y: [[LineRow<T>; NY]; NX],
-    /// D_x, row-major.
+    /// a_x during a solve, D_x after it, row-major.
     dx: [[T; NX]; NY],
-    /// D_y, column-major.
+    /// a_y during a solve, D_y after it, column-major.
     dy: [[T; NY]; NX],
     pnh: [[T; NX]; NY],
     line_x: [[T; 3]; NX],
@@ -705,6 +690,37 @@ impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
     pub fn reset_residual(&mut self) {
         self.worst = T::ZERO;
     }
+
+    /// After a solve: the solved acceleration a into the correction D = a − a_h, and, given the
+    /// step's `rate`, its momentum rate h·D added to it and the whole rate kept in `hyper`.
+    fn corrections(&mut self, mut rate: Option<&mut [[[T; 3]; NX]; NY]>) {
+        let NhScratch {
+            fields,
+            dx,
+            dy,
+            hyper,
+            ..
+        } = self;
+        let rows = fields.iter().zip(dx.iter_mut()).zip(hyper.iter_mut());
+        for (j, ((f, dxr), hr)) in rows.enumerate() {
+            let cells = f.iter().zip(dxr.iter_mut()).zip(hr.iter_mut());
+            for (i, ((f, x), h)) in cells.enumerate() {
+                let Some(y) = dy.get_mut(i).and_then(|c| c.get_mut(j)) else {
+                    continue;
+                };
+                Boussinesq::to_correction(f, Axis::X, x);
+                Boussinesq::to_correction(f, Axis::Y, y);
+                let r = rate
+                    .as_deref_mut()
+                    .and_then(|r| r.get_mut(j))
+                    .and_then(|r| r.get_mut(i));
+                if let Some(r) = r {
+                    f.add_rate([*x, *y], r);
+                    *h = *r;
+                }
+            }
+        }
+    }
 }
 
 impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussinesq<T> {
@@ -737,23 +753,7 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussi
             };
         }
         self.solve_inner(cells, zb, spacing, phys, bcs, t, true, scratch)?;
-        let rows = rate
-            .iter_mut()
-            .zip(scratch.hyper.iter_mut())
-            .zip(scratch.fields.iter().zip(scratch.dx.iter()));
-        for (j, ((r, h), (f, dx))) in rows.enumerate() {
-            let cells = r.iter_mut().zip(h.iter_mut()).zip(f.iter().zip(dx.iter()));
-            for (i, ((r, h), (f, &x))) in cells.enumerate() {
-                let y = scratch
-                    .dy
-                    .get(i)
-                    .and_then(|c| c.get(j))
-                    .copied()
-                    .unwrap_or_default();
-                f.add_rate([x, y], r);
-                *h = *r;
-            }
-        }
+        scratch.corrections(Some(rate));
         Ok(())
     }
 
@@ -764,13 +764,14 @@ impl<T: Real, const NX: usize, const NY: usize> Dispersion<T, NX, NY> for Boussi
 }
 
 impl<T: Real> Boussinesq<T> {
-    /// Solves L(D) = rhs (module documentation) for the state `cells` over the bed `zb` into
-    /// `scratch`, then the nonhydrostatic bed pressure, and returns the relative residual after
-    /// the sweeps.
+    /// Solves L(a) = rhs (module documentation) for the state `cells` over the bed `zb` into
+    /// `scratch`, then the nonhydrostatic bed pressure and the correction D = a − a_h, and
+    /// returns the relative residual after the sweeps.
     ///
     /// The passes are [`Self::field`] of every cell, [`Self::factor`] of every line, the sweeps
-    /// of [`Self::sweep`], then [`Self::finish`] of every row (the residual and the bed
-    /// pressure): the host runs the same passes over its own storage, in parallel.
+    /// of [`Self::sweep`], [`Self::finish`] of every row (the residual and the bed pressure),
+    /// then [`Self::to_correction`] of every cell: the host runs the same passes over its own
+    /// storage, in parallel.
     ///
     /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
     /// the depth that L loses its diagonal dominance) or the state is not finite.
@@ -785,7 +786,9 @@ impl<T: Real> Boussinesq<T> {
         t: T,
         scratch: &mut NhScratch<T, NX, NY>,
     ) -> Result<T, Error> {
-        self.solve_inner(cells, zb, spacing, phys, bcs, t, false, scratch)
+        let rel = self.solve_inner(cells, zb, spacing, phys, bcs, t, false, scratch)?;
+        scratch.corrections(None);
+        Ok(rel)
     }
 
     /// [`Self::solve`], with the hyperbolic part's rates of the state in `scratch` (see
@@ -838,11 +841,11 @@ impl<T: Real> Boussinesq<T> {
         {
             let sys = self.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
             for (j, (r, d)) in rows_x.iter_mut().zip(dx.iter_mut()).enumerate() {
-                let m = self.factor(&sys, Axis::X, j, line_x, r, d);
+                let m = self.factor(&sys, Axis::X, j, r, d);
                 rhs_max = rhs_max.max(m.ok_or_else(fail)?);
             }
             for (i, (r, d)) in rows_y.iter_mut().zip(dy.iter_mut()).enumerate() {
-                let m = self.factor(&sys, Axis::Y, i, line_y, r, d);
+                let m = self.factor(&sys, Axis::Y, i, r, d);
                 rhs_max = rhs_max.max(m.ok_or_else(fail)?);
             }
         }
@@ -874,7 +877,7 @@ impl<T: Real> Boussinesq<T> {
     }
 
     /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
-    /// the x and y rows and D_x and D_y.
+    /// the x and y rows and a_x and a_y.
     pub fn system<'a>(
         &self,
         fields: &'a [NhField<T>],
@@ -1006,47 +1009,38 @@ impl<T: Real> Boussinesq<T> {
     }
 
     /// Pass 2, line `l` along `axis` (row j for x, column i for y): the line's rows of L for
-    /// D_n (n the line's direction), their right-hand side h a_h + S_Q − L(a_h) (0 where
-    /// switched off) and their Thomas elimination, into `rows` (the line's, line-major; see
-    /// [`NhSystem`]); D_n is set to 0 in the switched-off cells of `d` (the line's D_n). Reads
-    /// the fields only; `buf` (at least the line's length) is work space. Returns the largest
-    /// |rhs| of the line; `None` on a zero or non-finite pivot or right-hand side, or storage
-    /// too short.
+    /// a_n (n the line's direction), their right-hand side h a_h + S_Q (a_h,n where switched
+    /// off: there a = a_h) and their Thomas elimination, into `rows` (the line's, line-major; see
+    /// [`NhSystem`]); and the warm start a_n = a_h,n + D_n in `d` (the line's D_n on entry, from
+    /// the previous solve; a_h,n where switched off). Reads the fields only. Returns the largest
+    /// |rhs| of the line's switched-on cells; `None` on a zero or non-finite pivot or right-hand
+    /// side, or storage too short.
     pub fn factor(
         &self,
         sys: &NhSystem<'_, T>,
         axis: Axis,
         l: usize,
-        buf: &mut [[T; 3]],
         rows: &mut [LineRow<T>],
         d: &mut [T],
     ) -> Option<T> {
         let n = comp(axis);
         let v = LineView::new(sys, axis, l);
         let inv_2dn = pick(sys.inv_2d, n);
-        v.across_ah(buf)?;
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
-        for (p, (row, dn)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
+        for (p, (row, an)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
             let s = v.stencil(p)?;
+            let ah = pick(s.c.ah, n);
             let (lower, diag, upper, rhs) = if s.c.on {
                 let (lo, di, up) = sys.tri(axis, &s);
-                let fw = if s.gw.is_some() {
-                    T::ZERO
-                } else {
-                    pick(s.w.ah, n)
-                };
-                let fe = if s.ge.is_some() {
-                    T::ZERO
-                } else {
-                    pick(s.e.ah, n)
-                };
-                let l_ah = lo * fw + di * pick(s.c.ah, n) + up * fe + v.rest(&s, buf, p)?;
                 let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
                     - s.c.pq[1] * pick(s.c.gb, n);
-                (lo, di, up, s.c.h * pick(s.c.ah, n) + sq - l_ah)
+                let rhs = s.c.h * ah + sq;
+                most = most.max(rhs.abs());
+                *an = ah + *an;
+                (lo, di, up, rhs)
             } else {
-                *dn = T::ZERO;
-                (T::ZERO, T::ONE, T::ZERO, T::ZERO)
+                *an = ah;
+                (T::ZERO, T::ONE, T::ZERO, ah)
             };
             let den = diag - lower * cp;
             if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
@@ -1060,16 +1054,15 @@ impl<T: Real> Boussinesq<T> {
                 inv,
                 rhs,
             };
-            most = most.max(rhs.abs());
         }
         Some(most)
     }
 
     /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored rows
-    /// ([`Self::factor`]) for D_n with the transverse component lagged, into `d` (the line's
-    /// D_n, line-major), and keeps the terms of D_t in each row (the rest, 0 where switched
+    /// ([`Self::factor`]) for a_n with the transverse component lagged, into `d` (the line's
+    /// a_n, line-major), and keeps the terms of a_t in each row (the rest, 0 where switched
     /// off) in `keep` if given (what [`Self::finish`] needs from the last x-sweep). Reads the
-    /// fields, the axis' rows and D_t only; `buf` (at least the line's length) is work space.
+    /// fields, the axis' rows and a_t only; `buf` (at least the line's length) is work space.
     /// `None` on a non-finite D_n or storage too short.
     pub fn sweep(
         &self,
@@ -1087,7 +1080,7 @@ impl<T: Real> Boussinesq<T> {
             .get(comp(axis))?
             .get(start..start.checked_add(v.len)?)?;
         let buf = buf.get_mut(..v.len)?;
-        v.across_d(buf)?;
+        v.across(buf)?;
         let mut dp = T::ZERO;
         for (p, row) in rows.iter().enumerate() {
             let s = v.stencil(p)?;
@@ -1095,7 +1088,7 @@ impl<T: Real> Boussinesq<T> {
             if let Some(k) = keep.as_deref_mut() {
                 *k.get_mut(p)? = rest;
             }
-            let b = if s.c.on { row.rhs - rest } else { T::ZERO };
+            let b = row.rhs - rest;
             dp = (b - row.lower * dp) * row.inv;
             buf.get_mut(p)?[0] = dp;
         }
@@ -1111,14 +1104,14 @@ impl<T: Real> Boussinesq<T> {
         Some(())
     }
 
-    /// Pass 4, row `j`: the largest residual |L_x(D) − rhs_x| of the row's switched-on cells,
+    /// Pass 4, row `j`: the largest residual |L_x(a) − rhs_x| of the row's switched-on cells,
     /// and the nonhydrostatic bed pressure p_nh/ρ = h²Γ/2 + hΛ (m²/s², eq. 32 at the bed, module
-    /// documentation) with a = a_h + D: p_Q − (h²/2) ∇·a + h a·∇z_b, the divergence centred as
-    /// in L, 0 where switched off (the cell is hydrostatic), into `pnh` (the row's).
+    /// documentation): p_Q − (h²/2) ∇·a + h a·∇z_b, the divergence centred as in L, 0 where
+    /// switched off (the cell is hydrostatic), into `pnh` (the row's).
     ///
-    /// On entry `pnh` holds the terms of D_y in each x row as the last x-sweep saw them
+    /// On entry `pnh` holds the terms of a_y in each x row as the last x-sweep saw them
     /// ([`Self::sweep`]'s `keep`). That sweep solved the x rows exactly with those terms, and the
-    /// y-sweep after it the y rows with the final D_x, so L(D) − rhs is the change of those terms
+    /// y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
     /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
     /// application of L. Reads everything; `buf` (at least the row's length) is work space.
     /// `None` on a non-finite result or storage too short.
@@ -1133,14 +1126,9 @@ impl<T: Real> Boussinesq<T> {
         let start = j.checked_mul(v.len)?;
         let own = sys.d.first()?.get(start..start.checked_add(v.len)?)?;
         let buf = buf.get_mut(..v.len)?;
-        // ∂_y a_h,y first, kept in buf[..][0]; then D_y and ∂_y D_y in buf[..][1..3].
-        v.across_ah(buf)?;
-        for b in buf.iter_mut() {
-            b[0] = b[2];
-        }
-        v.across_d(buf)?;
+        v.across(buf)?;
         let mut most = T::ZERO;
-        for (p, (&dx, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
+        for (p, (&ax, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
             let s = v.stencil(p)?;
             let c = s.c;
             let val = if c.on {
@@ -1149,17 +1137,16 @@ impl<T: Real> Boussinesq<T> {
                     return None;
                 }
                 most = most.max(r.abs());
-                let (lo, hi) = (s.gw.is_none(), s.ge.is_none());
-                let ah = v.along_div(c.ah[0], lo.then_some(s.w.ah[0]), hi.then_some(s.e.ah[0]));
-                let dd = v.along_div(
-                    dx,
-                    lo.then(|| own.get(p.wrapping_sub(1)).copied().unwrap_or_default()),
-                    hi.then(|| own.get(p + 1).copied().unwrap_or_default()),
+                let lo = s.gw.is_none().then(|| own.get(p.wrapping_sub(1)).copied());
+                let hi = s.ge.is_none().then(|| own.get(p + 1).copied());
+                let div_x = v.along_div(
+                    ax,
+                    lo.map(Option::unwrap_or_default),
+                    hi.map(Option::unwrap_or_default),
                 );
                 let b = buf.get(p)?;
-                let div = T::ZERO + (ah + dd) + (b[0] + b[2]);
-                let a = [c.ah[0] + dx, c.ah[1] + b[1]];
-                c.pq[1] - c.h * c.h * T::from_f64(0.5) * div
+                let a = [ax, b[1]];
+                c.pq[1] - c.h * c.h * T::from_f64(0.5) * (div_x + b[2])
                     + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
             } else {
                 T::ZERO
@@ -1170,6 +1157,13 @@ impl<T: Real> Boussinesq<T> {
             *out = val;
         }
         Some(most)
+    }
+
+    /// Pass 5: turns a cell's solved acceleration component along `axis` (a_x or a_y) into
+    /// that of the correction D = a − a_h (0 where switched off, where a = a_h).
+    #[inline]
+    pub fn to_correction(field: &NhField<T>, axis: Axis, a: &mut T) {
+        *a -= pick(field.ah, comp(axis));
     }
 }
 
