@@ -134,15 +134,11 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             .par_chunks_mut(nx)
             .zip(self.hyper.par_chunks_mut(nx))
             .zip(fields.par_chunks(nx));
-        let add = |j: usize,
-                   xs: &mut [T],
-                   f: &[NhField<T>],
-                   mut rh: Option<(&mut [[T; 3]], &mut [[T; 3]])>| {
+        // The rate and the kept rate of a row, empty when there is no step rate.
+        let add = |j: usize, xs: &mut [T], f: &[NhField<T>], r: &mut [[T; 3]], h: &mut [[T; 3]]| {
             for (i, (x, f)) in xs.iter_mut().zip(f).enumerate() {
                 Boussinesq::to_correction(f, Axis::X, x);
-                if let Some((r, h)) = rh.as_mut()
-                    && let (Some(r), Some(h)) = (r.get_mut(i), h.get_mut(i))
-                {
+                if let (Some(r), Some(h)) = (r.get_mut(i), h.get_mut(i)) {
                     let dy = dy.get(i * ny + j).copied().unwrap_or_default();
                     f.add_rate([*x, dy], r);
                     *h = *r;
@@ -153,10 +149,10 @@ impl<T: Real + Send + Sync> HostNhScratch<T> {
             Some(rate) => rows
                 .zip(rate.par_chunks_mut(nx))
                 .enumerate()
-                .for_each(|(j, (((xs, h), f), r))| add(j, xs, f, Some((r, h)))),
+                .for_each(|(j, (((xs, h), f), r))| add(j, xs, f, r, h)),
             None => rows
                 .enumerate()
-                .for_each(|(j, ((xs, _), f))| add(j, xs, f, None)),
+                .for_each(|(j, ((xs, _), f))| add(j, xs, f, &mut [], &mut [])),
         }
     }
 
