@@ -332,16 +332,31 @@ pub struct NhSystem<'a, T> {
     inv_2d: [T; 2],
 }
 
-/// One cell's row of its line's tridiagonal system for a_n (n the line's direction), factored
-/// once per solve ([`Boussinesq::factor`]): the sub-diagonal, the super-diagonal after the
-/// elimination (Thomas' c′) and the pivot's inverse, and the right-hand side h a_h + S_Q of the
-/// cell's n-component (a_h,n where switched off). Public so that the host can hold it.
+/// One cell's row of its line's system for a_n (n the line's direction), made once per solve
+/// ([`Boussinesq::factor`]) so that a sweep reads the rows and the transverse component only:
+/// the tridiagonal part, factored (the sub-diagonal, Thomas' c′ and the pivot's inverse), the
+/// right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched off), and the
+/// coefficients of the terms in the transverse component a_t (0 where switched off):
+///
+/// ```text
+/// rest = div (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + q (s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
+/// ```
+///
+/// with div = −K/(2αΔn), q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b, and each cell's
+/// own h³ and s = h² ∂_t z_b, which its neighbours' rows read. Public so that the host can hold
+/// it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LineRow<T> {
     lower: T,
     cp: T,
     inv: T,
     rhs: T,
+    h3: T,
+    s: T,
+    div: T,
+    q: T,
+    dc: T,
+    fc: T,
 }
 
 /// A cell and its two neighbours along a line (the cell itself beyond an edge), with the ghost
@@ -434,25 +449,6 @@ impl<'a, T: Real> NhSystem<'a, T> {
             None => upper += up_v,
         }
         (lower, diag, upper)
-    }
-
-    /// The rest of L's component along `axis` (n): the terms in the transverse component F_t,
-    /// from F_t and its transverse derivative ∂_t F_t at the stencil's three cells (w, c, e).
-    fn rest(&self, axis: Axis, s: &Stencil<'_, T>, ft: [T; 3], div: [T; 3]) -> T {
-        let (n, t) = (comp(axis), comp(other(axis)));
-        let inv_2dn = pick(self.inv_2d, n);
-        let half = T::from_f64(0.5);
-        let (c, w, e) = (s.c, s.w, s.e);
-        let k = pick(c.k, n);
-        let [fw, fc, fe] = ft;
-        let [dw, dc, de] = div;
-        let (gn, gt) = (pick(c.gb, n), pick(c.gb, t));
-        let (h2w, h2e) = (w.h * w.h, e.h * e.h);
-        // −(K/α) ∂_n(h³ ∂_t F_t) + (K/2) ∂_n(h² ∂_t z_b F_t), centred.
-        let across = -k * self.inv_alpha * (h2e * e.h * de - h2w * w.h * dw)
-            + k * half * (h2e * pick(e.gb, t) * fe - h2w * pick(w.gb, t) * fw);
-        // − (h²/2) ∂_n z_b ∂_t F_t + h ∂_n z_b ∂_t z_b F_t.
-        across * inv_2dn - c.h * c.h * half * gn * dc + c.h * gn * gt * fc
     }
 }
 
@@ -558,15 +554,25 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         Some(())
     }
 
-    /// The terms of the transverse component in the row of position `p`, from `buf[..][1..3]`.
+    /// The terms of the transverse component in the row of position `p` (see [`LineRow`]), from
+    /// the line's rows and a_t and ∂_t a_t in `buf[..][1..3]` (the neighbours clamped at the
+    /// line's ends, where they are the cell itself).
     #[inline]
-    fn rest(&self, s: &Stencil<'_, T>, buf: &[[T; 3]], p: usize) -> Option<T> {
-        let w = buf.get(p.wrapping_sub(1)).or(buf.get(p))?;
-        let c = buf.get(p)?;
-        let e = buf.get(p + 1).or(buf.get(p))?;
+    fn rest(rows: &[LineRow<T>], buf: &[[T; 3]], p: usize) -> Option<T> {
+        let (rw, bw) = (rows.get(p.wrapping_sub(1)), buf.get(p.wrapping_sub(1)));
+        let (rc, bc) = (rows.get(p)?, buf.get(p)?);
+        let (re, be) = (rows.get(p + 1), buf.get(p + 1));
+        let (rw, bw, re, be) = (
+            rw.unwrap_or(rc),
+            bw.unwrap_or(bc),
+            re.unwrap_or(rc),
+            be.unwrap_or(bc),
+        );
         Some(
-            self.sys
-                .rest(self.axis, s, [w[1], c[1], e[1]], [w[2], c[2], e[2]]),
+            rc.div * (re.h3 * be[2] - rw.h3 * bw[2])
+                + rc.q * (re.s * be[1] - rw.s * bw[1])
+                + rc.dc * bc[2]
+                + rc.fc * bc[1],
         )
     }
 }
@@ -604,7 +610,8 @@ pub fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
 
 /// The caller-made storage of [`Boussinesq`] in the kernel: the fields of the solve, the lines'
 /// factored rows, D, the nonhydrostatic bed pressure and the stage rates for every cell, and
-/// the line solver's buffers. About 26 NX NY words (f64: 208 bytes per cell).
+/// the line solver's buffers. About 36 NX NY words (f64: 288 bytes per cell; the lines' rows are
+/// 20 of them, what makes the sweeps read nothing else).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
@@ -1023,14 +1030,28 @@ impl<T: Real> Boussinesq<T> {
         rows: &mut [LineRow<T>],
         d: &mut [T],
     ) -> Option<T> {
-        let n = comp(axis);
+        let (n, t) = (comp(axis), comp(other(axis)));
         let v = LineView::new(sys, axis, l);
         let inv_2dn = pick(sys.inv_2d, n);
+        let half = T::from_f64(0.5);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
         for (p, (row, an)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
             let s = v.stencil(p)?;
-            let ah = pick(s.c.ah, n);
-            let (lower, diag, upper, rhs) = if s.c.on {
+            let c = s.c;
+            let ah = pick(c.ah, n);
+            let (k, gn) = (pick(c.k, n), pick(c.gb, n));
+            let h2 = c.h * c.h;
+            let coef = if c.on {
+                [
+                    -k * sys.inv_alpha * inv_2dn,
+                    k * half * inv_2dn,
+                    -h2 * half * gn,
+                    c.h * gn * pick(c.gb, t),
+                ]
+            } else {
+                [T::ZERO; 4]
+            };
+            let (lower, diag, upper, rhs) = if c.on {
                 let (lo, di, up) = sys.tri(axis, &s);
                 let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
                     - s.c.pq[1] * pick(s.c.gb, n);
@@ -1048,11 +1069,18 @@ impl<T: Real> Boussinesq<T> {
             }
             let inv = T::ONE / den;
             cp = upper * inv;
+            let [div, q, dc, fc] = coef;
             *row = LineRow {
                 lower,
                 cp,
                 inv,
                 rhs,
+                h3: h2 * c.h,
+                s: h2 * pick(c.gb, t),
+                div,
+                q,
+                dc,
+                fc,
             };
         }
         Some(most)
@@ -1062,7 +1090,7 @@ impl<T: Real> Boussinesq<T> {
     /// ([`Self::factor`]) for a_n with the transverse component lagged, into `d` (the line's
     /// a_n, line-major), and keeps the terms of a_t in each row (the rest, 0 where switched
     /// off) in `keep` if given (what [`Self::finish`] needs from the last x-sweep). Reads the
-    /// fields, the axis' rows and a_t only; `buf` (at least the line's length) is work space.
+    /// axis' rows and a_t only; `buf` (at least the line's length) is work space.
     /// `None` on a non-finite D_n or storage too short.
     pub fn sweep(
         &self,
@@ -1083,8 +1111,7 @@ impl<T: Real> Boussinesq<T> {
         v.across(buf)?;
         let mut dp = T::ZERO;
         for (p, row) in rows.iter().enumerate() {
-            let s = v.stencil(p)?;
-            let rest = if s.c.on { v.rest(&s, buf, p)? } else { T::ZERO };
+            let rest = LineView::rest(rows, buf, p)?;
             if let Some(k) = keep.as_deref_mut() {
                 *k.get_mut(p)? = rest;
             }
@@ -1124,7 +1151,9 @@ impl<T: Real> Boussinesq<T> {
     ) -> Option<T> {
         let v = LineView::new(sys, Axis::X, j);
         let start = j.checked_mul(v.len)?;
-        let own = sys.d.first()?.get(start..start.checked_add(v.len)?)?;
+        let line = start..start.checked_add(v.len)?;
+        let own = sys.d.first()?.get(line.clone())?;
+        let rows = sys.rows.first()?.get(line)?;
         let buf = buf.get_mut(..v.len)?;
         v.across(buf)?;
         let mut most = T::ZERO;
@@ -1132,7 +1161,7 @@ impl<T: Real> Boussinesq<T> {
             let s = v.stencil(p)?;
             let c = s.c;
             let val = if c.on {
-                let r = v.rest(&s, buf, p)? - *out;
+                let r = LineView::rest(rows, buf, p)? - *out;
                 if !r.is_finite() {
                     return None;
                 }
