@@ -352,11 +352,11 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w);
     let _ = writeln!(
         w,
-        "/// The grid over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`]."
+        "/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`]."
     );
     let _ = writeln!(
         w,
-        "pub fn grid() -> Result<Grid<T, NX, NY>, Error> {{\n    let mut g = Grid::new(DX, DY, ZB)?;\n    for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            g.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(g)\n}}"
+        "pub fn init(grid: &mut Grid<T, NX, NY>) -> Result<(), Error> {{\n    grid.reset(DX, DY, &ZB)?;\n    for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(())\n}}"
     );
     let _ = writeln!(w);
     let cells = built.grid.cells();

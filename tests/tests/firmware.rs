@@ -95,7 +95,8 @@ macro_rules! check_export {
         assert!(same_table(&$m::HU, &field(|c| c.hu)), "{}: hu", $name);
         assert!(same_table(&$m::HV, &field(|c| c.hv)), "{}: hv", $name);
         // The grid the module builds holds the tables.
-        let g = $m::grid().unwrap();
+        let mut g = Box::new(talus_kernel::fv::Grid::blank());
+        $m::init(&mut g).unwrap();
         assert_eq!(g.bed(), &$m::ZB);
         assert!(
             g.cells()
@@ -322,8 +323,9 @@ fn the_firmware_dam_break_is_the_kernel_on_the_host_and_near_the_host_in_f64() {
     let steps = out.uint(&["dam", "steps"], 0) as usize;
     let dt = f32::from_bits(out.hex(&["dam", "steps"], 1) as u32);
     // The kernel in f32 on x86-64, from the same module, the same steps.
-    let (mut g, scheme, phys, bcs) = (
-        water::grid().unwrap(),
+    let mut g = Box::new(talus_kernel::fv::Grid::blank());
+    water::init(&mut g).unwrap();
+    let (scheme, phys, bcs) = (
         water::scheme().unwrap(),
         water::physics().unwrap(),
         water::boundaries().unwrap(),

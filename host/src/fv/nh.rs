@@ -18,7 +18,7 @@ use talus_kernel::fv::{
 use talus_kernel::{Error, NoSolution, Real};
 
 /// The host's storage of the correction for an `nx` × `ny` grid (as the kernel's `NhScratch`):
-/// about 36 words per cell.
+/// about 34 words per cell.
 #[derive(Debug, Clone)]
 pub struct HostNhScratch<T> {
     nx: usize,

@@ -330,7 +330,8 @@ macro_rules! scene_main {
         fn main() -> ! {
             $crate::paint_stack();
             let run = || -> Result<bool, talus_kernel::Error> {
-                let mut grid = scene::grid()?;
+                let mut grid = talus_kernel::fv::Grid::blank();
+                scene::init(&mut grid)?;
                 let mut scratch = scene::scratch();
                 Ok($crate::run_scene(
                     scene::NAME,

@@ -124,7 +124,30 @@ impl<T: Real, const NX: usize, const NY: usize> CellSource<T> for Grid<T, NX, NY
 
 impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
     /// A dry grid with cells `dx` × `dy` (m) over the bed `zb` (m), `zb[j][i]` at cell (i, j).
+    ///
+    /// Returns the grid by value; a firmware build with little stack makes it in place with
+    /// [`Self::blank`] and [`Self::reset`] instead.
     pub fn new(dx: T, dy: T, zb: [[T; NX]; NY]) -> Result<Self, Error> {
+        let mut g = Self::blank();
+        g.reset(dx, dy, &zb)?;
+        Ok(g)
+    }
+
+    /// A dry grid with 1 m cells over a flat bed at 0 m: storage for [`Self::reset`].
+    pub fn blank() -> Self {
+        Grid {
+            cells: [[Cell::default(); NX]; NY],
+            zb: [[T::ZERO; NX]; NY],
+            start: [[Cell::default(); NX]; NY],
+            rate: [[[T::ZERO; 3]; NX]; NY],
+            dx: T::ONE,
+            dy: T::ONE,
+        }
+    }
+
+    /// Makes this grid, in place, the dry grid of [`Self::new`] with cells `dx` × `dy` (m) over
+    /// the bed `zb` (m). Checks everything first: on an error the grid is unchanged.
+    pub fn reset(&mut self, dx: T, dy: T, zb: &[[T; NX]; NY]) -> Result<(), Error> {
         if NX == 0 || NY == 0 {
             return Err(Error::Storage {
                 what: "grid cells",
@@ -139,15 +162,15 @@ impl<T: Real, const NX: usize, const NY: usize> Grid<T, NX, NY> {
                 limits::ELEVATION.check("zb", z)?;
             }
         }
-        let dry = [[Cell::default(); NX]; NY];
-        Ok(Grid {
-            cells: dry,
-            zb,
-            start: dry,
-            rate: [[[T::ZERO; 3]; NX]; NY],
-            dx,
-            dy,
-        })
+        for row in self.cells.iter_mut().chain(self.start.iter_mut()) {
+            row.fill(Cell::default());
+        }
+        for row in self.rate.iter_mut() {
+            row.fill([T::ZERO; 3]);
+        }
+        self.zb.clone_from(zb);
+        (self.dx, self.dy) = (dx, dy);
+        Ok(())
     }
 
     fn view(&self) -> View<'_, T, NX, NY> {

@@ -339,10 +339,10 @@ pub struct NhSystem<'a, T> {
 /// coefficients of the terms in the transverse component a_t (0 where switched off):
 ///
 /// ```text
-/// rest = div (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + q (s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
+/// rest = q (−(2/α) (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
 /// ```
 ///
-/// with div = −K/(2αΔn), q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b, and each cell's
+/// with q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b, and each cell's
 /// own h³ and s = h² ∂_t z_b, which its neighbours' rows read. Public so that the host can hold
 /// it.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -353,7 +353,6 @@ pub struct LineRow<T> {
     rhs: T,
     h3: T,
     s: T,
-    div: T,
     q: T,
     dc: T,
     fc: T,
@@ -466,6 +465,8 @@ struct LineView<'s, 'a, T> {
     end: [T; 2],
     /// Ghost signs of the transverse component beyond the lines below and above.
     side: [T; 2],
+    /// −2/α.
+    minus_2_alpha: T,
 }
 
 impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
@@ -478,6 +479,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
             across: sys.len(other(axis)),
             end: sys.ghosts(axis),
             side: sys.ghosts(other(axis)),
+            minus_2_alpha: -T::from_u32(2) * sys.inv_alpha,
         }
     }
 
@@ -558,7 +560,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     /// the line's rows and a_t and ∂_t a_t in `buf[..][1..3]` (the neighbours clamped at the
     /// line's ends, where they are the cell itself).
     #[inline]
-    fn rest(rows: &[LineRow<T>], buf: &[[T; 3]], p: usize) -> Option<T> {
+    fn rest(&self, rows: &[LineRow<T>], buf: &[[T; 3]], p: usize) -> Option<T> {
         let (rw, bw) = (rows.get(p.wrapping_sub(1)), buf.get(p.wrapping_sub(1)));
         let (rc, bc) = (rows.get(p)?, buf.get(p)?);
         let (re, be) = (rows.get(p + 1), buf.get(p + 1));
@@ -568,9 +570,9 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
             re.unwrap_or(rc),
             be.unwrap_or(bc),
         );
+        let h3 = re.h3 * be[2] - rw.h3 * bw[2];
         Some(
-            rc.div * (re.h3 * be[2] - rw.h3 * bw[2])
-                + rc.q * (re.s * be[1] - rw.s * bw[1])
+            rc.q * (self.minus_2_alpha * h3 + (re.s * be[1] - rw.s * bw[1]))
                 + rc.dc * bc[2]
                 + rc.fc * bc[1],
         )
@@ -610,8 +612,8 @@ pub fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
 
 /// The caller-made storage of [`Boussinesq`] in the kernel: the fields of the solve, the lines'
 /// factored rows, D, the nonhydrostatic bed pressure and the stage rates for every cell, and
-/// the line solver's buffers. About 36 NX NY words (f64: 288 bytes per cell; the lines' rows are
-/// 20 of them, what makes the sweeps read nothing else).
+/// the line solver's buffers. About 34 NX NY words (f64: 272 bytes per cell; the lines' rows are
+/// 18 of them, what makes the sweeps read nothing else).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
@@ -1043,13 +1045,12 @@ impl<T: Real> Boussinesq<T> {
             let h2 = c.h * c.h;
             let coef = if c.on {
                 [
-                    -k * sys.inv_alpha * inv_2dn,
                     k * half * inv_2dn,
                     -h2 * half * gn,
                     c.h * gn * pick(c.gb, t),
                 ]
             } else {
-                [T::ZERO; 4]
+                [T::ZERO; 3]
             };
             let (lower, diag, upper, rhs) = if c.on {
                 let (lo, di, up) = sys.tri(axis, &s);
@@ -1069,7 +1070,7 @@ impl<T: Real> Boussinesq<T> {
             }
             let inv = T::ONE / den;
             cp = upper * inv;
-            let [div, q, dc, fc] = coef;
+            let [q, dc, fc] = coef;
             *row = LineRow {
                 lower,
                 cp,
@@ -1077,7 +1078,6 @@ impl<T: Real> Boussinesq<T> {
                 rhs,
                 h3: h2 * c.h,
                 s: h2 * pick(c.gb, t),
-                div,
                 q,
                 dc,
                 fc,
@@ -1111,7 +1111,7 @@ impl<T: Real> Boussinesq<T> {
         v.across(buf)?;
         let mut dp = T::ZERO;
         for (p, row) in rows.iter().enumerate() {
-            let rest = LineView::rest(rows, buf, p)?;
+            let rest = v.rest(rows, buf, p)?;
             if let Some(k) = keep.as_deref_mut() {
                 *k.get_mut(p)? = rest;
             }
@@ -1161,7 +1161,7 @@ impl<T: Real> Boussinesq<T> {
             let s = v.stencil(p)?;
             let c = s.c;
             let val = if c.on {
-                let r = LineView::rest(rows, buf, p)? - *out;
+                let r = v.rest(rows, buf, p)? - *out;
                 if !r.is_finite() {
                     return None;
                 }

@@ -123,8 +123,9 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
 /// Steps the exported scene and prints its depths; `true` if every step took Δt and the volume
 /// stayed within round-off of the start (walls all round).
 fn dam_break(regions: &mut Regions) -> bool {
-    let (Ok(mut grid), Ok(scheme), Ok(phys), Ok(bcs)) = (
-        scene::grid(),
+    let mut grid = talus_kernel::fv::Grid::blank();
+    let (Ok(()), Ok(scheme), Ok(phys), Ok(bcs)) = (
+        scene::init(&mut grid),
         scene::scheme(),
         scene::physics(),
         scene::boundaries(),

@@ -69,15 +69,16 @@ pub fn boundaries() -> Result<Boundaries<T>, Error> {
     })
 }
 
-/// The grid over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`].
-pub fn grid() -> Result<Grid<T, NX, NY>, Error> {
-    let mut g = Grid::new(DX, DY, ZB)?;
+/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid
+/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`].
+pub fn init(grid: &mut Grid<T, NX, NY>) -> Result<(), Error> {
+    grid.reset(DX, DY, &ZB)?;
     for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {
         for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {
-            g.set(i, j, Cell { h, hu, hv })?;
+            grid.set(i, j, Cell { h, hu, hv })?;
         }
     }
-    Ok(g)
+    Ok(())
 }
 
 /// Bed elevation z_b (m).

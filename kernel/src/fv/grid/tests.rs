@@ -448,3 +448,20 @@ fn a_thin_cell_above_a_lower_dry_cell_drains_on_terrain_that_steepens_downhill()
     assert!(c.h < 0.67 * 0.088, "h {} after {t} s", c.h);
     assert!(c.hu / c.h < 130.0, "u {}", c.hu / c.h);
 }
+
+#[test]
+fn reset_in_place_is_new_and_leaves_the_grid_alone_on_bad_input() {
+    let zb = [[0.5, 0.25, 0.0], [0.1, 0.2, 0.3]];
+    let made = Grid::<f64, 3, 2>::new(0.2, 0.4, zb).unwrap();
+    let mut g = Grid::<f64, 3, 2>::blank();
+    g.set(1, 1, Cell::at_rest(2.0)).unwrap();
+    g.reset(0.2, 0.4, &zb).unwrap();
+    assert_eq!(g, made);
+    // A non-finite bed is refused and nothing is written.
+    g.set(0, 0, Cell::at_rest(1.0)).unwrap();
+    let before = g.clone();
+    let bad = [[0.0, f64::NAN, 0.0], [0.0; 3]];
+    assert!(g.reset(0.1, 0.1, &bad).is_err());
+    assert!(g.reset(-1.0, 0.1, &zb).is_err());
+    assert_eq!(g, before);
+}
