@@ -398,6 +398,23 @@ fn slide(
     steps: usize,
     dt: f64,
 ) -> Result<(f64, f64), Error> {
+    let phases = slide_phases(deg, &[(delta_deg, steps)], h, dx, dt)?;
+    phases
+        .first()
+        .copied()
+        .ok_or(Error::invalid("phases", 0.0, "at least one"))
+}
+
+/// [`slide`] through `phases` of (friction angle δ in degrees, steps), the state carried from one
+/// to the next: per phase, the centre cell's mean acceleration over the phase (m/s²) and the
+/// largest interior speed at its end (m/s).
+fn slide_phases(
+    deg: f64,
+    phases: &[(f64, usize)],
+    h: f64,
+    dx: f64,
+    dt: f64,
+) -> Result<Vec<(f64, f64)>, Error> {
     const NX: usize = 60;
     let d = std::f64::consts::PI / 180.0;
     let tan = (deg * d).tan();
@@ -409,7 +426,6 @@ fn slide(
     for i in 0..NX {
         g.set(i, 0, Cell::at_rest(h))?;
     }
-    let phys = Physics::new(G, Water, Coulomb::new((delta_deg * d).tan())?, 1e-9)?;
     let scheme = Scheme::new(Hll, Muscl(Minmod), 0.4)?;
     let bcs = Boundaries {
         west: Bc::Open,
@@ -418,15 +434,59 @@ fn slide(
         north: Bc::Wall,
     };
     let mut t = 0.0;
-    for _ in 0..steps {
-        t += g.step(&scheme, &phys, &bcs, t, dt)?.dt;
+    let mut out = Vec::new();
+    for &(delta_deg, steps) in phases {
+        let phys = Physics::new(G, Water, Coulomb::new((delta_deg * d).tan())?, 1e-9)?;
+        let speed = |g: &Grid<f64, NX, 1>| {
+            let c = g.cells()[0][NX / 2];
+            c.hu / c.h
+        };
+        let (t0, u0) = (t, speed(&g));
+        for _ in 0..steps {
+            t += g.step(&scheme, &phys, &bcs, t, dt)?.dt;
+        }
+        let interior = g.cells()[0][10..NX - 10]
+            .iter()
+            .map(|c| (c.hu / c.h).abs())
+            .fold(0.0, f64::max);
+        out.push(((speed(&g) - u0) / (t - t0), interior));
     }
-    let interior = g.cells()[0][10..NX - 10]
-        .iter()
-        .map(|c| (c.hu / c.h).abs())
-        .fold(0.0, f64::max);
-    let c = g.cells()[0][NX / 2];
-    Ok((c.hu / c.h / t, interior))
+    Ok(out)
+}
+
+/// A layer on a 30° slope that moves (δ = 29°), stops (δ = 31°) and starts again (δ = 29°): the
+/// Coulomb stop and the restart from rest, each against g (tan θ − tan δ).
+fn stop_and_restart() -> Row {
+    let d = std::f64::consts::PI / 180.0;
+    let exact = G * ((30.0 * d).tan() - (29.0 * d).tan());
+    let group = "bed friction angle near the slope";
+    let case = "moving on 30° at δ = 29° for 0.2 s, δ = 31° for 0.4 s (stops), δ = 29° for 0.2 s (restarts)";
+    match slide_phases(30.0, &[(29.0, 20), (31.0, 40), (29.0, 20)], 0.5, 0.5, 1e-2) {
+        Ok(p) if p.len() == 3 => {
+            let ((a1, _), (_, stopped), (a3, _)) = (p[0], p[1], p[2]);
+            let err = ((a1 - exact).abs()).max((a3 - exact).abs()) / exact;
+            Row {
+                group,
+                case: case.into(),
+                measured: format!(
+                    "acceleration {a1:.5} then {a3:.5} m/s² after the stop (exact {exact:.5}); largest interior speed when stopped {stopped:.1e} m/s"
+                ),
+                truth: "g (tan θ − tan δ) moving and again from rest (within 5 %), exactly at rest in between".into(),
+                verdict: match (judge(stopped, 0.0, 1e-2), judge(err, 0.05, 0.5)) {
+                    (Verdict::Accurate, v) | (v, Verdict::Accurate) => v,
+                    (Verdict::Unstable, _) | (_, Verdict::Unstable) => Verdict::Unstable,
+                    (v, _) => v,
+                },
+            }
+        }
+        Ok(_) => rejected_row(
+            group,
+            case.into(),
+            "",
+            Err(Error::invalid("phases", 0.0, "3")),
+        ),
+        Err(e) => rejected_row(group, case.into(), "", Err(e)),
+    }
 }
 
 fn unsteady_rows(rows: &mut Vec<Row>, long_steps: usize) {
@@ -500,6 +560,7 @@ fn unsteady_rows(rows: &mut Vec<Row>, long_steps: usize) {
             Err(e) => rejected_row("bed friction angle near the slope", format!("δ = {delta}"), "", Err(e)),
         });
     }
+    rows.push(stop_and_restart());
     rows.push(stiff_friction());
     rows.push(long_run(long_steps));
     rows.push(dispersive_step());
