@@ -791,7 +791,38 @@ pub fn render_markdown(rows: &[Row]) -> String {
         count(Verdict::Rejected),
         count(Verdict::Unstable)
     );
+    let degraded: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.verdict == Verdict::Degraded)
+        .collect();
+    if !degraded.is_empty() {
+        let _ = writeln!(s, "\nKnown limits (the degraded cases and why):\n");
+        for r in degraded {
+            let _ = writeln!(s, "- {}: {}", r.case, known_limit(r.group));
+        }
+    }
     s
+}
+
+/// Why a case of `group` is degraded: the report's known limits.
+fn known_limit(group: &str) -> &'static str {
+    match group {
+        "the hump's separatrix" | "the hump's separatrix in fixed point" => {
+            "the transcritical profile follows the separatrix between the subcritical and the \
+             supercritical branch, and leaving the crest every rounding error grows \
+             exponentially; with the fewer digits of f32 and I32F32 the profile leaves it \
+             earlier than in f64, and it is reported only as far as it stays on it (where it is \
+             reported it is within 2e-6 m of f64)"
+        }
+        "bed friction angle near the slope" => {
+            "with δ equal to the slope the friction balances the drive exactly and rounding \
+             decides; a cell that rounding sets moving gets no friction in the first stage of the \
+             step, so the layer creeps (well below 1 cm/s). Rubbing slow cells in the first \
+             stage too removes it, but made the f32 kernel differ from the f64 host on the \
+             granular cylinder by more than its stated bound, so it is not in"
+        }
+        _ => "outside the stated bound, inside the degraded one (see the row)",
+    }
 }
 
 #[cfg(test)]
