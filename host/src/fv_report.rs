@@ -43,15 +43,18 @@ pub struct FvRow {
     pub seconds: f64,
 }
 
-fn ritter(x: f64, t: f64) -> f64 {
-    let c0 = G.sqrt();
+/// Ritter's (1892) dam break: the depth (m) at x (m from the dam, the water at x < 0 h0 deep,
+/// the bed dry beyond) at time t > 0 (s) under gravity g (m/s²). The closed form the host's
+/// reports judge dam breaks against.
+pub fn ritter(g: f64, h0: f64, x: f64, t: f64) -> f64 {
+    let c0 = (g * h0).sqrt();
     if x <= -c0 * t {
-        1.0
+        h0
     } else if x >= 2.0 * c0 * t {
         0.0
     } else {
         let c = (2.0 * c0 - x / t) / 3.0;
-        c * c / G
+        c * c / g
     }
 }
 
@@ -81,7 +84,9 @@ fn run<T: Real, R: Riemann<T>, Rc: Reconstruction<T>, const NX: usize>(
     let l1 = g.cells()[0]
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.h.to_f64() - ritter((i as f64 + 0.5) * dx - 10.0, t.to_f64())).abs() * dx)
+        .map(|(i, c)| {
+            (c.h.to_f64() - ritter(G, 1.0, (i as f64 + 0.5) * dx - 10.0, t.to_f64())).abs() * dx
+        })
         .sum();
     Ok((steps, l1))
 }

@@ -108,17 +108,9 @@ impl KhRow {
     }
 }
 
-/// Ritter's depth at x (m, from the dam) and time t > 0.
+/// Ritter's depth at x (m, from the dam) and time t > 0 ([`crate::fv_report::ritter`]).
 pub fn ritter(x: f64, t: f64) -> f64 {
-    let c0 = (G * H0).sqrt();
-    if x <= -c0 * t {
-        H0
-    } else if x >= 2.0 * c0 * t {
-        0.0
-    } else {
-        let c = (2.0 * c0 - x / t) / 3.0;
-        c * c / G
-    }
+    crate::fv_report::ritter(G, H0, x, t)
 }
 
 /// The scheme, the physics and the boundaries of every run.

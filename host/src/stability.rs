@@ -328,19 +328,6 @@ fn fixed_point_rows(rows: &mut Vec<Row>) {
     ));
 }
 
-/// Ritter's depth for a dam of depth h0 at x = 0 (water left), time t.
-fn ritter(h0: f64, x: f64, t: f64) -> f64 {
-    let c0 = (G * h0).sqrt();
-    if x <= -c0 * t {
-        h0
-    } else if x >= 2.0 * c0 * t {
-        0.0
-    } else {
-        let c = (2.0 * c0 - x / t) / 3.0;
-        c * c / G
-    }
-}
-
 /// The Ritter dam break of depth `h0` on 200 cells of a 20 m channel, run to the time the 1 m
 /// case reaches at 1 s (t = (1 m / h0)^½ s): L1 error in units of h0 Δx, min h / h0, max speed / 2c0.
 fn ritter_scaled(h0: f64) -> Result<(f64, f64, f64), Error> {
@@ -381,7 +368,10 @@ fn ritter_scaled_in<T: Real>(h0: f64, h_dry: f64) -> Result<(f64, f64, f64), Err
     let l1: f64 = g.cells()[0]
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.h.to_f64() - ritter(h0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
+        .map(|(i, c)| {
+            (c.h.to_f64() - crate::fv_report::ritter(G, h0, (i as f64 + 0.5) * dx - 10.0, t)).abs()
+                * dx
+        })
         .sum();
     Ok((l1 / (h0 * dx), min_h / h0, max_u / (2.0 * (G * h0).sqrt())))
 }

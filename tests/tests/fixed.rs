@@ -162,19 +162,6 @@ fn the_hump_in_i32f32_against_the_f64_solution() {
     assert!(worst <= bound, "{worst:e}");
 }
 
-fn ritter(h0: f64, x: f64, t: f64) -> f64 {
-    let g = 9.81;
-    let c0 = (g * h0).sqrt();
-    if x <= -c0 * t {
-        h0
-    } else if x >= 2.0 * c0 * t {
-        0.0
-    } else {
-        let c = (2.0 * c0 - x / t) / 3.0;
-        c * c / g
-    }
-}
-
 /// A Ritter dam break of `h0` on 200 cells of 0.1 m to t = (1 m/h0)^½ s in `T`: the L1 error in
 /// units of h0 Δx, or the error of the step.
 fn dam_break<T: Real>(h0: f64, h_dry: f64) -> Result<f64, Error> {
@@ -210,7 +197,12 @@ fn dam_break<T: Real>(h0: f64, h_dry: f64) -> Result<f64, Error> {
     Ok(g.cells()[0]
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.h.to_f64() - ritter(h0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
+        .map(|(i, c)| {
+            (c.h.to_f64()
+                - talus_host::fv_report::ritter(9.81, h0, (i as f64 + 0.5) * dx - 10.0, t))
+            .abs()
+                * dx
+        })
         .sum::<f64>()
         / (h0 * dx))
 }

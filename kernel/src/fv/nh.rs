@@ -1219,6 +1219,36 @@ mod tests {
         )
     }
 
+    /// The side of [`oblique_over_a_bump`]'s grid.
+    const OBLIQUE: usize = 24;
+
+    /// An oblique wave over a Gaussian bump on a square grid of cells `d` (m) wide: the cross
+    /// terms couple the two components.
+    #[allow(clippy::type_complexity)] // two tables
+    fn oblique_over_a_bump(
+        d: f64,
+    ) -> (
+        Box<[[Cell<f64>; OBLIQUE]; OBLIQUE]>,
+        Box<[[f64; OBLIQUE]; OBLIQUE]>,
+    ) {
+        let mut cells = Box::new([[Cell::default(); OBLIQUE]; OBLIQUE]);
+        let mut zb = Box::new([[0.0; OBLIQUE]; OBLIQUE]);
+        for j in 0..OBLIQUE {
+            for i in 0..OBLIQUE {
+                let (x, y) = ((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
+                let (h, q, _) = wavy(0.8 * x + 0.6 * y);
+                let r2 = (x - 3.0).powi(2) + (y - 3.0).powi(2);
+                zb[j][i] = 0.1 * libm::exp(-r2);
+                cells[j][i] = Cell {
+                    h,
+                    hu: 0.8 * q,
+                    hv: 0.6 * q,
+                };
+            }
+        }
+        (cells, zb)
+    }
+
     #[test]
     fn x_and_y_lines_agree() {
         // The same 1-D problem along x (32 × 1) and along y (1 × 32): the x-sweep and the y-sweep
@@ -1262,23 +1292,9 @@ mod tests {
     #[test]
     fn line_sweeps_converge_in_2d() {
         // An oblique wave over a bump: the cross terms couple D_x and D_y.
-        const N: usize = 24;
+        const N: usize = OBLIQUE;
         let d = 0.25;
-        let mut cells = [[Cell::default(); N]; N];
-        let mut zb = [[0.0; N]; N];
-        for j in 0..N {
-            for i in 0..N {
-                let (x, y) = ((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
-                let (h, q, _) = wavy(0.8 * x + 0.6 * y);
-                let r2 = (x - 3.0).powi(2) + (y - 3.0).powi(2);
-                zb[j][i] = 0.1 * libm::exp(-r2);
-                cells[j][i] = Cell {
-                    h,
-                    hu: 0.8 * q,
-                    hv: 0.6 * q,
-                };
-            }
-        }
+        let (cells, zb) = oblique_over_a_bump(d);
         let bcs = Boundaries::all(Bc::Wall);
         let mut last = f64::INFINITY;
         for sweeps in [1, 2, 4, 8, 16, 32] {
@@ -1299,23 +1315,9 @@ mod tests {
         // Independent of the line passes: in the interior, a = a_h + D from a converged solve
         // satisfies L(a) = h a_h + S_Q (module documentation) written out here from the
         // formulas, with centred differences and the compact ∂_n(h³ ∂_n a_n).
-        const N: usize = 24;
+        const N: usize = OBLIQUE;
         let d = 0.25;
-        let mut cells = [[Cell::default(); N]; N];
-        let mut zb = [[0.0; N]; N];
-        for j in 0..N {
-            for i in 0..N {
-                let (x, y) = ((i as f64 + 0.5) * d, (j as f64 + 0.5) * d);
-                let (h, q, _) = wavy(0.8 * x + 0.6 * y);
-                let r2 = (x - 3.0).powi(2) + (y - 3.0).powi(2);
-                zb[j][i] = 0.1 * libm::exp(-r2);
-                cells[j][i] = Cell {
-                    h,
-                    hu: 0.8 * q,
-                    hv: 0.6 * q,
-                };
-            }
-        }
+        let (cells, zb) = oblique_over_a_bump(d);
         let alpha = 3.0;
         let nh = Boussinesq::new(alpha).unwrap().with_sweeps(40).unwrap();
         let mut s = Box::new(NhScratch::<f64, N, N>::new());
