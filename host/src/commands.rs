@@ -43,6 +43,10 @@ macro_rules! per_scalar {
                 let $m = &$n.method::<talus_kernel::scalar::Fx32>($step)?;
                 $body
             }
+            ScalarKind::Micromath => {
+                let $m = &$n.method::<talus_kernel::scalar::Mf32>($step)?;
+                $body
+            }
         }
     };
 }

@@ -61,7 +61,7 @@ fn lit(v: f64, scalar: ScalarKind) -> String {
     // Debug prints a float with a point or an exponent (`2.0`, `1e-10`), so the text is a float
     // literal, never an integer one.
     match scalar {
-        ScalarKind::F32 => format!("{:?}", v as f32),
+        ScalarKind::F32 | ScalarKind::Micromath => format!("{:?}", v as f32),
         // `render` refuses fixed point before writing anything.
         ScalarKind::F64 | ScalarKind::Fixed => format!("{v:?}"),
     }
@@ -101,6 +101,13 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
              64 x 64, for a firmware grid)",
             nx * ny
         )));
+    }
+    if scalar == ScalarKind::Micromath {
+        return Err(Failure::input(
+            "invalid scalar f32-micromath for export-firmware (valid: f32 or f64; micromath's \
+             functions are rejected for the physics)"
+                .to_string(),
+        ));
     }
     if scalar == ScalarKind::Fixed {
         return Err(Failure::input(
@@ -184,7 +191,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let boussinesq = n.pressure == Pressure::Boussinesq;
     let (dx, dy) = built.grid.spacing();
     let scalar_name = match s {
-        ScalarKind::F32 => "f32",
+        ScalarKind::F32 | ScalarKind::Micromath => "f32",
         ScalarKind::F64 | ScalarKind::Fixed => "f64",
     };
 

@@ -29,6 +29,10 @@ pub enum ScalarKind {
     /// Fixed point I32F32 (the kernel's `Fx32`), for chips without an FPU: range ±2.1e9,
     /// resolution 2.3e-10, overflow reported as an error.
     Fixed,
+    /// f32 with micromath's sqrt, exp and cos (the kernel's `Mf32`): measured in the report's
+    /// sweep and rejected for the physics, so not offered on the command line.
+    #[value(skip)]
+    Micromath,
 }
 
 impl ScalarKind {
@@ -37,7 +41,7 @@ impl ScalarKind {
     pub fn default_rtol(self) -> f64 {
         match self {
             ScalarKind::F64 => 1e-12,
-            ScalarKind::F32 => 1e-6,
+            ScalarKind::F32 | ScalarKind::Micromath => 1e-6,
             ScalarKind::Fixed => 1e-7,
         }
     }
@@ -48,6 +52,7 @@ impl ScalarKind {
             "f64" => Some(ScalarKind::F64),
             "f32" => Some(ScalarKind::F32),
             "i32f32" => Some(ScalarKind::Fixed),
+            "f32-micromath" => Some(ScalarKind::Micromath),
             _ => None,
         }
     }

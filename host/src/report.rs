@@ -67,7 +67,7 @@ use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Instant;
 use talus_kernel::ode::{DormandPrince, Rk4};
-use talus_kernel::scalar::Fx32;
+use talus_kernel::scalar::{Fx32, Mf32};
 use talus_kernel::{Error, Real, exact, material};
 
 /// Froude number F0 of both solitary waves (eq. 66).
@@ -130,7 +130,7 @@ pub fn granular_k() -> f64 {
 pub fn represent(scalar: ScalarKind, value: f64) -> f64 {
     match scalar {
         ScalarKind::F64 => value,
-        ScalarKind::F32 => value as f32 as f64,
+        ScalarKind::F32 | ScalarKind::Micromath => value as f32 as f64,
         ScalarKind::Fixed => Fx32::from_f64(value).to_f64(),
     }
 }
@@ -141,11 +141,17 @@ pub fn scalar_name(scalar: ScalarKind) -> &'static str {
         ScalarKind::F64 => "f64",
         ScalarKind::F32 => "f32",
         ScalarKind::Fixed => "i32f32",
+        ScalarKind::Micromath => "f32-micromath",
     }
 }
 
 /// The scalars of the sweep, in report order.
-pub const SCALARS: [ScalarKind; 3] = [ScalarKind::F64, ScalarKind::F32, ScalarKind::Fixed];
+pub const SCALARS: [ScalarKind; 4] = [
+    ScalarKind::F64,
+    ScalarKind::F32,
+    ScalarKind::Fixed,
+    ScalarKind::Micromath,
+];
 
 /// The spelling of a method in tables.
 pub fn method_name(method: MethodKind) -> &'static str {
@@ -245,8 +251,8 @@ impl Problem {
         match (scalar, quick) {
             (ScalarKind::F64, false) => RTOL_F64,
             (ScalarKind::F64, true) => RTOL_F64_QUICK,
-            (ScalarKind::F32, false) => RTOL_F32,
-            (ScalarKind::F32, true) => RTOL_F32_QUICK,
+            (ScalarKind::F32 | ScalarKind::Micromath, false) => RTOL_F32,
+            (ScalarKind::F32 | ScalarKind::Micromath, true) => RTOL_F32_QUICK,
             (ScalarKind::Fixed, false) => RTOL_FIXED,
             (ScalarKind::Fixed, true) => RTOL_FIXED_QUICK,
         }
@@ -365,6 +371,7 @@ impl Case {
             ScalarKind::F64 => self.run_in::<f64>(),
             ScalarKind::F32 => self.run_in::<f32>(),
             ScalarKind::Fixed => self.run_in::<Fx32>(),
+            ScalarKind::Micromath => self.run_in::<Mf32>(),
         }
     }
 
@@ -623,10 +630,12 @@ pub fn hump_reference(scalar: ScalarKind) -> Result<&'static HumpReference, Erro
     static F64: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
     static F32: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
     static FIXED: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
+    static MICRO: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
     let cell = match scalar {
         ScalarKind::F64 => &F64,
         ScalarKind::F32 => &F32,
         ScalarKind::Fixed => &FIXED,
+        ScalarKind::Micromath => &MICRO,
     };
     cell.get_or_init(|| hump_reference_at(scalar, HUMP_REFERENCE_RTOL))
         .as_ref()
@@ -761,6 +770,8 @@ pub struct Summary {
     pub f32_floor: Option<(Case, Measured)>,
     /// The fixed-point case with the smallest error (the I32F32 floor), with its measurement.
     pub fixed_floor: Option<(Case, Measured)>,
+    /// The micromath case with the smallest error (its floor), with its measurement.
+    pub micromath_floor: Option<(Case, Measured)>,
 }
 
 /// The summary of each problem present in `rows`.
@@ -787,6 +798,7 @@ pub fn summarize(rows: &[Row]) -> Vec<Summary> {
                 fastest,
                 f32_floor: floor(ScalarKind::F32),
                 fixed_floor: floor(ScalarKind::Fixed),
+                micromath_floor: floor(ScalarKind::Micromath),
             }
         })
         .collect()
@@ -965,7 +977,19 @@ pub fn render_markdown(
             }
             None => String::new(),
         };
-        let _ = writeln!(s, "- {}: {fastest}; {floor}{fixed}.", sum.problem.title());
+        let micro = match sum.micromath_floor {
+            Some((c, m)) => format!(
+                "; micromath floor {:.2e} ({}: its sqrt, exp and cos)",
+                m.accuracy.error,
+                case_short(&c)
+            ),
+            None => String::new(),
+        };
+        let _ = writeln!(
+            s,
+            "- {}: {fastest}; {floor}{fixed}{micro}.",
+            sum.problem.title()
+        );
     }
     s
 }
