@@ -104,8 +104,10 @@
 //! * At open and inflow edges the zero-gradient ghost of D is not the flow's: on the steady
 //!   transcritical flow over a hump the momentum-rate error it makes decays into the domain like
 //!   e^(−d/ℓ), ℓ = h/√3, from O(1) m²/s² at a supercritical outflow edge. Walls are exact.
-//! * The sweeps converge by about a factor 3-5 each where Δx ≈ h/4 (a cold start); warm-started
-//!   in a run, 4 sweeps keep the residual near 1e-2 to 1e-3 on such grids. Where Δx ≫ h the
+//! * The sweeps converge by about a factor 3-9 each where Δx ≈ h/4 (a cold start: 1.1e-1, 3.3e-2,
+//!   3.8e-3 after 1, 2, 4); warm-started in a run, 4 sweeps keep the residual near 1e-5 on such
+//!   grids, with peaks near 5e-3 where the forcing h a_h + S_Q passes through 0 (the oblique
+//!   standing wave of `tests/tests/nh.rs`). Where Δx ≫ h the
 //!   system is nearly diagonal and one sweep suffices.
 
 use super::boundary::{Bc, Boundaries, Edge};
@@ -202,8 +204,8 @@ pub struct Boussinesq<T> {
 
 impl<T: Real> Boussinesq<T> {
     /// α in [`limits::ALPHA`] (3: the paper's theory; 4: Denlinger & Iverson), switched off at dry
-    /// margins only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 7e-3 with 4,
-    /// 2e-7 with 16: the `line_sweeps_converge_in_2d` test).
+    /// margins only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 3.8e-3 with 4,
+    /// 7.7e-8 with 16: the `line_sweeps_converge_in_2d` test).
     pub fn new(alpha: T) -> Result<Self, Error> {
         Ok(Boussinesq {
             alpha: limits::ALPHA.check("alpha", alpha)?,
