@@ -26,8 +26,9 @@ use talus_kernel::{Error, NoSolution, Real, exact};
 
 const G: f64 = 9.81;
 
-/// The outcome class of one case.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The outcome class of one case, ordered from best to worst (so that `max` of two verdicts
+/// of one case is the worse).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Verdict {
     /// Finite, and within the stated bound of the truth.
     Accurate,
@@ -462,11 +463,7 @@ fn stop_and_restart() -> Row {
                     "acceleration {a1:.5} then {a3:.5} m/s² after the stop (exact {exact:.5}); largest interior speed when stopped {stopped:.1e} m/s"
                 ),
                 truth: "g (tan θ − tan δ) moving and again from rest (within 5 %), exactly at rest in between".into(),
-                verdict: match (judge(stopped, 0.0, 1e-2), judge(err, 0.05, 0.5)) {
-                    (Verdict::Accurate, v) | (v, Verdict::Accurate) => v,
-                    (Verdict::Unstable, _) | (_, Verdict::Unstable) => Verdict::Unstable,
-                    (v, _) => v,
-                },
+                verdict: judge(stopped, 0.0, 1e-2).max(judge(err, 0.05, 0.5)),
             }
         }
         Ok(_) => rejected_row(
@@ -843,7 +840,18 @@ mod tests {
             "{overflows:#?}"
         );
         assert!(overflows[2].measured.contains("froude"), "{overflows:#?}");
+        // The Coulomb stop and the restart from rest, against g (tan θ − tan δ).
+        let restart = rows
+            .iter()
+            .find(|r| r.case.contains("(restarts)"))
+            .expect("the stop-and-restart case");
+        assert_eq!(restart.verdict, Verdict::Accurate, "{restart:?}");
         let md = render_markdown(&rows);
         assert!(md.contains("| verdict |"));
+        // Every degraded case is listed with its reason.
+        let degraded = rows.iter().filter(|r| r.verdict == Verdict::Degraded);
+        for r in degraded {
+            assert!(md.contains(&format!("- {}: ", r.case)), "{r:?}");
+        }
     }
 }

@@ -422,7 +422,7 @@ fn steady_flow_over_a_hump_is_steady_with_the_bed_terms() {
 /// The period of the standing wave η = A cos(k_x x) cos(k_y y), k_x = k_y = k/√2 (kh = 1), in a
 /// walled N × N box of one wavelength each way, with `sweeps` line sweeps per solve: the y-sweeps
 /// and the cross terms ∂_x(h³ ∂_y D_y), ∂_y(h³ ∂_x D_x) at work.
-fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64) {
+fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64, f64) {
     let k = 1.0 / H0;
     let kx = k / 2f64.sqrt();
     let len = 2.0 * std::f64::consts::PI / kx;
@@ -448,12 +448,13 @@ fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64) {
             let nh = Boussinesq::new(3.0).unwrap().with_sweeps(sweeps).unwrap();
             let mut s = Box::new(NhScratch::<f64, N, N>::new());
             let (mut t, mut last, mut crossings) = (0.0, amp, Vec::new());
-            let mut steps = 0;
+            let (mut steps, mut residuals) = (0, Vec::new());
             while t < t_end {
                 assert!(steps < 100_000);
                 let r = grid
                     .step_dispersive(&scheme, &phys, &nh, &mut *s, &bcs, t, t_end - t)
                     .unwrap();
+                residuals.push(s.residual());
                 let t1 = t + r.dt;
                 let a: f64 = (0..N)
                     .flat_map(|j| (0..N).map(move |i| (i, j)))
@@ -469,8 +470,10 @@ fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64) {
             }
             assert!(crossings.len() >= 3, "{crossings:?}");
             let n = crossings.len();
+            residuals.sort_by(f64::total_cmp);
             (
                 2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as f64,
+                residuals[residuals.len() / 2],
                 s.worst_residual(),
             )
         })
@@ -483,11 +486,12 @@ fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64) {
 fn oblique_standing_wave_in_2d() {
     let te = period(1.0, 3.0, 1.0);
     for sweeps in [2, 4] {
-        let (t, res) = oblique_period::<48>(sweeps);
+        let (t, median, res) = oblique_period::<48>(sweeps);
         let err = (t - te) / te;
         println!(
             "2-D, kh 1 along the diagonal, {sweeps} sweeps: period {t:.5} s, relation {te:.5} s, \
-             error {err:+.2e}, worst residual {res:.1e}"
+             error {err:+.2e}, residual of the last solve of each step: median {median:.1e}, \
+             worst {res:.1e}"
         );
         assert!(err.abs() < 0.01, "{err}");
     }
