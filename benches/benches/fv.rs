@@ -55,12 +55,14 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use talus_host::fv::HostGrid;
-use talus_host::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
-use talus_kernel::Real;
+use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Coulomb, EarthPressureLaw, FirstOrder, FrictionLaw, Frictionless,
-    Granular, Grid, Hllc, Minmod, Muscl, Physics, Reconstruction, Riemann, Scheme, Water,
+    Bc, Boundaries, Cell, Config, Coulomb, EarthPressureLaw, FirstOrder, FrictionLaw, Frictionless,
+    Granular, Grid, GridMut, Hllc, Hydrostatic, Minmod, Model, Muscl, NhMut, Physics, Scheme,
+    Serial, Storage, Water, unobserved,
 };
+use talus_kernel::{Error, Real};
 
 /// Side of the kernel's grid (cells), also run on the host for the comparison at equal size.
 const SMALL: usize = 64;
@@ -68,8 +70,6 @@ const SMALL: usize = 64;
 const LARGE: usize = 256;
 /// Side of the square domain (m).
 const LENGTH: f64 = 6.4;
-/// Gravity (m/s²).
-const G: f64 = 9.81;
 /// Dry threshold (m).
 const H_DRY: f64 = 1e-10;
 /// Courant number.
@@ -185,47 +185,35 @@ fn host_grid(flow: Flow, n: usize) -> HostGrid<f64> {
     g
 }
 
-/// A scheme, physics and boundaries bound together, stepping grids of type `G`: the kernel's
-/// or the host's.
-trait Stepper<G> {
-    /// Number of cells of `g`.
-    fn cells(&self, g: &G) -> usize;
-    /// One step of `g` from `t`; returns its Δt (s).
-    fn step(&self, g: &mut G, t: f64) -> f64;
-    /// The cells of `g`, row by row from the south, as f64.
-    fn state(&self, g: &G) -> Vec<Cell<f64>>;
+/// The kernel's grid, boxed (a newtype, so that it is a storage of its own).
+#[derive(Clone)]
+struct KernelGrid<T: Real>(Box<Grid<T, SMALL, SMALL>>);
+
+impl<T: Real> Storage<T> for KernelGrid<T> {
+    type Exec = Serial;
+    fn time(&self) -> T {
+        self.0.time()
+    }
+    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error> {
+        self.0.views()
+    }
 }
 
-/// The kernel's scheme, physics and boundaries, concrete types.
-struct KernelRun<T, R, Rc, E, F> {
-    scheme: Scheme<T, R, Rc>,
-    phys: Physics<T, E, F>,
-    bcs: Boundaries<T>,
+/// What the benchmark reads of a grid.
+trait State {
+    /// Number of cells.
+    fn cells(&self) -> usize;
+    /// The cells, row by row from the south, as f64.
+    fn state(&self) -> Vec<Cell<f64>>;
 }
 
-/// The kernel's grid, boxed.
-type KernelGrid<T> = Box<Grid<T, SMALL, SMALL>>;
-
-impl<T, R, Rc, E, F> Stepper<KernelGrid<T>> for KernelRun<T, R, Rc, E, F>
-where
-    T: Real,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
-    fn cells(&self, _g: &KernelGrid<T>) -> usize {
+impl<T: Real> State for KernelGrid<T> {
+    fn cells(&self) -> usize {
         SMALL * SMALL
     }
-    fn step(&self, g: &mut KernelGrid<T>, t: f64) -> f64 {
-        let dt_max = T::from_f64(DT_MAX);
-        let r = g
-            .step(&self.scheme, &self.phys, &self.bcs, T::from_f64(t), dt_max)
-            .expect("a finite step");
-        r.dt.to_f64()
-    }
-    fn state(&self, g: &KernelGrid<T>) -> Vec<Cell<f64>> {
-        g.cells()
+    fn state(&self) -> Vec<Cell<f64>> {
+        self.0
+            .cells()
             .iter()
             .flatten()
             .map(|c| Cell {
@@ -237,51 +225,31 @@ where
     }
 }
 
-/// The host's scheme, physics and boundaries (run-time enums or concrete types).
-struct HostRun<R, Rc, E, F> {
-    scheme: Scheme<f64, R, Rc>,
-    phys: Physics<f64, E, F>,
-    bcs: Boundaries<f64>,
-}
-
-impl<R, Rc, E, F> Stepper<HostGrid<f64>> for HostRun<R, Rc, E, F>
-where
-    R: Riemann<f64> + Send + Sync,
-    Rc: Reconstruction<f64> + Send + Sync,
-    E: EarthPressureLaw<f64> + Send + Sync,
-    F: FrictionLaw<f64> + Send + Sync,
-{
-    fn cells(&self, g: &HostGrid<f64>) -> usize {
-        let (nx, ny) = g.size();
+impl State for HostGrid<f64> {
+    fn cells(&self) -> usize {
+        let (nx, ny) = self.size();
         nx * ny
     }
-    fn step(&self, g: &mut HostGrid<f64>, t: f64) -> f64 {
-        let r = g
-            .step(&self.scheme, &self.phys, &self.bcs, t, DT_MAX)
-            .expect("a finite step");
-        r.dt
-    }
-    fn state(&self, g: &HostGrid<f64>) -> Vec<Cell<f64>> {
-        g.cells().to_vec()
+    fn state(&self) -> Vec<Cell<f64>> {
+        self.cells().to_vec()
     }
 }
 
-/// Steps `g` from 0 until `t_end`; returns the time reached and the number of steps.
-fn run_to<G>(s: &impl Stepper<G>, g: &mut G, t_end: f64) -> (f64, usize) {
-    let (mut t, mut n) = (0.0, 0);
-    while t < t_end {
-        t += s.step(g, t);
-        n += 1;
-    }
-    (t, n)
+/// Advances `g` from its time to `t_end` with the CFL steps of `m`; returns the time reached
+/// and the number of steps.
+fn run_to<C: Config, G: Storage<C::T>>(m: &Model<C>, g: &mut G, t_end: f64) -> (f64, usize) {
+    let a = m
+        .advance_to(g, C::T::from_f64(t_end), 1_000_000, unobserved)
+        .expect("finite steps");
+    (a.t.to_f64(), a.steps as usize)
 }
 
-/// Steps `g` `n` times from `t`; returns the time reached.
-fn run_steps<G>(s: &impl Stepper<G>, g: &mut G, mut t: f64, n: usize) -> f64 {
+/// Steps `g` `n` times with the CFL steps of `m`; returns the time reached.
+fn run_steps<C: Config, G: Storage<C::T>>(m: &Model<C>, g: &mut G, n: usize) -> f64 {
     for _ in 0..n {
-        t += s.step(g, t);
+        m.step(g, C::T::from_f64(DT_MAX)).expect("a finite step");
     }
-    t
+    g.time().to_f64()
 }
 
 /// Runs `f` inside `pool` if given, else on this thread.
@@ -294,17 +262,21 @@ fn within<R: Send>(pool: Option<&ThreadPool>, f: impl FnOnce() -> R + Send) -> R
 
 /// Spins `g` up to [`SPIN_UP`] with `s` (inside `pool` if given) and prints its activity then and
 /// [`STEPS`] steps later under `label`; returns the time reached and the spun-up state.
-fn spin_up<G: Clone + Send, S: Stepper<G> + Sync>(
+fn spin_up<C, G>(
     label: &str,
-    s: &S,
+    m: &Model<C>,
     g: &mut G,
     pool: Option<&ThreadPool>,
-) -> (f64, Vec<Cell<f64>>) {
+) -> (f64, Vec<Cell<f64>>)
+where
+    C: Config,
+    G: Storage<C::T> + State + Clone + Send,
+{
     let (t0, n, before, after) = within(pool, || {
-        let (t0, n) = run_to(s, g, SPIN_UP);
+        let (t0, n) = run_to(m, g, SPIN_UP);
         let mut after = g.clone();
-        run_steps(s, &mut after, t0, STEPS);
-        (t0, n, s.state(g), s.state(&after))
+        run_steps(m, &mut after, STEPS);
+        (t0, n, g.state(), after.state())
     });
     println!(
         "{label}: spin-up {n} steps to t = {t0:.3} s: {}; {STEPS} steps later: {}",
@@ -338,7 +310,7 @@ fn activity(cells: &[Cell<f64>]) -> String {
 // Configurations.
 
 /// One measured configuration: a saved state, a working copy and a stepper.
-struct Config {
+struct Measured {
     /// Criterion group: `kernel`, `host` or `host-static`.
     group: &'static str,
     /// Benchmark name within the group.
@@ -351,29 +323,29 @@ struct Config {
     measure: Box<dyn FnMut() -> Duration>,
 }
 
-impl Config {
-    fn new<G, S>(
+impl Measured {
+    fn new<C, G>(
         group: &'static str,
         id: String,
-        (saved, t0): (&G, f64),
+        saved: &G,
         pool: Option<Arc<ThreadPool>>,
-        s: S,
-    ) -> Config
+        m: Model<C>,
+    ) -> Measured
     where
-        G: Clone + Send + 'static,
-        S: Stepper<G> + Sync + 'static,
+        C: Config + 'static,
+        G: Storage<C::T> + State + Clone + Send + 'static,
     {
-        let cells = s.cells(saved);
+        let cells = saved.cells();
         let saved = saved.clone();
         let mut work = saved.clone();
         let measure = move || {
             work.clone_from(&saved);
-            let (w, s) = (&mut work, &s);
+            let (w, m) = (&mut work, &m);
             let start = Instant::now();
-            within(pool.as_deref(), || black_box(run_steps(s, w, t0, STEPS)));
+            within(pool.as_deref(), || black_box(run_steps(m, w, STEPS)));
             start.elapsed()
         };
-        Config {
+        Measured {
             group,
             id,
             cells,
@@ -431,7 +403,7 @@ fn kernel_granular<T: Real>() -> Physics<T, Granular<T>, Coulomb<T>> {
 /// The kernel's configurations of one scalar type and one scene, first and second order;
 /// returns the spun-up state.
 fn kernel_configs<T, E, F>(
-    out: &mut Vec<Config>,
+    out: &mut Vec<Measured>,
     flow: Flow,
     phys: Physics<T, E, F>,
 ) -> Vec<Cell<f64>>
@@ -441,28 +413,30 @@ where
     F: FrictionLaw<T> + Send + Sync + 'static,
 {
     let cfl = T::from_f64(CFL);
-    let first = KernelRun {
-        scheme: Scheme::new(Hllc, FirstOrder, cfl).expect("a valid scheme"),
+    let first = Model::of(
+        Scheme::new(Hllc, FirstOrder, cfl).expect("a valid scheme"),
         phys,
-        bcs: walls(),
-    };
-    let second = KernelRun {
-        scheme: Scheme::new(Hllc, Muscl(Minmod), cfl).expect("a valid scheme"),
+        Hydrostatic,
+        walls(),
+    );
+    let second = Model::of(
+        Scheme::new(Hllc, Muscl(Minmod), cfl).expect("a valid scheme"),
         phys,
-        bcs: walls(),
-    };
-    let mut g = kernel_grid::<T>(flow);
+        Hydrostatic,
+        walls(),
+    );
+    let mut g = KernelGrid(kernel_grid::<T>(flow));
     let label = format!("kernel/{}-{}-{SMALL}x{SMALL}", T::NAME, flow.id());
-    let (t0, state) = spin_up(&label, &second, &mut g, None);
+    let (_, state) = spin_up(&label, &second, &mut g, None);
     let id = |order: &str| format!("{}-{}-{order}-{SMALL}x{SMALL}", T::NAME, flow.id());
-    out.push(Config::new("kernel", id("first"), (&g, t0), None, first));
-    out.push(Config::new("kernel", id("second"), (&g, t0), None, second));
+    out.push(Measured::new("kernel", id("first"), &g, None, first));
+    out.push(Measured::new("kernel", id("second"), &g, None, second));
     state
 }
 
 /// The host with the kernel's concrete types, one thread, at the kernel's size.
 fn host_static_configs<E, F>(
-    out: &mut Vec<Config>,
+    out: &mut Vec<Measured>,
     flow: Flow,
     phys: Physics<f64, E, F>,
     pool: &Arc<ThreadPool>,
@@ -470,56 +444,55 @@ fn host_static_configs<E, F>(
     E: EarthPressureLaw<f64> + Send + Sync + 'static,
     F: FrictionLaw<f64> + Send + Sync + 'static,
 {
-    let first = HostRun {
-        scheme: Scheme::new(Hllc, FirstOrder, CFL).expect("a valid scheme"),
+    let first = Model::of(
+        Scheme::new(Hllc, FirstOrder, CFL).expect("a valid scheme"),
         phys,
-        bcs: walls(),
-    };
-    let second = HostRun {
-        scheme: Scheme::new(Hllc, Muscl(Minmod), CFL).expect("a valid scheme"),
+        Hydrostatic,
+        walls(),
+    );
+    let second = Model::of(
+        Scheme::new(Hllc, Muscl(Minmod), CFL).expect("a valid scheme"),
         phys,
-        bcs: walls(),
-    };
+        Hydrostatic,
+        walls(),
+    );
     let mut g = host_grid(flow, SMALL);
     let label = format!("host-static/f64-{}-{SMALL}x{SMALL}", flow.id());
-    let (t0, _) = spin_up(&label, &second, &mut g, Some(pool));
+    spin_up(&label, &second, &mut g, Some(pool));
     let id = |order: &str| format!("f64-{}-{order}-{SMALL}x{SMALL}-1t", flow.id());
     let p = Some(pool.clone());
-    out.push(Config::new(
+    out.push(Measured::new(
         "host-static",
         id("first"),
-        (&g, t0),
+        &g,
         p.clone(),
         first,
     ));
-    out.push(Config::new(
-        "host-static",
-        id("second"),
-        (&g, t0),
-        p,
-        second,
-    ));
+    out.push(Measured::new("host-static", id("second"), &g, p, second));
 }
 
 /// The host with the run-time enums at both sizes, both orders, 1 and 2 threads; `kernel` is
 /// the kernel's f64 spun-up state of the same scene, to check both do the same work.
 fn host_configs(
-    out: &mut Vec<Config>,
+    out: &mut Vec<Measured>,
     flow: Flow,
     pools: &[(usize, Arc<ThreadPool>)],
     kernel: &[Cell<f64>],
 ) {
     let phys = host_physics(flow);
-    let run = |recon| HostRun {
-        scheme: Scheme::new(AnyRiemann::Hllc, recon, CFL).expect("a valid scheme"),
-        phys,
-        bcs: walls(),
+    let run = |recon| -> Model<AnyConfig<f64>> {
+        Model::new(
+            Scheme::new(AnyRiemann::Hllc, recon, CFL).expect("a valid scheme"),
+            phys,
+            AnyDispersion::Hydrostatic,
+            walls(),
+        )
     };
     let widest = pools.last().map(|(_, p)| p.as_ref());
     for n in [SMALL, LARGE] {
         let mut g = host_grid(flow, n);
         let label = format!("host/f64-{}-{n}x{n}", flow.id());
-        let (t0, state) = spin_up(&label, &run(AnyRecon::Minmod), &mut g, widest);
+        let (_, state) = spin_up(&label, &run(AnyRecon::Minmod), &mut g, widest);
         if n == SMALL {
             let same = state == kernel;
             println!(
@@ -531,14 +504,14 @@ fn host_configs(
             for (threads, pool) in pools {
                 let id = format!("f64-{}-{order}-{n}x{n}-{threads}t", flow.id());
                 let p = Some(pool.clone());
-                out.push(Config::new("host", id, (&g, t0), p, run(recon)));
+                out.push(Measured::new("host", id, &g, p, run(recon)));
             }
         }
     }
 }
 
 /// Every configuration, spun up.
-fn configs() -> Vec<Config> {
+fn configs() -> Vec<Measured> {
     let pools: Vec<(usize, Arc<ThreadPool>)> = [1, 2]
         .into_iter()
         .map(|n| {
@@ -567,7 +540,7 @@ fn configs() -> Vec<Config> {
 // Criterion.
 
 /// Benchmarks every configuration with criterion.
-fn bench(c: &mut Criterion, all: &mut [Config]) {
+fn bench(c: &mut Criterion, all: &mut [Measured]) {
     for cfg in all.iter_mut() {
         // The 256 × 256 runs take 0.1-0.3 s per iteration: 10 samples of one iteration each.
         let slow = cfg.cells > SMALL * SMALL;
@@ -632,9 +605,9 @@ fn others_cores(before: Option<(u64, u64, u64)>, after: Option<(u64, u64, u64)>)
 
 /// Measures the configurations criterion ran, interleaved, [`ROUNDS`] rounds; returns their
 /// rates and the average number of cores other processes used meanwhile (if known).
-fn interleaved(all: &mut [Config]) -> (Vec<(String, usize, Rate)>, Option<f64>) {
+fn interleaved(all: &mut [Measured]) -> (Vec<(String, usize, Rate)>, Option<f64>) {
     let before = cpu_ticks();
-    let mut ran: Vec<&mut Config> = all.iter_mut().filter(|c| c.ran).collect();
+    let mut ran: Vec<&mut Measured> = all.iter_mut().filter(|c| c.ran).collect();
     let n = ran.len();
     let mut times = vec![Vec::with_capacity(ROUNDS); n];
     for round in 0..ROUNDS {

@@ -26,18 +26,18 @@
 use rayon::ThreadPool;
 use std::hint::black_box;
 use std::time::Instant;
-use talus_host::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
-use talus_host::fv::{HostGrid, HostNhScratch};
+use talus_host::fv::HostGrid;
+use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, Frictionless, Grid, Hllc, Minmod, Muscl, NhScratch, Physics,
-    Scheme, Water,
+    Bc, Boundaries, Boussinesq, Cell, Config as ModelConfig, Frictionless, Grid, Hllc, Hydrostatic,
+    Minmod, Model, Muscl, NhScratch, NhStore, Physics, Scheme, Water,
 };
 
 /// Steps per iteration.
 const STEPS: usize = 10;
 /// Interleaved rounds.
 const ROUNDS: usize = 7;
-const G: f64 = 9.81;
 
 /// The bed and the initial depth at (x, y) of a domain of side `len` (2-D) or length `len`
 /// (1-D, y = None).
@@ -77,46 +77,58 @@ fn kernel_config<const NX: usize, const NY: usize>(
             init[j][i] = Cell::at_rest(h);
         }
     }
-    let mut g = Box::new(Grid::<f64, NX, NY>::new(dx, dy, *zb).expect("grid"));
-    for j in 0..NY {
-        for i in 0..NX {
-            g.set(i, j, init[j][i]).expect("cell");
-        }
-    }
-    let saved = g.clone();
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).expect("scheme");
     let phys = Physics::new(G, Water, Frictionless, 1e-8).expect("physics");
     let bcs = Boundaries::all(Bc::Wall);
-    let nh = sweeps.map(|s| {
-        Boussinesq::new(3.0)
-            .expect("alpha")
-            .with_sweeps(s)
-            .expect("sweeps")
-    });
-    let scratch0 = Box::new(NhScratch::<f64, NX, NY>::new());
-    let mut scratch = scratch0.clone();
-    let run = move || {
-        g.clone_from(&saved);
-        scratch.clone_from(&scratch0);
-        let started = Instant::now();
-        let mut t = 0.0;
-        for _ in 0..STEPS {
-            let r = match &nh {
-                Some(nh) => g.step_dispersive(&scheme, &phys, nh, &mut *scratch, &bcs, t, 1.0),
-                None => g.step(&scheme, &phys, &bcs, t, 1.0),
-            }
-            .expect("step");
-            t += r.dt;
+    let run = match sweeps {
+        None => {
+            let g = Box::new(Grid::<f64, NX, NY>::new(dx, dy, *zb).expect("grid"));
+            timed(Model::of(scheme, phys, Hydrostatic, bcs), g, &init)
         }
-        black_box(g.volume());
-        started.elapsed().as_secs_f64() / STEPS as f64
+        Some(s) => {
+            let nh = Boussinesq::new(3.0)
+                .expect("alpha")
+                .with_sweeps(s)
+                .expect("sweeps");
+            let mut g: Box<Grid<f64, NX, NY, NhScratch<f64, NX, NY>>> = Box::new(Grid::blank());
+            g.reset(dx, dy, &zb).expect("grid");
+            timed(Model::of(scheme, phys, nh, bcs), g, &init)
+        }
     };
     Config {
         name: format!("kernel/{grid}/{}", label(sweeps)),
         grid,
         sweeps,
-        run: Box::new(run),
+        run,
     }
+}
+
+/// One iteration of a kernel configuration: [`STEPS`] steps of `model` from the state `init`
+/// (restored untimed); returns the time per step (s).
+fn timed<C, S, const NX: usize, const NY: usize>(
+    model: Model<C>,
+    mut g: Box<Grid<f64, NX, NY, S>>,
+    init: &[[Cell<f64>; NX]; NY],
+) -> Box<dyn FnMut() -> f64>
+where
+    C: ModelConfig<T = f64> + 'static,
+    S: NhStore<f64> + Clone + 'static,
+{
+    for (j, row) in init.iter().enumerate() {
+        for (i, c) in row.iter().enumerate() {
+            g.set(i, j, *c).expect("cell");
+        }
+    }
+    let saved = g.clone();
+    Box::new(move || {
+        g.clone_from(&saved);
+        let started = Instant::now();
+        for _ in 0..STEPS {
+            model.step(&mut *g, 1.0).expect("step");
+        }
+        black_box(g.volume());
+        started.elapsed().as_secs_f64() / STEPS as f64
+    })
 }
 
 fn host_config(n: usize, len: f64, threads: usize, sweeps: Option<u32>) -> Config {
@@ -131,21 +143,25 @@ fn host_config(n: usize, len: f64, threads: usize, sweeps: Option<u32>) -> Confi
         }
     }
     let mut g = HostGrid::new(n, n, dx, dx, zb).expect("grid");
+    if sweeps.is_some() {
+        g = g.with_dispersion();
+    }
     for (k, c) in init.iter().enumerate() {
         g.set(k % n, k / n, *c).expect("cell");
     }
     let saved = g.clone();
     let scheme = Scheme::new(AnyRiemann::Hllc, AnyRecon::Minmod, 0.45).expect("scheme");
     let phys = Physics::new(G, AnyEarth::Water, AnyFriction::None, 1e-8).expect("physics");
-    let bcs = Boundaries::all(Bc::Wall);
-    let nh = sweeps.map(|s| {
-        Boussinesq::new(3.0)
-            .expect("alpha")
-            .with_sweeps(s)
-            .expect("sweeps")
-    });
-    let scratch0 = HostNhScratch::new(n, n);
-    let mut scratch = scratch0.clone();
+    let disp = match sweeps {
+        Some(s) => AnyDispersion::Boussinesq(
+            Boussinesq::new(3.0)
+                .expect("alpha")
+                .with_sweeps(s)
+                .expect("sweeps"),
+        ),
+        None => AnyDispersion::Hydrostatic,
+    };
+    let model: Model<AnyConfig<f64>> = Model::new(scheme, phys, disp, Boundaries::all(Bc::Wall));
     let pool: ThreadPool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -157,17 +173,10 @@ fn host_config(n: usize, len: f64, threads: usize, sweeps: Option<u32>) -> Confi
     };
     let run = move || {
         g.clone_from(&saved);
-        scratch.clone_from(&scratch0);
         pool.install(|| {
             let started = Instant::now();
-            let mut t = 0.0;
             for _ in 0..STEPS {
-                let r = match &nh {
-                    Some(nh) => g.step_dispersive(&scheme, &phys, nh, &mut scratch, &bcs, t, 1.0),
-                    None => g.step(&scheme, &phys, &bcs, t, 1.0),
-                }
-                .expect("step");
-                t += r.dt;
+                model.step(&mut g, 1.0).expect("step");
             }
             black_box(g.volume());
             started.elapsed().as_secs_f64() / STEPS as f64

@@ -3,11 +3,13 @@
 //! The module holds the scene's terrain and initial state as constant tables (`ZB`, `H`, `HU`,
 //! `HV`, `zb[j][i]` at cell (i, j), row 0 at the south edge), its grid as constants (`NX`, `NY`,
 //! `DX`, `DY`) and its physics chosen as types: the kernel's Riemann solver, reconstruction,
-//! earth-pressure law, friction law and dispersion ([`talus_kernel::fv::Grid::step_dispersive`]'s
-//! type parameters) become `type` aliases, with functions that build the validated values. A
-//! firmware binary that includes the module steps `Grid<T, NX, NY>` with exactly those types, so
-//! it compiles only the parts of the kernel the scene uses: a water scene has neither the
-//! earth-pressure switch nor friction nor the nonhydrostatic solve in its flash.
+//! earth-pressure law, friction law and dispersion become `type` aliases and the scene's
+//! [`talus_kernel::fv::Config`] (`Scene`), with `model()` building the validated
+//! [`talus_kernel::fv::Model`] and `init()` the grid (`SceneGrid`, with the dispersive part's
+//! storage where the scene has one). A firmware binary that includes the module steps the grid
+//! with exactly those types, so it compiles only the parts of the kernel the scene uses: a water
+//! scene has neither the earth-pressure switch nor friction nor the nonhydrostatic solve in its
+//! flash.
 //!
 //! The scene is built by [`Scene::build`] first, so the tables are the host's terrain and
 //! releases, value for value (rounded to the firmware's scalar), and every parameter is checked
@@ -131,7 +133,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     };
     // The friction coefficient as the host computes it (tan φ_bed in f64), then rounded.
     let tan_phi = || -> Result<String, Failure> {
-        match built.physics.friction() {
+        match built.model.physics().friction() {
             crate::fv::any::AnyFriction::Coulomb(c) => Ok(l(c.tan_phi())),
             crate::fv::any::AnyFriction::None => Err(Failure::input(
                 "export-firmware: the material has no friction coefficient".to_string(),
@@ -212,7 +214,9 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "Bc",
         "Boundaries",
         "Cell",
+        "Config",
         "Grid",
+        "Model",
         "Physics",
         "Scheme",
         flux,
@@ -302,55 +306,50 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "()"
     };
     let _ = writeln!(w, "pub type Scratch = {scratch_ty};");
-    let _ = writeln!(w);
-    let _ = writeln!(w, "/// The scheme: flux, reconstruction, Courant number.");
     let _ = writeln!(
         w,
-        "pub fn scheme() -> Result<Scheme<T, Flux, Recon>, Error> {{\n    Scheme::new({flux_value}, {recon_value}, {})\n}}",
-        l(n.cfl)
+        "/// The scene's grid: state, bed, the step's work arrays and the dispersive part's \
+         storage."
     );
+    let _ = writeln!(w, "pub type SceneGrid = Grid<T, NX, NY, Scratch>;");
+    let _ = writeln!(w);
+    let _ = writeln!(w, "/// The scene's choice of every part of the model.");
+    let _ = writeln!(w, "pub struct Scene;");
     let _ = writeln!(w);
     let _ = writeln!(
         w,
-        "/// Gravity, earth pressure, friction and the dry threshold."
-    );
-    let _ = writeln!(
-        w,
-        "pub fn physics() -> Result<Physics<T, Earth, Friction>, Error> {{\n    Physics::new({}, {earth_value}, {friction_value}, {})\n}}",
-        l(g),
-        l(n.h_dry)
+        "impl Config for Scene {{\n    type T = T;\n    type Flux = Flux;\n    type Recon = Recon;\n    \
+         type Earth = Earth;\n    type Friction = Friction;\n    type Disp = Disp;\n}}"
     );
     let _ = writeln!(w);
-    let _ = writeln!(w, "/// The dispersive part.");
-    if boussinesq {
-        let _ = writeln!(
-            w,
-            "pub fn dispersion() -> Result<Disp, Error> {{\n    Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})\n}}",
+    let disp_value = if boussinesq {
+        format!(
+            "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?",
             l(n.alpha),
             n.nh_sweeps,
             l(n.nh_off_depth),
             l(n.nh_off_froude)
-        );
-        let _ = writeln!(w);
-        let _ = writeln!(w, "/// Zeroed storage of the dispersive part.");
-        let _ = writeln!(
-            w,
-            "pub fn scratch() -> Scratch {{\n    NhScratch::new()\n}}"
-        );
+        )
     } else {
-        let _ = writeln!(
-            w,
-            "pub fn dispersion() -> Result<Disp, Error> {{\n    Ok(Hydrostatic)\n}}"
-        );
-        let _ = writeln!(w);
-        let _ = writeln!(w, "/// Storage of the dispersive part: none.");
-        let _ = writeln!(w, "pub fn scratch() -> Scratch {{}}");
-    }
-    let _ = writeln!(w);
-    let _ = writeln!(w, "/// The four boundaries.");
+        "Hydrostatic".to_string()
+    };
     let _ = writeln!(
         w,
-        "pub fn boundaries() -> Result<Boundaries<T>, Error> {{\n    Ok(Boundaries {{\n        west: {},\n        east: {},\n        south: {},\n        north: {},\n    }})\n}}",
+        "/// The model: the scheme (flux, reconstruction, Courant number), gravity, earth \
+         pressure,\n/// friction and the dry threshold, the dispersive part, the four boundaries \
+         and [`DT_MAX`]."
+    );
+    let _ = writeln!(
+        w,
+        "pub fn model() -> Result<Model<Scene>, Error> {{\n    \
+         let scheme = Scheme::new({flux_value}, {recon_value}, {})?;\n    \
+         let physics = Physics::new({}, {earth_value}, {friction_value}, {})?;\n    \
+         let boundaries = Boundaries {{\n        west: {},\n        east: {},\n        \
+         south: {},\n        north: {},\n    }};\n    \
+         Model::new(scheme, physics, {disp_value}, boundaries).with_dt_max(DT_MAX)\n}}",
+        l(n.cfl),
+        l(g),
+        l(n.h_dry),
         bc_expr(&b.west, s),
         bc_expr(&b.east, s),
         bc_expr(&b.south, s),
@@ -359,11 +358,16 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w);
     let _ = writeln!(
         w,
-        "/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`]."
+        "/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the \
+         grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0."
     );
     let _ = writeln!(
         w,
-        "pub fn init(grid: &mut Grid<T, NX, NY>) -> Result<(), Error> {{\n    grid.reset(DX, DY, &ZB)?;\n    for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(())\n}}"
+        "pub fn init(grid: &mut SceneGrid) -> Result<(), Error> {{\n    \
+         grid.reset(DX, DY, &ZB)?;\n    \
+         for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        \
+         for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            \
+         grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(())\n}}"
     );
     let _ = writeln!(w);
     let cells = built.grid.cells();

@@ -12,17 +12,18 @@
 //! against eq. (66) with its own α (for α = 3 the exact Serre-Green-Naghdi wave); the hydrostatic
 //! run, which has no solitary wave, against the α = 3 one, the physical wave.
 
+use crate::fv::any::AnyDispersion;
 use crate::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
 use crate::report::format_time;
 use std::time::Instant;
 use talus_kernel::exact;
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, FirstOrder, Frictionless, Grid, Hll, Hllc, Minmod, Muscl,
-    NhScratch, Physics, Reconstruction, Riemann, Scheme, Superbee, VanLeer, Water,
+    Bc, Boundaries, Boussinesq, Cell, FirstOrder, Frictionless, Grid, Hll, Hllc, Hydrostatic,
+    Minmod, Model, Muscl, NhScratch, Physics, Reconstruction, Riemann, Scheme, Superbee, VanLeer,
+    Water, unobserved,
 };
 use talus_kernel::{Error, Real};
-
-const G: f64 = 9.81;
 
 /// One measured configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,21 +44,6 @@ pub struct FvRow {
     pub seconds: f64,
 }
 
-/// Ritter's (1892) dam break: the depth (m) at x (m from the dam, the water at x < 0 h0 deep,
-/// the bed dry beyond) at time t > 0 (s) under gravity g (m/s²). The closed form the host's
-/// reports judge dam breaks against.
-pub fn ritter(g: f64, h0: f64, x: f64, t: f64) -> f64 {
-    let c0 = (g * h0).sqrt();
-    if x <= -c0 * t {
-        h0
-    } else if x >= 2.0 * c0 * t {
-        0.0
-    } else {
-        let c = (2.0 * c0 - x / t) / 3.0;
-        c * c / g
-    }
-}
-
 fn run<T: Real, R: Riemann<T>, Rc: Reconstruction<T>, const NX: usize>(
     riemann: R,
     recon: Rc,
@@ -73,19 +59,15 @@ fn run<T: Real, R: Riemann<T>, Rc: Reconstruction<T>, const NX: usize>(
     }
     let phys = Physics::new(T::from_f64(G), Water, Frictionless, T::from_f64(1e-6))?;
     let scheme = Scheme::new(riemann, recon, T::from_f64(0.45))?;
-    let bcs = Boundaries::all(Bc::Wall);
-    let t_end = T::ONE;
-    let mut t = T::ZERO;
-    let mut steps = 0;
-    while t < t_end && steps < 100_000 {
-        t += g.step(&scheme, &phys, &bcs, t, t_end - t)?.dt;
-        steps += 1;
-    }
+    let model = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Wall));
+    let done = model.advance_to(&mut *g, T::ONE, 100_000, unobserved)?;
+    let (t, steps) = (done.t, done.steps as usize);
     let l1 = g.cells()[0]
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            (c.h.to_f64() - ritter(G, 1.0, (i as f64 + 0.5) * dx - 10.0, t.to_f64())).abs() * dx
+            (c.h.to_f64() - exact::ritter(G, 1.0, (i as f64 + 0.5) * dx - 10.0, t.to_f64())).abs()
+                * dx
         })
         .sum();
     Ok((steps, l1))
@@ -221,7 +203,8 @@ fn run_solitary<const NX: usize>(
 ) -> Result<(usize, f64), Error> {
     let dx = NH_LENGTH / NX as f64;
     let c = (G * (1.0 + NH_AMPLITUDE)).sqrt();
-    let mut g = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1])?);
+    let mut g: Box<Grid<f64, NX, 1, NhScratch<f64, NX, 1>>> = Box::new(Grid::blank());
+    g.reset(dx, dx, &[[0.0; NX]; 1])?;
     for i in 0..NX {
         let x = (i as f64 + 0.5) * dx;
         let h = solitary_h(x, NH_START, truth_alpha);
@@ -237,21 +220,13 @@ fn run_solitary<const NX: usize>(
     }
     let phys = Physics::new(G, Water, Frictionless, 1e-4)?;
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45)?;
-    let bcs = Boundaries::all(Bc::Wall);
-    let disp = alpha
-        .map(|a| Boussinesq::new(a).and_then(|b| b.with_sweeps(1)))
-        .transpose()?;
-    let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
-    let (mut t, mut steps) = (0.0, 0);
-    while t < NH_T_END && steps < 100_000 {
-        let left = NH_T_END - t;
-        let r = match &disp {
-            Some(d) => g.step_dispersive(&scheme, &phys, d, &mut *scratch, &bcs, t, left)?,
-            None => g.step(&scheme, &phys, &bcs, t, left)?,
-        };
-        t = if r.dt >= left { NH_T_END } else { t + r.dt };
-        steps += 1;
-    }
+    let disp = match alpha {
+        Some(a) => AnyDispersion::Boussinesq(Boussinesq::new(a)?.with_sweeps(1)?),
+        None => AnyDispersion::Hydrostatic,
+    };
+    let model = Model::of(scheme, phys, disp, Boundaries::all(Bc::Wall));
+    let done = model.advance_to(&mut *g, NH_T_END, 100_000, unobserved)?;
+    let (t, steps) = (done.t, done.steps as usize);
     let xc = NH_START + c * t;
     let linf = g.cells()[0]
         .iter()

@@ -28,12 +28,13 @@ use crate::plot::{Annotation, Axis, LegendPosition, LineChart, Marker, PALETTE, 
 use crate::report::format_time;
 use std::fmt::Write as _;
 use std::time::Instant;
-use talus_kernel::Error;
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Frictionless, Grid, Hllc, Muscl, Physics, Scheme, VanLeer, Water,
+    Bc, Boundaries, Cell, Frictionless, Grid, Hllc, Hydrostatic, Model, Muscl, Parts, Physics,
+    Scheme, VanLeer, Water, unobserved,
 };
+use talus_kernel::{Error, exact};
 
-const G: f64 = 9.81;
 /// Channel length (m).
 pub const LENGTH: f64 = 20.0;
 /// Length over width of the channel: ny = nx / ASPECT.
@@ -108,29 +109,21 @@ impl KhRow {
     }
 }
 
-/// Ritter's depth at x (m, from the dam) and time t > 0 ([`crate::fv_report::ritter`]).
+/// Ritter's depth at x (m, from the dam) and time t > 0 ([`exact::ritter`]).
 pub fn ritter(x: f64, t: f64) -> f64 {
-    crate::fv_report::ritter(G, H0, x, t)
+    exact::ritter(G, H0, x, t)
 }
 
-/// The scheme, the physics and the boundaries of every run.
-type Setup = (
-    Scheme<f64, Hllc, Muscl<VanLeer>>,
-    Physics<f64, Water, Frictionless>,
-    Boundaries<f64>,
-);
+/// The model of every run: HLLC, MUSCL-van Leer, water, walls.
+type RitterModel = Model<Parts<f64, Hllc, Muscl<VanLeer>, Water, Frictionless, Hydrostatic>>;
 
-fn setup() -> Result<Setup, Error> {
-    Ok((
+fn model() -> Result<RitterModel, Error> {
+    Ok(Model::of(
         Scheme::new(Hllc, Muscl(VanLeer), CFL)?,
         Physics::new(G, Water, Frictionless, H_DRY)?,
+        Hydrostatic,
         Boundaries::all(Bc::Wall),
     ))
-}
-
-/// The next time after a step of `dt` from `t`: exactly [`T_END`] on the last step.
-fn advance_time(t: f64, dt: f64) -> f64 {
-    if dt >= T_END - t { T_END } else { t + dt }
 }
 
 /// The kernel's run: steps and the final state, row-major.
@@ -142,13 +135,11 @@ fn run_kernel<const NX: usize, const NY: usize>() -> Result<(usize, Vec<Cell<f64
             g.set(i, j, Cell::at_rest(H0))?;
         }
     }
-    let (scheme, phys, bcs) = setup()?;
-    let (mut t, mut steps) = (0.0, 0);
-    while t < T_END && steps < 100_000 {
-        t = advance_time(t, g.step(&scheme, &phys, &bcs, t, T_END - t)?.dt);
-        steps += 1;
-    }
-    Ok((steps, g.cells().iter().flatten().copied().collect()))
+    let done = model()?.advance_to(&mut *g, T_END, 100_000, unobserved)?;
+    Ok((
+        done.steps as usize,
+        g.cells().iter().flatten().copied().collect(),
+    ))
 }
 
 /// The host's run on the current rayon pool: steps and the final state, row-major.
@@ -160,13 +151,8 @@ fn run_host(nx: usize, ny: usize) -> Result<(usize, Vec<Cell<f64>>), Error> {
             g.set(i, j, Cell::at_rest(H0))?;
         }
     }
-    let (scheme, phys, bcs) = setup()?;
-    let (mut t, mut steps) = (0.0, 0);
-    while t < T_END && steps < 100_000 {
-        t = advance_time(t, g.step(&scheme, &phys, &bcs, t, T_END - t)?.dt);
-        steps += 1;
-    }
-    Ok((steps, g.cells().to_vec()))
+    let done = model()?.advance_to(&mut g, T_END, 100_000, unobserved)?;
+    Ok((done.steps as usize, g.cells().to_vec()))
 }
 
 /// L1 error per unit width of a final state of `nx` × `ny` cells against Ritter at [`T_END`].

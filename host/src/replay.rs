@@ -33,7 +33,7 @@ use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use talus_kernel::fv::{Boussinesq, Dispersion, Hydrostatic, NhScratch};
+use talus_kernel::fv::{Bc, Boundaries, Boussinesq, FixedScratch, Hydrostatic, Model, Parts};
 use talus_kernel::station::{
     Channel, Forecast, Gauge, InflowForecast, Prediction, Reading, ReadingFlag, Station,
     Thresholds, WarningLevel,
@@ -342,12 +342,8 @@ pub fn replay(
     macro_rules! sized {
         ($nx:literal) => {
             match n.pressure {
-                Pressure::Hydrostatic => {
-                    run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic, ())
-                }
-                Pressure::Boussinesq => {
-                    run::<Boussinesq<f64>, $nx>(file, base, readings, nh, NhScratch::new())
-                }
+                Pressure::Hydrostatic => run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic),
+                Pressure::Boussinesq => run::<Boussinesq<f64>, $nx>(file, base, readings, nh),
             }
         };
     }
@@ -361,16 +357,18 @@ pub fn replay(
     }
 }
 
+/// The config of a replayed station: the scene's run-time scheme and physics with the
+/// dispersive part `D`.
+type StationConfig<D> = Parts<f64, AnyRiemann, AnyRecon, AnyEarth<f64>, AnyFriction<f64>, D>;
+
 fn run<D, const NX: usize>(
     file: &StationFile,
     base: &Path,
     readings: &[Reading<f64>],
     disp: D,
-    scratch: D::Scratch,
 ) -> Result<Replay, Failure>
 where
-    D: Dispersion<f64, NX, 1> + PartialEq,
-    D::Scratch: Clone + PartialEq + std::fmt::Debug,
+    D: FixedScratch<f64, NX, 1>,
 {
     let channel = file.channel::<NX>(base)?;
     let (phys, scheme) = file.physics()?;
@@ -392,8 +390,9 @@ where
         w.alarm_depth,
         w.alarm_lead,
     )?;
-    let mut st: Box<Station<f64, _, _, _, _, D, HISTORY, NX>> = Box::new(Station::new(
-        &channel, scheme, phys, disp, scratch, gauge, forecast, th, w.density,
+    let model = Model::<StationConfig<D>>::new(scheme, phys, disp, Boundaries::all(Bc::Wall));
+    let mut st: Box<Station<StationConfig<D>, HISTORY, NX>> = Box::new(Station::new(
+        &channel, model, gauge, forecast, th, w.density,
     )?);
     let mut rows = Vec::with_capacity(readings.len());
     for &r in readings {
@@ -406,9 +405,7 @@ where
     }
     Ok(Replay {
         rows,
-        station_bytes: std::mem::size_of::<
-            Station<f64, AnyRiemann, AnyRecon, AnyEarth<f64>, AnyFriction<f64>, D, HISTORY, NX>,
-        >(),
+        station_bytes: std::mem::size_of::<Station<StationConfig<D>, HISTORY, NX>>(),
         dx: channel.dx(),
         target_x: channel.target_x(),
     })

@@ -25,13 +25,14 @@
 //! ignored. [`Scene::build`] validates everything through the kernel's validated types.
 
 use crate::failure::Failure;
-use crate::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
-use crate::fv::{HostGrid, HostNhScratch};
+use crate::fv::HostGrid;
+use crate::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use crate::raster::{Georef, Raster};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Granular, Hydrograph, Physics, Scheme,
+    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Granular, Hydrograph, Model, Physics,
+    Scheme,
 };
 use talus_kernel::{Error, Real, limits};
 
@@ -490,58 +491,52 @@ pub struct Probe {
     pub y: f64,
 }
 
-/// A scene made ready to run: the grid with its initial state, the scheme, the physics and the
-/// boundaries, all validated.
+/// A scene made ready to run: the grid with its initial state and the model that steps it,
+/// all validated.
 pub struct Built {
     /// The scene it came from.
     pub scene: Scene,
-    /// The grid, with the initial state set.
+    /// The grid, with the initial state set (and the correction's storage where the model
+    /// has one).
     pub grid: HostGrid<f64>,
     /// Lower-left corner and cell size.
     pub georef: Georef,
     /// Cell size along y (m) (georef.cellsize is dx).
     pub dy: f64,
-    /// The scheme.
-    pub scheme: Scheme<f64, AnyRiemann, AnyRecon>,
-    /// The physics.
-    pub physics: Physics<f64, AnyEarth<f64>, AnyFriction<f64>>,
-    /// The boundaries.
-    pub boundaries: Boundaries<f64>,
+    /// The scheme, the physics, the dispersive part, the boundaries and `run.dt_max`.
+    pub model: Model<AnyConfig<f64>>,
     /// Cells that are walls (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
     pub solid: Vec<bool>,
-    /// The Boussinesq correction and its storage, with `pressure = "boussinesq"`.
-    pub nh: Option<(Boussinesq<f64>, HostNhScratch<f64>)>,
 }
 
 impl Built {
     /// The bed pressure head (τ_zz)_b/(ρ g) (m) of every cell of the current state, row-major:
     /// h, and with the Boussinesq correction (g h + p_nh)/g with p_nh solved for the current
-    /// state (eq. 32 at the bed, clamped at 0: [`Physics::bed_pressure`]) on a copy of the run's
-    /// storage, so that the run does not depend on what is recorded.
-    pub fn bed_pressure_heads(&self, t: f64) -> Result<Vec<f64>, Failure> {
+    /// state (eq. 32 at the bed, clamped at 0: [`Physics::bed_pressure`]) on a copy of the
+    /// grid, so that the run does not depend on what is recorded.
+    pub fn bed_pressure_heads(&self) -> Result<Vec<f64>, Failure> {
         let cells = self.grid.cells();
-        let Some((nh, scratch)) = &self.nh else {
-            return Ok(cells
-                .iter()
-                .map(|c| self.physics.bed_pressure_head(c))
-                .collect());
-        };
-        let mut s = scratch.clone();
-        s.solve(
-            nh,
-            cells,
-            self.grid.bed(),
-            self.grid.spacing(),
-            &self.physics,
-            &self.boundaries,
-            t,
-        )?;
-        let g = self.physics.g();
+        let phys = self.model.physics();
+        if let AnyDispersion::Hydrostatic = self.model.dispersion() {
+            return Ok(cells.iter().map(|c| phys.bed_pressure_head(c)).collect());
+        }
+        let mut copy = self.grid.clone();
+        self.model.solve_dispersion(&mut copy)?;
+        let (nh, g) = (copy.nh(), phys.g());
         Ok(cells
             .iter()
-            .zip(s.bed_pressure_nh())
-            .map(|(c, &p)| self.physics.bed_pressure(c, p) / g)
+            .enumerate()
+            .map(|(k, c)| phys.bed_pressure(c, nh.bed_pressure_nh(k)) / g)
             .collect())
+    }
+
+    /// The worst relative residual of the Boussinesq correction since the run began, `None`
+    /// for a hydrostatic model.
+    pub fn nh_worst_residual(&self) -> Option<f64> {
+        match self.model.dispersion() {
+            AnyDispersion::Hydrostatic => None,
+            AnyDispersion::Boussinesq(_) => Some(self.grid.nh().worst_residual()),
+        }
     }
 }
 
@@ -790,16 +785,17 @@ impl Scene {
         let nh = Boussinesq::new(n.alpha)?
             .with_sweeps(n.nh_sweeps)?
             .with_switch_off(n.nh_off_depth, n.nh_off_froude)?;
-        let nh = (n.pressure == Pressure::Boussinesq).then(|| (nh, HostNhScratch::new(nx, ny)));
+        let (disp, grid) = match n.pressure {
+            Pressure::Hydrostatic => (AnyDispersion::Hydrostatic, grid),
+            Pressure::Boussinesq => (AnyDispersion::Boussinesq(nh), grid.with_dispersion()),
+        };
+        let model = Model::new(scheme, physics, disp, boundaries).with_dt_max(run.dt_max)?;
         Ok(Built {
-            nh,
             scene: self.clone(),
             grid,
             georef,
             dy,
-            scheme,
-            physics,
-            boundaries,
+            model,
             solid,
         })
     }
@@ -1024,7 +1020,8 @@ y = 0.25
     fn the_pressure_keys_switch_and_are_validated_by_name() {
         let s = Scene::from_toml(RITTER, "t").unwrap();
         assert_eq!(s.numerics.pressure, Pressure::Hydrostatic);
-        assert!(s.build(Path::new(".")).unwrap().nh.is_none());
+        let b = s.build(Path::new(".")).unwrap();
+        assert_eq!(b.model.dispersion(), &AnyDispersion::Hydrostatic);
         let with = |keys: &str| {
             Scene::from_toml(
                 &RITTER.replace("[run]", &format!("[numerics]\n{keys}\n[run]")),
@@ -1034,7 +1031,9 @@ y = 0.25
             .build(Path::new("."))
         };
         let b = with("pressure = \"boussinesq\"\nalpha = 4.0\nnh_sweeps = 2").unwrap();
-        let (nh, _) = b.nh.as_ref().unwrap();
+        let AnyDispersion::Boussinesq(nh) = b.model.dispersion() else {
+            panic!("not dispersive");
+        };
         assert_eq!((nh.alpha(), nh.sweeps()), (4.0, 2));
         for (keys, name) in [
             ("alpha = 0.0", "alpha"),
@@ -1066,7 +1065,7 @@ y = 0.25
         assert_eq!(b.grid.size(), (10, 1));
         assert_eq!(b.grid.cells()[4].h, 1.0);
         assert_eq!(b.grid.cells()[5].h, 0.0);
-        assert!(matches!(b.boundaries.east, Bc::Inflow(_)));
+        assert!(matches!(b.model.boundaries().east, Bc::Inflow(_)));
         // Round trip through TOML.
         assert_eq!(Scene::from_toml(&s.to_toml(), "again").unwrap(), s);
         // Unknown keys, bad values, probes outside.
@@ -1131,13 +1130,8 @@ y = 0.25
         // The release box covers columns 0..6: the wall cells in it hold nothing.
         assert!(walls.iter().all(|&k| b.grid.cells()[k].h == 0.0));
         let v0: f64 = b.grid.cells().iter().map(|c| c.h).sum();
-        let mut t = 0.0;
         for _ in 0..400 {
-            t += b
-                .grid
-                .step(&b.scheme, &b.physics, &b.boundaries, t, 0.05)
-                .unwrap()
-                .dt;
+            b.model.step(&mut b.grid, 0.05).unwrap();
         }
         let v1: f64 = b.grid.cells().iter().map(|c| c.h).sum();
         assert!((v1 - v0).abs() < 1e-12 * v0, "{v0} -> {v1}");

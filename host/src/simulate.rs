@@ -4,10 +4,12 @@
 //! The run is split in three, so that tests and benchmarks can run a scene without the command
 //! line and the step loop does no I/O:
 //!
-//! 1. [`simulate`] steps a [`Built`] scene with [`HostGrid::step`](crate::fv::HostGrid::step)
-//!    (or [`HostGrid::step_dispersive`](crate::fv::HostGrid::step_dispersive) with
-//!    `pressure = "boussinesq"`, `summary.json`'s `nh_worst_residual` its worst residual) from t = 0 to `run.t_end` on a rayon pool of the requested size, recording the probes, the
-//!    maximum depth of every cell and the step statistics into a [`RunResult`];
+//! 1. [`simulate`] advances a [`Built`] scene's grid with its model
+//!    ([`talus_kernel::fv::Model::advance_to`], the kernel's step; with `pressure =
+//!    "boussinesq"`, `summary.json`'s `nh_worst_residual` is the correction's worst residual)
+//!    from t = 0 to `run.t_end` on a rayon pool of the requested size, one record time at a
+//!    time, recording the probes, the maximum depth of every cell and the step statistics into
+//!    a [`RunResult`];
 //! 2. [`render_outputs`] renders every output file in memory (the PNG map through a temporary
 //!    file, see [`crate::maps`]);
 //! 3. [`write_outputs`] creates the output directory and writes all files as one
@@ -44,6 +46,7 @@
 //! one cell size: on a grid with dy ≠ dx it is dx (a note says so).
 
 use crate::failure::Failure;
+use crate::fv::HostGrid;
 use crate::maps::{self, DepthMap};
 use crate::output::{Table, write_all_atomic};
 use crate::raster::Raster;
@@ -53,10 +56,11 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::io::IsTerminal;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-use talus_kernel::fv::Cell;
 use talus_kernel::fv::cell::velocity;
+use talus_kernel::fv::{Cell, StepReport, Stop};
 
 /// Flags of `talus run`.
 #[derive(Debug, Clone, Args)]
@@ -182,20 +186,16 @@ pub fn cell_index(built: &Built, x: f64, y: f64) -> usize {
 
 /// Velocities (u, v) of a cell, zero where it is dry (the kernel's [`velocity`]).
 pub fn velocities(built: &Built, c: &Cell<f64>) -> (f64, f64) {
-    let hd = built.physics.h_dry();
+    let hd = built.model.physics().h_dry();
     (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd))
 }
 
-fn record(
-    built: &Built,
-    cells: &[usize],
-    t: f64,
-    out: &mut Vec<ProbeSample>,
-) -> Result<(), Failure> {
+fn record(built: &Built, cells: &[usize], out: &mut Vec<ProbeSample>) -> Result<(), Failure> {
     if cells.is_empty() {
         return Ok(());
     }
-    let pb = built.bed_pressure_heads(t)?;
+    let t = built.grid.time();
+    let pb = built.bed_pressure_heads()?;
     for (probe, &k) in cells.iter().enumerate() {
         let c = built.grid.cells().get(k).copied().unwrap_or_default();
         let (u, v) = velocities(built, &c);
@@ -317,73 +317,64 @@ fn step_loop(
         if tk < merge_after { tk } else { t_end }
     };
     let mut probes = Vec::new();
-    record(built, &probe_cells, 0.0, &mut probes)?;
+    record(built, &probe_cells, &mut probes)?;
     let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let mass_initial = built.grid.volume();
-    let (mut t, mut steps, mut next) = (0.0_f64, 0_u64, 1_u64);
+    let (mut steps, mut next) = (0_u64, 1_u64);
     let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
     let mut last_report = started;
-    let mut nh_worst: Option<f64> = None;
-    while t < t_end {
-        if steps >= run.max_steps {
-            return Err(Failure::no_solution(format!(
-                "no solution: the step budget run.max_steps = {} is spent at t = {t} s, before t_end = {t_end} s (raise max_steps)",
-                run.max_steps
-            )));
-        }
+    while built.grid.time() < t_end {
         let target = record_time(next);
-        let remaining = target - t;
-        let limit = run.dt_max.min(remaining);
-        let report = match &mut built.nh {
-            Some((nh, scratch)) => {
-                let r = built.grid.step_dispersive(
-                    &built.scheme,
-                    &built.physics,
-                    nh,
-                    scratch,
-                    &built.boundaries,
-                    t,
-                    limit,
-                );
-                nh_worst = Some(scratch.worst_residual());
-                r
+        let budget = run.max_steps.saturating_sub(steps);
+        let on_step = |g: &HostGrid<f64>, report: &StepReport<f64>| {
+            let t = g.time();
+            steps += 1;
+            max_courant = max_courant.max(report.courant);
+            clamped += u64::from(report.clamped);
+            retries += u64::from(report.retries);
+            dt_max = dt_max.max(report.dt);
+            // A step shortened to land on the record time is not the CFL's.
+            if t == target && report.cap < run.dt_max {
+                dt_min_landing = dt_min_landing.min(report.dt);
+            } else {
+                dt_min = dt_min.min(report.dt);
             }
-            None => built
-                .grid
-                .step(&built.scheme, &built.physics, &built.boundaries, t, limit),
+            max_depth
+                .par_iter_mut()
+                .zip(g.cells().par_iter())
+                .for_each(|(m, c)| {
+                    if c.h > *m {
+                        *m = c.h;
+                    }
+                });
+            if last_report.elapsed() >= PROGRESS_EVERY {
+                last_report = Instant::now();
+                progress.update(started, t, t_end, steps);
+            }
+            ControlFlow::Continue(())
+        };
+        let done = built
+            .model
+            .advance_to(&mut built.grid, target, budget, on_step)
+            .map_err(Failure::from)?;
+        match done.stop {
+            Stop::Reached | Stop::Halted => {}
+            Stop::Budget => {
+                return Err(Failure::no_solution(format!(
+                    "no solution: the step budget run.max_steps = {} is spent at t = {} s, before t_end = {t_end} s (raise max_steps)",
+                    run.max_steps, done.t
+                )));
+            }
+            Stop::Stalled => {
+                return Err(Failure::no_solution(format!(
+                    "no solution: the time step fell below the resolution of t at t = {} s, before t_end = {t_end} s",
+                    done.t
+                )));
+            }
         }
-        .map_err(Failure::from)?;
-        steps += 1;
-        // Landed also when a step capped by run.dt_max, shorter than `remaining`, reaches the
-        // record time by the rounding of t + Δt: the next step would otherwise get Δt_max = 0.
-        let landed = report.dt >= remaining || t + report.dt >= target;
-        t = if landed { target } else { t + report.dt };
-        max_courant = max_courant.max(report.courant);
-        clamped += u64::from(report.clamped);
-        retries += u64::from(report.retries);
-        dt_max = dt_max.max(report.dt);
-        if landed && limit < run.dt_max {
-            dt_min_landing = dt_min_landing.min(report.dt);
-        } else {
-            dt_min = dt_min.min(report.dt);
-        }
-        max_depth
-            .par_iter_mut()
-            .zip(built.grid.cells().par_iter())
-            .for_each(|(m, c)| {
-                if c.h > *m {
-                    *m = c.h;
-                }
-            });
-        if landed {
-            record(built, &probe_cells, t, &mut probes)?;
-            next += 1;
-        }
-        if last_report.elapsed() >= PROGRESS_EVERY {
-            last_report = Instant::now();
-            progress.update(started, t, t_end, steps);
-        }
+        record(built, &probe_cells, &mut probes)?;
+        next += 1;
     }
     if !dt_min.is_finite() {
         dt_min = dt_min_landing;
@@ -401,7 +392,7 @@ fn step_loop(
         retries,
         max_depth,
         probes,
-        nh_worst_residual: nh_worst,
+        nh_worst_residual: built.nh_worst_residual(),
         wall_seconds: started.elapsed().as_secs_f64(),
     })
 }
@@ -411,7 +402,7 @@ fn step_loop(
 pub fn extent_threshold(built: &Built, max_depth: f64) -> f64 {
     EXTENT_DEPTH
         .min(EXTENT_FRACTION * max_depth)
-        .max(built.physics.h_dry())
+        .max(built.model.physics().h_dry())
 }
 
 /// The bounding box of the cells that were ever deeper than the extent threshold (cell edges, m,
@@ -609,10 +600,10 @@ pub fn probes_csv(scene: &Scene, r: &RunResult) -> Vec<u8> {
 
 /// `final.csv`: `x,y,zb,h,u,v,pb` for every cell of the grid's current state, rows from south to
 /// north, x fastest.
-pub fn final_csv(built: &Built, t_end: f64) -> Result<Vec<u8>, Failure> {
+pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
     let (nx, _) = built.grid.size();
     let g = &built.georef;
-    let pb = built.bed_pressure_heads(t_end)?;
+    let pb = built.bed_pressure_heads()?;
     let mut t = Table::new(&["x", "y", "zb", "h", "u", "v", "pb"], false);
     let cells = built.grid.cells().iter().zip(built.grid.bed()).zip(&pb);
     for (k, ((c, zb), pb)) in cells.enumerate() {
@@ -627,7 +618,7 @@ pub fn final_csv(built: &Built, t_end: f64) -> Result<Vec<u8>, Failure> {
 /// A depth field as a raster on the scene's grid and georeference, dry cells (h ≤ h_dry) 0.
 pub fn depth_raster(built: &Built, depth: &[f64]) -> Raster {
     let (nx, ny) = built.grid.size();
-    let hd = built.physics.h_dry();
+    let hd = built.model.physics().h_dry();
     Raster {
         ncols: nx,
         nrows: ny,
@@ -667,7 +658,7 @@ pub fn render_outputs(
     let mut files = vec![
         (OUTPUTS[0], summary),
         (OUTPUTS[1], probes_csv(&built.scene, r)),
-        (OUTPUTS[2], final_csv(built, r.t_end)?),
+        (OUTPUTS[2], final_csv(built)?),
         (
             OUTPUTS[3],
             depth_raster(built, &r.max_depth).to_asc().into_bytes(),

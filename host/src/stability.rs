@@ -15,16 +15,16 @@
 use crate::numerics::{AnyMethod, ScalarKind};
 use crate::report::{hump_inputs, hump_reference, scalar_name};
 use crate::steady::{self, HumpModel};
+use std::ops::ControlFlow;
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, Coulomb, Frictionless, Grid, Hll, Hllc, Minmod, Muscl,
-    NhScratch, Physics, Scheme, VanLeer, Water,
+    Bc, Boundaries, Boussinesq, Cell, Coulomb, Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod,
+    Model, Muscl, NhScratch, Physics, Scheme, StepReport, VanLeer, Water,
 };
 use talus_kernel::ode::DormandPrince;
 use talus_kernel::scalar::{Fx16, Fx32};
 use talus_kernel::steady::{Overfall, SolitaryWave};
 use talus_kernel::{Error, NoSolution, Real, exact};
-
-const G: f64 = 9.81;
 
 /// The outcome class of one case, ordered from best to worst (so that `max` of two verdicts
 /// of one case is the worse).
@@ -345,18 +345,10 @@ fn ritter_scaled_in<T: Real>(h0: f64, h_dry: f64) -> Result<(f64, f64, f64), Err
     }
     let phys = Physics::new(T::from_f64(G), Water, Frictionless, T::from_f64(h_dry))?;
     let scheme = Scheme::new(Hllc, Muscl(VanLeer), T::from_f64(0.45))?;
-    let bcs = Boundaries::all(Bc::Wall);
+    let model = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Wall));
     let t_end = (1.0 / h0).sqrt();
-    let mut t = 0.0;
     let (mut min_h, mut max_u) = (f64::INFINITY, 0.0f64);
-    for _ in 0..100_000 {
-        if t >= t_end {
-            break;
-        }
-        t += g
-            .step(&scheme, &phys, &bcs, T::from_f64(t), T::from_f64(t_end - t))?
-            .dt
-            .to_f64();
+    let watch = |g: &Grid<T, NX, 1>, _: &StepReport<T>| {
         for c in g.cells()[0].iter() {
             let h = c.h.to_f64();
             min_h = min_h.min(h);
@@ -364,14 +356,18 @@ fn ritter_scaled_in<T: Real>(h0: f64, h_dry: f64) -> Result<(f64, f64, f64), Err
                 max_u = max_u.max((c.hu.to_f64() / h).abs());
             }
         }
-    }
+        ControlFlow::Continue(())
+    };
+    let t = model
+        .advance_to(&mut *g, T::from_f64(t_end), 100_000, watch)?
+        .t
+        .to_f64();
     let dx = dx.to_f64();
     let l1: f64 = g.cells()[0]
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            (c.h.to_f64() - crate::fv_report::ritter(G, h0, (i as f64 + 0.5) * dx - 10.0, t)).abs()
-                * dx
+            (c.h.to_f64() - exact::ritter(G, h0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx
         })
         .sum();
     Ok((l1 / (h0 * dx), min_h / h0, max_u / (2.0 * (G * h0).sqrt())))
@@ -424,18 +420,19 @@ fn slide_phases(
         south: Bc::Wall,
         north: Bc::Wall,
     };
-    let mut t = 0.0;
     let mut out = Vec::new();
     for &(delta_deg, steps) in phases {
         let phys = Physics::new(G, Water, Coulomb::new((delta_deg * d).tan())?, 1e-9)?;
+        let model = Model::of(scheme, phys, Hydrostatic, bcs.clone());
         let speed = |g: &Grid<f64, NX, 1>| {
             let c = g.cells()[0][NX / 2];
             c.hu / c.h
         };
-        let (t0, u0) = (t, speed(&g));
+        let (t0, u0) = (g.time(), speed(&g));
         for _ in 0..steps {
-            t += g.step(&scheme, &phys, &bcs, t, dt)?.dt;
+            model.step(&mut g, dt)?;
         }
+        let t = g.time();
         let interior = g.cells()[0][10..NX - 10]
             .iter()
             .map(|c| (c.hu / c.h).abs())
@@ -579,19 +576,18 @@ fn stiff_friction() -> Row {
             south: Bc::Wall,
             north: Bc::Wall,
         };
-        let mut t = 0.0;
+        let model = Model::of(scheme, phys, Hydrostatic, bcs);
         let mut reversed = false;
         let mut first_dt = 0.0;
         for n in 0..10 {
-            let r = g.step(&scheme, &phys, &bcs, t, 100.0)?;
+            let r = model.step(&mut g, 100.0)?;
             if n == 0 {
                 first_dt = r.dt;
             }
-            t += r.dt;
             reversed |= g.cells()[0].iter().any(|c| c.hu < 0.0);
         }
         let u = g.cells()[0][NX / 2].hu / 0.1;
-        Ok((first_dt, u, reversed, t))
+        Ok((first_dt, u, reversed, g.time()))
     };
     let stop = 10.0 / (G * (40.0f64 * std::f64::consts::PI / 180.0).tan());
     match run() {
@@ -649,13 +645,11 @@ fn long_run(steps: usize) -> Row {
         }
         let phys = Physics::new(G, Water, Frictionless, 1e-9)?;
         let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45)?;
-        let bcs = Boundaries::all(Bc::Wall);
+        let model = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Wall));
         let v0 = g.volume();
-        let (mut t, mut max_u, mut dt_sum) = (0.0, 0.0f64, 0.0);
+        let (mut max_u, mut dt_sum) = (0.0f64, 0.0);
         for _ in 0..steps {
-            let r = g.step(&scheme, &phys, &bcs, t, 0.05)?;
-            t += r.dt;
-            dt_sum += r.dt;
+            dt_sum += model.step(&mut g, 0.05)?.dt;
             for c in g.cells().iter().flatten() {
                 if c.h > 0.0 {
                     max_u = max_u.max((c.hu / c.h).abs().max((c.hv / c.h).abs()));
@@ -694,25 +688,26 @@ fn dispersive_step() -> Row {
         for (i, z) in zb[0].iter_mut().enumerate() {
             *z = if i >= NX / 2 { 0.5 } else { 0.0 };
         }
-        let mut g = Grid::<f64, NX, 1>::new(0.1, 0.1, zb)?;
+        let mut g = Grid::<f64, NX, 1, NhScratch<f64, NX, 1>>::new(0.1, 0.1, zb)?;
         for (i, z) in zb[0].iter().enumerate() {
             g.set(i, 0, Cell::at_rest(1.0 - z))?;
         }
         let phys = Physics::new(G, Water, Frictionless, 1e-9)?;
         let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45)?;
-        let bcs = Boundaries::all(Bc::Wall);
-        let nh = Boussinesq::new(3.0)?;
-        let mut scratch = NhScratch::<f64, NX, 1>::new();
-        let (mut t, mut max_u) = (0.0, 0.0f64);
+        let model = Model::of(
+            scheme,
+            phys,
+            Boussinesq::new(3.0)?,
+            Boundaries::all(Bc::Wall),
+        );
+        let mut max_u = 0.0f64;
         for _ in 0..2000 {
-            t += g
-                .step_dispersive(&scheme, &phys, &nh, &mut scratch, &bcs, t, 0.05)?
-                .dt;
+            model.step(&mut g, 0.05)?;
             for c in g.cells()[0].iter() {
                 max_u = max_u.max((c.hu / c.h).abs());
             }
         }
-        Ok((max_u, scratch.worst_residual()))
+        Ok((max_u, g.nh().worst_residual()))
     };
     match run() {
         Ok((u, res)) => Row {

@@ -1,5 +1,6 @@
-//! Closed-form solutions of the translation-wave equations, in `f64`: the independent truth the
-//! integrated profiles are tested against.
+//! Closed-form solutions, in `f64`: the independent truth the integrated profiles and the 2-D
+//! step are tested against. One implementation of each, used by the kernel's tests, the host's
+//! reports and the comparison tests.
 //!
 //! # Solitary waves, eq. (66)
 //!
@@ -27,6 +28,12 @@
 //! * K > 1 (not in the paper): with β = (K − 1)^½, (3/λ)^½ ς + C = (2/β) arctan(s/β).
 //!
 //! In each case C is fixed by the boundary point y(ς_bc) = y_bc.
+//!
+//! # Ritter's dam break
+//!
+//! Water h0 deep at x < 0 released at t = 0 onto a dry flat bed without friction (Ritter 1892):
+//! with c0 = (g h0)^½, h = h0 for x ≤ −c0 t, h = (2c0 − x/t)²/(9g) in the rarefaction, 0 beyond
+//! the front x = 2c0 t ([`ritter`], [`ritter_xi`]).
 
 /// Eq. (67): the solitary wave for K = 1, y(χ) = 1 + (F0² − 1) sech²((α/3)^½ χ).
 pub fn solitary_k1(froude: f64, alpha: f64, chi: f64) -> f64 {
@@ -98,6 +105,25 @@ pub fn overfall(k: f64, alpha: f64, s_bc: f64, y_bc: f64, s: f64) -> Option<f64>
     }
 }
 
+/// Ritter's (1892) dam break: the depth (m) at x (m from the dam; the water at x < 0 h0 deep,
+/// the bed dry beyond) at time t > 0 (s) under gravity g (m/s²).
+pub fn ritter(g: f64, h0: f64, x: f64, t: f64) -> f64 {
+    let c0 = libm::sqrt(g * h0);
+    if x <= -c0 * t {
+        h0
+    } else if x >= 2.0 * c0 * t {
+        0.0
+    } else {
+        let c = (2.0 * c0 - x / t) / 3.0;
+        c * c / g
+    }
+}
+
+/// Where Ritter's depth is `level` (0 < level < h0), as ξ = x/t (m/s): 2c0 − (9 g level)^½.
+pub fn ritter_xi(g: f64, h0: f64, level: f64) -> f64 {
+    2.0 * libm::sqrt(g * h0) - libm::sqrt(9.0 * g * level)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -156,6 +182,18 @@ mod tests {
                 assert!((dy * dy - rhs).abs() < 1e-7 * (1.0 + rhs), "k {k} s {s}");
             }
         }
+    }
+
+    #[test]
+    fn ritter_is_continuous_and_its_level_inverts_it() {
+        let (g, h0, t) = (9.81, 1.0, 2.0);
+        let c0 = libm::sqrt(g * h0);
+        assert!((ritter(g, h0, -c0 * t + 1e-9, t) - h0).abs() < 1e-8);
+        assert!(ritter(g, h0, 2.0 * c0 * t - 1e-9, t) < 1e-15);
+        // The depth at the dam is 4h0/9, the speed there c0 (critical flow).
+        assert!((ritter(g, h0, 0.0, t) - 4.0 / 9.0).abs() < 1e-15);
+        let xi = ritter_xi(g, h0, 0.3);
+        assert!((ritter(g, h0, xi * t, t) - 0.3).abs() < 1e-12);
     }
 
     #[test]

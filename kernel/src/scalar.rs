@@ -37,6 +37,8 @@ pub trait Real:
     + PartialOrd
     + Debug
     + Default
+    + Send
+    + Sync
     + 'static
     + Add<Output = Self>
     + Sub<Output = Self>

@@ -58,7 +58,7 @@
 //!   if the flow is there now: the time it first reached it);
 //! * the peak depth and its time;
 //! * the peak basal pressure ρ (τ_zz)_b/ρ = ρ (g h + p_nh) (Pa), eq. (32) at the bed,
-//!   [`Physics::bed_pressure`]: ρ g h for the hydrostatic model, with the nonhydrostatic part
+//!   [`crate::fv::Physics::bed_pressure`]: ρ g h for the hydrostatic model, with the nonhydrostatic part
 //!   p_nh of the step's last solve for [`crate::fv::Boussinesq`]. It is the vertical normal stress
 //!   of the horizontal-vertical frame; the bed-normal pressure of uniform flow on a slope θ is
 //!   cos²θ of it (eq. C21), 0.97 at 10°.
@@ -75,10 +75,11 @@
 //! bytes of history and configuration (printed and bounded by `tests/tests/station.rs`).
 
 use crate::fv::{
-    Bc, Boundaries, Dispersion, EarthPressureLaw, FrictionLaw, Grid, Hydrograph, Physics,
-    Reconstruction, Riemann, Scheme,
+    Bc, Boundaries, Cell, Config, Dispersion, FixedScratch, Grid, Hydrograph, Model, NhStore,
+    StepReport, Storage,
 };
 use crate::{Error, Real, limits};
+use core::ops::ControlFlow;
 use heapless::Deque;
 
 /// One gauge reading.
@@ -606,120 +607,142 @@ pub struct Update<T> {
     pub prediction: Option<Prediction<T>>,
 }
 
-/// The station: channel, material, scheme, gauge, forecast and thresholds, the channel's state
-/// at the latest accepted reading, and the last N_HIST accepted readings.
+/// The storage of a station's channel: a grid one cell wide with the dispersive part's storage.
+pub type ChannelGrid<C, const NX: usize> = Grid<
+    <C as Config>::T,
+    NX,
+    1,
+    <<C as Config>::Disp as FixedScratch<<C as Config>::T, NX, 1>>::Store,
+>;
+
+/// The station: channel, model, gauge, forecast and thresholds, the channel's state at the
+/// latest accepted reading, and the last N_HIST accepted readings.
 ///
-/// Type parameters: the scalar, the Riemann solver and reconstruction of [`Scheme`], the earth
-/// pressure and friction laws of [`Physics`], the dispersive part ([`crate::fv::Hydrostatic`] or
-/// [`crate::fv::Boussinesq`]), the history length and the number of cells.
+/// Type parameters: the model's [`Config`] (scalar, scheme, physics, dispersive part), the
+/// history length and the number of cells.
 ///
-/// Equality compares the station's state and configuration, not the working copies of the
+/// Equality compares the station's state and configuration, not the working copy of the
 /// channel the advance and the forecast step on.
-#[derive(Debug, Clone)]
-pub struct Station<T, R, Rc, E, F, D, const N_HIST: usize, const NX: usize>
+pub struct Station<C, const N_HIST: usize, const NX: usize>
 where
-    T: Real,
-    D: Dispersion<T, NX, 1>,
-    D::Scratch: Clone + PartialEq + core::fmt::Debug,
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
 {
-    scheme: Scheme<T, R, Rc>,
-    phys: Physics<T, E, F>,
-    disp: D,
-    gauge: Gauge<T>,
-    forecast: Forecast<T>,
-    thresholds: Thresholds<T>,
-    density: T,
+    model: Model<C>,
+    gauge: Gauge<C::T>,
+    forecast: Forecast<C::T>,
+    thresholds: Thresholds<C::T>,
+    density: C::T,
     target: usize,
-    grid: Grid<T, NX, 1>,
-    scratch: D::Scratch,
-    work: Grid<T, NX, 1>,
-    work_scratch: D::Scratch,
-    history: Deque<Accepted<T>, N_HIST>,
-    arrived: Option<T>,
-    last: Option<Prediction<T>>,
+    grid: ChannelGrid<C, NX>,
+    work: ChannelGrid<C, NX>,
+    history: Deque<Accepted<C::T>, N_HIST>,
+    arrived: Option<C::T>,
+    last: Option<Prediction<C::T>>,
 }
 
-impl<T, R, Rc, E, F, D, const N_HIST: usize, const NX: usize> PartialEq
-    for Station<T, R, Rc, E, F, D, N_HIST, NX>
+impl<C, const N_HIST: usize, const NX: usize> Clone for Station<C, N_HIST, NX>
 where
-    T: Real,
-    R: PartialEq,
-    Rc: PartialEq,
-    E: PartialEq,
-    F: PartialEq,
-    D: Dispersion<T, NX, 1> + PartialEq,
-    D::Scratch: Clone + PartialEq + core::fmt::Debug,
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    fn clone(&self) -> Self {
+        Station {
+            model: self.model.clone(),
+            gauge: self.gauge,
+            forecast: self.forecast,
+            thresholds: self.thresholds,
+            density: self.density,
+            target: self.target,
+            grid: self.grid.clone(),
+            work: self.work.clone(),
+            history: self.history.clone(),
+            arrived: self.arrived,
+            last: self.last,
+        }
+    }
+}
+
+impl<C, const N_HIST: usize, const NX: usize> core::fmt::Debug for Station<C, N_HIST, NX>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Station")
+            .field("model", &self.model)
+            .field("gauge", &self.gauge)
+            .field("forecast", &self.forecast)
+            .field("thresholds", &self.thresholds)
+            .field("density", &self.density)
+            .field("target", &self.target)
+            .field("grid", &self.grid)
+            .field("history", &self.history)
+            .field("arrived", &self.arrived)
+            .field("last", &self.last)
+            .finish()
+    }
+}
+
+impl<C, const N_HIST: usize, const NX: usize> PartialEq for Station<C, N_HIST, NX>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
 {
     fn eq(&self, o: &Self) -> bool {
-        self.scheme == o.scheme
-            && self.phys == o.phys
-            && self.disp == o.disp
+        self.model == o.model
             && self.gauge == o.gauge
             && self.forecast == o.forecast
             && self.thresholds == o.thresholds
             && self.density == o.density
             && self.target == o.target
             && self.grid == o.grid
-            && self.scratch == o.scratch
             && self.history == o.history
             && self.arrived == o.arrived
             && self.last == o.last
     }
 }
 
-/// The target's record over a run of steps.
+/// The target's record over a run of steps, with the time the run reached and its steps.
 #[derive(Debug, Clone, Copy)]
 struct Watch<T> {
     arrival: Option<T>,
     peak: T,
     peak_time: T,
     peak_pb: T,
+    reached: T,
+    steps: u32,
 }
 
-impl<T, R, Rc, E, F, D, const N_HIST: usize, const NX: usize> Station<T, R, Rc, E, F, D, N_HIST, NX>
+impl<C, const N_HIST: usize, const NX: usize> Station<C, N_HIST, NX>
 where
-    T: Real,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-    D: Dispersion<T, NX, 1>,
-    D::Scratch: Clone + PartialEq + core::fmt::Debug,
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
 {
-    /// A station over a dry channel. `scratch` is the dispersive part's storage (`()` for
-    /// [`crate::fv::Hydrostatic`], `NhScratch::new()` for [`crate::fv::Boussinesq`]); `density`
-    /// ρ (kg/m³, 1 to 1e5) turns the basal stress per unit density into Pa.
-    #[allow(clippy::too_many_arguments)] // the station's configuration
+    const HISTORY_OK: () = assert!(N_HIST >= 2, "a station keeps at least two readings");
+
+    /// A station over a dry channel, stepped by `model` (its boundaries are the station's: the
+    /// gauge's inflow upstream, open downstream, walls across); `density` ρ (kg/m³, 1 to 1e5)
+    /// turns the basal stress per unit density into Pa.
     pub fn new(
-        channel: &Channel<T, NX>,
-        scheme: Scheme<T, R, Rc>,
-        phys: Physics<T, E, F>,
-        disp: D,
-        scratch: D::Scratch,
-        gauge: Gauge<T>,
-        forecast: Forecast<T>,
-        thresholds: Thresholds<T>,
-        density: T,
+        channel: &Channel<C::T, NX>,
+        model: Model<C>,
+        gauge: Gauge<C::T>,
+        forecast: Forecast<C::T>,
+        thresholds: Thresholds<C::T>,
+        density: C::T,
     ) -> Result<Self, Error> {
-        if N_HIST < 2 {
-            return Err(Error::Storage {
-                what: "station history",
-                needed: 2,
-                provided: N_HIST,
-            });
-        }
-        if !(density >= T::ONE && density <= T::from_f64(1e5)) {
+        let () = Self::HISTORY_OK;
+        if !(density >= C::T::ONE && density <= C::T::from_f64(1e5)) {
             return Err(Error::invalid(
                 "density",
                 density.to_f64(),
                 "1 <= density <= 1e5 kg/m^3",
             ));
         }
-        let grid = Grid::new(channel.dx, channel.dx, [channel.zb])?;
+        let grid = ChannelGrid::<C, NX>::new(channel.dx, channel.dx, [channel.zb])?;
         Ok(Station {
-            scheme,
-            phys,
-            disp,
+            model,
             gauge,
             forecast,
             thresholds,
@@ -727,8 +750,6 @@ where
             target: channel.target,
             work: grid.clone(),
             grid,
-            work_scratch: scratch.clone(),
-            scratch,
             history: Deque::new(),
             arrived: None,
             last: None,
@@ -736,27 +757,27 @@ where
     }
 
     /// The channel's state at the latest accepted reading.
-    pub fn grid(&self) -> &Grid<T, NX, 1> {
+    pub fn grid(&self) -> &ChannelGrid<C, NX> {
         &self.grid
     }
 
     /// The accepted readings, oldest first (at most N_HIST).
-    pub fn history(&self) -> impl Iterator<Item = &Accepted<T>> {
+    pub fn history(&self) -> impl Iterator<Item = &Accepted<C::T>> {
         self.history.iter()
     }
 
     /// The latest accepted reading.
-    pub fn latest(&self) -> Option<&Accepted<T>> {
+    pub fn latest(&self) -> Option<&Accepted<C::T>> {
         self.history.back()
     }
 
     /// The prediction after the latest accepted reading.
-    pub fn prediction(&self) -> Option<&Prediction<T>> {
+    pub fn prediction(&self) -> Option<&Prediction<C::T>> {
         self.last.as_ref()
     }
 
     /// The walls across the channel, the gauge's inflow `hg` upstream, open downstream.
-    fn boundaries(hg: Hydrograph<T>) -> Boundaries<T> {
+    fn boundaries(hg: Hydrograph<C::T>) -> Boundaries<C::T> {
         Boundaries {
             west: Bc::Inflow(hg),
             east: Bc::Open,
@@ -769,7 +790,7 @@ where
     /// forecasts (module documentation). A skipped reading changes nothing. An error of the
     /// advance (a step that produced a non-finite state) leaves the station as it was; an error
     /// of the forecast leaves the reading routed and the previous prediction standing.
-    pub fn push(&mut self, r: Reading<T>) -> Result<Update<T>, Error> {
+    pub fn push(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
         let skip = |flag| {
             Ok(Update {
                 flag,
@@ -780,7 +801,7 @@ where
         if flag != ReadingFlag::Ok {
             return skip(flag);
         }
-        let g = self.phys.g();
+        let g = self.model.physics().g();
         let u = self.gauge.velocity(r.depth, r.velocity, g);
         let q = r.depth * u;
         if !limits::DISCHARGE.contains(q) {
@@ -791,10 +812,10 @@ where
             });
         }
         // No discharge without a depth (a velocity on a dry gauge is noise).
-        let (u, q) = if r.depth > T::ZERO {
+        let (u, q) = if r.depth > C::T::ZERO {
             (u, q)
         } else {
-            (T::ZERO, T::ZERO)
+            (C::T::ZERO, C::T::ZERO)
         };
         let now = Accepted {
             t: r.t,
@@ -806,7 +827,7 @@ where
         let mut arrived = self.arrived;
         if let Some(prev) = self.history.back().copied() {
             let dt = r.t - prev.t;
-            if !(dt > T::ZERO) {
+            if !(dt > C::T::ZERO) {
                 return skip(ReadingFlag::TimeBackwards { dt: dt.to_f64() });
             }
             let gap = dt > self.gauge.max_gap;
@@ -819,19 +840,8 @@ where
                 Hydrograph::new(&[[prev.t, prev.q, prev.depth], [r.t, q, r.depth]])?
             };
             self.work.clone_from(&self.grid);
-            self.work_scratch.clone_from(&self.scratch);
-            let (reached, _, watch) = run(
-                &mut self.work,
-                &mut self.work_scratch,
-                (&self.scheme, &self.phys, &self.disp),
-                &Self::boundaries(hg),
-                (prev.t, r.t),
-                self.forecast.max_steps,
-                self.target,
-                self.thresholds.arrival_depth,
-                self.density,
-            )?;
-            if reached < r.t {
+            let watch = self.run(Self::boundaries(hg), (prev.t, r.t))?;
+            if watch.reached < r.t {
                 return skip(ReadingFlag::TooLong { dt: dt.to_f64() });
             }
             // Arrival in the nowcast: the first crossing, forgotten once the target is below the
@@ -840,7 +850,6 @@ where
                 arrived = watch.arrival;
             }
             core::mem::swap(&mut self.grid, &mut self.work);
-            core::mem::swap(&mut self.scratch, &mut self.work_scratch);
         }
         let depth_now = self.target_depth(&self.grid);
         if depth_now < self.thresholds.arrival_depth {
@@ -861,56 +870,90 @@ where
         })
     }
 
-    fn target_depth(&self, grid: &Grid<T, NX, 1>) -> T {
-        grid.cells()
-            .first()
-            .and_then(|row| row.get(self.target))
-            .map_or(T::ZERO, |c| c.h)
+    /// Steps the working copy from t0 (its state's time) to t1 with the boundaries `bcs` (at
+    /// most the forecast's step budget) and watches the target cell: the first time its depth
+    /// reaches the arrival depth, its peak depth and the peak basal pressure ρ (g h + p_nh)
+    /// (eq. 32 at the bed), with the time reached and the steps taken.
+    fn run(&mut self, bcs: Boundaries<C::T>, (t0, t1): (C::T, C::T)) -> Result<Watch<C::T>, Error> {
+        let mut watch = Watch {
+            arrival: None,
+            peak: C::T::ZERO,
+            peak_time: t0,
+            peak_pb: C::T::ZERO,
+            reached: t0,
+            steps: 0,
+        };
+        let model = self.model.clone().with_boundaries(bcs);
+        self.work.set_time(t0)?;
+        let (target, arrival_depth, density) =
+            (self.target, self.thresholds.arrival_depth, self.density);
+        let watching = |g: &ChannelGrid<C, NX>, _: &StepReport<C::T>| {
+            let c = target_cell(g, target);
+            let t = Storage::time(g);
+            if c.h > watch.peak {
+                watch.peak = c.h;
+                watch.peak_time = t;
+            }
+            watch.peak_pb = watch.peak_pb.max(basal_stress(&model, g, target, density));
+            if watch.arrival.is_none() && c.h >= arrival_depth {
+                watch.arrival = Some(t);
+            }
+            ControlFlow::Continue(())
+        };
+        let steps = u64::from(self.forecast.max_steps);
+        let done = model.advance_to(&mut self.work, t1, steps, watching)?;
+        watch.reached = done.t;
+        watch.steps = done.steps as u32;
+        Ok(watch)
+    }
+
+    fn target_depth(&self, grid: &ChannelGrid<C, NX>) -> C::T {
+        target_cell(grid, self.target).h
     }
 
     /// The inflow of the forecast from the latest reading `now`.
-    fn forecast_inflow(&self, now: &Accepted<T>) -> Result<Hydrograph<T>, Error> {
+    fn forecast_inflow(&self, now: &Accepted<C::T>) -> Result<Hydrograph<C::T>, Error> {
         let hold = Hydrograph::new(&[[now.t, now.q, now.depth]]);
         let InflowForecast::Trend { window } = self.forecast.inflow else {
             return hold;
         };
         // Least squares of depth against time over the window.
         let (mut n, mut st, mut sh, mut stt, mut sth) =
-            (T::ZERO, T::ZERO, T::ZERO, T::ZERO, T::ZERO);
+            (C::T::ZERO, C::T::ZERO, C::T::ZERO, C::T::ZERO, C::T::ZERO);
         for a in self.history.iter().filter(|a| a.t >= now.t - window) {
             let t = a.t - now.t;
-            n += T::ONE;
+            n += C::T::ONE;
             st += t;
             sh += a.depth;
             stt += t * t;
             sth += t * a.depth;
         }
         let den = n * stt - st * st;
-        if !(n >= T::from_u32(2)) || !(den > T::ZERO) {
+        if !(n >= C::T::from_u32(2)) || !(den > C::T::ZERO) {
             return hold;
         }
         let slope = (n * sth - st * sh) / den;
         // The extrapolated depth until it reaches 0 or the gauge's range, or the horizon.
         let mut span = self.forecast.horizon;
         let max = self.gauge.max_depth;
-        if slope < T::ZERO {
+        if slope < C::T::ZERO {
             span = span.min(now.depth / -slope);
-        } else if slope > T::ZERO {
-            span = span.min((max - now.depth).max(T::ZERO) / slope);
+        } else if slope > C::T::ZERO {
+            span = span.min((max - now.depth).max(C::T::ZERO) / slope);
         }
-        let h_end = (now.depth + slope * span).max(T::ZERO).min(max);
-        if !(span > T::ZERO) || !span.is_finite() || !h_end.is_finite() {
+        let h_end = (now.depth + slope * span).max(C::T::ZERO).min(max);
+        if !(span > C::T::ZERO) || !span.is_finite() || !h_end.is_finite() {
             return hold;
         }
-        let q_end = if h_end > T::ZERO {
+        let q_end = if h_end > C::T::ZERO {
             h_end * now.velocity
         } else {
-            T::ZERO
+            C::T::ZERO
         };
         Hydrograph::new(&[[now.t, now.q, now.depth], [now.t + span, q_end, h_end]]).or(hold)
     }
 
-    fn forecast_from(&mut self, now_t: T) -> Result<Prediction<T>, Error> {
+    fn forecast_from(&mut self, now_t: C::T) -> Result<Prediction<C::T>, Error> {
         let Some(now) = self.history.back().copied() else {
             return Err(Error::Storage {
                 what: "station history",
@@ -920,31 +963,11 @@ where
         };
         let hg = self.forecast_inflow(&now)?;
         self.work.clone_from(&self.grid);
-        self.work_scratch.clone_from(&self.scratch);
         let end = now_t + self.forecast.horizon;
-        let (reached, steps, watch) = run(
-            &mut self.work,
-            &mut self.work_scratch,
-            (&self.scheme, &self.phys, &self.disp),
-            &Self::boundaries(hg),
-            (now_t, end),
-            self.forecast.max_steps,
-            self.target,
-            self.thresholds.arrival_depth,
-            self.density,
-        )?;
+        let watch = self.run(Self::boundaries(hg), (now_t, end))?;
         // The state now counts too (peak and arrival).
-        let c = self
-            .grid
-            .cells()
-            .first()
-            .and_then(|row| row.get(self.target))
-            .copied()
-            .unwrap_or_default();
-        let p_now = self.density
-            * self
-                .phys
-                .bed_pressure(&c, self.disp.bed_pressure_nh(&self.scratch, self.target, 0));
+        let c = target_cell(&self.grid, self.target);
+        let p_now = basal_stress(&self.model, &self.grid, self.target, self.density);
         let (mut peak, mut peak_time, mut peak_pb) = (watch.peak, watch.peak_time, watch.peak_pb);
         if !(c.h < peak) {
             peak = c.h;
@@ -952,79 +975,46 @@ where
         }
         peak_pb = peak_pb.max(p_now);
         let arrival = self.arrived.or(watch.arrival);
-        let lead = arrival.map(|a| (a - now_t).max(T::ZERO));
+        let lead = arrival.map(|a| (a - now_t).max(C::T::ZERO));
         Ok(Prediction {
             time: now_t,
             arrival,
             peak_depth: peak,
             peak_time,
             peak_bed_pressure: peak_pb,
-            covered: reached - now_t,
-            steps,
+            covered: watch.reached - now_t,
+            steps: watch.steps,
             level: self.thresholds.level(peak, lead),
         })
     }
 }
 
-/// Steps `grid` from t0 to t1 (at most `max_steps` steps) and watches the target cell: the
-/// first time its depth reaches `arrival_depth`, its peak depth and the peak basal pressure
-/// ρ (g h + p_nh) (eq. 32 at the bed). Returns the time reached, the steps taken and the record.
-#[allow(clippy::too_many_arguments)] // the step's context and the watch's
-#[allow(clippy::type_complexity)]
-fn run<T, R, Rc, E, F, D, const NX: usize>(
-    grid: &mut Grid<T, NX, 1>,
-    scratch: &mut D::Scratch,
-    (scheme, phys, disp): (&Scheme<T, R, Rc>, &Physics<T, E, F>, &D),
-    bcs: &Boundaries<T>,
-    (t0, t1): (T, T),
-    max_steps: u32,
+/// The state of cell `target` of a channel.
+fn target_cell<T: Real, S: NhStore<T>, const NX: usize>(
+    g: &Grid<T, NX, 1, S>,
     target: usize,
-    arrival_depth: T,
-    density: T,
-) -> Result<(T, u32, Watch<T>), Error>
+) -> Cell<T> {
+    g.cells()
+        .first()
+        .and_then(|row| row.get(target))
+        .copied()
+        .unwrap_or_default()
+}
+
+/// The basal normal stress ρ (g h + p_nh) (Pa, eq. 32 at the bed) of cell `target` of a channel
+/// stepped by `model`.
+fn basal_stress<C, const NX: usize>(
+    model: &Model<C>,
+    g: &ChannelGrid<C, NX>,
+    target: usize,
+    density: C::T,
+) -> C::T
 where
-    T: Real,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-    D: Dispersion<T, NX, 1>,
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
 {
-    let mut watch = Watch {
-        arrival: None,
-        peak: T::ZERO,
-        peak_time: t0,
-        peak_pb: T::ZERO,
-    };
-    let mut t = t0;
-    let mut steps = 0u32;
-    while t < t1 && steps < max_steps {
-        let left = t1 - t;
-        let rep = grid.step_dispersive(scheme, phys, disp, scratch, bcs, t, left)?;
-        steps += 1;
-        let before = t;
-        t = if rep.dt >= left { t1 } else { t + rep.dt };
-        if !(t > before) {
-            // Δt below the resolution of t: no progress is possible.
-            break;
-        }
-        let c = grid
-            .cells()
-            .first()
-            .and_then(|row| row.get(target))
-            .copied()
-            .unwrap_or_default();
-        if c.h > watch.peak {
-            watch.peak = c.h;
-            watch.peak_time = t;
-        }
-        let pb = density * phys.bed_pressure(&c, disp.bed_pressure_nh(scratch, target, 0));
-        watch.peak_pb = watch.peak_pb.max(pb);
-        if watch.arrival.is_none() && c.h >= arrival_depth {
-            watch.arrival = Some(t);
-        }
-    }
-    Ok((t, steps, watch))
+    let p_nh = model.dispersion().bed_pressure_nh(&g.nh(), target);
+    density * model.physics().bed_pressure(&target_cell(g, target), p_nh)
 }
 
 /// A small station in f32 for the firmware's link-time panic check: 32 cells of 25 m on a
@@ -1032,24 +1022,19 @@ where
 /// fed `readings` as (t, depth, surface velocity; NaN for none). Returns the warning level after
 /// the last reading (`None` if none was accepted) or the first error.
 pub fn station_demo_entry(readings: &[[f32; 3]]) -> Result<WarningLevel, Error> {
-    use crate::fv::{ConstantK, Coulomb, Hllc, Hydrostatic, Minmod, Muscl};
+    use crate::fv::{ConstantK, Coulomb, Hllc, Hydrostatic, Minmod, Muscl, Parts, Physics, Scheme};
     const NX: usize = 32;
     let channel = Channel::<f32, NX>::uniform(25.0, 0.176_327, 600.0)?;
-    let mut st: Station<
-        f32,
-        Hllc,
-        Muscl<Minmod>,
-        ConstantK<f32>,
-        Coulomb<f32>,
-        Hydrostatic,
-        8,
-        NX,
-    > = Station::new(
-        &channel,
+    type Demo = Parts<f32, Hllc, Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic>;
+    let model = Model::<Demo>::new(
         Scheme::new(Hllc, Muscl(Minmod), 0.45)?,
         Physics::new(9.81, ConstantK::new(1.0)?, Coulomb::new(0.140_541)?, 1e-6)?,
         Hydrostatic,
-        (),
+        Boundaries::all(Bc::Wall),
+    );
+    let mut st = Station::<Demo, 8, NX>::new(
+        &channel,
+        model,
         Gauge::new(10.0, 30.0, 30.0)?,
         Forecast::new(120.0, 20_000, InflowForecast::Trend { window: 60.0 })?,
         Thresholds::new(0.1, 0.5, 1.5, 60.0)?,

@@ -1,53 +1,55 @@
 //! Helpers for the comparison tests of the 2-D finite-volume solver (`tests/tests/fv.rs`).
 //!
 //! They hold the bookkeeping those tests share, and no physics: a [`Sim`] bundles a grid (the
-//! host's [`HostGrid`] or the kernel's fixed-size [`Grid`]) with its scheme, physics and
-//! boundaries; [`run_to`] steps any of them to an end time with the last step landing exactly on
-//! it and a bounded step count; [`kernel_grid`] copies a host grid's bed and state into a kernel
-//! grid of any scalar; [`physics_for`] and [`boundaries_for`] make a scene's physics and
-//! boundaries in another scalar than the host's f64; [`cell_average`] averages a piecewise closed
+//! host's [`HostGrid`] or the kernel's fixed-size [`Grid`]) with its model; [`run_to`] advances
+//! either to an end time with the kernel's `Model::advance_to` and collects the step statistics;
+//! [`kernel_grid`] copies a host grid's bed and state into a kernel grid of any scalar;
+//! [`boundaries_for`] makes a scene's boundaries in another scalar than the host's f64; [`cell_average`] averages a piecewise closed
 //! form over a cell (exactly for piecewise cubics); [`last_crossing`], [`symmetry_errors`] and
 //! [`radius_classes`] measure profiles and 2-D fields.
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use talus_host::failure::Failure;
 use talus_host::fv::HostGrid;
-use talus_host::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use talus_host::scene::{Built, Scene};
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, EarthPressureLaw, FrictionLaw, Grid, Physics, Reconstruction, Riemann,
-    Scheme, StepReport,
+    Bc, Boundaries, Cell, Config, Grid, Model, Physics, Scheme, StepReport, Stop, Storage,
 };
 use talus_kernel::{Error, Real};
 
-/// A grid with everything its step needs.
-#[derive(Debug, Clone)]
-pub struct Sim<G, T, R, Rc, E, F> {
+/// A grid with the model that steps it.
+#[derive(Debug)]
+pub struct Sim<C: Config, G> {
     /// The grid and its state.
     pub grid: G,
-    /// Riemann solver, reconstruction, Courant number.
-    pub scheme: Scheme<T, R, Rc>,
-    /// Gravity, earth pressure, friction, dry threshold.
-    pub phys: Physics<T, E, F>,
-    /// The four boundaries.
-    pub bcs: Boundaries<T>,
+    /// Scheme, physics, dispersive part, boundaries.
+    pub model: Model<C>,
+}
+
+impl<C: Config, G: Clone> Clone for Sim<C, G> {
+    fn clone(&self) -> Self {
+        Sim {
+            grid: self.grid.clone(),
+            model: self.model.clone(),
+        }
+    }
 }
 
 /// The host's solver on a built scene, with the scene's run-time choices.
-pub type HostSim = Sim<HostGrid<f64>, f64, AnyRiemann, AnyRecon, AnyEarth<f64>, AnyFriction<f64>>;
+pub type HostSim = Sim<AnyConfig<f64>, HostGrid<f64>>;
 
-/// The kernel's fixed-size grid with run-time choices in the scalar `T`.
-pub type KernelSim<T, const NX: usize, const NY: usize> =
-    Sim<Grid<T, NX, NY>, T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyFriction<T>>;
+/// The kernel's fixed-size grid with run-time choices in the scalar `T` (hydrostatic: the grid
+/// has no storage for the correction).
+pub type KernelSim<T, const NX: usize, const NY: usize> = Sim<AnyConfig<T>, Grid<T, NX, NY>>;
 
 impl HostSim {
     /// The host simulation of a built scene.
     pub fn from_built(b: Built) -> Self {
         Sim {
             grid: b.grid,
-            scheme: b.scheme,
-            phys: b.physics,
-            bcs: b.boundaries,
+            model: b.model,
         }
     }
 
@@ -58,12 +60,10 @@ impl HostSim {
     }
 }
 
-/// What [`run_to`] steps: one step of at most `dt_max` from `t`, and read access to the state.
-pub trait Stepper {
+/// What the tests read of a grid, whatever its storage.
+pub trait Cells {
     /// The scalar.
     type T: Real;
-    /// One step from `t` of at most `dt_max` (s).
-    fn step(&mut self, t: Self::T, dt_max: Self::T) -> Result<StepReport<Self::T>, Error>;
     /// Cells along x and y.
     fn size(&self) -> (usize, usize);
     /// The state, row-major from the south (cell (i, j) at `j * nx + i`).
@@ -72,52 +72,41 @@ pub trait Stepper {
     fn volume(&self) -> Self::T;
 }
 
-impl<T, R, Rc, E, F> Stepper for Sim<HostGrid<T>, T, R, Rc, E, F>
-where
-    T: Real + Send + Sync,
-    R: Riemann<T> + Send + Sync,
-    Rc: Reconstruction<T> + Send + Sync,
-    E: EarthPressureLaw<T> + Send + Sync,
-    F: FrictionLaw<T> + Send + Sync,
-    Boundaries<T>: Sync,
-{
+impl<T: Real> Cells for HostGrid<T> {
     type T = T;
-    fn step(&mut self, t: T, dt_max: T) -> Result<StepReport<T>, Error> {
-        self.grid
-            .step(&self.scheme, &self.phys, &self.bcs, t, dt_max)
-    }
     fn size(&self) -> (usize, usize) {
-        self.grid.size()
+        HostGrid::size(self)
     }
     fn state(&self) -> Vec<Cell<T>> {
-        self.grid.cells().to_vec()
+        self.cells().to_vec()
     }
     fn volume(&self) -> T {
-        self.grid.volume()
+        HostGrid::volume(self)
     }
 }
 
-impl<T, R, Rc, E, F, const NX: usize, const NY: usize> Stepper
-    for Sim<Grid<T, NX, NY>, T, R, Rc, E, F>
-where
-    T: Real,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
+impl<T: Real, const NX: usize, const NY: usize> Cells for Grid<T, NX, NY> {
     type T = T;
-    fn step(&mut self, t: T, dt_max: T) -> Result<StepReport<T>, Error> {
-        self.grid
-            .step(&self.scheme, &self.phys, &self.bcs, t, dt_max)
-    }
     fn size(&self) -> (usize, usize) {
         (NX, NY)
     }
     fn state(&self) -> Vec<Cell<T>> {
-        self.grid.cells().iter().flatten().copied().collect()
+        self.cells().iter().flatten().copied().collect()
     }
     fn volume(&self) -> T {
+        Grid::volume(self)
+    }
+}
+
+impl<C: Config, G: Cells<T = C::T>> Cells for Sim<C, G> {
+    type T = C::T;
+    fn size(&self) -> (usize, usize) {
+        self.grid.size()
+    }
+    fn state(&self) -> Vec<Cell<C::T>> {
+        self.grid.state()
+    }
+    fn volume(&self) -> C::T {
         self.grid.volume()
     }
 }
@@ -140,18 +129,13 @@ pub struct Run<T> {
 /// Why a run did not reach its end time.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RunError {
-    /// A step failed.
-    Step {
-        /// Steps completed before it.
-        steps: usize,
-        /// Its start time (s).
-        t: f64,
-        /// The solver's error.
-        error: Error,
-    },
-    /// The step budget ran out first.
-    StepLimit {
-        /// The budget.
+    /// A step failed (the step's error; the grid is as it was before that step).
+    Step(Error),
+    /// The step budget ran out, or Δt fell below the resolution of t, first.
+    Stopped {
+        /// Why.
+        stop: Stop,
+        /// The steps taken.
         steps: usize,
         /// The time reached (s).
         t: f64,
@@ -161,76 +145,133 @@ pub enum RunError {
 }
 
 /// Steps `sim` from `t0` to `t_end` with steps of at most `dt_max` (the CFL condition may make
-/// them smaller), in at most `max_steps` steps. The last step is capped at the time left and the
-/// clock then set to `t_end` itself, so the run ends exactly on it. After every step `observe`
-/// sees the simulation, the time reached and the step's report.
-pub fn run_to<S: Stepper>(
-    sim: &mut S,
-    t0: S::T,
-    t_end: S::T,
-    dt_max: S::T,
+/// them smaller), in at most `max_steps` steps, by the kernel's [`Model::advance_to`]: the last
+/// step lands exactly on `t_end`. After every step `observe` sees the grid, the time reached
+/// and the step's report.
+pub fn run_to<C, G>(
+    sim: &mut Sim<C, G>,
+    t0: C::T,
+    t_end: C::T,
+    dt_max: C::T,
     max_steps: usize,
-    mut observe: impl FnMut(&S, S::T, &StepReport<S::T>),
-) -> Result<Run<S::T>, RunError> {
-    if !(t0.is_finite() && t_end.is_finite() && t_end > t0 && dt_max > S::T::ZERO) {
+    mut observe: impl FnMut(&G, C::T, &StepReport<C::T>),
+) -> Result<Run<C::T>, RunError>
+where
+    C: Config,
+    G: Storage<C::T>,
+{
+    if !(t0.is_finite() && t_end.is_finite() && t_end > t0 && dt_max > C::T::ZERO) {
         return Err(RunError::BadTimes);
     }
+    let model = sim
+        .model
+        .clone()
+        .with_dt_max(dt_max)
+        .map_err(RunError::Step)?;
+    set_time(&mut sim.grid, t0)?;
     let mut run = Run {
         t: t0,
         steps: 0,
         dts: Vec::new(),
         clamped: 0,
-        max_courant: S::T::ZERO,
+        max_courant: C::T::ZERO,
     };
-    while run.t < t_end {
-        if run.steps >= max_steps {
-            return Err(RunError::StepLimit {
-                steps: max_steps,
-                t: run.t.to_f64(),
-            });
-        }
-        let left = t_end - run.t;
-        let r = sim
-            .step(run.t, dt_max.min(left))
-            .map_err(|error| RunError::Step {
-                steps: run.steps,
-                t: run.t.to_f64(),
-                error,
-            })?;
-        // A step capped at the time left ends the run on t_end, whatever t + Δt rounds to.
-        run.t = if r.dt >= left || run.t + r.dt >= t_end {
-            t_end
-        } else {
-            run.t + r.dt
-        };
+    let watch = |g: &G, r: &StepReport<C::T>| {
         run.steps += 1;
         run.dts.push(r.dt);
         run.clamped += u64::from(r.clamped);
         run.max_courant = run.max_courant.max(r.courant);
-        observe(sim, run.t, &r);
+        observe(g, g.time(), r);
+        ControlFlow::Continue(())
+    };
+    let done = model
+        .advance_to(&mut sim.grid, t_end, max_steps as u64, watch)
+        .map_err(RunError::Step)?;
+    run.t = done.t;
+    if done.stop != Stop::Reached {
+        return Err(RunError::Stopped {
+            stop: done.stop,
+            steps: run.steps,
+            t: run.t.to_f64(),
+        });
     }
     Ok(run)
 }
 
+/// Advances `a` from its time to `t_end` with the kernel's [`Model::advance_to`] (in at most
+/// `max_steps` steps) and steps `b` beside it, each step of `b` capped as `a`'s step was (so
+/// that both take the same steps while their states agree), `b`'s clock then set to `a`'s;
+/// after every step `check` sees both grids and both reports. Returns the steps taken.
+pub fn lockstep<CA, GA, CB, GB>(
+    a: &mut Sim<CA, GA>,
+    b: &mut Sim<CB, GB>,
+    t_end: CA::T,
+    max_steps: usize,
+    mut check: impl FnMut(&GA, &GB, &StepReport<CA::T>, &StepReport<CA::T>),
+) -> Result<usize, RunError>
+where
+    CA: Config,
+    GA: Storage<CA::T>,
+    CB: Config<T = CA::T>,
+    GB: Storage<CA::T>,
+{
+    let mut failed = None;
+    let (bm, bg) = (&b.model, &mut b.grid);
+    let beside = |ga: &GA, ra: &StepReport<CA::T>| {
+        let rb = bm.step(bg, ra.cap).and_then(|rb| {
+            set_time(bg, ga.time())
+                .map(|()| rb)
+                .map_err(|_| Error::invalid("t", 0.0, ""))
+        });
+        match rb {
+            Ok(rb) => {
+                check(ga, bg, ra, &rb);
+                ControlFlow::Continue(())
+            }
+            Err(e) => {
+                failed = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    };
+    let done = a
+        .model
+        .advance_to(&mut a.grid, t_end, max_steps as u64, beside)
+        .map_err(RunError::Step)?;
+    if let Some(e) = failed {
+        return Err(RunError::Step(e));
+    }
+    if done.stop != Stop::Reached {
+        return Err(RunError::Stopped {
+            stop: done.stop,
+            steps: done.steps as usize,
+            t: done.t.to_f64(),
+        });
+    }
+    Ok(done.steps as usize)
+}
+
+/// Sets the time of a grid's state, whatever its storage: what [`run_to`] starts from.
+fn set_time<T: Real, G: Storage<T>>(g: &mut G, t: T) -> Result<(), RunError> {
+    let (mut view, _) = g.views().map_err(RunError::Step)?;
+    view.set_time(t).map_err(RunError::Step)
+}
+
 /// Steps `sim` from `t0` with the prescribed step sizes `dts` (each as `dt_max`) and returns the
 /// reports, so that the caller can check which steps the CFL condition made smaller.
-pub fn run_with_steps<S: Stepper>(
-    sim: &mut S,
-    t0: S::T,
-    dts: &[S::T],
-) -> Result<Vec<StepReport<S::T>>, RunError> {
-    let mut t = t0;
-    let mut reports = Vec::with_capacity(dts.len());
-    for (k, &dt) in dts.iter().enumerate() {
-        let r = sim.step(t, dt).map_err(|error| RunError::Step {
-            steps: k,
-            t: t.to_f64(),
-            error,
-        })?;
-        t += r.dt;
-        reports.push(r);
-    }
-    Ok(reports)
+pub fn run_with_steps<C, G>(
+    sim: &mut Sim<C, G>,
+    t0: C::T,
+    dts: &[C::T],
+) -> Result<Vec<StepReport<C::T>>, RunError>
+where
+    C: Config,
+    G: Storage<C::T>,
+{
+    set_time(&mut sim.grid, t0)?;
+    dts.iter()
+        .map(|&dt| sim.model.step(&mut sim.grid, dt).map_err(RunError::Step))
+        .collect()
 }
 
 /// A kernel grid of `NX` × `NY` cells with the bed and the state of a host grid, converted to
@@ -272,20 +313,6 @@ pub fn convert<T: Real>(c: Cell<f64>) -> Cell<T> {
     }
 }
 
-/// The physics of `scene` in the scalar `T` ([`Scene::physics`]).
-pub fn physics_for<T: Real>(
-    scene: &Scene,
-) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, talus_host::failure::Failure> {
-    scene.physics::<T>()
-}
-
-/// The scheme of `scene` in the scalar `T` ([`Scene::scheme`]).
-pub fn scheme_for<T: Real>(
-    scene: &Scene,
-) -> Result<Scheme<T, AnyRiemann, AnyRecon>, talus_host::failure::Failure> {
-    scene.scheme::<T>()
-}
-
 /// Built boundaries in the scalar `T`: walls and open edges only (an inflow's hydrograph has no
 /// public points to convert; none of the canonical cases has one).
 pub fn boundaries_for<T: Real>(b: &Boundaries<f64>) -> Option<Boundaries<T>> {
@@ -303,20 +330,20 @@ pub fn boundaries_for<T: Real>(b: &Boundaries<f64>) -> Option<Boundaries<T>> {
 }
 
 /// The kernel simulation of a built scene in the scalar `T` on an `NX` × `NY` grid: the built
-/// bed and initial state, the scene's scheme and physics made in `T`.
+/// bed and initial state, the scene's scheme and physics made in `T`, hydrostatic.
 pub fn kernel_sim<T: Real, const NX: usize, const NY: usize>(
     built: &Built,
 ) -> Result<KernelSim<T, NX, NY>, Failure> {
-    let bcs = boundaries_for(&built.boundaries).ok_or(Failure::from(Error::invalid(
+    let bcs = boundaries_for(built.model.boundaries()).ok_or(Failure::from(Error::invalid(
         "boundaries",
         0.0,
         "walls and open edges (no inflow) for a kernel copy",
     )))?;
+    let scheme: Scheme<T, AnyRiemann, AnyRecon> = built.scene.scheme::<T>()?;
+    let phys: Physics<T, AnyEarth<T>, AnyFriction<T>> = built.scene.physics::<T>()?;
     Ok(Sim {
         grid: kernel_grid(&built.grid)?,
-        scheme: scheme_for(&built.scene)?,
-        phys: physics_for(&built.scene)?,
-        bcs,
+        model: Model::new(scheme, phys, AnyDispersion::Hydrostatic, bcs),
     })
 }
 

@@ -95,7 +95,7 @@ macro_rules! check_export {
         assert!(same_table(&$m::HU, &field(|c| c.hu)), "{}: hu", $name);
         assert!(same_table(&$m::HV, &field(|c| c.hv)), "{}: hv", $name);
         // The grid the module builds holds the tables.
-        let mut g = Box::new(talus_kernel::fv::Grid::blank());
+        let mut g = Box::new($m::SceneGrid::blank());
         $m::init(&mut g).unwrap();
         assert_eq!(g.bed(), &$m::ZB);
         assert!(
@@ -107,19 +107,19 @@ macro_rules! check_export {
         );
         // Physics and scheme: the values the host makes in f32 for the same scene.
         let host = sc.physics::<f32>().unwrap();
-        let phys = $m::physics().unwrap();
+        let model = $m::model().unwrap();
+        let phys = *model.physics();
         assert_eq!((phys.g(), phys.h_dry()), (host.g(), host.h_dry()));
-        assert_eq!(
-            $m::scheme().unwrap().cfl(),
-            sc.scheme::<f32>().unwrap().cfl()
-        );
-        (sc, host, phys)
+        assert_eq!(model.scheme().cfl(), sc.scheme::<f32>().unwrap().cfl());
+        assert_eq!(model.dt_max(), sc.run.dt_max as f32);
+        (sc, host, model)
     }};
 }
 
 #[test]
 fn the_exported_water_scene_is_its_scene() {
-    let (sc, host, phys) = check_export!(water, "fw-water-dam", "fw_water_dam.rs");
+    let (sc, host, model) = check_export!(water, "fw-water-dam", "fw_water_dam.rs");
+    let phys = model.physics();
     assert!(matches!(host.earth(), AnyEarth::Water));
     assert!(matches!(host.friction(), AnyFriction::None));
     let _: &talus_kernel::fv::Water = phys.earth();
@@ -132,13 +132,14 @@ fn the_exported_water_scene_is_its_scene() {
 
 #[test]
 fn the_exported_granular_scene_is_its_scene() {
-    let (sc, host, phys) = check_export!(granular, "fw-granular-nh", "fw_granular_nh.rs");
+    let (sc, host, model) = check_export!(granular, "fw-granular-nh", "fw_granular_nh.rs");
+    let phys = model.physics();
     let (AnyEarth::Granular(e), AnyFriction::Coulomb(c)) = (host.earth(), host.friction()) else {
         panic!("the scene is granular with Coulomb friction");
     };
     assert_eq!(phys.earth(), e);
     assert_eq!(phys.friction(), c);
-    let nh = granular::dispersion().unwrap();
+    let nh = model.dispersion();
     let n = &sc.numerics;
     assert_eq!(
         (nh.alpha(), nh.sweeps(), nh.switch_off()),
@@ -323,18 +324,12 @@ fn the_firmware_dam_break_is_the_kernel_on_the_host_and_near_the_host_in_f64() {
     let steps = out.uint(&["dam", "steps"], 0) as usize;
     let dt = f32::from_bits(out.hex(&["dam", "steps"], 1) as u32);
     // The kernel in f32 on x86-64, from the same module, the same steps.
-    let mut g = Box::new(talus_kernel::fv::Grid::blank());
+    let mut g = Box::new(water::SceneGrid::blank());
     water::init(&mut g).unwrap();
-    let (scheme, phys, bcs) = (
-        water::scheme().unwrap(),
-        water::physics().unwrap(),
-        water::boundaries().unwrap(),
-    );
-    let mut t = 0.0f32;
+    let model = water::model().unwrap();
     for _ in 0..steps {
-        let r = g.step(&scheme, &phys, &bcs, t, dt).unwrap();
+        let r = model.step(&mut *g, dt).unwrap();
         assert_eq!(r.dt, dt, "the step was not shortened");
-        t += r.dt;
     }
     let v = out.values(&["dam", "volume"]);
     let vol = |k: usize| u32::from_str_radix(v[k].trim_start_matches("0x"), 16).unwrap();

@@ -34,7 +34,8 @@ use talus_host::steady::{self, HumpInputs, HumpModel};
 use talus_kernel::Real;
 use talus_kernel::exact;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Frictionless, Grid, Hllc, Muscl, Physics, Scheme, VanLeer, Water,
+    Bc, Boundaries, Cell, Frictionless, Grid, Hllc, Hydrostatic, Model, Muscl, Physics, Scheme,
+    VanLeer, Water, unobserved,
 };
 use talus_kernel::ode::{OdeSystem, Rk4, State, Stop, integrate};
 use talus_kernel::scalar::{Fx16, Fx32, Mf32};
@@ -174,33 +175,26 @@ fn dam_break<T: Real>(h0: f64, h_dry: f64) -> Result<f64, Error> {
     let before = g.cells()[0];
     let phys = Physics::new(T::from_f64(9.81), Water, Frictionless, T::from_f64(h_dry))?;
     let scheme = Scheme::new(Hllc, Muscl(VanLeer), T::from_f64(0.45))?;
-    let bcs = Boundaries::all(Bc::Wall);
-    let t_end = (1.0 / h0).sqrt();
-    let mut t = 0.0;
-    for _ in 0..10_000 {
-        if t >= t_end {
-            break;
-        }
-        match g.step(&scheme, &phys, &bcs, T::from_f64(t), T::from_f64(t_end - t)) {
-            Ok(r) => t += r.dt.to_f64(),
-            Err(e) => {
-                // The failed step is undone: the grid holds the last finite state.
-                if t == 0.0 {
-                    assert!(g.cells()[0] == before, "the failed step was not undone");
-                }
-                assert!(g.cells()[0].iter().all(|c| c.is_finite()));
-                return Err(e);
+    let model = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Wall));
+    let t_end = T::from_f64((1.0 / h0).sqrt());
+    let t = match model.advance_to(&mut *g, t_end, 10_000, unobserved) {
+        Ok(a) => a.t.to_f64(),
+        Err(e) => {
+            // The failed step is undone: the grid holds the last finite state.
+            if g.time() == T::ZERO {
+                assert!(g.cells()[0] == before, "the failed step was not undone");
             }
+            assert!(g.cells()[0].iter().all(|c| c.is_finite()));
+            return Err(e);
         }
-    }
+    };
     let dx = dx.to_f64();
     Ok(g.cells()[0]
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            (c.h.to_f64()
-                - talus_host::fv_report::ritter(9.81, h0, (i as f64 + 0.5) * dx - 10.0, t))
-            .abs()
+            (c.h.to_f64() - talus_kernel::exact::ritter(9.81, h0, (i as f64 + 0.5) * dx - 10.0, t))
+                .abs()
                 * dx
         })
         .sum::<f64>()

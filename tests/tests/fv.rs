@@ -6,8 +6,9 @@
 //! of f32 against f64.
 //!
 //! Every scene is a canonical case (`talus_host::cases::scene`), changed here only where a test
-//! needs it (resolution, domain, end time, material), built with `Scene::build` and stepped with
-//! `HostGrid::step` (or the kernel's `Grid::step`) by `talus_tests::fv::run_to`. Every test
+//! needs it (resolution, domain, end time, material), built with `Scene::build` and advanced by
+//! the kernel's `Model::advance_to` (`talus_tests::fv::run_to`, `lockstep`) on the host's grid
+//! or the kernel's. Every test
 //! prints what it measured (`--nocapture` shows it) before it asserts.
 //!
 //! Where the granular material's active/passive switch of K (eq. 41) is involved, a control runs
@@ -23,15 +24,16 @@ use std::sync::OnceLock;
 use talus_host::cases;
 use talus_host::fv::any::{AnyRecon, AnyRiemann};
 use talus_host::scene::{Material, Scene};
-use talus_kernel::fv::{Cell, Frictionless, Hllc, Minmod, Muscl, Physics, Scheme, Water};
+use talus_kernel::flow::G;
+use talus_kernel::fv::{
+    Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Water,
+};
 use talus_tests::fv::{
-    HostSim, Sim, Stepper, cell_average, kernel_grid, kernel_sim, last_crossing, radius_classes,
-    run_to, run_with_steps, symmetry_errors,
+    Cells, HostSim, Sim, cell_average, kernel_grid, kernel_sim, last_crossing, lockstep,
+    radius_classes, run_to, run_with_steps, symmetry_errors,
 };
 use talus_tests::loglog_slope;
 
-/// Gravity of every canonical scene (m/s²).
-const G: f64 = 9.81;
 /// Step budget of every run: far above what any run here takes (at most a few thousand).
 const MAX_STEPS: usize = 200_000;
 
@@ -177,25 +179,27 @@ fn lake_at_rest_on_the_kernel_grid_is_bit_identical_to_the_host() {
     let built = sc.build(Path::new(".")).unwrap();
     let mut kernel = Sim {
         grid: kernel_grid::<f64, 60, 40>(&built.grid).unwrap(),
-        scheme: Scheme::new(Hllc, Muscl(Minmod), sc.numerics.cfl).unwrap(),
-        phys: Physics::new(G, Water, Frictionless, sc.numerics.h_dry).unwrap(),
-        bcs: built.boundaries.clone(),
+        model: Model::of(
+            Scheme::new(Hllc, Muscl(Minmod), sc.numerics.cfl).unwrap(),
+            Physics::new(G, Water, Frictionless, sc.numerics.h_dry).unwrap(),
+            Hydrostatic,
+            built.model.boundaries().clone(),
+        )
+        .with_dt_max(sc.run.dt_max)
+        .unwrap(),
     };
     let mut host = HostSim::from_built(built);
     assert_eq!(kernel.state(), host.state());
-    let (mut t, mut steps) = (0.0, 0);
-    while t < sc.run.t_end {
-        let dt_max = sc.run.dt_max.min(sc.run.t_end - t);
-        let a = kernel.step(t, dt_max).unwrap();
-        let b = host.step(t, dt_max).unwrap();
-        assert_eq!(a, b, "step {steps}");
-        t = if a.dt >= sc.run.t_end - t {
-            sc.run.t_end
-        } else {
-            t + a.dt
-        };
-        steps += 1;
-    }
+    let steps = lockstep(
+        &mut kernel,
+        &mut host,
+        sc.run.t_end,
+        MAX_STEPS,
+        |_, _, a, b| {
+            assert_eq!(a, b);
+        },
+    )
+    .unwrap();
     let u = max_speed(&kernel.state());
     eprintln!("lake kernel vs host: {steps} steps bit-identical, kernel max |u| {u:.2e} m/s");
     assert_eq!(kernel.state(), host.state());
@@ -1419,20 +1423,17 @@ fn kernel_f64_granular_cylinder_is_bit_identical_to_the_host() {
     let sc = small_cylinder();
     let built = sc.build(Path::new(".")).unwrap();
     let mut k = kernel_sim::<f64, 40, 40>(&built).unwrap();
-    assert_eq!(k.phys, built.physics);
-    assert_eq!(k.scheme, built.scheme);
+    assert_eq!(k.model.physics(), built.model.physics());
+    assert_eq!(k.model.scheme(), built.model.scheme());
+    k.model = k.model.with_dt_max(sc.run.dt_max).unwrap();
     let mut h = HostSim::from_built(built);
-    let (mut t, mut steps, mut moved) = (0.0, 0, false);
-    while t < 1.0 {
-        let dt_max = sc.run.dt_max.min(1.0 - t);
-        let a = k.step(t, dt_max).unwrap();
-        let b = h.step(t, dt_max).unwrap();
-        assert_eq!(a, b, "step {steps}");
-        assert_eq!(k.state(), h.state(), "step {steps}");
-        moved |= h.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
-        t = if a.dt >= 1.0 - t { 1.0 } else { t + a.dt };
-        steps += 1;
-    }
+    let mut moved = false;
+    let steps = lockstep(&mut k, &mut h, 1.0, MAX_STEPS, |kg, hg, a, b| {
+        assert_eq!(a, b);
+        assert_eq!(kg.state(), hg.state());
+        moved |= hg.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
+    })
+    .unwrap();
     eprintln!("cylinder 40x40 kernel f64 vs host: {steps} steps bit-identical");
     assert!(moved, "nothing moved");
     assert_eq!(k.volume(), h.volume());

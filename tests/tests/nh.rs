@@ -11,18 +11,21 @@
 
 #![allow(clippy::unwrap_used)]
 
+use std::ops::ControlFlow;
+use talus_host::fv::any::AnyDispersion;
 use talus_kernel::bed::{Bed, GaussianHump};
 use talus_kernel::exact;
+use talus_kernel::flow::G;
 use talus_kernel::flow::{SIVAKUMARAN_Q, SteadyFlow};
 use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, Cell, ConstantK, EarthPressureLaw, Frictionless, Grid, Hllc,
-    Hydrograph, Minmod, Muscl, NhScratch, Physics, Scheme, Water,
+    Hydrograph, Minmod, Model, Muscl, NhScratch, Physics, Scheme, StepReport, Stop, Water,
+    unobserved,
 };
 use talus_kernel::ode::DormandPrince;
 use talus_kernel::steady::{HumpPoint, HumpProblem, Shooting};
 use talus_tests::loglog_slope;
 
-const G: f64 = 9.81;
 const H0: f64 = 1.0;
 /// The y spacing of the 1-D runs: so large that the y faces (walls, no flow) add nothing to the
 /// Courant number.
@@ -46,35 +49,31 @@ where
     std::thread::Builder::new()
         .stack_size(512 << 20)
         .spawn(move || {
-            let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, DY, [[0.0; NX]; 1]).unwrap());
+            let mut grid: Box<Grid<f64, NX, 1, NhScratch<f64, NX, 1>>> = Box::new(Grid::blank());
+            grid.reset(dx, DY, &[[0.0; NX]; 1]).unwrap();
             for i in 0..NX {
                 let (h, hu) = init((i as f64 + 0.5) * dx);
                 grid.set(i, 0, Cell { h, hu, hv: 0.0 }).unwrap();
             }
             let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
             let phys = Physics::new(G, earth, Frictionless, 1e-4).unwrap();
-            let bcs = Boundaries::all(Bc::Wall);
-            let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
-            let disp = alpha.map(|a| Boussinesq::new(a).unwrap().with_sweeps(1).unwrap());
-            let (mut t, mut worst) = (0.0, 0.0_f64);
-            let mut steps = 0usize;
-            while t < t_end {
-                assert!(steps < 1_000_000, "step budget");
-                let left = t_end - t;
-                let r = match &disp {
-                    Some(d) => {
-                        let r = grid
-                            .step_dispersive(&scheme, &phys, d, &mut *scratch, &bcs, t, left)
-                            .unwrap();
-                        worst = worst.max(scratch.residual());
-                        r
-                    }
-                    None => grid.step(&scheme, &phys, &bcs, t, left).unwrap(),
-                };
-                t = if r.dt >= left { t_end } else { t + r.dt };
-                steps += 1;
-                observe(t, &grid.cells()[0]);
-            }
+            let disp = match alpha {
+                Some(a) => {
+                    AnyDispersion::Boussinesq(Boussinesq::new(a).unwrap().with_sweeps(1).unwrap())
+                }
+                None => AnyDispersion::Hydrostatic,
+            };
+            let model = Model::of(scheme, phys, disp, Boundaries::all(Bc::Wall));
+            let mut worst = 0.0_f64;
+            let watch = |g: &Grid<f64, NX, 1, NhScratch<f64, NX, 1>>, _: &StepReport<f64>| {
+                worst = worst.max(g.nh().residual());
+                observe(g.time(), &g.cells()[0]);
+                ControlFlow::Continue(())
+            };
+            let done = model
+                .advance_to(&mut *grid, t_end, 1_000_000, watch)
+                .unwrap();
+            assert_eq!(done.stop, Stop::Reached, "step budget");
             (grid.cells()[0].to_vec(), worst)
         })
         .unwrap()
@@ -338,7 +337,8 @@ fn hump_rate<const NX: usize>(alpha_ode: f64, alpha: Option<f64>) -> f64 {
             for (z, &x) in zb[0].iter_mut().zip(xs.iter()) {
                 *z = hump.at(x).zb;
             }
-            let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, DY, zb).unwrap());
+            let mut grid: Box<Grid<f64, NX, 1, NhScratch<f64, NX, 1>>> = Box::new(Grid::blank());
+            grid.reset(dx, DY, &zb).unwrap();
             for (i, p) in out.iter().enumerate().take(valid) {
                 let hu = SIVAKUMARAN_Q;
                 grid.set(
@@ -362,20 +362,16 @@ fn hump_rate<const NX: usize>(alpha_ode: f64, alpha: Option<f64>) -> f64 {
             };
             let dt = 1e-7;
             let before = grid.cells()[0];
-            match alpha {
+            let disp = match alpha {
                 Some(a) => {
-                    let nh = Boussinesq::new(a).unwrap().with_sweeps(1).unwrap();
-                    let mut s = Box::new(NhScratch::<f64, NX, 1>::new());
-                    let r = grid
-                        .step_dispersive(&scheme, &phys, &nh, &mut *s, &bcs, 0.0, dt)
-                        .unwrap();
-                    assert_eq!(r.dt, dt);
+                    AnyDispersion::Boussinesq(Boussinesq::new(a).unwrap().with_sweeps(1).unwrap())
                 }
-                None => {
-                    let r = grid.step(&scheme, &phys, &bcs, 0.0, dt).unwrap();
-                    assert_eq!(r.dt, dt);
-                }
-            }
+                None => AnyDispersion::Hydrostatic,
+            };
+            let r = Model::of(scheme, phys, disp, bcs)
+                .step(&mut *grid, dt)
+                .unwrap();
+            assert_eq!(r.dt, dt);
             let mut worst = 0.0_f64;
             for (i, (c0, c1)) in before.iter().zip(grid.cells()[0].iter()).enumerate() {
                 let x = xs[i];
@@ -432,7 +428,8 @@ fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64, f64) {
     std::thread::Builder::new()
         .stack_size(256 << 20)
         .spawn(move || {
-            let mut grid = Box::new(Grid::<f64, N, N>::new(d, d, [[0.0; N]; N]).unwrap());
+            let mut grid: Box<Grid<f64, N, N, NhScratch<f64, N, N>>> = Box::new(Grid::blank());
+            grid.reset(d, d, &[[0.0; N]; N]).unwrap();
             let mode = |i: usize, j: usize| {
                 (kx * (i as f64 + 0.5) * d).cos() * (kx * (j as f64 + 0.5) * d).cos()
             };
@@ -444,30 +441,27 @@ fn oblique_period<const N: usize>(sweeps: u32) -> (f64, f64, f64) {
             }
             let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
             let phys = Physics::new(G, Water, Frictionless, 1e-4).unwrap();
-            let bcs = Boundaries::all(Bc::Wall);
             let nh = Boussinesq::new(3.0).unwrap().with_sweeps(sweeps).unwrap();
-            let mut s = Box::new(NhScratch::<f64, N, N>::new());
+            let model = Model::of(scheme, phys, nh, Boundaries::all(Bc::Wall));
             let (mut t, mut last, mut crossings) = (0.0, amp, Vec::new());
-            let (mut steps, mut residuals) = (0, Vec::new());
-            while t < t_end {
-                assert!(steps < 100_000);
-                let r = grid
-                    .step_dispersive(&scheme, &phys, &nh, &mut *s, &bcs, t, t_end - t)
-                    .unwrap();
-                residuals.push(s.residual());
-                let t1 = t + r.dt;
+            let mut residuals = Vec::new();
+            let watch = |g: &Grid<f64, N, N, NhScratch<f64, N, N>>, r: &StepReport<f64>| {
+                residuals.push(g.nh().residual());
                 let a: f64 = (0..N)
                     .flat_map(|j| (0..N).map(move |i| (i, j)))
-                    .map(|(i, j)| (grid.cells()[j][i].h - H0) * mode(i, j))
+                    .map(|(i, j)| (g.cells()[j][i].h - H0) * mode(i, j))
                     .sum::<f64>()
                     / (N * N) as f64
                     * 4.0;
                 if last * a < 0.0 {
                     crossings.push(t + r.dt * last / (last - a));
                 }
-                (t, last) = (t1, a);
-                steps += 1;
-            }
+                (t, last) = (g.time(), a);
+                ControlFlow::Continue(())
+            };
+            let done = model.advance_to(&mut *grid, t_end, 100_000, watch).unwrap();
+            assert_eq!(done.stop, Stop::Reached);
+            let s = grid.nh();
             assert!(crossings.len() >= 3, "{crossings:?}");
             let n = crossings.len();
             residuals.sort_by(f64::total_cmp);
@@ -581,15 +575,20 @@ fn hump_bed_pressure<const NX: usize>(x_end: f64) -> Vec<(f64, f64, f64, f64)> {
                 north: Bc::Wall,
             };
             let nh = Boussinesq::new(3.0).unwrap().with_sweeps(1).unwrap();
-            let mut s = Box::new(NhScratch::<f64, NX, 1>::new());
-            let r = nh
-                .solve(&cells, &zb, (dx, DY), &phys, &bcs, 0.0, &mut s)
-                .unwrap();
+            let mut grid: Box<Grid<f64, NX, 1, NhScratch<f64, NX, 1>>> = Box::new(Grid::blank());
+            grid.reset(dx, DY, &zb).unwrap();
+            for (i, c) in cells[0].iter().enumerate() {
+                grid.set(i, 0, *c).unwrap();
+            }
+            let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+            let model = Model::of(scheme, phys, nh, bcs);
+            let r = model.solve_dispersion(&mut *grid).unwrap();
             assert!(r < 1e-12, "{r}");
+            let s = grid.nh();
             (0..NX)
                 .map(|i| {
                     let c = cells[0][i];
-                    let pb = phys.bed_pressure(&c, s.bed_pressure_nh(i, 0)) / G;
+                    let pb = phys.bed_pressure(&c, s.bed_pressure_nh(i)) / G;
                     (out[i].x, c.h, out[i].pb, pb)
                 })
                 .collect()
@@ -661,7 +660,8 @@ fn near_critical_uniform_flow_stays_uniform() {
     const NX: usize = 280;
     let (q, dx) = (SIVAKUMARAN_Q, 0.01);
     for h0 in [0.1, 0.12] {
-        let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap());
+        let mut grid: Box<Grid<f64, NX, 1, NhScratch<f64, NX, 1>>> = Box::new(Grid::blank());
+        grid.reset(dx, dx, &[[0.0; NX]; 1]).unwrap();
         for i in 0..NX {
             let x = (i as f64 - 100.0) / 10.0;
             let h = h0 * (1.0 + 0.01 * (-x * x).exp());
@@ -676,17 +676,11 @@ fn near_critical_uniform_flow_stays_uniform() {
             north: Bc::Wall,
         };
         let nh = Boussinesq::new(3.0).unwrap().with_sweeps(1).unwrap();
-        let mut scratch = Box::new(NhScratch::<f64, NX, 1>::new());
-        let (mut t, t_end) = (0.0, 5.0);
-        for _ in 0..100_000 {
-            if t >= t_end {
-                break;
-            }
-            let r = grid
-                .step_dispersive(&scheme, &phys, &nh, &mut *scratch, &bcs, t, t_end - t)
-                .unwrap();
-            t += r.dt;
-        }
+        let t_end = 5.0;
+        let t = Model::of(scheme, phys, nh, bcs)
+            .advance_to(&mut *grid, t_end, 100_000, unobserved)
+            .unwrap()
+            .t;
         let dev = grid.cells()[0][20..NX - 20]
             .iter()
             .map(|c| (c.h - h0).abs())
@@ -726,7 +720,7 @@ fn hump_unsteady(
         println!("{pressure:?}: probe {probe} depth spread over the last 5 s {spread:.2e} m");
         worst = worst.max(spread);
     }
-    let pb = built.bed_pressure_heads(r.t_end).unwrap();
+    let pb = built.bed_pressure_heads().unwrap();
     let (nx, _) = built.grid.size();
     let dx = built.georef.cellsize;
     let out = built

@@ -20,16 +20,16 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
+use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, FrictionLaw, Frictionless, Grid,
-    Hllc, Hydrostatic, Minmod, Muscl, NhScratch, Physics, Scheme,
+    Bc, Boundaries, Boussinesq, ConstantK, Coulomb, EarthPressureLaw, FixedScratch, FrictionLaw,
+    Frictionless, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics, Scheme,
 };
 use talus_kernel::station::{
     Channel, Forecast, Gauge, InflowForecast, Prediction, Reading, ReadingFlag, Station,
     Thresholds, WarningLevel,
 };
 
-const G: f64 = 9.81;
 const RHO: f64 = 2000.0;
 
 type Sch = Scheme<f64, Hllc, Muscl<Minmod>>;
@@ -46,29 +46,34 @@ fn thresholds(arrival: f64) -> Thresholds<f64> {
     Thresholds::new(arrival, 0.5, 2.0, 30.0).unwrap()
 }
 
+/// The config of the stations here: HLLC, MUSCL-minmod, the laws `E`, `F` and dispersion `D`.
+type Cfg<E, F, D> = Parts<f64, Hllc, Muscl<Minmod>, E, F, D>;
+
+/// The model of a station: the scheme with `phys` and `disp` (the station sets the boundaries).
+fn model<E: EarthPressureLaw<f64>, F: FrictionLaw<f64>, D: FixedScratch<f64, 1, 1>>(
+    phys: Physics<f64, E, F>,
+    disp: D,
+) -> Model<Cfg<E, F, D>> {
+    Model::of(scheme(), phys, disp, Boundaries::all(Bc::Wall))
+}
+
 /// A station on `channel` with the physics `phys`, dispersion `disp` and a forecast of
 /// `horizon` seconds.
-#[allow(clippy::too_many_arguments)]
 fn station<E, F, D, const NX: usize>(
     channel: &Channel<f64, NX>,
     phys: Physics<f64, E, F>,
     disp: D,
-    scratch: D::Scratch,
     horizon: f64,
     arrival: f64,
-) -> Station<f64, Hllc, Muscl<Minmod>, E, F, D, 64, NX>
+) -> Station<Cfg<E, F, D>, 64, NX>
 where
     E: EarthPressureLaw<f64>,
     F: FrictionLaw<f64>,
-    D: Dispersion<f64, NX, 1>,
-    D::Scratch: Clone + PartialEq + std::fmt::Debug,
+    D: FixedScratch<f64, NX, 1> + FixedScratch<f64, 1, 1>,
 {
     Station::new(
         channel,
-        scheme(),
-        phys,
-        disp,
-        scratch,
+        model(phys, disp),
         gauge(),
         Forecast::new(horizon, 1_000_000, InflowForecast::Hold).unwrap(),
         thresholds(arrival),
@@ -86,15 +91,14 @@ fn arrival_closed_form(k: f64, h0: f64, u0: f64, ha: f64, x: f64) -> f64 {
 /// The first prediction of a station fed a constant reading (h0, u0) at t = 0: the forecast
 /// alone routes the inflow down the dry channel.
 fn first_prediction<E, F, D, const NX: usize>(
-    st: &mut Station<f64, Hllc, Muscl<Minmod>, E, F, D, 64, NX>,
+    st: &mut Station<Cfg<E, F, D>, 64, NX>,
     h0: f64,
     u0: f64,
 ) -> Prediction<f64>
 where
     E: EarthPressureLaw<f64>,
     F: FrictionLaw<f64>,
-    D: Dispersion<f64, NX, 1>,
-    D::Scratch: Clone + PartialEq + std::fmt::Debug,
+    D: FixedScratch<f64, NX, 1>,
 {
     let up = st
         .push(Reading {
@@ -126,7 +130,7 @@ fn arrival_errors<E: EarthPressureLaw<f64>, F: FrictionLaw<f64>>(
         let ch = Channel::<f64, NX>::uniform(dx, tan_theta, x).unwrap();
         // The target cell's centre is where the arrival is measured.
         let xc = ch.target_x();
-        let mut st = station(&ch, phys, Hydrostatic, (), 120.0, ha);
+        let mut st = station(&ch, phys, Hydrostatic, 120.0, ha);
         let p = first_prediction(&mut st, h0, u0);
         (p.arrival.unwrap(), xc)
     }
@@ -211,7 +215,7 @@ fn steady_errors<F: FrictionLaw<f64>>(
     ) -> (f64, Prediction<f64>) {
         let phys = Physics::new(G, ConstantK::new(1.0).unwrap(), f, 1e-8).unwrap();
         let ch = Channel::<f64, NX>::uniform(1000.0 / NX as f64, tan, 500.0).unwrap();
-        let mut st = station(&ch, phys, Hydrostatic, (), horizon, 0.05);
+        let mut st = station(&ch, phys, Hydrostatic, horizon, 0.05);
         (ch.target_x(), first_prediction(&mut st, h0, u0))
     }
     let runs = [
@@ -308,14 +312,7 @@ fn boussinesq_station_has_hydrostatic_pressure_in_uniform_flow() {
     let u0 = 1.5 * (k * G * h0).sqrt();
     let phys = Physics::new(G, ConstantK::new(k).unwrap(), Frictionless, 1e-8).unwrap();
     let ch = Channel::<f64, 200>::uniform(5.0, 0.0, 500.0).unwrap();
-    let mut st = station(
-        &ch,
-        phys,
-        Boussinesq::new(3.0).unwrap(),
-        NhScratch::new(),
-        200.0,
-        0.05,
-    );
+    let mut st = station(&ch, phys, Boussinesq::new(3.0).unwrap(), 200.0, 0.05);
     let p = first_prediction(&mut st, h0, u0);
     // Let the front pass, then predict again from the steady flow.
     for i in 1..=40 {
@@ -336,17 +333,14 @@ fn boussinesq_station_has_hydrostatic_pressure_in_uniform_flow() {
     assert!((ratio - 1.0).abs() < 1e-3);
 }
 
-type WaterStation =
-    Station<f64, Hllc, Muscl<Minmod>, ConstantK<f64>, Frictionless, Hydrostatic, 8, 50>;
+type WaterStation = Station<Cfg<ConstantK<f64>, Frictionless, Hydrostatic>, 8, 50>;
 
 fn small_station(max_gap: f64) -> WaterStation {
     let ch = Channel::<f64, 50>::uniform(10.0, 0.05, 300.0).unwrap();
+    let phys = Physics::new(G, ConstantK::new(1.0).unwrap(), Frictionless, 1e-8).unwrap();
     Station::new(
         &ch,
-        scheme(),
-        Physics::new(G, ConstantK::new(1.0).unwrap(), Frictionless, 1e-8).unwrap(),
-        Hydrostatic,
-        (),
+        model(phys, Hydrostatic),
         Gauge::new(5.0, 20.0, max_gap).unwrap(),
         Forecast::new(60.0, 100_000, InflowForecast::Hold).unwrap(),
         Thresholds::new(0.05, 0.3, 1.0, 20.0).unwrap(),
@@ -485,7 +479,11 @@ fn warning_levels_follow_the_thresholds() {
 
 #[test]
 fn a_station_fits_in_a_microcontrollers_ram() {
-    type S = Station<f32, Hllc, Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic, 64, 200>;
+    type S = Station<
+        Parts<f32, Hllc, Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic>,
+        64,
+        200,
+    >;
     let size = std::mem::size_of::<S>();
     let grid = std::mem::size_of::<Grid<f32, 200, 1>>();
     println!(

@@ -1,11 +1,16 @@
 //! Run-time choices of the scheme and the physics, as enums implementing the kernel's traits.
 
 use serde::{Deserialize, Serialize};
-use talus_kernel::Real;
 use talus_kernel::fv::{
-    ConstantK, Coulomb, EarthPressureLaw, FirstOrder, FrictionLaw, Granular, Hll, Hllc, Minmod,
-    Muscl, Reconstruction, Riemann, Side, Superbee, VanLeer, Water,
+    Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Executor, FirstOrder,
+    FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, Muscl, NhMut, NhRef, Parts,
+    Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Water,
 };
+use talus_kernel::{Error, Real};
+
+/// The config of a scene chosen at run time, in the scalar `T`: every part an enum.
+pub type AnyConfig<T> =
+    Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyFriction<T>, AnyDispersion<T>>;
 
 /// Which approximate Riemann solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -123,6 +128,54 @@ impl<T: Real> FrictionLaw<T> for AnyFriction<T> {
         match self {
             AnyFriction::None => (mx, my),
             AnyFriction::Coulomb(c) => c.apply(mx, my, normal, dt),
+        }
+    }
+}
+
+/// Which vertical stress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyDispersion<T> {
+    /// Hydrostatic.
+    Hydrostatic,
+    /// The Boussinesq correction.
+    Boussinesq(Boussinesq<T>),
+}
+
+impl<T: Real> Dispersion<T> for AnyDispersion<T> {
+    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error> {
+        match self {
+            AnyDispersion::Hydrostatic => Hydrostatic.check_storage(nh, nx, ny),
+            AnyDispersion::Boussinesq(b) => b.check_storage(nh, nx, ny),
+        }
+    }
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        rate: &mut [[T; 3]],
+        exec: X,
+    ) -> Result<(), Error> {
+        match self {
+            AnyDispersion::Hydrostatic => Hydrostatic.add_rate(stage, nh, rate, exec),
+            AnyDispersion::Boussinesq(b) => b.add_rate(stage, nh, rate, exec),
+        }
+    }
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        exec: X,
+    ) -> Result<T, Error> {
+        match self {
+            AnyDispersion::Hydrostatic => Hydrostatic.solve(stage, nh, exec),
+            AnyDispersion::Boussinesq(b) => b.solve(stage, nh, exec),
+        }
+    }
+    #[inline]
+    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T {
+        match self {
+            AnyDispersion::Hydrostatic => Dispersion::<T>::bed_pressure_nh(&Hydrostatic, nh, k),
+            AnyDispersion::Boussinesq(b) => b.bed_pressure_nh(nh, k),
         }
     }
 }

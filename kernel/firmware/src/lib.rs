@@ -12,10 +12,7 @@
 #![no_std]
 
 use cortex_m_semihosting::{debug, hio};
-use talus_kernel::fv::{
-    Boundaries, Dispersion, EarthPressureLaw, FrictionLaw, Grid, Physics, Reconstruction, Riemann,
-    Scheme,
-};
+use talus_kernel::fv::{Config, Grid, Model, NhStore, Stop, unobserved};
 
 /// One output line under construction, written with [`Line::end`].
 pub struct Line {
@@ -236,69 +233,59 @@ pub fn report_stack() {
         .end();
 }
 
-/// Steps an exported scene `steps` times with its own CFL steps of at most `dt_max` (s) and
-/// prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`, `scene_volume V0 V1`,
-/// `scene_bytes GRID SCRATCH`, `scene_stack_at_step_bytes N` (the stack in use where the steps
-/// begin: the callers' frames, which hold the grid) and the region of the steps, counted per
-/// cell update. `true` if
-/// every step succeeded and, with walls all round, the volume stayed within its rounding bound
-/// (steps + cells) ε V0 of the start.
-#[allow(clippy::too_many_arguments)] // the step's context, as `Grid::step_dispersive` takes it
-pub fn run_scene<R, Rc, E, F, D, const NX: usize, const NY: usize>(
+/// Advances an exported scene's grid with its model towards `t_end` (s) for at most `steps` of
+/// its own CFL steps and prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`,
+/// `scene_volume V0 V1`, `scene_bytes GRID SCRATCH` (the grid with its dispersive storage, and
+/// that storage alone), `scene_stack_at_step_bytes N` (the stack in use where the steps begin:
+/// the callers' frames, which hold the grid) and the region of the steps, counted per cell
+/// update. `true` if every step succeeded and, with walls all round, the volume stayed within
+/// its rounding bound (steps + cells) ε V0 of the start.
+pub fn run_scene<C, S, const NX: usize, const NY: usize>(
     name: &str,
-    grid: &mut Grid<f32, NX, NY>,
-    scheme: &Scheme<f32, R, Rc>,
-    phys: &Physics<f32, E, F>,
-    disp: &D,
-    scratch: &mut D::Scratch,
-    bcs: &Boundaries<f32>,
+    grid: &mut Grid<f32, NX, NY, S>,
+    model: &Model<C>,
+    t_end: f32,
     steps: usize,
-    dt_max: f32,
 ) -> bool
 where
-    R: Riemann<f32>,
-    Rc: Reconstruction<f32>,
-    E: EarthPressureLaw<f32>,
-    F: FrictionLaw<f32>,
-    D: Dispersion<f32, NX, NY>,
+    C: Config<T = f32>,
+    S: NhStore<f32>,
 {
     Line::new("scene").text(name).end();
     // The stack in use when stepping starts: the callers' frames, which hold the grid.
     let top = core::ptr::addr_of_mut!(_stack_start) as u32;
     let entry = top.saturating_sub(cortex_m::register::msp::read());
     let v0 = grid.volume();
-    let (mut t, mut retries) = (0.0f32, 0u64);
+    let mut retries = 0u64;
     let mut regions = Regions::new();
-    for _ in 0..steps {
-        match grid.step_dispersive(scheme, phys, disp, scratch, bcs, t, dt_max) {
-            Ok(r) => {
-                t += r.dt;
-                retries += u64::from(r.retries);
-            }
-            Err(_) => {
-                Line::new("scene_error").end();
-                return false;
-            }
-        }
-    }
+    let count = |_: &Grid<f32, NX, NY, S>, r: &talus_kernel::fv::StepReport<f32>| {
+        retries += u64::from(r.retries);
+        unobserved(&(), r)
+    };
+    let done = model.advance_to(grid, t_end, steps as u64, count);
     let k = regions.close();
-    Regions::report(k, &[name, "step"], "cell-update", (steps * NX * NY) as u64);
+    let Ok(done) = done else {
+        Line::new("scene_error").end();
+        return false;
+    };
+    let taken = done.steps as usize;
+    Regions::report(k, &[name, "step"], "cell-update", (taken * NX * NY) as u64);
     let v1 = grid.volume();
     Line::new("scene_steps")
-        .uint(steps as u64)
-        .f32(t)
+        .uint(taken as u64)
+        .f32(done.t)
         .uint(retries)
         .end();
     Line::new("scene_volume").f32(v0).f32(v1).end();
     Line::new("scene_bytes")
-        .uint(core::mem::size_of::<Grid<f32, NX, NY>>() as u64)
-        .uint(core::mem::size_of::<D::Scratch>() as u64)
+        .uint(core::mem::size_of::<Grid<f32, NX, NY, S>>() as u64)
+        .uint(core::mem::size_of::<S>() as u64)
         .end();
     Line::new("scene_stack_at_step_bytes")
         .uint(u64::from(entry))
         .end();
-    let bound = ((steps + NX * NY) as f32) * f32::EPSILON * v0;
-    (v1 - v0).abs() <= bound
+    let bound = ((taken + NX * NY) as f32) * f32::EPSILON * v0;
+    matches!(done.stop, Stop::Budget | Stop::Reached) && (v1 - v0).abs() <= bound
 }
 
 /// The link-time panic check as a binary's panic handler: the handler calls a function that
@@ -322,7 +309,8 @@ macro_rules! panic_never_handler {
 }
 
 /// The `main` of a scene binary: runs the exported module `scene` (in scope at the call site)
-/// for `$steps` steps through [`run_scene`] with the stack painted, and exits with the verdict.
+/// for `$steps` steps (or to its end time) through [`run_scene`] with the stack painted, and
+/// exits with the verdict.
 #[macro_export]
 macro_rules! scene_main {
     ($steps:expr) => {
@@ -330,19 +318,15 @@ macro_rules! scene_main {
         fn main() -> ! {
             $crate::paint_stack();
             let run = || -> Result<bool, talus_kernel::Error> {
-                let mut grid = talus_kernel::fv::Grid::blank();
+                let mut grid = scene::SceneGrid::blank();
                 scene::init(&mut grid)?;
-                let mut scratch = scene::scratch();
+                let model = scene::model()?;
                 Ok($crate::run_scene(
                     scene::NAME,
                     &mut grid,
-                    &scene::scheme()?,
-                    &scene::physics()?,
-                    &scene::dispersion()?,
-                    &mut scratch,
-                    &scene::boundaries()?,
+                    &model,
+                    scene::T_END,
                     $steps,
-                    scene::DT_MAX,
                 ))
             };
             let ok = run();

@@ -8,7 +8,8 @@ use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
 use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc,
-    Hydrograph, Minmod, Muscl, NhScratch, Physics, Scheme, Superbee, VanLeer, Water,
+    Hydrograph, Hydrostatic, Minmod, Model, Muscl, NhScratch, Physics, Scheme, Superbee, VanLeer,
+    Water, unobserved,
 };
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
@@ -122,18 +123,30 @@ pub fn exercise_fv<T: Real>(base: usize) {
         Scheme::new(Hllc, Muscl(Minmod), cfl),
         Scheme::new(Hll, FirstOrder, cfl),
     ) {
-        let r = g.step(&s1, &w, &bcs, T::ZERO, black_box(T::from_f64(0.01)));
+        let m1 = Model::of(s1, w, Hydrostatic, bcs.clone());
+        let r = m1.step(&mut g, black_box(T::from_f64(0.01)));
         sink(base, r.map_or(-1.0, |r| r.dt.to_f64()));
-        let r = g.step(&s2, &w, &bcs, T::ZERO, T::from_f64(0.01));
-        sink(base + 1, r.map_or(-1.0, |r| r.dt.to_f64()));
+        let m2 = Model::of(s2, w, Hydrostatic, bcs.clone());
+        let r = m2.advance_to(
+            &mut g,
+            black_box(T::from_f64(0.05)),
+            black_box(3),
+            unobserved,
+        );
+        sink(base + 1, r.map_or(-1.0, |r| r.t.to_f64()));
         // The nonhydrostatic step, α and the sweep budget unknown to the optimiser.
         let nh = Boussinesq::new(black_box(T::from_f64(3.0)))
             .and_then(|b| b.with_sweeps(black_box(4)))
             .and_then(|b| b.with_switch_off(black_box(T::from_f64(1e-3)), T::from_f64(2.0)));
         if let Ok(nh) = nh {
-            let mut scratch = NhScratch::<T, 8, 4>::new();
-            let r = g.step_dispersive(&s1, &w, &nh, &mut scratch, &bcs, T::ZERO, T::from_f64(0.01));
-            sink(base + 1, r.map_or(-1.0, |_| scratch.residual().to_f64()));
+            let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4>>::blank();
+            let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
+            let _ = gn.set(black_box(3), 2, Cell::at_rest(black_box(T::from_f64(0.4))));
+            let m = Model::of(s1, w, nh, bcs.clone());
+            let r = m.step(&mut gn, T::from_f64(0.01));
+            sink(base + 1, r.map_or(-1.0, |_| gn.nh().residual().to_f64()));
+            let r = m.solve_dispersion(&mut gn);
+            sink(base + 1, r.map_or(-1.0, |r| r.to_f64()));
         }
     }
     if let (Ok(p), Ok(s1), Ok(s2)) = (
@@ -141,9 +154,9 @@ pub fn exercise_fv<T: Real>(base: usize) {
         Scheme::new(Hll, Muscl(Superbee), cfl),
         Scheme::new(Hllc, Muscl(VanLeer), cfl),
     ) {
-        let r = g.step(&s1, &p, &bcs, T::ZERO, T::from_f64(0.01));
+        let r = Model::of(s1, p, Hydrostatic, bcs.clone()).step(&mut g, T::from_f64(0.01));
         sink(base + 2, r.map_or(-1.0, |r| r.dt.to_f64()));
-        let r = g.step(&s2, &p, &bcs, T::ZERO, T::from_f64(0.01));
+        let r = Model::of(s2, p, Hydrostatic, bcs).step(&mut g, T::from_f64(0.01));
         sink(base + 3, r.map_or(-1.0, |_| g.volume().to_f64()));
     }
 }

@@ -34,36 +34,54 @@
 //!   onto a dry bed accelerates within the step) is redone from its start with the Δt the second
 //!   stage allows, at most three times; [`StepReport`] counts the retries.
 //! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]).
-//! * Dispersion (optional, a type parameter of [`Grid::step_dispersive`]): the Boussinesq-type
-//!   correction of eqs. (29)-(32), an elliptic solve for the nonhydrostatic acceleration in each
-//!   stage ([`nh`]); [`Hydrostatic`] compiles none of it.
+//! * Dispersion (optional, a part of the [`Config`]): the Boussinesq-type correction of eqs.
+//!   (29)-(32), an elliptic solve for the nonhydrostatic acceleration in each stage ([`nh`]);
+//!   [`Hydrostatic`] compiles none of it.
 //!
-//! # Kernel and host
+//! # How it is built
 //!
-//! The formulas live once, in [`ops`], over the [`ops::CellSource`] trait. The kernel's
-//! [`Grid`] holds every array in its type (NX × NY const generics: no heap) and steps them in one
-//! thread; the host's solver runs the same operations over `Vec` storage on all cores. Every
-//! physics term is a type parameter of [`Physics`] and [`ops::Scheme`], so a firmware build for a
-//! water scene contains neither the earth-pressure switch nor friction.
+//! * A [`Model`] is the validated context of a step: [`Scheme`], [`Physics`], the dispersive
+//!   part and the [`Boundaries`], with its types chosen at compile time by a [`Config`] (one
+//!   type per part: flux, reconstruction, earth pressure, friction, dispersion). A firmware
+//!   scene names its own config, so a water scene contains neither the earth-pressure switch nor
+//!   friction nor the nonhydrostatic solve.
+//! * A grid's storage ([`Storage`]) lends its arrays as views ([`GridMut`] and
+//!   [`nh::NhMut`]) and names the [`Executor`] that runs the passes over them: the kernel's
+//!   fixed-size [`Grid`] (arrays sized by NX × NY const generics, no heap) runs them in one
+//!   thread ([`Serial`]); the host's `Vec`-backed grid on all cores.
+//! * The step is written once, over the views ([`step`]: [`Model::step`], [`Model::advance_to`]),
+//!   and so is the nonhydrostatic solve ([`nh`]); every formula lives once, in [`ops`] (the face
+//!   fluxes and cell rates), [`riemann`], [`reconstruct`], [`physics`] and [`boundary`]. Each
+//!   pass writes whole rows and takes order-independent reductions, so kernel and host agree to
+//!   the last bit in f64.
 
 pub mod boundary;
 pub mod cell;
+pub mod exec;
 mod grid;
+pub mod model;
 pub mod nh;
 pub mod ops;
 pub mod physics;
 pub mod reconstruct;
 pub mod riemann;
+pub mod step;
+pub mod view;
 
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
-pub use grid::{Grid, StepReport};
+pub use exec::{Executor, Lines, Rows, Serial};
+pub use grid::Grid;
+pub use model::{Config, Model, Parts, Scheme, Storage};
 pub use nh::{
-    Boussinesq, Dispersion, FlatState, Hydrostatic, LineRow, NhField, NhScratch, NhSystem,
+    Boussinesq, Dispersion, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef, NhScratch, NhStore,
+    Stage,
 };
-pub use ops::{CellSource, FaceFlux, Scheme};
+pub use ops::{COURANT_LIMIT, MAX_RETRIES};
 pub use physics::{
     ConstantK, Coulomb, EarthPressureLaw, FrictionLaw, Frictionless, Granular, Physics, Water,
 };
 pub use reconstruct::{FirstOrder, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer};
-pub use riemann::{Hll, Hllc, Riemann, Side};
+pub use riemann::{FaceFlux, Hll, Hllc, Riemann, Side};
+pub use step::{Advance, StepReport, Stop, unobserved};
+pub use view::{Arrays, GridMut, StateRef};

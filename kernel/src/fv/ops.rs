@@ -1,11 +1,11 @@
-//! The operations of the finite-volume step that the kernel's fixed-size grid and the host's
-//! solver share: one implementation of each formula, called over storage each side owns.
+//! The formulas of the finite-volume step, one implementation of each; [`super::step`] runs them
+//! over a grid's view.
 //!
-//! A step needs, for every face, the numerical flux ([`x_face`], [`y_face`]), and for every cell,
-//! the rate of change from its four faces and its bed ([`cell_rate`]), an Euler stage
-//! ([`advance`], [`first_stage`]), the Heun sum of two rates ([`sum`]), friction ([`rub`]) and the
-//! stage-2 Courant check that makes a step retry ([`courant_number`], [`retry_cap`]). The grid is
-//! read through [`CellSource`]; cells beyond the edges are the ghosts of [`Boundaries`].
+//! A step needs, for every face, the numerical flux (`x_face`, `y_face`), and for every cell,
+//! the rate of change from its four faces and its bed (`cell_rate`), an Euler stage
+//! (`advance`, `first_stage`), the Heun sum of two rates (`sum`), friction (`rub`) and the
+//! stage-2 Courant check that makes a step retry (`courant_number`, `retry_cap`). The grid is
+//! read through a [`StateRef`]; cells beyond the edges are the ghosts of [`Boundaries`].
 //!
 //! # The face flux with subcell hydrostatic reconstruction
 //!
@@ -71,96 +71,25 @@
 
 use super::boundary::{Boundaries, Edge};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
+use super::model::{Config, Model};
 use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
 use super::reconstruct::Reconstruction;
-use super::riemann::{Riemann, Side};
-use crate::{Error, Real, limits};
-
-/// Read access to a grid's cells: what the shared operations need.
-pub trait CellSource<T: Real> {
-    /// Cells along x.
-    fn nx(&self) -> usize;
-    /// Cells along y.
-    fn ny(&self) -> usize;
-    /// The state of cell (i, j), i < nx, j < ny.
-    fn cell(&self, i: usize, j: usize) -> Cell<T>;
-    /// The bed elevation of cell (i, j) (m).
-    fn zb(&self, i: usize, j: usize) -> T;
-    /// Whether cell (i, j) was at rest (zero momentum; a dry cell always is) when the current step
-    /// began (see static faces in the module documentation). The default, `false`, treats every
-    /// face as moving.
-    fn at_rest(&self, _i: usize, _j: usize) -> bool {
-        false
-    }
-}
-
-/// The numerical scheme: Riemann solver, reconstruction and Courant number.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scheme<T, R, Rc> {
-    riemann: R,
-    recon: Rc,
-    cfl: T,
-}
-
-impl<T: Real, R: Riemann<T>, Rc: Reconstruction<T>> Scheme<T, R, Rc> {
-    /// The scheme with Courant number `cfl` in [`limits::CFL`] (0.45 is a good default).
-    pub fn new(riemann: R, recon: Rc, cfl: T) -> Result<Self, Error> {
-        limits::CFL.check("cfl", cfl)?;
-        Ok(Scheme {
-            riemann,
-            recon,
-            cfl,
-        })
-    }
-
-    /// The Riemann solver.
-    pub fn riemann(&self) -> &R {
-        &self.riemann
-    }
-    /// The reconstruction.
-    pub fn recon(&self) -> &Rc {
-        &self.recon
-    }
-    /// The Courant number.
-    pub fn cfl(&self) -> T {
-        self.cfl
-    }
-}
-
-/// The flux through one face, as seen by the cells on its two sides, in the face's line frame
-/// (mass, normal momentum, tangential momentum), with the largest wave speed there.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct FaceFlux<T> {
-    /// Flux leaving the cell on the low-index side.
-    pub left: [T; 3],
-    /// Flux entering the cell on the high-index side.
-    pub right: [T; 3],
-    /// Largest |wave speed| (m/s).
-    pub speed: T,
-}
+use super::riemann::{FaceFlux, Riemann, Side};
+use super::view::StateRef;
+use crate::Real;
 
 /// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame.
 #[inline]
-pub fn line_cell<T: Real, S: CellSource<T> + ?Sized>(
-    src: &S,
+pub(crate) fn line_cell<T: Real>(
+    st: &StateRef<'_, T>,
     bcs: &Boundaries<T>,
     axis: Axis,
     line: usize,
     k: isize,
     t: T,
 ) -> LineCell<T> {
-    let n = match axis {
-        Axis::X => src.nx(),
-        Axis::Y => src.ny(),
-    };
-    let at = |m: usize| -> LineCell<T> {
-        let m = m.min(n.saturating_sub(1));
-        let (i, j) = match axis {
-            Axis::X => (m, line),
-            Axis::Y => (line, m),
-        };
-        LineCell::new(src.cell(i, j), src.zb(i, j), axis)
-    };
+    let n = st.len(axis);
+    let at = |m: usize| st.line_cell(axis, line, m);
     if k >= 0 && (k as usize) < n {
         return at(k as usize);
     }
@@ -265,25 +194,18 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, 
 
 /// The face flux from the stencil of the four cells around the face, in the line frame.
 #[inline]
-pub fn face_flux<T, R, Rc, E, F>(
-    s: &[LineCell<T>; 4],
+pub(crate) fn face_flux<C: Config>(
+    m: &Model<C>,
+    s: &[LineCell<C::T>; 4],
     is_static: bool,
-    scheme: &Scheme<T, R, Rc>,
-    phys: &Physics<T, E, F>,
-) -> FaceFlux<T>
-where
-    T: Real,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
+) -> FaceFlux<C::T> {
     let [c0, c1, c2, c3] = s;
+    let phys = &m.phys;
     let hd = phys.h_dry();
-    let u = |c: &LineCell<T>| velocity(c.qn, c.h, hd);
-    let v = |c: &LineCell<T>| velocity(c.qt, c.h, hd);
+    let u = |c: &LineCell<C::T>| velocity(c.qn, c.h, hd);
+    let v = |c: &LineCell<C::T>| velocity(c.qt, c.h, hd);
     let (u0, u1, u2, u3) = (u(c0), u(c1), u(c2), u(c3));
-    let rc = scheme.recon();
+    let rc = m.scheme.recon();
     // The east face of c1 and the west face of c2. Only the rule of this face matters for the
     // values at it; the other face of each cell gets the same rule, unused.
     let rule = face_rule([c0, c1, c2, c3], rc, hd);
@@ -291,8 +213,9 @@ where
     let [(h_r, _), (eta_r, _), (u_r, _), (v_r, _)] = faces([c1, c2, c3], rc, hd, (rule, rule));
     let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
     let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
-    let hl_s = (eta_l - z_star).min(h_l).max(T::ZERO);
-    let hr_s = (eta_r - z_star).min(h_r).max(T::ZERO);
+    let zero = C::T::ZERO;
+    let hl_s = (eta_l - z_star).min(h_l).max(zero);
+    let hr_s = (eta_r - z_star).min(h_r).max(zero);
     let earth = phys.earth();
     let left = Side {
         h: hl_s,
@@ -307,12 +230,12 @@ where
         k: earth.k(u3 - u1, u2 * u2 + v(c2) * v(c2)),
     };
     let g = phys.g();
-    let (f, speed) = scheme.riemann().flux(&left, &right, g);
-    let half_g = g / T::from_u32(2);
+    let (f, speed) = m.scheme.riemann().flux(&left, &right, g);
+    let half_g = g / C::T::from_u32(2);
     let [f0, f1, f2] = f;
     // Static faces (module documentation): only with a friction law that can hold a mass.
     let f0 = if is_static && !phys.friction().none() {
-        T::ZERO
+        zero
     } else {
         f0
     };
@@ -325,64 +248,32 @@ where
 
 /// The flux through x-face `f` of row `j` (between cells f − 1 and f, 0 ≤ f ≤ nx) at time `t`.
 #[inline]
-pub fn x_face<T, S, R, Rc, E, F>(
-    src: &S,
-    bcs: &Boundaries<T>,
-    scheme: &Scheme<T, R, Rc>,
-    phys: &Physics<T, E, F>,
+pub(crate) fn x_face<C: Config>(
+    m: &Model<C>,
+    st: &StateRef<'_, C::T>,
+    t: C::T,
     f: usize,
     j: usize,
-    t: T,
-) -> FaceFlux<T>
-where
-    T: Real,
-    S: CellSource<T> + ?Sized,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
+) -> FaceFlux<C::T> {
     let k = f as isize;
-    let c = |m: isize| line_cell(src, bcs, Axis::X, j, m, t);
-    let nx = src.nx();
-    let is_static = f > 0 && f < nx && src.at_rest(f - 1, j) && src.at_rest(f, j);
-    face_flux(
-        &[c(k - 2), c(k - 1), c(k), c(k + 1)],
-        is_static,
-        scheme,
-        phys,
-    )
+    let c = |q: isize| line_cell(st, &m.bcs, Axis::X, j, q, t);
+    let is_static = f > 0 && f < st.nx && st.at_rest(f - 1, j) && st.at_rest(f, j);
+    face_flux(m, &[c(k - 2), c(k - 1), c(k), c(k + 1)], is_static)
 }
 
 /// The flux through y-face `f` of column `i` (between cells f − 1 and f, 0 ≤ f ≤ ny) at time `t`.
 #[inline]
-pub fn y_face<T, S, R, Rc, E, F>(
-    src: &S,
-    bcs: &Boundaries<T>,
-    scheme: &Scheme<T, R, Rc>,
-    phys: &Physics<T, E, F>,
+pub(crate) fn y_face<C: Config>(
+    m: &Model<C>,
+    st: &StateRef<'_, C::T>,
+    t: C::T,
     i: usize,
     f: usize,
-    t: T,
-) -> FaceFlux<T>
-where
-    T: Real,
-    S: CellSource<T> + ?Sized,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
+) -> FaceFlux<C::T> {
     let k = f as isize;
-    let c = |m: isize| line_cell(src, bcs, Axis::Y, i, m, t);
-    let ny = src.ny();
-    let is_static = f > 0 && f < ny && src.at_rest(i, f - 1) && src.at_rest(i, f);
-    face_flux(
-        &[c(k - 2), c(k - 1), c(k), c(k + 1)],
-        is_static,
-        scheme,
-        phys,
-    )
+    let c = |q: isize| line_cell(st, &m.bcs, Axis::Y, i, q, t);
+    let is_static = f > 0 && f < st.ny && st.at_rest(i, f - 1) && st.at_rest(i, f);
+    face_flux(m, &[c(k - 2), c(k - 1), c(k), c(k + 1)], is_static)
 }
 
 /// The centred bed-slope source of a cell along one line, −g (h_w + h_e)/2 (z_e − z_w)/Δ, from its
@@ -407,33 +298,23 @@ fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
 
 /// The rate of change dU/dt of cell (i, j) from the fluxes through its faces (west, east, south,
 /// north) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S.
-#[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn cell_rate<T, S, R, Rc, E, F>(
-    src: &S,
-    bcs: &Boundaries<T>,
-    scheme: &Scheme<T, R, Rc>,
-    phys: &Physics<T, E, F>,
+pub(crate) fn cell_rate<C: Config>(
+    m: &Model<C>,
+    st: &StateRef<'_, C::T>,
+    t: C::T,
     (i, j): (usize, usize),
-    t: T,
-    (dx, dy): (T, T),
-    [west, east, south, north]: [&FaceFlux<T>; 4],
-) -> [T; 3]
-where
-    T: Real,
-    S: CellSource<T> + ?Sized,
-    R: Riemann<T>,
-    Rc: Reconstruction<T>,
-    E: EarthPressureLaw<T>,
-    F: FrictionLaw<T>,
-{
-    let g = phys.g();
-    let rc = scheme.recon();
+    [west, east, south, north]: [&FaceFlux<C::T>; 4],
+) -> [C::T; 3] {
+    let g = m.phys.g();
+    let rc = m.scheme.recon();
+    let (dx, dy) = st.spacing;
     let (ii, jj) = (i as isize, j as isize);
-    let cx = |m: isize| line_cell(src, bcs, Axis::X, j, m, t);
-    let cy = |m: isize| line_cell(src, bcs, Axis::Y, i, m, t);
-    let mut rx = [T::ZERO; 3];
-    let mut ry = [T::ZERO; 3];
+    let cx = |q: isize| line_cell(st, &m.bcs, Axis::X, j, q, t);
+    let cy = |q: isize| line_cell(st, &m.bcs, Axis::Y, i, q, t);
+    let zero = C::T::ZERO;
+    let mut rx = [zero; 3];
+    let mut ry = [zero; 3];
     for k in 0..3 {
         if let (Some(r), Some(&e), Some(&w)) = (rx.get_mut(k), east.left.get(k), west.right.get(k))
         {
@@ -446,7 +327,7 @@ where
         }
     }
     if rc.order() > 1 {
-        let gh = (g, phys.h_dry());
+        let gh = (g, m.phys.h_dry());
         let (x, y) = (
             [-2, -1, 0, 1, 2].map(|d| cx(ii + d)),
             [-2, -1, 0, 1, 2].map(|d| cy(jj + d)),
@@ -463,7 +344,7 @@ where
 /// it had to be, which under the CFL condition happens only by round-off) and a dry cell carries
 /// no momentum.
 #[inline]
-pub fn advance<T: Real>(c: &Cell<T>, rate: &[T; 3], dt: T, h_dry: T) -> (Cell<T>, bool) {
+pub(crate) fn advance<T: Real>(c: &Cell<T>, rate: &[T; 3], dt: T, h_dry: T) -> (Cell<T>, bool) {
     let h = c.h + dt * rate[0];
     let clamped = h < T::ZERO;
     let h = h.max(T::ZERO);
@@ -479,28 +360,17 @@ pub fn advance<T: Real>(c: &Cell<T>, rate: &[T; 3], dt: T, h_dry: T) -> (Cell<T>
 /// The component-wise sum a + b of two rates: the second stage of the step adds its rate to the
 /// first's, so that the step is U⁰ + ½Δt (L(U⁰) + L(U¹)) (Heun; SSP-RK2, Shu & Osher 1988).
 #[inline]
-pub fn sum<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
+pub(crate) fn sum<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
-/// The first stage U¹ = U⁰ + Δt L(U⁰) of a step ([`advance`]). A cell that was at rest gets the
-/// step's friction ([`rub`]) already here: if friction holds it, U¹ is at rest too and the second
-/// stage sees the same forces, so whether a resting mass starts to move depends on the forces
-/// alone, not on Δt. A moving cell gets its friction once, after the second stage.
+/// The first stage U¹ = U⁰ + Δt L(U⁰) of a step (`advance`). A cell that was at rest gets the
+/// step's friction (`rub`, with the nonhydrostatic bed pressure `p_nh` (m²/s²) of the start
+/// state) already here: if friction holds it, U¹ is at rest too and the second stage sees the
+/// same forces, so whether a resting mass starts to move depends on the forces alone, not on Δt.
+/// A moving cell gets its friction once, after the second stage.
 #[inline]
-pub fn first_stage<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
-    c0: &Cell<T>,
-    rate: &[T; 3],
-    dt: T,
-    phys: &Physics<T, E, F>,
-) -> (Cell<T>, bool) {
-    first_stage_nh(c0, rate, dt, phys, T::ZERO)
-}
-
-/// [`first_stage`] with the nonhydrostatic bed pressure `p_nh` (m²/s²) of the start state in the
-/// friction of a resting cell ([`rub_nh`]).
-#[inline]
-pub fn first_stage_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+pub(crate) fn first_stage<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     c0: &Cell<T>,
     rate: &[T; 3],
     dt: T,
@@ -509,27 +379,18 @@ pub fn first_stage_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
 ) -> (Cell<T>, bool) {
     let (next, clamped) = advance(c0, rate, dt, phys.h_dry());
     if c0.hu == T::ZERO && c0.hv == T::ZERO {
-        (rub_nh(&next, phys, dt, p_nh), clamped)
+        (rub(&next, phys, dt, p_nh), clamped)
     } else {
         (next, clamped)
     }
 }
 
-/// Bed friction over the whole step Δt, after the hyperbolic step (Lie splitting): with the
-/// Coulomb threshold a mass the other forces cannot move stays exactly at rest.
+/// Bed friction over the whole step Δt, after the hyperbolic step (Lie splitting), pressing with
+/// the bed pressure g h + p_nh ([`Physics::bed_pressure`], eq. 32 at the bed; p_nh = 0 in a
+/// hydrostatic step): with the Coulomb threshold a mass the other forces cannot move stays
+/// exactly at rest.
 #[inline]
-pub fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
-    c: &Cell<T>,
-    phys: &Physics<T, E, F>,
-    dt: T,
-) -> Cell<T> {
-    rub_nh(c, phys, dt, T::ZERO)
-}
-
-/// [`rub`] with the normal stress of the bed pressure g h + p_nh ([`Physics::bed_pressure`],
-/// eq. 32 at the bed) of a dispersive step; `p_nh` = 0 is [`rub`].
-#[inline]
-pub fn rub_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+pub(crate) fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     c: &Cell<T>,
     phys: &Physics<T, E, F>,
     dt: T,
@@ -546,7 +407,7 @@ pub fn rub_nh<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
 /// The time step Δt = cfl / (s_x/Δx + s_y/Δy) for the largest face wave speeds s_x, s_y, capped
 /// at `dt_max`.
 #[inline]
-pub fn time_step<T: Real>(cfl: T, (sx, sy): (T, T), (dx, dy): (T, T), dt_max: T) -> T {
+pub(crate) fn time_step<T: Real>(cfl: T, (sx, sy): (T, T), (dx, dy): (T, T), dt_max: T) -> T {
     let rate = sx / dx + sy / dy;
     if rate > T::ZERO {
         (cfl / rate).min(dt_max)
@@ -565,13 +426,13 @@ pub const COURANT_LIMIT: f64 = 0.5;
 pub const MAX_RETRIES: u32 = 3;
 
 /// Δt (s_x/Δx + s_y/Δy).
-pub fn courant_number<T: Real>(dt: T, speeds: (T, T), spacing: (T, T)) -> T {
+pub(crate) fn courant_number<T: Real>(dt: T, speeds: (T, T), spacing: (T, T)) -> T {
     dt * (speeds.0 / spacing.0 + speeds.1 / spacing.1)
 }
 
 /// The capped Δt for a retry when the second stage's Courant number exceeds `limit`, else
 /// `None`.
-pub fn retry_cap<T: Real>(dt: T, courant2: T, limit: T, cfl: T) -> Option<T> {
+pub(crate) fn retry_cap<T: Real>(dt: T, courant2: T, limit: T, cfl: T) -> Option<T> {
     if courant2 > limit {
         Some(dt * cfl / courant2)
     } else {

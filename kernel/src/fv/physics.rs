@@ -13,9 +13,10 @@
 use super::cell::Cell;
 use crate::material::EarthPressure;
 use crate::{Error, Real, limits};
+use core::fmt::Debug;
 
 /// How K follows the deformation (eq. 39).
-pub trait EarthPressureLaw<T: Real>: Copy {
+pub trait EarthPressureLaw<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// K for a cell moving at speed² `speed2` (m²/s²) whose velocity along the direction changes
     /// by `du` across it (u(i+1) − u(i−1), m/s).
     fn k(&self, du: T, speed2: T) -> T;
@@ -145,7 +146,7 @@ impl<T: Real> EarthPressureLaw<T> for Granular<T> {
 }
 
 /// Bed resistance.
-pub trait FrictionLaw<T: Real>: Copy {
+pub trait FrictionLaw<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// `true` if the law never changes the momentum (lets the step skip it; for a concrete
     /// type the answer is a constant and the skipped code is not compiled in).
     fn none(&self) -> bool;

@@ -15,9 +15,10 @@
 //! all zero where Δ⁻ Δ⁺ ≤ 0 (an extremum).
 
 use crate::Real;
+use core::fmt::Debug;
 
 /// A slope limiter: σ from the one-sided differences.
-pub trait Limiter<T: Real>: Copy {
+pub trait Limiter<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
     fn name(&self) -> &'static str;
     /// The limited slope (per cell) from Δ⁻ = b − a and Δ⁺ = c − b.
@@ -83,7 +84,7 @@ impl<T: Real> Limiter<T> for Superbee {
 }
 
 /// How face values are obtained from cell averages.
-pub trait Reconstruction<T: Real>: Copy {
+pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
     fn name(&self) -> &'static str;
     /// Formal order in space (1 or 2).

@@ -123,26 +123,17 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
 /// Steps the exported scene and prints its depths; `true` if every step took Δt and the volume
 /// stayed within round-off of the start (walls all round).
 fn dam_break(regions: &mut Regions) -> bool {
-    let mut grid = talus_kernel::fv::Grid::blank();
-    let (Ok(()), Ok(scheme), Ok(phys), Ok(bcs)) = (
-        scene::init(&mut grid),
-        scene::scheme(),
-        scene::physics(),
-        scene::boundaries(),
-    ) else {
+    let mut grid = scene::SceneGrid::blank();
+    let (Ok(()), Ok(model)) = (scene::init(&mut grid), scene::model()) else {
         Line::new("dam error").end();
         return false;
     };
     let v0 = grid.volume();
-    let mut t = 0.0f32;
     let mut full = true;
     regions.close();
     for _ in 0..STEPS {
-        match grid.step(&scheme, &phys, &bcs, t, DT) {
-            Ok(r) => {
-                full &= r.dt == DT && r.retries == 0;
-                t += r.dt;
-            }
+        match model.step(&mut grid, DT) {
+            Ok(r) => full &= r.dt == DT && r.retries == 0,
             Err(_) => {
                 Line::new("dam error").end();
                 return false;

@@ -5,7 +5,7 @@
 //! physics are types, so a build compiles only the kernel's parts this scene uses.
 
 use talus_kernel::Error;
-use talus_kernel::fv::{Bc, Boundaries, Boussinesq, Cell, Coulomb, Granular, Grid, Hllc, Minmod, Muscl, NhScratch, Physics, Scheme};
+use talus_kernel::fv::{Bc, Boundaries, Boussinesq, Cell, Config, Coulomb, Granular, Grid, Hllc, Minmod, Model, Muscl, NhScratch, Physics, Scheme};
 
 /// The scalar of the tables and of the arithmetic.
 pub type T = f32;
@@ -40,40 +40,38 @@ pub type Friction = Coulomb<T>;
 pub type Disp = Boussinesq<T>;
 /// The storage of the dispersive part.
 pub type Scratch = NhScratch<T, NX, NY>;
+/// The scene's grid: state, bed, the step's work arrays and the dispersive part's storage.
+pub type SceneGrid = Grid<T, NX, NY, Scratch>;
 
-/// The scheme: flux, reconstruction, Courant number.
-pub fn scheme() -> Result<Scheme<T, Flux, Recon>, Error> {
-    Scheme::new(Hllc, Muscl(Minmod), 0.45)
+/// The scene's choice of every part of the model.
+pub struct Scene;
+
+impl Config for Scene {
+    type T = T;
+    type Flux = Flux;
+    type Recon = Recon;
+    type Earth = Earth;
+    type Friction = Friction;
+    type Disp = Disp;
 }
 
-/// Gravity, earth pressure, friction and the dry threshold.
-pub fn physics() -> Result<Physics<T, Earth, Friction>, Error> {
-    Physics::new(9.81, Granular::from_angles(0.61086524, 0.5235988)?, Coulomb::new(0.57735026)?, 1e-6)
-}
-
-/// The dispersive part.
-pub fn dispersion() -> Result<Disp, Error> {
-    Boussinesq::new(3.0)?.with_sweeps(4)?.with_switch_off(0.0, 1000.0)
-}
-
-/// Zeroed storage of the dispersive part.
-pub fn scratch() -> Scratch {
-    NhScratch::new()
-}
-
-/// The four boundaries.
-pub fn boundaries() -> Result<Boundaries<T>, Error> {
-    Ok(Boundaries {
+/// The model: the scheme (flux, reconstruction, Courant number), gravity, earth pressure,
+/// friction and the dry threshold, the dispersive part, the four boundaries and [`DT_MAX`].
+pub fn model() -> Result<Model<Scene>, Error> {
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45)?;
+    let physics = Physics::new(9.81, Granular::from_angles(0.61086524, 0.5235988)?, Coulomb::new(0.57735026)?, 1e-6)?;
+    let boundaries = Boundaries {
         west: Bc::Wall,
         east: Bc::Wall,
         south: Bc::Wall,
         north: Bc::Wall,
-    })
+    };
+    Model::new(scheme, physics, Boussinesq::new(3.0)?.with_sweeps(4)?.with_switch_off(0.0, 1000.0)?, boundaries).with_dt_max(DT_MAX)
 }
 
 /// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid
-/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`].
-pub fn init(grid: &mut Grid<T, NX, NY>) -> Result<(), Error> {
+/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0.
+pub fn init(grid: &mut SceneGrid) -> Result<(), Error> {
     grid.reset(DX, DY, &ZB)?;
     for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {
         for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {

@@ -1,9 +1,25 @@
 use super::*;
 extern crate std;
+use crate::exact::ritter;
 use crate::fv::{
-    Bc, Boundaries, Coulomb, FirstOrder, Frictionless, Granular, Hll, Hllc, Minmod, Muscl, Physics,
-    Scheme, Superbee, VanLeer, Water,
+    Bc, Boundaries, COURANT_LIMIT, Coulomb, FirstOrder, Frictionless, Granular, Hll, Hllc,
+    Hydrostatic, Minmod, Model, Muscl, Physics, Reconstruction, Riemann, Scheme, Stop, Superbee,
+    VanLeer, Water,
 };
+use core::ops::ControlFlow;
+
+/// Steps the grid until t_end, in at most `budget` steps.
+fn run_to<C: crate::fv::Config, G: Storage<C::T>>(
+    m: &Model<C>,
+    g: &mut G,
+    t_end: C::T,
+    budget: u64,
+) {
+    let a = m
+        .advance_to(g, t_end, budget, |_, _| ControlFlow::Continue(()))
+        .unwrap();
+    assert_eq!(a.stop, Stop::Reached, "{a:?}");
+}
 
 const G: f64 = 9.81;
 
@@ -42,10 +58,9 @@ fn a_lake_at_rest_with_islands_stays_at_rest() {
         }
         assert!(dry > 10 && dry < NX * NY / 2, "{dry} dry cells");
         let v0 = g.volume();
-        let mut t = 0.0;
+        let m = Model::of(scheme, *phys, Hydrostatic, walls());
         for _ in 0..200 {
-            let r = g.step(&scheme, phys, &walls(), t, 0.05).unwrap();
-            t += r.dt;
+            m.step(&mut g, 0.05).unwrap();
         }
         let worst = g
             .cells()
@@ -69,20 +84,6 @@ fn a_lake_at_rest_with_islands_stays_at_rest() {
     run(zb, Scheme::new(Hll, FirstOrder, 0.45).unwrap(), &phys);
 }
 
-/// Ritter (1892): the dam break of depth h0 onto a dry bed,
-/// h = (2 c0 − x/t)² / (9 g) for −c0 ≤ x/t ≤ 2 c0, c0 = (g h0)^½.
-fn ritter(h0: f64, x: f64, t: f64) -> f64 {
-    let c0 = (G * h0).sqrt();
-    let xi = x / t;
-    if xi <= -c0 {
-        h0
-    } else if xi >= 2.0 * c0 {
-        0.0
-    } else {
-        (2.0 * c0 - xi).powi(2) / (9.0 * G)
-    }
-}
-
 fn dam_break_l1<const NX: usize>() -> f64 {
     let dx = 20.0 / NX as f64;
     let mut g = Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap();
@@ -97,18 +98,17 @@ fn dam_break_l1<const NX: usize>() -> f64 {
         south: Bc::Wall,
         north: Bc::Wall,
     };
-    let (mut t, t_end) = (0.0, 1.0);
-    for _ in 0..100_000 {
-        if t >= t_end {
-            break;
-        }
-        let r = g.step(&scheme, &phys, &bcs, t, t_end - t).unwrap();
-        t += r.dt;
-    }
+    let t = 1.0;
+    run_to(
+        &Model::of(scheme, phys, Hydrostatic, bcs),
+        &mut g,
+        t,
+        100_000,
+    );
     g.cells()[0]
         .iter()
         .enumerate()
-        .map(|(i, c)| (c.h - ritter(1.0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
+        .map(|(i, c)| (c.h - ritter(G, 1.0, (i as f64 + 0.5) * dx - 10.0, t)).abs() * dx)
         .sum()
 }
 
@@ -159,9 +159,9 @@ fn coulomb_friction_holds_a_mass_on_a_gentler_slope_and_lets_it_go_on_a_steeper_
         let mut g = slope_grid::<NX>(libm::tan(deg * d));
         let v0 = g.volume();
         let before = *g.cells();
-        let mut t = 0.0;
+        let m = Model::of(scheme, phys, Hydrostatic, walls());
         for _ in 0..300 {
-            t += g.step(&scheme, &phys, &walls(), t, 0.01).unwrap().dt;
+            m.step(&mut g, 0.01).unwrap();
         }
         let moved = g.cells()[0]
             .iter()
@@ -185,14 +185,11 @@ fn a_front_advances_over_a_dry_bed_and_depths_stay_positive() {
     }
     let phys = Physics::new(9.81f32, Water, Frictionless, 1e-6).unwrap();
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
-    let mut t = 0.0f32;
+    let m = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::<f32>::Wall));
     for _ in 0..60 {
-        let r = g
-            .step(&scheme, &phys, &Boundaries::all(Bc::<f32>::Wall), t, 0.01)
-            .unwrap();
-        assert_eq!(r.clamped, 0);
-        t += r.dt;
+        assert_eq!(m.step(&mut g, 0.01).unwrap().clamped, 0);
     }
+    let t = g.time();
     let wet = g.cells()[0].iter().rposition(|c| c.h > 1e-4).unwrap();
     // The front has moved beyond the dam (cell 20) but not past 2 c0 t.
     let front = (wet as f32 + 0.5) * 0.05 - 1.0;
@@ -237,8 +234,12 @@ fn bad_settings_are_errors() {
     assert!(Physics::new(G, Water, Frictionless, 0.0).is_err());
     let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
     let s = Scheme::new(Hll, FirstOrder, 0.4).unwrap();
-    assert!(g.step(&s, &phys, &walls(), 0.0, -1.0).is_err());
-    assert!(g.step(&s, &phys, &walls(), f64::NAN, 1.0).is_err());
+    let m = Model::of(s, phys, Hydrostatic, walls());
+    assert!(m.step(&mut g, -1.0).is_err());
+    assert!(g.set_time(f64::NAN).is_err());
+    assert!(m.clone().with_dt_max(0.0).is_err());
+    let bad = m.advance_to(&mut g, f64::INFINITY, 10, |_, _| ControlFlow::Continue(()));
+    assert!(bad.is_err());
 }
 
 /// A layer of uniform depth on an inclined plane (periodic in effect: far from its ends) moves
@@ -265,11 +266,12 @@ fn slope_acceleration<Rc: Reconstruction<f64>>(rc: Rc, deg: f64, dx: f64, h: f64
         south: Bc::Wall,
         north: Bc::Wall,
     };
-    let mut t = 0.0;
+    let m = Model::of(scheme, phys, Hydrostatic, bcs);
     // Two steps: the first moves momentum only (static faces), the second the mass as well.
     for _ in 0..2 {
-        t += g.step(&scheme, &phys, &bcs, t, 1e-3).unwrap().dt;
+        m.step(&mut g, 1e-3).unwrap();
     }
+    let t = g.time();
     let c = g.cells()[0][NX / 2];
     (c.hu / c.h / t, G * (tan - mu))
 }
@@ -324,7 +326,9 @@ fn started_cells(dt_max: f64) -> ([bool; 60], f64) {
     let mu = 0.1 * earth.coefficients().active;
     let phys = Physics::new(G, earth, Coulomb::new(mu).unwrap(), 1e-9).unwrap();
     let scheme = Scheme::new(Hll, Muscl(Minmod), 0.45).unwrap();
-    let r = g.step(&scheme, &phys, &walls(), 0.0, dt_max).unwrap();
+    let r = Model::of(scheme, phys, Hydrostatic, walls())
+        .step(&mut g, dt_max)
+        .unwrap();
     let mut moved = [false; NX];
     for (m, c) in moved.iter_mut().zip(g.cells()[0].iter()) {
         *m = c.hu != 0.0;
@@ -365,9 +369,9 @@ fn a_step_whose_second_stage_is_too_fast_is_retried() {
     }
     let phys = Physics::new(G, Water, Coulomb::new(libm::tan(15.0 * d)).unwrap(), 1e-9).unwrap();
     let scheme = Scheme::new(Hll, Muscl(Minmod), 0.45).unwrap();
-    let mut t = 0.0;
+    let m = Model::of(scheme, phys, Hydrostatic, walls());
     for n in 0..20 {
-        let r = g.step(&scheme, &phys, &walls(), t, 10.0).unwrap();
+        let r = m.step(&mut g, 10.0).unwrap();
         assert!(
             r.courant <= COURANT_LIMIT,
             "step {n}: Courant {}",
@@ -376,7 +380,6 @@ fn a_step_whose_second_stage_is_too_fast_is_retried() {
         if n == 0 {
             assert!(r.retries >= 1 && r.dt < 0.5, "{r:?}");
         }
-        t += r.dt;
     }
 }
 
@@ -399,13 +402,13 @@ fn a_thin_strip_between_dry_ground_slides_at_the_exact_acceleration() {
     let earth = Granular::from_angles(35.0 * d, 28.0 * d).unwrap();
     let phys = Physics::new(G, earth, Coulomb::new(mu).unwrap(), 1e-9).unwrap();
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
-    let (mut t, t_end) = (0.0, 1.0);
-    for _ in 0..10_000 {
-        if t >= t_end {
-            break;
-        }
-        t += g.step(&scheme, &phys, &walls(), t, t_end - t).unwrap().dt;
-    }
+    let t = 1.0;
+    run_to(
+        &Model::of(scheme, phys, Hydrostatic, walls()),
+        &mut g,
+        t,
+        10_000,
+    );
     let (m, p) = g.cells()[0]
         .iter()
         .fold((0.0, 0.0), |(m, p), c| (m + c.h, p + c.hu));
@@ -436,10 +439,11 @@ fn a_thin_cell_above_a_lower_dry_cell_drains_on_terrain_that_steepens_downhill()
     let phys = Physics::new(G, earth, Coulomb::new(libm::tan(25.0 * d)).unwrap(), 1e-3).unwrap();
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
     let bcs = Boundaries::all(Bc::Open);
-    let mut t = 0.0;
+    let m = Model::of(scheme, phys, Hydrostatic, bcs);
     for _ in 0..2 {
-        t += g.step(&scheme, &phys, &bcs, t, 1.0).unwrap().dt;
+        m.step(&mut g, 1.0).unwrap();
     }
+    let t = g.time();
     // Two steps at a Courant number near 0.45: a first-order upwind cell would keep
     // (1 − 0.45)² = 30 % of its mass; the outflow face's h* = min(η − z*, h) may throttle it
     // somewhat, but a third must have left (blocked, all of it stayed, and the blocked face's

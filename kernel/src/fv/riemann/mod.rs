@@ -24,6 +24,7 @@ pub use hll::Hll;
 pub use hllc::Hllc;
 
 use crate::Real;
+use core::fmt::Debug;
 
 /// One side of a face, in the face's frame.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -57,8 +58,22 @@ impl<T: Real> Side<T> {
     }
 }
 
+/// The flux through one face, as seen by the cells on its two sides, in the face's line frame
+/// (mass, normal momentum, tangential momentum), with the largest wave speed there: the Riemann
+/// solver's flux with each side's share of the bed force of the hydrostatic reconstruction
+/// (`super::ops`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FaceFlux<T> {
+    /// Flux leaving the cell on the low-index side.
+    pub left: [T; 3],
+    /// Flux entering the cell on the high-index side.
+    pub right: [T; 3],
+    /// Largest |wave speed| (m/s).
+    pub speed: T,
+}
+
 /// An approximate Riemann solver.
-pub trait Riemann<T: Real>: Copy {
+pub trait Riemann<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
     fn name(&self) -> &'static str;
     /// The numerical flux through the face between `l` and `r`, and the largest |wave speed|.

@@ -1,0 +1,206 @@
+//! The host's grid against the kernel's: the same scene stepped by the kernel's fixed-size grid
+//! with concrete types (one strip) and by the host's grid with the run-time enums on rayon's
+//! pool, its passes cut into strips down to single lines: bit for bit the same.
+
+use super::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use super::*;
+use talus_kernel::fv::{
+    Bc, Boundaries, Boussinesq, Coulomb, Granular, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl,
+    NhScratch, Physics, Scheme,
+};
+
+/// The host's models of the tests: HLLC, MUSCL-minmod, granular earth pressure, Coulomb.
+fn host_model(
+    earth: Granular<f64>,
+    fric: Coulomb<f64>,
+    h_dry: f64,
+    disp: AnyDispersion<f64>,
+    bcs: &Boundaries<f64>,
+) -> Model<AnyConfig<f64>> {
+    let scheme = Scheme::new(AnyRiemann::Hllc, AnyRecon::Minmod, 0.45).unwrap();
+    let phys = Physics::new(
+        9.81,
+        AnyEarth::Granular(earth),
+        AnyFriction::Coulomb(fric),
+        h_dry,
+    )
+    .unwrap();
+    Model::new(scheme, phys, disp, bcs.clone())
+}
+
+#[test]
+fn host_and_kernel_agree_to_the_last_bit() {
+    // The same granular slump on a tilted bed.
+    const NX: usize = 12;
+    const NY: usize = 8;
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            *z = 0.3 - 0.05 * i as f64 + 0.01 * j as f64;
+        }
+    }
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 25.0 * d).unwrap();
+    let fric = Coulomb::new((25.0 * d).tan()).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Wall,
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Open,
+    };
+    let mut k = Grid::<f64, NX, NY>::new(0.1, 0.1, zb).unwrap();
+    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
+    let mut hosts = [
+        HostGrid::new(NX, NY, 0.1, 0.1, flat.clone()).unwrap(),
+        HostGrid::new(NX, NY, 0.1, 0.1, flat)
+            .unwrap()
+            .with_exec(Rayon::with_grain(1)),
+    ];
+    for j in 2..6 {
+        for i in 1..5 {
+            k.set(i, j, Cell::at_rest(0.2)).unwrap();
+            for h in &mut hosts {
+                h.set(i, j, Cell::at_rest(0.2)).unwrap();
+            }
+        }
+    }
+    let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let km = Model::of(
+        ks,
+        Physics::new(9.81, earth, fric, 1e-10).unwrap(),
+        Hydrostatic,
+        bcs.clone(),
+    );
+    let hm = host_model(earth, fric, 1e-10, AnyDispersion::Hydrostatic, &bcs);
+    for _ in 0..40 {
+        let a = km.step(&mut k, 0.02).unwrap();
+        for h in &mut hosts {
+            assert_eq!(a, hm.step(h, 0.02).unwrap());
+        }
+    }
+    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
+    for h in &hosts {
+        assert_eq!(kc, h.cells());
+        assert_eq!(k.volume(), h.volume());
+        assert_eq!(k.time(), h.time());
+    }
+    assert!(kc.iter().any(|c| c.hu != 0.0), "nothing moved");
+}
+
+#[test]
+fn host_and_kernel_dispersive_steps_agree_to_the_last_bit() {
+    // A granular mound slumping over a bump, the Boussinesq correction with 2 sweeps and
+    // Coulomb friction pressing with g h + p_nh, stepped by the kernel (concrete types) and
+    // the host (run-time enums, line solves in strips).
+    const NX: usize = 20;
+    const NY: usize = 14;
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            let (x, y) = (i as f64 - 11.0, j as f64 - 6.0);
+            *z = 0.3 - 0.01 * i as f64 + 0.05 * (-(x * x + y * y) / 10.0).exp();
+        }
+    }
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
+    let fric = Coulomb::new((20.0 * d).tan()).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Wall,
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Open,
+    };
+    let dx = 0.05;
+    let mut k: Box<Grid<f64, NX, NY, NhScratch<f64, NX, NY>>> = Box::new(Grid::blank());
+    k.reset(dx, dx, &zb).unwrap();
+    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
+    let host = |grain: usize| {
+        HostGrid::new(NX, NY, dx, dx, flat.clone())
+            .unwrap()
+            .with_dispersion()
+            .with_exec(Rayon::with_grain(grain))
+    };
+    let mut hosts = [host(2048), host(1)];
+    for j in 0..NY {
+        for i in 0..NX {
+            let (x, y) = (i as f64 - 6.0, j as f64 - 7.0);
+            let c = Cell {
+                h: 0.05 + 0.1 * (-(x * x + y * y) / 12.0).exp(),
+                hu: 0.01,
+                hv: 0.0,
+            };
+            k.set(i, j, c).unwrap();
+            for h in &mut hosts {
+                h.set(i, j, c).unwrap();
+            }
+        }
+    }
+    let nh = Boussinesq::new(3.0).unwrap().with_sweeps(2).unwrap();
+    let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let km = Model::of(
+        ks,
+        Physics::new(9.81, earth, fric, 1e-8).unwrap(),
+        nh,
+        bcs.clone(),
+    );
+    let hm = host_model(earth, fric, 1e-8, AnyDispersion::Boussinesq(nh), &bcs);
+    let mut pnh_max = 0.0_f64;
+    for _ in 0..30 {
+        let a = km.step(&mut *k, 0.01).unwrap();
+        for h in &mut hosts {
+            assert_eq!(a, hm.step(h, 0.01).unwrap());
+            let (kn, hn) = (k.nh(), h.nh());
+            assert_eq!(kn.residual(), hn.residual());
+            for j in 0..NY {
+                for i in 0..NX {
+                    assert_eq!(kn.correction(NX, i, j), hn.correction(NX, i, j));
+                    let p = kn.bed_pressure_nh(j * NX + i);
+                    assert_eq!(p, hn.bed_pressure_nh(j * NX + i));
+                    pnh_max = pnh_max.max(p.abs());
+                }
+            }
+        }
+    }
+    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
+    for h in &hosts {
+        assert_eq!(kc, h.cells());
+        assert_eq!(k.volume(), h.volume());
+    }
+    println!(
+        "max |p_nh| {pnh_max:.3e} m²/s², residual {:.2e}",
+        hosts[0].nh().residual()
+    );
+    assert!(pnh_max > 1e-4, "the correction did nothing");
+    assert!(
+        kc.iter().any(|c| (c.hu - 0.01).abs() > 1e-3),
+        "nothing moved"
+    );
+}
+
+#[test]
+fn a_dispersive_model_needs_the_storage() {
+    let bcs = Boundaries::all(Bc::Wall);
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
+    let fric = Coulomb::new((20.0 * d).tan()).unwrap();
+    let nh = Boussinesq::new(3.0).unwrap();
+    let m = host_model(earth, fric, 1e-8, AnyDispersion::Boussinesq(nh), &bcs);
+    let mut g = HostGrid::new(4, 3, 0.1, 0.1, vec![0.0; 12]).unwrap();
+    g.set(1, 1, Cell::at_rest(0.1)).unwrap();
+    let before = g.clone();
+    let e = m.step(&mut g, 0.01).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Storage {
+                needed: 12,
+                provided: 0,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(g, before);
+    let mut g = g.with_dispersion();
+    assert!(m.step(&mut g, 0.01).is_ok());
+}

@@ -1,0 +1,232 @@
+//! The model a step runs: the scheme, the physics, the dispersive part and the boundaries, as one
+//! validated value ([`Model`]) whose types are chosen at compile time by a [`Config`].
+//!
+//! A [`Config`] names one type per part of the model: the scalar, the Riemann solver, the
+//! reconstruction, the earth-pressure law, the friction law and the dispersive part. A firmware
+//! scene spells its own (`talus export-firmware` writes it), so that the binary contains only the
+//! parts the scene uses; the host's run-time choices are the enums of `talus_host::fv::any`,
+//! which implement the same traits; [`Parts`] is a config from any six types.
+//!
+//! A [`Model`] is built once from validated parts and then drives any grid storage
+//! ([`Storage`]): [`Model::step`] and [`Model::advance_to`] (in [`super::step`]).
+
+use super::boundary::Boundaries;
+use super::exec::Executor;
+use super::nh::{Dispersion, NhMut};
+use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::reconstruct::Reconstruction;
+use super::riemann::Riemann;
+use super::view::GridMut;
+use crate::{Error, Real, limits};
+use core::fmt::{self, Debug};
+use core::marker::PhantomData;
+
+/// The types of a model, one per part, chosen at compile time.
+pub trait Config {
+    /// The scalar.
+    type T: Real;
+    /// The approximate Riemann solver.
+    type Flux: Riemann<Self::T>;
+    /// The reconstruction of face values.
+    type Recon: Reconstruction<Self::T>;
+    /// The earth-pressure law (eq. 39).
+    type Earth: EarthPressureLaw<Self::T>;
+    /// The bed friction law (eqs. 41, 43).
+    type Friction: FrictionLaw<Self::T>;
+    /// The vertical stress: hydrostatic, or the Boussinesq correction of eqs. (29)-(32).
+    type Disp: Dispersion<Self::T>;
+}
+
+/// The six types of a [`Parts`], as a function type: a marker that is `Send`, `Sync` and
+/// `Copy` whatever the types are.
+type Six<T, R, Rc, E, F, D> = fn() -> (T, R, Rc, E, F, D);
+
+/// The config of the six types given: `Parts<T, Flux, Recon, Earth, Friction, Disp>`.
+pub struct Parts<T, R, Rc, E, F, D>(PhantomData<Six<T, R, Rc, E, F, D>>);
+
+impl<T, R, Rc, E, F, D> Debug for Parts<T, R, Rc, E, F, D> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("Parts")
+    }
+}
+
+impl<T, R, Rc, E, F, D> Config for Parts<T, R, Rc, E, F, D>
+where
+    T: Real,
+    R: Riemann<T>,
+    Rc: Reconstruction<T>,
+    E: EarthPressureLaw<T>,
+    F: FrictionLaw<T>,
+    D: Dispersion<T>,
+{
+    type T = T;
+    type Flux = R;
+    type Recon = Rc;
+    type Earth = E;
+    type Friction = F;
+    type Disp = D;
+}
+
+/// The numerical scheme: Riemann solver, reconstruction and Courant number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scheme<T, R, Rc> {
+    riemann: R,
+    recon: Rc,
+    cfl: T,
+}
+
+impl<T: Real, R: Riemann<T>, Rc: Reconstruction<T>> Scheme<T, R, Rc> {
+    /// The scheme with Courant number `cfl` in [`limits::CFL`] (0.45 is a good default).
+    pub fn new(riemann: R, recon: Rc, cfl: T) -> Result<Self, Error> {
+        limits::CFL.check("cfl", cfl)?;
+        Ok(Scheme {
+            riemann,
+            recon,
+            cfl,
+        })
+    }
+
+    /// The Riemann solver.
+    pub fn riemann(&self) -> &R {
+        &self.riemann
+    }
+    /// The reconstruction.
+    pub fn recon(&self) -> &Rc {
+        &self.recon
+    }
+    /// The Courant number.
+    pub fn cfl(&self) -> T {
+        self.cfl
+    }
+}
+
+/// Storage a [`Model`] can step: it lends its arrays as views and says which executor runs the
+/// passes over them. The kernel's [`super::Grid`] (one thread) and the host's grid (all cores)
+/// are storages.
+pub trait Storage<T: Real> {
+    /// The executor of the passes ([`super::Serial`] in the kernel).
+    type Exec: Executor;
+    /// The time of the state (s).
+    fn time(&self) -> T;
+    /// The executor this storage's passes run on.
+    fn exec(&self) -> Self::Exec {
+        Self::Exec::default()
+    }
+    /// The grid's arrays and the dispersive part's scratch (empty where the storage has none).
+    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error>;
+}
+
+/// The validated context of a step: scheme, physics, dispersive part, boundaries and the largest
+/// time step.
+pub struct Model<C: Config> {
+    pub(crate) scheme: Scheme<C::T, C::Flux, C::Recon>,
+    pub(crate) phys: Physics<C::T, C::Earth, C::Friction>,
+    pub(crate) disp: C::Disp,
+    pub(crate) bcs: Boundaries<C::T>,
+    pub(crate) dt_max: C::T,
+}
+
+impl<C: Config> Model<C> {
+    /// The model of validated parts, with no cap on the time step but the CFL condition's
+    /// ([`Self::with_dt_max`] sets one).
+    pub fn new(
+        scheme: Scheme<C::T, C::Flux, C::Recon>,
+        phys: Physics<C::T, C::Earth, C::Friction>,
+        disp: C::Disp,
+        bcs: Boundaries<C::T>,
+    ) -> Self {
+        Model {
+            scheme,
+            phys,
+            disp,
+            bcs,
+            dt_max: C::T::MAX,
+        }
+    }
+
+    /// The same with steps of at most `dt_max` (s, in [`limits::STEP`]).
+    pub fn with_dt_max(self, dt_max: C::T) -> Result<Self, Error> {
+        limits::STEP.check("dt_max", dt_max)?;
+        Ok(Model { dt_max, ..self })
+    }
+
+    /// The same with the boundaries `bcs` (a station's inflow changes with every reading).
+    pub fn with_boundaries(self, bcs: Boundaries<C::T>) -> Self {
+        Model { bcs, ..self }
+    }
+
+    /// The scheme.
+    pub fn scheme(&self) -> &Scheme<C::T, C::Flux, C::Recon> {
+        &self.scheme
+    }
+    /// The physics.
+    pub fn physics(&self) -> &Physics<C::T, C::Earth, C::Friction> {
+        &self.phys
+    }
+    /// The dispersive part.
+    pub fn dispersion(&self) -> &C::Disp {
+        &self.disp
+    }
+    /// The boundaries.
+    pub fn boundaries(&self) -> &Boundaries<C::T> {
+        &self.bcs
+    }
+    /// The largest time step (s).
+    pub fn dt_max(&self) -> C::T {
+        self.dt_max
+    }
+}
+
+impl<T, R, Rc, E, F, D> Model<Parts<T, R, Rc, E, F, D>>
+where
+    T: Real,
+    R: Riemann<T>,
+    Rc: Reconstruction<T>,
+    E: EarthPressureLaw<T>,
+    F: FrictionLaw<T>,
+    D: Dispersion<T>,
+{
+    /// [`Self::new`] with the config [`Parts`] of the parts' own types (no type to name).
+    pub fn of(
+        scheme: Scheme<T, R, Rc>,
+        phys: Physics<T, E, F>,
+        disp: D,
+        bcs: Boundaries<T>,
+    ) -> Self {
+        Model::new(scheme, phys, disp, bcs)
+    }
+}
+
+impl<C: Config> Clone for Model<C> {
+    fn clone(&self) -> Self {
+        Model {
+            scheme: self.scheme,
+            phys: self.phys,
+            disp: self.disp,
+            bcs: self.bcs.clone(),
+            dt_max: self.dt_max,
+        }
+    }
+}
+
+impl<C: Config> PartialEq for Model<C> {
+    fn eq(&self, o: &Self) -> bool {
+        self.scheme == o.scheme
+            && self.phys == o.phys
+            && self.disp == o.disp
+            && self.bcs == o.bcs
+            && self.dt_max == o.dt_max
+    }
+}
+
+impl<C: Config> Debug for Model<C> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Model")
+            .field("scheme", &self.scheme)
+            .field("phys", &self.phys)
+            .field("disp", &self.disp)
+            .field("bcs", &self.bcs)
+            .field("dt_max", &self.dt_max)
+            .finish()
+    }
+}

@@ -1,0 +1,516 @@
+//! The line solver of the correction: each line's tridiagonal system for its own component of
+//! the acceleration, factored once per solve, then swept with the transverse component lagged
+//! (module documentation of [`super`]), over flat storage.
+//!
+//! The passes are methods of [`Boussinesq`], each over one line, so that an executor runs the
+//! lines in strips: `Boussinesq::factor` (pass 2), `Boussinesq::sweep` (pass 3),
+//! `Boussinesq::finish` (pass 4: residual and bed pressure), `Boussinesq::to_correction`
+//! (pass 5). Pass 1, the fields, and the order of the passes are [`super`]'s.
+
+use super::{Boussinesq, NhField};
+use crate::Real;
+use crate::fv::boundary::{Bc, Boundaries, Edge};
+use crate::fv::cell::Axis;
+
+/// The linear system L(a) = rhs on flat storage, as one pass of the solve reads it. The fields
+/// of pass 1 are row-major (cell (i, j) at j nx + i); each axis' own arrays, its factored rows
+/// ([`LineRow`]) and its component of a, are line-major: x row-major, y column-major (cell
+/// (i, j) at i ny + j), so that a line's own data are contiguous. Made by
+/// [`Boussinesq::system`]; an array a pass does not read may be left empty (`&[]`, read as 0).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NhSystem<'a, T> {
+    fields: &'a [NhField<T>],
+    rows: [&'a [LineRow<T>]; 2],
+    d: [&'a [T]; 2],
+    nx: usize,
+    ny: usize,
+    /// Ghost signs (west, east, south, north).
+    sign: [T; 4],
+    /// 1/α, 1/(2Δx), 1/(2Δy): the sweeps multiply where the formulas divide.
+    inv_alpha: T,
+    inv_2d: [T; 2],
+}
+
+/// One cell's row of its line's system for a_n (n the line's direction), made once per solve
+/// (`Boussinesq::factor`) so that a sweep reads the rows and the transverse component only:
+/// the tridiagonal part, factored (the sub-diagonal, Thomas' c′ and the pivot's inverse), the
+/// right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched off), and the
+/// coefficients of the terms in the transverse component a_t (0 where switched off):
+///
+/// ```text
+/// rest = q (−(2/α) (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
+/// ```
+///
+/// with q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b, and each cell's
+/// own h³ and s = h² ∂_t z_b, which its neighbours' rows read. Public only as a unit of
+/// storage (the host's grid holds a `Vec` of them); its content is the solver's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LineRow<T> {
+    lower: T,
+    cp: T,
+    inv: T,
+    rhs: T,
+    h3: T,
+    s: T,
+    q: T,
+    dc: T,
+    fc: T,
+}
+
+/// A cell and its two neighbours along a line (the cell itself beyond an edge), with the ghost
+/// sign of the vector's normal component where a neighbour is a ghost.
+struct Stencil<'a, T> {
+    c: &'a NhField<T>,
+    w: &'a NhField<T>,
+    e: &'a NhField<T>,
+    gw: Option<T>,
+    ge: Option<T>,
+}
+
+/// The sign the normal component of a vector takes in the ghost beyond `edge`: −1 at a wall.
+#[inline]
+fn ghost_sign<T: Real>(bcs: &Boundaries<T>, edge: Edge) -> T {
+    match bcs.on(edge) {
+        Bc::Wall => -T::ONE,
+        _ => T::ONE,
+    }
+}
+
+/// The four ghost signs (west, east, south, north).
+pub(crate) fn ghost_signs<T: Real>(bcs: &Boundaries<T>) -> [T; 4] {
+    [
+        ghost_sign(bcs, Edge::West),
+        ghost_sign(bcs, Edge::East),
+        ghost_sign(bcs, Edge::South),
+        ghost_sign(bcs, Edge::North),
+    ]
+}
+
+impl<'a, T: Real> NhSystem<'a, T> {
+    /// Cells along `axis`.
+    #[inline]
+    fn len(&self, axis: Axis) -> usize {
+        match axis {
+            Axis::X => self.nx,
+            Axis::Y => self.ny,
+        }
+    }
+
+    /// The ghost signs of the normal component beyond the lower and the upper edge of `axis`.
+    #[inline]
+    fn ghosts(&self, axis: Axis) -> [T; 2] {
+        let [west, east, south, north] = self.sign;
+        match axis {
+            Axis::X => [west, east],
+            Axis::Y => [south, north],
+        }
+    }
+    /// The tridiagonal part (lower, diag, upper) of L's component along `axis` (n): the terms in
+    /// the normal component F_n, the boundary ghosts folded into `diag`.
+    fn tri(&self, axis: Axis, s: &Stencil<'_, T>) -> (T, T, T) {
+        let n = comp(axis);
+        let inv_2dn = pick(self.inv_2d, n);
+        let half = T::from_f64(0.5);
+        let (c, w, e) = (s.c, s.w, s.e);
+        let k = pick(c.k, n);
+        let cube = |x: &NhField<T>| x.h * x.h * x.h;
+        let (h3c, h3w, h3e) = (cube(c), cube(w), cube(e));
+        // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
+        let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
+        let (f3w, f3e) = ((h3c + h3w) * half, (h3c + h3e) * half);
+        let gn = pick(c.gb, n);
+        // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
+        let mut diag = c.h + c.h * gn * gn;
+        // −(K/α) ∂_n(h³ ∂_n D_n), compact; and −(h²/2) ∂_n z_b ∂_n D_n, centred: both act on the
+        // vector's normal component, whose wall ghost is reversed.
+        diag += kd * (f3w + f3e);
+        let half_h2g = c.h * c.h * gn * half * inv_2dn;
+        let lo_v = -kd * f3w + half_h2g;
+        let up_v = -kd * f3e - half_h2g;
+        // (K/2) ∂_n(h² ∂_n z_b D_n), centred: a scalar product, mirrored at a ghost.
+        let q = k * half * inv_2dn;
+        let lo_s = -q * (w.h * w.h) * pick(w.gb, n);
+        let up_s = q * (e.h * e.h) * pick(e.gb, n);
+        let (mut lower, mut upper) = (lo_s, up_s);
+        match s.gw {
+            Some(g) => {
+                diag += lo_s + g * lo_v;
+                lower = T::ZERO;
+            }
+            None => lower += lo_v,
+        }
+        match s.ge {
+            Some(g) => {
+                diag += up_s + g * up_v;
+                upper = T::ZERO;
+            }
+            None => upper += up_v,
+        }
+        (lower, diag, upper)
+    }
+}
+
+/// One line of the system as the line passes walk it: row `l` (x) or column `l` (y), its cells
+/// by position p, its neighbour lines, and the ghost signs at its ends and beyond its
+/// neighbours.
+struct LineView<'s, 'a, T> {
+    sys: &'s NhSystem<'a, T>,
+    axis: Axis,
+    l: usize,
+    len: usize,
+    /// Lines across (the other axis' length).
+    across: usize,
+    /// Ghost signs of the line's normal component at its two ends.
+    end: [T; 2],
+    /// Ghost signs of the transverse component beyond the lines below and above.
+    side: [T; 2],
+    /// −2/α.
+    minus_2_alpha: T,
+}
+
+impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
+    fn new(sys: &'s NhSystem<'a, T>, axis: Axis, l: usize) -> Self {
+        LineView {
+            sys,
+            axis,
+            l,
+            len: sys.len(axis),
+            across: sys.len(other(axis)),
+            end: sys.ghosts(axis),
+            side: sys.ghosts(other(axis)),
+            minus_2_alpha: -T::from_u32(2) * sys.inv_alpha,
+        }
+    }
+
+    /// The field of position `p` on line `line` (row-major storage).
+    #[inline]
+    fn field_on(&self, line: usize, p: usize) -> Option<&'a NhField<T>> {
+        let k = match self.axis {
+            Axis::X => line.checked_mul(self.sys.nx)?.checked_add(p)?,
+            Axis::Y => p.checked_mul(self.sys.nx)?.checked_add(line)?,
+        };
+        self.sys.fields.get(k)
+    }
+
+    #[inline]
+    fn field(&self, p: usize) -> Option<&'a NhField<T>> {
+        self.field_on(self.l, p)
+    }
+
+    /// The stencil of position `p` (its neighbours clamped at the line's ends).
+    #[inline]
+    fn stencil(&self, p: usize) -> Option<Stencil<'a, T>> {
+        let c = self.field(p)?;
+        let (w, gw) = match p.checked_sub(1) {
+            Some(q) => (self.field(q)?, None),
+            None => (c, Some(self.end[0])),
+        };
+        let (e, ge) = if p + 1 < self.len {
+            (self.field(p + 1)?, None)
+        } else {
+            (c, Some(self.end[1]))
+        };
+        Some(Stencil { c, w, e, gw, ge })
+    }
+
+    /// ∂_t f_t across the line, centred, from the cell's `own` value and those of the lines
+    /// below and above (`None` beyond an edge: the ghost's is `own` times its sign).
+    #[inline]
+    fn across_div(&self, own: T, lo: Option<T>, hi: Option<T>) -> T {
+        let lo = lo.unwrap_or(self.side[0] * own);
+        let hi = hi.unwrap_or(self.side[1] * own);
+        (hi - lo) * pick(self.sys.inv_2d, comp(other(self.axis)))
+    }
+
+    /// ∂_n f_n along the line at position `p`, centred, from the values at p − 1, p, p + 1
+    /// (`None` beyond an end: the ghost's is `own` times its sign).
+    #[inline]
+    fn along_div(&self, own: T, lo: Option<T>, hi: Option<T>) -> T {
+        let lo = lo.unwrap_or(self.end[0] * own);
+        let hi = hi.unwrap_or(self.end[1] * own);
+        (hi - lo) * pick(self.sys.inv_2d, comp(self.axis))
+    }
+
+    /// The transverse component of a at every position of the line and its derivative across,
+    /// into `buf[p][1..3]` (0 where a_t is not given).
+    fn across(&self, buf: &mut [[T; 3]]) -> Option<()> {
+        let d = self
+            .sys
+            .d
+            .get(comp(other(self.axis)))
+            .copied()
+            .unwrap_or(&[]);
+        let (l, across) = (self.l, self.across);
+        for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
+            // a_t is line-major for its own axis: position p of this line is line p there.
+            let base = p * across + l;
+            let own = d.get(base).copied().unwrap_or_default();
+            let lo = l
+                .checked_sub(1)
+                .map(|_| d.get(base - 1).copied().unwrap_or_default());
+            let hi = (l + 1 < across).then(|| d.get(base + 1).copied().unwrap_or_default());
+            b[1] = own;
+            b[2] = self.across_div(own, lo, hi);
+        }
+        Some(())
+    }
+
+    /// The terms of the transverse component in the row of position `p` (see [`LineRow`]), from
+    /// the line's rows and a_t and ∂_t a_t in `buf[..][1..3]` (the neighbours clamped at the
+    /// line's ends, where they are the cell itself).
+    #[inline]
+    fn rest(&self, rows: &[LineRow<T>], buf: &[[T; 3]], p: usize) -> Option<T> {
+        let (rw, bw) = (rows.get(p.wrapping_sub(1)), buf.get(p.wrapping_sub(1)));
+        let (rc, bc) = (rows.get(p)?, buf.get(p)?);
+        let (re, be) = (rows.get(p + 1), buf.get(p + 1));
+        let (rw, bw, re, be) = (
+            rw.unwrap_or(rc),
+            bw.unwrap_or(bc),
+            re.unwrap_or(rc),
+            be.unwrap_or(bc),
+        );
+        let h3 = re.h3 * be[2] - rw.h3 * bw[2];
+        Some(
+            rc.q * (self.minus_2_alpha * h3 + (re.s * be[1] - rw.s * bw[1]))
+                + rc.dc * bc[2]
+                + rc.fc * bc[1],
+        )
+    }
+}
+#[inline]
+pub(crate) fn comp(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+    }
+}
+
+#[inline]
+pub(crate) fn other(axis: Axis) -> Axis {
+    match axis {
+        Axis::X => Axis::Y,
+        Axis::Y => Axis::X,
+    }
+}
+
+#[inline]
+pub(crate) fn pick<T: Copy + Default>(v: [T; 2], k: usize) -> T {
+    v.get(k).copied().unwrap_or_default()
+}
+
+/// The relative residual max |L(D) − rhs| / max |rhs| from its two maxima (the absolute one
+/// where the right-hand side vanishes), `None` if it is not finite.
+pub(crate) fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
+    let rel = if rhs_max > T::ZERO {
+        res / rhs_max
+    } else {
+        res
+    };
+    rel.is_finite().then_some(rel)
+}
+
+impl<T: Real> Boussinesq<T> {
+    /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
+    /// the x and y rows and a_x and a_y.
+    pub(crate) fn system<'a>(
+        &self,
+        fields: &'a [NhField<T>],
+        rows: [&'a [LineRow<T>]; 2],
+        d: [&'a [T]; 2],
+        (nx, ny): (usize, usize),
+        spacing: (T, T),
+        bcs: &Boundaries<T>,
+    ) -> NhSystem<'a, T> {
+        NhSystem {
+            fields,
+            rows,
+            d,
+            nx,
+            ny,
+            sign: ghost_signs(bcs),
+            inv_alpha: T::ONE / self.alpha,
+            inv_2d: [
+                T::ONE / (T::from_u32(2) * spacing.0),
+                T::ONE / (T::from_u32(2) * spacing.1),
+            ],
+        }
+    }
+
+    /// Pass 2, line `l` along `axis` (row j for x, column i for y): the line's rows of L for
+    /// a_n (n the line's direction), their right-hand side h a_h + S_Q (a_h,n where switched
+    /// off: there a = a_h) and their Thomas elimination, into `rows` (the line's, line-major; see
+    /// [`NhSystem`]); and the warm start a_n = a_h,n + D_n in `d` (the line's D_n on entry, from
+    /// the previous solve; a_h,n where switched off). Reads the fields only. Returns the largest
+    /// |rhs| of the line's switched-on cells; `None` on a zero or non-finite pivot or right-hand
+    /// side, or storage too short.
+    pub(crate) fn factor(
+        &self,
+        sys: &NhSystem<'_, T>,
+        axis: Axis,
+        l: usize,
+        rows: &mut [LineRow<T>],
+        d: &mut [T],
+    ) -> Option<T> {
+        let (n, t) = (comp(axis), comp(other(axis)));
+        let v = LineView::new(sys, axis, l);
+        let inv_2dn = pick(sys.inv_2d, n);
+        let half = T::from_f64(0.5);
+        let (mut cp, mut most) = (T::ZERO, T::ZERO);
+        for (p, (row, an)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
+            let s = v.stencil(p)?;
+            let c = s.c;
+            let ah = pick(c.ah, n);
+            let (k, gn) = (pick(c.k, n), pick(c.gb, n));
+            let h2 = c.h * c.h;
+            let coef = if c.on {
+                [
+                    k * half * inv_2dn,
+                    -h2 * half * gn,
+                    c.h * gn * pick(c.gb, t),
+                ]
+            } else {
+                [T::ZERO; 3]
+            };
+            let (lower, diag, upper, rhs) = if c.on {
+                let (lo, di, up) = sys.tri(axis, &s);
+                let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
+                    - s.c.pq[1] * pick(s.c.gb, n);
+                let rhs = s.c.h * ah + sq;
+                most = most.max(rhs.abs());
+                *an = ah + *an;
+                (lo, di, up, rhs)
+            } else {
+                *an = ah;
+                (T::ZERO, T::ONE, T::ZERO, ah)
+            };
+            let den = diag - lower * cp;
+            if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
+                return None;
+            }
+            let inv = T::ONE / den;
+            cp = upper * inv;
+            let [q, dc, fc] = coef;
+            *row = LineRow {
+                lower,
+                cp,
+                inv,
+                rhs,
+                h3: h2 * c.h,
+                s: h2 * pick(c.gb, t),
+                q,
+                dc,
+                fc,
+            };
+        }
+        Some(most)
+    }
+
+    /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored rows
+    /// (`Self::factor`) for a_n with the transverse component lagged, into `d` (the line's
+    /// a_n, line-major), and keeps the terms of a_t in each row (the rest, 0 where switched
+    /// off) in `keep` if given (what `Self::finish` needs from the last x-sweep). Reads the
+    /// axis' rows and a_t only; `buf` (at least the line's length) is work space.
+    /// `None` on a non-finite D_n or storage too short.
+    pub(crate) fn sweep(
+        &self,
+        sys: &NhSystem<'_, T>,
+        axis: Axis,
+        l: usize,
+        buf: &mut [[T; 3]],
+        d: &mut [T],
+        mut keep: Option<&mut [T]>,
+    ) -> Option<()> {
+        let v = LineView::new(sys, axis, l);
+        let start = l.checked_mul(v.len)?;
+        let rows = sys
+            .rows
+            .get(comp(axis))?
+            .get(start..start.checked_add(v.len)?)?;
+        let buf = buf.get_mut(..v.len)?;
+        v.across(buf)?;
+        let mut dp = T::ZERO;
+        for (p, row) in rows.iter().enumerate() {
+            let rest = v.rest(rows, buf, p)?;
+            if let Some(k) = keep.as_deref_mut() {
+                *k.get_mut(p)? = rest;
+            }
+            let b = row.rhs - rest;
+            dp = (b - row.lower * dp) * row.inv;
+            buf.get_mut(p)?[0] = dp;
+        }
+        let mut next = T::ZERO;
+        for ((row, b), x) in rows.iter().zip(buf.iter()).zip(d.iter_mut()).rev() {
+            let v = b[0] - row.cp * next;
+            if !v.is_finite() {
+                return None;
+            }
+            *x = v;
+            next = v;
+        }
+        Some(())
+    }
+
+    /// Pass 4, row `j`: the largest residual |L_x(a) − rhs_x| of the row's switched-on cells,
+    /// and the nonhydrostatic bed pressure p_nh/ρ = h²Γ/2 + hΛ (m²/s², eq. 32 at the bed, module
+    /// documentation): p_Q − (h²/2) ∇·a + h a·∇z_b, the divergence centred as in L, 0 where
+    /// switched off (the cell is hydrostatic), into `pnh` (the row's).
+    ///
+    /// On entry `pnh` holds the terms of a_y in each x row as the last x-sweep saw them
+    /// (`Self::sweep`'s `keep`). That sweep solved the x rows exactly with those terms, and the
+    /// y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
+    /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
+    /// application of L. Reads everything; `buf` (at least the row's length) is work space.
+    /// `None` on a non-finite result or storage too short.
+    pub(crate) fn finish(
+        &self,
+        sys: &NhSystem<'_, T>,
+        j: usize,
+        buf: &mut [[T; 3]],
+        pnh: &mut [T],
+    ) -> Option<T> {
+        let v = LineView::new(sys, Axis::X, j);
+        let start = j.checked_mul(v.len)?;
+        let line = start..start.checked_add(v.len)?;
+        let own = sys.d.first()?.get(line.clone())?;
+        let rows = sys.rows.first()?.get(line)?;
+        let buf = buf.get_mut(..v.len)?;
+        v.across(buf)?;
+        let mut most = T::ZERO;
+        for (p, (&ax, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
+            let s = v.stencil(p)?;
+            let c = s.c;
+            let val = if c.on {
+                let r = v.rest(rows, buf, p)? - *out;
+                if !r.is_finite() {
+                    return None;
+                }
+                most = most.max(r.abs());
+                let lo = s.gw.is_none().then(|| own.get(p.wrapping_sub(1)).copied());
+                let hi = s.ge.is_none().then(|| own.get(p + 1).copied());
+                let div_x = v.along_div(
+                    ax,
+                    lo.map(Option::unwrap_or_default),
+                    hi.map(Option::unwrap_or_default),
+                );
+                let b = buf.get(p)?;
+                let a = [ax, b[1]];
+                c.pq[1] - c.h * c.h * T::from_f64(0.5) * (div_x + b[2])
+                    + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
+            } else {
+                T::ZERO
+            };
+            if !val.is_finite() {
+                return None;
+            }
+            *out = val;
+        }
+        Some(most)
+    }
+
+    /// Pass 5: turns a cell's solved acceleration component along `axis` (a_x or a_y) into
+    /// that of the correction D = a − a_h (0 where switched off, where a = a_h).
+    #[inline]
+    pub(crate) fn to_correction(field: &NhField<T>, axis: Axis, a: &mut T) {
+        *a -= pick(field.ah, comp(axis));
+    }
+}

@@ -1,0 +1,719 @@
+//! The nonhydrostatic (Boussinesq-type) correction of the 2-D step: the dispersive part of the
+//! vertical stress, eqs. (29), (31), (32), as a compile-time choice.
+//!
+//! # The model
+//!
+//! With the depth-uniform horizontal velocity u = (U, V) of eq. (28), the vertical velocity of
+//! eq. (29), w = −∇·[u (z − z_b)], and τ_xx = K τ_zz including the nonhydrostatic part (eq. 39
+//! applied to the whole of eq. 32), the momentum balance (25) becomes, friction aside,
+//!
+//! ```text
+//! h Du/Dt = −K ∇(g h²/2 + P) − (g h + p_nh) ∇z_b
+//! P    = h³ Γ/α + h² Λ/2        depth-integrated nonhydrostatic pressure / ρ
+//! p_nh = h² Γ/2 + h Λ           nonhydrostatic bed pressure / ρ
+//! Γ = Q1 − ∇·a,  Q1 = (∇·u)² + tr((∇u)²)
+//! Λ = a·∇z_b + Q2,  Q2 = uᵀ H(z_b) u
+//! ```
+//!
+//! with a = Du/Dt; α = 3 is the paper's theory and α = 4 Denlinger & Iverson's enhanced gravity
+//! (eq. 62). In 1-D over a flat bed P = h³ (U_x² − U_xt − U U_xx)/α, the dispersive term of
+//! Serre's momentum function (38) for α = 3, and a travelling wave satisfies eq. (62), whose
+//! solitary waves are eq. (66).
+//!
+//! Split a = a_h + D with the hydrostatic acceleration a_h = −g (K ∇h + ∇z_b). The correction D
+//! solves the linear elliptic system
+//!
+//! ```text
+//! L(D) ≡ h D − (K/α) ∇(h³ ∇·D) + (K/2) ∇(h² ∇z_b·D) − (h²/2) ∇z_b (∇·D) + h ∇z_b (∇z_b·D)
+//!      = −K ∇P₀ − p₀ ∇z_b
+//! ```
+//!
+//! where P₀, p₀ are P, p_nh with a = a_h. The step adds h·D to the momentum rates of each Heun
+//! stage, from that stage's state (as Basilisk's `green-naghdi.h` does). Flat bed, linear:
+//! a − (K h²/α) ∂²a = a_h, so ω² = K g h k² / (1 + K h² k²/α).
+//!
+//! # The discretisation
+//!
+//! D lives at cell centres. L is linear, so L(D) = −K ∇P₀ − p₀ ∇z_b is L(a) = h a_h + S_Q for the
+//! total acceleration a = a_h + D, S_Q = −K ∇P_Q − p_Q ∇z_b with P_Q, p_Q the parts of P, p_nh
+//! quadratic in u (Q1, Q2): the solve is for a, with this right-hand side and a = a_h in
+//! switched-off cells, and D = a − a_h after it (`Boussinesq::to_correction`). Solving for a
+//! rather than D spares the discrete L(a_h) and holds whatever the discretisation of a_h; the
+//! iterates are those of a solve for D from the same start (a = a_h + the previous D).
+//!
+//! * a_h is the hyperbolic part's own acceleration: from the finite-volume rates R of the same
+//!   stage, a_h = (R_hu − u R_h)/h + (u·∇)u (centred ∇u), the Lagrangian acceleration the
+//!   hydrostatic step alone would give (`Boussinesq::field`). For short waves (k h ≫ 1) the
+//!   correction cancels a_h (L⁻¹(h ·) → 0), so what the momentum keeps is the hyperbolic part's
+//!   rate minus a_h. With the centred −g (K ∇h + ∇z_b) in its place that remainder was the upwind
+//!   pressure gradient minus the centred one, an anti-diffusion coupled to the continuity
+//!   equation: a uniform flow on a flat bed at F = 0.86 and 1.13 (not at 0.68 or 1.58) grew a
+//!   1 % bump of depth 50- to 80-fold in 5 s, and the steady transcritical flow over a hump broke
+//!   into grid-scale waves at the crest. With the hyperbolic part's own a_h the remainder is the
+//!   centred advection, and both stay put (`near_critical_uniform_flow_stays_uniform` and the
+//!   unsteady hump in `tests/tests/nh.rs`). Above [`RATES_FROUDE_MAX`] and in switched-off cells,
+//!   and without rates (a solve for outputs only), a_h is the centred form.
+//! * ∂_n(h³ ∂_n a_n) (n the line's direction) is compact: h³ at a face is the mean of its two
+//!   cells, so a line's equations for a_n are tridiagonal; every other derivative is centred over
+//!   two cells (∂_x f ≈ (f_{i+1} − f_{i−1})/(2Δx)), second derivatives of z_b over three.
+//! * Boundaries: at a wall D·n = 0 (the ghost's normal component is the mirror's, reversed; its
+//!   tangential one the mirror's), the velocity the same; scalars (h, z_b, h² ∇z_b·D, h³ ∇·D, P)
+//!   are mirrored. Open and inflow edges copy the edge cell (zero gradient) for everything.
+//! * Open and inflow edges: the [`OPEN_EDGE_BUFFER`] cells next to them are hydrostatic.
+//! * The local switch-off: D = 0 (the cell is hydrostatic) where the cell or one of its four
+//!   neighbours has h ≤ max(h_dry, [`Boussinesq::with_switch_off`]'s depth), and where the
+//!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
+//!   depth-averaged dispersive theory does not hold across a bore, and its correction there only
+//!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
+//! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
+//!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
+//!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
+//!   solves every row for a_x with a_y lagged, a y-sweep every column for a_y with the new a_x
+//!   (`Boussinesq::sweep`: the terms of the transverse component, one forward and one back
+//!   substitution); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
+//!   [`MAX_SWEEPS`]), warm-started from the previous solve. On a single row or column (NX = 1
+//!   or NY = 1) every cross term has a derivative across the line, 0 there, the two components
+//!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]).
+//! * The residual after the sweeps, max |L(a) − rhs| / max |rhs| over the switched-on cells (the
+//!   system's error relative to its forcing h a_h + S_Q), is kept in [`NhScratch`]. The last
+//!   y-sweep solves the y rows exactly, and the last x-sweep the x rows with the a_y it saw, so
+//!   L(a) − rhs is the change of the a_y terms of the x rows since then: `Boussinesq::finish`
+//!   computes those terms once more, no second application of L (the test
+//!   `the_solved_acceleration_satisfies_the_model_equations` checks the solved a against the
+//!   equations written out independently).
+//! * Storage: a_x (then D_x) and the x rows are row-major, a_y (D_y) and the y rows
+//!   column-major, so that each line's own data are contiguous (see [`store`]).
+//!
+//! # Bed pressure and friction
+//!
+//! After the solve, p_nh = p_Q − (h²/2) ∇·a + h a·∇z_b with a = a_h + D (eq. 32 at the bed,
+//! `Boussinesq::finish`) is kept per cell; the bed friction of a dispersive step
+//! presses with p_b = g h + p_nh, clamped at 0 ([`Physics::bed_pressure`]).
+//!
+//! # Kernel and host
+//!
+//! The solve is written once, over the storage's view ([`NhMut`]) and the grid's executor
+//! ([`super::exec`]): the kernel's [`NhScratch`] lends its arrays, the host's grid its `Vec`s,
+//! and the host's executor runs the lines in parallel, bit-identical in f64. This module holds
+//! the model (the fields of pass 1 and the order of the passes); [`lines`] the line solver,
+//! [`store`] the storage.
+//!
+//! # Known limits
+//!
+//! * K multiplies ∇P from outside the gradient, per cell and direction (K_x in the x row, K_y in
+//!   the y row, from the scene's [`EarthPressureLaw`] as in the hydrostatic part). For a constant
+//!   K this is the model; where the granular switch makes K jump, K∇P and ∇(KP) differ.
+//! * At open and inflow edges the zero-gradient ghost of D is not the flow's: on the steady
+//!   transcritical flow over a hump the momentum-rate error it makes decays into the domain like
+//!   e^(−d/ℓ), ℓ = h/√3, from O(1) m²/s² at a supercritical outflow edge. Walls are exact.
+//! * The sweeps converge by about a factor 3-9 each where Δx ≈ h/4 (a cold start: 1.1e-1, 3.3e-2,
+//!   3.8e-3 after 1, 2, 4); warm-started in a run, 4 sweeps keep the residual near 1e-5 on such
+//!   grids, with peaks near 5e-3 where the forcing h a_h + S_Q passes through 0 (the oblique
+//!   standing wave of `tests/tests/nh.rs`). Where Δx ≫ h the
+//!   system is nearly diagonal and one sweep suffices.
+
+use super::boundary::Boundaries;
+use super::cell::{Axis, Cell, velocity};
+use super::exec::{Executor, Rows};
+use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::view::StateRef;
+use crate::{Error, NoSolution, Real, limits};
+use core::fmt::Debug;
+use lines::{ghost_signs, relative_residual};
+
+pub mod lines;
+pub mod store;
+
+pub use lines::LineRow;
+pub use store::{NhArrays, NhMut, NhRef, NhScratch, NhStore};
+
+/// The largest number of line sweeps of one solve.
+pub const MAX_SWEEPS: u32 = 64;
+
+/// Above this Froude number (fronts) a_h is the centred form even where the correction is on:
+/// there the hyperbolic rates over a thin depth are not an acceleration of the flow (with the
+/// rates everywhere, a dam break onto a dry bed reached 33 m/s against Ritter's 6.3 m/s).
+pub const RATES_FROUDE_MAX: u32 = 2;
+
+/// The cells next to an open or inflow edge, this many deep, are hydrostatic (D = 0): the
+/// edge's state is the hyperbolic part's (a prescribed inflow, a zero-gradient outflow), which
+/// the correction's ghost cannot follow. Without the buffer an unsteady inflow onto still water
+/// drove the correction at the inflow cell unbounded; with 2 cells the dam break of the
+/// `hump-unsteady` case still drained the channel upstream of the hump onto the supercritical
+/// branch (the inflow cell's correction pushed the flow away from the edge); with 6 it reaches
+/// the ODE's subcritical state (`tests/tests/nh.rs`). The cost: over the buffer the flow is
+/// Saint-Venant's.
+pub const OPEN_EDGE_BUFFER: usize = 6;
+
+/// What a dispersive part sees of a stage of the step: the stage's state, the physics and
+/// boundaries, the stage's time, and whether it is the second stage.
+#[derive(Debug, Clone, Copy)]
+pub struct Stage<'a, T, E, F> {
+    /// The stage's state.
+    pub state: StateRef<'a, T>,
+    /// The physics.
+    pub phys: &'a Physics<T, E, F>,
+    /// The boundaries.
+    pub bcs: &'a Boundaries<T>,
+    /// The stage's time (s).
+    pub t: T,
+    /// Whether this is the second stage of the step.
+    pub second: bool,
+}
+
+/// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
+/// [`Boussinesq`] (the correction of the module documentation). Its storage is the grid's
+/// ([`NhMut`]); the step checks it first ([`Self::check_storage`]).
+pub trait Dispersion<T: Real>: Copy + Debug + PartialEq + Send + Sync {
+    /// Whether `nh` is storage for this part on a grid of `nx` × `ny` cells.
+    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error>;
+
+    /// Adds the momentum rate h·D of the stage's state to `rate`, which holds the hyperbolic
+    /// part's rate of that state (first stage) or, in the second stage, the first stage's whole
+    /// rate plus the hyperbolic part's rate of the stage's state (the step's sum form).
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        rate: &mut [[T; 3]],
+        exec: X,
+    ) -> Result<(), Error>;
+
+    /// Solves the correction of the stage's state alone (for outputs: no rates, a_h centred)
+    /// into `nh`; returns the relative residual (0 for [`Hydrostatic`]).
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        exec: X,
+    ) -> Result<T, Error>;
+
+    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s², eq. 32 at the bed) of cell `k`
+    /// (row-major) from the latest solve in `nh`: what the bed friction adds to g h (see
+    /// [`Physics::bed_pressure`]). 0 for [`Hydrostatic`].
+    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T;
+}
+
+/// The storage a dispersive part needs on the kernel's fixed-size grid of NX × NY cells.
+pub trait FixedScratch<T: Real, const NX: usize, const NY: usize>: Dispersion<T> {
+    /// `()` for [`Hydrostatic`], [`NhScratch`] for [`Boussinesq`].
+    type Store: NhStore<T> + Default + Clone + PartialEq + Debug;
+}
+
+/// Hydrostatic vertical stress: no correction, no storage, no code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Hydrostatic;
+
+impl<T: Real> Dispersion<T> for Hydrostatic {
+    #[inline(always)]
+    fn check_storage(&self, _nh: &NhMut<'_, T>, _nx: usize, _ny: usize) -> Result<(), Error> {
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        _stage: &Stage<'_, T, E, F>,
+        _nh: &mut NhMut<'_, T>,
+        _rate: &mut [[T; 3]],
+        _exec: X,
+    ) -> Result<(), Error> {
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        _stage: &Stage<'_, T, E, F>,
+        _nh: &mut NhMut<'_, T>,
+        _exec: X,
+    ) -> Result<T, Error> {
+        Ok(T::ZERO)
+    }
+
+    #[inline(always)]
+    fn bed_pressure_nh(&self, _nh: &NhRef<'_, T>, _k: usize) -> T {
+        T::ZERO
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> FixedScratch<T, NX, NY> for Hydrostatic {
+    type Store = ();
+}
+
+/// The Boussinesq-type correction of eqs. (29)-(32) with dispersion coefficient α (eq. 62) and K
+/// from the scene's earth-pressure law (per cell and direction, as the hydrostatic part).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boussinesq<T> {
+    alpha: T,
+    h_off: T,
+    froude_off: T,
+    sweeps: u32,
+}
+
+impl<T: Real> Boussinesq<T> {
+    /// α in [`limits::ALPHA`] (3: the paper's theory; 4: Denlinger & Iverson), switched off at dry
+    /// margins only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 3.8e-3 with 4,
+    /// 7.7e-8 with 16: the `line_sweeps_converge_in_2d` test).
+    pub fn new(alpha: T) -> Result<Self, Error> {
+        Ok(Boussinesq {
+            alpha: limits::ALPHA.check("alpha", alpha)?,
+            h_off: T::ZERO,
+            froude_off: T::from_f64(limits::FROUDE.hi),
+            sweeps: 4,
+        })
+    }
+
+    /// The same, switched off (D = 0) where a cell or one of its neighbours is not deeper than
+    /// `depth` (m, in [`limits::DEPTH`]; below h_dry it is h_dry) or where the cell's Froude
+    /// number exceeds `froude` (in [`limits::FROUDE`]).
+    pub fn with_switch_off(self, depth: T, froude: T) -> Result<Self, Error> {
+        Ok(Boussinesq {
+            h_off: limits::DEPTH.check("nh_off_depth", depth)?,
+            froude_off: limits::FROUDE.check("nh_off_froude", froude)?,
+            ..self
+        })
+    }
+
+    /// The same with `sweeps` line sweeps per solve, 1 ≤ sweeps ≤ [`MAX_SWEEPS`].
+    pub fn with_sweeps(self, sweeps: u32) -> Result<Self, Error> {
+        if sweeps == 0 || sweeps > MAX_SWEEPS {
+            return Err(Error::invalid(
+                "nh_sweeps",
+                sweeps as f64,
+                "1 <= nh_sweeps <= 64",
+            ));
+        }
+        Ok(Boussinesq { sweeps, ..self })
+    }
+
+    /// α.
+    pub fn alpha(&self) -> T {
+        self.alpha
+    }
+
+    /// Line sweeps per solve.
+    pub fn sweeps(&self) -> u32 {
+        self.sweeps
+    }
+
+    /// The sweeps a solve of `size` = (nx, ny) cells makes: [`Self::sweeps`], or 1 where a
+    /// line of cells (nx = 1 or ny = 1) decouples D_x from D_y (every cross term has a
+    /// derivative across the line, 0 there) and one sweep is the exact solve.
+    pub fn sweeps_for(&self, (nx, ny): (usize, usize)) -> u32 {
+        if nx == 1 || ny == 1 { 1 } else { self.sweeps }
+    }
+
+    /// The switch-off depth (m) and Froude number of [`Self::with_switch_off`].
+    pub fn switch_off(&self) -> (T, T) {
+        (self.h_off, self.froude_off)
+    }
+}
+
+/// What the correction keeps of one cell besides D, its right-hand side and its bed pressure:
+/// the fields of pass 1 of the solve (`Boussinesq::field`). Public only as a unit of storage
+/// (the host's grid holds a `Vec` of them); its content is the solve's.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NhField<T> {
+    /// The hydrostatic acceleration a_h (m/s²).
+    ah: [T; 2],
+    /// Depth (m).
+    h: T,
+    /// ∇z_b.
+    gb: [T; 2],
+    /// (K_x, K_y).
+    k: [T; 2],
+    /// (P_Q, p_Q): the parts of P and p_nh quadratic in u.
+    pq: [T; 2],
+    /// Whether D is solved for here (else D = 0).
+    on: bool,
+}
+
+impl<T: Real> NhField<T> {
+    /// Whether D is solved for in this cell (else the cell is hydrostatic, D = 0).
+    pub(crate) fn is_on(&self) -> bool {
+        self.on
+    }
+
+    /// Adds the momentum rate h·D of the correction `d` (m/s²) to a cell's `rate` (nothing in a
+    /// switched-off cell).
+    #[inline]
+    pub(crate) fn add_rate(&self, d: [T; 2], rate: &mut [T; 3]) {
+        if self.on {
+            rate[1] += self.h * d[0];
+            rate[2] += self.h * d[1];
+        }
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> FixedScratch<T, NX, NY> for Boussinesq<T> {
+    type Store = NhScratch<T, NX, NY>;
+}
+
+impl<T: Real> Dispersion<T> for Boussinesq<T> {
+    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error> {
+        if nh.fits(nx, ny) {
+            Ok(())
+        } else {
+            Err(Error::Storage {
+                what: "nonhydrostatic scratch cells",
+                needed: nx.saturating_mul(ny),
+                provided: nh.a.fields.len(),
+            })
+        }
+    }
+
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        rate: &mut [[T; 3]],
+        exec: X,
+    ) -> Result<(), Error> {
+        // The hyperbolic rate of this stage's state: `rate` itself in the first stage, `rate`
+        // less the first stage's whole rate (kept from then) in the second.
+        let (nx, second) = (stage.state.nx, stage.second);
+        let src = &*rate;
+        let keep = |first: usize, strip: Rows<'_, [T; 3]>, _: &mut [()]| {
+            let hyper = strip.into_slice();
+            for (h, r) in hyper
+                .iter_mut()
+                .zip(src.get(first * nx..).unwrap_or_default())
+            {
+                *h = if second {
+                    [r[0] - h[0], r[1] - h[1], r[2] - h[2]]
+                } else {
+                    *r
+                };
+            }
+        };
+        exec.run(Rows::new(nh.a.hyper, nx), &mut [], &keep, &|(), ()| ());
+        self.solve_in(stage, true, nh, exec)?;
+        self.corrections(nx, nh, Some(rate), exec);
+        Ok(())
+    }
+
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        nh: &mut NhMut<'_, T>,
+        exec: X,
+    ) -> Result<T, Error> {
+        self.check_storage(nh, stage.state.nx, stage.state.ny)?;
+        let rel = self.solve_in(stage, false, nh, exec)?;
+        self.corrections(stage.state.nx, nh, None, exec);
+        Ok(rel)
+    }
+
+    #[inline]
+    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T {
+        nh.bed_pressure_nh(k)
+    }
+}
+
+impl<T: Real> Boussinesq<T> {
+    /// Solves L(a) = rhs (module documentation) for the stage's state into `nh`, then the
+    /// nonhydrostatic bed pressure, and returns the relative residual after the sweeps; with
+    /// `with_rates` a_h is the hyperbolic part's own, from the rates in `nh`'s `hyper`.
+    ///
+    /// The passes are `Self::field` of every cell, `Self::factor` of every line, the sweeps
+    /// of `Self::sweep`, `Self::finish` of every row (the residual and the bed pressure):
+    /// each over whole lines, by the executor.
+    ///
+    /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
+    /// the depth that L loses its diagonal dominance) or the state is not finite.
+    fn solve_in<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+        &self,
+        stage: &Stage<'_, T, E, F>,
+        with_rates: bool,
+        nh: &mut NhMut<'_, T>,
+        exec: X,
+    ) -> Result<T, Error> {
+        let fail = || {
+            Error::from(NoSolution::NonFinite {
+                time: stage.t.to_f64(),
+            })
+        };
+        let st = &stage.state;
+        let (nx, ny) = st.size();
+        let (size, spacing, phys, bcs) = ((nx, ny), st.spacing(), stage.phys, stage.bcs);
+        let a = &mut nh.a;
+        let rates: &[[T; 3]] = if with_rates { a.hyper } else { &[] };
+        let pass1 = |first: usize, strip: Rows<'_, NhField<T>>, _: &mut [()]| {
+            for (dj, row) in strip.into_slice().chunks_mut(nx.max(1)).enumerate() {
+                for (i, f) in row.iter_mut().enumerate() {
+                    *f = self.field(st, rates, phys, bcs, (i, first + dj));
+                }
+            }
+        };
+        exec.run(Rows::new(a.fields, nx), &mut [], &pass1, &|(), ()| ());
+        let fields = &*a.fields;
+        let most = |x: Option<T>, y: Option<T>| Some(x?.max(y?));
+        let sys = self.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
+        let factor = |axis: Axis, len: usize| {
+            move |first: usize, (r, d): (Rows<'_, LineRow<T>>, Rows<'_, T>), _: &mut [()]| {
+                let (r, d) = (r.into_slice(), d.into_slice());
+                let mut m = T::ZERO;
+                for (l, (r, d)) in r
+                    .chunks_mut(len.max(1))
+                    .zip(d.chunks_mut(len.max(1)))
+                    .enumerate()
+                {
+                    m = m.max(self.factor(&sys, axis, first + l, r, d)?);
+                }
+                Some(m)
+            }
+        };
+        let mx = exec.run(
+            (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
+            &mut [],
+            &factor(Axis::X, nx),
+            &most,
+        );
+        let my = exec.run(
+            (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
+            &mut [],
+            &factor(Axis::Y, ny),
+            &most,
+        );
+        let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
+        let rows = [&*a.rows_x, &*a.rows_y];
+        let sweeps = self.sweeps_for(size);
+        for sweep in 1..=sweeps {
+            let sys = self.system(fields, rows, [&[], a.ay], size, spacing, bcs);
+            let last = sweep == sweeps;
+            let x_pass = |first: usize, (d, k): (Rows<'_, T>, Rows<'_, T>), buf: &mut [[T; 3]]| {
+                let (d, k) = (d.into_slice(), k.into_slice());
+                for (l, (d, k)) in d
+                    .chunks_mut(nx.max(1))
+                    .zip(k.chunks_mut(nx.max(1)))
+                    .enumerate()
+                {
+                    let keep = last.then_some(k);
+                    self.sweep(&sys, Axis::X, first + l, buf, d, keep)?;
+                }
+                Some(())
+            };
+            exec.run(
+                (Rows::new(a.ax, nx), Rows::new(a.pnh, nx)),
+                a.line_x,
+                &x_pass,
+                &|x: Option<()>, y: Option<()>| x.and(y),
+            )
+            .ok_or_else(fail)?;
+            let sys = self.system(fields, rows, [a.ax, &[]], size, spacing, bcs);
+            let y_pass = |first: usize, d: Rows<'_, T>, buf: &mut [[T; 3]]| {
+                for (l, d) in d.into_slice().chunks_mut(ny.max(1)).enumerate() {
+                    self.sweep(&sys, Axis::Y, first + l, buf, d, None)?;
+                }
+                Some(())
+            };
+            exec.run(
+                Rows::new(a.ay, ny),
+                a.line_y,
+                &y_pass,
+                &|x: Option<()>, y: Option<()>| x.and(y),
+            )
+            .ok_or_else(fail)?;
+        }
+        let sys = self.system(fields, rows, [a.ax, a.ay], size, spacing, bcs);
+        let finish = |first: usize, p: Rows<'_, T>, buf: &mut [[T; 3]]| {
+            let mut m = T::ZERO;
+            for (l, p) in p.into_slice().chunks_mut(nx.max(1)).enumerate() {
+                m = m.max(self.finish(&sys, first + l, buf, p)?);
+            }
+            Some(m)
+        };
+        let res = exec
+            .run(Rows::new(a.pnh, nx), a.line_x, &finish, &most)
+            .ok_or_else(fail)?;
+        let rel = relative_residual(res, rhs_max).ok_or_else(fail)?;
+        if let [last, worst] = a.residual {
+            *last = rel;
+            *worst = (*worst).max(rel);
+        }
+        Ok(rel)
+    }
+
+    /// After a solve: the solved acceleration a into the correction D = a − a_h (pass 5) and,
+    /// given the step's `rate`, its momentum rate h·D added to it and the whole rate kept in
+    /// `hyper`.
+    fn corrections<X: Executor>(
+        &self,
+        nx: usize,
+        nh: &mut NhMut<'_, T>,
+        rate: Option<&mut [[T; 3]]>,
+        exec: X,
+    ) {
+        let a = &mut nh.a;
+        let ny = a.ay.len().checked_div(nx).unwrap_or(0);
+        let fields = &*a.fields;
+        let field = |i: usize, j: usize| fields.get(j * nx + i).copied().unwrap_or_default();
+        let cols = |first: usize, d: Rows<'_, T>, _: &mut [()]| {
+            for (l, col) in d.into_slice().chunks_mut(ny.max(1)).enumerate() {
+                for (j, y) in col.iter_mut().enumerate() {
+                    Self::to_correction(&field(first + l, j), Axis::Y, y);
+                }
+            }
+        };
+        exec.run(Rows::new(a.ay, ny), &mut [], &cols, &|(), ()| ());
+        let ay = &*a.ay;
+        let dy = |i: usize, j: usize| ay.get(i * ny + j).copied().unwrap_or_default();
+        match rate {
+            Some(rate) => {
+                let rows = |first: usize,
+                            (d, h, r): (Rows<'_, T>, Rows<'_, [T; 3]>, Rows<'_, [T; 3]>),
+                            _: &mut [()]| {
+                    let (d, h, r) = (d.into_slice(), h.into_slice(), r.into_slice());
+                    let n = nx.max(1);
+                    let lines = d.chunks_mut(n).zip(h.chunks_mut(n)).zip(r.chunks_mut(n));
+                    for (l, ((d, h), r)) in lines.enumerate() {
+                        let j = first + l;
+                        for (i, ((x, h), r)) in d.iter_mut().zip(h).zip(r).enumerate() {
+                            let f = field(i, j);
+                            Self::to_correction(&f, Axis::X, x);
+                            f.add_rate([*x, dy(i, j)], r);
+                            *h = *r;
+                        }
+                    }
+                };
+                exec.run(
+                    (
+                        Rows::new(a.ax, nx),
+                        Rows::new(a.hyper, nx),
+                        Rows::new(rate, nx),
+                    ),
+                    &mut [],
+                    &rows,
+                    &|(), ()| (),
+                );
+            }
+            None => {
+                let rows = |first: usize, d: Rows<'_, T>, _: &mut [()]| {
+                    for (l, d) in d.into_slice().chunks_mut(nx.max(1)).enumerate() {
+                        for (i, x) in d.iter_mut().enumerate() {
+                            Self::to_correction(&field(i, first + l), Axis::X, x);
+                        }
+                    }
+                };
+                exec.run(Rows::new(a.ax, nx), &mut [], &rows, &|(), ()| ());
+            }
+        }
+    }
+
+    /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h, P_Q, p_Q and the switch.
+    ///
+    /// `rate` holds the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per
+    /// cell, or is empty. Given, the hydrostatic acceleration a_h of the right-hand side is the
+    /// hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; empty, the centred
+    /// −g (K ∇h + ∇z_b).
+    fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+        &self,
+        s: &StateRef<'_, T>,
+        rate: &[[T; 3]],
+        phys: &Physics<T, E, F>,
+        bcs: &Boundaries<T>,
+        (i, j): (usize, usize),
+    ) -> NhField<T> {
+        let [sw, se, ss, sn] = ghost_signs(bcs);
+        let (nx, ny) = s.size();
+        let (dx, dy) = s.spacing();
+        let hd = phys.h_dry();
+        let g = phys.g();
+        let h_on = self.h_off.max(hd);
+        let two = T::from_u32(2);
+        let inside = |i: usize, j: usize| (i < nx && j < ny).then_some(j * nx + i);
+        let cell = |i: usize, j: usize| {
+            inside(i, j)
+                .and_then(|k| s.cells.get(k))
+                .copied()
+                .unwrap_or_default()
+        };
+        let bed = |i: usize, j: usize| {
+            inside(i, j)
+                .and_then(|k| s.zb.get(k))
+                .copied()
+                .unwrap_or_default()
+        };
+        let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
+        let (jm, jp) = (j.saturating_sub(1), (j + 1).min(ny.saturating_sub(1)));
+        let (im, ip) = (i.saturating_sub(1), (i + 1).min(nx.saturating_sub(1)));
+        let c = cell(i, j);
+        let (u, v) = vel(c);
+        // Neighbour velocities with the walls' ghosts (normal component reversed).
+        let (uw, vw) = if i == 0 {
+            (sw * u, v)
+        } else {
+            vel(cell(im, j))
+        };
+        let (ue, ve) = if i + 1 == nx {
+            (se * u, v)
+        } else {
+            vel(cell(ip, j))
+        };
+        let (us, vs) = if j == 0 {
+            (u, ss * v)
+        } else {
+            vel(cell(i, jm))
+        };
+        let (un, vn) = if j + 1 == ny {
+            (u, sn * v)
+        } else {
+            vel(cell(i, jp))
+        };
+        let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
+        let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
+        let b = bed(i, j);
+        let (bw, be, bs, bn) = (bed(im, j), bed(ip, j), bed(i, jm), bed(i, jp));
+        let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
+        let bxx = (be - two * b + bw) / (dx * dx);
+        let byy = (bn - two * b + bs) / (dy * dy);
+        let bxy =
+            (bed(ip, jp) - bed(ip, jm) - bed(im, jp) + bed(im, jm)) / (T::from_u32(4) * dx * dy);
+        let h = c.h;
+        let (hw, he, hs, hn) = (cell(im, j).h, cell(ip, j).h, cell(i, jm).h, cell(i, jp).h);
+        let earth = phys.earth();
+        let speed2 = u * u + v * v;
+        let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
+        let div = ux + vy;
+        let q1 = div * div + ux * ux + two * uy * vx + vy * vy;
+        let q2 = u * u * bxx + two * u * v * bxy + v * v * byy;
+        let h2 = h * h;
+        let pq = [
+            h2 * h * q1 / self.alpha + h2 * q2 / two,
+            h2 * q1 / two + h * q2,
+        ];
+        let deep = [h, hw, he, hs, hn].iter().all(|&x| x > h_on);
+        let froude_ok = deep && speed2 <= self.froude_off * self.froude_off * g * h;
+        let b = OPEN_EDGE_BUFFER;
+        let near_open = (sw > T::ZERO && i < b)
+            || (se > T::ZERO && i + b >= nx)
+            || (ss > T::ZERO && j < b)
+            || (sn > T::ZERO && j + b >= ny);
+        let on = deep && froude_ok && !near_open;
+        // The hyperbolic part's own acceleration where the correction is on (module
+        // documentation); the centred form elsewhere, at dry margins above all, where the rates
+        // over a thin depth are not an acceleration of the flow.
+        let ah = match inside(i, j).and_then(|k| rate.get(k)) {
+            Some(r) if on && speed2 <= T::from_u32(RATES_FROUDE_MAX.pow(2)) * g * h => [
+                (r[1] - u * r[0]) / h + u * ux + v * uy,
+                (r[2] - v * r[0]) / h + u * vx + v * vy,
+            ],
+            _ => [
+                -g * (k[0] * (he - hw) / (two * dx) + gb[0]),
+                -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
+            ],
+        };
+        NhField {
+            ah,
+            h,
+            gb,
+            k,
+            pq,
+            on,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

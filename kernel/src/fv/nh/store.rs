@@ -1,0 +1,286 @@
+//! The storage of the correction: the view the solve works on ([`NhMut`]), the view its
+//! results are read through ([`NhRef`]), and the kernel's fixed-size storage ([`NhScratch`]).
+//!
+//! Per cell the solve keeps its fields ([`NhField`]), one factored row of each line's system
+//! ([`LineRow`], x rows row-major, y rows column-major), the two components of the acceleration
+//! (a_x row-major, a_y column-major: a during a solve, the correction D after it), the
+//! nonhydrostatic bed pressure and the stage rates; per line a work buffer. The host's grid
+//! owns the same arrays as `Vec`s and lends them as the same view.
+
+use super::NhField;
+use super::lines::LineRow;
+use crate::Real;
+
+/// The arrays of the correction as a storage lends them, every per-cell slice `nx * ny` long
+/// (`line_x` at least `nx`, `line_y` at least `ny`, `residual` 2), or all empty (no correction).
+#[derive(Debug)]
+pub struct NhArrays<'a, T> {
+    /// The fields of pass 1, row-major.
+    pub fields: &'a mut [NhField<T>],
+    /// The x lines' rows, row-major.
+    pub rows_x: &'a mut [LineRow<T>],
+    /// The y lines' rows, column-major.
+    pub rows_y: &'a mut [LineRow<T>],
+    /// a_x during a solve, D_x after it (m/s²), row-major.
+    pub ax: &'a mut [T],
+    /// a_y during a solve, D_y after it (m/s²), column-major.
+    pub ay: &'a mut [T],
+    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s²), row-major.
+    pub pnh: &'a mut [T],
+    /// The hyperbolic rates of the state being solved for, then the first stage's whole rate.
+    pub hyper: &'a mut [[T; 3]],
+    /// Work of an x line.
+    pub line_x: &'a mut [[T; 3]],
+    /// Work of a y line.
+    pub line_y: &'a mut [[T; 3]],
+    /// The relative residual of the latest solve and the largest since it was reset.
+    pub residual: &'a mut [T],
+}
+
+/// The correction's storage lent to a solve.
+#[derive(Debug)]
+pub struct NhMut<'a, T> {
+    pub(crate) a: NhArrays<'a, T>,
+}
+
+impl<'a, T: Real> NhMut<'a, T> {
+    /// The view of `arrays`. Their lengths are checked where a solve uses them.
+    pub fn new(arrays: NhArrays<'a, T>) -> Self {
+        NhMut { a: arrays }
+    }
+
+    /// No storage: what a grid without a dispersive part lends.
+    pub fn none() -> Self {
+        NhMut {
+            a: NhArrays {
+                fields: &mut [],
+                rows_x: &mut [],
+                rows_y: &mut [],
+                ax: &mut [],
+                ay: &mut [],
+                pnh: &mut [],
+                hyper: &mut [],
+                line_x: &mut [],
+                line_y: &mut [],
+                residual: &mut [],
+            },
+        }
+    }
+
+    /// Whether the arrays hold `nx` × `ny` cells.
+    pub(crate) fn fits(&self, nx: usize, ny: usize) -> bool {
+        let n = nx.saturating_mul(ny);
+        let a = &self.a;
+        [
+            a.fields.len(),
+            a.rows_x.len(),
+            a.rows_y.len(),
+            a.ax.len(),
+            a.ay.len(),
+            a.pnh.len(),
+            a.hyper.len(),
+        ]
+        .iter()
+        .all(|&l| l == n)
+            && a.line_x.len() >= nx
+            && a.line_y.len() >= ny
+            && a.residual.len() == 2
+    }
+
+    /// The results, read-only.
+    pub fn as_ref(&self) -> NhRef<'_, T> {
+        NhRef {
+            fields: self.a.fields,
+            ax: self.a.ax,
+            ay: self.a.ay,
+            pnh: self.a.pnh,
+            residual: self.a.residual,
+        }
+    }
+}
+
+/// The results of the latest solve, read-only: the correction, the bed pressure, the switch and
+/// the residual. Everything reads as 0 (or off) where the storage has no cell.
+#[derive(Debug, Clone, Copy)]
+pub struct NhRef<'a, T> {
+    fields: &'a [NhField<T>],
+    ax: &'a [T],
+    ay: &'a [T],
+    pnh: &'a [T],
+    residual: &'a [T],
+}
+
+impl<'a, T: Real> NhRef<'a, T> {
+    /// The results in `fields`, `ax`, `ay`, `pnh` and `residual` as [`NhArrays`] describes
+    /// them (for a storage's [`NhStore::read`]).
+    pub fn of(
+        fields: &'a [NhField<T>],
+        ax: &'a [T],
+        ay: &'a [T],
+        pnh: &'a [T],
+        residual: &'a [T],
+    ) -> Self {
+        NhRef {
+            fields,
+            ax,
+            ay,
+            pnh,
+            residual,
+        }
+    }
+
+    /// Cells along y, from the storage (a_y is column-major).
+    fn ny(&self, nx: usize) -> usize {
+        self.ay.len().checked_div(nx).unwrap_or(0)
+    }
+
+    /// The correction D = (D_x, D_y) (m/s²) of cell (i, j) of a grid `nx` cells wide.
+    pub fn correction(&self, nx: usize, i: usize, j: usize) -> [T; 2] {
+        let ny = self.ny(nx);
+        if i >= nx || j >= ny {
+            return [T::ZERO; 2];
+        }
+        [self.ax.get(j * nx + i), self.ay.get(i * ny + j)].map(|x| x.copied().unwrap_or_default())
+    }
+
+    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s², eq. 32 at the bed) of cell `k`
+    /// (row-major): 0 in a switched-off cell.
+    #[inline]
+    pub fn bed_pressure_nh(&self, k: usize) -> T {
+        self.pnh.get(k).copied().unwrap_or_default()
+    }
+
+    /// The nonhydrostatic bed pressure of every cell, row-major (empty without storage).
+    pub fn bed_pressures_nh(&self) -> &[T] {
+        self.pnh
+    }
+
+    /// The fields of cell `k` (row-major) in the latest solve.
+    #[cfg(test)]
+    pub(crate) fn field(&self, k: usize) -> NhField<T> {
+        self.fields.get(k).copied().unwrap_or_default()
+    }
+
+    /// Whether cell `k` (row-major) was switched on in the latest solve.
+    pub fn is_on(&self, k: usize) -> bool {
+        self.fields.get(k).is_some_and(NhField::is_on)
+    }
+
+    /// The relative residual max |L(a) − rhs| / max |rhs| of the latest solve.
+    pub fn residual(&self) -> T {
+        self.residual.first().copied().unwrap_or_default()
+    }
+
+    /// The largest relative residual since the storage's residual was reset.
+    pub fn worst_residual(&self) -> T {
+        self.residual.get(1).copied().unwrap_or_default()
+    }
+}
+
+/// Storage of the correction that a grid carries: lends it as a view. `()` is no storage.
+pub trait NhStore<T: Real> {
+    /// The arrays, for a solve.
+    fn view(&mut self) -> NhMut<'_, T>;
+    /// The results.
+    fn read(&self) -> NhRef<'_, T>;
+    /// Forgets the largest residual.
+    fn reset_residual(&mut self) {
+        if let Some(w) = self.view().a.residual.get_mut(1) {
+            *w = T::ZERO;
+        }
+    }
+    /// Zeroes the storage in place (the warm start and the residuals included).
+    fn clear(&mut self) {
+        let a = self.view().a;
+        a.fields.fill(NhField::default());
+        a.rows_x.fill(LineRow::default());
+        a.rows_y.fill(LineRow::default());
+        for x in [a.ax, a.ay, a.pnh, a.residual] {
+            x.fill(T::ZERO);
+        }
+        for x in [a.hyper, a.line_x, a.line_y] {
+            x.fill([T::ZERO; 3]);
+        }
+    }
+}
+
+impl<T: Real> NhStore<T> for () {
+    fn view(&mut self) -> NhMut<'_, T> {
+        NhMut::none()
+    }
+    fn read(&self) -> NhRef<'_, T> {
+        NhRef {
+            fields: &[],
+            ax: &[],
+            ay: &[],
+            pnh: &[],
+            residual: &[],
+        }
+    }
+}
+
+/// The kernel's storage of the correction for NX × NY cells: about 34 NX NY words (f64: 272
+/// bytes per cell; the lines' rows are 18 of them, what makes the sweeps read nothing else).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NhScratch<T, const NX: usize, const NY: usize> {
+    fields: [[NhField<T>; NX]; NY],
+    rows_x: [[LineRow<T>; NX]; NY],
+    rows_y: [[LineRow<T>; NY]; NX],
+    ax: [[T; NX]; NY],
+    ay: [[T; NY]; NX],
+    pnh: [[T; NX]; NY],
+    line_x: [[T; 3]; NX],
+    line_y: [[T; 3]; NY],
+    hyper: [[[T; 3]; NX]; NY],
+    residual: [T; 2],
+}
+
+impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
+    /// Zeroed storage.
+    pub fn new() -> Self {
+        NhScratch {
+            fields: [[NhField::default(); NX]; NY],
+            rows_x: [[LineRow::default(); NX]; NY],
+            rows_y: [[LineRow::default(); NY]; NX],
+            ax: [[T::ZERO; NX]; NY],
+            ay: [[T::ZERO; NY]; NX],
+            pnh: [[T::ZERO; NX]; NY],
+            line_x: [[T::ZERO; 3]; NX],
+            line_y: [[T::ZERO; 3]; NY],
+            hyper: [[[T::ZERO; 3]; NX]; NY],
+            residual: [T::ZERO; 2],
+        }
+    }
+}
+
+impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, NY> {
+    fn view(&mut self) -> NhMut<'_, T> {
+        NhMut::new(NhArrays {
+            fields: self.fields.as_flattened_mut(),
+            rows_x: self.rows_x.as_flattened_mut(),
+            rows_y: self.rows_y.as_flattened_mut(),
+            ax: self.ax.as_flattened_mut(),
+            ay: self.ay.as_flattened_mut(),
+            pnh: self.pnh.as_flattened_mut(),
+            hyper: self.hyper.as_flattened_mut(),
+            line_x: &mut self.line_x,
+            line_y: &mut self.line_y,
+            residual: &mut self.residual,
+        })
+    }
+    fn read(&self) -> NhRef<'_, T> {
+        NhRef {
+            fields: self.fields.as_flattened(),
+            ax: self.ax.as_flattened(),
+            ay: self.ay.as_flattened(),
+            pnh: self.pnh.as_flattened(),
+            residual: &self.residual,
+        }
+    }
+}

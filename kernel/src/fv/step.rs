@@ -1,0 +1,383 @@
+//! The step, written once: SSP-RK2 with retries and friction over a grid's view, run by the
+//! storage's executor ([`super::exec`]); and the loop that advances a grid to a time.
+//!
+//! # One step ([`Model::step`])
+//!
+//! From the state U⁰ at time t, with Δt = cfl / (s_x/Δx + s_y/Δy) from the first stage's largest
+//! face wave speeds, capped at the step's and the model's largest Δt:
+//!
+//! ```text
+//! U¹    = U⁰ + Δt R(U⁰)                  first stage; a cell at rest also rubbed (ops::first_stage)
+//! Uⁿ⁺¹  = rub(U⁰ + Δt (R(U⁰) + R(U¹))/2)  second stage in sum form, then friction over Δt
+//! ```
+//!
+//! where R is the finite-volume rate (`super::ops::cell_rate`) plus, with a dispersive part,
+//! the momentum rate h·D of that stage's state ([`super::nh`]); friction presses with the bed
+//! pressure g h + p_nh of the step's last solve. If the second stage's Courant number exceeds
+//! [`COURANT_LIMIT`] the step is redone from U⁰ with Δt scaled to the second stage's speeds, at
+//! most [`MAX_RETRIES`] times. On an error (a non-finite state, a failed dispersive solve) the
+//! state is left as it was before the step.
+//!
+//! # The passes
+//!
+//! Each pass writes whole rows and reads the rest, so the storage's executor may run strips of
+//! rows at once (the host) or all rows in order (the kernel). The rates pass rolls along each
+//! row: every x face is computed once, every y face once per strip (a strip computes the south
+//! faces of its first row, which the strip below also computes as its north faces), and the
+//! values do not depend on the strips: kernel and host agree to the last bit.
+
+use super::cell::Cell;
+use super::exec::{Executor, Rows};
+use super::model::{Config, Model, Storage};
+use super::nh::{Dispersion, NhMut, NhRef, Stage};
+use super::ops::{
+    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
+    sum, time_step, x_face, y_face,
+};
+use super::riemann::FaceFlux;
+use super::view::{Arrays, GridMut, StateRef};
+use crate::{Error, NoSolution, Real, limits};
+use core::ops::ControlFlow;
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport<T> {
+    /// The time step taken (s).
+    pub dt: T,
+    /// The cap on Δt the step had: the least of the model's largest Δt, the caller's and, in
+    /// [`Model::advance_to`], the time left (s). Δt = cap where the CFL condition allows more.
+    pub cap: T,
+    /// The larger Courant number Δt (s_x/Δx + s_y/Δy) of the two stages.
+    pub courant: T,
+    /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
+    pub clamped: u32,
+    /// How many times the step was redone with a smaller Δt.
+    pub retries: u32,
+}
+
+/// Why [`Model::advance_to`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// The grid's time is the end time.
+    Reached,
+    /// The step budget was spent first.
+    Budget,
+    /// Δt fell below the resolution of t: t + Δt = t, no progress is possible.
+    Stalled,
+    /// The caller's `on_step` asked to stop.
+    Halted,
+}
+
+/// What [`Model::advance_to`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Advance<T> {
+    /// The grid's time when it stopped (s).
+    pub t: T,
+    /// The steps taken.
+    pub steps: u64,
+    /// Why it stopped.
+    pub stop: Stop,
+}
+
+/// An `on_step` for [`Model::advance_to`] that watches nothing.
+pub fn unobserved<G, T>(_grid: &G, _report: &StepReport<T>) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+impl<C: Config> Model<C> {
+    /// One step of `grid` from its time, of at most `dt_max` (s) and the model's largest Δt
+    /// (module documentation); the grid's time advances by Δt.
+    pub fn step<G: Storage<C::T>>(
+        &self,
+        grid: &mut G,
+        dt_max: C::T,
+    ) -> Result<StepReport<C::T>, Error> {
+        limits::STEP.check("dt_max", dt_max)?;
+        let exec = grid.exec();
+        let (mut g, mut nh) = grid.views()?;
+        let r = self.step_view(&mut g, &mut nh, exec, dt_max)?;
+        *g.a.t += r.dt;
+        Ok(r)
+    }
+
+    /// Steps `grid` until its time is `t_end` (s), in at most `budget` steps, each capped at the
+    /// time left so that the last lands on `t_end` exactly (the clock is then set to `t_end`,
+    /// whatever t + Δt rounds to). After every step `on_step` sees the grid and the step's
+    /// report; [`ControlFlow::Break`] stops the advance ([`Stop::Halted`]).
+    ///
+    /// A grid already at or past `t_end` takes no step. An error of a step leaves the grid as
+    /// it was before that step.
+    pub fn advance_to<G, S>(
+        &self,
+        grid: &mut G,
+        t_end: C::T,
+        budget: u64,
+        mut on_step: S,
+    ) -> Result<Advance<C::T>, Error>
+    where
+        G: Storage<C::T>,
+        S: FnMut(&G, &StepReport<C::T>) -> ControlFlow<()>,
+    {
+        limits::TIME.check("t_end", t_end)?;
+        let mut steps = 0u64;
+        let stop = loop {
+            let t = grid.time();
+            if !(t < t_end) {
+                break Stop::Reached;
+            }
+            if steps >= budget {
+                break Stop::Budget;
+            }
+            let left = t_end - t;
+            let report = {
+                let exec = grid.exec();
+                let (mut g, mut nh) = grid.views()?;
+                let r = self.step_view(&mut g, &mut nh, exec, left)?;
+                let landed = r.dt >= left || t + r.dt >= t_end;
+                *g.a.t = if landed { t_end } else { t + r.dt };
+                r
+            };
+            steps += 1;
+            if !(grid.time() > t) {
+                break Stop::Stalled;
+            }
+            if on_step(grid, &report).is_break() {
+                break Stop::Halted;
+            }
+        };
+        Ok(Advance {
+            t: grid.time(),
+            steps,
+            stop,
+        })
+    }
+
+    /// Solves the dispersive part for the grid's state at its time, with a_h in its centred
+    /// form (no stage rates: for outputs, not for a step), into the grid's storage; returns the
+    /// relative residual (0 for a hydrostatic model). The correction and the bed pressure are
+    /// then read through the storage (the kernel's `Grid::nh`). The next step's warm start is
+    /// this solve's: solve on a copy to leave a run as it would be.
+    pub fn solve_dispersion<G: Storage<C::T>>(&self, grid: &mut G) -> Result<C::T, Error> {
+        let exec = grid.exec();
+        let (g, mut nh) = grid.views()?;
+        let stage = Stage {
+            state: StateRef {
+                nx: g.nx,
+                ny: g.ny,
+                spacing: g.spacing,
+                cells: g.a.cells,
+                zb: g.a.zb,
+                start: &[],
+            },
+            phys: &self.phys,
+            bcs: &self.bcs,
+            t: *g.a.t,
+            second: false,
+        };
+        self.disp.solve(&stage, &mut nh, exec)
+    }
+
+    /// The step on the views; leaves the time to the caller.
+    fn step_view<X: Executor>(
+        &self,
+        g: &mut GridMut<'_, C::T>,
+        nh: &mut NhMut<'_, C::T>,
+        exec: X,
+        dt_max: C::T,
+    ) -> Result<StepReport<C::T>, Error> {
+        let t = *g.a.t;
+        limits::TIME.check("t", t)?;
+        let (nx, ny, spacing) = (g.nx, g.ny, g.spacing);
+        self.disp.check_storage(nh, nx, ny)?;
+        let a = &mut g.a;
+        a.start.copy_from_slice(a.cells);
+        let cap = dt_max.min(self.dt_max);
+        let cfl = self.scheme.cfl();
+        let mut dt_cap = cap;
+        let mut report = StepReport {
+            dt: cap,
+            cap,
+            courant: C::T::ZERO,
+            clamped: 0,
+            retries: 0,
+        };
+        for attempt in 0..=MAX_RETRIES {
+            a.cells.copy_from_slice(a.start);
+            let st = StateRef {
+                nx,
+                ny,
+                spacing,
+                cells: a.cells,
+                zb: a.zb,
+                start: a.start,
+            };
+            let speeds = self.rates(&st, a.rate, a.faces, exec, t, false);
+            self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
+            let dt = time_step(cfl, speeds, spacing, dt_cap);
+            let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
+            let st = StateRef {
+                nx,
+                ny,
+                spacing,
+                cells: a.cells,
+                zb: a.zb,
+                start: a.start,
+            };
+            let speeds2 = self.rates(&st, a.rate, a.faces, exec, t + dt, true);
+            if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
+                a.cells.copy_from_slice(a.start);
+                return Err(e);
+            }
+            let courant2 = courant_number(dt, speeds2, spacing);
+            report = StepReport {
+                dt,
+                cap,
+                courant: courant_number(dt, speeds, spacing).max(courant2),
+                clamped,
+                retries: attempt,
+            };
+            match retry_cap(dt, courant2, C::T::from_f64(COURANT_LIMIT), cfl) {
+                Some(next) if attempt < MAX_RETRIES => dt_cap = next,
+                _ => break,
+            }
+        }
+        let (clamped, finite) = self.last_stage(a, nh.as_ref(), nx, report.dt, exec);
+        if !finite {
+            a.cells.copy_from_slice(a.start);
+            return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
+        }
+        report.clamped += clamped;
+        Ok(report)
+    }
+
+    /// The dispersive part's momentum rate of the state `st` added to `rate`.
+    fn add_dispersion<X: Executor>(
+        &self,
+        st: &StateRef<'_, C::T>,
+        t: C::T,
+        second: bool,
+        nh: &mut NhMut<'_, C::T>,
+        rate: &mut [[C::T; 3]],
+        exec: X,
+    ) -> Result<(), Error> {
+        let stage = Stage {
+            state: *st,
+            phys: &self.phys,
+            bcs: &self.bcs,
+            t,
+            second,
+        };
+        self.disp.add_rate(&stage, nh, rate, exec)
+    }
+
+    /// The rate dU/dt of every cell of `st` into `rate` (added to it with `accumulate`: Heun's
+    /// second stage); returns the largest x- and y-face wave speeds. `faces` is one row of
+    /// face fluxes: the south faces of the row being done, rolled north (module documentation).
+    fn rates<X: Executor>(
+        &self,
+        st: &StateRef<'_, C::T>,
+        rate: &mut [[C::T; 3]],
+        faces: &mut [FaceFlux<C::T>],
+        exec: X,
+        t: C::T,
+        accumulate: bool,
+    ) -> (C::T, C::T) {
+        let nx = st.nx;
+        let zero = C::T::ZERO;
+        let strip = |first: usize, rows: Rows<'_, [C::T; 3]>, south: &mut [FaceFlux<C::T>]| {
+            let (mut sx, mut sy) = (zero, zero);
+            let south = south.get_mut(..nx).unwrap_or_default();
+            for (i, s) in south.iter_mut().enumerate() {
+                *s = y_face(self, st, t, i, first);
+                sy = sy.max(s.speed);
+            }
+            for (dj, row) in rows.into_slice().chunks_mut(nx.max(1)).enumerate() {
+                let j = first + dj;
+                let mut west = x_face(self, st, t, 0, j);
+                sx = sx.max(west.speed);
+                for (i, (r, s)) in row.iter_mut().zip(south.iter_mut()).enumerate() {
+                    let east = x_face(self, st, t, i + 1, j);
+                    let north = y_face(self, st, t, i, j + 1);
+                    sx = sx.max(east.speed);
+                    sy = sy.max(north.speed);
+                    let cr = cell_rate(self, st, t, (i, j), [&west, &east, s, &north]);
+                    *r = if accumulate { sum(r, &cr) } else { cr };
+                    west = east;
+                    *s = north;
+                }
+            }
+            (sx, sy)
+        };
+        exec.run(
+            Rows::new(rate, nx),
+            faces,
+            &strip,
+            &|a: (C::T, C::T), b: (C::T, C::T)| (a.0.max(b.0), a.1.max(b.1)),
+        )
+    }
+
+    /// The first stage U¹ = U⁰ + Δt R(U⁰) of the start state and the rate of `a` into its
+    /// cells (`first_stage`); returns the cells clamped.
+    fn first_stage<X: Executor>(
+        &self,
+        a: &mut Arrays<'_, C::T>,
+        nh: NhRef<'_, C::T>,
+        nx: usize,
+        dt: C::T,
+        exec: X,
+    ) -> u32 {
+        let (phys, disp) = (&self.phys, &self.disp);
+        let (start, rate) = (&*a.start, &*a.rate);
+        let pass = |first: usize, strip: Rows<'_, Cell<C::T>>, _: &mut [()]| {
+            let cells = strip.into_slice();
+            let k0 = first * nx;
+            let mut clamped = 0u32;
+            let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
+                return clamped;
+            };
+            for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
+                let (next, cl) = first_stage(c0, r, dt, phys, disp.bed_pressure_nh(&nh, k0 + k));
+                *c = next;
+                clamped += u32::from(cl);
+            }
+            clamped
+        };
+        exec.run(Rows::new(a.cells, nx), &mut [], &pass, &|a, b| a + b)
+    }
+
+    /// The second stage U⁰ + Δt (R(U⁰) + R(U¹))/2 of `a` and friction into its cells; returns
+    /// the cells clamped and whether every cell is finite.
+    fn last_stage<X: Executor>(
+        &self,
+        a: &mut Arrays<'_, C::T>,
+        nh: NhRef<'_, C::T>,
+        nx: usize,
+        dt: C::T,
+        exec: X,
+    ) -> (u32, bool) {
+        let (phys, disp) = (&self.phys, &self.disp);
+        let (half, hd) = (C::T::from_f64(0.5), phys.h_dry());
+        let (start, rate) = (&*a.start, &*a.rate);
+        let pass = |first: usize, strip: Rows<'_, Cell<C::T>>, _: &mut [()]| {
+            let cells = strip.into_slice();
+            let k0 = first * nx;
+            let (mut clamped, mut finite) = (0u32, true);
+            let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
+                return (clamped, false);
+            };
+            for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
+                let (next, cl) = advance(c0, r, half * dt, hd);
+                clamped += u32::from(cl);
+                *c = rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k));
+                finite &= c.is_finite();
+            }
+            (clamped, finite)
+        };
+        exec.run(
+            Rows::new(a.cells, nx),
+            &mut [],
+            &pass,
+            &|a: (u32, bool), b: (u32, bool)| (a.0 + b.0, a.1 && b.1),
+        )
+    }
+}

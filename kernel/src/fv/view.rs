@@ -1,0 +1,185 @@
+//! Views of a grid's storage: what the step reads ([`StateRef`]) and what it writes
+//! ([`GridMut`]), over slices, whatever owns them.
+//!
+//! The kernel's fixed-size [`super::Grid`] and the host's `Vec`-backed grid each lend their
+//! arrays as a [`GridMut`] (as heapless's `Vec<T, N>` lends a `VecView`), so that the step is
+//! written once, for the view. Cell (i, j) is element `j * nx + i` of every per-cell slice: rows
+//! from the south, x fastest.
+
+use super::cell::{Axis, Cell, LineCell};
+use super::riemann::FaceFlux;
+use crate::{Error, Real};
+
+/// A grid's state as the passes of a step read it: size, spacing, cells, bed, and the state at
+/// the start of the step (for the static faces of [`super::ops`]).
+#[derive(Debug, Clone, Copy)]
+pub struct StateRef<'a, T> {
+    pub(crate) nx: usize,
+    pub(crate) ny: usize,
+    pub(crate) spacing: (T, T),
+    pub(crate) cells: &'a [Cell<T>],
+    pub(crate) zb: &'a [T],
+    /// The state when the step began, or empty (then no cell counts as at rest).
+    pub(crate) start: &'a [Cell<T>],
+}
+
+impl<'a, T: Real> StateRef<'a, T> {
+    /// Cells along x and y.
+    #[inline]
+    pub fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+
+    /// Cell size (dx, dy) (m).
+    #[inline]
+    pub fn spacing(&self) -> (T, T) {
+        self.spacing
+    }
+
+    /// The index of cell (i, j), if it is inside.
+    #[inline]
+    pub(crate) fn index(&self, i: usize, j: usize) -> Option<usize> {
+        (i < self.nx && j < self.ny).then(|| j * self.nx + i)
+    }
+
+    /// The state of cell (i, j) (a dry cell outside the grid).
+    #[inline]
+    pub(crate) fn cell(&self, i: usize, j: usize) -> Cell<T> {
+        self.index(i, j)
+            .and_then(|k| self.cells.get(k))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// The bed elevation of cell (i, j) (m; 0 outside the grid).
+    #[inline]
+    pub(crate) fn zb(&self, i: usize, j: usize) -> T {
+        self.index(i, j)
+            .and_then(|k| self.zb.get(k))
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// Whether cell (i, j) was at rest (zero momentum; a dry cell always is) when the step began.
+    #[inline]
+    pub(crate) fn at_rest(&self, i: usize, j: usize) -> bool {
+        self.index(i, j)
+            .and_then(|k| self.start.get(k))
+            .is_some_and(|c| c.hu == T::ZERO && c.hv == T::ZERO)
+    }
+
+    /// Cells along `axis`.
+    #[inline]
+    pub(crate) fn len(&self, axis: Axis) -> usize {
+        match axis {
+            Axis::X => self.nx,
+            Axis::Y => self.ny,
+        }
+    }
+
+    /// Cell `m` of line `line` along `axis` (clamped to the line), in the line frame.
+    #[inline]
+    pub(crate) fn line_cell(&self, axis: Axis, line: usize, m: usize) -> LineCell<T> {
+        let m = m.min(self.len(axis).saturating_sub(1));
+        let (i, j) = match axis {
+            Axis::X => (m, line),
+            Axis::Y => (line, m),
+        };
+        LineCell::new(self.cell(i, j), self.zb(i, j), axis)
+    }
+}
+
+/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`).
+#[derive(Debug)]
+pub struct Arrays<'a, T> {
+    /// The time of the state (s).
+    pub t: &'a mut T,
+    /// The state.
+    pub cells: &'a mut [Cell<T>],
+    /// The bed (m).
+    pub zb: &'a [T],
+    /// Work: the state at the start of the step.
+    pub start: &'a mut [Cell<T>],
+    /// Work: the rate of the state.
+    pub rate: &'a mut [[T; 3]],
+    /// Work: one row of face fluxes.
+    pub faces: &'a mut [FaceFlux<T>],
+}
+
+/// A grid's storage lent to a step: size, spacing, time, state, bed and the step's work arrays.
+#[derive(Debug)]
+pub struct GridMut<'a, T> {
+    pub(crate) nx: usize,
+    pub(crate) ny: usize,
+    pub(crate) spacing: (T, T),
+    pub(crate) a: Arrays<'a, T>,
+}
+
+impl<'a, T: Real> GridMut<'a, T> {
+    /// The view of `arrays` as a grid of `nx` × `ny` cells of size `spacing` = (dx, dy) (m).
+    /// Fails if a slice is not as long as [`Arrays`] says.
+    pub fn new(
+        nx: usize,
+        ny: usize,
+        spacing: (T, T),
+        arrays: Arrays<'a, T>,
+    ) -> Result<Self, Error> {
+        let n = nx
+            .checked_mul(ny)
+            .filter(|&n| n > 0)
+            .ok_or(Error::Storage {
+                what: "grid cells",
+                needed: 1,
+                provided: 0,
+            })?;
+        let lens = [
+            ("grid cells", arrays.cells.len(), n),
+            ("bed elevations", arrays.zb.len(), n),
+            ("grid start cells", arrays.start.len(), n),
+            ("grid rates", arrays.rate.len(), n),
+        ];
+        for (what, provided, needed) in lens {
+            if provided != needed {
+                return Err(Error::Storage {
+                    what,
+                    needed,
+                    provided,
+                });
+            }
+        }
+        if arrays.faces.len() < nx {
+            return Err(Error::Storage {
+                what: "face row",
+                needed: nx,
+                provided: arrays.faces.len(),
+            });
+        }
+        Ok(GridMut {
+            nx,
+            ny,
+            spacing,
+            a: arrays,
+        })
+    }
+
+    /// The view without its checks, for storages whose types guarantee the lengths.
+    pub(crate) fn checked(nx: usize, ny: usize, spacing: (T, T), a: Arrays<'a, T>) -> Self {
+        GridMut { nx, ny, spacing, a }
+    }
+
+    /// Cells along x and y.
+    pub fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+
+    /// The time of the state (s).
+    pub fn time(&self) -> T {
+        *self.a.t
+    }
+
+    /// Sets the time of the state (s, in [`crate::limits::TIME`]).
+    pub fn set_time(&mut self, t: T) -> Result<(), Error> {
+        *self.a.t = crate::limits::TIME.check("t", t)?;
+        Ok(())
+    }
+}
