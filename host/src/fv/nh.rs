@@ -39,23 +39,25 @@ impl<T: Real> HostNhScratch<T> {
     }
 
     /// No storage: a hydrostatic run's.
-    pub fn none() -> Self {
-        HostNhScratch {
-            fields: Vec::new(),
-            rows_x: Vec::new(),
-            rows_y: Vec::new(),
-            ax: Vec::new(),
-            ay: Vec::new(),
-            pnh: Vec::new(),
-            hyper: Vec::new(),
-            line_x: Vec::new(),
-            line_y: Vec::new(),
-            residual: [T::ZERO; 2],
-        }
+    pub const fn none() -> Self {
+        <Self as NhStore<T>>::BLANK
     }
 }
 
 impl<T: Real> NhStore<T> for HostNhScratch<T> {
+    const BLANK: Self = HostNhScratch {
+        fields: Vec::new(),
+        rows_x: Vec::new(),
+        rows_y: Vec::new(),
+        ax: Vec::new(),
+        ay: Vec::new(),
+        pnh: Vec::new(),
+        hyper: Vec::new(),
+        line_x: Vec::new(),
+        line_y: Vec::new(),
+        residual: [T::ZERO; 2],
+    };
+
     fn view(&mut self) -> NhMut<'_, T> {
         if self.fields.is_empty() {
             return NhMut::none();

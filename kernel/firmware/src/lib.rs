@@ -237,8 +237,7 @@ pub fn report_stack() {
 /// its own CFL steps and prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`,
 /// `scene_volume V0 V1`, `scene_bytes GRID SCRATCH` (the grid with its dispersive storage, and
 /// that storage alone), `scene_stack_at_step_bytes N` (the stack in use where the steps begin:
-/// the callers' frames, which hold the grid) and the region of the steps, counted per cell
-/// update. `true` if every step succeeded and, with walls all round, the volume stayed within
+/// the callers' frames) and the region of the steps, counted per cell update. `true` if every step succeeded and, with walls all round, the volume stayed within
 /// its rounding bound (steps + cells) ε V0 of the start.
 pub fn run_scene<C, S, const NX: usize, const NY: usize>(
     name: &str,
@@ -252,7 +251,7 @@ where
     S: NhStore<f32>,
 {
     Line::new("scene").text(name).end();
-    // The stack in use when stepping starts: the callers' frames, which hold the grid.
+    // The stack in use when stepping starts: the callers' frames.
     let top = core::ptr::addr_of_mut!(_stack_start) as u32;
     let entry = top.saturating_sub(cortex_m::register::msp::read());
     let v0 = grid.volume();
@@ -314,16 +313,22 @@ macro_rules! panic_never_handler {
 #[macro_export]
 macro_rules! scene_main {
     ($steps:expr) => {
+        /// The scene's grid, made at compile time in `.bss`: no copy of it on the stack.
+        static mut GRID: scene::SceneGrid = scene::SceneGrid::blank();
+
         #[cortex_m_rt::entry]
         fn main() -> ! {
             $crate::paint_stack();
-            let run = || -> Result<bool, talus_kernel::Error> {
-                let mut grid = scene::SceneGrid::blank();
-                scene::init(&mut grid)?;
+            // SAFETY: `main` runs once and is the only code that names GRID, so this is the one
+            // reference to it.
+            #[allow(unsafe_code)]
+            let grid = unsafe { &mut *core::ptr::addr_of_mut!(GRID) };
+            let mut run = || -> Result<bool, talus_kernel::Error> {
+                scene::init(grid)?;
                 let model = scene::model()?;
                 Ok($crate::run_scene(
                     scene::NAME,
-                    &mut grid,
+                    grid,
                     &model,
                     scene::T_END,
                     $steps,

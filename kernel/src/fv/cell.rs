@@ -15,6 +15,13 @@ pub struct Cell<T> {
 }
 
 impl<T: Real> Cell<T> {
+    /// A dry cell: no depth, no momentum.
+    pub const DRY: Self = Cell {
+        h: T::ZERO,
+        hu: T::ZERO,
+        hv: T::ZERO,
+    };
+
     /// A cell of depth `h` at rest.
     pub fn at_rest(h: T) -> Self {
         Cell {

@@ -28,7 +28,7 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = ()> {
     nh: S,
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T> + Default> Grid<T, NX, NY, S> {
+impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S> {
     const SIZE_OK: () = assert!(NX > 0 && NY > 0, "a grid has at least one cell");
 
     /// A dry grid at t = 0 with cells `dx` × `dy` (m) over the bed `zb` (m), `zb[j][i]` at cell
@@ -43,23 +43,23 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T> + Default> Grid<T,
     }
 
     /// A dry grid with 1 m cells over a flat bed at 0 m at t = 0: storage for [`Self::reset`].
-    pub fn blank() -> Self {
+    /// A constant function, so that a firmware can keep its grid in a `static` (made at
+    /// compile time, in `.bss`) rather than build it on the stack.
+    pub const fn blank() -> Self {
         let () = Self::SIZE_OK;
         Grid {
-            cells: [[Cell::default(); NX]; NY],
+            cells: [[Cell::DRY; NX]; NY],
             zb: [[T::ZERO; NX]; NY],
-            start: [[Cell::default(); NX]; NY],
+            start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
-            faces: [FaceFlux::default(); NX],
+            faces: [FaceFlux::ZERO; NX],
             dx: T::ONE,
             dy: T::ONE,
             t: T::ZERO,
-            nh: S::default(),
+            nh: S::BLANK,
         }
     }
-}
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S> {
     /// Makes this grid, in place, the dry grid of [`Grid::new`] at t = 0 with cells `dx` × `dy`
     /// (m) over the bed `zb` (m), and zeroes the dispersive part's storage. Checks everything
     /// first: on an error the grid is unchanged.

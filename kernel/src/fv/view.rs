@@ -36,28 +36,10 @@ impl<'a, T: Real> StateRef<'a, T> {
         self.spacing
     }
 
-    /// The index of cell (i, j), if it is inside.
+    /// The index of cell (i, j), if i is inside (the slices' own bounds check j).
     #[inline]
     pub(crate) fn index(&self, i: usize, j: usize) -> Option<usize> {
-        (i < self.nx && j < self.ny).then(|| j * self.nx + i)
-    }
-
-    /// The state of cell (i, j) (a dry cell outside the grid).
-    #[inline]
-    pub(crate) fn cell(&self, i: usize, j: usize) -> Cell<T> {
-        self.index(i, j)
-            .and_then(|k| self.cells.get(k))
-            .copied()
-            .unwrap_or_default()
-    }
-
-    /// The bed elevation of cell (i, j) (m; 0 outside the grid).
-    #[inline]
-    pub(crate) fn zb(&self, i: usize, j: usize) -> T {
-        self.index(i, j)
-            .and_then(|k| self.zb.get(k))
-            .copied()
-            .unwrap_or_default()
+        (i < self.nx).then(|| j * self.nx + i)
     }
 
     /// Whether cell (i, j) was at rest (zero momentum; a dry cell always is) when the step began.
@@ -85,7 +67,10 @@ impl<'a, T: Real> StateRef<'a, T> {
             Axis::X => (m, line),
             Axis::Y => (line, m),
         };
-        LineCell::new(self.cell(i, j), self.zb(i, j), axis)
+        let k = self.index(i, j);
+        let cell = k.and_then(|k| self.cells.get(k)).copied();
+        let z = k.and_then(|k| self.zb.get(k)).copied();
+        LineCell::new(cell.unwrap_or_default(), z.unwrap_or_default(), axis)
     }
 }
 

@@ -57,6 +57,21 @@ pub struct LineRow<T> {
     fc: T,
 }
 
+impl<T: Real> LineRow<T> {
+    /// A zeroed row.
+    pub const ZERO: Self = LineRow {
+        lower: T::ZERO,
+        cp: T::ZERO,
+        inv: T::ZERO,
+        rhs: T::ZERO,
+        h3: T::ZERO,
+        s: T::ZERO,
+        q: T::ZERO,
+        dc: T::ZERO,
+        fc: T::ZERO,
+    };
+}
+
 /// A cell and its two neighbours along a line (the cell itself beyond an edge), with the ghost
 /// sign of the vector's normal component where a neighbour is a ghost.
 struct Stencil<'a, T> {

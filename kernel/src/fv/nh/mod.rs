@@ -330,6 +330,16 @@ pub struct NhField<T> {
 }
 
 impl<T: Real> NhField<T> {
+    /// Zeroed fields (switched off).
+    pub const ZERO: Self = NhField {
+        ah: [T::ZERO; 2],
+        h: T::ZERO,
+        gb: [T::ZERO; 2],
+        k: [T::ZERO; 2],
+        pq: [T::ZERO; 2],
+        on: false,
+    };
+
     /// Whether D is solved for in this cell (else the cell is hydrostatic, D = 0).
     pub(crate) fn is_on(&self) -> bool {
         self.on

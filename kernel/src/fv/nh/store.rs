@@ -179,6 +179,9 @@ impl<'a, T: Real> NhRef<'a, T> {
 
 /// Storage of the correction that a grid carries: lends it as a view. `()` is no storage.
 pub trait NhStore<T: Real> {
+    /// Zeroed storage, as a constant: a grid can then be made at compile time (a firmware's
+    /// grid in a `static`, without a copy on the stack).
+    const BLANK: Self;
     /// The arrays, for a solve.
     fn view(&mut self) -> NhMut<'_, T>;
     /// The results.
@@ -205,6 +208,7 @@ pub trait NhStore<T: Real> {
 }
 
 impl<T: Real> NhStore<T> for () {
+    const BLANK: Self = ();
     fn view(&mut self) -> NhMut<'_, T> {
         NhMut::none()
     }
@@ -243,23 +247,24 @@ impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY>
 
 impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
     /// Zeroed storage.
-    pub fn new() -> Self {
-        NhScratch {
-            fields: [[NhField::default(); NX]; NY],
-            rows_x: [[LineRow::default(); NX]; NY],
-            rows_y: [[LineRow::default(); NY]; NX],
-            ax: [[T::ZERO; NX]; NY],
-            ay: [[T::ZERO; NY]; NX],
-            pnh: [[T::ZERO; NX]; NY],
-            line_x: [[T::ZERO; 3]; NX],
-            line_y: [[T::ZERO; 3]; NY],
-            hyper: [[[T::ZERO; 3]; NX]; NY],
-            residual: [T::ZERO; 2],
-        }
+    pub const fn new() -> Self {
+        <Self as NhStore<T>>::BLANK
     }
 }
 
 impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, NY> {
+    const BLANK: Self = NhScratch {
+        fields: [[NhField::ZERO; NX]; NY],
+        rows_x: [[LineRow::ZERO; NX]; NY],
+        rows_y: [[LineRow::ZERO; NY]; NX],
+        ax: [[T::ZERO; NX]; NY],
+        ay: [[T::ZERO; NY]; NX],
+        pnh: [[T::ZERO; NX]; NY],
+        line_x: [[T::ZERO; 3]; NX],
+        line_y: [[T::ZERO; 3]; NY],
+        hyper: [[[T::ZERO; 3]; NX]; NY],
+        residual: [T::ZERO; 2],
+    };
     fn view(&mut self) -> NhMut<'_, T> {
         NhMut::new(NhArrays {
             fields: self.fields.as_flattened_mut(),

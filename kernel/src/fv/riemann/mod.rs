@@ -72,6 +72,15 @@ pub struct FaceFlux<T> {
     pub speed: T,
 }
 
+impl<T: Real> FaceFlux<T> {
+    /// No flux.
+    pub const ZERO: Self = FaceFlux {
+        left: [T::ZERO; 3],
+        right: [T::ZERO; 3],
+        speed: T::ZERO,
+    };
+}
+
 /// An approximate Riemann solver.
 pub trait Riemann<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
