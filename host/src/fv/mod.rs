@@ -17,7 +17,9 @@ pub mod nh;
 pub use exec::Rayon;
 pub use nh::HostNhScratch;
 
-use talus_kernel::fv::{Arrays, Cell, FaceFlux, GridMut, NhMut, NhRef, NhStore, Storage};
+use talus_kernel::fv::{
+    Arrays, Cell, FaceFlux, GridMut, NhMut, NhRef, NhStore, Storage, check_cell,
+};
 use talus_kernel::{Error, Real, limits};
 
 /// A grid of `nx` × `ny` cells of size `dx` × `dy` (m) with its bed, state, time, the step's
@@ -36,6 +38,7 @@ pub struct HostGrid<T> {
     start: Vec<Cell<T>>,
     rate: Vec<[T; 3]>,
     faces: Vec<FaceFlux<T>>,
+    solid: Vec<bool>,
     nh: HostNhScratch<T>,
     exec: Rayon,
 }
@@ -75,6 +78,7 @@ impl<T: Real> HostGrid<T> {
             start: vec![Cell::default(); n],
             rate: vec![[T::ZERO; 3]; n],
             faces: vec![FaceFlux::default(); nx],
+            solid: Vec::new(),
             nh: HostNhScratch::none(),
             exec: Rayon::default(),
         })
@@ -135,37 +139,53 @@ impl<T: Real> HostGrid<T> {
         self.nh.reset_residual();
     }
 
-    /// Sets cell (i, j), with the checks of the kernel's grid.
+    /// Sets cell (i, j), with the checks of the kernel's grid ([`check_cell`]); a solid cell
+    /// takes no mass.
     pub fn set(&mut self, i: usize, j: usize, c: Cell<T>) -> Result<(), Error> {
-        limits::DEPTH.check("h", c.h)?;
-        if c.h > T::ZERO {
-            limits::SPEED.check("u", c.hu / c.h)?;
-            limits::SPEED.check("v", c.hv / c.h)?;
-        } else if c.hu != T::ZERO || c.hv != T::ZERO {
-            return Err(Error::invalid(
-                "hu",
-                c.hu.to_f64(),
-                "no momentum in a cell without depth",
-            ));
+        check_cell(&c)?;
+        let k = self.index(i, j)?;
+        if self.solid.get(k).is_some_and(|&s| s) && c != Cell::DRY {
+            return Err(Error::invalid("h", c.h.to_f64(), "0 in a solid cell (a wall holds no mass)"));
         }
-        if i >= self.nx {
-            return Err(Error::invalid(
-                "i",
-                i as f64,
-                "0 <= i < nx (a cell inside the grid)",
-            ));
-        }
-        if j >= self.ny {
-            return Err(Error::invalid(
-                "j",
-                j as f64,
-                "0 <= j < ny (a cell inside the grid)",
-            ));
-        }
-        if let Some(slot) = self.cells.get_mut(j * self.nx + i) {
+        if let Some(slot) = self.cells.get_mut(k) {
             *slot = c;
         }
         Ok(())
+    }
+
+    /// Makes cell (i, j) solid (a wall inside the grid: its state becomes dry) or fluid again
+    /// (dry), as the kernel's grid does.
+    pub fn set_solid(&mut self, i: usize, j: usize, solid: bool) -> Result<(), Error> {
+        let k = self.index(i, j)?;
+        if self.solid.is_empty() {
+            if !solid {
+                return Ok(());
+            }
+            self.solid = vec![false; self.cells.len()];
+        }
+        if let (Some(s), Some(c)) = (self.solid.get_mut(k), self.cells.get_mut(k)) {
+            (*s, *c) = (solid, Cell::DRY);
+        }
+        if !self.solid.iter().any(|&s| s) {
+            self.solid.clear();
+        }
+        Ok(())
+    }
+
+    /// Whether cell `k` (row-major) is solid.
+    pub fn is_solid(&self, k: usize) -> bool {
+        self.solid.get(k).is_some_and(|&s| s)
+    }
+
+    /// The row-major index of cell (i, j), or an error naming the index out of range.
+    fn index(&self, i: usize, j: usize) -> Result<usize, Error> {
+        if i >= self.nx {
+            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
+        }
+        if j >= self.ny {
+            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
+        }
+        Ok(j * self.nx + i)
     }
 
     /// Total volume Σ h dx dy (m³), summed in row order (as the kernel does).
@@ -194,6 +214,7 @@ impl<T: Real> Storage<T> for HostGrid<T> {
             t: &mut self.t,
             cells: &mut self.cells,
             zb: &self.zb,
+            solid: &self.solid,
             start: &mut self.start,
             rate: &mut self.rate,
             faces: &mut self.faces,

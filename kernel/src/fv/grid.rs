@@ -12,9 +12,11 @@ use crate::{Error, Real, limits};
 /// the dispersive part's storage `S` (`()`: none; [`super::NhScratch`] for
 /// [`super::Boussinesq`]).
 ///
-/// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). `size_of::<Grid<f32, NX, NY>>()` is
-/// 40 NX NY + 28 NX bytes plus a few words: the state, a copy of it for the two-stage step, the
-/// rate, the bed, and one row of face fluxes.
+/// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
+/// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
+/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX bytes plus a few words: the state, a
+/// copy of it for the two-stage step, the rate, the bed, the solid mask and one row of face
+/// fluxes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = ()> {
     cells: [[Cell<T>; NX]; NY],
@@ -22,6 +24,8 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = ()> {
     start: [[Cell<T>; NX]; NY],
     rate: [[[T; 3]; NX]; NY],
     faces: [FaceFlux<T>; NX],
+    solid: [[bool; NX]; NY],
+    any_solid: bool,
     dx: T,
     dy: T,
     t: T,
@@ -53,6 +57,8 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
             start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
             faces: [FaceFlux::ZERO; NX],
+            solid: [[false; NX]; NY],
+            any_solid: false,
             dx: T::ONE,
             dy: T::ONE,
             t: T::ZERO,
@@ -61,7 +67,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
     }
 
     /// Makes this grid, in place, the dry grid of [`Grid::new`] at t = 0 with cells `dx` × `dy`
-    /// (m) over the bed `zb` (m), and zeroes the dispersive part's storage. Checks everything
+    /// (m) over the bed `zb` (m), no cell solid, and zeroes the dispersive part's storage. Checks everything
     /// first: on an error the grid is unchanged.
     pub fn reset(&mut self, dx: T, dy: T, zb: &[[T; NX]; NY]) -> Result<(), Error> {
         limits::DX.check("dx", dx)?;
@@ -78,6 +84,10 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
             row.fill([T::ZERO; 3]);
         }
         self.faces.fill(FaceFlux::default());
+        for row in self.solid.iter_mut() {
+            row.fill(false);
+        }
+        self.any_solid = false;
         self.nh.clear();
         self.zb.clone_from(zb);
         (self.dx, self.dy, self.t) = (dx, dy, T::ZERO);
@@ -96,35 +106,45 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
     }
 
     /// Sets cell (i, j): depth in [`limits::DEPTH`], momenta giving velocities in
-    /// [`limits::SPEED`].
+    /// [`limits::SPEED`]; a solid cell takes no mass.
     pub fn set(&mut self, i: usize, j: usize, c: Cell<T>) -> Result<(), Error> {
-        limits::DEPTH.check("h", c.h)?;
-        if c.h > T::ZERO {
-            limits::SPEED.check("u", c.hu / c.h)?;
-            limits::SPEED.check("v", c.hv / c.h)?;
-        } else if c.hu != T::ZERO || c.hv != T::ZERO {
-            return Err(Error::invalid(
-                "hu",
-                c.hu.to_f64(),
-                "no momentum in a cell without depth",
-            ));
-        }
+        check_cell(&c)?;
         if i >= NX {
-            return Err(Error::invalid(
-                "i",
-                i as f64,
-                "0 <= i < nx (a cell inside the grid)",
-            ));
+            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
         }
-        let Some(slot) = self.cells.get_mut(j).and_then(|r| r.get_mut(i)) else {
-            return Err(Error::invalid(
-                "j",
-                j as f64,
-                "0 <= j < ny (a cell inside the grid)",
-            ));
+        let (Some(slot), Some(&solid)) = (
+            self.cells.get_mut(j).and_then(|r| r.get_mut(i)),
+            self.solid.get(j).and_then(|r| r.get(i)),
+        ) else {
+            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
         };
+        if solid && c != Cell::DRY {
+            return Err(Error::invalid("h", c.h.to_f64(), "0 in a solid cell (a wall holds no mass)"));
+        }
         *slot = c;
         Ok(())
+    }
+
+    /// Makes cell (i, j) solid (a wall inside the grid: its state becomes dry) or fluid again
+    /// (dry).
+    pub fn set_solid(&mut self, i: usize, j: usize, solid: bool) -> Result<(), Error> {
+        if i >= NX {
+            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
+        }
+        let (Some(s), Some(c)) = (
+            self.solid.get_mut(j).and_then(|r| r.get_mut(i)),
+            self.cells.get_mut(j).and_then(|r| r.get_mut(i)),
+        ) else {
+            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
+        };
+        (*s, *c) = (solid, Cell::DRY);
+        self.any_solid = self.solid.iter().flatten().any(|&s| s);
+        Ok(())
+    }
+
+    /// The solid mask, `solid()[j][i]` for cell (i, j).
+    pub fn solid(&self) -> &[[bool; NX]; NY] {
+        &self.solid
     }
 
     /// The state, `cells()[j][i]` for cell (i, j).
@@ -176,6 +196,11 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Storage<T> for Gr
             t: &mut self.t,
             cells: self.cells.as_flattened_mut(),
             zb: self.zb.as_flattened(),
+            solid: if self.any_solid {
+                self.solid.as_flattened()
+            } else {
+                &[]
+            },
             start: self.start.as_flattened_mut(),
             rate: self.rate.as_flattened_mut(),
             faces: &mut self.faces,
@@ -185,6 +210,23 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Storage<T> for Gr
             self.nh.view(),
         ))
     }
+}
+
+/// Checks a cell's state: depth in [`limits::DEPTH`], velocities in [`limits::SPEED`], no
+/// momentum without depth. The kernel's and the host's grids both set cells with it.
+pub fn check_cell<T: Real>(c: &Cell<T>) -> Result<(), Error> {
+    limits::DEPTH.check("h", c.h)?;
+    if c.h > T::ZERO {
+        limits::SPEED.check("u", c.hu / c.h)?;
+        limits::SPEED.check("v", c.hv / c.h)?;
+    } else if c.hu != T::ZERO || c.hv != T::ZERO {
+        return Err(Error::invalid(
+            "hu",
+            c.hu.to_f64(),
+            "no momentum in a cell without depth",
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -71,7 +71,7 @@ pub mod view;
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use exec::{Executor, Lines, Rows, Serial};
-pub use grid::Grid;
+pub use grid::{Grid, check_cell};
 pub use model::{Config, Model, Parts, Scheme, Storage};
 pub use nh::{
     Boussinesq, Dispersion, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef, NhScratch, NhStore,

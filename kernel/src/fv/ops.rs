@@ -59,6 +59,17 @@
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
 //! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
 //!
+//! # Solid cells
+//!
+//! A grid may mark cells solid (a DEM's NODATA, a building, a check dam): a wall inside the
+//! grid, which holds no mass. A solid cell's rate is 0, and the face between a fluid and a solid
+//! cell is a reflecting wall, made exactly as the edge walls of [`Boundaries`] are: a stencil
+//! that reaches across a solid cell sees, from there on, the mirror image of the cells on its
+//! own side (depth, tangential momentum and bed the mirrored cell's, normal momentum reversed).
+//! For two mirrored states every Riemann solver here gives zero mass flux, so the volume between
+//! walls is conserved to round-off, and a lake at rest against a wall stays at rest. A face
+//! between two solid cells, or between a solid cell and the grid's edge, carries nothing.
+//!
 //! # Static faces
 //!
 //! The hydrostatic reconstruction balances a level lake; a granular mass held at rest by friction
@@ -78,13 +89,50 @@ use super::riemann::{FaceFlux, Riemann, Side};
 use super::view::StateRef;
 use crate::Real;
 
-/// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame.
+/// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame,
+/// as the cell `anchor` of the same line sees it (see solid cells in the module documentation):
+/// beyond a solid cell between them it is the mirror image across that wall, and beyond the
+/// grid's edge the edge's ghost.
 #[inline]
 pub(crate) fn line_cell<T: Real>(
     st: &StateRef<'_, T>,
     bcs: &Boundaries<T>,
-    axis: Axis,
-    line: usize,
+    (axis, line): (Axis, usize),
+    anchor: isize,
+    k: isize,
+    t: T,
+) -> LineCell<T> {
+    let (mut k, mut flip) = (k, false);
+    if !st.solid.is_empty() {
+        // A stencil reaches two cells beyond its anchor: at most two walls to reflect across.
+        for _ in 0..4 {
+            let step = if k > anchor { 1 } else { -1 };
+            let mut m = anchor;
+            let mut wall = None;
+            while m != k {
+                m += step;
+                if st.is_solid(axis, line, m) {
+                    wall = Some(m);
+                    break;
+                }
+            }
+            let Some(s) = wall else { break };
+            // The wall face is at s − ½ (k > anchor) or s + ½: k's mirror across it.
+            k = if step > 0 { 2 * s - 1 - k } else { 2 * s + 1 - k };
+            flip = !flip;
+        }
+    }
+    let c = edge_cell(st, bcs, (axis, line), k, t);
+    if flip { LineCell { qn: -c.qn, ..c } } else { c }
+}
+
+/// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame:
+/// the cell, or the ghost of the edge's boundary condition.
+#[inline]
+fn edge_cell<T: Real>(
+    st: &StateRef<'_, T>,
+    bcs: &Boundaries<T>,
+    (axis, line): (Axis, usize),
     k: isize,
     t: T,
 ) -> LineCell<T> {
@@ -121,6 +169,37 @@ pub(crate) fn line_cell<T: Real>(
     let (e, i) = (at(edge_index).z, at(inner).z);
     let z_out = e + T::from_u32(layer.min(8) as u32) * (e - i);
     bcs.ghost(edge, at(mirror), at(edge_index), z_out, t, axis)
+}
+
+/// The flux through face `f` of a line (between cells f − 1 and f), from the cells as the
+/// face's two sides see them: each side's own cells, reflected where a solid cell stands on
+/// that side; a face with a solid cell on one side is a wall seen from the other (the solid
+/// side is the mirror image of the fluid one), a face between two solid cells, or between a
+/// solid cell and the grid's edge, carries nothing.
+#[inline]
+fn line_face<C: Config>(
+    m: &Model<C>,
+    st: &StateRef<'_, C::T>,
+    t: C::T,
+    (axis, line): (Axis, usize),
+    f: usize,
+    is_static: bool,
+) -> FaceFlux<C::T> {
+    let k = f as isize;
+    let n = st.len(axis) as isize;
+    let (sl, sr) = (st.is_solid(axis, line, k - 1), st.is_solid(axis, line, k));
+    let (al, ar) = match (sl, sr) {
+        (false, false) => (k - 1, k),
+        (true, false) if k < n => (k, k),
+        (false, true) if k > 0 => (k - 1, k - 1),
+        _ => return FaceFlux::ZERO,
+    };
+    let c = |a: isize, q: isize| line_cell(st, &m.bcs, (axis, line), a, q, t);
+    face_flux(
+        m,
+        &[c(al, k - 2), c(al, k - 1), c(ar, k), c(ar, k + 1)],
+        is_static,
+    )
 }
 
 /// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
@@ -255,10 +334,8 @@ pub(crate) fn x_face<C: Config>(
     f: usize,
     j: usize,
 ) -> FaceFlux<C::T> {
-    let k = f as isize;
-    let c = |q: isize| line_cell(st, &m.bcs, Axis::X, j, q, t);
     let is_static = f > 0 && f < st.nx && st.at_rest(f - 1, j) && st.at_rest(f, j);
-    face_flux(m, &[c(k - 2), c(k - 1), c(k), c(k + 1)], is_static)
+    line_face(m, st, t, (Axis::X, j), f, is_static)
 }
 
 /// The flux through y-face `f` of column `i` (between cells f − 1 and f, 0 ≤ f ≤ ny) at time `t`.
@@ -270,10 +347,8 @@ pub(crate) fn y_face<C: Config>(
     i: usize,
     f: usize,
 ) -> FaceFlux<C::T> {
-    let k = f as isize;
-    let c = |q: isize| line_cell(st, &m.bcs, Axis::Y, i, q, t);
     let is_static = f > 0 && f < st.ny && st.at_rest(i, f - 1) && st.at_rest(i, f);
-    face_flux(m, &[c(k - 2), c(k - 1), c(k), c(k + 1)], is_static)
+    line_face(m, st, t, (Axis::Y, i), f, is_static)
 }
 
 /// The centred bed-slope source of a cell along one line, −g (h_w + h_e)/2 (z_e − z_w)/Δ, from its
@@ -297,7 +372,7 @@ fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
 }
 
 /// The rate of change dU/dt of cell (i, j) from the fluxes through its faces (west, east, south,
-/// north) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S.
+/// north) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S; 0 in a solid cell.
 #[inline]
 pub(crate) fn cell_rate<C: Config>(
     m: &Model<C>,
@@ -306,13 +381,16 @@ pub(crate) fn cell_rate<C: Config>(
     (i, j): (usize, usize),
     [west, east, south, north]: [&FaceFlux<C::T>; 4],
 ) -> [C::T; 3] {
+    let zero = C::T::ZERO;
+    if st.solid_at(i, j) {
+        return [zero; 3];
+    }
     let g = m.phys.g();
     let rc = m.scheme.recon();
     let (dx, dy) = st.spacing;
     let (ii, jj) = (i as isize, j as isize);
-    let cx = |q: isize| line_cell(st, &m.bcs, Axis::X, j, q, t);
-    let cy = |q: isize| line_cell(st, &m.bcs, Axis::Y, i, q, t);
-    let zero = C::T::ZERO;
+    let cx = |q: isize| line_cell(st, &m.bcs, (Axis::X, j), ii, q, t);
+    let cy = |q: isize| line_cell(st, &m.bcs, (Axis::Y, i), jj, q, t);
     let mut rx = [zero; 3];
     let mut ry = [zero; 3];
     for k in 0..3 {

@@ -168,6 +168,7 @@ impl<C: Config> Model<C> {
                 cells: g.a.cells,
                 zb: g.a.zb,
                 start: &[],
+                solid: g.a.solid,
             },
             phys: &self.phys,
             bcs: &self.bcs,
@@ -210,6 +211,7 @@ impl<C: Config> Model<C> {
                 cells: a.cells,
                 zb: a.zb,
                 start: a.start,
+                solid: a.solid,
             };
             let speeds = self.rates(&st, a.rate, a.faces, exec, t, false);
             self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
@@ -222,6 +224,7 @@ impl<C: Config> Model<C> {
                 cells: a.cells,
                 zb: a.zb,
                 start: a.start,
+                solid: a.solid,
             };
             let speeds2 = self.rates(&st, a.rate, a.faces, exec, t + dt, true);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {

@@ -21,6 +21,8 @@ pub struct StateRef<'a, T> {
     pub(crate) zb: &'a [T],
     /// The state when the step began, or empty (then no cell counts as at rest).
     pub(crate) start: &'a [Cell<T>],
+    /// Which cells are solid (walls inside the grid), or empty: none.
+    pub(crate) solid: &'a [bool],
 }
 
 impl<'a, T: Real> StateRef<'a, T> {
@@ -40,6 +42,31 @@ impl<'a, T: Real> StateRef<'a, T> {
     #[inline]
     pub(crate) fn index(&self, i: usize, j: usize) -> Option<usize> {
         (i < self.nx).then(|| j * self.nx + i)
+    }
+
+    /// Whether cell `m` of line `line` along `axis` is solid (false outside the grid).
+    #[inline]
+    pub(crate) fn is_solid(&self, axis: Axis, line: usize, m: isize) -> bool {
+        if self.solid.is_empty() || m < 0 {
+            return false;
+        }
+        let (i, j) = match axis {
+            Axis::X => (m as usize, line),
+            Axis::Y => (line, m as usize),
+        };
+        self.index(i, j)
+            .and_then(|k| self.solid.get(k))
+            .is_some_and(|&s| s)
+    }
+
+    /// Whether cell (i, j) is solid.
+    #[inline]
+    pub(crate) fn solid_at(&self, i: usize, j: usize) -> bool {
+        !self.solid.is_empty()
+            && self
+                .index(i, j)
+                .and_then(|k| self.solid.get(k))
+                .is_some_and(|&s| s)
     }
 
     /// Whether cell (i, j) was at rest (zero momentum; a dry cell always is) when the step began.
@@ -74,7 +101,8 @@ impl<'a, T: Real> StateRef<'a, T> {
     }
 }
 
-/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`).
+/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`) and
+/// `solid` (`nx * ny`, or empty where no cell is solid).
 #[derive(Debug)]
 pub struct Arrays<'a, T> {
     /// The time of the state (s).
@@ -83,6 +111,8 @@ pub struct Arrays<'a, T> {
     pub cells: &'a mut [Cell<T>],
     /// The bed (m).
     pub zb: &'a [T],
+    /// Solid cells: walls inside the grid, which hold no mass; empty if there are none.
+    pub solid: &'a [bool],
     /// Work: the state at the start of the step.
     pub start: &'a mut [Cell<T>],
     /// Work: the rate of the state.
@@ -122,6 +152,11 @@ impl<'a, T: Real> GridMut<'a, T> {
             ("bed elevations", arrays.zb.len(), n),
             ("grid start cells", arrays.start.len(), n),
             ("grid rates", arrays.rate.len(), n),
+            (
+                "solid cells",
+                arrays.solid.len(),
+                if arrays.solid.is_empty() { 0 } else { n },
+            ),
         ];
         for (what, provided, needed) in lens {
             if provided != needed {

@@ -469,3 +469,139 @@ fn reset_in_place_is_new_and_leaves_the_grid_alone_on_bad_input() {
     assert!(g.reset(-1.0, 0.1, &zb).is_err());
     assert_eq!(g, before);
 }
+
+/// A channel whose ends are solid cells is the channel between edge walls, bit for bit: a dam
+/// break of N cells between walls against the same N cells with two solid cells at each end
+/// (and open edges beyond them), along x and along y.
+#[test]
+fn solid_cells_are_walls_bit_for_bit() {
+    const N: usize = 40;
+    const M: usize = N + 4;
+    let bed = |k: usize| 0.02 * libm::sin(k as f64);
+    let depth = |k: usize| if k < N / 3 { 1.0 } else { 0.1 };
+    let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    // Along x.
+    let mut zb = [[0.0; N]; 1];
+    for (k, z) in zb[0].iter_mut().enumerate() {
+        *z = bed(k);
+    }
+    let mut walls_x = Grid::<f64, N, 1>::new(0.1, 0.1, zb).unwrap();
+    let mut zb = [[0.0; M]; 1];
+    for (k, z) in zb[0].iter_mut().enumerate().skip(2).take(N) {
+        *z = bed(k - 2);
+    }
+    let mut solid_x = Grid::<f64, M, 1>::new(0.1, 0.1, zb).unwrap();
+    for k in [0, 1, M - 2, M - 1] {
+        solid_x.set_solid(k, 0, true).unwrap();
+    }
+    for k in 0..N {
+        walls_x.set(k, 0, Cell::at_rest(depth(k))).unwrap();
+        solid_x.set(k + 2, 0, Cell::at_rest(depth(k))).unwrap();
+    }
+    assert!(solid_x.set(0, 0, Cell::at_rest(1.0)).is_err());
+    let mw = Model::of(scheme, phys, Hydrostatic, walls());
+    let ms = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Open));
+    for n in 0..60 {
+        let (a, b) = (mw.step(&mut walls_x, 0.05).unwrap(), ms.step(&mut solid_x, 0.05).unwrap());
+        assert_eq!(a, b, "step {n}");
+        assert_eq!(&walls_x.cells()[0][..], &solid_x.cells()[0][2..M - 2], "step {n}");
+    }
+    assert!(solid_x.cells()[0][..2].iter().all(|c| *c == Cell::DRY));
+    assert_eq!(walls_x.volume(), solid_x.volume());
+    // Along y.
+    let mut zb = [[0.0; 1]; N];
+    for (k, z) in zb.iter_mut().enumerate() {
+        z[0] = bed(k);
+    }
+    let mut walls_y = Grid::<f64, 1, N>::new(0.1, 0.1, zb).unwrap();
+    let mut zb = [[0.0; 1]; M];
+    for (k, z) in zb.iter_mut().enumerate().skip(2).take(N) {
+        z[0] = bed(k - 2);
+    }
+    let mut solid_y = Grid::<f64, 1, M>::new(0.1, 0.1, zb).unwrap();
+    for k in [0, 1, M - 2, M - 1] {
+        solid_y.set_solid(0, k, true).unwrap();
+    }
+    for k in 0..N {
+        walls_y.set(0, k, Cell::at_rest(depth(k))).unwrap();
+        solid_y.set(0, k + 2, Cell::at_rest(depth(k))).unwrap();
+    }
+    for n in 0..60 {
+        let (a, b) = (mw.step(&mut walls_y, 0.05).unwrap(), ms.step(&mut solid_y, 0.05).unwrap());
+        assert_eq!(a, b, "step {n}");
+        for k in 0..N {
+            assert_eq!(walls_y.cells()[k][0], solid_y.cells()[k + 2][0], "step {n}, cell {k}");
+        }
+    }
+    // The channel along y is the channel along x with the momenta exchanged.
+    for k in 0..N {
+        let (x, y) = (walls_x.cells()[0][k], walls_y.cells()[k][0]);
+        assert_eq!((x.h, x.hu, x.hv), (y.h, y.hv, y.hu));
+    }
+}
+
+/// A lake at rest around a solid block (an island of wall cells, one cell thick in places)
+/// stays at rest, and a wave released beside it goes round it without losing mass.
+#[test]
+fn water_goes_round_a_solid_block_without_losing_mass() {
+    const NX: usize = 20;
+    const NY: usize = 12;
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            *z = 0.01 * i as f64 + 0.02 * libm::cos(j as f64);
+        }
+    }
+    let block = |i: usize, j: usize| (8..11).contains(&i) && (3..9).contains(&j) || (i, j) == (11, 5);
+    let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
+    let m = Model::of(
+        Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(),
+        phys,
+        Hydrostatic,
+        walls(),
+    );
+    let mut g = Grid::<f64, NX, NY>::new(0.2, 0.2, zb).unwrap();
+    for j in 0..NY {
+        for i in 0..NX {
+            if block(i, j) {
+                g.set_solid(i, j, true).unwrap();
+            } else {
+                g.set(i, j, Cell::at_rest(0.5 - zb[j][i])).unwrap();
+            }
+        }
+    }
+    for _ in 0..100 {
+        m.step(&mut g, 0.05).unwrap();
+    }
+    let worst = g
+        .cells()
+        .iter()
+        .flatten()
+        .zip(zb.iter().flatten())
+        .map(|(c, z)| {
+            if c.h > 0.0 {
+                (c.hu.abs() + c.hv.abs()).max((c.h + z - 0.5).abs())
+            } else {
+                0.0
+            }
+        })
+        .fold(0.0, f64::max);
+    std::println!("lake at rest round a solid block: {worst:.1e}");
+    assert!(worst < 1e-12, "{worst:e}");
+    // A wave west of the block: it reaches the east side round the block, the volume stays.
+    for j in 0..NY {
+        for i in 0..3 {
+            g.set(i, j, Cell::at_rest(1.0 - zb[j][i])).unwrap();
+        }
+    }
+    let v0 = g.volume();
+    let t_end = g.time() + 3.0;
+    run_to(&m, &mut g, t_end, 10_000);
+    let east: f64 = (0..NY).map(|j| g.cells()[j][NX - 1].h + zb[j][NX - 1] - 0.5).sum();
+    let dv = ((g.volume() - v0) / v0).abs();
+    std::println!("wave round a solid block: |dV/V| {dv:.1e}, east edge rise {east:.3} m");
+    assert!(dv < 1e-13, "{dv:e}");
+    assert!(east > 0.05, "{east}");
+    assert!((0..NY).all(|j| (0..NX).all(|i| !block(i, j) || g.cells()[j][i] == Cell::DRY)));
+}
