@@ -11,7 +11,7 @@ use talus_kernel::ode::Method;
 use talus_kernel::steady::{
     HumpPoint, HumpProblem, Overfall, ProfileStats, Shooting, SolitaryWave,
 };
-use talus_kernel::{Error, Real};
+use talus_kernel::{Error, Real, limits};
 
 /// `n` evenly spaced abscissae from `a` to `b` inclusive (n ≥ 2), in the scalar `T`.
 pub fn linspace<T: Real>(a: f64, b: f64, n: usize) -> Vec<T> {
@@ -28,17 +28,9 @@ pub fn linspace<T: Real>(a: f64, b: f64, n: usize) -> Vec<T> {
         .collect()
 }
 
-/// Checks a point count given on the command line.
+/// Checks a point count given on the command line ([`limits::POINTS`]).
 pub fn check_points(points: usize) -> Result<usize, Error> {
-    if (2..=1_000_000).contains(&points) {
-        Ok(points)
-    } else {
-        Err(Error::invalid(
-            "points",
-            points as f64,
-            "2 <= points <= 1000000",
-        ))
-    }
+    limits::POINTS.check_count("points", points)
 }
 
 /// A dimensionless profile: abscissae, depths and the integrator's statistics.
@@ -62,15 +54,7 @@ pub fn solitary<T: Real, M: Method<T>>(
     method: &M,
 ) -> Result<Profile, Error> {
     let wave = SolitaryWave::new(T::from_f64(froude), T::from_f64(k), T::from_f64(alpha))?;
-    talus_kernel::error::check_range(
-        "chi_max",
-        chi_max,
-        0.0,
-        false,
-        1e3,
-        true,
-        "0 < chi-max <= 1e3",
-    )?;
+    limits::CHI_MAX.check("chi_max", chi_max)?;
     let chi = linspace::<T>(0.0, chi_max, check_points(points)?);
     let mut y = vec![T::ZERO; chi.len()];
     let stats = wave.profile(method, &chi, &mut y)?;

@@ -217,27 +217,6 @@ impl From<NoSolution> for Error {
     }
 }
 
-/// Checks that `value` is finite and inside the interval from `lo` to `hi` (each end inclusive or
-/// not); returns it, or an [`Error::InvalidParameter`] naming `name` with the range `valid`.
-pub fn check_range<T: crate::Real>(
-    name: &'static str,
-    value: T,
-    lo: f64,
-    lo_inclusive: bool,
-    hi: f64,
-    hi_inclusive: bool,
-    valid: &'static str,
-) -> Result<T, Error> {
-    let v = value.to_f64();
-    let above = if lo_inclusive { v >= lo } else { v > lo };
-    let below = if hi_inclusive { v <= hi } else { v < hi };
-    if v.is_finite() && above && below {
-        Ok(value)
-    } else {
-        Err(Error::invalid(name, v, valid))
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -42,6 +42,19 @@ impl Range {
             Err(Error::invalid(name, value.to_f64(), self.valid))
         }
     }
+
+    /// A count `value` if it is inside (compared exactly: counts below 2⁵³), else
+    /// [`Error::InvalidParameter`] naming `name`.
+    pub fn check_count(&self, name: &'static str, value: usize) -> Result<usize, Error> {
+        let v = value as f64;
+        let above = if self.lo_inclusive { v >= self.lo } else { v > self.lo };
+        let below = if self.hi_inclusive { v <= self.hi } else { v < self.hi };
+        if above && below {
+            Ok(value)
+        } else {
+            Err(Error::invalid(name, v, self.valid))
+        }
+    }
 }
 
 const fn closed(lo: f64, hi: f64, valid: &'static str) -> Range {
@@ -160,6 +173,18 @@ pub const SPEED: Range = closed(-1e4, 1e4, "-1e4 <= u <= 1e4 m/s");
 pub const ELEVATION: Range = closed(-1e6, 1e6, "-1e6 <= z_b <= 1e6 m");
 /// Time (s).
 pub const TIME: Range = closed(-1e12, 1e12, "a finite time, |t| <= 1e12 s");
+/// Line sweeps of one nonhydrostatic solve (–).
+pub const NH_SWEEPS: Range = closed(1.0, 64.0, "1 <= nh_sweeps <= 64");
+/// Density of the flowing material (kg/m³), which turns stresses per unit density into Pa.
+pub const DENSITY: Range = closed(1.0, 1e5, "1 <= density <= 1e5 kg/m^3");
+/// Output points of a steady profile (–).
+pub const POINTS: Range = closed(2.0, 1e6, "2 <= points <= 1000000");
+/// End of a solitary wave's profile, χ = x/x0 from the crest (eq. 66, –).
+pub const CHI_MAX: Range = open_closed(0.0, 1e3, "0 < chi-max <= 1e3");
+/// Horizon of a station's forecast (s).
+pub const HORIZON: Range = open_closed(0.0, 1e6, "0 < horizon <= 1e6 s");
+/// Step budget of a station's advance and forecast (–).
+pub const FORECAST_STEPS: Range = closed(1.0, 1e7, "1 <= max_steps <= 1e7");
 
 #[cfg(test)]
 mod tests {
@@ -178,5 +203,15 @@ mod tests {
             K.check("k", 0.0_f64),
             Err(Error::InvalidParameter { name: "k", .. })
         ));
+    }
+
+    #[test]
+    fn counts_are_compared_exactly() {
+        assert_eq!(NH_SWEEPS.check_count("nh_sweeps", 64), Ok(64));
+        assert!(NH_SWEEPS.check_count("nh_sweeps", 65).is_err());
+        assert!(NH_SWEEPS.check_count("nh_sweeps", 0).is_err());
+        assert!(POINTS.check_count("points", 1).is_err());
+        assert!(open(0.0, 3.0, "x").check_count("n", 3).is_err());
+        assert_eq!(open(0.0, 3.0, "x").check_count("n", 2), Ok(2));
     }
 }

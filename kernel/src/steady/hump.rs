@@ -36,7 +36,7 @@
 //! downstream, by bisection to full precision. The bed pressure is hydrostatic, p_b = h.
 
 use crate::bed::{Bed, BedPoint};
-use crate::error::{EndReason, check_range};
+use crate::error::EndReason;
 use crate::flow::SteadyFlow;
 use crate::ode::{FnOutput, Method, OdeSystem, Output, Run, State, Stop, integrate};
 use crate::{Error, NoSolution, Real, limits};
@@ -221,24 +221,22 @@ impl<T: Real, B: Bed<T>> HumpProblem<T, B> {
     /// The flow `flow` over `bed` from `x_start` to `x_end` (m), with x_start < crest < x_end.
     pub fn new(flow: SteadyFlow<T>, bed: B, x_start: T, x_end: T) -> Result<Self, Error> {
         let crest = bed.crest().to_f64();
-        check_range(
-            "x_start",
-            x_start,
-            -1e6,
-            true,
-            crest,
-            false,
-            "a finite x_start upstream of the crest",
-        )?;
-        check_range(
-            "x_end",
-            x_end,
-            crest,
-            false,
-            1e6,
-            true,
-            "a finite x_end downstream of the crest",
-        )?;
+        limits::X.check("x_start", x_start)?;
+        limits::X.check("x_end", x_end)?;
+        if !(x_start.to_f64() < crest) {
+            return Err(Error::invalid(
+                "x_start",
+                x_start.to_f64(),
+                "x_start upstream of the crest",
+            ));
+        }
+        if !(x_end.to_f64() > crest) {
+            return Err(Error::invalid(
+                "x_end",
+                x_end.to_f64(),
+                "x_end downstream of the crest",
+            ));
+        }
         // A transcritical flow needs a crest: on a flat bed every depth is a uniform flow.
         let top = bed.at(bed.crest()).zb;
         let rise = (top - bed.at(x_start).zb).min(top - bed.at(x_end).zb);

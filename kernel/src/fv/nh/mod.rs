@@ -127,8 +127,8 @@ pub mod store;
 pub use lines::LineRow;
 pub use store::{NhArrays, NhMut, NhRef, NhScratch, NhStore};
 
-/// The largest number of line sweeps of one solve.
-pub const MAX_SWEEPS: u32 = 64;
+/// The largest number of line sweeps of one solve (the upper end of [`limits::NH_SWEEPS`]).
+pub const MAX_SWEEPS: u32 = limits::NH_SWEEPS.hi as u32;
 
 /// Above this Froude number (fronts) a_h is the centred form even where the correction is on:
 /// there the hyperbolic rates over a thin depth are not an acceleration of the flow (with the
@@ -275,15 +275,10 @@ impl<T: Real> Boussinesq<T> {
         })
     }
 
-    /// The same with `sweeps` line sweeps per solve, 1 ≤ sweeps ≤ [`MAX_SWEEPS`].
+    /// The same with `sweeps` line sweeps per solve, in [`limits::NH_SWEEPS`] (at most
+    /// [`MAX_SWEEPS`]).
     pub fn with_sweeps(self, sweeps: u32) -> Result<Self, Error> {
-        if sweeps == 0 || sweeps > MAX_SWEEPS {
-            return Err(Error::invalid(
-                "nh_sweeps",
-                sweeps as f64,
-                "1 <= nh_sweeps <= 64",
-            ));
-        }
+        limits::NH_SWEEPS.check_count("nh_sweeps", sweeps as usize)?;
         Ok(Boussinesq { sweeps, ..self })
     }
 
