@@ -1,6 +1,6 @@
-//! Bed shapes z_b(x) for the steady 1-D problems, with the first two derivatives the Boussinesq
-//! terms need (z_bx in the source of eq. 74, z_bxx in the momentum function and in the bed
-//! pressure, eqs. 74-75).
+//! Bed shapes: z_b(x) for the steady 1-D problems, with the first two derivatives the
+//! Boussinesq terms need (z_bx in the source of eq. 74, z_bxx in the momentum function and in the
+//! bed pressure, eqs. 74-75), and the 2-D Gaussian bump of the unsteady scenes ([`Bump`]).
 
 use crate::{Error, Real, limits};
 
@@ -85,6 +85,40 @@ impl<T: Real> Bed<T> for GaussianHump<T> {
     }
 }
 
+/// A Gaussian bump on a 2-D bed, z = height · exp(−r²/(2 radius²)) with r the distance from
+/// its centre (x, y): the bumps of the unsteady scenes (islands in a lake, an obstacle in a
+/// dam-break's path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bump<T> {
+    x: T,
+    y: T,
+    height: T,
+    radius: T,
+}
+
+impl<T: Real> Bump<T> {
+    /// The bump centred at (`x`, `y`) (m, in [`limits::X`]) of `height` (m, in
+    /// [`limits::ELEVATION`], negative for a hollow) and `radius` (m, in [`limits::DX`]).
+    pub fn new(x: T, y: T, height: T, radius: T) -> Result<Self, Error> {
+        limits::X.check("x", x)?;
+        limits::X.check("y", y)?;
+        limits::ELEVATION.check("height", height)?;
+        limits::DX.check("radius", radius)?;
+        Ok(Bump {
+            x,
+            y,
+            height,
+            radius,
+        })
+    }
+
+    /// The bump's elevation at (`x`, `y`) (m).
+    pub fn at(&self, x: T, y: T) -> T {
+        let r2 = (x - self.x).sq() + (y - self.y).sq();
+        self.height * (-r2 / (T::from_u32(2) * self.radius * self.radius)).exp()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +135,18 @@ mod tests {
         assert_eq!(b.at(0.0).zb, 0.2);
         assert!(GaussianHump::new(0.2, 0.0).is_err());
         assert!(GaussianHump::new(-0.1, 0.2).is_err());
+    }
+
+    #[test]
+    fn a_bump_is_radial_with_its_height_at_the_centre() {
+        let b = Bump::new(1.0_f64, -2.0, 0.5, 0.3).unwrap();
+        assert_eq!(b.at(1.0, -2.0), 0.5);
+        // exp(−1/2) one radius away, in every direction.
+        let e = 0.5 * libm::exp(-0.5);
+        for (dx, dy) in [(0.3, 0.0), (0.0, -0.3), (0.3 / 2f64.sqrt(), 0.3 / 2f64.sqrt())] {
+            assert!((b.at(1.0 + dx, -2.0 + dy) - e).abs() < 1e-15);
+        }
+        assert!(Bump::new(0.0, 0.0, 1.0, 0.0).is_err());
+        assert!(Bump::new(f64::NAN, 0.0, 1.0, 1.0).is_err());
     }
 }

@@ -29,6 +29,16 @@
 //!
 //! In each case C is fixed by the boundary point y(ς_bc) = y_bc.
 //!
+//! # Travelling waves and sliding layers
+//!
+//! * A wave of permanent form travelling at celerity c over still water of depth h0 carries,
+//!   by mass conservation in the frame moving with it, the discharge q = c (h − h0) =
+//!   c h0 (y − 1) with y = h/h0 ([`travelling_wave_discharge`]): the momentum of the solitary
+//!   waves of eqs. (66)-(67) as initial states.
+//! * A uniform layer on a plane of slope tan θ with Coulomb friction tan δ (eq. 43, the pressure
+//!   gradients vanishing) slides at the constant acceleration g (tan θ − tan δ)
+//!   ([`sliding_acceleration`]).
+//!
 //! # Ritter's dam break
 //!
 //! Water h0 deep at x < 0 released at t = 0 onto a dry flat bed without friction (Ritter 1892):
@@ -103,6 +113,19 @@ pub fn overfall(k: f64, alpha: f64, s_bc: f64, y_bc: f64, s: f64) -> Option<f64>
         let sv = beta * libm::tan(arg);
         Some((1.0 - sv * sv) / k)
     }
+}
+
+/// The discharge per unit width (m²/s) of a wave of permanent form of celerity `c` (m/s) over
+/// still water `h0` (m) deep where its depth is y h0: c h0 (y − 1).
+pub fn travelling_wave_discharge(c: f64, h0: f64, y: f64) -> f64 {
+    c * h0 * (y - 1.0)
+}
+
+/// The acceleration (m/s²) of a uniform layer sliding on a plane of slope `tan_theta` with
+/// Coulomb friction `tan_delta` under gravity `g` (eq. 43): g (tan θ − tan δ) (negative: it
+/// decelerates).
+pub fn sliding_acceleration(g: f64, tan_theta: f64, tan_delta: f64) -> f64 {
+    g * (tan_theta - tan_delta)
 }
 
 /// Ritter's (1892) dam break: the depth (m) at x (m from the dam; the water at x < 0 h0 deep,
