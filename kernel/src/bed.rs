@@ -143,7 +143,11 @@ mod tests {
         assert_eq!(b.at(1.0, -2.0), 0.5);
         // exp(−1/2) one radius away, in every direction.
         let e = 0.5 * libm::exp(-0.5);
-        for (dx, dy) in [(0.3, 0.0), (0.0, -0.3), (0.3 / 2f64.sqrt(), 0.3 / 2f64.sqrt())] {
+        for (dx, dy) in [
+            (0.3, 0.0),
+            (0.0, -0.3),
+            (0.3 / 2f64.sqrt(), 0.3 / 2f64.sqrt()),
+        ] {
             assert!((b.at(1.0 + dx, -2.0 + dy) - e).abs() < 1e-15);
         }
         assert!(Bump::new(0.0, 0.0, 1.0, 0.0).is_err());

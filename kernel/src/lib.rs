@@ -18,12 +18,12 @@
 //! | [`error`] | [`Error`]: what was wrong, with which value | |
 //! | [`limits`] | the valid range of every parameter | |
 //! | [`material`] | earth pressure K from friction angles | (39), (41), (68) |
-//! | [`bed`] | bed shapes z_b(x) with their derivatives | (73) |
+//! | [`bed`] | bed shapes z_b(x) with their derivatives; the 2-D Gaussian bump | (73) |
 //! | [`flow`] | steady 1-D momentum function, bed pressure, hydrostatic limit | (43), (57), (74), (75), (D5)-(D7) |
 //! | [`ode`] | RK4 and Dormand-Prince 5(4) with events, on caller storage | section 5 |
 //! | [`steady`] | solitary wave, free overfall, flow over a hump | (66), (70), (74)-(75) |
-//! | [`fv`] | the 2-D finite-volume step: fluxes, reconstruction, friction, boundaries, fixed-size grid | (24)-(26), (39)-(43), section 7 |
-//! | [`exact`] | closed forms: the truth the profiles are tested against | (67), (71), (72) |
+//! | [`fv`] | the 2-D finite-volume step, written once over grid views: the model (scheme, physics, dispersion, boundaries), fluxes, reconstruction, friction, boundaries and solid cells, the nonhydrostatic solve, the fixed-size grid | (24)-(26), (29)-(32), (39)-(43), section 7 |
+//! | [`exact`] | closed forms: the truth the profiles and the 2-D step are tested against | (43), (67), (71), (72), Ritter |
 //! | [`station`] | the monitoring-station loop: gauge readings checked, routed down a channel with [`fv`], arrival, peak depth and basal pressure downstream, warning level | (24)-(26), (32), (39)-(43) |
 //!
 //! A firmware build uses the layers it needs: a station that only checks a channel's steady

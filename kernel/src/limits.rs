@@ -47,8 +47,16 @@ impl Range {
     /// [`Error::InvalidParameter`] naming `name`.
     pub fn check_count(&self, name: &'static str, value: usize) -> Result<usize, Error> {
         let v = value as f64;
-        let above = if self.lo_inclusive { v >= self.lo } else { v > self.lo };
-        let below = if self.hi_inclusive { v <= self.hi } else { v < self.hi };
+        let above = if self.lo_inclusive {
+            v >= self.lo
+        } else {
+            v > self.lo
+        };
+        let below = if self.hi_inclusive {
+            v <= self.hi
+        } else {
+            v < self.hi
+        };
         if above && below {
             Ok(value)
         } else {

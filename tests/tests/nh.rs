@@ -179,7 +179,7 @@ fn crest(cells: &[Cell<f64>], dx: f64) -> f64 {
 
 /// A solitary wave of depth profile `depth(ξ)` (ξ = x − x_crest, m) and speed c, started at x0,
 /// run to t_end in a channel of length `len`, hydrostatic K and α as given.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // the wave's profile, parameters, speed and start; the run's
 fn solitary<const NX: usize>(
     len: f64,
     k_earth: f64,
@@ -199,7 +199,7 @@ fn solitary<const NX: usize>(
         Some(alpha),
         move |x| {
             let h = depth(x - x0, params);
-            (h, c * (h - H0))
+            (h, exact::travelling_wave_discharge(c, H0, h / H0))
         },
         t_end,
         move |t, cells| {

@@ -145,7 +145,11 @@ impl<T: Real> HostGrid<T> {
         check_cell(&c)?;
         let k = self.index(i, j)?;
         if self.solid.get(k).is_some_and(|&s| s) && c != Cell::DRY {
-            return Err(Error::invalid("h", c.h.to_f64(), "0 in a solid cell (a wall holds no mass)"));
+            return Err(Error::invalid(
+                "h",
+                c.h.to_f64(),
+                "0 in a solid cell (a wall holds no mass)",
+            ));
         }
         if let Some(slot) = self.cells.get_mut(k) {
             *slot = c;
@@ -180,10 +184,18 @@ impl<T: Real> HostGrid<T> {
     /// The row-major index of cell (i, j), or an error naming the index out of range.
     fn index(&self, i: usize, j: usize) -> Result<usize, Error> {
         if i >= self.nx {
-            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "i",
+                i as f64,
+                "0 <= i < nx (a cell inside the grid)",
+            ));
         }
         if j >= self.ny {
-            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "j",
+                j as f64,
+                "0 <= j < ny (a cell inside the grid)",
+            ));
         }
         Ok(j * self.nx + i)
     }

@@ -110,16 +110,28 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
     pub fn set(&mut self, i: usize, j: usize, c: Cell<T>) -> Result<(), Error> {
         check_cell(&c)?;
         if i >= NX {
-            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "i",
+                i as f64,
+                "0 <= i < nx (a cell inside the grid)",
+            ));
         }
         let (Some(slot), Some(&solid)) = (
             self.cells.get_mut(j).and_then(|r| r.get_mut(i)),
             self.solid.get(j).and_then(|r| r.get(i)),
         ) else {
-            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "j",
+                j as f64,
+                "0 <= j < ny (a cell inside the grid)",
+            ));
         };
         if solid && c != Cell::DRY {
-            return Err(Error::invalid("h", c.h.to_f64(), "0 in a solid cell (a wall holds no mass)"));
+            return Err(Error::invalid(
+                "h",
+                c.h.to_f64(),
+                "0 in a solid cell (a wall holds no mass)",
+            ));
         }
         *slot = c;
         Ok(())
@@ -129,13 +141,21 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
     /// (dry).
     pub fn set_solid(&mut self, i: usize, j: usize, solid: bool) -> Result<(), Error> {
         if i >= NX {
-            return Err(Error::invalid("i", i as f64, "0 <= i < nx (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "i",
+                i as f64,
+                "0 <= i < nx (a cell inside the grid)",
+            ));
         }
         let (Some(s), Some(c)) = (
             self.solid.get_mut(j).and_then(|r| r.get_mut(i)),
             self.cells.get_mut(j).and_then(|r| r.get_mut(i)),
         ) else {
-            return Err(Error::invalid("j", j as f64, "0 <= j < ny (a cell inside the grid)"));
+            return Err(Error::invalid(
+                "j",
+                j as f64,
+                "0 <= j < ny (a cell inside the grid)",
+            ));
         };
         (*s, *c) = (solid, Cell::DRY);
         self.any_solid = self.solid.iter().flatten().any(|&s| s);

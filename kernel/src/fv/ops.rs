@@ -118,7 +118,11 @@ pub(crate) fn line_cell<T: Real>(
             }
             let Some(s) = wall else { break };
             // The wall face is at s − ½ (k > anchor) or s + ½: k's mirror across it.
-            k = if step > 0 { 2 * s - 1 - k } else { 2 * s + 1 - k };
+            k = if step > 0 {
+                2 * s - 1 - k
+            } else {
+                2 * s + 1 - k
+            };
             flip = !flip;
         }
     }

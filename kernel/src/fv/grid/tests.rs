@@ -503,9 +503,16 @@ fn solid_cells_are_walls_bit_for_bit() {
     let mw = Model::of(scheme, phys, Hydrostatic, walls());
     let ms = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Open));
     for n in 0..60 {
-        let (a, b) = (mw.step(&mut walls_x, 0.05).unwrap(), ms.step(&mut solid_x, 0.05).unwrap());
+        let (a, b) = (
+            mw.step(&mut walls_x, 0.05).unwrap(),
+            ms.step(&mut solid_x, 0.05).unwrap(),
+        );
         assert_eq!(a, b, "step {n}");
-        assert_eq!(&walls_x.cells()[0][..], &solid_x.cells()[0][2..M - 2], "step {n}");
+        assert_eq!(
+            &walls_x.cells()[0][..],
+            &solid_x.cells()[0][2..M - 2],
+            "step {n}"
+        );
     }
     assert!(solid_x.cells()[0][..2].iter().all(|c| *c == Cell::DRY));
     assert_eq!(walls_x.volume(), solid_x.volume());
@@ -528,10 +535,17 @@ fn solid_cells_are_walls_bit_for_bit() {
         solid_y.set(0, k + 2, Cell::at_rest(depth(k))).unwrap();
     }
     for n in 0..60 {
-        let (a, b) = (mw.step(&mut walls_y, 0.05).unwrap(), ms.step(&mut solid_y, 0.05).unwrap());
+        let (a, b) = (
+            mw.step(&mut walls_y, 0.05).unwrap(),
+            ms.step(&mut solid_y, 0.05).unwrap(),
+        );
         assert_eq!(a, b, "step {n}");
         for k in 0..N {
-            assert_eq!(walls_y.cells()[k][0], solid_y.cells()[k + 2][0], "step {n}, cell {k}");
+            assert_eq!(
+                walls_y.cells()[k][0],
+                solid_y.cells()[k + 2][0],
+                "step {n}, cell {k}"
+            );
         }
     }
     // The channel along y is the channel along x with the momenta exchanged.
@@ -553,7 +567,8 @@ fn water_goes_round_a_solid_block_without_losing_mass() {
             *z = 0.01 * i as f64 + 0.02 * libm::cos(j as f64);
         }
     }
-    let block = |i: usize, j: usize| (8..11).contains(&i) && (3..9).contains(&j) || (i, j) == (11, 5);
+    let block =
+        |i: usize, j: usize| (8..11).contains(&i) && (3..9).contains(&j) || (i, j) == (11, 5);
     let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
     let m = Model::of(
         Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(),
@@ -598,7 +613,9 @@ fn water_goes_round_a_solid_block_without_losing_mass() {
     let v0 = g.volume();
     let t_end = g.time() + 3.0;
     run_to(&m, &mut g, t_end, 10_000);
-    let east: f64 = (0..NY).map(|j| g.cells()[j][NX - 1].h + zb[j][NX - 1] - 0.5).sum();
+    let east: f64 = (0..NY)
+        .map(|j| g.cells()[j][NX - 1].h + zb[j][NX - 1] - 0.5)
+        .sum();
     let dv = ((g.volume() - v0) / v0).abs();
     std::println!("wave round a solid block: |dV/V| {dv:.1e}, east edge rise {east:.3} m");
     assert!(dv < 1e-13, "{dv:e}");
