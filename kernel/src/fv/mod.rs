@@ -57,7 +57,9 @@
 
 pub mod boundary;
 pub mod cell;
+pub mod earth;
 pub mod exec;
+pub mod friction;
 mod grid;
 pub mod model;
 pub mod nh;
@@ -70,7 +72,9 @@ pub mod view;
 
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
+pub use earth::{ConstantK, EarthPressureLaw, Granular, Water};
 pub use exec::{Executor, Lines, Rows, Serial};
+pub use friction::{Coulomb, FrictionLaw, Frictionless};
 pub use grid::{Grid, check_cell};
 pub use model::{Config, Model, Parts, Scheme, Storage};
 pub use nh::{
@@ -78,9 +82,7 @@ pub use nh::{
     Stage,
 };
 pub use ops::{COURANT_LIMIT, MAX_RETRIES};
-pub use physics::{
-    ConstantK, Coulomb, EarthPressureLaw, FrictionLaw, Frictionless, Granular, Physics, Water,
-};
+pub use physics::Physics;
 pub use reconstruct::{FirstOrder, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer};
 pub use riemann::{FaceFlux, Hll, Hllc, Riemann, Side};
 pub use step::{Advance, StepReport, Stop, unobserved};

@@ -11,9 +11,11 @@
 //! ([`Storage`]): [`Model::step`] and [`Model::advance_to`] (in [`super::step`]).
 
 use super::boundary::Boundaries;
+use super::earth::EarthPressureLaw;
 use super::exec::Executor;
+use super::friction::FrictionLaw;
 use super::nh::{Dispersion, NhMut};
-use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::physics::Physics;
 use super::reconstruct::Reconstruction;
 use super::riemann::Riemann;
 use super::view::GridMut;

@@ -82,8 +82,10 @@
 
 use super::boundary::{Boundaries, Edge};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
+use super::earth::EarthPressureLaw;
+use super::friction::FrictionLaw;
 use super::model::{Config, Model};
-use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::physics::Physics;
 use super::reconstruct::Reconstruction;
 use super::riemann::{FaceFlux, Riemann, Side};
 use super::view::StateRef;

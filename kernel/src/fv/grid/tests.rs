@@ -577,12 +577,12 @@ fn water_goes_round_a_solid_block_without_losing_mass() {
         walls(),
     );
     let mut g = Grid::<f64, NX, NY>::new(0.2, 0.2, zb).unwrap();
-    for j in 0..NY {
-        for i in 0..NX {
+    for (j, row) in zb.iter().enumerate() {
+        for (i, z) in row.iter().enumerate() {
             if block(i, j) {
                 g.set_solid(i, j, true).unwrap();
             } else {
-                g.set(i, j, Cell::at_rest(0.5 - zb[j][i])).unwrap();
+                g.set(i, j, Cell::at_rest(0.5 - z)).unwrap();
             }
         }
     }

@@ -114,8 +114,10 @@
 
 use super::boundary::Boundaries;
 use super::cell::{Axis, Cell, velocity};
+use super::earth::EarthPressureLaw;
 use super::exec::{Executor, Rows};
-use super::physics::{EarthPressureLaw, FrictionLaw, Physics};
+use super::friction::FrictionLaw;
+use super::physics::Physics;
 use super::view::StateRef;
 use crate::{Error, NoSolution, Real, limits};
 use core::fmt::Debug;
