@@ -605,9 +605,9 @@ fn water_goes_round_a_solid_block_without_losing_mass() {
     std::println!("lake at rest round a solid block: {worst:.1e}");
     assert!(worst < 1e-12, "{worst:e}");
     // A wave west of the block: it reaches the east side round the block, the volume stays.
-    for j in 0..NY {
-        for i in 0..3 {
-            g.set(i, j, Cell::at_rest(1.0 - zb[j][i])).unwrap();
+    for (j, row) in zb.iter().enumerate() {
+        for (i, z) in row.iter().enumerate().take(3) {
+            g.set(i, j, Cell::at_rest(1.0 - z)).unwrap();
         }
     }
     let v0 = g.volume();
