@@ -1,5 +1,5 @@
-//! The command-line contract of SPEC.md ("The interface that users and tests rely on"), tested
-//! on the `talus` binary: the CSV and JSON outputs against closed forms and conservation laws,
+//! The command-line contract (the README's "Command line" section), tested on the `talus`
+//! binary: the CSV and JSON outputs against closed forms and conservation laws,
 //! exit status 2 with one line naming the flag, the value and the valid range for a bad value,
 //! exit status 3 with one line saying why for a problem without a solution, and output files
 //! written whole or not at all.

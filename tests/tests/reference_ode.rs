@@ -1,5 +1,5 @@
-//! The kernel's steady profiles against an independent integrator, as SPEC.md asks ("a well-kept
-//! ODE library on the host for the steady problems"): `ode_solvers`' DOP853 (Dormand-Prince
+//! The kernel's steady profiles against an independent integrator (where no closed form exists,
+//! a well-kept ODE library on the host checks the kernel's steady problems): `ode_solvers`' DOP853 (Dormand-Prince
 //! 8(5,3), Hairer's method) integrates the same equations, with the physics formulas taken from
 //! the kernel (`SteadyFlow::hxx`, `SteadyFlow::bed_pressure_head`, `GaussianHump`) and only the
 //! integration independent.
