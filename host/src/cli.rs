@@ -1,7 +1,7 @@
 //! The command line: `talus <command> [flags]`, as `SPEC.md` fixes it.
 
-use crate::numerics::Numerics;
 use crate::steady::HumpModel;
+use crate::steady::numerics::Numerics;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -28,7 +28,7 @@ pub enum Command {
     /// Error against run time of the steady problems (integrators, tolerances, scalars).
     Report(crate::report::ReportArgs),
     /// Prints a canonical scene as TOML, or lists them with --list.
-    Case(crate::cases::CaseArgs),
+    Case(crate::scene::cases::CaseArgs),
     /// Runs a scene: writes summary.json, probes.csv, final.csv, max_depth.asc, final_depth.asc and
     /// a map into the output directory.
     Run(crate::simulate::RunArgs),

@@ -1,12 +1,12 @@
 //! The steady commands: `talus solitary`, `talus overfall`, `talus hump`.
 //!
 //! Each validates its inputs through the kernel's validated types, computes the whole result,
-//! renders it in memory and only then writes it (see [`crate::output`]).
+//! renders it in memory and only then writes it (see [`crate::io::output`]).
 
 use crate::cli::{HumpArgs, OverfallArgs, SolitaryArgs};
 use crate::failure::Failure;
-use crate::numerics::{Numerics, ScalarKind};
-use crate::output::{Table, emit, write_all_atomic, write_atomic};
+use crate::io::output::{Table, emit, write_all_atomic, write_atomic};
+use crate::steady::numerics::{Numerics, ScalarKind};
 use crate::steady::{self, HumpInputs, HumpRun, Profile};
 
 /// Default RK4 step of the dimensionless problems (χ or ς).

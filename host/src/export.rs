@@ -16,12 +16,12 @@
 //! as it is for `talus run`. The module's functions validate again on the device: they return
 //! the kernel's [`talus_kernel::Error`], never panic.
 
-use crate::cases;
 use crate::failure::Failure;
 use crate::fv::any::{AnyRecon, AnyRiemann};
-use crate::numerics::ScalarKind;
-use crate::output::write_atomic;
+use crate::io::output::write_atomic;
+use crate::scene::cases;
 use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
+use crate::steady::numerics::ScalarKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -13,7 +13,7 @@
 //! run, which has no solitary wave, against the α = 3 one, the physical wave.
 
 use crate::fv::any::AnyDispersion;
-use crate::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
+use crate::io::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
 use crate::report::format_time;
 use std::time::Instant;
 use talus_kernel::exact;

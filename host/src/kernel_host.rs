@@ -24,7 +24,7 @@
 //! alike; the median is reported. The machine is shared: times vary by tens of per cent.
 
 use crate::fv::HostGrid;
-use crate::plot::{Annotation, Axis, LegendPosition, LineChart, Marker, PALETTE, Series};
+use crate::io::plot::{Annotation, Axis, LegendPosition, LineChart, Marker, PALETTE, Series};
 use crate::report::format_time;
 use std::fmt::Write as _;
 use std::time::Instant;

@@ -10,37 +10,31 @@
 //! | [`cli`] | the command-line interface (clap) |
 //! | [`commands`] | `solitary`, `overfall`, `hump` |
 //! | [`steady`] | the kernel's steady solvers with `Vec` storage, in f64 or f32 |
-//! | [`numerics`] | run-time choice of method and scalar |
+//! | [`steady::numerics`] | run-time choice of method and scalar |
 //! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
-//! | [`output`] | atomic files, CSV tables |
+//! | [`io::output`] | atomic files, CSV tables |
 //! | [`failure`] | exit statuses and one-line messages |
 //! | [`export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
-//! | [`data`] | embedded laboratory data and comparisons |
+//! | [`io::data`] | embedded laboratory data and comparisons |
 //! | [`paper`] | `talus paper`: the paper's figures |
-//! | [`plot`] | figure helpers: axes, lines, points, the embedded font |
+//! | [`io::plot`] | figure helpers: axes, lines, points, the embedded font |
 //! | [`report`] | `talus report`: error against run time |
 //! | [`scene`] | scene files (TOML): terrain, material, release, boundaries, numerics, run |
-//! | [`raster`] | ESRI ASCII grids: DEMs in, depth maps out |
-//! | [`cases`] | `talus case`: the canonical scenes of the tests |
+//! | [`io::raster`] | ESRI ASCII grids: DEMs in, depth maps out |
+//! | [`scene::cases`] | `talus case`: the canonical scenes of the tests |
 //! | [`simulate`] | `talus run`: an unsteady run and its outputs |
-//! | [`maps`] | PNG maps: maximum depth over a hillshade |
+//! | [`io::maps`] | PNG maps: maximum depth over a hillshade |
 //! | [`replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
 
-pub mod cases;
 pub mod cli;
 pub mod commands;
-pub mod data;
 pub mod export;
 pub mod failure;
 pub mod fv;
 pub mod fv_report;
+pub mod io;
 pub mod kernel_host;
-pub mod maps;
-pub mod numerics;
-pub mod output;
 pub mod paper;
-pub mod plot;
-pub mod raster;
 pub mod replay;
 pub mod report;
 pub mod scalar_report;
@@ -60,7 +54,7 @@ pub fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Hump(a) => commands::hump(a),
         Command::Paper(a) => paper::run(a),
         Command::Report(a) => report::run(a),
-        Command::Case(a) => cases::run(a),
+        Command::Case(a) => scene::cases::run(a),
         Command::Run(a) => simulate::run(a),
         Command::Replay(a) => replay::run_command(a),
         Command::ExportFirmware(a) => export::run(a),

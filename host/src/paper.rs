@@ -13,15 +13,15 @@
 //! | `fig6_hump` | 6 | flow over the Sivakumaran hump: Boussinesq (eqs. 74-75) and Saint-Venant against the data |
 //!
 //! Nothing is written until every figure and the table are computed and rendered; each file
-//! then appears whole (see [`crate::plot::Staged`]).
+//! then appears whole (see [`crate::io::plot::Staged`]).
 
-use crate::data;
 use crate::failure::Failure;
-use crate::numerics::AnyMethod;
-use crate::plot::{
+use crate::io::data;
+use crate::io::plot::{
     Annotation, Axis, ImageFormat, LegendPosition, LineChart, Marker, PALETTE, Series, Staged,
     commit_all,
 };
+use crate::steady::numerics::AnyMethod;
 use crate::steady::{self, HumpInputs, HumpModel, HumpRun, Profile};
 use clap::Args;
 use std::fmt::Write as _;
@@ -406,7 +406,7 @@ impl Results {
 // The figures.
 
 /// Colour of the n-th curve of a figure (black is kept for references).
-fn color(n: usize) -> crate::plot::RGBColor {
+fn color(n: usize) -> crate::io::plot::RGBColor {
     PALETTE[1 + n % (PALETTE.len() - 1)]
 }
 

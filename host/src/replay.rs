@@ -27,7 +27,7 @@
 
 use crate::failure::Failure;
 use crate::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
-use crate::output::write_all_atomic;
+use crate::io::output::write_all_atomic;
 use crate::scene::{Material, Numerics, Pressure, RunSpec, Scene, Terrain};
 use clap::Args;
 use serde::{Deserialize, Serialize};

@@ -57,9 +57,9 @@
 //! wall-clock times of a release build and are only reported, never asserted.
 
 use crate::failure::Failure;
-use crate::numerics::{AnyMethod, MethodKind, ScalarKind};
-use crate::output;
-use crate::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
+use crate::io::output;
+use crate::io::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
+use crate::steady::numerics::{AnyMethod, MethodKind, ScalarKind};
 use crate::steady::{self, HumpInputs, HumpModel, HumpRun};
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
@@ -1226,7 +1226,7 @@ pub fn plot_files() -> Vec<&'static str> {
 /// and the report's paragraph on it: steps, volume, and the symmetry of the maximum depth about
 /// the box's middle lines and its diagonal (the problem is radially symmetric).
 fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
-    let mut scene = crate::cases::scene(MAP_CASE)
+    let mut scene = crate::scene::cases::scene(MAP_CASE)
         .ok_or_else(|| Failure::input(format!("invalid case: {MAP_CASE}")))?;
     if quick {
         scene.grid.nx = 40;
@@ -1284,7 +1284,7 @@ fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
         r.threads,
         r.steps,
         r.wall_seconds,
-        crate::maps::short(stats.threshold),
+        crate::io::maps::short(stats.threshold),
         stats.max_depth,
     );
     let _ = writeln!(
@@ -1297,7 +1297,7 @@ fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
 /// `talus report all --out DIR`: `report.md` and its plots in DIR (module [`crate::report`] and
 /// the sections it calls); nothing is written until every section and plot is computed.
 pub fn write_all(dir: &std::path::Path, repeats: usize, quick: bool) -> Result<(), Failure> {
-    use crate::plot::{ImageFormat, Staged};
+    use crate::io::plot::{ImageFormat, Staged};
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
     let started = Instant::now();
@@ -1397,7 +1397,7 @@ pub fn write_all(dir: &std::path::Path, repeats: usize, quick: bool) -> Result<(
         demote(scalar),
     );
     files.push(Staged::bytes(&dir.join("report.md"), text.into_bytes()));
-    crate::plot::commit_all(files)
+    crate::io::plot::commit_all(files)
 }
 
 #[cfg(test)]

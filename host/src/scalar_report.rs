@@ -13,8 +13,8 @@
 //!
 //! Their speed is measured by `cargo bench -p talus-benches --bench scalar`, not here.
 
-use crate::numerics::{AnyMethod, ScalarKind};
 use crate::report::{self, HUMP_PROFILE_END, OVERFALL_BC, OVERFALL_TO, PROFILE_POINTS, Problem};
+use crate::steady::numerics::{AnyMethod, ScalarKind};
 use crate::steady::{self, HumpInputs, HumpModel};
 use std::fmt::Write as _;
 use talus_kernel::ode::Rk4;

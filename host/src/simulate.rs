@@ -11,7 +11,7 @@
 //!    time, recording the probes, the maximum depth of every cell and the step statistics into
 //!    a [`RunResult`];
 //! 2. [`render_outputs`] renders every output file in memory (the PNG map through a temporary
-//!    file, see [`crate::maps`]);
+//!    file, see [`crate::io::maps`]);
 //! 3. [`write_outputs`] creates the output directory and writes all files as one
 //!    ([`write_all_atomic`]): either all six appear, whole, or none does.
 //!
@@ -34,7 +34,7 @@
 //! | `final.csv` | `x,y,zb,h,u,v,pb` for every cell at t_end, rows from south to north, x fastest |
 //! | `max_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
 //! | `final_depth.asc` | depth at t_end (m), same grid |
-//! | `max_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::maps`]) |
+//! | `max_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
 //!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
@@ -47,9 +47,9 @@
 
 use crate::failure::Failure;
 use crate::fv::HostGrid;
-use crate::maps::{self, DepthMap};
-use crate::output::{Table, write_all_atomic};
-use crate::raster::Raster;
+use crate::io::maps::{self, DepthMap};
+use crate::io::output::{Table, write_all_atomic};
+use crate::io::raster::Raster;
 use crate::scene::{Built, Scene};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -673,7 +673,7 @@ pub fn render_outputs(
 }
 
 /// The map of the maximum depth of the run `r` over the hillshade of the bed (`max_depth.png`,
-/// see [`crate::maps`]); the grid must hold the state at the end of the run.
+/// see [`crate::io::maps`]); the grid must hold the state at the end of the run.
 pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let (nx, ny) = built.grid.size();
@@ -781,7 +781,7 @@ mod tests {
     /// the fix the next step was asked for Δt_max = 0 and the run failed).
     #[test]
     fn steps_that_round_onto_a_record_time_land_on_it() {
-        let mut scene = crate::cases::scene("cylinder-collapse").unwrap();
+        let mut scene = crate::scene::cases::scene("cylinder-collapse").unwrap();
         scene.grid.nx = 40;
         scene.grid.ny = 40;
         scene.grid.dx = 0.225;

@@ -12,8 +12,8 @@
 //! stopping time u/(g tan δ), and conservation. Fixed-point cases run the hump's separatrix in
 //! I32F32 and check that cases beyond a format's range come back as errors.
 
-use crate::numerics::{AnyMethod, ScalarKind};
 use crate::report::{hump_inputs, hump_reference, scalar_name};
+use crate::steady::numerics::{AnyMethod, ScalarKind};
 use crate::steady::{self, HumpModel};
 use std::ops::ControlFlow;
 use talus_kernel::flow::G;

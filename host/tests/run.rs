@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use talus_host::raster::Raster;
+use talus_host::io::raster::Raster;
 use talus_host::scene::{Scene, Terrain};
 
 /// The outcome of one run of `talus`.

@@ -29,7 +29,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-use talus_host::numerics::AnyMethod;
+use talus_host::steady::numerics::AnyMethod;
 use talus_host::steady::{self, HumpInputs, HumpModel};
 use talus_kernel::Real;
 use talus_kernel::exact;

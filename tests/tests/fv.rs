@@ -1,11 +1,11 @@
 //! The 2-D finite-volume solver against truths that do not come from it: the lake at rest (the
 //! exact solution is the initial state), Ritter's (1892) dam break, the granular dam break on an
 //! incline of Mangeney, Heinrich & Roche (2000) (both closed forms, quoted in
-//! `talus_host::cases`), conservation of volume between walls, the Coulomb threshold's promise
+//! `talus_host::scene::cases`), conservation of volume between walls, the Coulomb threshold's promise
 //! that a mass stops and stays stopped, the symmetry of a collapsing cylinder, and the rounding
 //! of f32 against f64.
 //!
-//! Every scene is a canonical case (`talus_host::cases::scene`), changed here only where a test
+//! Every scene is a canonical case (`talus_host::scene::cases::scene`), changed here only where a test
 //! needs it (resolution, domain, end time, material), built with `Scene::build` and advanced by
 //! the kernel's `Model::advance_to` (`talus_tests::fv::run_to`, `lockstep`) on the host's grid
 //! or the kernel's. Every test
@@ -21,8 +21,8 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
-use talus_host::cases;
 use talus_host::fv::any::{AnyRecon, AnyRiemann};
+use talus_host::scene::cases;
 use talus_host::scene::{Material, Scene};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{

@@ -7,8 +7,8 @@
 // Helpers outside #[test] functions unwrap too: a panic there is a failing test (clippy.toml).
 #![allow(clippy::unwrap_used)]
 
-use talus_host::data;
-use talus_host::numerics::AnyMethod;
+use talus_host::io::data;
+use talus_host::steady::numerics::AnyMethod;
 use talus_host::steady::{HumpInputs, HumpModel, HumpRun, hump};
 use talus_kernel::bed::{Bed, GaussianHump};
 use talus_kernel::ode::{DormandPrince, Rk4};

@@ -604,7 +604,7 @@ fn bed_pressure_over_the_hump_against_eq_75_and_the_laboratory() {
     // eq. (75) (second order in dx away from the outflow edge, whose zero-gradient ghost of D is
     // not the flow's) and against Sivakumaran's measured bed pressure (RMS), where the
     // hydrostatic p_b = h is far off over the crest.
-    use talus_host::data;
+    use talus_host::io::data;
     let x_end = 0.8;
     let window = |x: f64| x > -1.8 && x < 0.56;
     let mut errs = Vec::new();
@@ -702,7 +702,7 @@ fn hump_unsteady(
     pressure: talus_host::scene::Pressure,
 ) -> (Vec<(f64, f64, f64)>, Option<f64>, f64) {
     use talus_host::simulate::{Options, simulate};
-    let mut sc = talus_host::cases::scene("hump-unsteady").unwrap();
+    let mut sc = talus_host::scene::cases::scene("hump-unsteady").unwrap();
     sc.numerics.pressure = pressure;
     let mut built = sc.build(std::path::Path::new(".")).unwrap();
     let r = simulate(&mut built, &Options::default()).unwrap();
@@ -746,7 +746,7 @@ fn unsteady_flow_over_the_hump_reaches_the_odes_steady_state() {
     // The canonical case run to its steady state through the host, Boussinesq α = 3 and
     // hydrostatic, against the ODE of eqs. (74)-(75) (α = 3, same q, shooting to the critical
     // crest) and against the laboratory's free surface and bed pressure.
-    use talus_host::data;
+    use talus_host::io::data;
     use talus_host::scene::Pressure;
     let (b, res, b_spread) = hump_unsteady(Pressure::Boussinesq);
     let (sv, none, s_spread) = hump_unsteady(Pressure::Hydrostatic);
@@ -826,7 +826,7 @@ fn unsteady_flow_over_the_hump_reaches_the_odes_steady_state() {
 fn solitary_cases_run_through_the_host() {
     use talus_host::simulate::{Options, simulate};
     for name in ["solitary-water", "solitary-granular"] {
-        let scene = talus_host::cases::scene(name).unwrap();
+        let scene = talus_host::scene::cases::scene(name).unwrap();
         let mut built = scene.build(std::path::Path::new(".")).unwrap();
         let (x0, h0, f0) = match scene.releases.first() {
             Some(talus_host::scene::Release::Solitary {
@@ -883,7 +883,7 @@ fn the_odes_hump_profile_persists_under_the_unsteady_boussinesq_model() {
     use talus_host::simulate::{Options, simulate};
     let mut off = Vec::new();
     for p in [Pressure::Boussinesq, Pressure::Hydrostatic] {
-        let mut sc = talus_host::cases::scene("hump-unsteady").unwrap();
+        let mut sc = talus_host::scene::cases::scene("hump-unsteady").unwrap();
         sc.numerics.pressure = p;
         sc.run.t_end = 20.0;
         let mut built = sc.build(std::path::Path::new(".")).unwrap();

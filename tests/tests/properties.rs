@@ -19,7 +19,7 @@
 use proptest::prelude::*;
 use proptest::sample::select;
 use proptest::test_runner::TestCaseError;
-use talus_host::numerics::AnyMethod;
+use talus_host::steady::numerics::AnyMethod;
 use talus_kernel::bed::{Bed, GaussianHump};
 use talus_kernel::error::check_range;
 use talus_kernel::flow::{G, SteadyFlow};

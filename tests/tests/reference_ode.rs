@@ -22,7 +22,7 @@
 #![allow(clippy::unwrap_used)]
 
 use ode_solvers::{Dop853, SVector, System, Vector2, Vector4};
-use talus_host::numerics::AnyMethod;
+use talus_host::steady::numerics::AnyMethod;
 use talus_host::steady::{HumpInputs, HumpModel, hump, linspace};
 use talus_kernel::bed::{Bed, GaussianHump};
 use talus_kernel::exact;

@@ -13,7 +13,7 @@
 //! in-memory PNG encoder). A staged file that is never committed leaves nothing behind.
 
 use crate::failure::Failure;
-use crate::output::write_atomic;
+use crate::io::output::write_atomic;
 use plotters::coord::Shift;
 use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
@@ -28,7 +28,7 @@ pub use plotters::chart::SeriesLabelPosition as LegendPosition;
 pub use plotters::style::RGBColor;
 
 /// DejaVu Sans (host/assets/DejaVuSans.ttf, licence in host/assets/DejaVuSans.LICENSE).
-const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// The font family every text of a figure uses (registered by [`register_font`]).
 pub const FAMILY: &str = "sans-serif";

@@ -602,5 +602,5 @@ pub fn run(a: &CaseArgs) -> Result<(), crate::failure::Failure> {
             ));
         }
     }
-    crate::output::emit(None, out.as_bytes())
+    crate::io::output::emit(None, out.as_bytes())
 }

@@ -3,7 +3,9 @@
 //! These functions add storage and conversion, nothing else: every formula is the kernel's. They
 //! are what the commands, the figures, the reports, the benchmarks and the tests call.
 
-use crate::numerics::AnyMethod;
+pub mod numerics;
+
+use crate::steady::numerics::AnyMethod;
 use serde::Serialize;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::{G, SteadyFlow};

@@ -24,10 +24,12 @@
 //! (x0 + (i + ½) dx, y0 + (j + ½) dy). Unknown keys are errors, so a typo is never silently
 //! ignored. [`Scene::build`] validates everything through the kernel's validated types.
 
+pub mod cases;
+
 use crate::failure::Failure;
 use crate::fv::HostGrid;
 use crate::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
-use crate::raster::{Georef, Raster};
+use crate::io::raster::{Georef, Raster};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use talus_kernel::fv::{
@@ -536,6 +538,27 @@ impl Built {
         match self.model.dispersion() {
             AnyDispersion::Hydrostatic => None,
             AnyDispersion::Boussinesq(_) => Some(self.grid.nh().worst_residual()),
+        }
+    }
+
+    /// A depth field as a raster on the scene's grid and georeference, dry cells (h ≤ h_dry) 0,
+    /// wall cells NODATA.
+    pub fn depth_raster(&self, depth: &[f64]) -> Raster {
+        let (nx, ny) = self.grid.size();
+        let hd = self.model.physics().h_dry();
+        Raster {
+            ncols: nx,
+            nrows: ny,
+            georef: self.georef,
+            data: depth
+                .iter()
+                .zip(&self.solid)
+                .map(|(&h, &wall)| match (wall, h > hd) {
+                    (true, _) => f64::NAN,
+                    (false, true) => h,
+                    (false, false) => 0.0,
+                })
+                .collect(),
         }
     }
 }
@@ -1143,7 +1166,7 @@ y = 0.25
             b.grid.cells()[nx - 1].h
         );
         let depth: Vec<f64> = b.grid.cells().iter().map(|c| c.h).collect();
-        let r = crate::simulate::depth_raster(&b, &depth);
+        let r = b.depth_raster(&depth);
         assert!(walls.iter().all(|&k| r.data[k].is_nan()));
         assert!(r.to_asc().contains("-9999"));
         std::fs::remove_dir_all(&dir).ok();

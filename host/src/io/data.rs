@@ -8,11 +8,11 @@ pub type Point = (f64, f64);
 /// Sivakumaran, Tingsanchali & Hosking (1983), flow over a Gaussian hump, q = 0.11197 m²/s:
 /// free-surface elevation η (m) against x (m), digitised (±2 mm).
 pub const SIVAKUMARAN_ETA_CSV: &str =
-    include_str!("../data/sivakumaran1983_hump_digitized/free_surface_eta.csv");
+    include_str!("../../data/sivakumaran1983_hump_digitized/free_surface_eta.csv");
 
 /// The same experiment: bed pressure head p_b/(ρ g) (m) against x (m), digitised (±2 mm).
 pub const SIVAKUMARAN_PB_CSV: &str =
-    include_str!("../data/sivakumaran1983_hump_digitized/bed_pressure_head.csv");
+    include_str!("../../data/sivakumaran1983_hump_digitized/bed_pressure_head.csv");
 
 /// Parses a two-column CSV with a header line.
 pub fn parse_xy(csv_text: &str) -> Result<Vec<Point>, String> {

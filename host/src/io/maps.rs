@@ -18,7 +18,7 @@
 //!   so that the shallow flow, most of the area, is not all one colour next to a deep gully).
 //!   Shallow flow is blended with the hillshade: opacity [`ALPHA_MIN`] at the threshold, rising
 //!   linearly in f to 1 at f = [`ALPHA_FULL`]. Cells whose depth is at or below the threshold
-//!   (the run's extent threshold, see [`crate::simulate::extent_threshold`]) are not coloured.
+//!   ([`DepthMap::threshold`]; a run's map passes the run's extent threshold) are not coloured.
 //! * A colour bar with labelled depths (m) on the same scale, a title with the scene's name,
 //!   axes in the scene's coordinates (m; for a DEM its CRS).
 //!
@@ -34,7 +34,7 @@
 //! against the distance along the grid, through its middle row (or column).
 
 use crate::failure::Failure;
-use crate::plot::{self, Axis, LineChart, PALETTE, Series};
+use crate::io::plot::{self, Axis, LineChart, PALETTE, Series};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
