@@ -1,8 +1,8 @@
 //! Error against run time of the steady problems, eqs. (66), (70) and (74)-(75): one criterion
 //! group per problem, one benchmark per (method, scalar, setting) of the sweep of
-//! [`talus_host::report`], timing [`Case::run`](talus_host::report::Case::run). Before each
-//! benchmark the case's error against its truth is printed, so that error and time appear side
-//! by side. Nothing here asserts a time.
+//! [`talus_host::report::ode`], timing [`Case::run`](talus_host::report::ode::Case::run). Before
+//! each benchmark the case's error against its truth is printed, so that error and time appear
+//! side by side. Nothing here asserts a time.
 //!
 //! `cargo bench -p talus-benches` (all), or with a filter, e.g. `cargo bench -p talus-benches --
 //! hump/dopri`.
@@ -10,7 +10,7 @@
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
-use talus_host::report::{Problem, cases};
+use talus_host::report::ode::{Problem, cases};
 
 fn ode(c: &mut Criterion) {
     let all = cases(false);

@@ -24,7 +24,7 @@ pub enum Command {
     /// Steady flow over a Gaussian hump, eqs. (74)-(75): CSV `x,zb,h,eta,pb` in metres.
     Hump(HumpArgs),
     /// Redraws the paper's Figures 2 to 6 and a table of the key numbers into a directory.
-    Paper(crate::paper::PaperArgs),
+    Paper(crate::report::paper::PaperArgs),
     /// Error against run time of the steady problems (integrators, tolerances, scalars).
     Report(crate::report::ReportArgs),
     /// Prints a canonical scene as TOML, or lists them with --list.

@@ -31,16 +31,11 @@ pub mod commands;
 pub mod export;
 pub mod failure;
 pub mod fv;
-pub mod fv_report;
 pub mod io;
-pub mod kernel_host;
-pub mod paper;
 pub mod replay;
 pub mod report;
-pub mod scalar_report;
 pub mod scene;
 pub mod simulate;
-pub mod stability;
 pub mod steady;
 
 use cli::{Cli, Command};
@@ -52,7 +47,7 @@ pub fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Solitary(a) => commands::solitary(a),
         Command::Overfall(a) => commands::overfall(a),
         Command::Hump(a) => commands::hump(a),
-        Command::Paper(a) => paper::run(a),
+        Command::Paper(a) => report::paper::run(a),
         Command::Report(a) => report::run(a),
         Command::Case(a) => scene::cases::run(a),
         Command::Run(a) => simulate::run(a),

@@ -13,7 +13,10 @@
 //!
 //! Their speed is measured by `cargo bench -p talus-benches --bench scalar`, not here.
 
-use crate::report::{self, HUMP_PROFILE_END, OVERFALL_BC, OVERFALL_TO, PROFILE_POINTS, Problem};
+use crate::report::common::hump_reference;
+use crate::report::ode::{
+    self, HUMP_PROFILE_END, OVERFALL_BC, OVERFALL_TO, PROFILE_POINTS, Problem,
+};
 use crate::steady::numerics::{AnyMethod, ScalarKind};
 use crate::steady::{self, HumpInputs, HumpModel};
 use std::fmt::Write as _;
@@ -192,8 +195,8 @@ fn physics_in<T: Real>(backend: Backend) -> PhysicsRow {
         let rk4 = Rk4::new(T::from_f64(WAVE_STEP));
         let p = match problem {
             Problem::Overfall => steady::overfall::<T, _>(
-                report::OVERFALL_K,
-                report::OVERFALL_ALPHA,
+                ode::OVERFALL_K,
+                ode::OVERFALL_ALPHA,
                 OVERFALL_BC.0,
                 OVERFALL_BC.1,
                 OVERFALL_TO,
@@ -201,14 +204,14 @@ fn physics_in<T: Real>(backend: Backend) -> PhysicsRow {
                 &rk4,
             ),
             _ => steady::solitary::<T, _>(
-                report::SOLITARY_FROUDE,
+                ode::SOLITARY_FROUDE,
                 if problem == Problem::SolitaryWater {
                     1.0
                 } else {
-                    report::granular_k()
+                    ode::granular_k()
                 },
-                report::SOLITARY_ALPHA,
-                report::SOLITARY_CHI_MAX,
+                ode::SOLITARY_ALPHA,
+                ode::SOLITARY_CHI_MAX,
                 PROFILE_POINTS,
                 &rk4,
             ),
@@ -216,7 +219,7 @@ fn physics_in<T: Real>(backend: Backend) -> PhysicsRow {
         .map_err(fail)?;
         let mut worst = 0.0_f64;
         for (x, y) in p.x.iter().zip(&p.y) {
-            let truth = report::closed_form(problem, ScalarKind::F64, *x).unwrap_or(f64::NAN);
+            let truth = ode::closed_form(problem, ScalarKind::F64, *x).unwrap_or(f64::NAN);
             let e = ((y - truth) / truth).abs();
             worst = if e.is_nan() {
                 f64::INFINITY
@@ -227,7 +230,7 @@ fn physics_in<T: Real>(backend: Backend) -> PhysicsRow {
         Ok(worst)
     };
     let hump = (|| -> Result<(f64, f64), String> {
-        let reference = report::hump_reference(ScalarKind::F64).map_err(fail)?;
+        let reference = hump_reference(ScalarKind::F64).map_err(fail)?;
         let run = steady::hump::<T>(
             &HumpInputs::default(),
             HumpModel::Boussinesq,

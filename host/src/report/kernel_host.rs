@@ -25,7 +25,7 @@
 
 use crate::fv::HostGrid;
 use crate::io::plot::{Annotation, Axis, LegendPosition, LineChart, Marker, PALETTE, Series};
-use crate::report::format_time;
+use crate::report::common::{format_time, median};
 use std::fmt::Write as _;
 use std::time::Instant;
 use talus_kernel::flow::G;
@@ -187,15 +187,6 @@ pub fn difference(a: &[Cell<f64>], b: &[Cell<f64>]) -> (f64, bool) {
     (worst, same)
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
-}
-
 type Run = Result<(usize, Vec<Cell<f64>>), Error>;
 
 /// The three solvers on one resolution: `kernel` runs the kernel's grid of that size.
@@ -240,7 +231,7 @@ fn compare(
             l1: l1_error(nx, ny, &cells),
             max_difference: diff[k].0,
             bit_identical: diff[k].1,
-            seconds: median(std::mem::take(&mut times[k])),
+            seconds: median(&mut times[k]),
         });
     }
     Ok(rows)

@@ -14,7 +14,7 @@
 
 use crate::fv::any::AnyDispersion;
 use crate::io::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
-use crate::report::format_time;
+use crate::report::common::format_time;
 use std::time::Instant;
 use talus_kernel::exact;
 use talus_kernel::flow::G;

@@ -12,7 +12,7 @@
 //! stopping time u/(g tan δ), and conservation. Fixed-point cases run the hump's separatrix in
 //! I32F32 and check that cases beyond a format's range come back as errors.
 
-use crate::report::{hump_inputs, hump_reference, scalar_name};
+use crate::report::common::{hump_inputs, hump_reference, scalar_name};
 use crate::steady::numerics::{AnyMethod, ScalarKind};
 use crate::steady::{self, HumpModel};
 use std::ops::ControlFlow;
@@ -743,7 +743,7 @@ pub fn render_markdown(rows: &[Row]) -> String {
     let _ = writeln!(
         s,
         "Written by `talus report stability`. Each case runs through the kernel and is judged \
-         against the truth in its row (see `host/src/stability.rs`). Fixed-point cases run in \
+         against the truth in its row (see `host/src/report/stability.rs`). Fixed-point cases run in \
          the kernel's I32F32 scalar (`Fx32`), and in I16F16 to show its range.\n"
     );
     let _ = writeln!(

@@ -1,5 +1,5 @@
-//! `talus report`: reports on the numerics. Topic `ode`: error against run time of the steady
-//! problems, eqs. (66), (70) and (74)-(75).
+//! Topic `ode` of `talus report`: error against run time of the steady problems, eqs. (66),
+//! (70) and (74)-(75).
 //!
 //! # The sweep
 //!
@@ -54,17 +54,15 @@
 //! [`time_case`] runs a case once (warm-up, and the outcome whose error is reported), then takes
 //! the median of up to `repeats` timed samples, each a batch of runs of at least 1 ms, and no more
 //! samples than fit in [`CASE_BUDGET`] seconds (at least 3). Times are `std::time::Instant`
-//! wall-clock times of a release build and are only reported, never asserted.
-
 use crate::failure::Failure;
-use crate::io::output;
 use crate::io::plot::{Axis, LegendPosition, Line, LineChart, Marker, PALETTE, Series};
+use crate::report::common::{
+    SCALARS, format_time, hump_reference, hump_reference_at, median, method_name, represent,
+    scalar_name,
+};
 use crate::steady::numerics::{AnyMethod, MethodKind, ScalarKind};
 use crate::steady::{self, HumpInputs, HumpModel, HumpRun};
-use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
-use std::path::PathBuf;
-use std::sync::OnceLock;
 use std::time::Instant;
 use talus_kernel::ode::{DormandPrince, Rk4};
 use talus_kernel::scalar::{Fx32, Mf32};
@@ -86,8 +84,7 @@ pub const OVERFALL_BC: (f64, f64) = (-3.5, 0.998);
 pub const OVERFALL_TO: f64 = 0.0;
 /// Output points of the solitary waves and the overfall.
 pub const PROFILE_POINTS: usize = 201;
-/// Relative tolerance of the converged f64 hump reference (absolute tolerance rtol/100).
-pub const HUMP_REFERENCE_RTOL: f64 = 1e-14;
+
 /// The hump profile error is measured over x_start ≤ x ≤ this abscissa (m).
 pub const HUMP_PROFILE_END: f64 = 0.2;
 /// The error the summary asks for: the fastest setting reaching a relative error ≤ 1e-6.
@@ -124,41 +121,6 @@ pub fn granular_k() -> f64 {
     // 30° is inside the kernel's valid range 0 <= φ < 90°, so it cannot refuse it; a NaN would
     // surface as a failed run (K is validated again by the solver).
     material::k_equal_friction(std::f64::consts::FRAC_PI_6).unwrap_or(f64::NAN)
-}
-
-/// `value` as the scalar `scalar` represents it, back in f64.
-pub fn represent(scalar: ScalarKind, value: f64) -> f64 {
-    match scalar {
-        ScalarKind::F64 => value,
-        ScalarKind::F32 | ScalarKind::Micromath => value as f32 as f64,
-        ScalarKind::Fixed => Fx32::from_f64(value).to_f64(),
-    }
-}
-
-/// The spelling of a scalar in tables.
-pub fn scalar_name(scalar: ScalarKind) -> &'static str {
-    match scalar {
-        ScalarKind::F64 => "f64",
-        ScalarKind::F32 => "f32",
-        ScalarKind::Fixed => "i32f32",
-        ScalarKind::Micromath => "f32-micromath",
-    }
-}
-
-/// The scalars of the sweep, in report order.
-pub const SCALARS: [ScalarKind; 4] = [
-    ScalarKind::F64,
-    ScalarKind::F32,
-    ScalarKind::Fixed,
-    ScalarKind::Micromath,
-];
-
-/// The spelling of a method in tables.
-pub fn method_name(method: MethodKind) -> &'static str {
-    match method {
-        MethodKind::Rk4 => "rk4",
-        MethodKind::Dopri => "dopri",
-    }
 }
 
 /// One of the steady problems of the sweep.
@@ -584,64 +546,6 @@ pub fn hump_accuracy(x: &[f64], h: &[f64], h0: f64, reference: &HumpRun) -> Accu
     }
 }
 
-/// The converged f64 solution of the hump as one scalar represents it.
-#[derive(Debug, Clone)]
-pub struct HumpReference {
-    /// Dormand-Prince relative tolerance it was computed with (atol = rtol/100).
-    pub rtol: f64,
-    /// The inputs, rounded to the scalar the runs it serves compute in.
-    pub inputs: HumpInputs,
-    /// The solution, in f64.
-    pub run: HumpRun,
-}
-
-/// The hump inputs of the sweep as `scalar` represents them: the Sivakumaran case with q, a, σ,
-/// K, α, g and the domain ends x = ∓10 h_c rounded to the scalar (an f32 run computes with these
-/// numbers).
-pub fn hump_inputs(scalar: ScalarKind) -> HumpInputs {
-    let base = HumpInputs::default();
-    let hc = base.critical_depth();
-    let r = |v: f64| represent(scalar, v);
-    HumpInputs {
-        q: r(base.q),
-        amplitude: r(base.amplitude),
-        sigma: r(base.sigma),
-        k: r(base.k),
-        alpha: r(base.alpha),
-        g: r(base.g),
-        x_start: Some(r(base.x_start.unwrap_or(-10.0 * hc))),
-        x_end: Some(r(base.x_end.unwrap_or(10.0 * hc))),
-        points: base.points,
-    }
-}
-
-/// The hump solved in f64 by Dormand-Prince at `rtol` (atol = rtol/100) for the inputs as
-/// `scalar` represents them. Not cached; see [`hump_reference`].
-pub fn hump_reference_at(scalar: ScalarKind, rtol: f64) -> Result<HumpReference, Error> {
-    let inputs = hump_inputs(scalar);
-    let method = AnyMethod::Dopri(DormandPrince::new(rtol, rtol / 100.0));
-    let run = steady::hump::<f64>(&inputs, HumpModel::Boussinesq, &method)?;
-    Ok(HumpReference { rtol, inputs, run })
-}
-
-/// The reference of the hump runs in `scalar`: [`hump_reference_at`] with
-/// [`HUMP_REFERENCE_RTOL`], computed once per process.
-pub fn hump_reference(scalar: ScalarKind) -> Result<&'static HumpReference, Error> {
-    static F64: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
-    static F32: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
-    static FIXED: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
-    static MICRO: OnceLock<Result<HumpReference, Error>> = OnceLock::new();
-    let cell = match scalar {
-        ScalarKind::F64 => &F64,
-        ScalarKind::F32 => &F32,
-        ScalarKind::Fixed => &FIXED,
-        ScalarKind::Micromath => &MICRO,
-    };
-    cell.get_or_init(|| hump_reference_at(scalar, HUMP_REFERENCE_RTOL))
-        .as_ref()
-        .map_err(|e| *e)
-}
-
 /// How far the f64 hump reference is from the solutions at a looser and a tighter tolerance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceCheck {
@@ -706,15 +610,6 @@ pub fn time_case(case: &Case, repeats: usize) -> Result<(Timing, Outcome), Error
         },
         outcome,
     ))
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
 }
 
 /// One measured case: its error and median time, or why it failed.
@@ -802,27 +697,6 @@ pub fn summarize(rows: &[Row]) -> Vec<Summary> {
             }
         })
         .collect()
-}
-
-/// A time in engineering units with three significant digits: `12.3 µs`, `1.23 ms`.
-pub fn format_time(seconds: f64) -> String {
-    let (v, unit) = if seconds < 1e-6 {
-        (seconds * 1e9, "ns")
-    } else if seconds < 1e-3 {
-        (seconds * 1e6, "µs")
-    } else if seconds < 1.0 {
-        (seconds * 1e3, "ms")
-    } else {
-        (seconds, "s")
-    };
-    let digits = if v >= 100.0 {
-        0
-    } else if v >= 10.0 {
-        1
-    } else {
-        2
-    };
-    format!("{v:.digits$} {unit}")
 }
 
 fn case_short(case: &Case) -> String {
@@ -1103,307 +977,10 @@ pub fn render_csv(rows: &[Row]) -> Vec<u8> {
     w.into_inner().unwrap_or_default()
 }
 
-/// Which report.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Topic {
-    /// Error against run time of the steady problems, eqs. (66), (70), (74)-(75).
-    Ode,
-    /// The stability matrix on stiff and extreme cases (markdown only).
-    Stability,
-    /// Error against run time of the 2-D step on the Ritter dam break (markdown only).
-    Fv,
-    /// The scalar backends (f32, micromath, fixed point): error of sqrt, exp, cos and of the
-    /// steady problems (markdown only).
-    Scalar,
-    /// Everything above in one report: `--out DIR` gets `report.md` and its plots.
-    All,
-}
-
-/// Output format of a report table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// A markdown table, then notes and the summary.
-    Markdown,
-    /// The table as CSV only.
-    Csv,
-}
-
-/// Flags of `talus report`.
-#[derive(Debug, Clone, Args)]
-pub struct ReportArgs {
-    /// Which report.
-    #[arg(value_enum)]
-    pub topic: Topic,
-    /// Timed samples per case (the median is reported; slow cases take fewer, at least 3).
-    #[arg(long, default_value_t = 9)]
-    pub repeats: usize,
-    /// Output file, written atomically (stdout if absent).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Markdown)]
-    pub format: Format,
-    /// A reduced sweep (fewer steps and tolerances), for tests.
-    #[arg(long)]
-    pub quick: bool,
-}
-
-/// `talus report`.
-pub fn run(args: &ReportArgs) -> Result<(), Failure> {
-    if !(1..=1000).contains(&args.repeats) {
-        return Err(Failure::input(format!(
-            "invalid --repeats: {} (valid: 1 <= repeats <= 1000)",
-            args.repeats
-        )));
-    }
-    match args.topic {
-        Topic::Ode => {
-            if cfg!(debug_assertions) {
-                eprintln!("note: a debug build; the times are not those of a release build");
-            }
-            let rows = measure(&cases(args.quick), args.repeats);
-            let bytes = match args.format {
-                Format::Markdown => {
-                    let check = hump_reference_check();
-                    render_markdown(&rows, args.repeats, Some(&check)).into_bytes()
-                }
-                Format::Csv => render_csv(&rows),
-            };
-            output::emit(args.out.as_deref(), &bytes)
-        }
-        Topic::All => {
-            let Some(dir) = args.out.as_deref() else {
-                return Err(Failure::input(
-                    "talus report all needs --out DIR (a directory for report.md and its plots)",
-                ));
-            };
-            write_all(dir, args.repeats, args.quick)
-        }
-        Topic::Fv => {
-            let rows = crate::fv_report::measure(args.quick)?;
-            let nh = crate::fv_report::measure_dispersive(args.quick)?;
-            let mut text = crate::fv_report::render_markdown(&rows);
-            text.push_str(&crate::fv_report::render_dispersive(&nh));
-            let bytes = text.into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
-        }
-        Topic::Scalar => {
-            let bytes = crate::scalar_report::render_markdown(
-                &crate::scalar_report::function_errors(),
-                &crate::scalar_report::physics_errors(),
-            )
-            .into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
-        }
-        Topic::Stability => {
-            let steps = if args.quick { 10_000 } else { 1_000_000 };
-            let rows = crate::stability::matrix(steps);
-            let bytes = crate::stability::render_markdown(&rows).into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
-        }
-    }
-}
-
-/// The case of the report's map of maximum depth: a built-in case the host runs in about a
-/// second (`quick`: on a 40 × 40 grid of the same 9 m box).
-pub const MAP_CASE: &str = "cylinder-collapse";
-
-/// The plots `talus report all` writes next to `report.md`, in the order the report shows them
-/// (the paper's figures, `fig2_*` to `fig6_*`, are listed by [`crate::paper::figures`]).
-pub fn plot_files() -> Vec<&'static str> {
-    let mut names: Vec<&'static str> = Problem::ALL.iter().map(|p| p.file_stem()).collect();
-    names.extend([
-        "fv_work_precision",
-        "fv_convergence",
-        "nh_work_precision",
-        "kernel_host",
-        "max_depth",
-    ]);
-    names
-}
-
-/// Runs [`MAP_CASE`] on the host and draws its maximum depth (`simulate`'s map). Returns the PNG
-/// and the report's paragraph on it: steps, volume, and the symmetry of the maximum depth about
-/// the box's middle lines and its diagonal (the problem is radially symmetric).
-fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
-    let mut scene = crate::scene::cases::scene(MAP_CASE)
-        .ok_or_else(|| Failure::input(format!("invalid case: {MAP_CASE}")))?;
-    if quick {
-        scene.grid.nx = 40;
-        scene.grid.ny = 40;
-        scene.grid.dx = 0.225;
-    }
-    let mut built = scene.build(std::path::Path::new("."))?;
-    let opts = crate::simulate::Options {
-        threads: None,
-        progress: false,
-    };
-    let r = crate::simulate::simulate(&mut built, &opts)?;
-    let png = crate::simulate::max_depth_png(&built, &r)?;
-    let stats = crate::simulate::depth_stats(&built, &r);
-    let (nx, ny) = built.grid.size();
-    let at = |i: usize, j: usize| r.max_depth.get(j * nx + i).copied().unwrap_or(f64::NAN);
-    let (mut mirror, mut diagonal) = (0.0_f64, 0.0_f64);
-    for j in 0..ny {
-        for i in 0..nx {
-            mirror = mirror.max((at(i, j) - at(nx - 1 - i, j)).abs());
-            if nx == ny {
-                diagonal = diagonal.max((at(i, j) - at(j, i)).abs());
-            }
-        }
-    }
-    let volume = if r.mass_initial > 0.0 {
-        (r.mass_final - r.mass_initial) / r.mass_initial
-    } else {
-        0.0
-    };
-    let extent = match stats.extent {
-        Some(e) => format!(
-            "x ∈ [{:.2}, {:.2}] m, y ∈ [{:.2}, {:.2}] m",
-            e.x_min, e.x_max, e.y_min, e.y_max
-        ),
-        None => "none".to_string(),
-    };
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "## A map of maximum depth
-"
-    );
-    let _ = writeln!(
-        s,
-        "The built-in case `{MAP_CASE}` (`talus case {MAP_CASE}`: a granular cylinder of radius \
-         1 m and height 1 m collapsing on a flat bed, φ_int = 30°, φ_bed = 22°), {nx} × {ny} cells \
-         of {} m, run by the host to t = {} s on {} threads: {} steps in {:.1} s; volume change \
-         {volume:+.1e} (relative); reached (maximum depth above {} m) {extent}. The problem is \
-         radially symmetric: the largest difference of the maximum depth between mirror cells \
-         about x = 4.5 m is {mirror:.1e} m, between cells mirrored about the diagonal {diagonal:.1e} m \
-         (of a largest depth {:.3} m).\n",
-        scene.grid.dx,
-        r.t_end,
-        r.threads,
-        r.steps,
-        r.wall_seconds,
-        crate::io::maps::short(stats.threshold),
-        stats.max_depth,
-    );
-    let _ = writeln!(
-        s,
-        "![Maximum depth of the cylinder collapse](max_depth.png)"
-    );
-    Ok((png, s))
-}
-
-/// `talus report all --out DIR`: `report.md` and its plots in DIR (module [`crate::report`] and
-/// the sections it calls); nothing is written until every section and plot is computed.
-pub fn write_all(dir: &std::path::Path, repeats: usize, quick: bool) -> Result<(), Failure> {
-    use crate::io::plot::{ImageFormat, Staged};
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
-    let started = Instant::now();
-    let ode = measure(&cases(quick), repeats);
-    let check = hump_reference_check();
-    let fv = crate::fv_report::measure(quick)?;
-    let nh = crate::fv_report::measure_dispersive(quick)?;
-    let kh = crate::kernel_host::measure(quick)?;
-    let paper = crate::paper::figures()?;
-    let (map_png, map_md) = map_section(quick)?;
-    let steps = if quick { 10_000 } else { 1_000_000 };
-    let stability = crate::stability::matrix(steps);
-    let scalar = crate::scalar_report::render_markdown(
-        &crate::scalar_report::function_errors(),
-        &crate::scalar_report::physics_errors(),
-    );
-    let demote = |md: String| md.replacen("# ", "## ", 1);
-    let png = |stem: &str| format!("{stem}.png");
-
-    let mut files: Vec<Staged> = Vec::new();
-    let mut stage = |stem: &str, chart: &LineChart| -> Result<(), Failure> {
-        files.push(chart.stage(&dir.join(png(stem)), ImageFormat::Png)?);
-        Ok(())
-    };
-    let mut ode_plots = String::new();
-    for problem in Problem::ALL {
-        stage(problem.file_stem(), &work_precision_chart(&ode, problem))?;
-        let _ = writeln!(
-            ode_plots,
-            "![{}: error against run time]({})\n",
-            problem.id(),
-            png(problem.file_stem())
-        );
-    }
-    stage(
-        "fv_work_precision",
-        &crate::fv_report::work_precision_chart(&fv),
-    )?;
-    stage("fv_convergence", &crate::fv_report::convergence_chart(&fv))?;
-    stage(
-        "nh_work_precision",
-        &crate::fv_report::dispersive_chart(&nh),
-    )?;
-    stage("kernel_host", &crate::kernel_host::chart(&kh))?;
-    let mut profiles = String::new();
-    let _ = writeln!(
-        profiles,
-        "## Profiles against data and against the paper
-"
-    );
-    let [(rms_eta, n_eta), (rms_pb, n_pb)] = paper.hump_rms;
-    let _ = writeln!(
-        profiles,
-        "The paper's Figures 2 to 6 drawn by the code of `talus paper` (Dormand-Prince f64, \
-         rtol 1e-12). Figure 6 sets the hump's free surface η and bed piezometric line \
-         z_b + p_b against the laboratory data of Sivakumaran et al. (1983) (host/data, \
-         digitised, ±2 mm): RMS difference of the Boussinesq (α = 3) profile {rms_eta:.4} m in η \
-         (n = {n_eta}) and {rms_pb:.4} m in p_b (n = {n_pb}), at the data points inside its valid \
-         range. Figures 2 to 5 are the solitary waves (eq. 66) and free overfalls (eq. 70) as the \
-         paper draws them, integrated, with the paper's closed forms (67), (66), (71) and (72) as \
-         circles: the largest difference of any profile from its closed form is {:.1e} (per \
-         profile in the key numbers below).\n",
-        paper.closed_form_worst
-    );
-    for (stem, chart) in &paper.charts {
-        stage(stem, chart)?;
-        let _ = writeln!(profiles, "![{stem}]({})\n", png(stem));
-    }
-    let _ = writeln!(
-        profiles,
-        "{}",
-        paper.key_numbers.replace("\n## ", "\n#### ").replacen(
-            "# Key numbers of `talus paper`",
-            "### Key numbers",
-            1
-        )
-    );
-    files.push(Staged::bytes(&dir.join(png("max_depth")), map_png));
-
-    let text = format!(
-        "# Talus report\n\nWritten by `talus report all --out DIR{}` in {:.0} s. Every number \
-         below comes from this run; the errors are deterministic, the times vary between runs.\n\n\
-         ## Error against run time of the steady problems\n\n{}\n{}\n{}\n\
-         ![L1 error against run time](fv_work_precision.png)\n\n\
-         ![L1 error against Δx](fv_convergence.png)\n{}\n\
-         ![L∞ error against run time](nh_work_precision.png)\n\n{}\n{}\n{}\n{}\n{}",
-        if quick { " --quick" } else { "" },
-        started.elapsed().as_secs_f64(),
-        render_markdown(&ode, repeats, Some(&check)),
-        ode_plots,
-        demote(crate::fv_report::render_markdown(&fv)),
-        demote(crate::fv_report::render_dispersive(&nh)),
-        crate::kernel_host::render_markdown(&kh, Some("kernel_host.png")),
-        profiles,
-        map_md,
-        demote(crate::stability::render_markdown(&stability)),
-        demote(scalar),
-    );
-    files.push(Staged::bytes(&dir.join("report.md"), text.into_bytes()));
-    crate::io::plot::commit_all(files)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
+    use crate::report::common::HUMP_REFERENCE_RTOL;
 
     /// Runs `cases` and measures their errors (no timing).
     fn errors(cases: impl Iterator<Item = Case>) -> Vec<(Case, Accuracy)> {
@@ -1614,90 +1191,5 @@ mod tests {
         );
         let csv = String::from_utf8(render_csv(&rows)).unwrap();
         assert_eq!(csv.lines().count(), 6);
-    }
-
-    #[test]
-    fn times_are_medians() {
-        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&mut [4.0, 1.0, 3.0, 2.0]), 2.5);
-        assert_eq!(format_time(1.234e-5), "12.3 µs");
-        assert_eq!(format_time(0.5), "500 ms");
-    }
-
-    #[derive(Parser)]
-    struct Cli {
-        #[command(flatten)]
-        args: ReportArgs,
-    }
-
-    #[test]
-    fn the_command_line_and_its_validation() {
-        let cli = Cli::try_parse_from(["talus", "ode", "--quick", "--format", "csv"]).unwrap();
-        assert_eq!(cli.args.topic, Topic::Ode);
-        assert_eq!(cli.args.format, Format::Csv);
-        assert!(cli.args.quick);
-        assert_eq!(cli.args.repeats, 9);
-        assert!(Cli::try_parse_from(["talus", "nothing"]).is_err());
-        let mut args = cli.args.clone();
-        args.repeats = 0;
-        assert_eq!(run(&args).unwrap_err().code, 2);
-    }
-
-    /// `talus report all --quick`: every plot the report links is in DIR as a PNG of more than a
-    /// few bytes, nothing else is left there, and the kernel-against-host section states what its
-    /// numbers show (bit-identical, within Ritter's bound; asserted on the numbers themselves in
-    /// `kernel_host::tests`).
-    #[test]
-    fn the_quick_full_report_writes_every_plot_it_links() {
-        let dir = std::env::temp_dir().join(format!("talus-report-all-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        write_all(&dir, 1, true).unwrap();
-        let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
-        let paper: Vec<&str> = crate::paper::figures()
-            .unwrap()
-            .charts
-            .iter()
-            .map(|(stem, _)| *stem)
-            .collect();
-        assert_eq!(paper.len(), 5);
-        let stems: Vec<&str> = plot_files().into_iter().chain(paper).collect();
-        for stem in &stems {
-            let name = format!("{stem}.png");
-            let bytes = std::fs::read(dir.join(&name)).unwrap();
-            assert!(bytes.len() > 10_000, "{name}: {} bytes", bytes.len());
-            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name} is not a PNG");
-            assert!(text.contains(&format!("]({name})")), "{name} is not linked");
-        }
-        // Every link points at one of these files, and nothing else is in DIR.
-        assert_eq!(text.matches("](").count(), stems.len(), "{text}");
-        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), stems.len() + 1);
-        assert!(text.contains("bit-identical to the kernel's"), "{text}");
-        assert!(text.contains("Every error is within the bound"), "{text}");
-        assert!(!text.contains("failed"), "{text}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn the_quick_report_is_written_whole() {
-        let dir = std::env::temp_dir().join(format!("talus-report-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("ode.md");
-        let args = ReportArgs {
-            topic: Topic::Ode,
-            repeats: 1,
-            out: Some(path.clone()),
-            format: Format::Markdown,
-            quick: true,
-        };
-        run(&args).unwrap();
-        let text = std::fs::read_to_string(&path).unwrap();
-        let rows = text
-            .lines()
-            .filter(|l| l.starts_with("| ") && !l.starts_with("| problem"))
-            .count();
-        assert_eq!(rows, cases(true).len());
-        assert!(!text.contains("failed"), "{text}");
-        assert_eq!(text.matches("fastest to a relative error").count(), 4);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
