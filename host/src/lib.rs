@@ -5,53 +5,76 @@
 //! laboratory data, figures and reports. The physics is the kernel's ([`talus_kernel`]); nothing
 //! here re-implements a formula.
 //!
+//! # The folders, from the ground up
+//!
 //! | module | role |
 //! |---|---|
-//! | [`cli`] | the command-line interface (clap) |
-//! | [`commands`] | `solitary`, `overfall`, `hump` |
+//! | [`failure`] | exit statuses and one-line messages |
+//! | [`io`] | files in and out |
+//! | [`io::output`] | atomic files, CSV tables |
+//! | [`io::raster`] | ESRI ASCII grids: DEMs in, depth maps out |
+//! | [`io::data`] | embedded laboratory data and comparisons |
+//! | [`io::plot`] | figure helpers: axes, lines, points, the embedded font |
+//! | [`io::maps`] | PNG maps: maximum depth over a hillshade |
+//! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
 //! | [`steady`] | the kernel's steady solvers with `Vec` storage, in f64 or f32 |
 //! | [`steady::numerics`] | run-time choice of method and scalar |
-//! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
-//! | [`io::output`] | atomic files, CSV tables |
-//! | [`failure`] | exit statuses and one-line messages |
-//! | [`export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
-//! | [`io::data`] | embedded laboratory data and comparisons |
-//! | [`paper`] | `talus paper`: the paper's figures |
-//! | [`io::plot`] | figure helpers: axes, lines, points, the embedded font |
-//! | [`report`] | `talus report`: error against run time |
 //! | [`scene`] | scene files (TOML): terrain, material, release, boundaries, numerics, run |
-//! | [`io::raster`] | ESRI ASCII grids: DEMs in, depth maps out |
-//! | [`scene::cases`] | `talus case`: the canonical scenes of the tests |
-//! | [`simulate`] | `talus run`: an unsteady run and its outputs |
-//! | [`io::maps`] | PNG maps: maximum depth over a hillshade |
-//! | [`replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
+//! | [`scene::cases`] | the canonical scenes of the tests (`talus case` prints them) |
+//! | [`simulate`] | an unsteady run: the step loop and what it records |
+//! | [`simulate::outputs`] | a run's output files: summary, probes, final state, rasters, map |
+//! | [`report`] | `talus report`: its topics, and `talus report all` |
+//! | [`report::common`] | what several topics share: scalars and their names, times, the hump reference |
+//! | [`report::ode`] | topic `ode`: error against run time of the steady problems |
+//! | [`report::fv`] | topic `fv`: error against run time of the 2-D step |
+//! | [`report::scalar`] | topic `scalar`: the scalar backends |
+//! | [`report::stability`] | topic `stability`: the stability matrix on stiff and extreme cases |
+//! | [`report::kernel_host`] | the kernel's grid against the host's (`talus report all`) |
+//! | [`report::paper`] | `talus paper`: the paper's figures |
+//! | [`commands`] | the commands: dispatch of a parsed command line |
+//! | [`commands::cli`] | the command-line interface (clap) |
+//! | [`commands::steady`] | `talus solitary`, `overfall`, `hump` |
+//! | [`commands::case`] | `talus case`: prints a canonical scene |
+//! | [`commands::run`] | `talus run`: a scene run and its outputs written |
+//! | [`commands::replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
+//! | [`commands::export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
+//!
+//! # Who may import whom
+//!
+//! Every import runs down the layers; nothing imports a folder above it, so there is no import
+//! loop between folders.
+//!
+//! | folder | may import |
+//! |---|---|
+//! | `failure` | nothing |
+//! | `io` | failure |
+//! | `fv` | nothing of the crate |
+//! | `steady` | failure, io |
+//! | `scene` | fv, io, failure |
+//! | `simulate` | scene, fv, io, failure |
+//! | `report` | simulate, scene, steady, fv, io, failure |
+//! | `commands` | everything |
+//! | `lib.rs` | commands (and failure, for the type of [`run`]) |
+//!
+//! Inside a folder the files import each other without a loop too: `report/mod.rs` and
+//! `commands/mod.rs` import their files and are imported by none of them (the topics share
+//! [`report::common`], not the dispatcher; a command's flags live next to its code and
+//! [`commands::cli`] gathers them); `scene/cases.rs` and `simulate/outputs.rs` import their
+//! `mod.rs`, which does not import them.
 
-pub mod cli;
 pub mod commands;
-pub mod export;
 pub mod failure;
 pub mod fv;
 pub mod io;
-pub mod replay;
 pub mod report;
 pub mod scene;
 pub mod simulate;
 pub mod steady;
 
-use cli::{Cli, Command};
+use commands::cli::Cli;
 use failure::Failure;
 
-/// Runs a parsed command line.
+/// Runs a parsed command line ([`commands::dispatch`]).
 pub fn run(cli: &Cli) -> Result<(), Failure> {
-    match &cli.command {
-        Command::Solitary(a) => commands::solitary(a),
-        Command::Overfall(a) => commands::overfall(a),
-        Command::Hump(a) => commands::hump(a),
-        Command::Paper(a) => report::paper::run(a),
-        Command::Report(a) => report::run(a),
-        Command::Case(a) => scene::cases::run(a),
-        Command::Run(a) => simulate::run(a),
-        Command::Replay(a) => replay::run_command(a),
-        Command::ExportFirmware(a) => export::run(a),
-    }
+    commands::dispatch(cli)
 }

@@ -2,7 +2,7 @@
 
 use clap::Parser;
 use clap::error::ErrorKind;
-use talus_host::cli::Cli;
+use talus_host::commands::cli::Cli;
 
 fn main() {
     let cli = match Cli::try_parse() {

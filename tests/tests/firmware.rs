@@ -17,9 +17,9 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
-use talus_host::cli::HumpArgs;
-use talus_host::commands::hump_run;
-use talus_host::export::render;
+use talus_host::commands::export::render;
+use talus_host::commands::steady::HumpArgs;
+use talus_host::commands::steady::hump_run;
 use talus_host::fv::any::{AnyEarth, AnyFriction};
 use talus_host::scene::Scene;
 use talus_host::steady::HumpModel;

@@ -555,7 +555,7 @@ fn replay_gives_the_flags_the_example_was_built_with() {
     let (_, flags) = example();
     let out = std::env::temp_dir().join(format!("talus-replay-{}", std::process::id()));
     let dir = data_dir();
-    talus_host::replay::run_command(&talus_host::replay::ReplayArgs {
+    talus_host::commands::replay::run_command(&talus_host::commands::replay::ReplayArgs {
         readings: dir.join("readings.csv"),
         station: dir.join("station.toml"),
         out: out.clone(),

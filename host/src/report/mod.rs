@@ -148,9 +148,10 @@ pub fn plot_files() -> Vec<&'static str> {
     names
 }
 
-/// Runs [`MAP_CASE`] on the host and draws its maximum depth (`simulate`'s map). Returns the PNG
-/// and the report's paragraph on it: steps, volume, and the symmetry of the maximum depth about
-/// the box's middle lines and its diagonal (the problem is radially symmetric).
+/// Runs [`MAP_CASE`] on the host and draws its maximum depth (the map `talus run` writes).
+/// Returns the PNG and the report's paragraph on it: steps, volume, and the symmetry of the
+/// maximum depth about the box's middle lines and its diagonal (the problem is radially
+/// symmetric).
 fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
     let mut scene = crate::scene::cases::scene(MAP_CASE)
         .ok_or_else(|| Failure::input(format!("invalid case: {MAP_CASE}")))?;
@@ -165,8 +166,8 @@ fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
         progress: false,
     };
     let r = crate::simulate::simulate(&mut built, &opts)?;
-    let png = crate::simulate::max_depth_png(&built, &r)?;
-    let stats = crate::simulate::depth_stats(&built, &r);
+    let png = crate::simulate::outputs::max_depth_png(&built, &r)?;
+    let stats = crate::simulate::outputs::depth_stats(&built, &r);
     let (nx, ny) = built.grid.size();
     let at = |i: usize, j: usize| r.max_depth.get(j * nx + i).copied().unwrap_or(f64::NAN);
     let (mut mirror, mut diagonal) = (0.0_f64, 0.0_f64);

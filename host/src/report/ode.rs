@@ -27,11 +27,11 @@
 //! # The hump error
 //!
 //! The hump has no closed form. Its truth is the same solver in f64 with Dormand-Prince at
-//! rtol = [`HUMP_REFERENCE_RTOL`] (the tightest tolerance that leaves a margin over the floor
-//! 4 ε = 8.9e-16 of f64). [`hump_reference_check`] measures its distance to the solutions at
-//! rtol 1e-13 and 1e-15 with the error measure below: a few 1e-15 in h0 and below 1e-13 in h on
-//! this machine (`talus report ode` prints it), and a unit test keeps it below 1e-12. The error of
-//! a run is the larger of
+//! rtol = [`HUMP_REFERENCE_RTOL`](crate::report::common::HUMP_REFERENCE_RTOL) (the tightest
+//! tolerance that leaves a margin over the floor 4 ε = 8.9e-16 of f64). [`hump_reference_check`]
+//! measures its distance to the solutions at rtol 1e-13 and 1e-15 with the error measure below: a
+//! few 1e-15 in h0 and below 1e-13 in h on this machine (`talus report ode` prints it), and a unit
+//! test keeps it below 1e-12. The error of a run is the larger of
 //!
 //! * the relative error of the upstream depth h0 (what the shooting solves for), and
 //! * the largest relative error of h over the output points with x ≤ [`HUMP_PROFILE_END`]

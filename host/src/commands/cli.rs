@@ -1,0 +1,38 @@
+//! The command line: `talus <command> [flags]`, as `SPEC.md` fixes it.
+
+use clap::{Parser, Subcommand};
+
+/// Talus: nonhydrostatic (Boussinesq-type) granular flow, after Castro-Orgaz et al. (2015).
+#[derive(Debug, Parser)]
+#[command(name = "talus", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Solitary (translation) wave, eq. (66): CSV `chi,y` with χ = x/x0, y = h/h0.
+    Solitary(crate::commands::steady::SolitaryArgs),
+    /// Free overfall with critical approach, eq. (70): CSV `s,y` with s = x/h_c, y = h/h_c.
+    Overfall(crate::commands::steady::OverfallArgs),
+    /// Steady flow over a Gaussian hump, eqs. (74)-(75): CSV `x,zb,h,eta,pb` in metres.
+    Hump(crate::commands::steady::HumpArgs),
+    /// Redraws the paper's Figures 2 to 6 and a table of the key numbers into a directory.
+    Paper(crate::report::paper::PaperArgs),
+    /// Error against run time of the steady problems (integrators, tolerances, scalars).
+    Report(crate::report::ReportArgs),
+    /// Prints a canonical scene as TOML, or lists them with --list.
+    Case(crate::commands::case::CaseArgs),
+    /// Runs a scene: writes summary.json, probes.csv, final.csv, max_depth.asc, final_depth.asc and
+    /// a map into the output directory.
+    Run(crate::commands::run::RunArgs),
+    /// Replays recorded gauge readings (CSV t,depth,velocity) through the station loop: per
+    /// reading its flag, the prediction at the target and the warning level.
+    Replay(crate::commands::replay::ReplayArgs),
+    /// Writes a scene as a Rust module for a firmware build: terrain and initial state as
+    /// constant tables, the physics as types.
+    ExportFirmware(crate::commands::export::ExportArgs),
+}

@@ -1,0 +1,383 @@
+//! An unsteady run of the depth-averaged model (25)-(26) with the hydrostatic granular closure
+//! (39)-(43): the step loop, what it records, and its progress on stderr. `talus run SCENE --out
+//! DIR` is this run and its outputs.
+//!
+//! The run is split in three, so that tests and benchmarks can run a scene without the command
+//! line and the step loop does no I/O:
+//!
+//! 1. [`simulate`] advances a [`Built`] scene's grid with its model
+//!    ([`talus_kernel::fv::Model::advance_to`], the kernel's step; with `pressure =
+//!    "boussinesq"`, `summary.json`'s `nh_worst_residual` is the correction's worst residual)
+//!    from t = 0 to `run.t_end` on a rayon pool of the requested size, one record time at a
+//!    time, recording the probes, the maximum depth of every cell and the step statistics into
+//!    a [`RunResult`];
+//! 2. [`outputs::render_outputs`] renders every output file in memory (the PNG map through a
+//!    temporary file, see [`crate::io::maps`]);
+//! 3. [`outputs::write_outputs`] creates the output directory and writes all files as one
+//!    ([`write_all_atomic`](crate::io::output::write_all_atomic)): either all six appear, whole,
+//!    or none does.
+//!
+//! A run that fails (a non-finite state, `NoSolution::NonFinite`, or more than `run.max_steps`
+//! steps) exits with status 3 and writes nothing.
+//!
+//! # Time stepping
+//!
+//! Each step is the kernel's SSP-RK2 step with its CFL time step, capped at `run.dt_max` and so
+//! that it lands exactly on the next record time: every probe time k · `probe_interval` and
+//! `t_end` (Δt_max = min(run.dt_max, t_record − t)). Probe times within 10⁻⁹ t_end of t_end
+//! are merged with it.
+//!
+//! The outputs, and what their velocities and pressure heads are, are described in
+//! [`outputs`].
+
+pub mod outputs;
+
+use crate::failure::Failure;
+use crate::fv::HostGrid;
+use crate::scene::Built;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
+use talus_kernel::fv::cell::velocity;
+use talus_kernel::fv::{Cell, StepReport, Stop};
+
+/// Largest accepted `--threads`.
+pub const MAX_THREADS: usize = 1024;
+
+/// Probe times closer than this fraction of t_end to t_end are merged with t_end.
+const MERGE_FRACTION: f64 = 1e-9;
+
+/// Progress updates are at least this far apart.
+const PROGRESS_EVERY: Duration = Duration::from_millis(250);
+
+/// Plain progress lines (stderr not a terminal, `--progress`) are at least this far apart.
+const LINES_EVERY: Duration = Duration::from_secs(5);
+
+/// A bar is only shown once a run has taken this long (short runs stay silent).
+const BAR_AFTER: Duration = Duration::from_millis(500);
+
+/// How [`simulate`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Options {
+    /// Worker threads; `None`: all cores (rayon's default).
+    pub threads: Option<usize>,
+    /// Report progress on stderr (a bar on a terminal, plain lines otherwise).
+    pub progress: bool,
+}
+
+/// One probe record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProbeSample {
+    /// Time (s).
+    pub t: f64,
+    /// Index of the probe in `scene.probes`.
+    pub probe: usize,
+    /// Depth (m).
+    pub h: f64,
+    /// Velocity along x (m/s).
+    pub u: f64,
+    /// Velocity along y (m/s).
+    pub v: f64,
+    /// Bed pressure head (m).
+    pub pb: f64,
+}
+
+/// What a run recorded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    /// The end time reached (s): `run.t_end`.
+    pub t_end: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Worker threads used.
+    pub threads: usize,
+    /// Σ h dx dy at t = 0 (m³).
+    pub mass_initial: f64,
+    /// Σ h dx dy at t_end (m³).
+    pub mass_final: f64,
+    /// Largest Courant number of any step.
+    pub max_courant: f64,
+    /// Smallest time step (s), landing steps (cut to a record time) excluded when there are others.
+    pub dt_min: f64,
+    /// Largest time step (s).
+    pub dt_max: f64,
+    /// Cells clamped to h = 0 by round-off, summed over all steps and stages (expected: 0).
+    pub clamped: u64,
+    /// Steps redone with a smaller Δt because the second stage was too fast, summed over the run.
+    pub retries: u64,
+    /// Maximum depth of every cell over the run, t = 0 included (m), row-major from the south.
+    pub max_depth: Vec<f64>,
+    /// Probe records in time order, probes in scene order within one time.
+    pub probes: Vec<ProbeSample>,
+    /// With the Boussinesq correction: the largest relative residual of its elliptic solves over
+    /// the run (`pressure = "boussinesq"`; a measure of what the fixed sweep budget left).
+    pub nh_worst_residual: Option<f64>,
+    /// Wall-clock time of the step loop (s).
+    pub wall_seconds: f64,
+}
+
+/// The cell containing (x, y), clamped to the grid (a probe on the east or north edge belongs to
+/// the last cell).
+pub fn cell_index(built: &Built, x: f64, y: f64) -> usize {
+    let (nx, ny) = built.grid.size();
+    let g = &built.georef;
+    let index = |v: f64, n: usize| -> usize {
+        if v.is_finite() && v > 0.0 {
+            (v.floor() as usize).min(n - 1)
+        } else {
+            0
+        }
+    };
+    let i = index((x - g.xll) / g.cellsize, nx);
+    let j = index((y - g.yll) / built.dy, ny);
+    j * nx + i
+}
+
+/// Velocities (u, v) of a cell, zero where it is dry (the kernel's [`velocity`]).
+pub fn velocities(built: &Built, c: &Cell<f64>) -> (f64, f64) {
+    let hd = built.model.physics().h_dry();
+    (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd))
+}
+
+fn record(built: &Built, cells: &[usize], out: &mut Vec<ProbeSample>) -> Result<(), Failure> {
+    if cells.is_empty() {
+        return Ok(());
+    }
+    let t = built.grid.time();
+    let pb = built.bed_pressure_heads()?;
+    for (probe, &k) in cells.iter().enumerate() {
+        let c = built.grid.cells().get(k).copied().unwrap_or_default();
+        let (u, v) = velocities(built, &c);
+        out.push(ProbeSample {
+            t,
+            probe,
+            h: c.h,
+            u,
+            v,
+            pb: pb.get(k).copied().unwrap_or_default(),
+        });
+    }
+    Ok(())
+}
+
+/// Progress reporting on stderr.
+enum Progress {
+    Off,
+    /// A bar on a terminal, made once the run has taken [`BAR_AFTER`].
+    Bar(Option<ProgressBar>),
+    /// Plain lines.
+    Lines(Instant),
+}
+
+/// Resolution of the bar (per mille of t_end).
+const BAR_LENGTH: u64 = 1000;
+
+impl Progress {
+    fn new(on: bool) -> Self {
+        match (on, std::io::stderr().is_terminal()) {
+            (false, _) => Progress::Off,
+            (true, true) => Progress::Bar(None),
+            (true, false) => Progress::Lines(Instant::now()),
+        }
+    }
+
+    fn update(&mut self, started: Instant, t: f64, t_end: f64, steps: u64) {
+        match self {
+            Progress::Off => {}
+            Progress::Bar(bar) => {
+                if bar.is_none() && started.elapsed() >= BAR_AFTER {
+                    let b = ProgressBar::with_draw_target(
+                        Some(BAR_LENGTH),
+                        ProgressDrawTarget::stderr_with_hz(4),
+                    );
+                    let style = ProgressStyle::with_template(
+                        "{elapsed_precise} [{wide_bar}] {percent:>3}% {msg} (eta {eta})",
+                    )
+                    .unwrap_or_else(|_| ProgressStyle::default_bar());
+                    b.set_style(style.progress_chars("=> "));
+                    *bar = Some(b.with_elapsed(started.elapsed()));
+                }
+                if let Some(b) = bar {
+                    b.set_message(format!("t = {t:.3} s of {t_end} s, {steps} steps"));
+                    b.set_position(((t / t_end) * BAR_LENGTH as f64) as u64);
+                }
+            }
+            Progress::Lines(last) => {
+                if last.elapsed() >= LINES_EVERY {
+                    *last = Instant::now();
+                    eprintln!(
+                        "talus run: t = {t:.3} s of {t_end} s ({:.0} %), {steps} steps, {:.1} s",
+                        100.0 * t / t_end,
+                        started.elapsed().as_secs_f64()
+                    );
+                }
+            }
+        }
+    }
+
+    fn finish(self) {
+        if let Progress::Bar(Some(b)) = self {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// Runs a built scene from its initial state to `run.t_end` (see the module documentation for
+/// the time stepping). On success the grid holds the state at t_end; on failure (exit status 3:
+/// a non-finite state, or the step budget `run.max_steps` exhausted) it holds the last good state.
+pub fn simulate(built: &mut Built, opts: &Options) -> Result<RunResult, Failure> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = opts.threads {
+        if !(1..=MAX_THREADS).contains(&n) {
+            return Err(Failure::input(format!(
+                "invalid --threads: {n} (valid: 1 <= threads <= {MAX_THREADS})"
+            )));
+        }
+        pool = pool.num_threads(n);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| Failure::io(format!("cannot start the worker threads: {e}")))?;
+    let threads = pool.current_num_threads();
+    let mut progress = Progress::new(opts.progress);
+    let result = pool.install(|| step_loop(built, threads, &mut progress));
+    progress.finish();
+    result
+}
+
+fn step_loop(
+    built: &mut Built,
+    threads: usize,
+    progress: &mut Progress,
+) -> Result<RunResult, Failure> {
+    let started = Instant::now();
+    let run = built.scene.run;
+    let t_end = run.t_end;
+    let probe_cells: Vec<usize> = built
+        .scene
+        .probes
+        .iter()
+        .map(|p| cell_index(built, p.x, p.y))
+        .collect();
+    let merge_after = t_end * (1.0 - MERGE_FRACTION);
+    // The k-th probe time, or t_end once the probe times reach it.
+    let record_time = |k: u64| -> f64 {
+        let tk = k as f64 * run.probe_interval;
+        if tk < merge_after { tk } else { t_end }
+    };
+    let mut probes = Vec::new();
+    record(built, &probe_cells, &mut probes)?;
+    let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+    let mass_initial = built.grid.volume();
+    let (mut steps, mut next) = (0_u64, 1_u64);
+    let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
+    let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
+    let mut last_report = started;
+    while built.grid.time() < t_end {
+        let target = record_time(next);
+        let budget = run.max_steps.saturating_sub(steps);
+        let on_step = |g: &HostGrid<f64>, report: &StepReport<f64>| {
+            let t = g.time();
+            steps += 1;
+            max_courant = max_courant.max(report.courant);
+            clamped += u64::from(report.clamped);
+            retries += u64::from(report.retries);
+            dt_max = dt_max.max(report.dt);
+            // A step shortened to land on the record time is not the CFL's.
+            if t == target && report.cap < run.dt_max {
+                dt_min_landing = dt_min_landing.min(report.dt);
+            } else {
+                dt_min = dt_min.min(report.dt);
+            }
+            max_depth
+                .par_iter_mut()
+                .zip(g.cells().par_iter())
+                .for_each(|(m, c)| {
+                    if c.h > *m {
+                        *m = c.h;
+                    }
+                });
+            if last_report.elapsed() >= PROGRESS_EVERY {
+                last_report = Instant::now();
+                progress.update(started, t, t_end, steps);
+            }
+            ControlFlow::Continue(())
+        };
+        let done = built
+            .model
+            .advance_to(&mut built.grid, target, budget, on_step)
+            .map_err(Failure::from)?;
+        match done.stop {
+            Stop::Reached | Stop::Halted => {}
+            Stop::Budget => {
+                return Err(Failure::no_solution(format!(
+                    "no solution: the step budget run.max_steps = {} is spent at t = {} s, before t_end = {t_end} s (raise max_steps)",
+                    run.max_steps, done.t
+                )));
+            }
+            Stop::Stalled => {
+                return Err(Failure::no_solution(format!(
+                    "no solution: the time step fell below the resolution of t at t = {} s, before t_end = {t_end} s",
+                    done.t
+                )));
+            }
+        }
+        record(built, &probe_cells, &mut probes)?;
+        next += 1;
+    }
+    if !dt_min.is_finite() {
+        dt_min = dt_min_landing;
+    }
+    Ok(RunResult {
+        t_end,
+        steps,
+        threads,
+        mass_initial,
+        mass_final: built.grid.volume(),
+        max_courant,
+        dt_min,
+        dt_max,
+        clamped,
+        retries,
+        max_depth,
+        probes,
+        nh_worst_residual: built.nh_worst_residual(),
+        wall_seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// The cylinder collapse on 40 × 40 cells of 0.225 m takes steps capped at run.dt_max =
+    /// 0.01 s once the flow slows down; some of them add up, by rounding, to a probe time exactly
+    /// or just past it while shorter than the time left to it. Such a step lands on the probe
+    /// time, and the probes are recorded at exactly k × probe_interval, once each, to t_end (before
+    /// the fix the next step was asked for Δt_max = 0 and the run failed).
+    #[test]
+    fn steps_that_round_onto_a_record_time_land_on_it() {
+        let mut scene = crate::scene::cases::scene("cylinder-collapse").unwrap();
+        scene.grid.nx = 40;
+        scene.grid.ny = 40;
+        scene.grid.dx = 0.225;
+        assert_eq!((scene.run.t_end, scene.run.probe_interval), (2.0, 0.1));
+        let mut built = scene.build(Path::new(".")).unwrap();
+        let opts = Options {
+            threads: Some(1),
+            progress: false,
+        };
+        let r = simulate(&mut built, &opts).unwrap();
+        let times: Vec<f64> = r
+            .probes
+            .iter()
+            .filter(|p| p.probe == 0)
+            .map(|p| p.t)
+            .collect();
+        let expected: Vec<f64> = (0..=20).map(|k| k as f64 * 0.1).collect();
+        assert_eq!(times, expected);
+    }
+}

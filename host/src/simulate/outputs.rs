@@ -1,0 +1,335 @@
+//! The outputs of a run, rendered in memory from its [`RunResult`] and the grid's state at its
+//! end, then written as one: `talus run SCENE --out DIR` writes them into DIR.
+//!
+//! | file | content |
+//! |---|---|
+//! | `summary.json` | the scene, the scheme, the step statistics, volumes, maximum depth, affected area, run-out extent, wall time |
+//! | `probes.csv` | `t,probe,x,y,h,u,v,pb`: the cell containing each probe at t = 0, every `probe_interval` and t_end |
+//! | `final.csv` | `x,y,zb,h,u,v,pb` for every cell at t_end, rows from south to north, x fastest |
+//! | `max_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
+//! | `final_depth.asc` | depth at t_end (m), same grid |
+//! | `max_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
+//!
+//! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
+//! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
+//! [`Built::bed_pressure_heads`](crate::scene::Built::bed_pressure_heads) (hydrostatic: h; with
+//! `pressure = "boussinesq"`, (g h + p_nh)/g of eq. 32 at the bed, clamped at 0). In the
+//! `.asc` files a dry cell (h ≤ h_dry) is 0, not NODATA, so that a GIS shows the extent of the
+//! flow against a defined background; only wall cells (a DEM's NODATA with `nodata = "wall"`) are
+//! NODATA, as in the input, and `final.csv` gives them their wall elevation. The ESRI ASCII format has
+//! one cell size: on a grid with dy ≠ dx it is dx (a note says so).
+
+use crate::failure::Failure;
+use crate::io::maps::{self, DepthMap};
+use crate::io::output::{Table, write_all_atomic};
+use crate::scene::{Built, Scene};
+use crate::simulate::{RunResult, velocities};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// The depth above which a cell counts as reached by the flow (affected area, run-out extent,
+/// coloured on the map): min(1 cm, 1 % of the maximum depth), and at least h_dry.
+pub const EXTENT_DEPTH: f64 = 0.01;
+
+/// Fraction of the maximum depth in [`EXTENT_DEPTH`].
+pub const EXTENT_FRACTION: f64 = 0.01;
+
+/// A cell moving faster than this (m/s) at t_end counts as still moving (`moving_volume_final`).
+pub const MOVING_SPEED: f64 = 0.1;
+
+/// The depth above which a cell counts as reached: min([`EXTENT_DEPTH`], [`EXTENT_FRACTION`] ×
+/// maximum depth), at least h_dry.
+pub fn extent_threshold(built: &Built, max_depth: f64) -> f64 {
+    EXTENT_DEPTH
+        .min(EXTENT_FRACTION * max_depth)
+        .max(built.model.physics().h_dry())
+}
+
+/// The bounding box of the cells that were ever deeper than the extent threshold (cell edges, m,
+/// in the scene's frame).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Extent {
+    /// Western edge (m).
+    pub x_min: f64,
+    /// Eastern edge (m).
+    pub x_max: f64,
+    /// Southern edge (m).
+    pub y_min: f64,
+    /// Northern edge (m).
+    pub y_max: f64,
+    /// Lowest bed elevation reached (m).
+    pub zb_min: f64,
+    /// Highest bed elevation reached (m).
+    pub zb_max: f64,
+}
+
+/// Where and how deep the flow was.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DepthStats {
+    /// The depth above which a cell counts as reached (m), see [`extent_threshold`].
+    pub threshold: f64,
+    /// Largest depth of any cell at any time (m).
+    pub max_depth: f64,
+    /// Centre of the cell where it occurred (m).
+    pub max_depth_x: f64,
+    /// Centre of the cell where it occurred (m).
+    pub max_depth_y: f64,
+    /// Area of the cells ever deeper than the threshold (m²).
+    pub affected_area: f64,
+    /// Area of the cells deeper than the threshold at t_end (m²).
+    pub wet_area_final: f64,
+    /// Bounding box of the cells ever deeper than the threshold (`None`: no such cell).
+    pub extent: Option<Extent>,
+    /// Largest speed (u² + v²)^½ at t_end of the cells deeper than the threshold (m/s).
+    pub max_speed_final: f64,
+    /// Volume-weighted mean speed at t_end, Σ h |u| / Σ h (m/s): near 0 once the mass has
+    /// stopped.
+    pub mean_speed_final: f64,
+    /// Volume of the cells moving faster than [`MOVING_SPEED`] at t_end (m³).
+    pub moving_volume_final: f64,
+}
+
+/// Depth statistics of a run.
+pub fn depth_stats(built: &Built, r: &RunResult) -> DepthStats {
+    let (nx, _) = built.grid.size();
+    let g = &built.georef;
+    let (dx, dy) = (g.cellsize, built.dy);
+    let (mut max, mut at) = (0.0_f64, 0_usize);
+    for (k, &h) in r.max_depth.iter().enumerate() {
+        if h > max {
+            max = h;
+            at = k;
+        }
+    }
+    let threshold = extent_threshold(built, max);
+    let mut extent: Option<Extent> = None;
+    let mut affected = 0_usize;
+    for (k, &h) in r.max_depth.iter().enumerate() {
+        if h > threshold {
+            affected += 1;
+            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+            let zb = built.grid.bed().get(k).copied().unwrap_or_default();
+            let (x0, x1) = (g.xll + i * dx, g.xll + (i + 1.0) * dx);
+            let (y0, y1) = (g.yll + j * dy, g.yll + (j + 1.0) * dy);
+            extent = Some(match extent {
+                None => Extent {
+                    x_min: x0,
+                    x_max: x1,
+                    y_min: y0,
+                    y_max: y1,
+                    zb_min: zb,
+                    zb_max: zb,
+                },
+                Some(e) => Extent {
+                    x_min: e.x_min.min(x0),
+                    x_max: e.x_max.max(x1),
+                    y_min: e.y_min.min(y0),
+                    y_max: e.y_max.max(y1),
+                    zb_min: e.zb_min.min(zb),
+                    zb_max: e.zb_max.max(zb),
+                },
+            });
+        }
+    }
+    let (mut wet, mut top_speed, mut momentum, mut volume) = (0_usize, 0.0_f64, 0.0_f64, 0.0_f64);
+    let mut moving = 0.0_f64;
+    for c in built.grid.cells() {
+        let (u, v) = velocities(built, c);
+        let speed = u.hypot(v);
+        momentum += c.h * speed;
+        volume += c.h;
+        if speed > MOVING_SPEED {
+            moving += c.h;
+        }
+        if c.h > threshold {
+            wet += 1;
+            top_speed = top_speed.max(speed);
+        }
+    }
+    DepthStats {
+        threshold,
+        max_depth: max,
+        max_depth_x: g.xll + ((at % nx) as f64 + 0.5) * dx,
+        max_depth_y: g.yll + ((at / nx) as f64 + 0.5) * dy,
+        affected_area: affected as f64 * dx * dy,
+        wet_area_final: wet as f64 * dx * dy,
+        extent,
+        max_speed_final: top_speed,
+        mean_speed_final: if volume > 0.0 { momentum / volume } else { 0.0 },
+        moving_volume_final: moving * dx * dy,
+    }
+}
+
+/// The JSON summary of a run (`summary.json`).
+pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failure> {
+    let s = &built.scene;
+    let (nx, ny) = built.grid.size();
+    let g = &built.georef;
+    let json = |v: serde_json::Result<serde_json::Value>| {
+        v.map_err(|e| Failure::io(format!("cannot render the summary: {e}")))
+    };
+    let stats = depth_stats(built, r);
+    let relative = if r.mass_initial > 0.0 {
+        (r.mass_final - r.mass_initial) / r.mass_initial
+    } else {
+        0.0
+    };
+    Ok(serde_json::json!({
+        "name": s.name,
+        "description": s.description,
+        "t_end": r.t_end,
+        "steps": r.steps,
+        "cells": nx * ny,
+        "nx": nx,
+        "ny": ny,
+        "dx": g.cellsize,
+        "dy": built.dy,
+        "xllcorner": g.xll,
+        "yllcorner": g.yll,
+        "threads": r.threads,
+        "scheme": json(serde_json::to_value(s.numerics))?,
+        "material": json(serde_json::to_value(s.material))?,
+        "boundaries": json(serde_json::to_value(&s.boundaries))?,
+        "dt_min": r.dt_min,
+        "dt_max": r.dt_max,
+        "dt_mean": r.t_end / r.steps.max(1) as f64,
+        "max_courant": r.max_courant,
+        "clamped_cells": r.clamped,
+        "step_retries": r.retries,
+        "mass_initial": r.mass_initial,
+        "mass_final": r.mass_final,
+        "mass_relative_change": relative,
+        "max_depth": stats.max_depth,
+        "max_depth_at": [stats.max_depth_x, stats.max_depth_y],
+        "extent_threshold": stats.threshold,
+        "affected_area": stats.affected_area,
+        "wet_area_final": stats.wet_area_final,
+        "runout_extent": json(serde_json::to_value(stats.extent))?,
+        "max_speed_final": stats.max_speed_final,
+        "mean_speed_final": stats.mean_speed_final,
+        "moving_volume_final": stats.moving_volume_final,
+        "nh_worst_residual": r.nh_worst_residual,
+        "probes": s.probes.len(),
+        "wall_seconds": r.wall_seconds,
+        "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy), m^2 (areas)",
+    }))
+}
+
+/// `probes.csv`: `t,probe,x,y,h,u,v,pb`.
+pub fn probes_csv(scene: &Scene, r: &RunResult) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to a Vec cannot fail.
+    let _ = w.write_record(["t", "probe", "x", "y", "h", "u", "v", "pb"]);
+    for p in &r.probes {
+        let Some(probe) = scene.probes.get(p.probe) else {
+            continue;
+        };
+        let _ = w.write_record([
+            format!("{}", p.t),
+            probe.name.clone(),
+            format!("{}", probe.x),
+            format!("{}", probe.y),
+            format!("{}", p.h),
+            format!("{}", p.u),
+            format!("{}", p.v),
+            format!("{}", p.pb),
+        ]);
+    }
+    w.into_inner().unwrap_or_default()
+}
+
+/// `final.csv`: `x,y,zb,h,u,v,pb` for every cell of the grid's current state, rows from south to
+/// north, x fastest.
+pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
+    let (nx, _) = built.grid.size();
+    let g = &built.georef;
+    let pb = built.bed_pressure_heads()?;
+    let mut t = Table::new(&["x", "y", "zb", "h", "u", "v", "pb"], false);
+    let cells = built.grid.cells().iter().zip(built.grid.bed()).zip(&pb);
+    for (k, ((c, zb), pb)) in cells.enumerate() {
+        let x = g.xll + ((k % nx) as f64 + 0.5) * g.cellsize;
+        let y = g.yll + ((k / nx) as f64 + 0.5) * built.dy;
+        let (u, v) = velocities(built, c);
+        t.row(&[x, y, *zb, c.h, u, v, *pb]);
+    }
+    Ok(t.into_bytes())
+}
+
+/// The names of the output files, in the order [`render_outputs`] returns them.
+pub const OUTPUTS: [&str; 6] = [
+    "summary.json",
+    "probes.csv",
+    "final.csv",
+    "max_depth.asc",
+    "final_depth.asc",
+    "max_depth.png",
+];
+
+/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`]. The grid must
+/// hold the state at the end of the run `r`.
+pub fn render_outputs(
+    built: &Built,
+    r: &RunResult,
+) -> Result<Vec<(&'static str, Vec<u8>)>, Failure> {
+    let summary = serde_json::to_vec_pretty(&summary(built, r)?)
+        .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
+    let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+    let png = max_depth_png(built, r)?;
+    let mut files = vec![
+        (OUTPUTS[0], summary),
+        (OUTPUTS[1], probes_csv(&built.scene, r)),
+        (OUTPUTS[2], final_csv(built)?),
+        (
+            OUTPUTS[3],
+            built.depth_raster(&r.max_depth).to_asc().into_bytes(),
+        ),
+        (OUTPUTS[4], built.depth_raster(&depth).to_asc().into_bytes()),
+    ];
+    files.push((OUTPUTS[5], png));
+    Ok(files)
+}
+
+/// The map of the maximum depth of the run `r` over the hillshade of the bed (`max_depth.png`,
+/// see [`crate::io::maps`]); the grid must hold the state at the end of the run.
+pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
+    let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+    let (nx, ny) = built.grid.size();
+    let stats = depth_stats(built, r);
+    let title = format!("{}: maximum depth", built.scene.name);
+    let subtitle = format!(
+        "t = 0 to {} s; colour on a square-root scale; depths at or below {} m not coloured",
+        r.t_end,
+        maps::short(stats.threshold)
+    );
+    let map = DepthMap {
+        title: &title,
+        subtitle: &subtitle,
+        nx,
+        ny,
+        xll: built.georef.xll,
+        yll: built.georef.yll,
+        dx: built.georef.cellsize,
+        dy: built.dy,
+        zb: built.grid.bed(),
+        solid: &built.solid,
+        depth: &r.max_depth,
+        final_depth: &depth,
+        threshold: stats.threshold,
+    };
+    maps::render(&map)
+}
+
+/// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all six
+/// as one (see [`write_all_atomic`]).
+pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Failure> {
+    let files = render_outputs(built, r)?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", dir.display())))?;
+    let paths: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();
+    let pairs: Vec<(&Path, &[u8])> = paths
+        .iter()
+        .zip(&files)
+        .map(|(p, (_, bytes))| (p.as_path(), bytes.as_slice()))
+        .collect();
+    write_all_atomic(&pairs)
+}
