@@ -54,6 +54,21 @@ impl fmt::Display for Failure {
 
 impl std::error::Error for Failure {}
 
+impl Failure {
+    /// A kernel error about a value read from a file (a scene, a station file): a bad value is
+    /// named by its key in the file (`invalid depth in the scene: ... (valid: ...)`), not by a
+    /// command-line flag as the conversion `From<Error>` does for the steady commands.
+    pub fn in_file(e: Error, file: &str) -> Self {
+        match e {
+            Error::InvalidParameter { name, value, valid } => Failure::input(format!(
+                "invalid {name} in the {file}: {} (valid: {valid})",
+                Number(value)
+            )),
+            other => Failure::from(other),
+        }
+    }
+}
+
 /// The command-line spelling of a kernel parameter name.
 pub fn flag_name(name: &str) -> String {
     match name {

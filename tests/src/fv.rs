@@ -4,7 +4,7 @@
 //! host's [`HostGrid`] or the kernel's fixed-size [`Grid`]) with its model; [`run_to`] advances
 //! either to an end time with the kernel's `Model::advance_to` and collects the step statistics;
 //! [`kernel_grid`] copies a host grid's bed and state into a kernel grid of any scalar;
-//! [`boundaries_for`] makes a scene's boundaries in another scalar than the host's f64; [`cell_average`] averages a piecewise closed
+//! [`cell_average`] averages a piecewise closed
 //! form over a cell (exactly for piecewise cubics); [`last_crossing`], [`symmetry_errors`] and
 //! [`radius_classes`] measure profiles and 2-D fields.
 
@@ -12,11 +12,9 @@ use std::ops::ControlFlow;
 use std::path::Path;
 use talus_host::failure::Failure;
 use talus_host::fv::HostGrid;
-use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_host::fv::any::AnyConfig;
 use talus_host::scene::{Built, Scene};
-use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Config, Grid, Model, Physics, Scheme, StepReport, Stop, Storage,
-};
+use talus_kernel::fv::{Cell, Config, Grid, Model, StepReport, Stop, Storage};
 use talus_kernel::{Error, Real};
 
 /// A grid with the model that steps it.
@@ -313,37 +311,15 @@ pub fn convert<T: Real>(c: Cell<f64>) -> Cell<T> {
     }
 }
 
-/// Built boundaries in the scalar `T`: walls and open edges only (an inflow's hydrograph has no
-/// public points to convert; none of the canonical cases has one).
-pub fn boundaries_for<T: Real>(b: &Boundaries<f64>) -> Option<Boundaries<T>> {
-    let one = |bc: &Bc<f64>| match bc {
-        Bc::Wall => Some(Bc::Wall),
-        Bc::Open => Some(Bc::Open),
-        Bc::Inflow(_) => None,
-    };
-    Some(Boundaries {
-        west: one(&b.west)?,
-        east: one(&b.east)?,
-        south: one(&b.south)?,
-        north: one(&b.north)?,
-    })
-}
-
 /// The kernel simulation of a built scene in the scalar `T` on an `NX` × `NY` grid: the built
-/// bed and initial state, the scene's scheme and physics made in `T`, hydrostatic.
+/// bed and initial state, the scene's model made in `T` ([`Scene::model`]; the grid has no
+/// storage for the Boussinesq correction, so the scene is hydrostatic).
 pub fn kernel_sim<T: Real, const NX: usize, const NY: usize>(
     built: &Built,
 ) -> Result<KernelSim<T, NX, NY>, Failure> {
-    let bcs = boundaries_for(built.model.boundaries()).ok_or(Failure::from(Error::invalid(
-        "boundaries",
-        0.0,
-        "walls and open edges (no inflow) for a kernel copy",
-    )))?;
-    let scheme: Scheme<T, AnyRiemann, AnyRecon> = built.scene.scheme::<T>()?;
-    let phys: Physics<T, AnyEarth<T>, AnyFriction<T>> = built.scene.physics::<T>()?;
     Ok(Sim {
         grid: kernel_grid(&built.grid)?,
-        model: Model::new(scheme, phys, AnyDispersion::Hydrostatic, bcs),
+        model: built.scene.model::<T>()?,
     })
 }
 

@@ -106,11 +106,14 @@ macro_rules! check_export {
                 .all(|(c, &h)| c.h == h)
         );
         // Physics and scheme: the values the host makes in f32 for the same scene.
-        let host = sc.physics::<f32>().unwrap();
+        let host = sc.material.physics::<f32>(sc.numerics.h_dry).unwrap();
         let model = $m::model().unwrap();
         let phys = *model.physics();
         assert_eq!((phys.g(), phys.h_dry()), (host.g(), host.h_dry()));
-        assert_eq!(model.scheme().cfl(), sc.scheme::<f32>().unwrap().cfl());
+        assert_eq!(
+            model.scheme().cfl(),
+            sc.numerics.scheme::<f32>().unwrap().cfl()
+        );
         assert_eq!(model.dt_max(), sc.run.dt_max as f32);
         (sc, host, model)
     }};

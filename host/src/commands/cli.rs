@@ -1,4 +1,4 @@
-//! The command line: `talus <command> [flags]`, as `SPEC.md` fixes it.
+//! The command line: `talus <command> [flags]`, as the README's "Command line" section states it.
 
 use clap::{Parser, Subcommand};
 

@@ -26,9 +26,9 @@
 //! each warning level, the largest predicted peak, the last prediction, the station's size).
 
 use crate::failure::Failure;
-use crate::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use crate::fv::any::{AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use crate::io::output::write_all_atomic;
-use crate::scene::{Material, Numerics, Pressure, RunSpec, Scene, Terrain};
+use crate::scene::{Material, Numerics};
 use clap::Args;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -254,7 +254,8 @@ impl StationFile {
         })
     }
 
-    /// The material's physics and the scheme, through the scene's own builders.
+    /// The material's physics and the scheme, made as a scene makes them
+    /// ([`Material::physics`], [`Numerics::scheme`]); a bad value is named by its key.
     #[allow(clippy::type_complexity)]
     fn physics(
         &self,
@@ -265,24 +266,10 @@ impl StationFile {
         ),
         Failure,
     > {
-        let scene = Scene {
-            name: "station".into(),
-            description: String::new(),
-            grid: Default::default(),
-            terrain: Terrain::Flat { elevation: 0.0 },
-            material: self.material,
-            releases: Vec::new(),
-            boundaries: Default::default(),
-            numerics: self.numerics,
-            run: RunSpec {
-                t_end: 1.0,
-                max_steps: 1,
-                probe_interval: 1.0,
-                dt_max: 1.0,
-            },
-            probes: Vec::new(),
-        };
-        Ok((scene.physics()?, scene.scheme()?))
+        let keyed = |e| Failure::in_file(e, "station file");
+        let phys = self.material.physics(self.numerics.h_dry).map_err(keyed)?;
+        let scheme = self.numerics.scheme().map_err(keyed)?;
+        Ok((phys, scheme))
     }
 
     fn channel<const NX: usize>(&self, base: &Path) -> Result<Channel<f64, NX>, Failure> {
@@ -335,15 +322,19 @@ pub fn replay(
     base: &Path,
     readings: &[Reading<f64>],
 ) -> Result<Replay, Failure> {
-    let n = &file.numerics;
-    let nh = Boussinesq::new(n.alpha)?
-        .with_sweeps(n.nh_sweeps)?
-        .with_switch_off(n.nh_off_depth, n.nh_off_froude)?;
+    let disp = file
+        .numerics
+        .dispersion()
+        .map_err(|e| Failure::in_file(e, "station file"))?;
     macro_rules! sized {
         ($nx:literal) => {
-            match n.pressure {
-                Pressure::Hydrostatic => run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic),
-                Pressure::Boussinesq => run::<Boussinesq<f64>, $nx>(file, base, readings, nh),
+            match disp {
+                AnyDispersion::Hydrostatic => {
+                    run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic)
+                }
+                AnyDispersion::Boussinesq(nh) => {
+                    run::<Boussinesq<f64>, $nx>(file, base, readings, nh)
+                }
             }
         };
     }

@@ -24,21 +24,28 @@
 //! (x0 + (i + ½) dx, y0 + (j + ½) dy). Unknown keys are errors, so a typo is never silently
 //! ignored. [`Scene::build`] validates everything through the kernel's validated types.
 
+pub mod boundary;
 pub mod cases;
+pub mod material;
+pub mod numerics;
+pub mod release;
+pub mod terrain;
+
+pub use boundary::{BcName, BcSpec, BoundarySpec};
+pub use material::Material;
+pub use numerics::{Numerics, Pressure};
+pub use release::Release;
+pub use terrain::{Bed, Bump, Nodata, Terrain};
 
 use crate::failure::Failure;
 use crate::fv::HostGrid;
-use crate::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use crate::fv::any::{AnyConfig, AnyDispersion};
 use crate::io::raster::{Georef, Raster};
+use release::{Mass, Site};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
-use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Granular, Hydrograph, Model, Physics,
-    Scheme,
-};
+use std::path::Path;
+use talus_kernel::fv::{Cell, Model};
 use talus_kernel::{Error, Real, limits};
-
-const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// A scene as read from TOML.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -102,354 +109,6 @@ impl Default for GridSpec {
             dy: None,
             x0: 0.0,
             y0: 0.0,
-        }
-    }
-}
-
-/// The bed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Terrain {
-    /// z_b = elevation.
-    Flat {
-        /// (m)
-        #[serde(default)]
-        elevation: f64,
-    },
-    /// An inclined plane falling along +x at `slope_x_deg` and along +y at `slope_y_deg`:
-    /// z_b = elevation − tan(slope_x) x − tan(slope_y) y.
-    Plane {
-        /// z_b at x = y = 0 (m).
-        #[serde(default)]
-        elevation: f64,
-        /// Slope along x (degrees, positive falling towards +x).
-        #[serde(default)]
-        slope_x_deg: f64,
-        /// Slope along y (degrees).
-        #[serde(default)]
-        slope_y_deg: f64,
-    },
-    /// A plane falling along +x at `slope_deg` down to `x_break`, flat beyond: a slope that runs
-    /// out onto a horizontal floor at elevation 0.
-    SlopeToFlat {
-        /// Slope (degrees).
-        slope_deg: f64,
-        /// Where the slope meets the floor (m).
-        x_break: f64,
-    },
-    /// A base plane with Gaussian bumps z = height exp(−r²/(2 radius²)).
-    Bumps {
-        /// z_b at x = y = 0 (m).
-        #[serde(default)]
-        elevation: f64,
-        /// Slope of the base plane along x (degrees).
-        #[serde(default)]
-        slope_x_deg: f64,
-        /// The bumps.
-        bumps: Vec<Bump>,
-    },
-    /// A DEM (ESRI ASCII grid), path relative to the scene file, optionally cropped to
-    /// columns [i0, i1) and rows [j0, j1), counted from the south-west corner.
-    Dem {
-        /// The `.asc` file.
-        path: PathBuf,
-        /// [i0, i1, j0, j1].
-        #[serde(default)]
-        crop: Option<[usize; 4]>,
-        /// What NODATA cells inside the grid are (default: an error).
-        #[serde(default)]
-        nodata: Nodata,
-    },
-}
-
-/// What a DEM's NODATA cells inside the grid become.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Nodata {
-    /// NODATA inside the grid is an error (crop it away).
-    #[default]
-    Reject,
-    /// Solid rock: the bed there is [`WALL_RISE`] above the highest valid cell, so that a flow
-    /// meets a reflecting wall (the hydrostatic reconstruction lets no mass onto a bed above its
-    /// surface). Releases skip these cells, and the output rasters write them as NODATA.
-    Wall,
-}
-
-/// How far above the highest valid DEM cell a NODATA wall stands (m): far more than any flow's
-/// run-up u²/(2g) (1000 m is 140 m/s).
-pub const WALL_RISE: f64 = 1000.0;
-
-/// One Gaussian bump.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bump {
-    /// Centre x (m).
-    pub x: f64,
-    /// Centre y (m).
-    pub y: f64,
-    /// Height (m).
-    pub height: f64,
-    /// Standard deviation (m).
-    pub radius: f64,
-}
-
-/// The flowing material.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Material {
-    /// Water: K = 1, no bed friction.
-    Water {
-        /// Gravity (m/s²).
-        #[serde(default = "default_g")]
-        g: f64,
-    },
-    /// A dry granular material: K active/passive from φ_int and φ_bed (eq. 41), Coulomb friction
-    /// with φ_bed.
-    Granular {
-        /// Internal friction angle (degrees).
-        phi_int_deg: f64,
-        /// Bed friction angle (degrees), ≤ φ_int.
-        phi_bed_deg: f64,
-        /// Regularisation of the active/passive switch (m/s).
-        #[serde(default)]
-        k_delta: Option<f64>,
-        /// Speed below which K relaxes to its at-rest value (m/s).
-        #[serde(default)]
-        k_rest_speed: Option<f64>,
-        /// Gravity (m/s²).
-        #[serde(default = "default_g")]
-        g: f64,
-    },
-    /// A fixed K with Coulomb friction (K = 1: the isotropic model of Mangeney et al. 2000).
-    Coulomb {
-        /// Earth pressure coefficient.
-        k: f64,
-        /// Bed friction angle (degrees).
-        phi_bed_deg: f64,
-        /// Gravity (m/s²).
-        #[serde(default = "default_g")]
-        g: f64,
-    },
-    /// A fixed K without friction.
-    ConstantK {
-        /// Earth pressure coefficient.
-        k: f64,
-        /// Gravity (m/s²).
-        #[serde(default = "default_g")]
-        g: f64,
-    },
-}
-
-fn default_g() -> f64 {
-    talus_kernel::flow::G
-}
-
-/// A shape of initial mass, at rest unless a velocity is given.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Release {
-    /// Depth `depth` over x ∈ [x_min, x_max], y ∈ [y_min, y_max] (cell centres inside).
-    Box {
-        /// (m)
-        x_min: f64,
-        /// (m)
-        x_max: f64,
-        /// (m); default: everywhere in y.
-        #[serde(default = "neg_inf")]
-        y_min: f64,
-        /// (m)
-        #[serde(default = "pos_inf")]
-        y_max: f64,
-        /// Depth (m).
-        depth: f64,
-        /// Initial velocity along x (m/s).
-        #[serde(default)]
-        u: f64,
-        /// Initial velocity along y (m/s).
-        #[serde(default)]
-        v: f64,
-    },
-    /// A solitary wave of eq. (66) travelling towards +x, crest at `x`, on still water of depth
-    /// `depth`: h = depth y(χ), χ = |x − x_c|/x0, hu = c (h − depth), c = F0 (g depth)^½, with
-    /// the Froude number F0 (F0² > K, F0 > 1), the earth pressure coefficient `k` (default 1:
-    /// Serre-Green-Naghdi's wave for α = 3) and α (default 3): `talus_kernel::exact::solitary`.
-    /// It is added over the whole grid (a 1-D wave; y is not used).
-    Solitary {
-        /// Crest (m).
-        x: f64,
-        /// Depth of the still water (m).
-        depth: f64,
-        /// F0 = c / (g depth)^½.
-        froude: f64,
-        /// K of eq. (66).
-        #[serde(default = "one")]
-        k: f64,
-        /// α of eq. (66).
-        #[serde(default = "three")]
-        alpha: f64,
-    },
-    /// Depth `depth` within `radius` of (x, y).
-    Cylinder {
-        /// Centre (m).
-        x: f64,
-        /// Centre (m).
-        y: f64,
-        /// Radius (m).
-        radius: f64,
-        /// Depth (m).
-        depth: f64,
-    },
-    /// Water up to the level `level`: h = max(0, level − z_b) (a lake at rest).
-    Lake {
-        /// Free-surface elevation (m).
-        level: f64,
-    },
-    /// Depths from a raster on the terrain's grid (a DEM's release area), path relative to the
-    /// scene file; NODATA and negative values are dry.
-    Raster {
-        /// The `.asc` file.
-        path: PathBuf,
-    },
-}
-
-fn neg_inf() -> f64 {
-    f64::NEG_INFINITY
-}
-fn pos_inf() -> f64 {
-    f64::INFINITY
-}
-
-/// A boundary condition as written in a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum BcSpec {
-    /// `"wall"` or `"open"`.
-    Named(BcName),
-    /// `{ inflow = [[t, q, h], ...] }`: discharge per unit width q (m²/s) and depth h (m) at
-    /// times t (s).
-    Inflow {
-        /// The hydrograph points.
-        inflow: Vec<[f64; 3]>,
-    },
-}
-
-/// A named boundary condition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BcName {
-    /// Reflecting wall.
-    Wall,
-    /// Transmissive.
-    Open,
-}
-
-impl Default for BcSpec {
-    fn default() -> Self {
-        BcSpec::Named(BcName::Wall)
-    }
-}
-
-/// The four boundaries; walls by default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct BoundarySpec {
-    /// x = x0.
-    #[serde(default)]
-    pub west: BcSpec,
-    /// x = x0 + nx dx.
-    #[serde(default)]
-    pub east: BcSpec,
-    /// y = y0.
-    #[serde(default)]
-    pub south: BcSpec,
-    /// y = y0 + ny dy.
-    #[serde(default)]
-    pub north: BcSpec,
-}
-
-/// The numerical scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Numerics {
-    /// `hll` or `hllc`.
-    #[serde(default)]
-    pub flux: AnyRiemann,
-    /// `first-order`, `minmod`, `van-leer` or `superbee` (the last three are MUSCL).
-    #[serde(default)]
-    pub reconstruction: AnyRecon,
-    /// Courant number, ≤ 0.5.
-    #[serde(default = "default_cfl")]
-    pub cfl: f64,
-    /// Depth below which a cell is dry (m).
-    #[serde(default = "default_h_dry")]
-    pub h_dry: f64,
-    /// The vertical stress: `hydrostatic` (default) or `boussinesq` (the nonhydrostatic
-    /// correction of eqs. 29-32, [`talus_kernel::fv::nh`]).
-    #[serde(default)]
-    pub pressure: Pressure,
-    /// The dispersion coefficient α of the Boussinesq correction (eq. 62; 3: the paper's theory,
-    /// 4: Denlinger & Iverson), 0.01 ≤ α ≤ 100.
-    #[serde(default = "default_alpha")]
-    pub alpha: f64,
-    /// Line sweeps per elliptic solve, 1 ≤ nh_sweeps ≤ 64.
-    #[serde(default = "default_nh_sweeps")]
-    pub nh_sweeps: u32,
-    /// The correction is switched off where a cell or a neighbour is not deeper than this (m);
-    /// default: at dry margins only.
-    #[serde(default)]
-    pub nh_off_depth: f64,
-    /// ... and where the Froude number |u|/(g h)^½ exceeds this (a breaking front); default:
-    /// never (1000).
-    #[serde(default = "default_nh_off_froude")]
-    pub nh_off_froude: f64,
-}
-
-/// The vertical stress of a scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Pressure {
-    /// Hydrostatic (the shallow-water closure).
-    #[default]
-    Hydrostatic,
-    /// With the Boussinesq-type nonhydrostatic correction.
-    Boussinesq,
-}
-
-fn one() -> f64 {
-    1.0
-}
-fn three() -> f64 {
-    3.0
-}
-fn default_alpha() -> f64 {
-    3.0
-}
-fn default_nh_sweeps() -> u32 {
-    4
-}
-fn default_nh_off_froude() -> f64 {
-    limits::FROUDE.hi
-}
-
-fn default_cfl() -> f64 {
-    0.45
-}
-fn default_h_dry() -> f64 {
-    1e-8
-}
-
-impl Default for Numerics {
-    fn default() -> Self {
-        Numerics {
-            flux: AnyRiemann::default(),
-            reconstruction: AnyRecon::default(),
-            cfl: default_cfl(),
-            h_dry: default_h_dry(),
-            pressure: Pressure::default(),
-            alpha: default_alpha(),
-            nh_sweeps: default_nh_sweeps(),
-            nh_off_depth: 0.0,
-            nh_off_froude: default_nh_off_froude(),
         }
     }
 }
@@ -568,20 +227,14 @@ fn invalid(name: &'static str, value: f64, valid: &'static str) -> Keyed {
 }
 
 /// A failure while building a scene. A bad value the kernel rejects is named by its key in the
-/// scene file (`invalid depth in the scene: ...`), not by a command-line flag as
-/// [`Failure`]'s conversion of a kernel [`Error`] does for the steady commands.
+/// scene file (`invalid depth in the scene: ...`, [`Failure::in_file`]), not by a command-line
+/// flag as [`Failure`]'s conversion of a kernel [`Error`] does for the steady commands.
 #[derive(Debug)]
 struct Keyed(Failure);
 
 impl From<Error> for Keyed {
     fn from(e: Error) -> Self {
-        Keyed(match e {
-            Error::InvalidParameter { name, value, valid } => Failure::input(format!(
-                "invalid {name} in the scene: {} (valid: {valid})",
-                talus_kernel::error::Number(value)
-            )),
-            other => Failure::from(other),
-        })
+        Keyed(Failure::in_file(e, "scene"))
     }
 }
 
@@ -630,146 +283,45 @@ impl Scene {
     }
 
     fn build_keyed(&self, base: &Path) -> Result<Built, Keyed> {
-        let (nx, ny, georef, dy, zb, solid) = self.terrain(base)?;
-        let mut grid = HostGrid::new(nx, ny, georef.cellsize, dy, zb)?;
-        let centre = |i: usize, j: usize| {
-            (
-                georef.xll + (i as f64 + 0.5) * georef.cellsize,
-                georef.yll + (j as f64 + 0.5) * dy,
-            )
-        };
-        // Releases add up; velocities are depth-weighted.
-        let n = nx * ny;
-        let (mut h, mut mu, mut mv) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for r in &self.releases {
-            match r {
-                Release::Box {
-                    x_min,
-                    x_max,
-                    y_min,
-                    y_max,
-                    depth,
-                    u,
-                    v,
-                } => {
-                    limits::DEPTH.check("depth", *depth)?;
-                    limits::SPEED.check("u", *u)?;
-                    limits::SPEED.check("v", *v)?;
-                    for j in 0..ny {
-                        for i in 0..nx {
-                            let (x, y) = centre(i, j);
-                            if x >= *x_min && x <= *x_max && y >= *y_min && y <= *y_max {
-                                let k = j * nx + i;
-                                h[k] += depth;
-                                mu[k] += depth * u;
-                                mv[k] += depth * v;
-                            }
-                        }
-                    }
-                }
-                Release::Solitary {
-                    x: xc,
-                    depth,
-                    froude,
-                    k,
-                    alpha,
-                } => {
-                    limits::DEPTH.check("depth", *depth)?;
-                    limits::ALPHA.check("alpha", *alpha)?;
-                    if !(k.is_finite() && *k > 0.0 && *k <= 100.0) {
-                        return Err(invalid("k", *k, "0 < k <= 100"));
-                    }
-                    if !(froude.is_finite()
-                        && *froude > 1.0
-                        && froude * froude > *k
-                        && *froude < 10.0)
-                    {
-                        return Err(invalid(
-                            "froude",
-                            *froude,
-                            "1 < froude < 10 and froude^2 > k (eq. 66)",
-                        ));
-                    }
-                    let g = self.physics_keyed::<f64>()?.g();
-                    let c = froude * (g * depth).sqrt();
-                    let x0 = talus_kernel::exact::solitary_length_scale(*froude) * depth;
-                    for j in 0..ny {
-                        for i in 0..nx {
-                            let (x, _) = centre(i, j);
-                            let y = talus_kernel::exact::solitary(
-                                *froude,
-                                *k,
-                                *alpha,
-                                (x - xc).abs() / x0,
-                            );
-                            let k = j * nx + i;
-                            h[k] += depth * y;
-                            mu[k] += c * depth * (y - 1.0);
-                        }
-                    }
-                }
-                Release::Cylinder {
-                    x: xc,
-                    y: yc,
-                    radius,
-                    depth,
-                } => {
-                    limits::DEPTH.check("depth", *depth)?;
-                    limits::DX.check("radius", *radius)?;
-                    for j in 0..ny {
-                        for i in 0..nx {
-                            let (x, y) = centre(i, j);
-                            if (x - xc).powi(2) + (y - yc).powi(2) <= radius * radius {
-                                h[j * nx + i] += depth;
-                            }
-                        }
-                    }
-                }
-                Release::Lake { level } => {
-                    limits::ELEVATION.check("level", *level)?;
-                    for (k, hk) in h.iter_mut().enumerate() {
-                        *hk += (level - grid.bed()[k]).max(0.0);
-                    }
-                }
-                Release::Raster { path } => {
-                    let p = base.join(path);
-                    let mut r = Raster::read(&p)?;
-                    if let Terrain::Dem {
-                        crop: Some([i0, i1, j0, j1]),
-                        ..
-                    } = self.terrain
-                    {
-                        r = r.crop((i0, i1), (j0, j1))?;
-                    }
-                    if (r.ncols, r.nrows) != (nx, ny)
-                        || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
-                        || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize
-                    {
-                        return Err(Keyed::input(format!(
-                            "{}: the release raster is not on the terrain's grid",
-                            p.display()
-                        )));
-                    }
-                    for (hk, v) in h.iter_mut().zip(&r.data) {
-                        if v.is_finite() && *v > 0.0 {
-                            *hk += v;
-                        }
-                    }
-                }
-            }
+        let bed = self.terrain.bed(&self.grid, base)?;
+        let (nx, ny, georef, dy) = (bed.nx, bed.ny, bed.georef, bed.dy);
+        let model = self.model_keyed::<f64>()?;
+        let mut grid = HostGrid::new(nx, ny, georef.cellsize, dy, bed.zb.clone())?;
+        if matches!(model.dispersion(), AnyDispersion::Boussinesq(_)) {
+            grid = grid.with_dispersion();
         }
-        // No release on a wall.
-        for (k, _) in solid.iter().enumerate().filter(|(_, s)| **s) {
-            (h[k], mu[k], mv[k]) = (0.0, 0.0, 0.0);
+        // Releases add up; velocities are depth-weighted; none on a solid cell.
+        let n = nx * ny;
+        let mut mass = Mass {
+            h: vec![0.0; n],
+            mu: vec![0.0; n],
+            mv: vec![0.0; n],
+        };
+        let crop = match self.terrain {
+            Terrain::Dem { crop, .. } => crop,
+            _ => None,
+        };
+        let site = Site {
+            bed: &bed,
+            g: model.physics().g(),
+            base,
+            crop,
+        };
+        for r in &self.releases {
+            r.place(&site, &mut mass)?;
         }
         for j in 0..ny {
             for i in 0..nx {
                 let k = j * nx + i;
-                let c = if h[k] > 0.0 {
+                if bed.solid[k] {
+                    grid.set_solid(i, j, true)?;
+                    continue;
+                }
+                let c = if mass.h[k] > 0.0 {
                     Cell {
-                        h: h[k],
-                        hu: mu[k],
-                        hv: mv[k],
+                        h: mass.h[k],
+                        hu: mass.mu[k],
+                        hv: mass.mv[k],
                     }
                 } else {
                     Cell::default()
@@ -777,20 +329,11 @@ impl Scene {
                 grid.set(i, j, c)?;
             }
         }
-        let scheme = self.scheme::<f64>()?;
-        let physics = self.physics::<f64>()?;
-        let boundaries = Boundaries {
-            west: bc(&self.boundaries.west)?,
-            east: bc(&self.boundaries.east)?,
-            south: bc(&self.boundaries.south)?,
-            north: bc(&self.boundaries.north)?,
-        };
         let run = &self.run;
         if !(run.t_end.is_finite() && run.t_end > 0.0) {
             return Err(invalid("t_end", run.t_end, "a finite t_end > 0 s"));
         }
         limits::STEP.check("probe_interval", run.probe_interval)?;
-        limits::STEP.check("dt_max", run.dt_max)?;
         for p in &self.probes {
             let inside = p.x >= georef.xll
                 && p.x <= georef.xll + nx as f64 * georef.cellsize
@@ -803,210 +346,39 @@ impl Scene {
                 )));
             }
         }
-        let n = &self.numerics;
-        // Validated whatever the pressure, so that a typo in a value never waits for the switch.
-        let nh = Boussinesq::new(n.alpha)?
-            .with_sweeps(n.nh_sweeps)?
-            .with_switch_off(n.nh_off_depth, n.nh_off_froude)?;
-        let (disp, grid) = match n.pressure {
-            Pressure::Hydrostatic => (AnyDispersion::Hydrostatic, grid),
-            Pressure::Boussinesq => (AnyDispersion::Boussinesq(nh), grid.with_dispersion()),
-        };
-        let model = Model::new(scheme, physics, disp, boundaries).with_dt_max(run.dt_max)?;
         Ok(Built {
             scene: self.clone(),
             grid,
             georef,
             dy,
             model,
-            solid,
+            solid: bed.solid,
         })
     }
 
-    /// The physics of the scene's material and numerics in the scalar `T` (angles converted
-    /// from degrees in f64, then rounded to `T`): [`Scene::build`] uses it for f64, a kernel run in
-    /// f32 for f32, so both get the same material.
-    pub fn physics<T: Real>(&self) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Failure> {
-        Ok(self.physics_keyed()?)
+    /// The scene's model in the scalar `T`: the scheme and the dispersive part of its
+    /// numerics ([`Numerics::scheme`], [`Numerics::dispersion`]), the physics of its material
+    /// ([`Material::physics`]), its boundaries ([`BoundarySpec::boundaries`]) and `run.dt_max`.
+    /// [`Scene::build`] uses it for f64, a kernel run in f32 for f32, so both get the same model.
+    pub fn model<T: Real>(&self) -> Result<Model<AnyConfig<T>>, Failure> {
+        Ok(self.model_keyed()?)
     }
 
-    fn physics_keyed<T: Real>(&self) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Keyed> {
-        let f = T::from_f64;
-        let h_dry = f(self.numerics.h_dry);
-        let coulomb = |phi_bed_deg: f64| -> Result<Coulomb<T>, Keyed> {
-            limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
-            Ok(Coulomb::new(f((phi_bed_deg * DEG).tan()))?)
-        };
-        Ok(match self.material {
-            Material::Water { g } => Physics::new(f(g), AnyEarth::Water, AnyFriction::None, h_dry)?,
-            Material::Granular {
-                phi_int_deg,
-                phi_bed_deg,
-                k_delta,
-                k_rest_speed,
-                g,
-            } => {
-                let mut e = Granular::from_angles(f(phi_int_deg * DEG), f(phi_bed_deg * DEG))?;
-                if let Some(d) = k_delta {
-                    e = e.with_delta(f(d))?;
-                }
-                if let Some(r) = k_rest_speed {
-                    e = e.with_rest_speed(f(r))?;
-                }
-                let c = coulomb(phi_bed_deg)?;
-                Physics::new(f(g), AnyEarth::Granular(e), AnyFriction::Coulomb(c), h_dry)?
-            }
-            Material::Coulomb { k, phi_bed_deg, g } => Physics::new(
-                f(g),
-                AnyEarth::Constant(ConstantK::new(f(k))?),
-                AnyFriction::Coulomb(coulomb(phi_bed_deg)?),
-                h_dry,
-            )?,
-            Material::ConstantK { k, g } => Physics::new(
-                f(g),
-                AnyEarth::Constant(ConstantK::new(f(k))?),
-                AnyFriction::None,
-                h_dry,
-            )?,
-        })
-    }
-
-    /// The scheme of the scene in the scalar `T`.
-    pub fn scheme<T: Real>(&self) -> Result<Scheme<T, AnyRiemann, AnyRecon>, Failure> {
+    fn model_keyed<T: Real>(&self) -> Result<Model<AnyConfig<T>>, Keyed> {
         let n = &self.numerics;
-        Scheme::new(n.flux, n.reconstruction, T::from_f64(n.cfl)).map_err(|e| Keyed::from(e).0)
-    }
-
-    /// (nx, ny, georef, dy, z_b row-major from the south, the wall mask).
-    #[allow(clippy::type_complexity)]
-    fn terrain(
-        &self,
-        base: &Path,
-    ) -> Result<(usize, usize, Georef, f64, Vec<f64>, Vec<bool>), Keyed> {
-        if let Terrain::Dem { path, crop, nodata } = &self.terrain {
-            let p = base.join(path);
-            let mut r = Raster::read(&p)?;
-            if let Some([i0, i1, j0, j1]) = crop {
-                r = r.crop((*i0, *i1), (*j0, *j1))?;
-            }
-            let solid: Vec<bool> = r.data.iter().map(|v| !v.is_finite()).collect();
-            if let Some(k) = solid.iter().position(|&s| s) {
-                match nodata {
-                    Nodata::Reject => {
-                        return Err(Keyed::input(format!(
-                            "{}: NODATA at column {}, row {} inside the grid (crop it away, or \
-                             set terrain.nodata = \"wall\")",
-                            p.display(),
-                            k % r.ncols,
-                            k / r.ncols
-                        )));
-                    }
-                    Nodata::Wall => {
-                        let top = r
-                            .data
-                            .iter()
-                            .copied()
-                            .filter(|v| v.is_finite())
-                            .fold(f64::NEG_INFINITY, f64::max);
-                        if !top.is_finite() {
-                            return Err(Keyed::input(format!(
-                                "{}: the grid holds no valid elevation",
-                                p.display()
-                            )));
-                        }
-                        for (z, s) in r.data.iter_mut().zip(&solid) {
-                            if *s {
-                                *z = top + WALL_RISE;
-                            }
-                        }
-                    }
-                }
-            }
-            let dy = r.georef.cellsize;
-            return Ok((r.ncols, r.nrows, r.georef, dy, r.data, solid));
-        }
-        let g = self.grid;
-        if g.nx == 0 || g.ny == 0 || g.nx * g.ny > 50_000_000 {
-            return Err(invalid(
-                "nx",
-                g.nx as f64,
-                "1 <= nx, ny and nx * ny <= 5e7 cells",
-            ));
-        }
-        limits::DX.check("dx", g.dx)?;
-        let dy = g.dy.unwrap_or(g.dx);
-        limits::DX.check("dy", dy)?;
-        let georef = Georef {
-            xll: g.x0,
-            yll: g.y0,
-            cellsize: g.dx,
-        };
-        let mut zb = Vec::with_capacity(g.nx * g.ny);
-        for j in 0..g.ny {
-            for i in 0..g.nx {
-                let x = g.x0 + (i as f64 + 0.5) * g.dx;
-                let y = g.y0 + (j as f64 + 0.5) * dy;
-                zb.push(self.bed_at(x, y)?);
-            }
-        }
-        Ok((g.nx, g.ny, georef, dy, zb, vec![false; g.nx * g.ny]))
+        let model = Model::new(
+            n.scheme()?,
+            self.material.physics(n.h_dry)?,
+            n.dispersion()?,
+            self.boundaries.boundaries()?,
+        );
+        Ok(model.with_dt_max(T::from_f64(self.run.dt_max))?)
     }
 
     /// z_b of an analytic terrain at (x, y) (m).
     pub fn bed_at(&self, x: f64, y: f64) -> Result<f64, Failure> {
-        Ok(self.bed_at_keyed(x, y)?)
+        Ok(self.terrain.at(x, y)?)
     }
-
-    fn bed_at_keyed(&self, x: f64, y: f64) -> Result<f64, Keyed> {
-        let slope = |deg: f64, name: &'static str| -> Result<f64, Keyed> {
-            if deg.is_finite() && deg.abs() < 89.0 {
-                Ok((deg * DEG).tan())
-            } else {
-                Err(invalid(name, deg, "-89 < slope < 89 degrees"))
-            }
-        };
-        Ok(match &self.terrain {
-            Terrain::Flat { elevation } => *elevation,
-            Terrain::Plane {
-                elevation,
-                slope_x_deg,
-                slope_y_deg,
-            } => {
-                elevation
-                    - slope(*slope_x_deg, "slope_x_deg")? * x
-                    - slope(*slope_y_deg, "slope_y_deg")? * y
-            }
-            Terrain::SlopeToFlat { slope_deg, x_break } => {
-                (x_break - x).max(0.0) * slope(*slope_deg, "slope_deg")?
-            }
-            Terrain::Bumps {
-                elevation,
-                slope_x_deg,
-                bumps,
-            } => {
-                let mut z = elevation - slope(*slope_x_deg, "slope_x_deg")? * x;
-                for b in bumps {
-                    limits::DX.check("radius", b.radius)?;
-                    let r2 = (x - b.x).powi(2) + (y - b.y).powi(2);
-                    z += b.height * (-r2 / (2.0 * b.radius * b.radius)).exp();
-                }
-                z
-            }
-            Terrain::Dem { .. } => {
-                return Err(Keyed::input(
-                    "bed_at: a DEM terrain has no analytic bed".to_string(),
-                ));
-            }
-        })
-    }
-}
-
-fn bc(spec: &BcSpec) -> Result<Bc<f64>, Keyed> {
-    Ok(match spec {
-        BcSpec::Named(BcName::Wall) => Bc::Wall,
-        BcSpec::Named(BcName::Open) => Bc::Open,
-        BcSpec::Inflow { inflow } => Bc::Inflow(Hydrograph::new(inflow)?),
-    })
 }
 
 #[cfg(test)]
@@ -1088,7 +460,10 @@ y = 0.25
         assert_eq!(b.grid.size(), (10, 1));
         assert_eq!(b.grid.cells()[4].h, 1.0);
         assert_eq!(b.grid.cells()[5].h, 0.0);
-        assert!(matches!(b.model.boundaries().east, Bc::Inflow(_)));
+        assert!(matches!(
+            b.model.boundaries().east,
+            talus_kernel::fv::Bc::Inflow(_)
+        ));
         // Round trip through TOML.
         assert_eq!(Scene::from_toml(&s.to_toml(), "again").unwrap(), s);
         // Unknown keys, bad values, probes outside.

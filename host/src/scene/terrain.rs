@@ -1,0 +1,240 @@
+//! The terrain of a scene (`[terrain]`, with `[grid]` for the analytic ones) and the bed it
+//! makes: elevations on the grid and the solid cells ([`Bed`]).
+
+use super::{GridSpec, Keyed, invalid};
+use crate::io::raster::{Georef, Raster};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use talus_kernel::limits;
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The bed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Terrain {
+    /// z_b = elevation.
+    Flat {
+        /// (m)
+        #[serde(default)]
+        elevation: f64,
+    },
+    /// An inclined plane falling along +x at `slope_x_deg` and along +y at `slope_y_deg`:
+    /// z_b = elevation − tan(slope_x) x − tan(slope_y) y.
+    Plane {
+        /// z_b at x = y = 0 (m).
+        #[serde(default)]
+        elevation: f64,
+        /// Slope along x (degrees, positive falling towards +x).
+        #[serde(default)]
+        slope_x_deg: f64,
+        /// Slope along y (degrees).
+        #[serde(default)]
+        slope_y_deg: f64,
+    },
+    /// A plane falling along +x at `slope_deg` down to `x_break`, flat beyond: a slope that runs
+    /// out onto a horizontal floor at elevation 0.
+    SlopeToFlat {
+        /// Slope (degrees).
+        slope_deg: f64,
+        /// Where the slope meets the floor (m).
+        x_break: f64,
+    },
+    /// A base plane with Gaussian bumps z = height exp(−r²/(2 radius²)).
+    Bumps {
+        /// z_b at x = y = 0 (m).
+        #[serde(default)]
+        elevation: f64,
+        /// Slope of the base plane along x (degrees).
+        #[serde(default)]
+        slope_x_deg: f64,
+        /// The bumps.
+        bumps: Vec<Bump>,
+    },
+    /// A DEM (ESRI ASCII grid), path relative to the scene file, optionally cropped to
+    /// columns [i0, i1) and rows [j0, j1), counted from the south-west corner.
+    Dem {
+        /// The `.asc` file.
+        path: PathBuf,
+        /// [i0, i1, j0, j1].
+        #[serde(default)]
+        crop: Option<[usize; 4]>,
+        /// What NODATA cells inside the grid are (default: an error).
+        #[serde(default)]
+        nodata: Nodata,
+    },
+}
+
+/// What a DEM's NODATA cells inside the grid become.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Nodata {
+    /// NODATA inside the grid is an error (crop it away).
+    #[default]
+    Reject,
+    /// Solid rock: the cells are the kernel's solid cells, walls a flow meets and is reflected
+    /// by (see solid cells in `talus_kernel::fv::ops`). Releases skip them, their bed is the
+    /// highest valid elevation (for the outputs: the step never reads it), and the output
+    /// rasters write them as NODATA.
+    Wall,
+}
+
+/// One Gaussian bump.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bump {
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Height (m).
+    pub height: f64,
+    /// Standard deviation (m).
+    pub radius: f64,
+}
+
+/// A scene's bed on its grid: size, georeference, elevations and solid cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bed {
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Lower-left corner and cell size along x.
+    pub georef: Georef,
+    /// Cell size along y (m).
+    pub dy: f64,
+    /// z_b (m), row-major from the south.
+    pub zb: Vec<f64>,
+    /// The solid cells (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
+    pub solid: Vec<bool>,
+}
+
+impl Terrain {
+    /// The bed on the grid `grid` (a DEM brings its own grid), paths against `base`.
+    pub(super) fn bed(&self, grid: &GridSpec, base: &Path) -> Result<Bed, Keyed> {
+        if let Terrain::Dem { path, crop, nodata } = self {
+            let p = base.join(path);
+            let mut r = Raster::read(&p)?;
+            if let Some([i0, i1, j0, j1]) = crop {
+                r = r.crop((*i0, *i1), (*j0, *j1))?;
+            }
+            let solid: Vec<bool> = r.data.iter().map(|v| !v.is_finite()).collect();
+            if let Some(k) = solid.iter().position(|&s| s) {
+                match nodata {
+                    Nodata::Reject => {
+                        return Err(Keyed::input(format!(
+                            "{}: NODATA at column {}, row {} inside the grid (crop it away, or \
+                             set terrain.nodata = \"wall\")",
+                            p.display(),
+                            k % r.ncols,
+                            k / r.ncols
+                        )));
+                    }
+                    Nodata::Wall => {
+                        let top = r
+                            .data
+                            .iter()
+                            .copied()
+                            .filter(|v| v.is_finite())
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        if !top.is_finite() {
+                            return Err(Keyed::input(format!(
+                                "{}: the grid holds no valid elevation",
+                                p.display()
+                            )));
+                        }
+                        for (z, s) in r.data.iter_mut().zip(&solid) {
+                            if *s {
+                                *z = top;
+                            }
+                        }
+                    }
+                }
+            }
+            let dy = r.georef.cellsize;
+            return Ok(Bed {
+                nx: r.ncols,
+                ny: r.nrows,
+                georef: r.georef,
+                dy,
+                zb: r.data,
+                solid,
+            });
+        }
+        let g = grid;
+        if g.nx == 0 || g.ny == 0 || g.nx * g.ny > 50_000_000 {
+            return Err(invalid(
+                "nx",
+                g.nx as f64,
+                "1 <= nx, ny and nx * ny <= 5e7 cells",
+            ));
+        }
+        limits::DX.check("dx", g.dx)?;
+        let dy = g.dy.unwrap_or(g.dx);
+        limits::DX.check("dy", dy)?;
+        let georef = Georef {
+            xll: g.x0,
+            yll: g.y0,
+            cellsize: g.dx,
+        };
+        let mut zb = Vec::with_capacity(g.nx * g.ny);
+        for j in 0..g.ny {
+            for i in 0..g.nx {
+                let x = g.x0 + (i as f64 + 0.5) * g.dx;
+                let y = g.y0 + (j as f64 + 0.5) * dy;
+                zb.push(self.at(x, y)?);
+            }
+        }
+        Ok(Bed {
+            nx: g.nx,
+            ny: g.ny,
+            georef,
+            dy,
+            zb,
+            solid: vec![false; g.nx * g.ny],
+        })
+    }
+
+    /// z_b of an analytic terrain at (x, y) (m).
+    pub(super) fn at(&self, x: f64, y: f64) -> Result<f64, Keyed> {
+        let slope = |deg: f64, name: &'static str| -> Result<f64, Keyed> {
+            if deg.is_finite() && deg.abs() < 89.0 {
+                Ok((deg * DEG).tan())
+            } else {
+                Err(invalid(name, deg, "-89 < slope < 89 degrees"))
+            }
+        };
+        Ok(match self {
+            Terrain::Flat { elevation } => *elevation,
+            Terrain::Plane {
+                elevation,
+                slope_x_deg,
+                slope_y_deg,
+            } => {
+                elevation
+                    - slope(*slope_x_deg, "slope_x_deg")? * x
+                    - slope(*slope_y_deg, "slope_y_deg")? * y
+            }
+            Terrain::SlopeToFlat { slope_deg, x_break } => {
+                (x_break - x).max(0.0) * slope(*slope_deg, "slope_deg")?
+            }
+            Terrain::Bumps {
+                elevation,
+                slope_x_deg,
+                bumps,
+            } => {
+                let mut z = elevation - slope(*slope_x_deg, "slope_x_deg")? * x;
+                for b in bumps {
+                    z += talus_kernel::bed::Bump::new(b.x, b.y, b.height, b.radius)?.at(x, y);
+                }
+                z
+            }
+            Terrain::Dem { .. } => {
+                return Err(Keyed::input(
+                    "bed_at: a DEM terrain has no analytic bed".to_string(),
+                ));
+            }
+        })
+    }
+}
