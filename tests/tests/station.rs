@@ -13,7 +13,8 @@
 //! * peak basal pressure: hydrostatically ρ g h at the bed (eq. 32 without its nonhydrostatic
 //!   part), of the peak depth;
 //! * bad readings of every kind leave the station exactly as it was; a gap routes the held
-//!   inflow; the replay command reproduces the flags the example data was built with.
+//!   inflow; the replay command reproduces the flags the example data was built with;
+//! * the firmware's demo station (`kernel/firmware/src/station_demo.rs`) warns of a surge.
 //!
 //! Every test prints what it measured (`--nocapture`) before it asserts.
 
@@ -586,4 +587,69 @@ fn replay_gives_the_flags_the_example_was_built_with() {
         flags.iter().filter(|f| **f == "ok" || **f == "gap").count()
     );
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// The firmware's demo station (`kernel/firmware/src/station_demo.rs`), built here from the
+/// public API: 32 cells of 25 m on a 10° slope, K = 1, Coulomb tan δ = 0.140541, hydrostatic,
+/// 8 readings of history.
+type DemoCfg = Parts<f32, Hllc, Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic>;
+
+fn demo_station() -> Station<DemoCfg, 8, 32> {
+    let channel = Channel::<f32, 32>::uniform(25.0, 0.176_327, 600.0).unwrap();
+    let model = Model::<DemoCfg>::new(
+        Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(),
+        Physics::new(
+            9.81,
+            ConstantK::new(1.0).unwrap(),
+            Coulomb::new(0.140_541).unwrap(),
+            1e-6,
+        )
+        .unwrap(),
+        Hydrostatic,
+        Boundaries::all(Bc::Wall),
+    );
+    Station::new(
+        &channel,
+        model,
+        Gauge::new(10.0, 30.0, 30.0).unwrap(),
+        Forecast::new(120.0, 20_000, InflowForecast::Trend { window: 60.0 }).unwrap(),
+        Thresholds::new(0.1, 0.5, 1.5, 60.0).unwrap(),
+        2000.0,
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_demo_station_warns_of_a_surge() {
+    let surge: [[f32; 3]; 6] = [
+        [0.0, 0.0, f32::NAN],
+        [10.0, 0.5, 2.0],
+        [20.0, f32::NAN, 2.0],
+        [30.0, 1.5, 4.0],
+        [25.0, 1.5, 4.0],
+        [40.0, 2.0, f32::NAN],
+    ];
+    let mut st = demo_station();
+    let mut flags = Vec::new();
+    for [t, depth, v] in surge {
+        let velocity = if v.is_nan() { None } else { Some(v) };
+        flags.push(st.push(Reading { t, depth, velocity }).unwrap().flag.name());
+    }
+    let p = st.prediction().unwrap();
+    println!(
+        "demo station: flags {flags:?}; arrival at {:?} s (lead {:?} s), peak {:.3} m at {:.1} s, level {:?}",
+        p.arrival,
+        p.lead(),
+        p.peak_depth,
+        p.peak_time,
+        p.level
+    );
+    // 2 m at the gauge, rising: the flow reaches the target within the horizon, deeper than the
+    // warning depth and within the alarm lead.
+    assert_eq!(p.level, WarningLevel::Alarm);
+    assert_eq!(
+        flags,
+        ["ok", "ok", "not-finite", "ok", "time-backwards", "ok"]
+    );
+    assert!(demo_station().prediction().is_none());
 }

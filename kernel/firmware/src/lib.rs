@@ -9,7 +9,11 @@
 //!
 //! Output lines have the form `key value...`; the host side (`tests/tests/firmware.rs`,
 //! `scripts/measure-firmware`) reads them by key.
+//!
+//! [`station_demo`] is the small monitoring station the link-time panic check runs.
 #![no_std]
+
+pub mod station_demo;
 
 use cortex_m_semihosting::{debug, hio};
 use talus_kernel::fv::{Config, Grid, Model, NhStore, Stop, unobserved};

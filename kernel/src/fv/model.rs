@@ -50,6 +50,25 @@ impl<T, R, Rc, E, F, D> Debug for Parts<T, R, Rc, E, F, D> {
     }
 }
 
+// A marker with no value: every two are equal, and copies are free, whatever the six types are
+// (a derive would ask each of them for the trait). Types generic over a config derive their own
+// `Clone` and `PartialEq` through these (`station::Station`).
+impl<T, R, Rc, E, F, D> Clone for Parts<T, R, Rc, E, F, D> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<T, R, Rc, E, F, D> Copy for Parts<T, R, Rc, E, F, D> {}
+
+impl<T, R, Rc, E, F, D> PartialEq for Parts<T, R, Rc, E, F, D> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl<T, R, Rc, E, F, D> Eq for Parts<T, R, Rc, E, F, D> {}
+
 impl<T, R, Rc, E, F, D> Config for Parts<T, R, Rc, E, F, D>
 where
     T: Real,

@@ -1,8 +1,10 @@
 //! Link-time proof that no panic path survives in the kernel.
 //!
 //! Every public entry point of the kernel is called here with inputs the optimiser cannot see
-//! (`black_box`), in f32 and f64, plus the station loop (fixed point: `panic_never_fixed.rs`, which would not fit the same flash). The panic handler refers to a symbol that does not exist, so if
-//! any panic path is still reachable after optimisation, the link fails with the message below.
+//! (`black_box`), in f32 and f64, plus the station loop (`talus_firmware::station_demo`; fixed
+//! point: `panic_never_fixed.rs`, which would not fit the same flash). The panic handler refers
+//! to a symbol that does not exist, so if any panic path is still reachable after optimisation,
+//! the link fails with the message below.
 //! A successful `cargo build --release` of this binary is the proof.
 #![no_std]
 #![no_main]
@@ -11,6 +13,7 @@
 mod panic_paths;
 use core::hint::black_box;
 use panic_paths::{exercise, exercise_fv, sink};
+use talus_firmware::station_demo;
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
@@ -26,7 +29,7 @@ fn main() -> ! {
     ]);
     sink(
         28,
-        match talus_kernel::station::station_demo_entry(&readings) {
+        match station_demo::station_demo_entry(&readings) {
             Ok(level) => level as u8 as f64,
             Err(_) => -1.0,
         },

@@ -1,0 +1,364 @@
+//! The loop: [`Station::push`] takes a reading, routes the channel to its time and forecasts
+//! (module documentation of [`super`]).
+
+use super::channel::Channel;
+use super::forecast::{Forecast, Prediction, Thresholds};
+use super::gauge::{Accepted, Gauge, Reading, ReadingFlag};
+use crate::fv::{
+    Bc, Boundaries, Cell, Config, Dispersion, FixedScratch, Grid, Hydrograph, Model, NhStore,
+    StepReport, Storage,
+};
+use crate::{Error, Real};
+use core::ops::ControlFlow;
+use heapless::HistoryBuf;
+
+/// What one reading did: its flag, and the new prediction if it was accepted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Update<T> {
+    /// The flag.
+    pub flag: ReadingFlag,
+    /// The prediction after an accepted reading; `None` after a skipped one (the previous
+    /// prediction, [`Station::prediction`], stands).
+    pub prediction: Option<Prediction<T>>,
+}
+
+impl<T> Update<T> {
+    fn skipped(flag: ReadingFlag) -> Self {
+        Update {
+            flag,
+            prediction: None,
+        }
+    }
+}
+
+/// The storage of a station's channel: a grid one cell wide with the dispersive part's storage.
+pub type ChannelGrid<C, const NX: usize> = Grid<
+    <C as Config>::T,
+    NX,
+    1,
+    <<C as Config>::Disp as FixedScratch<<C as Config>::T, NX, 1>>::Store,
+>;
+
+/// The station: channel, model, gauge, forecast and thresholds, the channel's state at the
+/// latest accepted reading, and the last N_HIST accepted readings.
+///
+/// Type parameters: the model's [`Config`] (scalar, scheme, physics, dispersive part), the
+/// history length (at least 2, checked at compile time) and the number of cells.
+///
+/// `Clone`, `Debug` and `PartialEq` compare and copy every field, and are implemented when the
+/// config is ([`crate::fv::Parts`] is). That includes the working copy of the channel that the
+/// advance and the forecast step on, which is therefore never left dirty: every use starts from
+/// a copy of the state, and [`Self::push`] ends with the working copy equal to the state again,
+/// whatever it returned. So two stations that are equal stay equal after the same reading, and
+/// a skipped reading leaves the station equal to what it was.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Station<C, const N_HIST: usize, const NX: usize>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    model: Model<C>,
+    gauge: Gauge<C::T>,
+    forecast: Forecast<C::T>,
+    thresholds: Thresholds<C::T>,
+    density: C::T,
+    target: usize,
+    grid: ChannelGrid<C, NX>,
+    work: ChannelGrid<C, NX>,
+    history: HistoryBuf<Accepted<C::T>, N_HIST>,
+    arrived: Option<C::T>,
+    last: Option<Prediction<C::T>>,
+}
+
+/// The target's record over a run of steps, with the time the run reached and its steps.
+#[derive(Debug, Clone, Copy)]
+struct Watch<T> {
+    arrival: Option<T>,
+    peak: T,
+    peak_time: T,
+    peak_pb: T,
+    reached: T,
+    steps: u32,
+}
+
+impl<C, const N_HIST: usize, const NX: usize> Station<C, N_HIST, NX>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    const HISTORY_OK: () = assert!(N_HIST >= 2, "a station keeps at least two readings");
+
+    /// A station over a dry channel, stepped by `model` (its boundaries are the station's: the
+    /// gauge's inflow upstream, open downstream, walls across); `density` ρ (kg/m³, 1 to 1e5)
+    /// turns the basal stress per unit density into Pa.
+    pub fn new(
+        channel: &Channel<C::T, NX>,
+        model: Model<C>,
+        gauge: Gauge<C::T>,
+        forecast: Forecast<C::T>,
+        thresholds: Thresholds<C::T>,
+        density: C::T,
+    ) -> Result<Self, Error> {
+        let () = Self::HISTORY_OK;
+        if !(density >= C::T::ONE && density <= C::T::from_f64(1e5)) {
+            return Err(Error::invalid(
+                "density",
+                density.to_f64(),
+                "1 <= density <= 1e5 kg/m^3",
+            ));
+        }
+        let grid = ChannelGrid::<C, NX>::new(channel.dx(), channel.dx(), [*channel.bed()])?;
+        Ok(Station {
+            model,
+            gauge,
+            forecast,
+            thresholds,
+            density,
+            target: channel.target(),
+            work: grid.clone(),
+            grid,
+            history: HistoryBuf::new(),
+            arrived: None,
+            last: None,
+        })
+    }
+
+    /// The channel's state at the latest accepted reading.
+    pub fn grid(&self) -> &ChannelGrid<C, NX> {
+        &self.grid
+    }
+
+    /// The accepted readings, oldest first (at most N_HIST).
+    pub fn history(&self) -> impl Iterator<Item = &Accepted<C::T>> {
+        // `HistoryBuf::oldest_ordered` without its panic path: it slices the buffer at the write
+        // position, which the optimiser cannot bound (`history_in_bounds`); `get` makes the same
+        // cut. The oldest reading is at `oldest_index()`, 0 until the buffer is full.
+        let all = self.history.as_slice();
+        let cut = self.history.oldest_index().unwrap_or(0);
+        let (old, new) = (all.get(cut..), all.get(..cut));
+        old.unwrap_or_default()
+            .iter()
+            .chain(new.unwrap_or_default())
+    }
+
+    /// The latest accepted reading.
+    pub fn latest(&self) -> Option<&Accepted<C::T>> {
+        // `HistoryBuf::recent` without its panic path, as in `history`.
+        let i = self.history.recent_index()?;
+        self.history.as_slice().get(i)
+    }
+
+    /// Whether the history's write position lies inside its buffer. It always does (heapless
+    /// keeps it there), but `HistoryBuf::write`, `recent` and `oldest_ordered` index the buffer
+    /// with it, and the optimiser cannot carry the bound from one call to the next: tested just
+    /// before `write`, it lets the bounds check fold away, so that no panic path is left (the
+    /// firmware's panic-never check; `history` and `latest` read through `get` instead). The
+    /// position is `len()` until the buffer is full, and `oldest_index()` after.
+    fn history_in_bounds(&self) -> bool {
+        let h = &self.history;
+        if h.is_full() {
+            h.oldest_index().is_some_and(|i| i < N_HIST)
+        } else {
+            h.len() < N_HIST
+        }
+    }
+
+    /// The error of a history whose write position is outside its buffer (never returned:
+    /// [`Self::history_in_bounds`]).
+    fn history_broken(&self) -> Error {
+        Error::Storage {
+            what: "station history",
+            needed: N_HIST,
+            provided: self.history.len(),
+        }
+    }
+
+    /// The prediction after the latest accepted reading.
+    pub fn prediction(&self) -> Option<&Prediction<C::T>> {
+        self.last.as_ref()
+    }
+
+    /// The walls across the channel, the gauge's inflow `hg` upstream, open downstream.
+    fn boundaries(hg: Hydrograph<C::T>) -> Boundaries<C::T> {
+        Boundaries {
+            west: Bc::Inflow(hg),
+            east: Bc::Open,
+            south: Bc::Wall,
+            north: Bc::Wall,
+        }
+    }
+
+    /// Takes one reading: flags it and, if it is accepted, routes the channel to its time and
+    /// forecasts (module documentation). A skipped reading changes nothing. An error of the
+    /// advance (a step that produced a non-finite state) leaves the station as it was; an error
+    /// of the forecast leaves the reading routed and the previous prediction standing.
+    pub fn push(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
+        let now = match self.gauge.accept(&r, self.model.physics().g()) {
+            Ok(now) => now,
+            Err(flag) => return Ok(Update::skipped(flag)),
+        };
+        let prev = self.latest().copied();
+        if let Some(prev) = prev {
+            let dt = now.t - prev.t;
+            if !(dt > C::T::ZERO) {
+                return Ok(Update::skipped(ReadingFlag::TimeBackwards {
+                    dt: dt.to_f64(),
+                }));
+            }
+        }
+        let up = self.route_and_forecast(prev, now);
+        // The working copy is the state again (type documentation).
+        self.work.clone_from(&self.grid);
+        up
+    }
+
+    /// [`Self::push`] of the reading `now`, checked and after `prev` (the latest accepted
+    /// reading, if any): routes the channel from `prev` to `now` on the working copy, commits it
+    /// and forecasts. Leaves the working copy dirty.
+    fn route_and_forecast(
+        &mut self,
+        prev: Option<Accepted<C::T>>,
+        now: Accepted<C::T>,
+    ) -> Result<Update<C::T>, Error> {
+        let mut flag = ReadingFlag::Ok;
+        let mut arrived = self.arrived;
+        if let Some(prev) = prev {
+            let dt = now.t - prev.t;
+            let gap = dt > self.gauge.max_gap();
+            if gap {
+                flag = ReadingFlag::Gap { dt: dt.to_f64() };
+            }
+            let hg = if gap {
+                Hydrograph::new(&[[prev.t, prev.q, prev.depth]])?
+            } else {
+                Hydrograph::new(&[[prev.t, prev.q, prev.depth], [now.t, now.q, now.depth]])?
+            };
+            self.work.clone_from(&self.grid);
+            let watch = self.run(Self::boundaries(hg), (prev.t, now.t))?;
+            if watch.reached < now.t {
+                return Ok(Update::skipped(ReadingFlag::TooLong { dt: dt.to_f64() }));
+            }
+            // Arrival in the nowcast: the first crossing, forgotten once the target is below the
+            // arrival depth again (the surge has passed).
+            if arrived.is_none() {
+                arrived = watch.arrival;
+            }
+            core::mem::swap(&mut self.grid, &mut self.work);
+        }
+        let depth_now = target_cell(&self.grid, self.target).h;
+        if depth_now < self.thresholds.arrival_depth() {
+            arrived = None;
+        } else if arrived.is_none() {
+            arrived = Some(now.t);
+        }
+        if !self.history_in_bounds() {
+            return Err(self.history_broken());
+        }
+        self.arrived = arrived;
+        self.history.write(now);
+        let prediction = self.forecast_from(&now)?;
+        self.last = Some(prediction);
+        Ok(Update {
+            flag,
+            prediction: Some(prediction),
+        })
+    }
+
+    /// Steps the working copy from t0 (its state's time) to t1 with the boundaries `bcs` (at
+    /// most the forecast's step budget) and watches the target cell: the first time its depth
+    /// reaches the arrival depth, its peak depth and the peak basal pressure ρ (g h + p_nh)
+    /// (eq. 32 at the bed), with the time reached and the steps taken.
+    fn run(&mut self, bcs: Boundaries<C::T>, (t0, t1): (C::T, C::T)) -> Result<Watch<C::T>, Error> {
+        let mut watch = Watch {
+            arrival: None,
+            peak: C::T::ZERO,
+            peak_time: t0,
+            peak_pb: C::T::ZERO,
+            reached: t0,
+            steps: 0,
+        };
+        let model = self.model.clone().with_boundaries(bcs);
+        self.work.set_time(t0)?;
+        let (target, arrival_depth, density) =
+            (self.target, self.thresholds.arrival_depth(), self.density);
+        let watching = |g: &ChannelGrid<C, NX>, _: &StepReport<C::T>| {
+            let c = target_cell(g, target);
+            let t = Storage::time(g);
+            if c.h > watch.peak {
+                watch.peak = c.h;
+                watch.peak_time = t;
+            }
+            watch.peak_pb = watch.peak_pb.max(basal_stress(&model, g, target, density));
+            if watch.arrival.is_none() && c.h >= arrival_depth {
+                watch.arrival = Some(t);
+            }
+            ControlFlow::Continue(())
+        };
+        let steps = u64::from(self.forecast.max_steps());
+        let done = model.advance_to(&mut self.work, t1, steps, watching)?;
+        watch.reached = done.t;
+        watch.steps = done.steps as u32;
+        Ok(watch)
+    }
+
+    /// The forecast from the latest reading `now` (already in the history), on the working
+    /// copy.
+    fn forecast_from(&mut self, now: &Accepted<C::T>) -> Result<Prediction<C::T>, Error> {
+        let hg = self
+            .forecast
+            .inflow_from(now, self.history(), self.gauge.max_depth())?;
+        self.work.clone_from(&self.grid);
+        let now_t = now.t;
+        let end = now_t + self.forecast.horizon();
+        let watch = self.run(Self::boundaries(hg), (now_t, end))?;
+        // The state now counts too (peak and arrival).
+        let c = target_cell(&self.grid, self.target);
+        let p_now = basal_stress(&self.model, &self.grid, self.target, self.density);
+        let (mut peak, mut peak_time, mut peak_pb) = (watch.peak, watch.peak_time, watch.peak_pb);
+        if !(c.h < peak) {
+            peak = c.h;
+            peak_time = now_t;
+        }
+        peak_pb = peak_pb.max(p_now);
+        let arrival = self.arrived.or(watch.arrival);
+        let lead = arrival.map(|a| (a - now_t).max(C::T::ZERO));
+        Ok(Prediction {
+            time: now_t,
+            arrival,
+            peak_depth: peak,
+            peak_time,
+            peak_bed_pressure: peak_pb,
+            covered: watch.reached - now_t,
+            steps: watch.steps,
+            level: self.thresholds.level(peak, lead),
+        })
+    }
+}
+
+/// The state of cell `target` of a channel.
+fn target_cell<T: Real, S: NhStore<T>, const NX: usize>(
+    g: &Grid<T, NX, 1, S>,
+    target: usize,
+) -> Cell<T> {
+    g.cells()
+        .first()
+        .and_then(|row| row.get(target))
+        .copied()
+        .unwrap_or_default()
+}
+
+/// The basal normal stress ρ (g h + p_nh) (Pa, eq. 32 at the bed) of cell `target` of a channel
+/// stepped by `model`.
+fn basal_stress<C, const NX: usize>(
+    model: &Model<C>,
+    g: &ChannelGrid<C, NX>,
+    target: usize,
+    density: C::T,
+) -> C::T
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    let p_nh = model.dispersion().bed_pressure_nh(&g.nh(), target);
+    density * model.physics().bed_pressure(&target_cell(g, target), p_nh)
+}

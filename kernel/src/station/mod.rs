@@ -1,0 +1,101 @@
+//! The monitoring-station loop: gauge readings in, a routed forecast for a point downstream out.
+//!
+//! A debris-flow warning station measures, at a gauge section near the top of a channel, the flow
+//! depth h (radar or ultrasonic level) and, where it has one, the surface velocity u_s (radar
+//! Doppler). [`Station`] takes these readings one at a time, checks each, keeps a bounded history
+//! of the accepted ones, routes them down the channel with the kernel's own finite-volume step
+//! ([`crate::fv::Grid`], eqs. 24-26 with the closures 39-43 and, if chosen, the Boussinesq
+//! correction 29-32), and predicts for a point downstream (a bridge, a village, a road) when the
+//! flow arrives, how deep it gets and the peak basal pressure there, with a [`WarningLevel`].
+//!
+//! # Readings
+//!
+//! A [`Reading`] is (t, h, u_s) with u_s optional. Each is checked in this order and flagged
+//! ([`ReadingFlag`]): a non-finite value, a negative depth or velocity, a value beyond the
+//! gauge's range ([`Gauge`]), a time not after the last accepted reading (clock going backwards
+//! or a repeated sample), then the interval since the last accepted reading. A rejected reading
+//! is skipped and changes nothing: the station after it is exactly the station before it
+//! (`Station: PartialEq`, derived over every field, is how the tests check it). There is
+//! deliberately no rate-of-rise test: a debris-flow front raises the depth by metres within
+//! seconds, and a spike filter would reject exactly the reading the station exists for. Gross
+//! spikes are caught by the gauge's range.
+//!
+//! A reading after a longer interval than [`Gauge::max_gap`] (a telemetry outage) is flagged
+//! [`ReadingFlag::Gap`] but used: across the gap the station routes the inflow of the last
+//! reading before it, held (persistence, the same rule as the forecast's [`InflowForecast::Hold`]),
+//! and the reading after the gap starts the record again. Skipping it would lock the station out
+//! for good after any outage, since every later reading would follow the same gap.
+//!
+//! # Inflow
+//!
+//! The gauge is the upstream end of the channel, an inflow boundary ([`crate::fv::Bc::Inflow`])
+//! with the reading's depth h and discharge per unit width q = h u, where the depth-averaged
+//! velocity is
+//!
+//! ```text
+//! u = c_s u_s                 with a measured surface velocity (c_s: Gauge::surface_factor)
+//! u = F (g h)^½               without one (F: Gauge::froude, a stated Froude number)
+//! ```
+//!
+//! c_s = 1 is plug flow, the usual assumption for a granular or debris-flow surge; about 0.85
+//! suits turbulent water. The Froude rule with F = 1 is a critical-flow rating, q = g^½ h^{3/2}:
+//! the control a steep torrent's gauge section usually is. Between two accepted readings the
+//! inflow is linear in time. The inflow boundary prescribes both h and q in the ghost cell: for
+//! F ≥ 1 at the gauge (supercritical or critical, every wave runs downstream) that is the exact
+//! boundary of the hyperbolic system; a subcritical reading is over-determined, and the channel
+//! takes the discharge the Riemann problem at its edge lets through.
+//!
+//! The model is per unit width, 1-D along the thalweg ([`Channel`]: NX cells of the kernel's
+//! `Grid<T, NX, 1>` between walls, the far end open), on a horizontal x axis with vertical
+//! depths as everywhere in the kernel. A channel of varying width is not modelled.
+//!
+//! # Prediction
+//!
+//! On each accepted reading the station advances its channel to the reading's time (on a working
+//! copy: if that fails, nothing is changed), then forecasts on the working copy again: the inflow
+//! is held at the reading or extrapolated from the recent trend ([`InflowForecast`]) over a
+//! bounded horizon and step budget ([`Forecast`]). Between readings the working copy equals the
+//! state, so that it carries nothing from one reading to the next. At the target cell it records
+//!
+//! * the arrival: the first time its depth reaches [`Thresholds::arrival_depth`] (already passed
+//!   if the flow is there now: the time it first reached it);
+//! * the peak depth and its time;
+//! * the peak basal pressure ρ (τ_zz)_b/ρ = ρ (g h + p_nh) (Pa), eq. (32) at the bed,
+//!   [`crate::fv::Physics::bed_pressure`]: ρ g h for the hydrostatic model, with the
+//!   nonhydrostatic part p_nh of the step's last solve for [`crate::fv::Boussinesq`]. It is the
+//!   vertical normal stress of the horizontal-vertical frame; the bed-normal pressure of uniform
+//!   flow on a slope θ is cos²θ of it (eq. C21), 0.97 at 10°.
+//!
+//! The [`WarningLevel`] follows from the arrival and the peak depth ([`Thresholds`]).
+//!
+//! # Bounds and memory
+//!
+//! Every loop is bounded: the advance and the forecast by their step budgets, the history by
+//! N_HIST, the profile resampling by its points. A station holds two channel grids and two
+//! scratches of the dispersive part (the state and the working copy), the history (a
+//! `heapless::HistoryBuf`) and its configuration, all fixed-size: `size_of::<Station<f32, Hllc,
+//! Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic, 64, 200>>()` is 30 256 bytes: two
+//! grids of 13 612 bytes and 3 032 bytes of history and configuration (printed and bounded by
+//! `tests/tests/station.rs`).
+//!
+//! # Layout
+//!
+//! | file | what it holds |
+//! |---|---|
+//! | `gauge.rs` | [`Reading`], [`ReadingFlag`], [`Gauge`] (range, velocity rule, the checks), [`Accepted`] |
+//! | `channel.rs` | [`Channel`]: the bed below the gauge and the target cell |
+//! | `forecast.rs` | [`Forecast`], [`InflowForecast`] (and the trend), [`Prediction`], [`Thresholds`], [`WarningLevel`] |
+//! | `loop.rs` | [`Station`] and [`Station::push`]: the advance between readings and the forecast; [`Update`], [`ChannelGrid`] |
+//! | `tests.rs` | unit tests (the loop against closed forms: `tests/tests/station.rs`) |
+
+mod channel;
+mod forecast;
+mod gauge;
+mod r#loop;
+#[cfg(test)]
+mod tests;
+
+pub use channel::Channel;
+pub use forecast::{Forecast, InflowForecast, Prediction, Thresholds, WarningLevel};
+pub use gauge::{Accepted, Gauge, Reading, ReadingFlag};
+pub use r#loop::{ChannelGrid, Station, Update};
