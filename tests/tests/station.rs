@@ -14,7 +14,9 @@
 //!   part), of the peak depth;
 //! * bad readings of every kind leave the station exactly as it was; a gap routes the held
 //!   inflow; the replay command reproduces the flags the example data was built with;
-//! * the firmware's demo station (`kernel/firmware/src/station_demo.rs`) warns of a surge.
+//! * the firmware's demo station (`kernel/firmware/src/station_demo.rs`) warns of a surge;
+//! * faults injected into a clean surge by `station::fault::FaultInjector` get their flags, the
+//!   rejected ones change nothing, and with only those the warnings are the clean stream's.
 //!
 //! Every test prints what it measured (`--nocapture`) before it asserts.
 
@@ -26,6 +28,7 @@ use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, ConstantK, Coulomb, EarthPressureLaw, FixedScratch, FrictionLaw,
     Frictionless, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics, Scheme,
 };
+use talus_kernel::station::fault::{Clock, Fault, FaultInjector, Field, Schedule, Spike};
 use talus_kernel::station::{
     Channel, Forecast, Gauge, InflowForecast, Prediction, Reading, ReadingFlag, Station,
     Thresholds, WarningLevel,
@@ -652,4 +655,232 @@ fn the_demo_station_warns_of_a_surge() {
         ["ok", "ok", "not-finite", "ok", "time-backwards", "ok"]
     );
     assert!(demo_station().prediction().is_none());
+}
+
+/// A clean surge at the gauge of `small_station`: h(t) = h_p (t/t_p)^m exp(m (1 − t/t_p)) with
+/// h_p = 2.5 m, t_p = 60 s, m = 4, every 2 s from 0 to 300 s, with the surface velocity
+/// u_s = 1.2 (g h)^½.
+fn clean_surge() -> Vec<Reading<f64>> {
+    (0..=150)
+        .map(|k| {
+            let t = 2.0 * k as f64;
+            let h = 2.5 * (t / 60.0).powi(4) * (4.0 * (1.0 - t / 60.0)).exp();
+            reading(t, h, Some(1.2 * (G * h).sqrt()))
+        })
+        .collect()
+}
+
+/// One reading of a stream through a fault injector into a station.
+struct Passed {
+    /// The fault injected.
+    fault: Option<Fault<f64>>,
+    /// The reading sent (`None`: dropped).
+    sent: Option<Reading<f64>>,
+    /// The station's flag.
+    flag: Option<ReadingFlag>,
+    /// The warning level of the new prediction (after an accepted reading).
+    level: Option<WarningLevel>,
+}
+
+/// The clean surge through `faulty` into `st`, asserting that every rejected reading leaves the
+/// station equal to (and printing as) its copy from before the reading.
+fn through(faulty: FaultInjector<f64>, st: &mut WaterStation) -> Vec<Passed> {
+    faulty
+        .inject(clean_surge())
+        .map(|i| {
+            let mut p = Passed {
+                fault: i.fault,
+                sent: i.reading,
+                flag: None,
+                level: None,
+            };
+            if let Some(r) = i.reading {
+                let before = st.clone();
+                let up = st.push(r).unwrap();
+                if !up.flag.accepted() {
+                    assert!(*st == before, "{r:?} ({:?}) changed the station", up.flag);
+                    assert_eq!(format!("{st:?}"), format!("{before:?}"));
+                }
+                p.flag = Some(up.flag);
+                p.level = up.prediction.map(|p| p.level);
+            }
+            p
+        })
+        .collect()
+}
+
+/// The warning levels of a stream: after its last reading, and the highest.
+fn levels(passed: &[Passed]) -> (WarningLevel, WarningLevel) {
+    let all = passed.iter().filter_map(|p| p.level);
+    (
+        all.clone().next_back().unwrap(),
+        all.max().unwrap_or(WarningLevel::None),
+    )
+}
+
+#[test]
+fn injected_faults_are_flagged_and_rejected_ones_change_nothing() {
+    let (max_depth, max_speed, max_gap) = (5.0, 20.0, 30.0);
+    let mut st = small_station(max_gap);
+    let clean = through(FaultInjector::new(1).unwrap(), &mut st);
+    assert!(clean.iter().all(|p| p.flag == Some(ReadingFlag::Ok)));
+    let (clean_last, clean_max) = levels(&clean);
+    let rate = |per_mille| Schedule::Rate { per_mille };
+    // (a), (b): every kind of fault, with NaN in each of t, depth and velocity in turn and
+    // spikes of the depth or the velocity beyond the gauge's range.
+    let mut seen: Vec<&str> = Vec::new();
+    for (seed, field, spike) in [
+        (1, Field::Time, Spike::DepthTo(12.0)),
+        (2, Field::Depth, Spike::VelocityTo(45.0)),
+        (3, Field::Velocity, Spike::VelocityTimes(50.0)),
+    ] {
+        let faulty = FaultInjector::new(seed)
+            .unwrap()
+            .with_not_finite(rate(40), field)
+            .unwrap()
+            .with_spike(rate(40), spike)
+            .unwrap()
+            // 20 readings (40 s) missing: the next follows a 42 s gap.
+            .with_outage(
+                Schedule::Every {
+                    first: 20,
+                    every: 60,
+                },
+                20,
+            )
+            .unwrap()
+            // 100 s back: before the last accepted reading, however many were skipped.
+            .with_clock_back(rate(30), 100.0, Clock::Glitch)
+            .unwrap()
+            // 60 s ahead once: a gap, then the true readings behind it run backwards.
+            .with_clock_ahead(
+                Schedule::Every {
+                    first: 110,
+                    every: 1000,
+                },
+                60.0,
+                Clock::Glitch,
+            )
+            .unwrap();
+        let mut st = small_station(max_gap);
+        let passed = through(faulty, &mut st);
+        // The flag each reading must get: by its fault, else by its time against the last
+        // accepted reading.
+        let mut last_t: Option<f64> = None;
+        let mut after_outage = false;
+        let mut pairs: Vec<(&str, &str)> = Vec::new();
+        for p in &passed {
+            let Some(r) = p.sent else {
+                assert!(matches!(p.fault, Some(Fault::Dropped { .. })) && p.flag.is_none());
+                after_outage = true;
+                continue;
+            };
+            let flag = p.flag.unwrap();
+            let by_time = || match last_t {
+                Some(tl) if r.t <= tl => ReadingFlag::TimeBackwards { dt: r.t - tl },
+                Some(tl) if r.t - tl > max_gap => ReadingFlag::Gap { dt: r.t - tl },
+                _ => ReadingFlag::Ok,
+            };
+            let expected = match p.fault {
+                Some(Fault::NotFinite { param }) => ReadingFlag::NotFinite { param },
+                Some(Fault::Spike { param, value }) => {
+                    let max = if param == "depth" {
+                        max_depth
+                    } else {
+                        max_speed
+                    };
+                    if value > max {
+                        ReadingFlag::OutOfRange { param, value, max }
+                    } else {
+                        // A multiplied small value stays within the range: a plausible spike,
+                        // which no check can tell from the flow.
+                        by_time()
+                    }
+                }
+                // Back: before the last accepted reading; ahead: beyond the gap. (Before the
+                // first accepted reading a clock is neither.)
+                Some(Fault::ClockJump { by, .. }) => {
+                    let e = by_time();
+                    let kind = if by < 0.0 { "time-backwards" } else { "gap" };
+                    if last_t.is_some() {
+                        assert_eq!(e.name(), kind, "{r:?}");
+                    }
+                    e
+                }
+                Some(Fault::Dropped { .. }) => unreachable!("a dropped reading was sent"),
+                None => {
+                    let e = by_time();
+                    if after_outage {
+                        assert_eq!(e.name(), "gap", "{r:?} after an outage");
+                    }
+                    e
+                }
+            };
+            assert_eq!(flag, expected, "{r:?} with {:?}", p.fault);
+            if let Some(f) = p.fault {
+                pairs.push((f.name(), flag.name()));
+            }
+            if flag.accepted() {
+                last_t = Some(r.t);
+                after_outage = false;
+            }
+            seen.push(flag.name());
+        }
+        pairs.sort();
+        pairs.dedup();
+        let n = |name: &str| {
+            passed
+                .iter()
+                .filter(|p| p.flag.is_some_and(|f| f.name() == name))
+                .count()
+        };
+        println!(
+            "seed {seed}, NaN in {field:?}, {spike:?}: {} readings, {} sent; ok {}, gap {}, not-finite {}, out-of-range {}, time-backwards {}; fault -> flag {pairs:?}; levels (last, highest) {:?}",
+            passed.len(),
+            passed.iter().filter(|p| p.sent.is_some()).count(),
+            n("ok"),
+            n("gap"),
+            n("not-finite"),
+            n("out-of-range"),
+            n("time-backwards"),
+            levels(&passed),
+        );
+    }
+    for flag in ["not-finite", "out-of-range", "time-backwards", "gap"] {
+        assert!(seen.contains(&flag), "no {flag} flag");
+    }
+    // (c): only faults the station rejects. It sees the clean stream less the faulted readings,
+    // and warns as it does on the clean stream.
+    let faulty = FaultInjector::new(2026)
+        .unwrap()
+        .with_not_finite(rate(50), Field::Depth)
+        .unwrap()
+        .with_spike(rate(50), Spike::VelocityTo(45.0))
+        .unwrap()
+        .with_clock_back(rate(50), 100.0, Clock::Glitch)
+        .unwrap();
+    let mut st = small_station(max_gap);
+    let passed = through(faulty, &mut st);
+    assert!(
+        passed
+            .iter()
+            .all(|p| p.fault.is_some() != p.flag.unwrap().accepted())
+    );
+    let rejected = passed.iter().filter(|p| p.fault.is_some()).count();
+    let faulted = levels(&passed);
+    println!(
+        "rejected-kind faults only: {rejected} of {} readings rejected; levels (last, highest) {faulted:?}, clean {:?}",
+        passed.len(),
+        (clean_last, clean_max)
+    );
+    assert!(rejected > 10);
+    assert_eq!(faulted, (clean_last, clean_max));
+    let differ: Vec<_> = passed
+        .iter()
+        .zip(&clean)
+        .filter_map(|(p, c)| Some((p.sent?.t, p.level?, c.level?)))
+        .filter(|(_, a, b)| a != b)
+        .collect();
+    // And at every reading it accepted, the level is the clean stream's at that reading.
+    assert!(differ.is_empty(), "levels (t, faulted, clean) {differ:?}");
 }

@@ -1,13 +1,14 @@
 //! A small monitoring station for the link-time panic check (`bin/panic_never.rs`): the
-//! kernel's station loop ([`talus_kernel::station`]) in f32, with the inputs the binary hides
-//! from the optimiser. `tests/tests/station.rs` runs the same station on the host
-//! (`the_demo_station_warns_of_a_surge`).
+//! kernel's station loop ([`talus_kernel::station`]) and its fault injector, in f32, with the
+//! inputs the binary hides from the optimiser. `tests/tests/station.rs` runs the same station on
+//! the host (`the_demo_station_warns_of_a_surge`).
 
 use talus_kernel::Error;
 use talus_kernel::fv::{
     Bc, Boundaries, ConstantK, Coulomb, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
     Scheme,
 };
+use talus_kernel::station::fault::{Clock, FaultInjector, Field, Schedule, Spike};
 use talus_kernel::station::{
     Channel, Forecast, Gauge, InflowForecast, Reading, Station, Thresholds, WarningLevel,
 };
@@ -55,4 +56,36 @@ pub fn station_demo_entry(readings: &[[f32; 3]]) -> Result<WarningLevel, Error> 
         st.push(reading(r))?;
     }
     Ok(st.prediction().map_or(WarningLevel::None, |p| p.level))
+}
+
+/// The same with every kind of fault injected at `per_mille` (a NaN depth, a depth spike of
+/// `spike` m, outages of 2 readings, clock glitches back and steps ahead of `jump` s), drawn
+/// from `seed`: the warning level and the number of faults injected.
+pub fn station_fault_demo_entry(
+    readings: &[[f32; 3]],
+    seed: u32,
+    per_mille: u16,
+    spike: f32,
+    jump: f32,
+) -> Result<(WarningLevel, u32), Error> {
+    let rate = Schedule::Rate { per_mille };
+    let mut faulty = FaultInjector::new(seed)?
+        .with_not_finite(rate, Field::Depth)?
+        .with_spike(rate, Spike::DepthTo(spike))?
+        .with_outage(rate, 2)?
+        .with_clock_back(rate, jump, Clock::Glitch)?
+        .with_clock_ahead(rate, jump, Clock::Step)?;
+    let mut st = demo_station()?;
+    let mut faults = 0u32;
+    for &r in readings {
+        let out = faulty.apply(reading(r));
+        faults = faults.saturating_add(u32::from(out.fault.is_some()));
+        if let Some(r) = out.reading {
+            st.push(r)?;
+        }
+    }
+    Ok((
+        st.prediction().map_or(WarningLevel::None, |p| p.level),
+        faults,
+    ))
 }

@@ -68,6 +68,13 @@
 //!
 //! The [`WarningLevel`] follows from the arrival and the peak depth ([`Thresholds`]).
 //!
+//! # Faults
+//!
+//! [`fault::FaultInjector`] corrupts a clean stream of readings on demand (NaN values, spikes,
+//! outages, clock jumps), deterministically from a seed, to test a station against the faults
+//! above: `tests/tests/station.rs` checks that each injected fault gets its flag and that the
+//! rejected ones change nothing.
+//!
 //! # Bounds and memory
 //!
 //! Every loop is bounded: the advance and the forecast by their step budgets, the history by
@@ -86,9 +93,11 @@
 //! | `channel.rs` | [`Channel`]: the bed below the gauge and the target cell |
 //! | `forecast.rs` | [`Forecast`], [`InflowForecast`] (and the trend), [`Prediction`], [`Thresholds`], [`WarningLevel`] |
 //! | `loop.rs` | [`Station`] and [`Station::push`]: the advance between readings and the forecast; [`Update`], [`ChannelGrid`] |
+//! | `fault.rs` | [`fault`]: the fault injector |
 //! | `tests.rs` | unit tests (the loop against closed forms: `tests/tests/station.rs`) |
 
 mod channel;
+pub mod fault;
 mod forecast;
 mod gauge;
 mod r#loop;

@@ -1,10 +1,10 @@
 //! Link-time proof that no panic path survives in the kernel.
 //!
 //! Every public entry point of the kernel is called here with inputs the optimiser cannot see
-//! (`black_box`), in f32 and f64, plus the station loop (`talus_firmware::station_demo`; fixed
-//! point: `panic_never_fixed.rs`, which would not fit the same flash). The panic handler refers
-//! to a symbol that does not exist, so if any panic path is still reachable after optimisation,
-//! the link fails with the message below.
+//! (`black_box`), in f32 and f64, plus the station loop and its fault injector
+//! (`talus_firmware::station_demo`; fixed point: `panic_never_fixed.rs`, which would not fit the
+//! same flash). The panic handler refers to a symbol that does not exist, so if any panic path
+//! is still reachable after optimisation, the link fails with the message below.
 //! A successful `cargo build --release` of this binary is the proof.
 #![no_std]
 #![no_main]
@@ -31,6 +31,21 @@ fn main() -> ! {
         28,
         match station_demo::station_demo_entry(&readings) {
             Ok(level) => level as u8 as f64,
+            Err(_) => -1.0,
+        },
+    );
+    // The same station behind the fault injector, every kind of fault at a hidden rate.
+    let faulted = station_demo::station_fault_demo_entry(
+        &readings,
+        black_box(0x2545_f491),
+        black_box(250),
+        black_box(42.0),
+        black_box(15.0),
+    );
+    sink(
+        29,
+        match faulted {
+            Ok((level, faults)) => level as u8 as f64 + 4.0 * faults as f64,
             Err(_) => -1.0,
         },
     );
