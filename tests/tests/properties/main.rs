@@ -28,6 +28,7 @@ mod strategies;
 mod bed;
 mod flow;
 mod hump;
+mod limits;
 mod material;
 mod ode;
 mod overfall;

@@ -1,11 +1,10 @@
 //! Scalar: nth_root, Real::cbrt, Real::fifth_root.
 
-use crate::checks::{Known, inside, judge, rel};
+use crate::checks::rel;
 use crate::strategies::any_f64;
 use crate::{R, config};
 use proptest::prelude::*;
 use talus_kernel::Real;
-use talus_kernel::error::check_range;
 use talus_kernel::scalar::nth_root;
 
 /// x^(1/n): 0 for x ≤ 0, non-finite x or n outside 2..=8; otherwise positive and finite, and
@@ -67,21 +66,4 @@ proptest! {
         root_case::<f32>(x, n)?;
     }
 
-    #[test]
-    fn check_range_accepts_exactly_its_range(
-        v in any_f64(),
-        lo in any_f64(),
-        hi in any_f64(),
-        lo_inc in any::<bool>(),
-        hi_inc in any::<bool>(),
-    ) {
-        let r = check_range("p", v, lo, lo_inc, hi, hi_inc, "some range");
-        if inside(v, lo, lo_inc, hi, hi_inc) {
-            prop_assert_eq!(r.map(f64::to_bits), Ok(v.to_bits()));
-        } else {
-            let mut known = Known::default();
-            known.bad("p");
-            judge(&r, &known)?;
-        }
-    }
 }
