@@ -27,6 +27,7 @@ mod strategies;
 
 mod bed;
 mod flow;
+mod fv;
 mod hump;
 mod limits;
 mod material;
