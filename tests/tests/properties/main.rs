@@ -37,6 +37,7 @@ mod regressions;
 mod scalar;
 mod settings;
 mod solitary;
+mod station;
 
 use proptest::prelude::ProptestConfig;
 use proptest::test_runner::TestCaseError;

@@ -1,0 +1,550 @@
+//! The monitoring station: random gauge streams into a small hydrostatic station.
+//!
+//! A station of 40 cells (a uniform slope or a surveyed profile, any flux, reconstruction and
+//! hydrostatic physics, any gauge, forecast and thresholds) takes a stream of readings whose
+//! times mostly increase, with repeats, steps back, gaps, jumps far ahead and times beyond the
+//! kernel's limits, whose depths are sometimes NaN, infinite, negative or beyond the gauge's
+//! range, with or without a surface velocity (sometimes bad too). In f64 and f32.
+//!
+//! What each `push` must do, from the documentation of `talus_kernel::station`:
+//! * never panic; return the flag the documented checks give, in their documented order (a
+//!   reading the nowcast cannot route within the step budget may be `TooLong`), or an error;
+//! * a rejected reading (`!flag.accepted()`) leaves the station equal to its clone from before;
+//!   an error leaves it as it was, or (an error of the forecast) with the reading routed and
+//!   the previous prediction standing;
+//! * an accepted reading is the latest in the history, whose times increase, and its prediction
+//!   is the station's, made now, all finite: the peak depth at least 0 and at least the target's
+//!   depth now, at a time within what the forecast covered (at most its horizon, in at most its
+//!   steps), the peak basal pressure ρ g h of the peak depth (hydrostatic, eq. 32 at the bed);
+//! * the arrival, if any, has reached the arrival depth (the peak is at least that deep); it is
+//!   not after now exactly when the target is that deep now ("already passed if the flow is
+//!   there now: the time it first reached it"), and then it lies in the nowcast that began the
+//!   current stretch of readings with the target that deep: after the reading before the
+//!   stretch, at the latest at its first reading; otherwise it lies within the forecast. The
+//!   lead is arrival − now, at least 0; no arrival, no lead and the level `None`; the level
+//!   follows the table of `Thresholds` from the peak and the lead.
+
+use crate::checks::check_error;
+use crate::{R, config};
+use proptest::prelude::*;
+use proptest::sample::select;
+use talus_host::fv::any::{AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_kernel::fv::{
+    Bc, Boundaries, ConstantK, Coulomb, Granular, Hydrostatic, Model, Parts, Physics, Scheme,
+};
+use talus_kernel::station::{
+    Channel, Forecast, Gauge, InflowForecast, Reading, ReadingFlag, Station, Thresholds,
+    WarningLevel,
+};
+use talus_kernel::{Real, limits};
+
+/// Cells of the channel.
+const NX: usize = 40;
+/// Readings the station keeps: fewer than a stream has, so that the history wraps.
+const N_HIST: usize = 6;
+
+type Cfg<T> = Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyFriction<T>, Hydrostatic>;
+
+/// The bed: a uniform slope (tan θ), or a profile of points (distance from the gauge, fraction
+/// of the length, and elevation).
+#[derive(Debug, Clone)]
+enum Bed {
+    Uniform(f64),
+    Profile(Vec<(f64, f64)>),
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Material {
+    Water,
+    Coulomb { k: f64, tan_phi: f64 },
+    Granular { phi_int: f64, phi_bed: f64 },
+}
+
+/// One reading as the stream makes it: the time step from the previous reading's time (or an
+/// absolute time), depth and velocity.
+#[derive(Debug, Clone, Copy)]
+enum Clock {
+    After(f64),
+    At(f64),
+}
+
+#[derive(Debug, Clone)]
+struct Spec {
+    dx: f64,
+    bed: Bed,
+    target: f64,
+    riemann: AnyRiemann,
+    recon: AnyRecon,
+    cfl: f64,
+    material: Material,
+    /// max depth (m), max speed (m/s), max gap (s), surface factor, Froude number.
+    gauge: (f64, f64, f64, f64, f64),
+    /// horizon (s), step budget, trend window (s) or hold.
+    forecast: (f64, u32, Option<f64>),
+    /// arrival depth (m), warning depth above it, alarm depth above that (m), alarm lead (s).
+    thresholds: (f64, f64, f64, f64),
+    density: f64,
+    t0: f64,
+    readings: Vec<(Clock, f64, Option<f64>)>,
+}
+
+fn spec() -> BoxedStrategy<Spec> {
+    fn deg(d: f64) -> f64 {
+        d.to_radians()
+    }
+    let bed = prop_oneof![
+        3 => prop_oneof![1 => Just(0.0), 3 => 0.0..0.5f64].prop_map(Bed::Uniform),
+        1 => proptest::collection::vec((0.0..1.0f64, -30.0..5.0f64), 0..6).prop_map(Bed::Profile),
+    ];
+    let material = prop_oneof![
+        1 => Just(Material::Water),
+        2 => (0.5..2.0f64, 0.0..0.4f64).prop_map(|(k, tan_phi)| Material::Coulomb { k, tan_phi }),
+        1 => (deg(25.0)..deg(40.0), 0.2..0.9f64).prop_map(|(phi_int, f)| Material::Granular {
+            phi_int,
+            phi_bed: f * phi_int,
+        }),
+    ];
+    // An ordinary gauge, or one whose range lets the discharge h u exceed the kernel's 1e4 m²/s.
+    let gauge = prop_oneof![
+        5 => (2.0..8.0f64, 5.0..30.0f64, 5.0..60.0f64, 0.5..1.5f64, 0.5..3.0f64),
+        1 => (Just(500.0), Just(100.0), 5.0..60.0f64, Just(1.0), Just(1.0)),
+    ];
+    let forecast = (
+        prop_oneof![1 => Just(1e6), 6 => 2.0..40.0f64],
+        prop_oneof![1 => 1u32..10, 6 => 50u32..800],
+        prop_oneof![1 => Just(None), 1 => (1.0..60.0f64).prop_map(Some)],
+    );
+    let thresholds = (
+        prop_oneof![3 => 0.01..0.5f64, 1 => Just(1e-6)],
+        prop_oneof![1 => Just(0.0), 3 => 0.0..3.0f64],
+        prop_oneof![1 => Just(0.0), 3 => 0.0..4.0f64],
+        0.0..60.0f64,
+    );
+    (
+        (
+            prop_oneof![1 => Just(10.0), 3 => 2.0..25.0f64],
+            bed,
+            0.0..1.0f64,
+            select(vec![AnyRiemann::Hll, AnyRiemann::Hllc]),
+            select(vec![
+                AnyRecon::FirstOrder,
+                AnyRecon::Minmod,
+                AnyRecon::VanLeer,
+                AnyRecon::Superbee,
+            ]),
+            prop_oneof![3 => Just(0.45), 1 => 0.1..0.5f64],
+        ),
+        (material, gauge, forecast, thresholds, 1.0..3000.0f64),
+        (
+            prop_oneof![3 => Just(0.0), 1 => -1e4..1e4f64, 1 => Just(1e12 - 30.0)],
+            proptest::collection::vec(reading(), 1..20),
+        ),
+    )
+        .prop_map(
+            |(
+                (dx, bed, target, riemann, recon, cfl),
+                (material, gauge, forecast, thresholds, density),
+                (t0, readings),
+            )| Spec {
+                dx,
+                bed,
+                target,
+                riemann,
+                recon,
+                cfl,
+                material,
+                gauge,
+                forecast,
+                thresholds,
+                density,
+                t0,
+                readings,
+            },
+        )
+        .boxed()
+}
+
+fn reading() -> BoxedStrategy<(Clock, f64, Option<f64>)> {
+    let nan = f64::NAN;
+    let clock = prop_oneof![
+        20 => (0.1..15.0f64).prop_map(Clock::After),
+        1 => Just(Clock::After(0.0)),
+        1 => (-20.0..0.0f64).prop_map(Clock::After),
+        2 => (30.0..200.0f64).prop_map(Clock::After),
+        1 => select(vec![1e3, 1e5, 1e7]).prop_map(Clock::After),
+        1 => select(vec![nan, f64::INFINITY, -f64::INFINITY, 2e12]).prop_map(Clock::At),
+    ];
+    // Depth and velocity as fractions of the gauge's range (> 1: beyond it), or bad values.
+    let depth = prop_oneof![
+        2 => Just(0.0),
+        10 => 0.0..1.0f64,
+        1 => 1.0..2.0f64,
+        1 => select(vec![nan, f64::INFINITY, -0.1, -0.0, 1.0]),
+    ];
+    let velocity = prop_oneof![
+        4 => Just(None),
+        5 => (0.0..1.0f64).prop_map(Some),
+        1 => select(vec![nan, -0.2, 1.5, f64::INFINITY, 1.0]).prop_map(Some),
+    ];
+    (clock, depth, velocity).boxed()
+}
+
+impl Spec {
+    fn channel<T: Real>(&self) -> Channel<T, NX> {
+        let c = T::from_f64;
+        let length = self.dx * NX as f64;
+        // Inside the channel: at most the last cell's centre.
+        let target = self.target * (length - self.dx / 2.0);
+        match &self.bed {
+            Bed::Uniform(tan) => Channel::uniform(c(self.dx), c(*tan), c(target)).unwrap(),
+            Bed::Profile(inner) => {
+                let mut xs: Vec<f64> = inner.iter().map(|p| p.0 * length).collect();
+                xs.sort_by(f64::total_cmp);
+                let mut points = vec![[T::ZERO, T::ZERO]];
+                for (x, (_, z)) in xs.iter().zip(inner) {
+                    if *x > points.last().unwrap()[0].to_f64() + 1e-3 && *x < length - 1e-3 {
+                        points.push([c(*x), c(*z)]);
+                    }
+                }
+                points.push([c(length), c(-0.1 * length)]);
+                Channel::from_profile(&points, c(target)).unwrap()
+            }
+        }
+    }
+
+    fn physics<T: Real>(&self) -> Physics<T, AnyEarth<T>, AnyFriction<T>> {
+        let c = T::from_f64;
+        let (earth, friction) = match self.material {
+            Material::Water => (AnyEarth::Water, AnyFriction::None),
+            Material::Coulomb { k, tan_phi } => (
+                AnyEarth::Constant(ConstantK::new(c(k)).unwrap()),
+                AnyFriction::Coulomb(Coulomb::new(c(tan_phi)).unwrap()),
+            ),
+            Material::Granular { phi_int, phi_bed } => (
+                AnyEarth::Granular(Granular::from_angles(c(phi_int), c(phi_bed)).unwrap()),
+                AnyFriction::Coulomb(Coulomb::new(c(phi_bed.tan())).unwrap()),
+            ),
+        };
+        Physics::new(c(9.81), earth, friction, c(1e-6)).unwrap()
+    }
+
+    fn gauge<T: Real>(&self) -> Gauge<T> {
+        let c = T::from_f64;
+        let (max_depth, max_speed, max_gap, cs, froude) = self.gauge;
+        Gauge::new(c(max_depth), c(max_speed), c(max_gap))
+            .unwrap()
+            .with_velocity_rule(c(cs), c(froude))
+            .unwrap()
+    }
+
+    fn thresholds<T: Real>(&self) -> (T, T, T, T) {
+        let c = T::from_f64;
+        let (arrival, warning, alarm, lead) = self.thresholds;
+        (
+            c(arrival),
+            c(arrival + warning),
+            c(arrival + warning + alarm),
+            c(lead),
+        )
+    }
+
+    fn station<T: Real>(&self) -> Station<Cfg<T>, N_HIST, NX> {
+        let c = T::from_f64;
+        let scheme = Scheme::new(self.riemann, self.recon, c(self.cfl)).unwrap();
+        let model = Model::of(
+            scheme,
+            self.physics(),
+            Hydrostatic,
+            Boundaries::all(Bc::Wall),
+        );
+        let (horizon, steps, window) = self.forecast;
+        let inflow = window.map_or(InflowForecast::Hold, |w| InflowForecast::Trend {
+            window: c(w),
+        });
+        let (a, w, al, lead) = self.thresholds::<T>();
+        Station::new(
+            &self.channel(),
+            model,
+            self.gauge(),
+            Forecast::new(c(horizon), steps, inflow).unwrap(),
+            Thresholds::new(a, w, al, lead).unwrap(),
+            c(self.density),
+        )
+        .unwrap()
+    }
+
+    /// The readings in `T`: times from `t0`, depths and velocities scaled by the gauge's range.
+    fn readings<T: Real>(&self) -> Vec<Reading<T>> {
+        let c = T::from_f64;
+        let (max_depth, max_speed, ..) = self.gauge;
+        let mut t = self.t0;
+        self.readings
+            .iter()
+            .map(|&(clock, depth, velocity)| {
+                let at = match clock {
+                    Clock::After(dt) => {
+                        t += dt;
+                        t
+                    }
+                    Clock::At(t) => t,
+                };
+                Reading {
+                    t: c(at),
+                    depth: c(depth * max_depth),
+                    velocity: velocity.map(|v| c(v * max_speed)),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The flag of a reading by the documented checks, in their documented order, given the time
+/// of the last accepted reading: `Ok` or `Gap` for a reading to route.
+fn expected_flag<T: Real>(s: &Spec, r: &Reading<T>, last: Option<T>) -> ReadingFlag {
+    let c = T::from_f64;
+    let (max_depth, max_speed, max_gap, cs, froude) = s.gauge;
+    let v = r.velocity.unwrap_or(T::ZERO);
+    let value = |x: T| x.to_f64();
+    if !r.t.is_finite() {
+        return ReadingFlag::NotFinite { param: "t" };
+    }
+    if !r.depth.is_finite() {
+        return ReadingFlag::NotFinite { param: "depth" };
+    }
+    if !v.is_finite() {
+        return ReadingFlag::NotFinite { param: "velocity" };
+    }
+    if r.depth < T::ZERO {
+        let value = value(r.depth);
+        return ReadingFlag::Negative {
+            param: "depth",
+            value,
+        };
+    }
+    if v < T::ZERO {
+        let value = value(v);
+        return ReadingFlag::Negative {
+            param: "velocity",
+            value,
+        };
+    }
+    if r.depth > c(max_depth) {
+        let (value, max) = (value(r.depth), value(c(max_depth)));
+        return ReadingFlag::OutOfRange {
+            param: "depth",
+            value,
+            max,
+        };
+    }
+    if v > c(max_speed) {
+        let (value, max) = (value(v), value(c(max_speed)));
+        return ReadingFlag::OutOfRange {
+            param: "velocity",
+            value,
+            max,
+        };
+    }
+    if !limits::TIME.contains(r.t) {
+        let value = value(r.t);
+        return ReadingFlag::OutOfRange {
+            param: "t",
+            value,
+            max: limits::TIME.hi,
+        };
+    }
+    // The discharge per unit width h u, u = c_s u_s or F (g h)^½.
+    let u = match r.velocity {
+        Some(us) => c(cs) * us,
+        None => c(froude) * (c(9.81) * r.depth).sqrt(),
+    };
+    let q = r.depth * u;
+    if !limits::DISCHARGE.contains(q) {
+        return ReadingFlag::OutOfRange {
+            param: "discharge",
+            value: value(q),
+            max: limits::DISCHARGE.hi,
+        };
+    }
+    let Some(last) = last else {
+        return ReadingFlag::Ok;
+    };
+    let dt = r.t - last;
+    if !(dt > T::ZERO) {
+        ReadingFlag::TimeBackwards { dt: value(dt) }
+    } else if dt > c(max_gap) {
+        ReadingFlag::Gap { dt: value(dt) }
+    } else {
+        ReadingFlag::Ok
+    }
+}
+
+/// The level of the table in the documentation of `Thresholds`, from the peak and the lead.
+fn expected_level<T: Real>(s: &Spec, peak: T, lead: Option<T>) -> WarningLevel {
+    let (_, warning, alarm, alarm_lead) = s.thresholds::<T>();
+    match lead {
+        None => WarningLevel::None,
+        Some(lead) if peak >= alarm || (peak >= warning && lead <= alarm_lead) => {
+            WarningLevel::Alarm
+        }
+        Some(_) if peak >= warning => WarningLevel::Warning,
+        Some(_) => WarningLevel::Watch,
+    }
+}
+
+fn station_case<T: Real>(s: &Spec) -> R {
+    let mut st = s.station::<T>();
+    let target = s.channel::<T>().target();
+    let (arrival_depth, ..) = s.thresholds::<T>();
+    let (horizon, max_steps, _) = s.forecast;
+    let (rho, g) = (T::from_f64(s.density), T::from_f64(9.81));
+    let eps = T::EPSILON.to_f64();
+    let depth_at_target = |st: &Station<Cfg<T>, N_HIST, NX>| st.grid().cells()[0][target].h;
+    // The times of the routed readings, and where the current stretch of them with the target
+    // at least the arrival depth began (an index into `routed`).
+    let mut routed: Vec<T> = Vec::new();
+    let mut stretch: Option<usize> = None;
+    for (n, r) in s.readings::<T>().into_iter().enumerate() {
+        let before = st.clone();
+        let last = st.latest().map(|a| a.t);
+        let expected = expected_flag(s, &r, last);
+        let pushed = st.push(r);
+        let update = match pushed {
+            Err(e) => {
+                check_error(&e)?;
+                // Errors come only from routing and forecasting, after the checks.
+                prop_assert!(
+                    expected.accepted(),
+                    "reading {n} {r:?} ({expected:?}) gave {e:?}"
+                );
+                if st != before {
+                    // An error of the forecast: the reading is routed, the prediction stands.
+                    prop_assert_eq!(st.latest().map(|a| a.t), Some(r.t));
+                    prop_assert_eq!(st.prediction(), before.prediction());
+                    routed.push(r.t);
+                    if depth_at_target(&st) >= arrival_depth {
+                        stretch = stretch.or(Some(routed.len() - 1));
+                    } else {
+                        stretch = None;
+                    }
+                }
+                continue;
+            }
+            Ok(u) => u,
+        };
+        let flag = update.flag;
+        let too_long = |f: &ReadingFlag| matches!((f, last), (ReadingFlag::TooLong { dt }, Some(l)) if *dt == (r.t - l).to_f64());
+        prop_assert!(
+            flag == expected || (expected.accepted() && too_long(&flag)),
+            "reading {n} {r:?} after {last:?}: flag {flag:?}, documented {expected:?}"
+        );
+        if !flag.accepted() {
+            prop_assert!(update.prediction.is_none());
+            prop_assert!(
+                st == before,
+                "rejected reading {n} {r:?} ({flag:?}) changed the station"
+            );
+            continue;
+        }
+        // Accepted: the latest reading, the history in increasing time, the prediction.
+        let latest = st.latest().copied();
+        prop_assert_eq!(latest.map(|a| (a.t, a.depth)), Some((r.t, r.depth)));
+        prop_assert_eq!(latest.map(|a| a.measured), Some(r.velocity.is_some()));
+        let times: Vec<T> = st.history().map(|a| a.t).collect();
+        prop_assert!(
+            times.len() <= N_HIST && times.windows(2).all(|w| w[0] < w[1]),
+            "{times:?}"
+        );
+        let Some(p) = update.prediction else {
+            prop_assert!(false, "accepted reading {n} without a prediction");
+            continue;
+        };
+        prop_assert_eq!(st.prediction(), Some(&p));
+        routed.push(r.t);
+        let now = r.t;
+        let h_now = depth_at_target(&st);
+        if h_now >= arrival_depth {
+            stretch = stretch.or(Some(routed.len() - 1));
+        } else {
+            stretch = None;
+        }
+        prop_assert_eq!(p.time, now);
+        let numbers = [p.peak_depth, p.peak_time, p.peak_bed_pressure, p.covered];
+        prop_assert!(
+            numbers.iter().all(|x| x.is_finite()) && p.arrival.is_none_or(|a| a.is_finite()),
+            "reading {n}: {p:?}"
+        );
+        prop_assert!(
+            p.peak_depth >= T::ZERO && p.peak_depth >= h_now,
+            "{p:?}, depth now {h_now:?}"
+        );
+        prop_assert!(p.covered >= T::ZERO, "{p:?}");
+        // The forecast's end, up to the rounding of covered = end − now.
+        let end = now.to_f64() + p.covered.to_f64();
+        let within =
+            |x: T| x >= now && x.to_f64() <= end + 2.0 * eps * end.abs().max(now.to_f64().abs());
+        // The horizon, up to the rounding of (now + horizon) − now.
+        let reach = horizon * (1.0 + 4.0 * eps) + 4.0 * eps * now.to_f64().abs();
+        prop_assert!(p.covered.to_f64() <= reach, "{p:?}: horizon {horizon}");
+        prop_assert!(p.steps <= max_steps, "{p:?}");
+        prop_assert!(within(p.peak_time), "{p:?}");
+        // Hydrostatic: the largest ρ (g h + p_nh) is ρ g h of the largest h, to the last bit
+        // (a product with positive factors is monotone in h).
+        prop_assert_eq!(p.peak_bed_pressure, rho * (g * p.peak_depth), "{:?}", p);
+        match p.arrival {
+            None => {
+                prop_assert!(
+                    h_now < arrival_depth,
+                    "{p:?}: the target is {h_now:?} deep now"
+                );
+                prop_assert_eq!(p.level, WarningLevel::None);
+                prop_assert_eq!(p.lead(), None);
+            }
+            Some(a) => {
+                prop_assert!(p.peak_depth >= arrival_depth, "{p:?}");
+                prop_assert_eq!(
+                    a <= now,
+                    h_now >= arrival_depth,
+                    "{:?}, depth now {:?}",
+                    p,
+                    h_now
+                );
+                if a > now {
+                    prop_assert!(within(a), "{p:?}: arrival after the forecast's end");
+                } else {
+                    // The first crossing in the nowcast that began the stretch: after the
+                    // reading before it, at the latest at its own.
+                    let first = stretch.unwrap_or(0);
+                    prop_assert!(first >= 1, "arrival {a:?} before any nowcast: {routed:?}");
+                    prop_assert!(
+                        a > routed[first - 1] && a <= routed[first],
+                        "arrival {a:?} outside ({:?}, {:?}]: {p:?}",
+                        routed[first - 1],
+                        routed[first]
+                    );
+                }
+                prop_assert_eq!(p.lead(), Some((a - now).max(T::ZERO)));
+            }
+        }
+        prop_assert_eq!(
+            p.level,
+            expected_level(s, p.peak_depth, p.lead()),
+            "{:?}",
+            p
+        );
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    #[test]
+    fn station_readings_f64(s in spec()) {
+        station_case::<f64>(&s)?;
+    }
+
+    #[test]
+    fn station_readings_f32(s in spec()) {
+        station_case::<f32>(&s)?;
+    }
+}
