@@ -28,6 +28,7 @@ mod strategies;
 mod bed;
 mod flow;
 mod fv;
+mod fv_parts;
 mod hump;
 mod limits;
 mod material;

@@ -536,7 +536,7 @@ fn station_case<T: Real>(s: &Spec) -> R {
 }
 
 proptest! {
-    #![proptest_config(config(64))]
+    #![proptest_config(config(100))]
 
     #[test]
     fn station_readings_f64(s in spec()) {
@@ -546,5 +546,155 @@ proptest! {
     #[test]
     fn station_readings_f32(s in spec()) {
         station_case::<f32>(&s)?;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The station's configuration
+
+/// The constructors of a station's parts name the input outside its documented range: the
+/// gauge (depth range in (0, 1e6] m, speed range in (0, 1e4] m/s, a gap > 0 s, c_s in (0, 1.5],
+/// F in (0, 10]), the forecast (horizon in (0, 1e6] s, 1 to 1e7 steps, a trend window > 0 s),
+/// the thresholds (0 < arrival ≤ warning ≤ alarm ≤ 1e4 m, 0 ≤ lead ≤ 1e12 s), the channel
+/// (tan θ in [0, 100], dx in [1e-6, 1e6] m, the target inside it) and the station (density in
+/// [1, 1e5] kg/m³).
+fn configuration_case<T: Real>(v: [f64; 5], steps: u32, target: f64) -> R {
+    let c = T::from_f64;
+    let t = v.map(c);
+    let pos = |x: T, hi: f64| x > T::ZERO && x <= c(hi);
+    let one = |r: Result<(), talus_kernel::Error>, bad: &[(bool, &'static str)]| {
+        let mut known = crate::checks::Known::default();
+        for &(b, name) in bad {
+            known.bad_if(b, name);
+        }
+        crate::checks::judge(&r, &known)
+    };
+    one(
+        Gauge::new(t[0], t[1], t[2]).map(|_| ()),
+        &[
+            (!limits::H0.contains(t[0]), "max_depth"),
+            (
+                !(t[1] > T::ZERO && limits::SPEED.contains(t[1])),
+                "max_speed",
+            ),
+            (!limits::STEP.contains(t[2]), "max_gap"),
+        ],
+    )?;
+    let gauge = Gauge::new(c(5.0), c(10.0), c(30.0)).unwrap();
+    one(
+        gauge.with_velocity_rule(t[3], t[4]).map(|_| ()),
+        &[
+            (!pos(t[3], 1.5), "surface_factor"),
+            (!pos(t[4], 10.0), "froude"),
+        ],
+    )?;
+    one(
+        Forecast::new(t[2], steps, InflowForecast::Trend { window: t[0] }).map(|_| ()),
+        &[
+            (!pos(t[2], 1e6), "horizon"),
+            (!(1..=10_000_000).contains(&steps), "max_steps"),
+            (!limits::STEP.contains(t[0]), "trend_window"),
+        ],
+    )?;
+    let depth = |x: T| limits::DEPTH.contains(x);
+    one(
+        Thresholds::new(t[0], t[1], t[2], t[3]).map(|_| ()),
+        &[
+            (!limits::H0.contains(t[0]), "arrival_depth"),
+            (!(t[1] >= t[0] && depth(t[1])), "warning_depth"),
+            (!(t[2] >= t[1] && depth(t[2])), "alarm_depth"),
+            (
+                !(t[3] >= T::ZERO && limits::TIME.contains(t[3])),
+                "alarm_lead",
+            ),
+        ],
+    )?;
+    let (dx, tan) = (t[1], t[3]);
+    let length = dx.to_f64() * NX as f64;
+    let target_x = c(target * length);
+    let ch = Channel::<T, NX>::uniform(dx, tan, target_x);
+    let k = (target_x / dx).to_f64();
+    // The lowest cell centre, (NX − ½) dx below the gauge's level by tan θ, within the limits
+    // of elevations (within 1e-6 of them either answer).
+    let lowest = (NX as f64 - 0.5) * dx.to_f64() * tan.to_f64();
+    let mut known = crate::checks::Known::default();
+    known.bad_if(!limits::TAN_PHI.contains(tan), "tan_theta");
+    known.bad_if(!limits::DX.contains(dx), "dx");
+    known.bad_if(!(k >= 0.0 && k < NX as f64), "target_x");
+    known.bad_if(lowest > 1e6 * (1.0 + 1e-6), "zb");
+    if lowest > 1e6 * (1.0 - 1e-6) {
+        known.maybe("zb");
+    }
+    crate::checks::judge(&ch, &known)?;
+    if let Ok(ch) = ch {
+        // The bed falls at tan θ from the gauge: z_b = −x tan θ at the cell centres.
+        for (i, z) in ch.bed().iter().enumerate() {
+            let x = (i as f64 + 0.5) * dx.to_f64();
+            let eps = T::EPSILON.to_f64();
+            let exact = -x * tan.to_f64();
+            // (Below 1e-30 m the subnormals of f32 round coarsely: 0 to within 1e-30.)
+            prop_assert!(
+                (z.to_f64() - exact).abs() <= 4.0 * (i as f64 + 2.0) * eps * exact.abs() + 1e-30,
+                "cell {i}: z_b {z:?}, -x tan = {exact}"
+            );
+        }
+        prop_assert!(ch.target() < NX);
+        let model = Model::of(
+            Scheme::new(AnyRiemann::Hll, AnyRecon::Minmod, c(0.45)).unwrap(),
+            Physics::new(c(9.81), AnyEarth::Water, AnyFriction::None, c(1e-6)).unwrap(),
+            Hydrostatic,
+            Boundaries::all(Bc::Wall),
+        );
+        let forecast = Forecast::new(c(10.0), 10, InflowForecast::Hold).unwrap();
+        let thresholds = Thresholds::new(c(0.1), c(0.5), c(1.0), c(10.0)).unwrap();
+        let st = Station::<Cfg<T>, N_HIST, NX>::new(&ch, model, gauge, forecast, thresholds, t[4]);
+        let rho = t[4];
+        one(
+            st.map(|_| ()),
+            &[(!(rho >= T::ONE && rho <= c(1e5)), "density")],
+        )?;
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(2000))]
+
+    #[test]
+    fn station_configuration_is_validated_f64(
+        v in proptest::array::uniform5(crate::strategies::around(0.0, 20.0)),
+        steps in prop_oneof![3 => 1u32..1000, 1 => Just(0u32), 1 => Just(10_000_001u32)],
+        target in prop_oneof![4 => 0.0..1.0f64, 1 => -0.5..1.5f64],
+    ) {
+        configuration_case::<f64>(v, steps, target)?;
+    }
+
+    #[test]
+    fn station_configuration_is_validated_f32(
+        v in proptest::array::uniform5(crate::strategies::around(0.0, 20.0)),
+        steps in prop_oneof![3 => 1u32..1000, 1 => Just(0u32), 1 => Just(10_000_001u32)],
+        target in prop_oneof![4 => 0.0..1.0f64, 1 => -0.5..1.5f64],
+    ) {
+        configuration_case::<f32>(v, steps, target)?;
+    }
+
+    /// The warning level rises with the peak and with a shorter lead (the levels are ordered
+    /// by severity, and the table of `Thresholds` only ever raises the level for a deeper peak
+    /// or a closer arrival); without an arrival it is `None`, with one at least `Watch`.
+    #[test]
+    fn warning_levels_rise_with_the_peak_and_the_nearness(
+        th in (0.01..1.0f64, 0.0..2.0f64, 0.0..2.0f64, 0.0..60.0f64),
+        peaks in (0.0..5.0f64, 0.0..5.0f64),
+        leads in (0.0..120.0f64, 0.0..120.0f64),
+    ) {
+        let t = Thresholds::new(th.0, th.0 + th.1, th.0 + th.1 + th.2, th.3).unwrap();
+        let (p1, p2) = (peaks.0.min(peaks.1), peaks.0.max(peaks.1));
+        let (near, far) = (leads.0.min(leads.1), leads.0.max(leads.1));
+        prop_assert_eq!(t.level(p2, None), WarningLevel::None);
+        let low = t.level(p1, Some(far));
+        prop_assert!(low >= WarningLevel::Watch);
+        prop_assert!(t.level(p2, Some(far)) >= low);
+        prop_assert!(t.level(p1, Some(near)) >= low);
+        prop_assert!(t.level(p2, Some(near)) >= t.level(p2, Some(far)).max(t.level(p1, Some(near))));
     }
 }
