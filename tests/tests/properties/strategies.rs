@@ -4,7 +4,7 @@
 use crate::checks::Known;
 use proptest::prelude::*;
 use proptest::sample::select;
-use talus_host::numerics::AnyMethod;
+use talus_host::steady::numerics::AnyMethod;
 use talus_kernel::Real;
 use talus_kernel::flow::G;
 use talus_kernel::limits;
