@@ -142,39 +142,38 @@ fn edge_cell<T: Real>(
     k: isize,
     t: T,
 ) -> LineCell<T> {
-    let n = st.len(axis);
-    let at = |m: usize| st.line_cell(axis, line, m);
-    if k >= 0 && (k as usize) < n {
-        return at(k as usize);
+    let n = st.len(axis) as isize;
+    let at = |m: isize| st.line_cell(axis, line, m.max(0) as usize);
+    if k >= 0 && k < n {
+        return at(k);
     }
     let (edge, mirror, edge_index, inner, layer) = if k < 0 {
         let edge = match axis {
             Axis::X => Edge::West,
             Axis::Y => Edge::South,
         };
-        let layer = k.unsigned_abs();
-        (edge, layer - 1, 0, 1, layer)
+        (edge, -1 - k, 0, 1, -k)
     } else {
-        let layer = k as usize + 1 - n;
         let edge = match axis {
             Axis::X => Edge::East,
             Axis::Y => Edge::North,
         };
-        let last = n.saturating_sub(1);
-        (
-            edge,
-            n.saturating_sub(layer),
-            last,
-            last.saturating_sub(1),
-            layer,
-        )
+        (edge, 2 * n - 1 - k, n - 1, n - 2, k + 1 - n)
+    };
+    // Ghost layer k mirrors the cell k − 1 from the edge; on a line shorter than the stencil
+    // that cell lies beyond the other edge, and is that edge's ghost (a line one cell wide
+    // between walls is the cell between two mirrors).
+    let mirrored = if (0..n).contains(&mirror) {
+        at(mirror)
+    } else {
+        edge_cell(st, bcs, (axis, line), mirror, t)
     };
     // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
     // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
     // uniform flow down a slope chokes at the edge.
-    let (e, i) = (at(edge_index).z, at(inner).z);
+    let (e, i) = (at(edge_index).z, at(inner.clamp(0, n - 1)).z);
     let z_out = e + T::from_u32(layer.min(8) as u32) * (e - i);
-    bcs.ghost(edge, at(mirror), at(edge_index), z_out, t, axis)
+    bcs.ghost(edge, mirrored, at(edge_index), z_out, t, axis)
 }
 
 /// The flux through face `f` of a line (between cells f − 1 and f), from the cells as the

@@ -138,10 +138,12 @@ impl<C: Config> Model<C> {
                 r
             };
             steps += 1;
+            // The step changed the state even if it did not move the clock: on_step sees it.
+            let halted = on_step(grid, &report).is_break();
             if !(grid.time() > t) {
                 break Stop::Stalled;
             }
-            if on_step(grid, &report).is_break() {
+            if halted {
                 break Stop::Halted;
             }
         };

@@ -21,12 +21,11 @@
 //!   enums, its passes cut into single lines on a pool of three threads) give bit-identical
 //!   reports, errors and states.
 //!
-//! What the properties found is kept at the end as ignored tests with the smallest inputs: the
-//! Boussinesq part moves a lake at rest at its shore; on a grid one cell wide a wall lets a
-//! granular mass with velocity across the grid through; `advance_to` does not show a stalled
-//! step to `on_step`. The properties leave those cases out (no Boussinesq lake, no velocity
-//! across a one-cell-wide grid between walls, a stalled step counted apart) so that they test
-//! everything else.
+//! What the properties found is kept at the end as tests with the smallest inputs: the
+//! Boussinesq part moves a lake at rest at its shore (ignored: a known limit); on a grid one cell
+//! wide a wall let a granular mass with velocity across the grid through, and `advance_to` did
+//! not show a stalled step to `on_step` (both fixed). The properties leave the first out (no
+//! Boussinesq lake) so that they test everything else.
 
 use crate::checks::check_error;
 use crate::{R, config};
@@ -447,19 +446,7 @@ fn scene(walls: bool, dispersive: bool) -> BoxedStrategy<Scene> {
                 (walls, dispersive),
                 (t0, dt_max),
             )| {
-                let all_walls = walls.iter().all(|&w| w);
                 let dy = dx * aspect;
-                // With walls all round, no velocity across a grid one cell wide: there the wall
-                // lets mass through (`a_wall_carries_no_mass_on_a_one_cell_wide_grid`).
-                let motion = motion.map(|uv| {
-                    uv.into_iter()
-                        .map(|(u, v)| match size {
-                            Size::S16x1 if all_walls => (u, 0.0),
-                            Size::S1x12 if all_walls => (0.0, v),
-                            _ => (u, v),
-                        })
-                        .collect()
-                });
                 Scene {
                     size,
                     dx,
@@ -693,9 +680,8 @@ where
     match &r {
         Ok(a) => {
             prop_assert!(t_end.is_finite(), "advance to {t_end} gave {a:?}");
-            // `on_step` sees every step but a stalled one (`a_stalled_step_is_shown_to_on_step`).
-            let stalled = u64::from(a.stop == Stop::Stalled);
-            prop_assert_eq!(a.steps, seen + stalled);
+            // `on_step` sees every step, a stalled one too (`a_stalled_step_is_shown_to_on_step`).
+            prop_assert_eq!(a.steps, seen);
             prop_assert!(a.steps <= budget, "{a:?}");
             prop_assert_eq!(a.t.to_bits(), grid.time().to_bits());
             match a.stop {
@@ -994,7 +980,6 @@ fn boussinesq_lake_at_rest_moves_at_its_shore() {
 /// sides of the wall face differ in K, and the HLL mass flux through the wall is not zero. With
 /// two cells or more across, the ghosts mirror the cells and the wall holds (the properties).
 #[test]
-#[ignore = "kernel bug: on a grid one cell wide a wall lets a granular mass through"]
 fn a_wall_carries_no_mass_on_a_one_cell_wide_grid() {
     let earth = Granular::from_angles(0.6, 0.2).unwrap();
     let phys = Physics::new(9.81, earth, Frictionless, 1e-10).unwrap();
@@ -1018,7 +1003,6 @@ fn a_wall_carries_no_mass_on_a_one_cell_wide_grid() {
 /// changed the state and is counted in `Advance::steps`, but `on_step` never saw it, although
 /// its documentation says it sees the grid after every step.
 #[test]
-#[ignore = "kernel: advance_to does not show a stalled step to on_step"]
 fn a_stalled_step_is_shown_to_on_step() {
     let phys = Physics::new(9.81, Water, Frictionless, 1e-10).unwrap();
     let scheme = Scheme::new(Hll, FirstOrder, 0.45).unwrap();
