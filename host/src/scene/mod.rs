@@ -173,7 +173,7 @@ pub struct Built {
 impl Built {
     /// The bed pressure head (τ_zz)_b/(ρ g) (m) of every cell of the current state, row-major:
     /// h, and with the Boussinesq correction (g h + p_nh)/g with p_nh solved for the current
-    /// state (eq. 32 at the bed, clamped at 0: [`Physics::bed_pressure`]) on a copy of the
+    /// state (eq. 32 at the bed, clamped at 0: [`talus_kernel::fv::Physics::bed_pressure`]) on a copy of the
     /// grid, so that the run does not depend on what is recorded.
     pub fn bed_pressure_heads(&self) -> Result<Vec<f64>, Failure> {
         let cells = self.grid.cells();
