@@ -9,6 +9,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use talus_kernel::flow::G;
 
 /// The outcome of one run of `talus`.
 struct Run {
@@ -268,7 +269,6 @@ fn bed(x: f64) -> f64 {
 }
 
 const Q: f64 = 0.11197;
-const G: f64 = 9.81;
 
 /// Checks the columns of a hump CSV that hold for any model: the header, x increasing from
 /// −10 h_c, η = z_b + h to round-off, z_b the Gaussian hump, h > 0.

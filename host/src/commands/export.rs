@@ -17,7 +17,6 @@
 //! the kernel's [`talus_kernel::Error`], never panic.
 
 use crate::failure::Failure;
-use crate::fv::any::{AnyRecon, AnyRiemann};
 use crate::io::output::write_atomic;
 use crate::scene::cases;
 use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
@@ -121,16 +120,8 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let s = scalar;
     let l = |v: f64| lit(v, s);
     let n = &scene.numerics;
-    let (flux, flux_value) = match n.flux {
-        AnyRiemann::Hll => ("Hll", "Hll"),
-        AnyRiemann::Hllc => ("Hllc", "Hllc"),
-    };
-    let (recon, recon_value) = match n.reconstruction {
-        AnyRecon::FirstOrder => ("FirstOrder", "FirstOrder"),
-        AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)"),
-        AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)"),
-        AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)"),
-    };
+    let (flux, flux_value, flux_uses) = n.flux.rust();
+    let (recon, recon_value, recon_uses) = n.reconstruction.rust();
     // The friction coefficient as the host computes it (tan φ_bed in f64), then rounded.
     let tan_phi = || -> Result<String, Failure> {
         match built.model.physics().friction() {
@@ -219,18 +210,8 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "Model",
         "Physics",
         "Scheme",
-        flux,
-        match n.reconstruction {
-            AnyRecon::FirstOrder => "FirstOrder",
-            _ => "Muscl",
-        },
     ];
-    match n.reconstruction {
-        AnyRecon::Minmod => uses.push("Minmod"),
-        AnyRecon::VanLeer => uses.push("VanLeer"),
-        AnyRecon::Superbee => uses.push("Superbee"),
-        AnyRecon::FirstOrder => {}
-    }
+    uses.extend(flux_uses.iter().chain(recon_uses));
     for word in [&earth, &friction] {
         let base = word.trim_end_matches("<T>");
         if !uses.contains(&base) {

@@ -23,6 +23,17 @@ pub enum AnyRiemann {
     Hllc,
 }
 
+impl AnyRiemann {
+    /// The kernel's type of this solver as Rust source, its value, and the names to import
+    /// (what `talus export-firmware` writes).
+    pub fn rust(&self) -> (&'static str, &'static str, &'static [&'static str]) {
+        match self {
+            AnyRiemann::Hll => ("Hll", "Hll", &["Hll"]),
+            AnyRiemann::Hllc => ("Hllc", "Hllc", &["Hllc"]),
+        }
+    }
+}
+
 impl<T: Real> Riemann<T> for AnyRiemann {
     fn name(&self) -> &'static str {
         match self {
@@ -52,6 +63,19 @@ pub enum AnyRecon {
     VanLeer,
     /// MUSCL with superbee.
     Superbee,
+}
+
+impl AnyRecon {
+    /// The kernel's type of this reconstruction as Rust source, its value, and the names to
+    /// import (what `talus export-firmware` writes).
+    pub fn rust(&self) -> (&'static str, &'static str, &'static [&'static str]) {
+        match self {
+            AnyRecon::FirstOrder => ("FirstOrder", "FirstOrder", &["FirstOrder"]),
+            AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)", &["Muscl", "Minmod"]),
+            AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)", &["Muscl", "VanLeer"]),
+            AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)", &["Muscl", "Superbee"]),
+        }
+    }
 }
 
 impl<T: Real> Reconstruction<T> for AnyRecon {

@@ -14,7 +14,7 @@ use talus_kernel::{Real, limits};
 ///   logarithms (independent of the kernel's root), to 1e-12 (f64) or 1e-5 (f32) relative;
 /// * `hxx` is `None` exactly where h ≤ 0 or h is NaN (its documentation);
 /// * `hxx` inverts `momentum` for moderate states (the definition of eq. 74 solved for h_xx).
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // one generated case: the flow, the state and the bed drawn by proptest
 fn flow_case<T: Real>(
     q: f64,
     g: f64,

@@ -71,7 +71,7 @@ fn interval() -> BoxedStrategy<(f64, f64)> {
 /// run is consistent: at most max_steps attempts, a finite stop point inside the interval, exactly
 /// the first `written` entries written (each at its abscissa, finite, and passed), all of them on
 /// `Reached`; for accurate settings the written values match the exact solution.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // one generated case: the system, its interval and start, the grid, the settings
 fn integrate_case<T: Real>(
     sys: [f64; 5],
     interval: (f64, f64),

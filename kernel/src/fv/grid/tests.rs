@@ -1,6 +1,7 @@
 use super::*;
 extern crate std;
 use crate::exact::ritter;
+use crate::flow::G;
 use crate::fv::{
     Bc, Boundaries, COURANT_LIMIT, Coulomb, FirstOrder, Frictionless, Granular, Hll, Hllc,
     Hydrostatic, Minmod, Model, Muscl, Physics, Reconstruction, Riemann, Scheme, Stop, Superbee,
@@ -20,8 +21,6 @@ fn run_to<C: crate::fv::Config, G: Storage<C::T>>(
         .unwrap();
     assert_eq!(a.stop, Stop::Reached, "{a:?}");
 }
-
-const G: f64 = 9.81;
 
 fn walls() -> Boundaries<f64> {
     Boundaries::all(Bc::Wall)

@@ -1,5 +1,6 @@
 use super::*;
 extern crate std;
+use crate::flow::G;
 use crate::fv::{Bc, Frictionless, Grid, Hllc, Minmod, Model, Muscl, Scheme, Water};
 use std::boxed::Box;
 
@@ -27,8 +28,6 @@ fn solve<const NX: usize, const NY: usize>(
     let r = m.solve_dispersion(&mut *g).unwrap();
     (r, g)
 }
-
-const G: f64 = 9.81;
 
 fn phys() -> Physics<f64, Water, Frictionless> {
     Physics::new(G, Water, Frictionless, 1e-6).unwrap()
