@@ -171,7 +171,7 @@ fn edge_cell<T: Real>(
     // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
     // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
     // uniform flow down a slope chokes at the edge.
-    let (e, i) = (at(edge_index).z, at(inner.clamp(0, n - 1)).z);
+    let (e, i) = (at(edge_index).z, at(inner.min(n - 1)).z);
     let z_out = e + T::from_u32(layer.min(8) as u32) * (e - i);
     bcs.ghost(edge, mirrored, at(edge_index), z_out, t, axis)
 }
