@@ -177,12 +177,30 @@ impl<T: Real> Boundaries<T> {
         axis: Axis,
     ) -> LineCell<T> {
         let _ = axis;
+        self.ghost_with(edge, || mirror, || (edge_cell, z_out), t)
+    }
+
+    /// [`Self::ghost`] with the cells it needs made only when it needs them: `mirror` for a
+    /// wall, `outside` (the edge cell and z_out) for an open or inflow edge. The step's ghosts
+    /// are made with it.
+    #[inline]
+    pub(crate) fn ghost_with(
+        &self,
+        edge: Edge,
+        mirror: impl FnOnce() -> LineCell<T>,
+        outside: impl FnOnce() -> (LineCell<T>, T),
+        t: T,
+    ) -> LineCell<T> {
         match self.on(edge) {
-            Bc::Wall => LineCell {
-                qn: -mirror.qn,
-                ..mirror
-            },
+            Bc::Wall => {
+                let mirror = mirror();
+                LineCell {
+                    qn: -mirror.qn,
+                    ..mirror
+                }
+            }
             Bc::Open => {
+                let (edge_cell, z_out) = outside();
                 // Outflow only: the outward normal is −n at the west/south edges, +n east/north.
                 let qn = match edge {
                     Edge::West | Edge::South => edge_cell.qn.min(T::ZERO),
@@ -195,6 +213,7 @@ impl<T: Real> Boundaries<T> {
                 }
             }
             Bc::Inflow(hg) => {
+                let (_, z_out) = outside();
                 let (q, h) = hg.at(t);
                 // Into the domain: +n at the west/south edges, −n at the east/north edges.
                 let qn = match edge {

@@ -99,34 +99,50 @@ use crate::Real;
 pub(crate) fn line_cell<T: Real>(
     st: &StateRef<'_, T>,
     bcs: &Boundaries<T>,
+    line: (Axis, usize),
+    anchor: isize,
+    k: isize,
+    t: T,
+) -> LineCell<T> {
+    if st.solid.is_empty() {
+        edge_cell(st, bcs, line, k, t)
+    } else {
+        walled_cell(st, bcs, line, anchor, k, t)
+    }
+}
+
+/// [`line_cell`] on a grid with solid cells: kept out of line, so that a grid without them
+/// pays one test per cell for the possibility.
+#[inline(never)]
+fn walled_cell<T: Real>(
+    st: &StateRef<'_, T>,
+    bcs: &Boundaries<T>,
     (axis, line): (Axis, usize),
     anchor: isize,
     k: isize,
     t: T,
 ) -> LineCell<T> {
     let (mut k, mut flip) = (k, false);
-    if !st.solid.is_empty() {
-        // A stencil reaches two cells beyond its anchor: at most two walls to reflect across.
-        for _ in 0..4 {
-            let step = if k > anchor { 1 } else { -1 };
-            let mut m = anchor;
-            let mut wall = None;
-            while m != k {
-                m += step;
-                if st.is_solid(axis, line, m) {
-                    wall = Some(m);
-                    break;
-                }
+    // A stencil reaches two cells beyond its anchor: at most two walls to reflect across.
+    for _ in 0..4 {
+        let step = if k > anchor { 1 } else { -1 };
+        let mut m = anchor;
+        let mut wall = None;
+        while m != k {
+            m += step;
+            if st.is_solid(axis, line, m) {
+                wall = Some(m);
+                break;
             }
-            let Some(s) = wall else { break };
-            // The wall face is at s − ½ (k > anchor) or s + ½: k's mirror across it.
-            k = if step > 0 {
-                2 * s - 1 - k
-            } else {
-                2 * s + 1 - k
-            };
-            flip = !flip;
         }
+        let Some(s) = wall else { break };
+        // The wall face is at s − ½ (k > anchor) or s + ½: k's mirror across it.
+        k = if step > 0 {
+            2 * s - 1 - k
+        } else {
+            2 * s + 1 - k
+        };
+        flip = !flip;
     }
     let c = edge_cell(st, bcs, (axis, line), k, t);
     if flip { LineCell { qn: -c.qn, ..c } } else { c }
@@ -142,12 +158,18 @@ fn edge_cell<T: Real>(
     k: isize,
     t: T,
 ) -> LineCell<T> {
-    let n = st.len(axis) as isize;
-    let at = |m: isize| st.line_cell(axis, line, m.max(0) as usize);
-    if k >= 0 && k < n {
-        return at(k);
+    let n = st.len(axis);
+    if k >= 0 && (k as usize) < n {
+        return st.line_cell(axis, line, k as usize);
     }
-    let (edge, mirror, edge_index, inner, layer) = if k < 0 {
+    edge_ghost(st, bcs, (axis, line), k, t)
+}
+
+/// Where ghost `k` (k < 0 or k ≥ n) of a line of `n` cells stands: its edge, the index of the
+/// cell it mirrors (k − 1 from the edge), the edge cell, the cell inside it, and its layer.
+#[inline]
+fn ghost_layer(axis: Axis, n: isize, k: isize) -> (Edge, isize, isize, isize, isize) {
+    if k < 0 {
         let edge = match axis {
             Axis::X => Edge::West,
             Axis::Y => Edge::South,
@@ -159,21 +181,41 @@ fn edge_cell<T: Real>(
             Axis::Y => Edge::North,
         };
         (edge, 2 * n - 1 - k, n - 1, n - 2, k + 1 - n)
-    };
-    // Ghost layer k mirrors the cell k − 1 from the edge; on a line shorter than the stencil
-    // that cell lies beyond the other edge, and is that edge's ghost (a line one cell wide
-    // between walls is the cell between two mirrors).
-    let mirrored = if (0..n).contains(&mirror) {
-        at(mirror)
-    } else {
-        edge_cell(st, bcs, (axis, line), mirror, t)
-    };
+    }
+}
+
+/// The ghost `k` (k < 0 or k ≥ n) of a line: its edge's boundary condition applied to the cell
+/// it mirrors. On a line shorter than the stencil that cell lies beyond the other edge, and is
+/// that edge's ghost (a line one cell long between walls is the cell between two mirrors).
+fn edge_ghost<T: Real>(
+    st: &StateRef<'_, T>,
+    bcs: &Boundaries<T>,
+    (axis, line): (Axis, usize),
+    k: isize,
+    t: T,
+) -> LineCell<T> {
+    let n = st.len(axis) as isize;
+    let at = |m: isize| st.line_cell(axis, line, m.max(0) as usize);
     // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
     // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
     // uniform flow down a slope chokes at the edge.
-    let (e, i) = (at(edge_index).z, at(inner.min(n - 1)).z);
-    let z_out = e + T::from_u32(layer.min(8) as u32) * (e - i);
-    bcs.ghost(edge, mirrored, at(edge_index), z_out, t, axis)
+    let outside = |edge_index: isize, inner: isize, layer: isize| {
+        move || {
+            let c = at(edge_index);
+            let i = at(inner.min(n - 1)).z;
+            (c, c.z + T::from_u32(layer.min(8) as u32) * (c.z - i))
+        }
+    };
+    let (edge, mirror, edge_index, inner, layer) = ghost_layer(axis, n, k);
+    let mirrored = || {
+        if (0..n).contains(&mirror) {
+            at(mirror)
+        } else {
+            let (far, m, e, i, l) = ghost_layer(axis, n, mirror);
+            bcs.ghost_with(far, || at(m), outside(e, i, l), t)
+        }
+    };
+    bcs.ghost_with(edge, mirrored, outside(edge_index, inner, layer), t)
 }
 
 /// The flux through face `f` of a line (between cells f − 1 and f), from the cells as the
@@ -192,7 +234,11 @@ fn line_face<C: Config>(
 ) -> FaceFlux<C::T> {
     let k = f as isize;
     let n = st.len(axis) as isize;
-    let (sl, sr) = (st.is_solid(axis, line, k - 1), st.is_solid(axis, line, k));
+    let (sl, sr) = if st.solid.is_empty() {
+        (false, false)
+    } else {
+        (st.is_solid(axis, line, k - 1), st.is_solid(axis, line, k))
+    };
     let (al, ar) = match (sl, sr) {
         (false, false) => (k - 1, k),
         (true, false) if k < n => (k, k),

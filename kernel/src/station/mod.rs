@@ -80,9 +80,9 @@
 //! Every loop is bounded: the advance and the forecast by their step budgets, the history by
 //! N_HIST, the profile resampling by its points. A station holds two channel grids and two
 //! scratches of the dispersive part (the state and the working copy), the history (a
-//! `heapless::HistoryBuf`) and its configuration, all fixed-size: `size_of::<Station<f32, Hllc,
-//! Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic, 64, 200>>()` is 30 256 bytes: two
-//! grids of 13 612 bytes and 3 032 bytes of history and configuration (printed and bounded by
+//! `heapless::HistoryBuf`) and its configuration, all fixed-size: `size_of::<Station<Parts<f32,
+//! Hllc, Muscl<Minmod>, ConstantK<f32>, Coulomb<f32>, Hydrostatic>, 64, 200>>()` is 30 664 bytes:
+//! two grids of 13 816 bytes and 3 032 bytes of history and configuration (printed and bounded by
 //! `tests/tests/station.rs`).
 //!
 //! # Layout
