@@ -42,7 +42,7 @@
 //!   The translation waves report it as `NoSolution::ProfileEnds { reason: Singular | … }`.
 //!   The hump's shooting classifies a singular shot as `Low` (a collapsing depth is singular in
 //!   every scalar), and the reported profile ends where its two bracketing shots part.
-//! * The 2-D step (`fv::Grid::step`): a cell that is not finite after the step undoes the step
+//! * The 2-D step (`fv::Model::step`): a cell that is not finite after the step undoes the step
 //!   and returns `NoSolution::NonFinite`.
 //! * Validation: every [`limits::Range`](crate::limits::Range) check rejects a poisoned value.
 //!

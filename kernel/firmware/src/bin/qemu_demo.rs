@@ -122,9 +122,8 @@ fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
 
 /// Steps the exported scene and prints its depths; `true` if every step took Δt and the volume
 /// stayed within round-off of the start (walls all round).
-fn dam_break(regions: &mut Regions) -> bool {
-    let mut grid = scene::SceneGrid::blank();
-    let (Ok(()), Ok(model)) = (scene::init(&mut grid), scene::model()) else {
+fn dam_break(regions: &mut Regions, grid: &mut scene::SceneGrid) -> bool {
+    let (Ok(()), Ok(model)) = (scene::init(grid), scene::model()) else {
         Line::new("dam error").end();
         return false;
     };
@@ -132,7 +131,7 @@ fn dam_break(regions: &mut Regions) -> bool {
     let mut full = true;
     regions.close();
     for _ in 0..STEPS {
-        match model.step(&mut grid, DT) {
+        match model.step(grid, DT) {
             Ok(r) => full &= r.dt == DT && r.retries == 0,
             Err(_) => {
                 Line::new("dam error").end();
@@ -162,13 +161,20 @@ fn dam_break(regions: &mut Regions) -> bool {
     full && (v1 - v0).abs() <= bound
 }
 
+/// The dam break's grid, made at compile time in `.bss`: no copy of it on the stack.
+static mut GRID: scene::SceneGrid = scene::SceneGrid::blank();
+
 #[cortex_m_rt::entry]
 fn main() -> ! {
     paint_stack();
     let mut regions = Regions::new();
     let ok64 = hump::<f64>(1e-12, &mut regions);
     let ok32 = hump::<f32>(1e-6, &mut regions);
-    let ok2d = dam_break(&mut regions);
+    // SAFETY: `main` runs once and is the only code that names GRID, so this is the one
+    // reference to it.
+    #[allow(unsafe_code)]
+    let grid = unsafe { &mut *core::ptr::addr_of_mut!(GRID) };
+    let ok2d = dam_break(&mut regions, grid);
     report_stack();
     exit(ok64 && ok32 && ok2d)
 }
