@@ -2,10 +2,10 @@
 
 use talus_kernel::fv::{Executor, Lines};
 
-/// Runs a pass's strips on rayon's pool: the lines are halved until a strip holds fewer than
-/// two grains of elements (or one line), and the halves run at once ([`rayon::join`]). Each
-/// strip but the first gets a zeroed work slice of its own. With one thread in the pool the
-/// pass runs as one strip, as the kernel's `Serial` does.
+/// Runs a pass's strips on rayon's pool: the lines are halved, and the halves run at once
+/// ([`rayon::join`]), until there are two strips per thread or a strip holds fewer than two
+/// grains of elements (or one line). Each strip but the first gets a zeroed work slice of its
+/// own. With one thread in the pool the pass runs as one strip, as the kernel's `Serial` does.
 ///
 /// The results are the same whatever the strips: the passes' reductions are maxima, sums of
 /// integers and logical ands (see [`talus_kernel::fv::exec`]).
