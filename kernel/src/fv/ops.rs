@@ -457,10 +457,8 @@ pub(crate) fn cell_rate<C: Config>(
     }
     if rc.order() > 1 {
         let gh = (g, m.phys.h_dry());
-        let (x, y) = (
-            [-2, -1, 0, 1, 2].map(|d| cx(ii + d)),
-            [-2, -1, 0, 1, 2].map(|d| cy(jj + d)),
-        );
+        let x = [cx(ii - 2), cx(ii - 1), cx(ii), cx(ii + 1), cx(ii + 2)];
+        let y = [cy(jj - 2), cy(jj - 1), cy(jj), cy(jj + 1), cy(jj + 2)];
         let (x, y) = (x.each_ref(), y.each_ref());
         rx[1] += bed_source_along(x, rc, gh, dx);
         ry[1] += bed_source_along(y, rc, gh, dy);
