@@ -9,8 +9,9 @@
 //! S = (0, −g h ∂z_b/∂x − τ_x/ρ, −g h ∂z_b/∂y − τ_y/ρ)
 //! ```
 //!
-//! with K_x, K_y active or passive by the signs of ∂U/∂x and ∂V/∂y (eq. 39, [`physics`]) and the
-//! Coulomb basal shear τ/ρ = tan φ_bed g h u/|u| (eqs. 41, 43). Water is K = 1 without friction.
+//! with K_x, K_y active or passive by the signs of ∂U/∂x and ∂V/∂y (eq. 39, [`earth`]) and the
+//! basal shear of a friction law ([`friction`]; Coulomb: τ/ρ = tan φ_bed g h u/|u|, eqs. 41, 43).
+//! Water is K = 1 without friction.
 //!
 //! # The scheme
 //!
@@ -33,7 +34,8 @@
 //! * Step retry: a step whose second stage would exceed a Courant number of ½ (a dam opening
 //!   onto a dry bed accelerates within the step) is redone from its start with the Δt the second
 //!   stage allows, at most three times; [`StepReport`] counts the retries.
-//! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]).
+//! * Boundaries: wall, open, inflow of a hydrograph q(t) with depth h(t) ([`boundary`]); solid
+//!   cells inside the grid are walls made the same way (see solid cells in [`ops`]).
 //! * Dispersion (optional, a part of the [`Config`]): the Boussinesq-type correction of eqs.
 //!   (29)-(32), an elliptic solve for the nonhydrostatic acceleration in each stage ([`nh`]);
 //!   [`Hydrostatic`] compiles none of it.
@@ -51,7 +53,9 @@
 //!   thread ([`Serial`]); the host's `Vec`-backed grid on all cores.
 //! * The step is written once, over the views ([`step`]: [`Model::step`], [`Model::advance_to`]),
 //!   and so is the nonhydrostatic solve ([`nh`]); every formula lives once, in [`ops`] (the face
-//!   fluxes and cell rates), [`riemann`], [`reconstruct`], [`physics`] and [`boundary`]. Each
+//!   fluxes and cell rates), [`riemann`], [`reconstruct`], [`earth`], [`friction`], [`physics`]
+//!   and [`boundary`]; a new Riemann solver or friction law is a new file in [`riemann`] or
+//!   [`friction`]. Each
 //!   pass writes whole rows and takes order-independent reductions, so kernel and host agree to
 //!   the last bit in f64.
 
