@@ -14,7 +14,7 @@
 //!   a [`Hydrograph`].
 //!
 //! The bed of an open or inflow ghost continues the edge cell's slope (layer k at
-//! z_edge + k (z_edge − z_inner)). On a flat ghost (the edge cell's bed, as before 2026-12-15) the
+//! z_edge + k (z_edge − z_inner)). On a flat ghost (the edge cell's bed) the
 //! limiter zeroed the edge cell's η slope and with it its bed drive: a Coulomb flow down a 10°
 //! slope with tan δ = tan θ, which is steady and uniform, choked at the inflow edge (1.46 m at
 //! 1.70 m/s instead of 1 m at 4.70 m/s) and backed up at the outflow edge. Now it passes both
