@@ -38,6 +38,16 @@
 //! * A uniform layer on a plane of slope tan θ with Coulomb friction tan δ (eq. 43, the pressure
 //!   gradients vanishing) slides at the constant acceleration g (tan θ − tan δ)
 //!   ([`sliding_acceleration`]).
+//! * With Voellmy friction μ σ + g |u|²/ξ the layer of depth h, from rest, reaches the terminal
+//!   speed u∞ = (ξ h (tan θ − μ))^½ as u(t) = u∞ tanh(a t / u∞), a = g (tan θ − μ): the
+//!   solution of du/dt = a − g u²/(ξ h) ([`voellmy_speed`]).
+//! * With μ(I) friction (Pouliquen & Forterre 2002) a layer stops if it is thinner than
+//!   h_stop(θ) = L (μ2 − tan θ)/(tan θ − μ1) ([`mu_i_h_stop`]) and otherwise flows steadily at
+//!   the Froude number Fr = β h / h_stop(θ) ([`mu_i_froude`]), where μ(h, Fr) = tan θ.
+//! * With Coulomb friction and entrainment at the rate dh/dt = E_s h |u| of material at rest
+//!   (the volume-growth law of DAN3D and r.avaflow), h u grows at g h (tan θ − μ), so
+//!   du/dt = a − E_s u² and u(t) = u∞ tanh(a t / u∞), u∞² = a / E_s, while
+//!   h(t) = h0 cosh(a t / u∞) ([`entrainment_state`]).
 //!
 //! # Ritter's dam break
 //!
@@ -126,6 +136,39 @@ pub fn travelling_wave_discharge(c: f64, h0: f64, y: f64) -> f64 {
 /// decelerates).
 pub fn sliding_acceleration(g: f64, tan_theta: f64, tan_delta: f64) -> f64 {
     g * (tan_theta - tan_delta)
+}
+
+/// The speed (m/s) at time `t` (s) of a uniform layer `h` (m) deep that starts from rest on a
+/// plane of slope `tan_theta` with Voellmy friction `mu` (–) and `xi` (m/s²) under gravity `g`
+/// (m/s²): u∞ tanh(a t / u∞), a = g (tan θ − μ) > 0, u∞ = (ξ h (tan θ − μ))^½.
+pub fn voellmy_speed(g: f64, tan_theta: f64, mu: f64, xi: f64, h: f64, t: f64) -> f64 {
+    let a = g * (tan_theta - mu);
+    let u_inf = libm::sqrt(xi * h * (tan_theta - mu));
+    u_inf * libm::tanh(a * t / u_inf)
+}
+
+/// μ(I)'s stopping depth (m) on a plane of slope `tan_theta`, μ1 < tan θ < μ2, with depth scale
+/// `l` (m): h_stop = L (μ2 − tan θ)/(tan θ − μ1).
+pub fn mu_i_h_stop(mu1: f64, mu2: f64, l: f64, tan_theta: f64) -> f64 {
+    l * (mu2 - tan_theta) / (tan_theta - mu1)
+}
+
+/// μ(I)'s steady uniform Froude number |u|/√(g h) of a layer `h` (m) deep on a plane of slope
+/// `tan_theta`: β h / h_stop(θ) (Pouliquen 1999's flow rule).
+pub fn mu_i_froude(mu1: f64, mu2: f64, beta: f64, l: f64, tan_theta: f64, h: f64) -> f64 {
+    beta * h / mu_i_h_stop(mu1, mu2, l, tan_theta)
+}
+
+/// The (depth (m), speed (m/s)) at time `t` (s) of a uniform layer `h0` (m) deep that starts
+/// from rest on a plane of slope `tan_theta` with Coulomb friction `mu` and entrains an
+/// unlimited erodible bed at dh/dt = E_s h |u| (`e_s` in 1/m), the material arriving at rest:
+/// u = u∞ tanh(a t/u∞), u∞ = (a/E_s)^½, a = g (tan θ − μ) > 0; h = h0 cosh(a t/u∞), since
+/// d(ln h)/dt = E_s u and ∫ E_s u dt = ln cosh(a t/u∞) (E_s u∞² = a).
+pub fn entrainment_state(g: f64, tan_theta: f64, mu: f64, e_s: f64, h0: f64, t: f64) -> (f64, f64) {
+    let a = g * (tan_theta - mu);
+    let u_inf = libm::sqrt(a / e_s);
+    let s = a * t / u_inf;
+    (h0 * libm::cosh(s), u_inf * libm::tanh(s))
 }
 
 /// Ritter's (1892) dam break: the depth (m) at x (m from the dam; the water at x < 0 h0 deep,

@@ -160,6 +160,22 @@ pub const MAX_SHOTS: Range = closed(4.0, 128.0, "4 <= max_shots <= 128");
 
 /// tan φ_bed of Coulomb bed friction (–): φ_bed from 0 to about 89.4°.
 pub const TAN_PHI: Range = closed(0.0, 1e2, "0 <= tan(phi_bed) <= 100");
+/// Dry-Coulomb coefficient μ of Voellmy friction and μ1, μ2 of μ(I) (–). Avalanche practice
+/// (RAMMS, AvaFrame) uses 0.15-0.4 for Voellmy's μ, granular laboratory flows 0.3-0.7 for μ(I).
+pub const MU: Range = closed(0.0, 1e1, "0 <= mu <= 10");
+/// Voellmy's turbulence coefficient ξ (m/s²); practice: 100-1000 for debris flows, 1000-3000
+/// for snow avalanches.
+pub const XI: Range = closed(1e1, 1e5, "10 <= xi <= 100000 m/s^2");
+/// A yield stress per unit density τ_y/ρ (m²/s²): up to 1e3, 2 MPa at 2000 kg/m³.
+pub const YIELD: Range = closed(0.0, 1e3, "0 <= yield_stress / density <= 1000 m^2/s^2");
+/// A yield stress τ_y (Pa), as a scene gives it.
+pub const YIELD_STRESS: Range = closed(0.0, 1e7, "0 <= yield_stress <= 1e7 Pa");
+/// μ(I)'s μ2 against its μ1.
+pub const MU2_TEXT: &str = "mu1 < mu2 <= 10 (mu2 = tan(delta2) above mu1 = tan(delta1))";
+/// μ(I)'s β (–): 0.136 for Pouliquen's glass beads.
+pub const BETA: Range = open_closed(0.0, 1e1, "0 < beta <= 10");
+/// μ(I)'s depth scale L (m): of the order of the grain size (0.65 mm for 0.5 mm glass beads).
+pub const MU_I_L: Range = open_closed(0.0, 1e3, "0 < l <= 1000 m");
 /// Velocity difference over which the active/passive switch of K is regularised (m/s).
 pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
 /// Speed below which K relaxes to its at-rest value (m/s); 0: never.

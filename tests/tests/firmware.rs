@@ -41,6 +41,11 @@ mod water;
 #[path = "../../kernel/firmware/src/scenes/fw_granular_nh.rs"]
 mod granular;
 
+#[rustfmt::skip]
+#[allow(dead_code, clippy::approx_constant, clippy::excessive_precision)]
+#[path = "../../kernel/firmware/src/scenes/fw_voellmy.rs"]
+mod voellmy;
+
 fn firmware_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../kernel/firmware")
 }
@@ -152,6 +157,18 @@ fn the_exported_granular_scene_is_its_scene() {
             (n.nh_off_depth as f32, n.nh_off_froude as f32)
         )
     );
+}
+
+#[test]
+fn the_exported_voellmy_scene_is_its_scene() {
+    let (_, host, model) = check_export!(voellmy, "fw-voellmy", "fw_voellmy.rs");
+    let phys = model.physics();
+    let (AnyEarth::Constant(k), AnyFriction::Voellmy(v)) = (host.earth(), host.friction()) else {
+        panic!("the scene is Voellmy with a constant K");
+    };
+    assert_eq!(phys.earth(), k);
+    assert_eq!(phys.friction(), v);
+    assert_eq!((v.mu(), v.xi(), v.yield_per_density()), (0.2, 1500.0, 0.0));
 }
 
 /// The firmware's output: `key...` → the values after it, for lines whose first words are

@@ -17,6 +17,7 @@
 //! the kernel's [`talus_kernel::Error`], never panic.
 
 use crate::failure::Failure;
+use crate::fv::any::AnyFriction;
 use crate::io::output::write_atomic;
 use crate::scene::cases;
 use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
@@ -122,30 +123,15 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let n = &scene.numerics;
     let (flux, flux_value, flux_uses) = n.flux.rust();
     let (recon, recon_value, recon_uses) = n.reconstruction.rust();
-    // The friction coefficient as the host computes it (tan φ_bed in f64), then rounded.
-    let tan_phi = || -> Result<String, Failure> {
-        match built.model.physics().friction() {
-            crate::fv::any::AnyFriction::Coulomb(c) => Ok(l(c.tan_phi())),
-            crate::fv::any::AnyFriction::None => Err(Failure::input(
-                "export-firmware: the material has no friction coefficient".to_string(),
-            )),
-        }
-    };
     const DEG: f64 = std::f64::consts::PI / 180.0;
-    let (earth, friction, g, earth_value, friction_value) = match scene.material {
-        Material::Water { g } => (
-            "Water".to_string(),
-            "Frictionless".to_string(),
-            g,
-            "Water".to_string(),
-            "Frictionless".to_string(),
-        ),
+    let (earth, earth_value) = match scene.material {
+        Material::Water { .. } => ("Water".to_string(), "Water".to_string()),
         Material::Granular {
             phi_int_deg,
             phi_bed_deg,
             k_delta,
             k_rest_speed,
-            g,
+            ..
         } => {
             let mut e = format!(
                 "Granular::from_angles({}, {})?",
@@ -158,28 +144,38 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
             if let Some(r) = k_rest_speed {
                 e = format!("{e}.with_rest_speed({})?", l(r));
             }
+            ("Granular<T>".to_string(), e)
+        }
+        Material::Coulomb { k, .. }
+        | Material::Voellmy { k, .. }
+        | Material::MuI { k, .. }
+        | Material::ConstantK { k, .. } => (
+            "ConstantK<T>".to_string(),
+            format!("ConstantK::new({})?", l(k)),
+        ),
+    };
+    let g = scene.material.g();
+    // The friction coefficients as the host computes them (in f64), then rounded.
+    let (friction, friction_value) = match built.model.physics().friction() {
+        AnyFriction::None => ("Frictionless".to_string(), "Frictionless".to_string()),
+        AnyFriction::Coulomb(c) => (
+            "Coulomb<T>".to_string(),
+            format!("Coulomb::new({})?", l(c.tan_phi())),
+        ),
+        AnyFriction::Voellmy(v) => {
+            let mut e = format!("Voellmy::new({}, {})?", l(v.mu()), l(v.xi()));
+            if v.yield_per_density() > 0.0 {
+                e = format!("{e}.with_yield({})?", l(v.yield_per_density()));
+            }
+            ("Voellmy<T>".to_string(), e)
+        }
+        AnyFriction::MuI(m) => {
+            let (mu1, mu2, beta, len) = m.parameters();
             (
-                "Granular<T>".to_string(),
-                "Coulomb<T>".to_string(),
-                g,
-                e,
-                format!("Coulomb::new({})?", tan_phi()?),
+                "MuI<T>".to_string(),
+                format!("MuI::new({}, {}, {}, {})?", l(mu1), l(mu2), l(beta), l(len)),
             )
         }
-        Material::Coulomb { k, g, .. } => (
-            "ConstantK<T>".to_string(),
-            "Coulomb<T>".to_string(),
-            g,
-            format!("ConstantK::new({})?", l(k)),
-            format!("Coulomb::new({})?", tan_phi()?),
-        ),
-        Material::ConstantK { k, g } => (
-            "ConstantK<T>".to_string(),
-            "Frictionless".to_string(),
-            g,
-            format!("ConstantK::new({})?", l(k)),
-            "Frictionless".to_string(),
-        ),
     };
     let boussinesq = n.pressure == Pressure::Boussinesq;
     let (dx, dy) = built.grid.spacing();

@@ -2,9 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
-    Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Executor, FirstOrder,
-    FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, Muscl, NhMut, NhRef, Parts,
-    Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Water,
+    Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Executor, FirstOrder,
+    FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI, Muscl, NhMut, NhRef, Parts,
+    Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy, Water,
 };
 use talus_kernel::{Error, Real};
 
@@ -140,6 +140,10 @@ pub enum AnyFriction<T> {
     None,
     /// Coulomb.
     Coulomb(Coulomb<T>),
+    /// Voellmy, with or without a yield stress.
+    Voellmy(Voellmy<T>),
+    /// Pouliquen & Forterre's μ(h, Fr).
+    MuI(MuI<T>),
 }
 
 impl<T: Real> FrictionLaw<T> for AnyFriction<T> {
@@ -148,10 +152,12 @@ impl<T: Real> FrictionLaw<T> for AnyFriction<T> {
         matches!(self, AnyFriction::None)
     }
     #[inline]
-    fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T) {
+    fn apply(&self, mx: T, my: T, bed: &Basal<T>, dt: T) -> (T, T) {
         match self {
             AnyFriction::None => (mx, my),
-            AnyFriction::Coulomb(c) => c.apply(mx, my, normal, dt),
+            AnyFriction::Coulomb(c) => c.apply(mx, my, bed, dt),
+            AnyFriction::Voellmy(v) => v.apply(mx, my, bed, dt),
+            AnyFriction::MuI(m) => m.apply(mx, my, bed, dt),
         }
     }
 }

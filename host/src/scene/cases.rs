@@ -40,6 +40,16 @@ pub const CASES: &[Case] = &[
         toml: GRANULAR_STOP,
     },
     Case {
+        name: "voellmy-slide",
+        description: "a uniform layer accelerating down a 30 degree plane with Voellmy friction, against u(t) = u_inf tanh(a t / u_inf)",
+        toml: VOELLMY_SLIDE,
+    },
+    Case {
+        name: "mu-i-flow",
+        description: "a 3 mm layer of glass beads on a 25 degree plane with mu(I) friction, against the flow rule Fr = beta h / h_stop",
+        toml: MU_I_FLOW,
+    },
+    Case {
         name: "cylinder-collapse",
         description: "collapse of a granular cylinder on a flat bed: the deposit keeps its radial symmetry",
         toml: CYLINDER,
@@ -290,6 +300,124 @@ dt_max = 0.01          # largest time step (s)
 name = "toe"           # where the slope meets the floor
 x = 10.0               # (m)
 y = 0.025              # (m)
+"#;
+
+const VOELLMY_SLIDE: &str = r#"# A uniform layer 1 m deep released from rest on a plane of 30 degrees with Voellmy friction
+# S = mu sigma + g |u|^2 / xi. Away from the ends it stays uniform and its speed follows
+#   u(t) = u_inf tanh(a t / u_inf),  a = g (tan(theta) - mu) = 3.21 m/s^2,
+#   u_inf = (xi h (tan(theta) - mu))^(1/2) = 12.8 m/s,
+# exactly. The west edge lets a rarefaction in at u + c <= 16 m/s, 130 m in at t = 8 s; the probe
+# is at 220 m. mu and xi are in the range of practice: RAMMS and the Swiss guideline (Salm et al.
+# 1990) take mu = 0.155 (large avalanches, long return periods) to 0.3 (small ones) and xi = 1000
+# (channels, gullies, forest) to 3000 m/s^2 (open slopes); debris flows use xi = 100-1000 m/s^2.
+name = "voellmy-slide" # the scene's name
+description = "a uniform layer accelerating down a 30 degree plane with Voellmy friction, against u(t) = u_inf tanh(a t / u_inf)" # what it shows, in one line
+
+[grid]
+nx = 240               # 240 m in cells of 1 m
+ny = 1                 # cells along y (1: a 1-D case)
+dx = 1.0               # cell size along x (m); dy defaults to dx
+
+[terrain]
+kind = "plane"         # "flat", "plane", "slope-to-flat", "bumps" or "dem"
+elevation = 1000.0     # bed elevation at x = y = 0 (m)
+slope_x_deg = 30.0     # theta: the bed falls towards +x
+
+[material]
+kind = "voellmy"       # mu sigma + yield_stress / density + g |u|^2 / xi, fixed K
+mu = 0.25              # dry-Coulomb coefficient (-)
+xi = 500.0             # turbulence coefficient (m/s^2)
+yield_stress = 0.0     # (Pa): 0, plain Voellmy
+density = 2000.0       # (kg/m^3), turns the yield stress into yield_stress / density
+k = 1.0                # earth pressure coefficient (-), isotropic as in RAMMS
+g = 9.81               # gravity (m/s^2)
+
+[[release]]
+shape = "box"          # "box", "cylinder", "lake" or "raster"
+x_min = 0.0            # (m)
+x_max = 240.0          # the whole plane
+depth = 1.0            # h (m)
+
+[boundaries]
+west = "open"          # x = x0: "wall", "open" or { inflow = [[t, q, h], ...] }
+east = "open"          # x = x0 + nx dx
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hll"           # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-6           # depth below which a cell is dry (m)
+
+[run]
+t_end = 8.0            # end time (s): two time scales u_inf / a
+probe_interval = 0.5   # probes are recorded every this many seconds
+dt_max = 0.004         # largest time step (s): the friction is first order in it
+
+[[probe]]
+name = "plane"         # far from both ends
+x = 220.5              # (m)
+y = 0.5                # (m)
+"#;
+
+const MU_I_FLOW: &str = r#"# A uniform layer of glass beads 3 mm deep released from rest on a plane of 25 degrees with the
+# depth-averaged mu(I) law of Pouliquen & Forterre (2002),
+#   mu(h, Fr) = mu1 + (mu2 - mu1) / (1 + beta h / (L Fr)),  Fr = |u| / (g h)^(1/2),
+# with the static branch mu_stop(h) below Fr = beta. Their beads (d = 0.5 mm): delta1 = 21,
+# delta2 = 30.7 degrees, beta = 0.136, L = 0.65 mm; on 25 degrees
+#   h_stop = L (mu2 - tan(theta)) / (tan(theta) - mu1) = 1.00 mm,
+# and the layer tends to the flow rule Fr = beta h / h_stop = 0.406, u = 0.0697 m/s. A layer
+# thinner than h_stop would not move.
+name = "mu-i-flow"     # the scene's name
+description = "a 3 mm layer of glass beads on a 25 degree plane with mu(I) friction, against the flow rule Fr = beta h / h_stop" # what it shows, in one line
+
+[grid]
+nx = 240               # 0.96 m in cells of 4 mm
+ny = 1                 # cells along y (1: a 1-D case)
+dx = 0.004             # cell size along x (m); dy defaults to dx
+
+[terrain]
+kind = "plane"         # "flat", "plane", "slope-to-flat", "bumps" or "dem"
+elevation = 1.0        # bed elevation at x = y = 0 (m)
+slope_x_deg = 25.0     # theta: the bed falls towards +x
+
+[material]
+kind = "mu-i"          # mu(h, Fr) sigma, fixed K
+mu1 = 0.383864         # tan(21 degrees)
+mu2 = 0.593689         # tan(30.7 degrees)
+beta = 0.136           # slope of the flow rule (-)
+l = 0.00065            # depth scale of h_stop (m)
+k = 1.0                # earth pressure coefficient (-)
+g = 9.81               # gravity (m/s^2)
+
+[[release]]
+shape = "box"          # "box", "cylinder", "lake" or "raster"
+x_min = 0.0            # (m)
+x_max = 0.96           # the whole plane
+depth = 0.003          # h (m)
+
+[boundaries]
+west = "open"          # x = x0: "wall", "open" or { inflow = [[t, q, h], ...] }
+east = "open"          # x = x0 + nx dx
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hll"           # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-9           # depth below which a cell is dry (m)
+
+[run]
+t_end = 2.5            # end time (s): the rarefaction from the west edge (u + c = 0.24 m/s) is 0.6 m in
+probe_interval = 0.25  # probes are recorded every this many seconds
+dt_max = 1.0           # largest time step (s)
+
+[[probe]]
+name = "plane"         # far from both ends
+x = 0.882              # (m)
+y = 0.002              # (m)
 "#;
 
 const CYLINDER: &str = r#"# Collapse of a granular cylinder (radius 1 m, height 1 m) on a flat bed. The problem is

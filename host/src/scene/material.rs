@@ -3,7 +3,7 @@
 
 use crate::fv::any::{AnyEarth, AnyFriction};
 use serde::{Deserialize, Serialize};
-use talus_kernel::fv::{ConstantK, Coulomb, Granular, Physics};
+use talus_kernel::fv::{ConstantK, Coulomb, Granular, MuI, Physics, Voellmy};
 use talus_kernel::{Error, Real, limits};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -45,6 +45,43 @@ pub enum Material {
         #[serde(default = "default_g")]
         g: f64,
     },
+    /// Voellmy friction μ σ + τ_y/ρ + g |u|²/ξ with a fixed K (K = 1: isotropic, as RAMMS and
+    /// AvaFrame): the avalanche and debris-flow practitioners' law.
+    Voellmy {
+        /// Dry-Coulomb coefficient μ (–).
+        mu: f64,
+        /// Turbulence coefficient ξ (m/s²).
+        xi: f64,
+        /// Yield stress τ_y (Pa); 0 (the default): plain Voellmy.
+        #[serde(default)]
+        yield_stress: f64,
+        /// Bulk density ρ (kg/m³) that turns the yield stress into τ_y/ρ.
+        #[serde(default = "default_density")]
+        density: f64,
+        /// Earth pressure coefficient (–).
+        #[serde(default = "one")]
+        k: f64,
+        /// Gravity (m/s²).
+        #[serde(default = "default_g")]
+        g: f64,
+    },
+    /// Pouliquen & Forterre's depth-averaged μ(h, Fr) with a fixed K.
+    MuI {
+        /// μ1 = tan δ1 (–), the friction of thick slow layers.
+        mu1: f64,
+        /// μ2 = tan δ2 (–), the friction of thin fast layers, > μ1.
+        mu2: f64,
+        /// β (–) of the flow rule Fr = β h / h_stop.
+        beta: f64,
+        /// Depth scale L of h_stop (m).
+        l: f64,
+        /// Earth pressure coefficient (–).
+        #[serde(default = "one")]
+        k: f64,
+        /// Gravity (m/s²).
+        #[serde(default = "default_g")]
+        g: f64,
+    },
     /// A fixed K without friction.
     ConstantK {
         /// Earth pressure coefficient.
@@ -59,6 +96,14 @@ fn default_g() -> f64 {
     talus_kernel::flow::G
 }
 
+fn default_density() -> f64 {
+    2000.0
+}
+
+fn one() -> f64 {
+    1.0
+}
+
 impl Material {
     /// Gravity (m/s²).
     pub fn g(&self) -> f64 {
@@ -66,6 +111,8 @@ impl Material {
             Material::Water { g }
             | Material::Granular { g, .. }
             | Material::Coulomb { g, .. }
+            | Material::Voellmy { g, .. }
+            | Material::MuI { g, .. }
             | Material::ConstantK { g, .. } => g,
         }
     }
@@ -78,19 +125,14 @@ impl Material {
         h_dry: f64,
     ) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Error> {
         let f = T::from_f64;
-        let h_dry = f(h_dry);
-        let coulomb = |phi_bed_deg: f64| -> Result<Coulomb<T>, Error> {
-            limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
-            Coulomb::new(f((phi_bed_deg * DEG).tan()))
-        };
-        match *self {
-            Material::Water { g } => Physics::new(f(g), AnyEarth::Water, AnyFriction::None, h_dry),
+        let earth = match *self {
+            Material::Water { .. } => AnyEarth::Water,
             Material::Granular {
                 phi_int_deg,
                 phi_bed_deg,
                 k_delta,
                 k_rest_speed,
-                g,
+                ..
             } => {
                 let mut e = Granular::from_angles(f(phi_int_deg * DEG), f(phi_bed_deg * DEG))?;
                 if let Some(d) = k_delta {
@@ -99,21 +141,46 @@ impl Material {
                 if let Some(r) = k_rest_speed {
                     e = e.with_rest_speed(f(r))?;
                 }
-                let c = coulomb(phi_bed_deg)?;
-                Physics::new(f(g), AnyEarth::Granular(e), AnyFriction::Coulomb(c), h_dry)
+                AnyEarth::Granular(e)
             }
-            Material::Coulomb { k, phi_bed_deg, g } => Physics::new(
-                f(g),
-                AnyEarth::Constant(ConstantK::new(f(k))?),
-                AnyFriction::Coulomb(coulomb(phi_bed_deg)?),
-                h_dry,
-            ),
-            Material::ConstantK { k, g } => Physics::new(
-                f(g),
-                AnyEarth::Constant(ConstantK::new(f(k))?),
-                AnyFriction::None,
-                h_dry,
-            ),
+            Material::Coulomb { k, .. }
+            | Material::Voellmy { k, .. }
+            | Material::MuI { k, .. }
+            | Material::ConstantK { k, .. } => AnyEarth::Constant(ConstantK::new(f(k))?),
+        };
+        Physics::new(f(self.g()), earth, self.friction()?, f(h_dry))
+    }
+
+    /// The friction law of the material, in the scalar `T` (coefficients computed in f64,
+    /// then rounded), each key checked against its range in [`limits`].
+    pub fn friction<T: Real>(&self) -> Result<AnyFriction<T>, Error> {
+        let f = T::from_f64;
+        let coulomb = |phi_bed_deg: f64| -> Result<AnyFriction<T>, Error> {
+            limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
+            Ok(AnyFriction::Coulomb(Coulomb::new(f(
+                (phi_bed_deg * DEG).tan()
+            ))?))
+        };
+        match *self {
+            Material::Water { .. } | Material::ConstantK { .. } => Ok(AnyFriction::None),
+            Material::Granular { phi_bed_deg, .. } | Material::Coulomb { phi_bed_deg, .. } => {
+                coulomb(phi_bed_deg)
+            }
+            Material::Voellmy {
+                mu,
+                xi,
+                yield_stress,
+                density,
+                ..
+            } => {
+                limits::YIELD_STRESS.check("yield_stress", yield_stress)?;
+                limits::DENSITY.check("density", density)?;
+                let v = Voellmy::new(f(mu), f(xi))?.with_yield(f(yield_stress / density))?;
+                Ok(AnyFriction::Voellmy(v))
+            }
+            Material::MuI {
+                mu1, mu2, beta, l, ..
+            } => Ok(AnyFriction::MuI(MuI::new(f(mu1), f(mu2), f(beta), f(l))?)),
         }
     }
 }

@@ -7,9 +7,9 @@ use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, Coulomb, FirstOrder, Frictionless, Granular, Grid, Hll, Hllc,
-    Hydrograph, Hydrostatic, Minmod, Model, Muscl, NhScratch, Physics, Scheme, Superbee, VanLeer,
-    Water, unobserved,
+    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, FirstOrder, Frictionless, Granular, Grid,
+    Hll, Hllc, Hydrograph, Hydrostatic, Minmod, Model, MuI, Muscl, NhScratch, Physics, Scheme,
+    Superbee, VanLeer, Voellmy, Water, unobserved,
 };
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
@@ -156,7 +156,30 @@ pub fn exercise_fv<T: Real>(base: usize) {
     ) {
         let r = Model::of(s1, p, Hydrostatic, bcs.clone()).step(&mut g, T::from_f64(0.01));
         sink(base + 2, r.map_or(-1.0, |r| r.dt.to_f64()));
-        let r = Model::of(s2, p, Hydrostatic, bcs).step(&mut g, T::from_f64(0.01));
+        let r = Model::of(s2, p, Hydrostatic, bcs.clone()).step(&mut g, T::from_f64(0.01));
         sink(base + 3, r.map_or(-1.0, |_| g.volume().to_f64()));
+    }
+    // Every friction law with a rate: Voellmy with a yield stress, μ(I), parameters unknown.
+    let voellmy = Voellmy::new(black_box(T::from_f64(0.2)), black_box(T::from_f64(1500.0)))
+        .and_then(|v| v.with_yield(black_box(T::from_f64(1.5))));
+    let mu_i = MuI::new(
+        black_box(T::from_f64(0.38)),
+        black_box(T::from_f64(0.6)),
+        black_box(T::from_f64(0.136)),
+        black_box(T::from_f64(1e-3)),
+    );
+    let k1 = ConstantK::new(black_box(T::ONE));
+    if let (Ok(v), Ok(mi), Ok(k), Ok(s)) =
+        (voellmy, mu_i, k1, Scheme::new(Hllc, Muscl(Minmod), cfl))
+    {
+        let g0 = T::from_f64(9.81);
+        if let Ok(p) = Physics::new(g0, k, v, T::from_f64(1e-6)) {
+            let r = Model::of(s, p, Hydrostatic, bcs.clone()).step(&mut g, T::from_f64(0.01));
+            sink(base + 4, r.map_or(-1.0, |r| r.dt.to_f64()));
+        }
+        if let Ok(p) = Physics::new(g0, k, mi, T::from_f64(1e-6)) {
+            let r = Model::of(s, p, Hydrostatic, bcs).step(&mut g, T::from_f64(0.01));
+            sink(base + 5, r.map_or(-1.0, |r| r.dt.to_f64()));
+        }
     }
 }

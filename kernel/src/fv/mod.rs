@@ -78,7 +78,7 @@ pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use earth::{ConstantK, EarthPressureLaw, Granular, Water};
 pub use exec::{Executor, Lines, Rows, Serial};
-pub use friction::{Coulomb, FrictionLaw, Frictionless};
+pub use friction::{Basal, Coulomb, FrictionLaw, Frictionless, MuI, Voellmy};
 pub use grid::{Grid, check_cell};
 pub use model::{Config, Model, Parts, Scheme, Storage};
 pub use nh::{

@@ -83,7 +83,7 @@
 use super::boundary::{Boundaries, Edge};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
 use super::earth::EarthPressureLaw;
-use super::friction::FrictionLaw;
+use super::friction::{Basal, FrictionLaw};
 use super::model::{Config, Model};
 use super::physics::Physics;
 use super::reconstruct::Reconstruction;
@@ -526,8 +526,12 @@ pub(crate) fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     if phys.friction().none() {
         return *c;
     }
-    let normal = phys.bed_pressure(c, p_nh);
-    let (hu, hv) = phys.friction().apply(c.hu, c.hv, normal, dt);
+    let bed = Basal {
+        h: c.h,
+        normal: phys.bed_pressure(c, p_nh),
+        g: phys.g(),
+    };
+    let (hu, hv) = phys.friction().apply(c.hu, c.hv, &bed, dt);
     Cell { h: c.h, hu, hv }
 }
 

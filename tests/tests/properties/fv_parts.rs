@@ -13,9 +13,9 @@ use proptest::prelude::*;
 use proptest::sample::select;
 use talus_host::fv::HostGrid;
 use talus_kernel::fv::{
-    Axis, Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, EarthPressureLaw, Edge, FirstOrder,
-    FrictionLaw, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph, LineCell, Minmod, Model,
-    Muscl, Physics, Reconstruction, Riemann, Scheme, Side, Superbee, VanLeer, Water,
+    Axis, Basal, Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, EarthPressureLaw, Edge,
+    FirstOrder, FrictionLaw, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph, LineCell, Minmod,
+    Model, Muscl, Physics, Reconstruction, Riemann, Scheme, Side, Superbee, VanLeer, Water,
 };
 use talus_kernel::{Error, Real, limits};
 
@@ -495,7 +495,8 @@ proptest! {
         normal in prop_oneof![1 => Just(0.0), 1 => -5.0..0.0f64, 4 => 0.0..100.0f64],
         dt in 0.0..1.0f64,
     ) {
-        let (rx, ry) = Coulomb::new(tan_phi).unwrap().apply(mx, my, normal, dt);
+        let bed = Basal { h: 1.0, normal, g: 9.81 };
+        let (rx, ry) = Coulomb::new(tan_phi).unwrap().apply(mx, my, &bed, dt);
         let impulse = tan_phi * normal.max(0.0) * dt;
         let m = mx.hypot(my);
         if m <= impulse {
@@ -507,7 +508,7 @@ proptest! {
             prop_assert!((rx * my - ry * mx).abs() <= 8.0 * f64::EPSILON * m * m, "turned: ({mx}, {my}) -> ({rx}, {ry})");
             prop_assert!(rx * mx + ry * my > 0.0 || r == 0.0, "reversed: ({mx}, {my}) -> ({rx}, {ry})");
         }
-        prop_assert_eq!(FrictionLaw::<f64>::apply(&Frictionless, mx, my, normal, dt), (mx, my));
+        prop_assert_eq!(FrictionLaw::<f64>::apply(&Frictionless, mx, my, &bed, dt), (mx, my));
     }
 
     /// The earth-pressure switch of eqs. (39), (41) stays between K_act and K_pas whatever the

@@ -3,7 +3,7 @@
 //! step the friction impulse tan φ_bed σ Δt can stop a mass and then holds it; it never
 //! reverses the velocity.
 
-use super::FrictionLaw;
+use super::{Basal, FrictionLaw, rescale};
 use crate::{Error, Real, limits};
 
 /// Coulomb friction with bed friction angle φ_bed, as a threshold.
@@ -32,17 +32,11 @@ impl<T: Real> FrictionLaw<T> for Coulomb<T> {
         false
     }
     #[inline]
-    fn apply(&self, mx: T, my: T, normal: T, dt: T) -> (T, T) {
+    fn apply(&self, mx: T, my: T, bed: &Basal<T>, dt: T) -> (T, T) {
         // The friction impulse per unit area over dt, tan φ (τ_zz)_b/ρ Δt, opposes the momentum
         // the other forces left; if it is at least that momentum the mass stops and stays.
-        let impulse = self.tan_phi * normal.max(T::ZERO) * dt;
-        let mag = (mx * mx + my * my).sqrt();
-        if !(mag > impulse) {
-            (T::ZERO, T::ZERO)
-        } else {
-            let scale = (mag - impulse) / mag;
-            (mx * scale, my * scale)
-        }
+        let impulse = self.tan_phi * bed.normal.max(T::ZERO) * dt;
+        rescale(mx, my, |mag| mag - impulse)
     }
 }
 
@@ -53,13 +47,18 @@ mod tests {
     #[test]
     fn coulomb_stops_holds_and_never_reverses() {
         let c = Coulomb::new(0.5_f64).unwrap();
+        let bed = Basal {
+            h: 1.0,
+            normal: 9.81,
+            g: 9.81,
+        };
         // Impulse 0.5 · 9.81 · 0.1 = 0.4905: a momentum of 0.3 stops, |m| = 1 drops to 0.5095.
-        assert_eq!(c.apply(0.3, 0.0, 9.81, 0.1), (0.0, 0.0));
-        let (mx, my) = c.apply(0.6, 0.8, 9.81, 0.1);
+        assert_eq!(c.apply(0.3, 0.0, &bed, 0.1), (0.0, 0.0));
+        let (mx, my) = c.apply(0.6, 0.8, &bed, 0.1);
         let scale = 1.0 - 0.4905;
         assert!((mx - 0.6 * scale).abs() < 1e-12 && (my - 0.8 * scale).abs() < 1e-12);
         assert!(mx > 0.0 && my > 0.0);
-        assert_eq!(c.apply(0.0, 0.0, 9.81, 0.1), (0.0, 0.0));
+        assert_eq!(c.apply(0.0, 0.0, &bed, 0.1), (0.0, 0.0));
         assert!(Coulomb::new(-0.1_f64).is_err());
     }
 }

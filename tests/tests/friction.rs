@@ -1,0 +1,176 @@
+//! The friction laws through the host, on the canonical cases `voellmy-slide` and `mu-i-flow`,
+//! against their closed forms (`talus_kernel::exact`): Voellmy's tanh law, μ(I)'s flow rule and
+//! stopping depth; the kernel's fixed-size grid against the host's to the last bit with each
+//! law; and the scene's keys checked by name.
+#![allow(clippy::unwrap_used)]
+
+use std::path::Path;
+use talus_host::scene::{Material, Release, Scene, cases};
+use talus_kernel::exact::{mu_i_froude, mu_i_h_stop, voellmy_speed};
+use talus_kernel::flow::G;
+use talus_tests::fv::{Cells, HostSim, kernel_sim, lockstep, run_to};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn scene(name: &str) -> Scene {
+    cases::scene(name).unwrap()
+}
+
+/// The speed (m/s) at the scene's first probe every `probe_interval` up to `t_end`.
+fn probe_history(sc: &Scene) -> Vec<(f64, f64)> {
+    let mut sim = HostSim::from_scene(sc).unwrap();
+    let (nx, _) = sim.size();
+    let p = &sc.probes[0];
+    let i = ((p.x - sc.grid.x0) / sc.grid.dx) as usize;
+    let j = ((p.y - sc.grid.y0) / sc.grid.dy.unwrap_or(sc.grid.dx)) as usize;
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    while t < sc.run.t_end - 1e-9 {
+        let next = t + sc.run.probe_interval;
+        run_to(&mut sim, t, next, sc.run.dt_max, 10_000_000, |_, _, _| {}).unwrap();
+        let c = sim.state()[j * nx + i];
+        out.push((next, c.hu / c.h));
+        t = next;
+    }
+    out
+}
+
+#[test]
+fn voellmy_slide_follows_the_tanh_law() {
+    let sc = scene("voellmy-slide");
+    let Material::Voellmy { mu, xi, .. } = sc.material else {
+        panic!("voellmy-slide is a Voellmy scene");
+    };
+    let (tan, h) = ((30.0 * DEG).tan(), 1.0);
+    let u_inf = (xi * h * (tan - mu)).sqrt();
+    let hist = probe_history(&sc);
+    let worst = hist
+        .iter()
+        .map(|&(t, u)| (u - voellmy_speed(G, tan, mu, xi, h, t)).abs() / u_inf)
+        .fold(0.0, f64::max);
+    let (t_end, u_end) = hist[hist.len() - 1];
+    eprintln!(
+        "voellmy-slide: worst |u - u_exact| / u_inf = {worst:.2e} over {} probes; u({t_end}) = {u_end:.4} m/s, u_inf = {u_inf:.4} m/s",
+        hist.len()
+    );
+    assert!(worst < 1e-3, "{worst:e}");
+    // It has gone most of the way to u∞: the test is of the drag, not of the start.
+    assert!(u_end > 0.95 * u_inf);
+}
+
+#[test]
+fn mu_i_flow_reaches_the_flow_rule_and_a_layer_below_h_stop_stays_put() {
+    let sc = scene("mu-i-flow");
+    let Material::MuI {
+        mu1, mu2, beta, l, ..
+    } = sc.material
+    else {
+        panic!("mu-i-flow is a mu-i scene");
+    };
+    let tan = (25.0 * DEG).tan();
+    let Release::Box { depth: h, .. } = sc.releases[0] else {
+        panic!("mu-i-flow releases a box");
+    };
+    let u_rule = mu_i_froude(mu1, mu2, beta, l, tan, h) * (G * h).sqrt();
+    let hist = probe_history(&sc);
+    let (_, u_end) = hist[hist.len() - 1];
+    let err = (u_end - u_rule).abs() / u_rule;
+    eprintln!("mu-i-flow: u = {u_end:.6e} m/s against the flow rule's {u_rule:.6e} ({err:.1e})");
+    assert!(err < 1e-5, "{err:e}");
+    // Half the stopping depth: held by μ_stop(h) = 0.50 against the slope's 0.466.
+    let h_stop = mu_i_h_stop(mu1, mu2, l, tan);
+    let mut thin = sc.clone();
+    if let Release::Box { depth, .. } = &mut thin.releases[0] {
+        *depth = 0.5 * h_stop;
+    }
+    thin.run.t_end = 1.0;
+    let hist = probe_history(&thin);
+    assert!(hist.iter().all(|&(_, u)| u == 0.0), "{hist:?}");
+}
+
+/// The small granular cylinder with its material replaced by `material`.
+fn cylinder_with(material: Material) -> Scene {
+    let mut sc = scene("cylinder-collapse");
+    sc.grid.nx = 40;
+    sc.grid.ny = 40;
+    sc.grid.dx = 0.15;
+    sc.material = material;
+    sc
+}
+
+#[test]
+fn kernel_and_host_are_bit_identical_with_every_friction_law() {
+    let laws = [
+        Material::Voellmy {
+            mu: 0.25,
+            xi: 200.0,
+            yield_stress: 50.0,
+            density: 2000.0,
+            k: 1.0,
+            g: G,
+        },
+        Material::MuI {
+            mu1: 0.3,
+            mu2: 0.6,
+            beta: 0.136,
+            l: 0.05,
+            k: 1.0,
+            g: G,
+        },
+    ];
+    for m in laws {
+        let sc = cylinder_with(m);
+        let built = sc.build(Path::new(".")).unwrap();
+        let mut k = kernel_sim::<f64, 40, 40>(&built).unwrap();
+        assert_eq!(k.model.physics(), built.model.physics());
+        k.model = k.model.with_dt_max(sc.run.dt_max).unwrap();
+        let mut h = HostSim::from_built(built);
+        let mut moved = false;
+        let steps = lockstep(&mut k, &mut h, 1.0, 1_000_000, |kg, hg, a, b| {
+            assert_eq!(a, b);
+            assert_eq!(kg.state(), hg.state());
+            moved |= hg.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
+        })
+        .unwrap();
+        eprintln!("{m:?}: {steps} steps bit-identical");
+        assert!(moved, "nothing moved");
+        assert_eq!(k.volume(), h.volume());
+    }
+}
+
+#[test]
+fn bad_friction_parameters_are_named_with_their_range() {
+    let base = cases::case("voellmy-slide").unwrap().toml;
+    for (from, to, key) in [
+        ("mu = 0.25 ", "mu = -0.1 ", "mu"),
+        ("xi = 500.0 ", "xi = 0.0 ", "xi"),
+        (
+            "yield_stress = 0.0 ",
+            "yield_stress = -5.0 ",
+            "yield_stress",
+        ),
+        ("density = 2000.0 ", "density = 0.0 ", "density"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let sc = Scene::from_toml(&base.replace(from, to), "bad").unwrap();
+        let Err(err) = sc.build(Path::new(".")) else {
+            panic!("{key}: accepted");
+        };
+        let err = err.to_string();
+        assert!(err.contains(key) && err.contains("valid"), "{key}: {err}");
+    }
+    let base = cases::case("mu-i-flow").unwrap().toml;
+    for (from, to, key) in [
+        ("mu2 = 0.593689", "mu2 = 0.3", "mu2"),
+        ("beta = 0.136", "beta = 0.0", "beta"),
+        ("l = 0.00065", "l = -1.0", "l"),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let sc = Scene::from_toml(&base.replace(from, to), "bad").unwrap();
+        let Err(err) = sc.build(Path::new(".")) else {
+            panic!("{key}: accepted");
+        };
+        let err = err.to_string();
+        assert!(err.contains(key) && err.contains("valid"), "{key}: {err}");
+    }
+}
