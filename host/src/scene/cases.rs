@@ -157,7 +157,7 @@ kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
 elevation = 0.0        # bed elevation at x = y = 0 (m)
 
 [material]
-kind = "water"         # "water", "granular", "coulomb" or "constant-k"
+kind = "water"         # "water", "granular", "coulomb", "voellmy", "mu-i" or "constant-k"
 g = 9.81               # gravity (m/s^2)
 
 [[release]]
@@ -437,7 +437,7 @@ kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
 elevation = 0.0        # bed elevation at x = y = 0 (m)
 
 [material]
-kind = "granular"      # "water", "granular", "coulomb" or "constant-k"
+kind = "granular"      # "water", "granular", "coulomb", "voellmy", "mu-i" or "constant-k"
 phi_int_deg = 30.0     # internal friction angle (degrees)
 phi_bed_deg = 22.0     # bed friction angle (degrees), <= phi_int
 g = 9.81               # gravity (m/s^2)
@@ -494,7 +494,7 @@ kind = "flat"          # "flat", "plane", "slope-to-flat", "bumps" or "dem"
 elevation = 0.0        # bed elevation (m)
 
 [material]
-kind = "water"         # "water", "granular", "coulomb" or "constant-k"
+kind = "water"         # "water", "granular", "coulomb", "voellmy", "mu-i" or "constant-k"
 g = 9.81               # gravity (m/s^2)
 
 [[release]]
@@ -619,7 +619,7 @@ bumps = [              # the hump, centred on the row of cell centres (y = dy/2)
 ]
 
 [material]
-kind = "water"         # "water", "granular", "coulomb" or "constant-k"
+kind = "water"         # "water", "granular", "coulomb", "voellmy", "mu-i" or "constant-k"
 g = 9.81               # gravity (m/s^2)
 
 [[release]]

@@ -9,7 +9,7 @@
 //! dx = 0.05
 //! [terrain]       # kind = "flat" | "plane" | "slope-to-flat" | "bumps" | "dem"
 //! kind = "flat"
-//! [material]      # kind = "water" | "granular" | "coulomb" | "constant-k"
+//! [material]      # kind = "water" | "granular" | "coulomb" | "voellmy" | "mu-i" | "constant-k"
 //! kind = "water"
 //! [[release]]     # shape = "box" | "solitary" | "cylinder" | "lake" | "raster"; any number
 //! shape = "box"
