@@ -176,6 +176,11 @@ pub const MU2_TEXT: &str = "mu1 < mu2 <= 10 (mu2 = tan(delta2) above mu1 = tan(d
 pub const BETA: Range = open_closed(0.0, 1e1, "0 < beta <= 10");
 /// μ(I)'s depth scale L (m): of the order of the grain size (0.65 mm for 0.5 mm glass beads).
 pub const MU_I_L: Range = open_closed(0.0, 1e3, "0 < l <= 1000 m");
+/// Entrainment growth rate E_s (1/m) of dh/dt = E_s h |u|; DAN3D and r.avaflow back-analyses
+/// give 1e-4 to 1e-2 (E_s = ln(V_final / V_initial) / path length).
+pub const ENTRAINMENT_RATE: Range = closed(0.0, 1.0, "0 <= entrainment rate <= 1 1/m");
+/// Erodible depth (m).
+pub const ERODIBLE: Range = closed(0.0, 1e4, "0 <= erodible depth <= 1e4 m");
 /// Velocity difference over which the active/passive switch of K is regularised (m/s).
 pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
 /// Speed below which K relaxes to its at-rest value (m/s); 0: never.

@@ -5,7 +5,7 @@
 #![allow(clippy::unwrap_used)]
 
 use std::path::Path;
-use talus_host::scene::{Material, Release, Scene, cases};
+use talus_host::scene::{BcName, BcSpec, BoundarySpec, Material, Release, Scene, cases};
 use talus_kernel::exact::{mu_i_froude, mu_i_h_stop, voellmy_speed};
 use talus_kernel::flow::G;
 use talus_tests::fv::{Cells, HostSim, kernel_sim, lockstep, run_to};
@@ -173,4 +173,61 @@ fn bad_friction_parameters_are_named_with_their_range() {
         let err = err.to_string();
         assert!(err.contains(key) && err.contains("valid"), "{key}: {err}");
     }
+}
+
+#[test]
+fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
+    let sc = scene("entrainment-slide");
+    let (tan, mu) = ((30.0 * DEG).tan(), (20.0 * DEG).tan());
+    let e_s = sc.entrainment.as_ref().unwrap().rate;
+    let u_inf = (G * (tan - mu) / e_s).sqrt();
+    let mut sim = HostSim::from_scene(&sc).unwrap();
+    let (nx, _) = sim.size();
+    let (mut worst_h, mut worst_u, mut t) = (0.0f64, 0.0f64, 0.0);
+    while t < sc.run.t_end - 1e-9 {
+        let next = t + sc.run.probe_interval;
+        run_to(&mut sim, t, next, sc.run.dt_max, 10_000_000, |_, _, _| {}).unwrap();
+        let c = sim.state()[220];
+        let (h, u) = talus_kernel::exact::entrainment_state(G, tan, mu, e_s, 1.0, next);
+        worst_h = worst_h.max((c.h - h).abs() / h);
+        worst_u = worst_u.max((c.hu / c.h - u).abs() / u_inf);
+        t = next;
+    }
+    let h_end = sim.state()[220].h;
+    eprintln!(
+        "entrainment-slide: worst |h - h_exact| / h = {worst_h:.2e}, |u - u_exact| / u_inf = {worst_u:.2e}; h(8 s) = {h_end:.4} m"
+    );
+    assert!(worst_h < 1e-3 && worst_u < 1e-3, "{worst_h:e} {worst_u:e}");
+    assert!(h_end > 1.7, "it entrained: {h_end}");
+    assert_eq!(nx, 240);
+    // Closed, on a slope onto a floor: what the bed lost the flow gained, to round-off.
+    let mut closed = scene("entrainment-slide");
+    closed.terrain = Scene::from_toml(
+        &cases::case("granular-stop").unwrap().toml.to_string(),
+        "t",
+    )
+    .unwrap()
+    .terrain;
+    closed.grid.nx = 200;
+    closed.grid.dx = 0.15;
+    if let Release::Box { x_min, x_max, .. } = &mut closed.releases[0] {
+        (*x_min, *x_max) = (2.0, 4.0);
+    }
+    (closed.probes[0].x, closed.probes[0].y) = (20.0, 0.05);
+    let wall = BcSpec::Named(BcName::Wall);
+    closed.boundaries = BoundarySpec {
+        west: wall.clone(),
+        east: wall.clone(),
+        south: wall.clone(),
+        north: wall,
+    };
+    let mut sim = HostSim::from_scene(&closed).unwrap();
+    let (v0, e0) = (sim.grid.volume(), sim.grid.erodible_volume());
+    run_to(&mut sim, 0.0, 6.0, 0.01, 10_000_000, |_, _, _| {}).unwrap();
+    let (v1, e1) = (sim.grid.volume(), sim.grid.erodible_volume());
+    let entrained = e0 - e1;
+    let err = (v0 + entrained - v1).abs() / v1;
+    eprintln!("closed slope: entrained {entrained:.4} m^3 onto {v0:.4}; balance {err:.1e}");
+    assert!(entrained > 0.1 * v0, "{entrained}");
+    assert!(err < 1e-13, "{err:e}");
 }

@@ -18,6 +18,7 @@
 
 use crate::failure::Failure;
 use crate::fv::any::AnyFriction;
+use talus_kernel::fv::FrictionLaw;
 use crate::io::output::write_atomic;
 use crate::scene::cases;
 use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
@@ -156,7 +157,8 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     };
     let g = scene.material.g();
     // The friction coefficients as the host computes them (in f64), then rounded.
-    let (friction, friction_value) = match built.model.physics().friction() {
+    let basal = built.model.physics().friction();
+    let (friction, friction_value) = match basal.law() {
         AnyFriction::None => ("Frictionless".to_string(), "Frictionless".to_string()),
         AnyFriction::Coulomb(c) => (
             "Coulomb<T>".to_string(),
@@ -176,6 +178,16 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
                 format!("MuI::new({}, {}, {}, {})?", l(mu1), l(mu2), l(beta), l(len)),
             )
         }
+    };
+    // A law that entrains is wrapped, and the grid carries the erodible layer.
+    let entrains = basal.growth() > 0.0;
+    let (friction, friction_value) = if entrains {
+        (
+            format!("Entraining<{friction}, T>"),
+            format!("Entraining::new({friction_value}, {})?", l(basal.growth())),
+        )
+    } else {
+        (friction, friction_value)
     };
     let boussinesq = n.pressure == Pressure::Boussinesq;
     let (dx, dy) = built.grid.spacing();
@@ -208,8 +220,16 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "Scheme",
     ];
     uses.extend(flux_uses.iter().chain(recon_uses));
-    for word in [&earth, &friction] {
-        let base = word.trim_end_matches("<T>");
+    let mut words: Vec<&str> = vec![earth.trim_end_matches("<T>")];
+    for w in friction.split(['<', '>', ',', ' ']) {
+        if !w.is_empty() && w != "T" {
+            words.push(w);
+        }
+    }
+    if entrains {
+        words.push("Erodible");
+    }
+    for base in words {
         if !uses.contains(&base) {
             uses.push(base);
         }
@@ -288,7 +308,14 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "/// The scene's grid: state, bed, the step's work arrays and the dispersive part's \
          storage."
     );
-    let _ = writeln!(w, "pub type SceneGrid = Grid<T, NX, NY, Scratch>;");
+    if entrains {
+        let _ = writeln!(
+            w,
+            "pub type SceneGrid = Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>>;"
+        );
+    } else {
+        let _ = writeln!(w, "pub type SceneGrid = Grid<T, NX, NY, Scratch>;");
+    }
     let _ = writeln!(w);
     let _ = writeln!(w, "/// The scene's choice of every part of the model.");
     let _ = writeln!(w, "pub struct Scene;");
@@ -336,7 +363,8 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(
         w,
         "/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the \
-         grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0."
+         grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0 (and the \
+         erodible\n/// depths [`E`] where the scene entrains)."
     );
     let _ = writeln!(
         w,
@@ -344,7 +372,14 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
          grid.reset(DX, DY, &ZB)?;\n    \
          for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        \
          for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            \
-         grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n    Ok(())\n}}"
+         grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n{}    Ok(())\n}}",
+        if entrains {
+            "    for (j, row) in E.iter().enumerate() {\n        \
+             for (i, &e) in row.iter().enumerate() {\n            \
+             grid.set_erodible(i, j, e)?;\n        }\n    }\n"
+        } else {
+            ""
+        }
     );
     let _ = writeln!(w);
     let cells = built.grid.cells();
@@ -355,6 +390,9 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     table(w, "H", "Initial depth h (m).", &h, nx, s);
     table(w, "HU", "Initial momentum hu (m²/s).", &hu, nx, s);
     table(w, "HV", "Initial momentum hv (m²/s).", &hv, nx, s);
+    if entrains {
+        table(w, "E", "Erodible depth (m).", built.grid.erodible(), nx, s);
+    }
     Ok(o)
 }
 

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
-    Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Executor, FirstOrder,
+    Basal, Boussinesq, ConstantK, Coulomb, Entraining, Dispersion, EarthPressureLaw, Executor, FirstOrder,
     FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI, Muscl, NhMut, NhRef, Parts,
     Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy, Water,
 };
@@ -10,7 +10,7 @@ use talus_kernel::{Error, Real};
 
 /// The config of a scene chosen at run time, in the scalar `T`: every part an enum.
 pub type AnyConfig<T> =
-    Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyFriction<T>, AnyDispersion<T>>;
+    Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyBasal<T>, AnyDispersion<T>>;
 
 /// Which approximate Riemann solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -132,6 +132,9 @@ impl<T: Real> EarthPressureLaw<T> for AnyEarth<T> {
         }
     }
 }
+
+/// The friction law with the scene's entrainment (E_s = 0 where it has none).
+pub type AnyBasal<T> = Entraining<AnyFriction<T>, T>;
 
 /// Which friction law.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -39,6 +39,7 @@ pub struct HostGrid<T> {
     rate: Vec<[T; 3]>,
     faces: Vec<FaceFlux<T>>,
     solid: Vec<bool>,
+    erodible: Vec<T>,
     nh: HostNhScratch<T>,
     exec: Rayon,
 }
@@ -79,6 +80,7 @@ impl<T: Real> HostGrid<T> {
             rate: vec![[T::ZERO; 3]; n],
             faces: vec![FaceFlux::default(); nx],
             solid: Vec::new(),
+            erodible: Vec::new(),
             nh: HostNhScratch::none(),
             exec: Rayon::default(),
         })
@@ -170,10 +172,50 @@ impl<T: Real> HostGrid<T> {
         if let (Some(s), Some(c)) = (self.solid.get_mut(k), self.cells.get_mut(k)) {
             (*s, *c) = (solid, Cell::DRY);
         }
+        if let (true, Some(e)) = (solid, self.erodible.get_mut(k)) {
+            *e = T::ZERO;
+        }
         if !self.solid.iter().any(|&s| s) {
             self.solid.clear();
         }
         Ok(())
+    }
+
+    /// Gives the grid an erodible layer of depths `depths` (m, row-major, each in
+    /// [`limits::ERODIBLE`]; a solid cell's is set to 0), for a law that entrains
+    /// (`talus_kernel::fv::entrain`).
+    pub fn set_erodible(&mut self, depths: Vec<T>) -> Result<(), Error> {
+        if depths.len() != self.cells.len() {
+            return Err(Error::Storage {
+                what: "erodible depths",
+                needed: self.cells.len(),
+                provided: depths.len(),
+            });
+        }
+        for &e in &depths {
+            limits::ERODIBLE.check("erodible depth", e)?;
+        }
+        self.erodible = depths;
+        for (k, e) in self.erodible.iter_mut().enumerate() {
+            if self.solid.get(k).is_some_and(|&s| s) {
+                *e = T::ZERO;
+            }
+        }
+        Ok(())
+    }
+
+    /// The erodible depths (m, row-major); empty without an erodible layer.
+    pub fn erodible(&self) -> &[T] {
+        &self.erodible
+    }
+
+    /// The volume left to erode, Σ e dx dy (m³), summed in row order.
+    pub fn erodible_volume(&self) -> T {
+        let mut s = T::ZERO;
+        for &e in &self.erodible {
+            s += e;
+        }
+        s * self.dx * self.dy
     }
 
     /// Whether cell `k` (row-major) is solid.
@@ -230,6 +272,7 @@ impl<T: Real> Storage<T> for HostGrid<T> {
             start: &mut self.start,
             rate: &mut self.rate,
             faces: &mut self.faces,
+            erodible: &mut self.erodible,
         };
         let grid = GridMut::new(self.nx, self.ny, (self.dx, self.dy), arrays)?;
         Ok((grid, self.nh.view()))

@@ -5,6 +5,7 @@
 use super::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use super::*;
 use talus_kernel::fv::{
+    Entraining,
     Bc, Boundaries, Boussinesq, Coulomb, Granular, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl,
     NhScratch, Physics, Scheme,
 };
@@ -21,7 +22,7 @@ fn host_model(
     let phys = Physics::new(
         9.81,
         AnyEarth::Granular(earth),
-        AnyFriction::Coulomb(fric),
+        Entraining::off(AnyFriction::Coulomb(fric)),
         h_dry,
     )
     .unwrap();

@@ -50,6 +50,11 @@ pub const CASES: &[Case] = &[
         toml: MU_I_FLOW,
     },
     Case {
+        name: "entrainment-slide",
+        description: "a uniform Coulomb layer on a 30 degree plane entraining its bed at dh/dt = E_s h |u|, against u = u_inf tanh(a t / u_inf), h = h0 cosh(a t / u_inf)",
+        toml: ENTRAINMENT_SLIDE,
+    },
+    Case {
         name: "cylinder-collapse",
         description: "collapse of a granular cylinder on a flat bed: the deposit keeps its radial symmetry",
         toml: CYLINDER,
@@ -418,6 +423,66 @@ dt_max = 1.0           # largest time step (s)
 name = "plane"         # far from both ends
 x = 0.882              # (m)
 y = 0.002              # (m)
+"#;
+
+const ENTRAINMENT_SLIDE: &str = r#"# A uniform layer 1 m deep released from rest on a plane of 30 degrees with Coulomb friction
+# (phi_bed = 20 degrees, K = 1) over a bed that it erodes at the volume-growth rate of DAN3D and
+# r.avaflow, dh/dt = E_s h |u|, the eroded material arriving at rest. With a = g (tan(theta) -
+# tan(phi_bed)) = 2.09 m/s^2 and E_s = 0.01 /m the layer stays uniform and
+#   u(t) = u_inf tanh(a t / u_inf),  h(t) = h0 cosh(a t / u_inf),  u_inf = (a / E_s)^(1/2) = 14.5 m/s,
+# exactly: h grows from 1 m to 1.73 m by t = 8 s, well inside the 50 m of erodible bed. E_s is
+# in the range back-analyses give (1e-4 to 1e-2 /m; E_s = ln(V_final / V_initial) / path length).
+# The west edge lets a rarefaction in at u + c <= 19 m/s, 150 m in at 8 s; the probe is at 220 m.
+name = "entrainment-slide" # the scene's name
+description = "a uniform Coulomb layer on a 30 degree plane entraining its bed at dh/dt = E_s h |u|, against u = u_inf tanh(a t / u_inf), h = h0 cosh(a t / u_inf)" # what it shows, in one line
+
+[grid]
+nx = 240               # 240 m in cells of 1 m
+ny = 1                 # cells along y (1: a 1-D case)
+dx = 1.0               # cell size along x (m); dy defaults to dx
+
+[terrain]
+kind = "plane"         # "flat", "plane", "slope-to-flat", "bumps" or "dem"
+elevation = 1000.0     # bed elevation at x = y = 0 (m)
+slope_x_deg = 30.0     # theta: the bed falls towards +x
+
+[material]
+kind = "coulomb"       # fixed K with Coulomb friction
+k = 1.0                # earth pressure coefficient (-)
+phi_bed_deg = 20.0     # bed friction angle (degrees)
+g = 9.81               # gravity (m/s^2)
+
+[entrainment]
+rate = 0.01            # E_s (1/m)
+depth = 50.0           # erodible depth everywhere (m); or raster = "file.asc"
+
+[[release]]
+shape = "box"          # "box", "cylinder", "lake" or "raster"
+x_min = 0.0            # (m)
+x_max = 240.0          # the whole plane
+depth = 1.0            # h0 (m)
+
+[boundaries]
+west = "open"          # x = x0: "wall", "open" or { inflow = [[t, q, h], ...] }
+east = "open"          # x = x0 + nx dx
+south = "wall"         # y = y0
+north = "wall"         # y = y0 + ny dy
+
+[numerics]
+flux = "hll"           # "hll" or "hllc"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+cfl = 0.45             # Courant number, <= 0.5
+h_dry = 1e-6           # depth below which a cell is dry (m)
+
+[run]
+t_end = 8.0            # end time (s)
+probe_interval = 0.5   # probes are recorded every this many seconds
+dt_max = 0.004         # largest time step (s): the splitting is first order in it
+
+[[probe]]
+name = "plane"         # far from both ends
+x = 220.5              # (m)
+y = 0.5                # (m)
 "#;
 
 const CYLINDER: &str = r#"# Collapse of a granular cylinder (radius 1 m, height 1 m) on a flat bed. The problem is

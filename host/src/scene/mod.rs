@@ -11,6 +11,7 @@
 //! kind = "flat"
 //! [material]      # kind = "water" | "granular" | "coulomb" | "voellmy" | "mu-i" | "constant-k"
 //! kind = "water"
+//! [entrainment]   # rate (E_s, 1/m) and depth (m) or raster: an erodible bed (optional)
 //! [[release]]     # shape = "box" | "solitary" | "cylinder" | "lake" | "raster"; any number
 //! shape = "box"
 //! [boundaries]    # "wall" | "open" | { inflow = [[t, q, h], ...] } for west, east, south, north
@@ -26,12 +27,14 @@
 
 pub mod boundary;
 pub mod cases;
+pub mod entrainment;
 pub mod material;
 pub mod numerics;
 pub mod release;
 pub mod terrain;
 
 pub use boundary::{BcName, BcSpec, BoundarySpec};
+pub use entrainment::EntrainmentSpec;
 pub use material::Material;
 pub use numerics::{Numerics, Pressure};
 pub use release::Release;
@@ -44,7 +47,7 @@ use crate::io::raster::{Georef, Raster};
 use release::{Mass, Site};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use talus_kernel::fv::{Cell, Model};
+use talus_kernel::fv::{Cell, Entraining, Model};
 use talus_kernel::{Error, Real, limits};
 
 /// A scene as read from TOML.
@@ -63,6 +66,9 @@ pub struct Scene {
     pub terrain: Terrain,
     /// Water or a granular material.
     pub material: Material,
+    /// An erodible bed, if the flow entrains.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub entrainment: Option<EntrainmentSpec>,
     /// The initial mass: any number of shapes, added up.
     #[serde(default, rename = "release")]
     pub releases: Vec<Release>,
@@ -310,6 +316,10 @@ impl Scene {
         for r in &self.releases {
             r.place(&site, &mut mass)?;
         }
+        let erodible = match &self.entrainment {
+            Some(e) => Some(e.depths(&site)?),
+            None => None,
+        };
         for j in 0..ny {
             for i in 0..nx {
                 let k = j * nx + i;
@@ -328,6 +338,9 @@ impl Scene {
                 };
                 grid.set(i, j, c)?;
             }
+        }
+        if let Some(depths) = erodible {
+            grid.set_erodible(depths)?;
         }
         let run = &self.run;
         if !(run.t_end.is_finite() && run.t_end > 0.0) {
@@ -366,9 +379,20 @@ impl Scene {
 
     fn model_keyed<T: Real>(&self) -> Result<Model<AnyConfig<T>>, Keyed> {
         let n = &self.numerics;
+        let phys = self.material.physics::<T>(n.h_dry)?;
+        let law = *phys.friction();
+        let law = match &self.entrainment {
+            Some(e) => Entraining::new(law, T::from_f64(e.rate)).map_err(|e| match e {
+                Error::InvalidParameter { value, valid, .. } => {
+                    Error::invalid("rate", value, valid)
+                }
+                other => other,
+            })?,
+            None => Entraining::off(law),
+        };
         let model = Model::new(
             n.scheme()?,
-            self.material.physics(n.h_dry)?,
+            phys.with_friction(law),
             n.dispersion()?,
             self.boundaries.boundaries()?,
         );

@@ -103,6 +103,29 @@ pub(super) struct Site<'a> {
     pub crop: Option<[usize; 4]>,
 }
 
+impl Site<'_> {
+    /// The raster at `path` (against the scene's directory), cropped as the DEM is and checked
+    /// to lie on the terrain's grid; `what` names it in the error.
+    pub fn raster(&self, path: &Path, what: &str) -> Result<Raster, Keyed> {
+        let (nx, ny, georef) = (self.bed.nx, self.bed.ny, self.bed.georef);
+        let p = self.base.join(path);
+        let mut r = Raster::read(&p)?;
+        if let Some([i0, i1, j0, j1]) = self.crop {
+            r = r.crop((i0, i1), (j0, j1))?;
+        }
+        if (r.ncols, r.nrows) != (nx, ny)
+            || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
+            || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize
+        {
+            return Err(Keyed::input(format!(
+                "{}: the {what} raster is not on the terrain's grid",
+                p.display()
+            )));
+        }
+        Ok(r)
+    }
+}
+
 /// Depth and momenta per cell, row-major: releases add up into them.
 pub(super) struct Mass {
     /// h (m).
@@ -205,20 +228,7 @@ impl Release {
                 }
             }
             Release::Raster { path } => {
-                let p = site.base.join(path);
-                let mut r = Raster::read(&p)?;
-                if let Some([i0, i1, j0, j1]) = site.crop {
-                    r = r.crop((i0, i1), (j0, j1))?;
-                }
-                if (r.ncols, r.nrows) != (nx, ny)
-                    || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
-                    || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize
-                {
-                    return Err(Keyed::input(format!(
-                        "{}: the release raster is not on the terrain's grid",
-                        p.display()
-                    )));
-                }
+                let r = site.raster(path, "release")?;
                 for (hk, v) in m.h.iter_mut().zip(&r.data) {
                     if v.is_finite() && *v > 0.0 {
                         *hk += v;

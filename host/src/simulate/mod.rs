@@ -97,6 +97,9 @@ pub struct RunResult {
     pub mass_initial: f64,
     /// Σ h dx dy at t_end (m³).
     pub mass_final: f64,
+    /// The volume entrained from the erodible bed over the run, Σ (e₀ − e) dx dy (m³; 0
+    /// without entrainment).
+    pub entrained: f64,
     /// Largest Courant number of any step.
     pub max_courant: f64,
     /// Smallest time step (s), landing steps (cut to a record time) excluded when there are others.
@@ -271,6 +274,7 @@ fn step_loop(
     record(built, &probe_cells, &mut probes)?;
     let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let mass_initial = built.grid.volume();
+    let erodible_initial = built.grid.erodible_volume();
     let (mut steps, mut next) = (0_u64, 1_u64);
     let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
@@ -336,6 +340,7 @@ fn step_loop(
         threads,
         mass_initial,
         mass_final: built.grid.volume(),
+        entrained: erodible_initial - built.grid.erodible_volume(),
         max_courant,
         dt_min,
         dt_max,

@@ -189,6 +189,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "threads": r.threads,
         "scheme": json(serde_json::to_value(s.numerics))?,
         "material": json(serde_json::to_value(s.material))?,
+        "entrainment": json(serde_json::to_value(&s.entrainment))?,
         "boundaries": json(serde_json::to_value(&s.boundaries))?,
         "dt_min": r.dt_min,
         "dt_max": r.dt_max,
@@ -199,6 +200,8 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "mass_initial": r.mass_initial,
         "mass_final": r.mass_final,
         "mass_relative_change": relative,
+        "entrained_volume": r.entrained,
+        "volume_unaccounted": r.mass_initial + r.entrained - r.mass_final,
         "max_depth": stats.max_depth,
         "max_depth_at": [stats.max_depth_x, stats.max_depth_y],
         "extent_threshold": stats.threshold,
@@ -211,7 +214,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "nh_worst_residual": r.nh_worst_residual,
         "probes": s.probes.len(),
         "wall_seconds": r.wall_seconds,
-        "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy), m^2 (areas)",
+        "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy; volume_unaccounted = mass_initial + entrained_volume - mass_final, what left through open edges plus round-off), m^2 (areas)",
     }))
 }
 

@@ -1,6 +1,7 @@
 //! The kernel's fixed-size grid: all storage in the type, sized at compile time.
 
 use super::cell::Cell;
+use super::entrain::ErodibleStore;
 use super::exec::Serial;
 use super::model::Storage;
 use super::nh::{NhMut, NhRef, NhStore};
@@ -8,9 +9,10 @@ use super::riemann::FaceFlux;
 use super::view::{Arrays, GridMut};
 use crate::{Error, Real, limits};
 
-/// A grid of NX × NY cells of size dx × dy with its bed, state, time, the step's work arrays and
+/// A grid of NX × NY cells of size dx × dy with its bed, state, time, the step's work arrays,
 /// the dispersive part's storage `S` (`()`: none; [`super::NhScratch`] for
-/// [`super::Boussinesq`]).
+/// [`super::Boussinesq`]) and the erodible layer `B` (`()`: none; [`super::Erodible`] for a law
+/// that entrains, [`super::Entraining`]).
 ///
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
@@ -18,7 +20,7 @@ use crate::{Error, Real, limits};
 /// copy of it for the two-stage step, the rate, the bed, the solid mask and one row of face
 /// fluxes.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Grid<T, const NX: usize, const NY: usize, S = ()> {
+pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     cells: [[Cell<T>; NX]; NY],
     zb: [[T; NX]; NY],
     start: [[Cell<T>; NX]; NY],
@@ -30,9 +32,12 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = ()> {
     dy: T,
     t: T,
     nh: S,
+    erodible: B,
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S> {
+impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>>
+    Grid<T, NX, NY, S, B>
+{
     const SIZE_OK: () = assert!(NX > 0 && NY > 0, "a grid has at least one cell");
 
     /// A dry grid at t = 0 with cells `dx` × `dy` (m) over the bed `zb` (m), `zb[j][i]` at cell
@@ -63,6 +68,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
             dy: T::ONE,
             t: T::ZERO,
             nh: S::BLANK,
+            erodible: B::BLANK,
         }
     }
 
@@ -89,6 +95,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
         }
         self.any_solid = false;
         self.nh.clear();
+        self.erodible.depths_mut().fill(T::ZERO);
         self.zb.clone_from(zb);
         (self.dx, self.dy, self.t) = (dx, dy, T::ZERO);
         Ok(())
@@ -158,6 +165,9 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
             ));
         };
         (*s, *c) = (solid, Cell::DRY);
+        if let (true, Some(e)) = (solid, self.erodible.depths_mut().get_mut(j * NX + i)) {
+            *e = T::ZERO;
+        }
         self.any_solid = self.solid.iter().flatten().any(|&s| s);
         Ok(())
     }
@@ -193,6 +203,39 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
         s * self.dx * self.dy
     }
 
+    /// The erodible depths (m), row-major from the south (cell (i, j) at `j * NX + i`); empty
+    /// without an erodible layer (`B = ()`).
+    pub fn erodible(&self) -> &[T] {
+        self.erodible.depths()
+    }
+
+    /// Sets the erodible depth of cell (i, j) (m, in [`limits::ERODIBLE`]; 0 on a solid cell).
+    /// Fails on a grid without an erodible layer.
+    pub fn set_erodible(&mut self, i: usize, j: usize, depth: T) -> Result<(), Error> {
+        limits::ERODIBLE.check("erodible depth", depth)?;
+        let solid = self.solid.get(j).and_then(|r| r.get(i)).copied();
+        let len = self.erodible.depths().len();
+        let slot = (i < NX)
+            .then(|| j * NX + i)
+            .and_then(|k| self.erodible.depths_mut().get_mut(k));
+        match (slot, solid) {
+            (Some(e), Some(solid)) => {
+                *e = if solid { T::ZERO } else { depth };
+                Ok(())
+            }
+            _ if len == 0 => Err(Error::Storage {
+                what: "erodible depths (a grid with the Erodible layer)",
+                needed: NX * NY,
+                provided: 0,
+            }),
+            _ => Err(Error::invalid(
+                "i, j",
+                (j * NX + i) as f64,
+                "a cell inside the grid",
+            )),
+        }
+    }
+
     /// The dispersive part's results from the latest solve.
     pub fn nh(&self) -> NhRef<'_, T> {
         self.nh.read()
@@ -204,7 +247,9 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Grid<T, NX, NY, S
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Storage<T> for Grid<T, NX, NY, S> {
+impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>> Storage<T>
+    for Grid<T, NX, NY, S, B>
+{
     type Exec = Serial;
 
     fn time(&self) -> T {
@@ -224,6 +269,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>> Storage<T> for Gr
             start: self.start.as_flattened_mut(),
             rate: self.rate.as_flattened_mut(),
             faces: &mut self.faces,
+            erodible: self.erodible.depths_mut(),
         };
         Ok((
             GridMut::checked(NX, NY, (self.dx, self.dy), arrays),

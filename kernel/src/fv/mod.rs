@@ -62,6 +62,7 @@
 pub mod boundary;
 pub mod cell;
 pub mod earth;
+pub mod entrain;
 pub mod exec;
 pub mod friction;
 mod grid;
@@ -77,6 +78,7 @@ pub mod view;
 pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use earth::{ConstantK, EarthPressureLaw, Granular, Water};
+pub use entrain::{Entraining, Erodible, ErodibleStore};
 pub use exec::{Executor, Lines, Rows, Serial};
 pub use friction::{Basal, Coulomb, FrictionLaw, Frictionless, MuI, Voellmy};
 pub use grid::{Grid, check_cell};

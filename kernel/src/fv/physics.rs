@@ -30,6 +30,17 @@ impl<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>> Physics<T, E, F> {
         })
     }
 
+    /// The same physics with the friction law `friction` (a law wrapped, as in
+    /// [`super::Entraining`]).
+    pub fn with_friction<F2: FrictionLaw<T>>(self, friction: F2) -> Physics<T, E, F2> {
+        Physics {
+            g: self.g,
+            earth: self.earth,
+            friction,
+            h_dry: self.h_dry,
+        }
+    }
+
     /// Gravity (m/s²).
     #[inline]
     pub fn g(&self) -> T {

@@ -13,7 +13,8 @@
 //!
 //! where R is the finite-volume rate (`super::ops::cell_rate`) plus, with a dispersive part,
 //! the momentum rate h·D of that stage's state ([`super::nh`]); friction presses with the bed
-//! pressure g h + p_nh of the step's last solve. If the second stage's Courant number exceeds
+//! pressure g h + p_nh of the step's last solve. A law that entrains ([`super::entrain`]) then
+//! adds the eroded depth to each moving cell, from the storage's erodible layer. If the second stage's Courant number exceeds
 //! [`COURANT_LIMIT`] the step is redone from U⁰ with Δt scaled to the second stage's speeds, at
 //! most [`MAX_RETRIES`] times. On an error (a non-finite state, a failed dispersive solve) the
 //! state is left as it was before the step.
@@ -27,6 +28,8 @@
 //! values do not depend on the strips: kernel and host agree to the last bit.
 
 use super::cell::Cell;
+use super::entrain::erode;
+use super::friction::FrictionLaw;
 use super::exec::{Executor, Rows};
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
@@ -192,6 +195,14 @@ impl<C: Config> Model<C> {
         limits::TIME.check("t", t)?;
         let (nx, ny, spacing) = (g.nx, g.ny, g.spacing);
         self.disp.check_storage(nh, nx, ny)?;
+        let e_s = self.phys.friction().growth();
+        if e_s > C::T::ZERO && g.a.erodible.len() != g.a.cells.len() {
+            return Err(Error::Storage {
+                what: "erodible depths (a law that entrains needs the storage's erodible layer)",
+                needed: g.a.cells.len(),
+                provided: g.a.erodible.len(),
+            });
+        }
         let a = &mut g.a;
         a.start.copy_from_slice(a.cells);
         let cap = dt_max.min(self.dt_max);
@@ -252,6 +263,12 @@ impl<C: Config> Model<C> {
             return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
         }
         report.clamped += clamped;
+        if e_s > C::T::ZERO {
+            let hd = self.phys.h_dry();
+            for (c, e) in a.cells.iter_mut().zip(a.erodible.iter_mut()) {
+                (*c, *e) = erode(c, *e, e_s, report.dt, hd);
+            }
+        }
         Ok(report)
     }
 

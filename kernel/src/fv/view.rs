@@ -101,8 +101,8 @@ impl<'a, T: Real> StateRef<'a, T> {
     }
 }
 
-/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`) and
-/// `solid` (`nx * ny`, or empty where no cell is solid).
+/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`),
+/// `solid` (`nx * ny`, or empty where no cell is solid) and `erodible` (`nx * ny`, or empty).
 #[derive(Debug)]
 pub struct Arrays<'a, T> {
     /// The time of the state (s).
@@ -119,6 +119,9 @@ pub struct Arrays<'a, T> {
     pub rate: &'a mut [[T; 3]],
     /// Work: one row of face fluxes.
     pub faces: &'a mut [FaceFlux<T>],
+    /// The erodible depth of each cell (m, [`super::entrain`]); empty where the storage has no
+    /// erodible layer.
+    pub erodible: &'a mut [T],
 }
 
 /// A grid's storage lent to a step: size, spacing, time, state, bed and the step's work arrays.
@@ -156,6 +159,11 @@ impl<'a, T: Real> GridMut<'a, T> {
                 "solid cells",
                 arrays.solid.len(),
                 if arrays.solid.is_empty() { 0 } else { n },
+            ),
+            (
+                "erodible depths",
+                arrays.erodible.len(),
+                if arrays.erodible.is_empty() { 0 } else { n },
             ),
         ];
         for (what, provided, needed) in lens {

@@ -34,10 +34,12 @@ use proptest::sample::select;
 use proptest::test_runner::TestCaseError;
 use std::ops::ControlFlow;
 use std::sync::OnceLock;
-use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
+use talus_host::fv::any::{
+    AnyBasal, AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann,
+};
 use talus_host::fv::{HostGrid, Rayon};
 use talus_kernel::fv::{
-    Advance, Bc, Boundaries, Boussinesq, Cell, Config, ConstantK, Coulomb, FirstOrder,
+    Advance, Bc, Boundaries, Boussinesq, Cell, Config, ConstantK, Coulomb, Entraining, FirstOrder,
     Frictionless, Granular, Grid, Hll, Hllc, Hydrostatic, MAX_RETRIES, Minmod, Model, Muscl,
     NhScratch, NhStore, Parts, Physics, Reconstruction, Riemann, Scheme, StepReport, Stop, Storage,
     Superbee, VanLeer, Water,
@@ -66,7 +68,7 @@ impl Size {
 }
 
 /// The config of a kernel model with the concrete flux `Rs` and reconstruction `Rc`.
-type Concrete<Rs, Rc> = Parts<f64, Rs, Rc, AnyEarth<f64>, AnyFriction<f64>, Hydrostatic>;
+type Concrete<Rs, Rc> = Parts<f64, Rs, Rc, AnyEarth<f64>, AnyBasal<f64>, Hydrostatic>;
 
 /// The most cells of any size: the per-cell random numbers are drawn for this many.
 const MAX_CELLS: usize = 96;
@@ -236,7 +238,7 @@ impl Scene {
         self.walls.iter().all(|&w| w)
     }
 
-    fn physics(&self) -> Physics<f64, AnyEarth<f64>, AnyFriction<f64>> {
+    fn physics(&self) -> Physics<f64, AnyEarth<f64>, AnyBasal<f64>> {
         let coulomb = |t: f64| AnyFriction::Coulomb(Coulomb::new(t).unwrap());
         let (earth, friction) = match self.material {
             Material::Water { tan_phi } => {
@@ -251,7 +253,7 @@ impl Scene {
                 coulomb(tan_phi),
             ),
         };
-        Physics::new(self.g, earth, friction, self.h_dry).unwrap()
+        Physics::new(self.g, earth, Entraining::off(friction), self.h_dry).unwrap()
     }
 
     fn dispersion(&self) -> AnyDispersion<f64> {

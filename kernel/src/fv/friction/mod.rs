@@ -64,6 +64,12 @@ pub trait FrictionLaw<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// The momentum (m_x, m_y) (m²/s) after the friction of one step `dt` (s) acting on a
     /// cell with `bed` (module documentation: it never reverses the momentum).
     fn apply(&self, mx: T, my: T, bed: &Basal<T>, dt: T) -> (T, T);
+    /// The entrainment growth rate E_s (1/m) of [`super::entrain`]; 0 (every law's own): the
+    /// law entrains nothing, and for a concrete law the step's erosion pass is not compiled in.
+    #[inline]
+    fn growth(&self) -> T {
+        T::ZERO
+    }
 }
 
 /// No bed friction.

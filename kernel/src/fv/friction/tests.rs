@@ -4,11 +4,14 @@
 
 extern crate std;
 use super::{Coulomb, FrictionLaw, MuI, Voellmy};
-use crate::exact::{mu_i_froude, mu_i_h_stop, sliding_acceleration, voellmy_speed};
+use crate::Error;
+use crate::exact::{
+    entrainment_state, mu_i_froude, mu_i_h_stop, sliding_acceleration, voellmy_speed,
+};
 use crate::flow::G;
 use crate::fv::{
-    Bc, Boundaries, Cell, ConstantK, Grid, Hll, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
-    Scheme, Stop,
+    Bc, Boundaries, Cell, ConstantK, Entraining, Erodible, ErodibleStore, Grid, Hll, Hydrostatic,
+    Minmod, Model, Muscl, Parts, Physics, Scheme, Stop,
 };
 use core::ops::ControlFlow;
 use std::vec::Vec;
@@ -27,11 +30,23 @@ fn plane<F: FrictionLaw<f64>>(
     dx: f64,
     dt_max: f64,
 ) -> (Model<Plane<F>>, Grid<f64, NX, 1>) {
+    plane_on(law, tan_theta, h, u0, dx, dt_max)
+}
+
+/// [`plane`] on a grid with the erodible layer `B`.
+fn plane_on<F: FrictionLaw<f64>, B: ErodibleStore<f64>>(
+    law: F,
+    tan_theta: f64,
+    h: f64,
+    u0: f64,
+    dx: f64,
+    dt_max: f64,
+) -> (Model<Plane<F>>, Grid<f64, NX, 1, (), B>) {
     let mut zb = [[0.0; NX]; 1];
     for (i, z) in zb[0].iter_mut().enumerate() {
         *z = 1000.0 - tan_theta * (i as f64 + 0.5) * dx;
     }
-    let mut g = Grid::<f64, NX, 1>::new(dx, dx, zb).unwrap();
+    let mut g = Grid::<f64, NX, 1, (), B>::new(dx, dx, zb).unwrap();
     for i in 0..NX {
         g.set(
             i,
@@ -59,9 +74,9 @@ fn plane<F: FrictionLaw<f64>>(
 }
 
 /// The speed history (t, u) of the cell `probe` every `every` s up to `t_end`.
-fn history<F: FrictionLaw<f64>>(
+fn history<F: FrictionLaw<f64>, B: ErodibleStore<f64>>(
     m: &Model<Plane<F>>,
-    g: &mut Grid<f64, NX, 1>,
+    g: &mut Grid<f64, NX, 1, (), B>,
     probe: usize,
     every: f64,
     t_end: f64,
@@ -224,4 +239,72 @@ fn coulomb_on_the_plane_keeps_the_exact_acceleration() {
         let exact = sliding_acceleration(G, tan, mu) * t;
         assert!((u - exact).abs() < 1e-9 * exact, "t = {t}: {u} vs {exact}");
     }
+}
+
+type Eroding = Grid<f64, NX, 1, (), Erodible<f64, NX, 1>>;
+
+#[test]
+fn entrainment_follows_the_growth_law_at_first_order() {
+    // Coulomb μ = 0.3 on tan θ = 0.5 (a = 1.96 m/s²) over 100 m of erodible bed, E_s = 0.01 /m:
+    // u∞ = (a / E_s)^½ = 14.0 m/s, time scale u∞ / a = 7.1 s; in 8 s h grows from 1 to 1.71 m.
+    let (tan, mu, e_s, h0) = (0.5, 0.3, 0.01, 1.0);
+    let law = Entraining::new(Coulomb::new(mu).unwrap(), e_s).unwrap();
+    let mut errs = Vec::new();
+    for dt_max in [0.008, 0.004] {
+        let (m, mut g) = plane_on::<_, Erodible<f64, NX, 1>>(law, tan, h0, 0.0, 1.0, dt_max);
+        for i in 0..NX {
+            g.set_erodible(i, 0, 100.0).unwrap();
+        }
+        let mut worst = 0.0f64;
+        for k in 1..=16 {
+            let t = 0.5 * k as f64;
+            m.advance_to(&mut g, t, 1_000_000, |_, _| ControlFlow::Continue(()))
+                .unwrap();
+            let c = g.cells()[0][220];
+            let (h, u) = entrainment_state(G, tan, mu, e_s, h0, t);
+            let u_inf = (G * (tan - mu) / e_s).sqrt();
+            worst = worst
+                .max((c.h - h).abs() / h)
+                .max((c.hu / c.h - u).abs() / u_inf);
+            // What the cell gained its bed lost, to round-off.
+            let e = g.erodible()[220];
+            assert!((c.h + e - (h0 + 100.0)).abs() < 1e-12 * 101.0, "t = {t}");
+        }
+        errs.push(worst);
+    }
+    std::println!("entrainment growth law, worst relative error at dt 8 / 4 ms: {errs:?}");
+    assert!(errs[1] < 1e-3, "{errs:?}");
+    let order = libm::log2(errs[0] / errs[1]);
+    assert!((order - 1.0).abs() < 0.15, "order {order} ({errs:?})");
+}
+
+#[test]
+fn entrainment_stops_at_the_erodible_depth_and_conserves_the_volume() {
+    // The same layer over 0.2 m of erodible bed, in a closed basin (walls): each cell gains
+    // exactly its 0.2 m and no more, and Σ h + Σ e never changes (to round-off).
+    let law = Entraining::new(Coulomb::new(0.3).unwrap(), 0.05).unwrap();
+    let (m, mut g) = plane_on::<_, Erodible<f64, NX, 1>>(law, 0.5, 1.0, 0.0, 1.0, 1.0);
+    for i in 0..NX {
+        g.set_erodible(i, 0, 0.2).unwrap();
+    }
+    let m = m.with_boundaries(Boundaries::all(Bc::Wall));
+    let total = |g: &Eroding| g.volume() + g.erodible().iter().sum::<f64>();
+    let before = total(&g);
+    for k in 1..=20 {
+        m.advance_to(&mut g, k as f64, 1_000_000, |_, _| ControlFlow::Continue(()))
+            .unwrap();
+        assert!((total(&g) - before).abs() < 1e-13 * before, "t = {k}");
+        assert!(g.erodible().iter().all(|&e| (0.0..=0.2).contains(&e)));
+    }
+    // In the middle of the plane the bed is gone: the cell moved fast enough for long enough.
+    assert_eq!(g.erodible()[120], 0.0);
+    // A law without entrainment leaves the layer alone; one with it needs the layer.
+    let (m, mut g) = plane_on::<_, Erodible<f64, NX, 1>>(Coulomb::new(0.3).unwrap(), 0.5, 1.0, 0.0, 1.0, 1.0);
+    g.set_erodible(5, 0, 0.2).unwrap();
+    m.advance_to(&mut g, 1.0, 1000, |_, _| ControlFlow::Continue(())).unwrap();
+    assert_eq!(g.erodible()[5], 0.2);
+    let (m, mut g) = plane(law, 0.5, 1.0, 0.0, 1.0, 1.0);
+    assert!(matches!(m.step(&mut g, 0.1), Err(Error::Storage { .. })));
+    let mut plain = Grid::<f64, 4, 1>::new(1.0, 1.0, [[0.0; 4]]).unwrap();
+    assert!(plain.set_erodible(0, 0, 1.0).is_err());
 }
