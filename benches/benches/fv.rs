@@ -58,9 +58,9 @@ use talus_host::fv::HostGrid;
 use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Config, Coulomb, EarthPressureLaw, FirstOrder, FrictionLaw, Frictionless,
-    Granular, Grid, GridMut, Hllc, Hydrostatic, Minmod, Model, Muscl, NhMut, Physics, Scheme,
-    Serial, Storage, Water, unobserved,
+    Bc, Boundaries, Cell, Config, Coulomb, EarthPressureLaw, Entraining, FirstOrder, FrictionLaw,
+    Frictionless, Granular, Grid, GridMut, Hllc, Hydrostatic, Minmod, Model, Muscl, NhMut, Physics,
+    Scheme, Serial, Storage, Water, unobserved,
 };
 use talus_kernel::{Error, Real};
 
@@ -480,6 +480,7 @@ fn host_configs(
     kernel: &[Cell<f64>],
 ) {
     let phys = host_physics(flow);
+    let phys = phys.with_friction(Entraining::off(*phys.friction()));
     let run = |recon| -> Model<AnyConfig<f64>> {
         Model::new(
             Scheme::new(AnyRiemann::Hllc, recon, CFL).expect("a valid scheme"),

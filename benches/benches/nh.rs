@@ -30,8 +30,8 @@ use talus_host::fv::HostGrid;
 use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, Config as ModelConfig, Frictionless, Grid, Hllc, Hydrostatic,
-    Minmod, Model, Muscl, NhScratch, NhStore, Physics, Scheme, Water,
+    Bc, Boundaries, Boussinesq, Cell, Config as ModelConfig, Entraining, Frictionless, Grid, Hllc,
+    Hydrostatic, Minmod, Model, Muscl, NhScratch, NhStore, Physics, Scheme, Water,
 };
 
 /// Steps per iteration.
@@ -151,7 +151,8 @@ fn host_config(n: usize, len: f64, threads: usize, sweeps: Option<u32>) -> Confi
     }
     let saved = g.clone();
     let scheme = Scheme::new(AnyRiemann::Hllc, AnyRecon::Minmod, 0.45).expect("scheme");
-    let phys = Physics::new(G, AnyEarth::Water, AnyFriction::None, 1e-8).expect("physics");
+    let phys = Physics::new(G, AnyEarth::Water, Entraining::off(AnyFriction::None), 1e-8)
+        .expect("physics");
     let disp = match sweeps {
         Some(s) => AnyDispersion::Boussinesq(
             Boussinesq::new(3.0)

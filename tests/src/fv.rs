@@ -14,7 +14,9 @@ use talus_host::failure::Failure;
 use talus_host::fv::HostGrid;
 use talus_host::fv::any::AnyConfig;
 use talus_host::scene::{Built, Scene};
-use talus_kernel::fv::{Cell, Config, Grid, Model, StepReport, Stop, Storage};
+use talus_kernel::fv::{
+    Cell, Config, ErodibleStore, Grid, Model, NhStore, StepReport, Stop, Storage,
+};
 use talus_kernel::{Error, Real};
 
 /// A grid with the model that steps it.
@@ -83,7 +85,9 @@ impl<T: Real> Cells for HostGrid<T> {
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize> Cells for Grid<T, NX, NY> {
+impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>> Cells
+    for Grid<T, NX, NY, S, B>
+{
     type T = T;
     fn size(&self) -> (usize, usize) {
         (NX, NY)

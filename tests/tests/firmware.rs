@@ -27,6 +27,7 @@ use talus_host::steady::numerics::{MethodKind, Numerics, ScalarKind};
 use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
+use talus_kernel::fv::FrictionLaw;
 use talus_kernel::ode::Rk4;
 use talus_kernel::steady::{HumpProblem, Shooting};
 use talus_tests::fv::{HostSim, run_with_steps};
@@ -45,6 +46,11 @@ mod granular;
 #[allow(dead_code, clippy::approx_constant, clippy::excessive_precision)]
 #[path = "../../kernel/firmware/src/scenes/fw_voellmy.rs"]
 mod voellmy;
+
+#[rustfmt::skip]
+#[allow(dead_code, clippy::approx_constant, clippy::excessive_precision)]
+#[path = "../../kernel/firmware/src/scenes/fw_entrainment.rs"]
+mod entrainment;
 
 fn firmware_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../kernel/firmware")
@@ -169,6 +175,29 @@ fn the_exported_voellmy_scene_is_its_scene() {
     assert_eq!(phys.earth(), k);
     assert_eq!(phys.friction(), v);
     assert_eq!((v.mu(), v.xi(), v.yield_per_density()), (0.2, 1500.0, 0.0));
+}
+
+#[test]
+fn the_exported_entrainment_scene_is_its_scene() {
+    let (sc, host, model) = check_export!(entrainment, "fw-entrainment", "fw_entrainment.rs");
+    let AnyFriction::Voellmy(v) = host.friction() else {
+        panic!("the scene is Voellmy");
+    };
+    let law = model.physics().friction();
+    assert_eq!(law.law(), v);
+    let rate = sc.entrainment.as_ref().unwrap().rate;
+    assert_eq!(law.growth(), rate as f32);
+    // The grid the module builds carries the scene's erodible bed.
+    let mut g = Box::new(entrainment::SceneGrid::blank());
+    entrainment::init(&mut g).unwrap();
+    let built = sc.build(&firmware_dir().join("scenes")).unwrap();
+    assert!(same_table(&entrainment::E, built.grid.erodible()));
+    assert!(
+        g.erodible()
+            .iter()
+            .zip(entrainment::E.iter().flatten())
+            .all(|(a, b)| a == b)
+    );
 }
 
 /// The firmware's output: `key...` → the values after it, for lines whose first words are

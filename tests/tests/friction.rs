@@ -202,12 +202,7 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     assert_eq!(nx, 240);
     // Closed, on a slope onto a floor: what the bed lost the flow gained, to round-off.
     let mut closed = scene("entrainment-slide");
-    closed.terrain = Scene::from_toml(
-        &cases::case("granular-stop").unwrap().toml.to_string(),
-        "t",
-    )
-    .unwrap()
-    .terrain;
+    closed.terrain = scene("granular-stop").terrain;
     closed.grid.nx = 200;
     closed.grid.dx = 0.15;
     if let Release::Box { x_min, x_max, .. } = &mut closed.releases[0] {
@@ -230,4 +225,53 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     eprintln!("closed slope: entrained {entrained:.4} m^3 onto {v0:.4}; balance {err:.1e}");
     assert!(entrained > 0.1 * v0, "{entrained}");
     assert!(err < 1e-13, "{err:e}");
+}
+
+/// With entrainment too: the kernel's grid with its `Erodible` layer and the host's grid take
+/// the same steps to the last bit, and their beds erode alike.
+#[test]
+fn kernel_and_host_are_bit_identical_when_entraining() {
+    use talus_kernel::fv::{Cell, Erodible, Grid};
+    use talus_tests::fv::Sim;
+    let mut sc = cylinder_with(Material::Voellmy {
+        mu: 0.2,
+        xi: 500.0,
+        yield_stress: 0.0,
+        density: 2000.0,
+        k: 1.0,
+        g: G,
+    });
+    sc.entrainment = Some(talus_host::scene::EntrainmentSpec {
+        rate: 0.05,
+        depth: Some(0.1),
+        raster: None,
+    });
+    let built = sc.build(Path::new(".")).unwrap();
+    let host = &built.grid;
+    let mut zb = [[0.0; 40]; 40];
+    for (k, &z) in host.bed().iter().enumerate() {
+        zb[k / 40][k % 40] = z;
+    }
+    let (dx, dy) = host.spacing();
+    let mut grid = Grid::<f64, 40, 40, (), Erodible<f64, 40, 40>>::new(dx, dy, zb).unwrap();
+    for (k, (c, &e)) in host.cells().iter().zip(host.erodible()).enumerate() {
+        grid.set(k % 40, k / 40, Cell { ..*c }).unwrap();
+        grid.set_erodible(k % 40, k / 40, e).unwrap();
+    }
+    let mut k = Sim {
+        grid,
+        model: built.model.clone(),
+    };
+    let mut h = HostSim::from_built(built);
+    let steps = lockstep(&mut k, &mut h, 1.0, 1_000_000, |kg, hg, a, b| {
+        assert_eq!(a, b);
+        assert_eq!(kg.state(), hg.state());
+        assert_eq!(kg.erodible(), hg.erodible());
+    })
+    .unwrap();
+    let eroded = 0.1 * 1600.0 - h.grid.erodible().iter().sum::<f64>();
+    eprintln!(
+        "entraining cylinder: {steps} steps bit-identical, {eroded:.3} m of depth eroded over the cells"
+    );
+    assert!(eroded > 0.1);
 }

@@ -18,13 +18,13 @@
 
 use crate::failure::Failure;
 use crate::fv::any::AnyFriction;
-use talus_kernel::fv::FrictionLaw;
 use crate::io::output::write_atomic;
 use crate::scene::cases;
 use crate::scene::{BcName, BcSpec, Material, Pressure, Scene};
 use crate::steady::numerics::ScalarKind;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use talus_kernel::fv::FrictionLaw;
 
 /// The largest grid a firmware scene may have: 64 × 64 cells (a `Grid<f32, 64, 64>` is 160 KiB).
 pub const MAX_CELLS: usize = 64 * 64;

@@ -2,15 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
-    Basal, Boussinesq, ConstantK, Coulomb, Entraining, Dispersion, EarthPressureLaw, Executor, FirstOrder,
-    FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI, Muscl, NhMut, NhRef, Parts,
-    Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy, Water,
+    Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Entraining, Executor,
+    FirstOrder, FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI, Muscl, NhMut, NhRef,
+    Parts, Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy, Water,
 };
 use talus_kernel::{Error, Real};
 
 /// The config of a scene chosen at run time, in the scalar `T`: every part an enum.
-pub type AnyConfig<T> =
-    Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyBasal<T>, AnyDispersion<T>>;
+pub type AnyConfig<T> = Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyBasal<T>, AnyDispersion<T>>;
 
 /// Which approximate Riemann solver.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -5,9 +5,8 @@
 use super::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use super::*;
 use talus_kernel::fv::{
-    Entraining,
-    Bc, Boundaries, Boussinesq, Coulomb, Granular, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl,
-    NhScratch, Physics, Scheme,
+    Bc, Boundaries, Boussinesq, Coulomb, Entraining, Granular, Grid, Hllc, Hydrostatic, Minmod,
+    Model, Muscl, NhScratch, Physics, Scheme,
 };
 
 /// The host's models of the tests: HLLC, MUSCL-minmod, granular earth pressure, Coulomb.

@@ -16,7 +16,7 @@
 pub mod station_demo;
 
 use cortex_m_semihosting::{debug, hio};
-use talus_kernel::fv::{Config, Grid, Model, NhStore, Stop, unobserved};
+use talus_kernel::fv::{Config, ErodibleStore, Grid, Model, NhStore, Stop, unobserved};
 
 /// One output line under construction, written with [`Line::end`].
 pub struct Line {
@@ -239,13 +239,13 @@ pub fn report_stack() {
 
 /// Advances an exported scene's grid with its model towards `t_end` (s) for at most `steps` of
 /// its own CFL steps and prints what it did: `scene NAME`, `scene_steps N T_REACHED RETRIES`,
-/// `scene_volume V0 V1`, `scene_bytes GRID SCRATCH` (the grid with its dispersive storage, and
+/// `scene_volume V0 V1` (the flow's volume plus the erodible bed's), `scene_bytes GRID SCRATCH` (the grid with its dispersive storage, and
 /// that storage alone), `scene_stack_at_step_bytes N` (the stack in use where the steps begin:
 /// the callers' frames) and the region of the steps, counted per cell update. `true` if every step succeeded and, with walls all round, the volume stayed within
 /// its rounding bound (steps + cells) ε V0 of the start.
-pub fn run_scene<C, S, const NX: usize, const NY: usize>(
+pub fn run_scene<C, S, B, const NX: usize, const NY: usize>(
     name: &str,
-    grid: &mut Grid<f32, NX, NY, S>,
+    grid: &mut Grid<f32, NX, NY, S, B>,
     model: &Model<C>,
     t_end: f32,
     steps: usize,
@@ -253,15 +253,21 @@ pub fn run_scene<C, S, const NX: usize, const NY: usize>(
 where
     C: Config<T = f32>,
     S: NhStore<f32>,
+    B: ErodibleStore<f32>,
 {
     Line::new("scene").text(name).end();
     // The stack in use when stepping starts: the callers' frames.
     let top = core::ptr::addr_of_mut!(_stack_start) as u32;
     let entry = top.saturating_sub(cortex_m::register::msp::read());
-    let v0 = grid.volume();
+    // The flow's volume and what is left to erode: their sum is what the walls keep.
+    let total = |g: &Grid<f32, NX, NY, S, B>| {
+        let (dx, dy) = g.spacing();
+        g.volume() + g.erodible().iter().fold(0.0, |a, &e| a + e) * dx * dy
+    };
+    let v0 = total(grid);
     let mut retries = 0u64;
     let mut regions = Regions::new();
-    let count = |_: &Grid<f32, NX, NY, S>, r: &talus_kernel::fv::StepReport<f32>| {
+    let count = |_: &Grid<f32, NX, NY, S, B>, r: &talus_kernel::fv::StepReport<f32>| {
         retries += u64::from(r.retries);
         unobserved(&(), r)
     };
@@ -273,7 +279,7 @@ where
     };
     let taken = done.steps as usize;
     Regions::report(k, &[name, "step"], "cell-update", (taken * NX * NY) as u64);
-    let v1 = grid.volume();
+    let v1 = total(grid);
     Line::new("scene_steps")
         .uint(taken as u64)
         .f32(done.t)
@@ -281,7 +287,7 @@ where
         .end();
     Line::new("scene_volume").f32(v0).f32(v1).end();
     Line::new("scene_bytes")
-        .uint(core::mem::size_of::<Grid<f32, NX, NY, S>>() as u64)
+        .uint(core::mem::size_of::<Grid<f32, NX, NY, S, B>>() as u64)
         .uint(core::mem::size_of::<S>() as u64)
         .end();
     Line::new("scene_stack_at_step_bytes")

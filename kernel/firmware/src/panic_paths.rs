@@ -7,9 +7,9 @@ use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, FirstOrder, Frictionless, Granular, Grid,
-    Hll, Hllc, Hydrograph, Hydrostatic, Minmod, Model, MuI, Muscl, NhScratch, Physics, Scheme,
-    Superbee, VanLeer, Voellmy, Water, unobserved,
+    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Entraining, Erodible, FirstOrder,
+    Frictionless, Granular, Grid, Hll, Hllc, Hydrograph, Hydrostatic, Minmod, Model, MuI, Muscl,
+    NhScratch, Physics, Scheme, Superbee, VanLeer, Voellmy, Water, unobserved,
 };
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
@@ -178,8 +178,23 @@ pub fn exercise_fv<T: Real>(base: usize) {
             sink(base + 4, r.map_or(-1.0, |r| r.dt.to_f64()));
         }
         if let Ok(p) = Physics::new(g0, k, mi, T::from_f64(1e-6)) {
-            let r = Model::of(s, p, Hydrostatic, bcs).step(&mut g, T::from_f64(0.01));
+            let r = Model::of(s, p, Hydrostatic, bcs.clone()).step(&mut g, T::from_f64(0.01));
             sink(base + 5, r.map_or(-1.0, |r| r.dt.to_f64()));
+        }
+        // Entrainment, on a grid with its erodible layer and on one without (an error).
+        let law = Entraining::new(v, black_box(T::from_f64(0.01)));
+        if let (Ok(law), Ok(p)) = (law, Physics::new(g0, k, v, T::from_f64(1e-6))) {
+            let p = p.with_friction(law);
+            let mut ge = Grid::<T, 8, 4, (), Erodible<T, 8, 4>>::blank();
+            let _ = ge.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
+            let _ = ge.set(black_box(2), 1, Cell::at_rest(black_box(T::from_f64(0.4))));
+            let _ = ge.set_erodible(black_box(2), black_box(1), black_box(T::from_f64(0.3)));
+            let m = Model::of(s, p, Hydrostatic, bcs);
+            let r = m.step(&mut ge, T::from_f64(0.01));
+            let e = ge.erodible().get(black_box(10)).copied();
+            sink(base + 6, r.map_or(-1.0, |_| e.map_or(-2.0, |e| e.to_f64())));
+            let r = m.step(&mut g, T::from_f64(0.01));
+            sink(base + 7, r.map_or(-1.0, |r| r.dt.to_f64()));
         }
     }
 }

@@ -80,13 +80,7 @@ pub(crate) fn erode<T: Real>(c: &Cell<T>, e: T, e_s: T, dt: T, h_dry: T) -> (Cel
     }
     let m = (c.hu * c.hu + c.hv * c.hv).sqrt();
     let dh = (dt * e_s * m).min(e);
-    (
-        Cell {
-            h: c.h + dh,
-            ..*c
-        },
-        e - dh,
-    )
+    (Cell { h: c.h + dh, ..*c }, e - dh)
 }
 
 /// A storage's erodible layer: per-cell erodible depths (m), or none.

@@ -29,8 +29,8 @@
 
 use super::cell::Cell;
 use super::entrain::erode;
-use super::friction::FrictionLaw;
 use super::exec::{Executor, Rows};
+use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
@@ -204,7 +204,7 @@ impl<C: Config> Model<C> {
             });
         }
         let a = &mut g.a;
-        a.start.copy_from_slice(a.cells);
+        copy(a.start, a.cells);
         let cap = dt_max.min(self.dt_max);
         let cfl = self.scheme.cfl();
         let mut dt_cap = cap;
@@ -216,7 +216,7 @@ impl<C: Config> Model<C> {
             retries: 0,
         };
         for attempt in 0..=MAX_RETRIES {
-            a.cells.copy_from_slice(a.start);
+            copy(a.cells, a.start);
             let st = StateRef {
                 nx,
                 ny,
@@ -241,7 +241,7 @@ impl<C: Config> Model<C> {
             };
             let speeds2 = self.rates(&st, a.rate, a.faces, exec, t + dt, true);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
-                a.cells.copy_from_slice(a.start);
+                copy(a.cells, a.start);
                 return Err(e);
             }
             let courant2 = courant_number(dt, speeds2, spacing);
@@ -259,7 +259,7 @@ impl<C: Config> Model<C> {
         }
         let (clamped, finite) = self.last_stage(a, nh.as_ref(), nx, report.dt, exec);
         if !finite {
-            a.cells.copy_from_slice(a.start);
+            copy(a.cells, a.start);
             return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
         }
         report.clamped += clamped;
@@ -401,5 +401,15 @@ impl<C: Config> Model<C> {
             &pass,
             &|a: (u32, bool), b: (u32, bool)| (a.0 + b.0, a.1 && b.1),
         )
+    }
+}
+
+/// `dst` ← `src`, element by element over the shorter of the two: no length check that could
+/// panic (the view guarantees equal lengths; `copy_from_slice` would assert them, and where the
+/// optimiser cannot see the lengths the assertion stays in a firmware build).
+#[inline]
+fn copy<T: Copy>(dst: &mut [T], src: &[T]) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d = *s;
     }
 }

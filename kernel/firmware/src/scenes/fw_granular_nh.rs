@@ -70,7 +70,8 @@ pub fn model() -> Result<Model<Scene>, Error> {
 }
 
 /// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid
-/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0.
+/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0 (and the erodible
+/// depths [`E`] where the scene entrains).
 pub fn init(grid: &mut SceneGrid) -> Result<(), Error> {
     grid.reset(DX, DY, &ZB)?;
     for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {

@@ -291,17 +291,24 @@ fn entrainment_stops_at_the_erodible_depth_and_conserves_the_volume() {
     let total = |g: &Eroding| g.volume() + g.erodible().iter().sum::<f64>();
     let before = total(&g);
     for k in 1..=20 {
-        m.advance_to(&mut g, k as f64, 1_000_000, |_, _| ControlFlow::Continue(()))
-            .unwrap();
+        m.advance_to(
+            &mut g,
+            k as f64,
+            1_000_000,
+            |_, _| ControlFlow::Continue(()),
+        )
+        .unwrap();
         assert!((total(&g) - before).abs() < 1e-13 * before, "t = {k}");
         assert!(g.erodible().iter().all(|&e| (0.0..=0.2).contains(&e)));
     }
     // In the middle of the plane the bed is gone: the cell moved fast enough for long enough.
     assert_eq!(g.erodible()[120], 0.0);
     // A law without entrainment leaves the layer alone; one with it needs the layer.
-    let (m, mut g) = plane_on::<_, Erodible<f64, NX, 1>>(Coulomb::new(0.3).unwrap(), 0.5, 1.0, 0.0, 1.0, 1.0);
+    let (m, mut g) =
+        plane_on::<_, Erodible<f64, NX, 1>>(Coulomb::new(0.3).unwrap(), 0.5, 1.0, 0.0, 1.0, 1.0);
     g.set_erodible(5, 0, 0.2).unwrap();
-    m.advance_to(&mut g, 1.0, 1000, |_, _| ControlFlow::Continue(())).unwrap();
+    m.advance_to(&mut g, 1.0, 1000, |_, _| ControlFlow::Continue(()))
+        .unwrap();
     assert_eq!(g.erodible()[5], 0.2);
     let (m, mut g) = plane(law, 0.5, 1.0, 0.0, 1.0, 1.0);
     assert!(matches!(m.step(&mut g, 0.1), Err(Error::Storage { .. })));
