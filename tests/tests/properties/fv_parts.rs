@@ -14,8 +14,9 @@ use proptest::sample::select;
 use talus_host::fv::HostGrid;
 use talus_kernel::fv::{
     Axis, Basal, Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, EarthPressureLaw, Edge,
-    FirstOrder, FrictionLaw, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph, LineCell, Minmod,
-    Model, Muscl, Physics, Reconstruction, Riemann, Scheme, Side, Superbee, VanLeer, Water,
+    Entraining, FirstOrder, FrictionLaw, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph,
+    LineCell, Minmod, Model, MuI, Muscl, Physics, Reconstruction, Riemann, Scheme, Side, Superbee,
+    VanLeer, Voellmy, Water,
 };
 use talus_kernel::{Error, Real, limits};
 
@@ -509,6 +510,39 @@ proptest! {
             prop_assert!(rx * mx + ry * my > 0.0 || r == 0.0, "reversed: ({mx}, {my}) -> ({rx}, {ry})");
         }
         prop_assert_eq!(FrictionLaw::<f64>::apply(&Frictionless, mx, my, &bed, dt), (mx, my));
+    }
+
+    /// Every rate-dependent law (Voellmy with a yield stress, μ(I), each entraining or not)
+    /// never lengthens the momentum, never turns or reverses it, stops it exactly where its
+    /// rate-free part alone would (the threshold), and stays finite for any depth, including 0.
+    #[test]
+    fn every_friction_law_slows_or_stops_without_turning(
+        mu in 0.0..1.0f64, xi in 10.0..1e4f64, tau in prop_oneof![1 => Just(0.0), 2 => 0.0..50.0f64],
+        mu1 in 0.0..0.6f64, dmu in 1e-3..0.6f64, beta in 0.01..1.0f64, l in 1e-4..10.0f64,
+        mx in -50.0..50.0f64, my in -50.0..50.0f64,
+        h in prop_oneof![1 => Just(0.0), 1 => 0.0..1e-6f64, 4 => 0.0..20.0f64],
+        dt in 0.0..2.0f64,
+    ) {
+        let bed = Basal { h, normal: 9.81 * h, g: 9.81 };
+        let v = Voellmy::new(mu, xi).unwrap().with_yield(tau).unwrap();
+        let mi = MuI::new(mu1, mu1 + dmu, beta, l).unwrap();
+        let m = mx.hypot(my);
+        let laws: [(&str, (f64, f64), f64); 4] = [
+            ("voellmy", v.apply(mx, my, &bed, dt), (mu * 9.81 * h + tau) * dt),
+            ("mu-i", mi.apply(mx, my, &bed, dt), mi.mu_stop(h) * 9.81 * h * dt),
+            ("voellmy entraining", Entraining::new(v, 0.01).unwrap().apply(mx, my, &bed, dt), (mu * 9.81 * h + tau) * dt),
+            ("mu-i entraining", Entraining::new(mi, 0.5).unwrap().apply(mx, my, &bed, dt), mi.mu_stop(h) * 9.81 * h * dt),
+        ];
+        for (name, (rx, ry), threshold) in laws {
+            let r = rx.hypot(ry);
+            prop_assert!(rx.is_finite() && ry.is_finite(), "{name}: ({rx}, {ry})");
+            prop_assert!(r <= m * (1.0 + 4.0 * f64::EPSILON), "{name}: |m| grew from {m} to {r}");
+            prop_assert!((rx * my - ry * mx).abs() <= 8.0 * f64::EPSILON * m * m, "{name} turned: ({mx}, {my}) -> ({rx}, {ry})");
+            prop_assert!(rx * mx + ry * my > 0.0 || r == 0.0, "{name} reversed: ({mx}, {my}) -> ({rx}, {ry})");
+            if m <= threshold || h == 0.0 {
+                prop_assert_eq!((rx, ry), (0.0, 0.0), "{}: not stopped", name);
+            }
+        }
     }
 
     /// The earth-pressure switch of eqs. (39), (41) stays between K_act and K_pas whatever the
