@@ -183,10 +183,15 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     let u_inf = (G * (tan - mu) / e_s).sqrt();
     let mut sim = HostSim::from_scene(&sc).unwrap();
     let (nx, _) = sim.size();
+    let (v0, e0) = (sim.grid.volume(), sim.grid.erodible_volume());
+    let mut outflow = 0.0;
     let (mut worst_h, mut worst_u, mut t) = (0.0f64, 0.0f64, 0.0);
     while t < sc.run.t_end - 1e-9 {
         let next = t + sc.run.probe_interval;
-        run_to(&mut sim, t, next, sc.run.dt_max, 10_000_000, |_, _, _| {}).unwrap();
+        run_to(&mut sim, t, next, sc.run.dt_max, 10_000_000, |_, _, r| {
+            outflow += r.outflow;
+        })
+        .unwrap();
         let c = sim.state()[220];
         let (h, u) = talus_kernel::exact::entrainment_state(G, tan, mu, e_s, 1.0, next);
         worst_h = worst_h.max((c.h - h).abs() / h);
@@ -199,6 +204,16 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     );
     assert!(worst_h < 1e-3 && worst_u < 1e-3, "{worst_h:e} {worst_u:e}");
     assert!(h_end > 1.7, "it entrained: {h_end}");
+    // Open at both ends, the layer leaves through the east edge: the balance holds with the
+    // outflow measured from the edge faces' fluxes.
+    let (v1, e1) = (sim.grid.volume(), sim.grid.erodible_volume());
+    let balance = (v0 + (e0 - e1) - outflow - v1) / (v0 + e0 - e1);
+    eprintln!(
+        "entrainment-slide: initial {v0:.3}, entrained {:.3}, outflow {outflow:.3}, final {v1:.3} m^3; balance {balance:.1e}",
+        e0 - e1
+    );
+    assert!(outflow > 0.1 * v0, "{outflow}");
+    assert!(balance.abs() < 1e-13, "{balance:e}");
     assert_eq!(nx, 240);
     // Closed, on a slope onto a floor: what the bed lost the flow gained, to round-off.
     let mut closed = scene("entrainment-slide");

@@ -100,6 +100,9 @@ pub struct RunResult {
     /// The volume entrained from the erodible bed over the run, Σ (e₀ − e) dx dy (m³; 0
     /// without entrainment).
     pub entrained: f64,
+    /// The net volume that left through the open and inflow edges, Σ of the steps'
+    /// [`StepReport::outflow`] (m³; negative where more came in).
+    pub outflow: f64,
     /// Largest Courant number of any step.
     pub max_courant: f64,
     /// Smallest time step (s), landing steps (cut to a record time) excluded when there are others.
@@ -277,6 +280,7 @@ fn step_loop(
     let erodible_initial = built.grid.erodible_volume();
     let (mut steps, mut next) = (0_u64, 1_u64);
     let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
+    let mut outflow = 0.0_f64;
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
     let mut last_report = started;
     while built.grid.time() < t_end {
@@ -288,6 +292,7 @@ fn step_loop(
             max_courant = max_courant.max(report.courant);
             clamped += u64::from(report.clamped);
             retries += u64::from(report.retries);
+            outflow += report.outflow;
             dt_max = dt_max.max(report.dt);
             // A step shortened to land on the record time is not the CFL's.
             if t == target && report.cap < run.dt_max {
@@ -341,6 +346,7 @@ fn step_loop(
         mass_initial,
         mass_final: built.grid.volume(),
         entrained: erodible_initial - built.grid.erodible_volume(),
+        outflow,
         max_courant,
         dt_min,
         dt_max,

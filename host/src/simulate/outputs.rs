@@ -169,6 +169,9 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         v.map_err(|e| Failure::io(format!("cannot render the summary: {e}")))
     };
     let stats = depth_stats(built, r);
+    // initial + entrained − outflow = final, relative to what the run ever held.
+    let held = (r.mass_initial + r.entrained).max(f64::MIN_POSITIVE);
+    let balance = (r.mass_initial + r.entrained - r.outflow - r.mass_final) / held;
     let relative = if r.mass_initial > 0.0 {
         (r.mass_final - r.mass_initial) / r.mass_initial
     } else {
@@ -201,7 +204,8 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "mass_final": r.mass_final,
         "mass_relative_change": relative,
         "entrained_volume": r.entrained,
-        "volume_unaccounted": r.mass_initial + r.entrained - r.mass_final,
+        "outflow_volume": r.outflow,
+        "volume_balance_error": balance,
         "max_depth": stats.max_depth,
         "max_depth_at": [stats.max_depth_x, stats.max_depth_y],
         "extent_threshold": stats.threshold,
@@ -214,7 +218,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "nh_worst_residual": r.nh_worst_residual,
         "probes": s.probes.len(),
         "wall_seconds": r.wall_seconds,
-        "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy; volume_unaccounted = mass_initial + entrained_volume - mass_final, what left through open edges plus round-off), m^2 (areas)",
+        "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy; volume_balance_error = (mass_initial + entrained_volume - outflow_volume - mass_final) / (mass_initial + entrained_volume)), m^2 (areas)",
     }))
 }
 

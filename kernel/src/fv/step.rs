@@ -13,7 +13,8 @@
 //!
 //! where R is the finite-volume rate (`super::ops::cell_rate`) plus, with a dispersive part,
 //! the momentum rate h·D of that stage's state ([`super::nh`]); friction presses with the bed
-//! pressure g h + p_nh of the step's last solve. A law that entrains ([`super::entrain`]) then
+//! pressure g h + p_nh of the step's last solve; the volume through the open and inflow edges
+//! is Δt/2 (Q⁰ + Q¹) from the same edge fluxes (`StepReport::outflow`). A law that entrains ([`super::entrain`]) then
 //! adds the eroded depth to each moving cell, from the storage's erodible layer. If the second stage's Courant number exceeds
 //! [`COURANT_LIMIT`] the step is redone from U⁰ with Δt scaled to the second stage's speeds, at
 //! most [`MAX_RETRIES`] times. On an error (a non-finite state, a failed dispersive solve) the
@@ -54,6 +55,10 @@ pub struct StepReport<T> {
     pub courant: T,
     /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
     pub clamped: u32,
+    /// The net volume that left through the open and inflow edges over the step (m³; negative
+    /// where more came in), Δt/2 (Q⁰ + Q¹) from the mass fluxes of the edge faces in each
+    /// stage: the outflow term of the volume balance, 0 with walls all round.
+    pub outflow: T,
     /// How many times the step was redone with a smaller Δt.
     pub retries: u32,
 }
@@ -213,6 +218,7 @@ impl<C: Config> Model<C> {
             cap,
             courant: C::T::ZERO,
             clamped: 0,
+            outflow: C::T::ZERO,
             retries: 0,
         };
         for attempt in 0..=MAX_RETRIES {
@@ -227,6 +233,7 @@ impl<C: Config> Model<C> {
                 solid: a.solid,
             };
             let speeds = self.rates(&st, a.rate, a.faces, exec, t, false);
+            let q0 = self.edge_outflow(&st, t);
             self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
             let dt = time_step(cfl, speeds, spacing, dt_cap);
             let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
@@ -240,6 +247,7 @@ impl<C: Config> Model<C> {
                 solid: a.solid,
             };
             let speeds2 = self.rates(&st, a.rate, a.faces, exec, t + dt, true);
+            let q1 = self.edge_outflow(&st, t + dt);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
                 copy(a.cells, a.start);
                 return Err(e);
@@ -250,6 +258,7 @@ impl<C: Config> Model<C> {
                 cap,
                 courant: courant_number(dt, speeds, spacing).max(courant2),
                 clamped,
+                outflow: C::T::from_f64(0.5) * dt * (q0 + q1),
                 retries: attempt,
             };
             match retry_cap(dt, courant2, C::T::from_f64(COURANT_LIMIT), cfl) {
@@ -270,6 +279,39 @@ impl<C: Config> Model<C> {
             }
         }
         Ok(report)
+    }
+
+    /// The rate Q (m³/s) at which volume leaves `st` through its open and inflow edges: the
+    /// mass fluxes of the edge faces, the same values the rates pass used (a wall's are not
+    /// computed: no mass crosses it). One serial pass over the 2 (nx + ny) edge faces, so the
+    /// sum does not depend on the executor.
+    fn edge_outflow(&self, st: &StateRef<'_, C::T>, t: C::T) -> C::T {
+        let (nx, ny) = (st.nx, st.ny);
+        let (dx, dy) = st.spacing;
+        let b = &self.bcs;
+        let mut q = C::T::ZERO;
+        let open = |bc: &super::boundary::Bc<C::T>| !matches!(bc, super::boundary::Bc::Wall);
+        if open(&b.west) || open(&b.east) {
+            for j in 0..ny {
+                if open(&b.east) {
+                    q += dy * x_face(self, st, t, nx, j).left[0];
+                }
+                if open(&b.west) {
+                    q -= dy * x_face(self, st, t, 0, j).right[0];
+                }
+            }
+        }
+        if open(&b.south) || open(&b.north) {
+            for i in 0..nx {
+                if open(&b.north) {
+                    q += dx * y_face(self, st, t, i, ny).left[0];
+                }
+                if open(&b.south) {
+                    q -= dx * y_face(self, st, t, i, 0).right[0];
+                }
+            }
+        }
+        q
     }
 
     /// The dispersive part's momentum rate of the state `st` added to `rate`.

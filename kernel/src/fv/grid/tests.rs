@@ -621,3 +621,44 @@ fn water_goes_round_a_solid_block_without_losing_mass() {
     assert!(east > 0.05, "{east}");
     assert!((0..NY).all(|j| (0..NX).all(|i| !block(i, j) || g.cells()[j][i] == Cell::DRY)));
 }
+
+#[test]
+fn the_edge_outflow_closes_the_volume_balance_with_inflow_and_outflow() {
+    // Water flowing in at the west edge (q = 0.5 m²/s, h = 0.5 m) over a dry 2 % slope and out
+    // through the open east edge: Σ h changes by exactly what the reports' outflow says.
+    const NX: usize = 60;
+    let mut zb = [[0.0; NX]; 2];
+    for row in zb.iter_mut() {
+        for (i, z) in row.iter_mut().enumerate() {
+            *z = 10.0 - 0.02 * (i as f64 + 0.5) * 0.5;
+        }
+    }
+    let mut g = Grid::<f64, NX, 2>::new(0.5, 0.5, zb).unwrap();
+    let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Inflow(crate::fv::Hydrograph::constant(0.5, 0.5).unwrap()),
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Wall,
+    };
+    let m = Model::of(
+        Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(),
+        phys,
+        Hydrostatic,
+        bcs,
+    );
+    let v0 = g.volume();
+    let (mut net, mut came_in, mut went_out) = (0.0, false, false);
+    m.advance_to(&mut g, 30.0, 100_000, |_, r| {
+        net += r.outflow;
+        came_in |= r.outflow < 0.0;
+        went_out |= r.outflow > 0.0;
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    let v1 = g.volume();
+    // In at 0.5 m²/s over the 1 m wide edge for 30 s: 15 m³, less what left at the east edge.
+    assert!(came_in && went_out, "in {came_in}, out {went_out}");
+    assert!((v0 - net - v1).abs() < 1e-12 * 15.0, "{v0} - {net} vs {v1}");
+    assert!(net < 0.0 && -net < 15.0 + 1e-9, "{net}");
+}
