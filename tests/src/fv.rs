@@ -253,6 +253,35 @@ where
     Ok(done.steps as usize)
 }
 
+/// Runs `scene` (hydrostatic, `NX` × `NY` cells) on the kernel's fixed-size grid in f64 and on
+/// the host's grid in lockstep to `t_end` (s), asserting after every step that both took the
+/// same step and hold the same state to the last bit, and at the end the same volume; returns
+/// the steps taken. Panics (a failing test) if they differ or nothing moved.
+pub fn assert_kernel_matches_host<const NX: usize, const NY: usize>(
+    scene: &Scene,
+    t_end: f64,
+) -> usize {
+    let built = scene.build(Path::new(".")).expect("the scene builds");
+    let mut k = kernel_sim::<f64, NX, NY>(&built).expect("a kernel grid of the scene's size");
+    assert_eq!(k.model.physics(), built.model.physics());
+    assert_eq!(k.model.scheme(), built.model.scheme());
+    k.model = k
+        .model
+        .with_dt_max(scene.run.dt_max)
+        .expect("the scene's dt_max");
+    let mut h = HostSim::from_built(built);
+    let mut moved = false;
+    let steps = lockstep(&mut k, &mut h, t_end, 10_000_000, |kg, hg, a, b| {
+        assert_eq!(a, b);
+        assert_eq!(kg.state(), hg.state());
+        moved |= hg.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
+    })
+    .expect("both reach t_end");
+    assert!(moved, "nothing moved");
+    assert_eq!(k.volume(), h.volume());
+    steps
+}
+
 /// Sets the time of a grid's state, whatever its storage: what [`run_to`] starts from.
 fn set_time<T: Real, G: Storage<T>>(g: &mut G, t: T) -> Result<(), RunError> {
     let (mut view, _) = g.views().map_err(RunError::Step)?;

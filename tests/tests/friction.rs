@@ -8,7 +8,7 @@ use std::path::Path;
 use talus_host::scene::{BcName, BcSpec, BoundarySpec, Material, Release, Scene, cases};
 use talus_kernel::exact::{mu_i_froude, mu_i_h_stop, voellmy_speed};
 use talus_kernel::flow::G;
-use talus_tests::fv::{Cells, HostSim, kernel_sim, lockstep, run_to};
+use talus_tests::fv::{Cells, HostSim, assert_kernel_matches_host, lockstep, run_to};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -119,52 +119,36 @@ fn kernel_and_host_are_bit_identical_with_every_friction_law() {
         },
     ];
     for m in laws {
-        let sc = cylinder_with(m);
-        let built = sc.build(Path::new(".")).unwrap();
-        let mut k = kernel_sim::<f64, 40, 40>(&built).unwrap();
-        assert_eq!(k.model.physics(), built.model.physics());
-        k.model = k.model.with_dt_max(sc.run.dt_max).unwrap();
-        let mut h = HostSim::from_built(built);
-        let mut moved = false;
-        let steps = lockstep(&mut k, &mut h, 1.0, 1_000_000, |kg, hg, a, b| {
-            assert_eq!(a, b);
-            assert_eq!(kg.state(), hg.state());
-            moved |= hg.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
-        })
-        .unwrap();
+        let steps = assert_kernel_matches_host::<40, 40>(&cylinder_with(m), 1.0);
         eprintln!("{m:?}: {steps} steps bit-identical");
-        assert!(moved, "nothing moved");
-        assert_eq!(k.volume(), h.volume());
     }
 }
 
 #[test]
 fn bad_friction_parameters_are_named_with_their_range() {
-    let base = cases::case("voellmy-slide").unwrap().toml;
-    for (from, to, key) in [
-        ("mu = 0.25 ", "mu = -0.1 ", "mu"),
-        ("xi = 500.0 ", "xi = 0.0 ", "xi"),
+    let cases = [
+        ("voellmy-slide", "mu = 0.25 ", "mu = -0.1 ", "mu"),
+        ("voellmy-slide", "xi = 500.0 ", "xi = 0.0 ", "xi"),
         (
+            "voellmy-slide",
             "yield_stress = 0.0 ",
             "yield_stress = -5.0 ",
             "yield_stress",
         ),
-        ("density = 2000.0 ", "density = 0.0 ", "density"),
-    ] {
-        assert!(base.contains(from), "{from}");
-        let sc = Scene::from_toml(&base.replace(from, to), "bad").unwrap();
-        let Err(err) = sc.build(Path::new(".")) else {
-            panic!("{key}: accepted");
-        };
-        let err = err.to_string();
-        assert!(err.contains(key) && err.contains("valid"), "{key}: {err}");
-    }
-    let base = cases::case("mu-i-flow").unwrap().toml;
-    for (from, to, key) in [
-        ("mu2 = 0.593689", "mu2 = 0.3", "mu2"),
-        ("beta = 0.136", "beta = 0.0", "beta"),
-        ("l = 0.00065", "l = -1.0", "l"),
-    ] {
+        (
+            "voellmy-slide",
+            "density = 2000.0 ",
+            "density = 0.0 ",
+            "density",
+        ),
+        ("mu-i-flow", "mu2 = 0.593689", "mu2 = 0.3", "mu2"),
+        ("mu-i-flow", "beta = 0.136", "beta = 0.0", "beta"),
+        ("mu-i-flow", "l = 0.00065", "l = -1.0", "l"),
+        ("entrainment-slide", "rate = 0.01", "rate = -0.01", "rate"),
+        ("entrainment-slide", "depth = 50.0", "depth = -1.0", "depth"),
+    ];
+    for (case, from, to, key) in cases {
+        let base = cases::case(case).unwrap().toml;
         assert!(base.contains(from), "{from}");
         let sc = Scene::from_toml(&base.replace(from, to), "bad").unwrap();
         let Err(err) = sc.build(Path::new(".")) else {

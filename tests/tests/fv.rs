@@ -29,8 +29,8 @@ use talus_kernel::fv::{
     Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Water,
 };
 use talus_tests::fv::{
-    Cells, HostSim, Sim, cell_average, kernel_grid, kernel_sim, last_crossing, lockstep,
-    radius_classes, run_to, run_with_steps, symmetry_errors,
+    Cells, HostSim, Sim, assert_kernel_matches_host, cell_average, kernel_grid, kernel_sim,
+    last_crossing, lockstep, radius_classes, run_to, run_with_steps, symmetry_errors,
 };
 use talus_tests::loglog_slope;
 
@@ -1420,21 +1420,6 @@ fn kernel_f32_fixed_k_cylinder_against_host_f64() {
 /// the earth-pressure switch, friction and static faces included.
 #[test]
 fn kernel_f64_granular_cylinder_is_bit_identical_to_the_host() {
-    let sc = small_cylinder();
-    let built = sc.build(Path::new(".")).unwrap();
-    let mut k = kernel_sim::<f64, 40, 40>(&built).unwrap();
-    assert_eq!(k.model.physics(), built.model.physics());
-    assert_eq!(k.model.scheme(), built.model.scheme());
-    k.model = k.model.with_dt_max(sc.run.dt_max).unwrap();
-    let mut h = HostSim::from_built(built);
-    let mut moved = false;
-    let steps = lockstep(&mut k, &mut h, 1.0, MAX_STEPS, |kg, hg, a, b| {
-        assert_eq!(a, b);
-        assert_eq!(kg.state(), hg.state());
-        moved |= hg.state().iter().any(|c| c.hu != 0.0 || c.hv != 0.0);
-    })
-    .unwrap();
+    let steps = assert_kernel_matches_host::<40, 40>(&small_cylinder(), 1.0);
     eprintln!("cylinder 40x40 kernel f64 vs host: {steps} steps bit-identical");
-    assert!(moved, "nothing moved");
-    assert_eq!(k.volume(), h.volume());
 }
