@@ -142,14 +142,19 @@ fn lake_at_rest_writes_every_output_and_stays_at_rest() {
     );
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stderr.is_empty(), "--quiet: {}", run.stderr);
-    // Exactly the six outputs, no temporaries.
+    // Exactly the ten outputs, no temporaries (an analytic terrain has no coordinate system:
+    // no .prj).
     assert_eq!(
         s.listing("out"),
         [
+            "arrival_time.asc",
             "final.csv",
             "final_depth.asc",
-            "max_depth.asc",
-            "max_depth.png",
+            "peak_basal_pressure.asc",
+            "peak_depth.asc",
+            "peak_depth.png",
+            "peak_pressure.asc",
+            "peak_speed.asc",
             "probes.csv",
             "summary.json"
         ]
@@ -261,7 +266,7 @@ fn lake_at_rest_writes_every_output_and_stays_at_rest() {
     }
 
     // The rasters: the scene's grid and georeference, the lake's depths (dry cells 0).
-    for name in ["max_depth.asc", "final_depth.asc"] {
+    for name in ["peak_depth.asc", "final_depth.asc"] {
         let text = std::fs::read_to_string(s.file(&format!("out/{name}"))).unwrap();
         let r = Raster::parse(&text, name).unwrap();
         assert_eq!((r.ncols, r.nrows), (nx, ny));
@@ -274,7 +279,32 @@ fn lake_at_rest_writes_every_output_and_stays_at_rest() {
         }
         assert!(r.data.contains(&0.0), "the islands are dry: 0");
     }
-    let png = std::fs::read(s.file("out/max_depth.png")).unwrap();
+    // The peaks of a lake at rest: no speed, no impact pressure, the hydrostatic basal
+    // pressure ρ g h (water: ρ = 1000 kg/m³), and every wet cell arrived at t = 0.
+    let raster = |name: &str| {
+        let text = std::fs::read_to_string(s.file(&format!("out/{name}"))).unwrap();
+        Raster::parse(&text, name).unwrap()
+    };
+    let (speed, pressure) = (raster("peak_speed.asc"), raster("peak_pressure.asc"));
+    assert!(speed.data.iter().all(|&u| u.abs() < ROUND_OFF));
+    assert!(pressure.data.iter().all(|&p| p.abs() < ROUND_OFF));
+    let (basal, arrival) = (
+        raster("peak_basal_pressure.asc"),
+        raster("arrival_time.asc"),
+    );
+    for k in 0..nx * ny {
+        let h = exact_depth(k);
+        assert!(
+            (basal.data[k] - 1000.0 * 9.81 * h).abs() < 1e-9 * (1.0 + h),
+            "cell {k}"
+        );
+        if h > 0.01 {
+            assert_eq!(arrival.data[k], 0.0, "cell {k}");
+        } else if h == 0.0 {
+            assert!(arrival.data[k].is_nan(), "cell {k}: dry, never reached");
+        }
+    }
+    let png = std::fs::read(s.file("out/peak_depth.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
@@ -290,7 +320,7 @@ fn a_one_dimensional_scene_runs_and_conserves_its_volume() {
     std::fs::write(s.file("s.toml"), &text).unwrap();
     let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert_eq!(s.listing("out").len(), 6);
+    assert_eq!(s.listing("out").len(), 10);
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(s.file("out/summary.json")).unwrap()).unwrap();
     let (m0, m1) = (
@@ -372,4 +402,81 @@ fn a_run_over_its_step_budget_exits_3_and_writes_nothing() {
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
     assert!(run.stderr.contains("max_steps"), "{}", run.stderr);
     assert!(!s.file("out").exists());
+}
+
+/// The summary of a run's outputs.
+fn summary_of(s: &Scratch) -> serde_json::Value {
+    let bytes = std::fs::read(s.file("out/summary.json")).expect("summary.json is written");
+    serde_json::from_slice(&bytes).expect("summary.json is JSON")
+}
+
+#[test]
+fn a_run_stopped_by_its_step_budget_writes_what_it_has_marked_incomplete() {
+    let s = Scratch::new("budget");
+    let case = talus(s.path(), &["case", "ritter-dam-break"]);
+    let text = case.stdout.replace("[run]\n", "[run]\nmax_steps = 5\n");
+    assert!(text.contains("max_steps = 5"));
+    std::fs::write(s.file("s.toml"), &text).unwrap();
+    let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
+    assert_eq!(run.code, 3, "{}", run.stderr);
+    assert!(run.stderr.contains("step budget"), "{}", run.stderr);
+    assert_eq!(s.listing("out").len(), 10);
+    let summary = summary_of(&s);
+    assert_eq!(summary["complete"], false);
+    assert!(summary["stopped"].as_str().unwrap().contains("step budget"));
+    assert_eq!(summary["steps"], 5);
+    // The volume of the state it stopped at, conserved between the walls of the dam break's
+    // first steps.
+    let (m0, m1) = (
+        summary["mass_initial"].as_f64().unwrap(),
+        summary["mass_final"].as_f64().unwrap(),
+    );
+    assert!((m1 - m0).abs() < 1e-12 * m0);
+}
+
+#[test]
+fn a_run_stopped_by_sigterm_writes_what_it_has_marked_incomplete() {
+    // The cylinder collapse made long (t_end = 1000 s: minutes of work), terminated after 2 s.
+    let s = Scratch::new("sigterm");
+    let case = talus(s.path(), &["case", "cylinder-collapse"]);
+    let text = case
+        .stdout
+        .lines()
+        .map(|l| {
+            if l.starts_with("t_end") {
+                "t_end = 1000.0".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(s.file("s.toml"), &text).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(["run", "s.toml", "--out", "out", "--quiet"])
+        .current_dir(s.path())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.code(),
+        Some(128 + 15),
+        "exit status 143 after SIGTERM"
+    );
+    assert_eq!(s.listing("out").len(), 10, "every output written");
+    let summary = summary_of(&s);
+    assert_eq!(summary["complete"], false);
+    assert!(summary["stopped"].as_str().unwrap().contains("signal 15"));
+    let t = summary["t_end"].as_f64().unwrap();
+    assert!(t > 0.0 && t < 1000.0, "stopped at {t} s");
+    // The rasters are whole: one value per cell of the 120 x 120 grid.
+    let text = std::fs::read_to_string(s.file("out/peak_depth.asc")).unwrap();
+    let r = Raster::parse(&text, "peak_depth.asc").unwrap();
+    assert_eq!(r.data.len(), 120 * 120);
 }

@@ -116,6 +116,7 @@ fn kernel_and_host_are_bit_identical_with_every_friction_law() {
             l: 0.05,
             k: 1.0,
             g: G,
+            density: 1500.0,
         },
     ];
     for m in laws {

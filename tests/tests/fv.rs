@@ -171,7 +171,10 @@ fn lake_at_rest_on_the_kernel_grid_is_bit_identical_to_the_host() {
         (
             AnyRiemann::Hllc,
             AnyRecon::Minmod,
-            Material::Water { g: G },
+            Material::Water {
+                g: G,
+                density: 1000.0,
+            },
             60,
             40
         )
@@ -860,13 +863,20 @@ fn stop_fixed_k() -> &'static StopRun {
 /// A granular scene's material replaced by the isotropic Coulomb material of the same bed
 /// friction (K = 1, as in Mangeney et al. 2000).
 fn fixed_k(mut sc: Scene) -> Scene {
-    let Material::Granular { phi_bed_deg, g, .. } = sc.material else {
+    let Material::Granular {
+        phi_bed_deg,
+        g,
+        density,
+        ..
+    } = sc.material
+    else {
         panic!("not a granular scene")
     };
     sc.material = Material::Coulomb {
         k: 1.0,
         phi_bed_deg,
         g,
+        density,
     };
     sc
 }

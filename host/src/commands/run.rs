@@ -5,9 +5,8 @@
 use crate::failure::Failure;
 use crate::scene::{Built, Scene};
 use crate::simulate::outputs::write_outputs;
-use crate::simulate::{MAX_THREADS, Options, simulate};
+use crate::simulate::{INTERRUPT, MAX_THREADS, Options, simulate_until_stopped};
 use clap::Args;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 /// Flags of `talus run`.
@@ -22,10 +21,11 @@ pub struct RunArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Show the progress bar also when stderr is not a terminal (then as plain lines).
+    /// Progress on stderr: a bar on a terminal, else a line every few seconds (the default;
+    /// the flag is kept for scripts that give it).
     #[arg(long, conflicts_with = "quiet")]
     pub progress: bool,
-    /// No progress bar and no closing summary line on stderr.
+    /// No progress and no closing summary line on stderr.
     #[arg(long)]
     pub quiet: bool,
 }
@@ -52,10 +52,26 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut built = build_scene(&a.scene)?;
     let opts = Options {
         threads: a.threads,
-        progress: !a.quiet && (a.progress || std::io::stderr().is_terminal()),
+        progress: !a.quiet,
     };
-    let r = simulate(&mut built, &opts)?;
+    // SIGINT and SIGTERM stop the run at the end of its step; what it has is written.
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_usize(signal, INTERRUPT.clone(), signal as usize)
+            .map_err(|e| Failure::io(format!("cannot install the signal handler: {e}")))?;
+    }
+    let r = simulate_until_stopped(&mut built, &opts)?;
     write_outputs(&built, &r, &a.out)?;
+    if let Some(f) = &r.stopped {
+        if !a.quiet {
+            eprintln!(
+                "talus run: stopped at t = {} s after {} steps; the outputs in {} hold the run up to there, marked incomplete in summary.json",
+                r.t_end,
+                r.steps,
+                a.out.display()
+            );
+        }
+        return Err(f.clone());
+    }
     if !a.quiet {
         let rel = if r.mass_initial > 0.0 {
             (r.mass_final - r.mass_initial) / r.mass_initial

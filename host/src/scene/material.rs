@@ -17,6 +17,9 @@ pub enum Material {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
+        /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
+        #[serde(default = "water_density")]
+        density: f64,
     },
     /// A dry granular material: K active/passive from φ_int and φ_bed (eq. 41), Coulomb friction
     /// with φ_bed.
@@ -34,6 +37,9 @@ pub enum Material {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
+        /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
+        #[serde(default = "default_density")]
+        density: f64,
     },
     /// A fixed K with Coulomb friction (K = 1: the isotropic model of Mangeney et al. 2000).
     Coulomb {
@@ -44,6 +50,9 @@ pub enum Material {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
+        /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
+        #[serde(default = "default_density")]
+        density: f64,
     },
     /// Voellmy friction μ σ + τ_y/ρ + g |u|²/ξ with a fixed K (K = 1: isotropic, as RAMMS and
     /// AvaFrame): the avalanche and debris-flow practitioners' law.
@@ -81,6 +90,9 @@ pub enum Material {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
+        /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
+        #[serde(default = "default_density")]
+        density: f64,
     },
     /// A fixed K without friction.
     ConstantK {
@@ -89,6 +101,9 @@ pub enum Material {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
         g: f64,
+        /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
+        #[serde(default = "default_density")]
+        density: f64,
     },
 }
 
@@ -100,6 +115,10 @@ fn default_density() -> f64 {
     2000.0
 }
 
+fn water_density() -> f64 {
+    1000.0
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -108,12 +127,24 @@ impl Material {
     /// Gravity (m/s²).
     pub fn g(&self) -> f64 {
         match *self {
-            Material::Water { g }
+            Material::Water { g, .. }
             | Material::Granular { g, .. }
             | Material::Coulomb { g, .. }
             | Material::Voellmy { g, .. }
             | Material::MuI { g, .. }
             | Material::ConstantK { g, .. } => g,
+        }
+    }
+
+    /// Bulk density ρ (kg/m³): 1000 for water, 2000 by default for the others.
+    pub fn density(&self) -> f64 {
+        match *self {
+            Material::Water { density, .. }
+            | Material::Granular { density, .. }
+            | Material::Coulomb { density, .. }
+            | Material::Voellmy { density, .. }
+            | Material::MuI { density, .. }
+            | Material::ConstantK { density, .. } => density,
         }
     }
 
@@ -125,6 +156,7 @@ impl Material {
         h_dry: f64,
     ) -> Result<Physics<T, AnyEarth<T>, AnyFriction<T>>, Error> {
         let f = T::from_f64;
+        limits::DENSITY.check("density", self.density())?;
         let earth = match *self {
             Material::Water { .. } => AnyEarth::Water,
             Material::Granular {

@@ -174,6 +174,8 @@ pub struct Built {
     pub model: Model<AnyConfig<f64>>,
     /// Cells that are walls (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
     pub solid: Vec<bool>,
+    /// The terrain's coordinate system as WKT (a DEM's `.prj` beside it), if it has one.
+    pub crs: Option<String>,
 }
 
 impl Built {
@@ -203,6 +205,21 @@ impl Built {
         match self.model.dispersion() {
             AnyDispersion::Hydrostatic => None,
             AnyDispersion::Boussinesq(_) => Some(self.grid.nh().worst_residual()),
+        }
+    }
+
+    /// A field as a raster on the scene's grid and georeference, wall cells and NaN NODATA.
+    pub fn field_raster(&self, values: &[f64]) -> Raster {
+        let (nx, ny) = self.grid.size();
+        Raster {
+            ncols: nx,
+            nrows: ny,
+            georef: self.georef,
+            data: values
+                .iter()
+                .zip(&self.solid)
+                .map(|(&v, &wall)| if wall { f64::NAN } else { v })
+                .collect(),
         }
     }
 
@@ -359,6 +376,23 @@ impl Scene {
                 )));
             }
         }
+        let crs = match &self.terrain {
+            Terrain::Dem { path, prj, .. } => {
+                let given = prj.is_some();
+                let prj = match prj {
+                    Some(p) => base.join(p),
+                    None => base.join(path).with_extension("prj"),
+                };
+                match std::fs::read_to_string(&prj) {
+                    Ok(wkt) => Some(wkt),
+                    Err(e) if e.kind() == std::io::ErrorKind::NotFound && !given => None,
+                    Err(e) => {
+                        return Err(Keyed::input(format!("cannot read {}: {e}", prj.display())));
+                    }
+                }
+            }
+            _ => None,
+        };
         Ok(Built {
             scene: self.clone(),
             grid,
@@ -366,6 +400,7 @@ impl Scene {
             dy,
             model,
             solid: bed.solid,
+            crs,
         })
     }
 

@@ -62,6 +62,10 @@ pub enum Terrain {
         /// What NODATA cells inside the grid are (default: an error).
         #[serde(default)]
         nodata: Nodata,
+        /// The DEM's coordinate system, a `.prj` file (WKT) whose text every output raster
+        /// gets beside it; default: the DEM's path with `.prj`, if that file exists.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        prj: Option<PathBuf>,
     },
 }
 
@@ -113,7 +117,10 @@ pub struct Bed {
 impl Terrain {
     /// The bed on the grid `grid` (a DEM brings its own grid), paths against `base`.
     pub(super) fn bed(&self, grid: &GridSpec, base: &Path) -> Result<Bed, Keyed> {
-        if let Terrain::Dem { path, crop, nodata } = self {
+        if let Terrain::Dem {
+            path, crop, nodata, ..
+        } = self
+        {
             let p = base.join(path);
             let mut r = Raster::read(&p)?;
             if let Some([i0, i1, j0, j1]) = crop {

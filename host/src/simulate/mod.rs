@@ -40,6 +40,7 @@ use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
+use talus_kernel::fv::Dispersion;
 use talus_kernel::fv::cell::velocity;
 use talus_kernel::fv::{Cell, StepReport, Stop};
 
@@ -115,6 +116,17 @@ pub struct RunResult {
     pub retries: u64,
     /// Maximum depth of every cell over the run, t = 0 included (m), row-major from the south.
     pub max_depth: Vec<f64>,
+    /// The depth (m) above which a cell counts as flowing for [`Self::peak_speed`] and
+    /// [`Self::arrival`]: [`flow_depth`] of the initial state.
+    pub flow_depth: f64,
+    /// Largest speed (u² + v²)^½ of every cell over the run while deeper than
+    /// [`Self::flow_depth`] (m/s), t = 0 included.
+    pub peak_speed: Vec<f64>,
+    /// Largest basal normal stress per unit density of every cell over the run, g h + p_nh
+    /// (m²/s², the stress the friction presses with; p_nh of each step's last solve).
+    pub peak_basal: Vec<f64>,
+    /// The first time each cell was deeper than [`Self::flow_depth`] (s); NaN: never.
+    pub arrival: Vec<f64>,
     /// Probe records in time order, probes in scene order within one time.
     pub probes: Vec<ProbeSample>,
     /// With the Boussinesq correction: the largest relative residual of its elliptic solves over
@@ -122,6 +134,23 @@ pub struct RunResult {
     pub nh_worst_residual: Option<f64>,
     /// Wall-clock time of the step loop (s).
     pub wall_seconds: f64,
+    /// Why the run stopped before `run.t_end`, if it did: the step budget, a stalled or
+    /// non-finite step, or a signal ([`INTERRUPT`]). The grid then holds the last good state,
+    /// `t_end` is the time reached, and the outputs are written marked incomplete.
+    pub stopped: Option<Failure>,
+}
+
+/// The number of the signal (SIGINT, SIGTERM) that asked the run to stop, 0: none. `talus run`
+/// registers its handlers on it; a run checks it after every step and stops at the next step's
+/// end, keeping what it has.
+pub static INTERRUPT: std::sync::LazyLock<std::sync::Arc<std::sync::atomic::AtomicUsize>> =
+    std::sync::LazyLock::new(|| std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0)));
+
+/// The depth (m) above which a cell counts as flowing (its speed enters the peak speed, its
+/// first time above it is its arrival): min(1 cm, 1 % of the deepest initial cell), at least
+/// `h_dry`, so that films at the margins, whose speed is noise, do not set the peaks.
+pub fn flow_depth(initial_max_depth: f64, h_dry: f64) -> f64 {
+    0.01_f64.min(0.01 * initial_max_depth).max(h_dry)
 }
 
 /// The cell containing (x, y), clamped to the grid (a probe on the east or north edge belongs to
@@ -189,7 +218,7 @@ impl Progress {
         }
     }
 
-    fn update(&mut self, started: Instant, t: f64, t_end: f64, steps: u64) {
+    fn update(&mut self, started: Instant, t: f64, t_end: f64, steps: u64, dt: f64, wet: usize) {
         match self {
             Progress::Off => {}
             Progress::Bar(bar) => {
@@ -206,17 +235,24 @@ impl Progress {
                     *bar = Some(b.with_elapsed(started.elapsed()));
                 }
                 if let Some(b) = bar {
-                    b.set_message(format!("t = {t:.3} s of {t_end} s, {steps} steps"));
+                    b.set_message(format!(
+                        "t = {t:.3} s of {t_end} s, {steps} steps, dt {dt:.2e} s, {wet} wet cells"
+                    ));
                     b.set_position(((t / t_end) * BAR_LENGTH as f64) as u64);
                 }
             }
             Progress::Lines(last) => {
                 if last.elapsed() >= LINES_EVERY {
                     *last = Instant::now();
+                    let elapsed = started.elapsed().as_secs_f64();
+                    let eta = if t > 0.0 {
+                        format!("{:.0} s", elapsed * (t_end - t) / t)
+                    } else {
+                        "-".to_string()
+                    };
                     eprintln!(
-                        "talus run: t = {t:.3} s of {t_end} s ({:.0} %), {steps} steps, {:.1} s",
+                        "talus run: t = {t:.3} s of {t_end} s ({:.0} %), {steps} steps, dt {dt:.2e} s, {wet} wet cells, {elapsed:.1} s, eta {eta}",
                         100.0 * t / t_end,
-                        started.elapsed().as_secs_f64()
                     );
                 }
             }
@@ -234,6 +270,17 @@ impl Progress {
 /// the time stepping). On success the grid holds the state at t_end; on failure (exit status 3:
 /// a non-finite state, or the step budget `run.max_steps` exhausted) it holds the last good state.
 pub fn simulate(built: &mut Built, opts: &Options) -> Result<RunResult, Failure> {
+    let mut r = simulate_until_stopped(built, opts)?;
+    match r.stopped.take() {
+        Some(f) => Err(f),
+        None => Ok(r),
+    }
+}
+
+/// [`simulate`], but a run that stops before `run.t_end` (the step budget, a stalled or
+/// non-finite step, a signal) returns what it recorded up to its last good state, with the
+/// reason in [`RunResult::stopped`]; only a failure before the first step is an error.
+pub fn simulate_until_stopped(built: &mut Built, opts: &Options) -> Result<RunResult, Failure> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = opts.threads {
         if !(1..=MAX_THREADS).contains(&n) {
@@ -276,11 +323,37 @@ fn step_loop(
     let mut probes = Vec::new();
     record(built, &probe_cells, &mut probes)?;
     let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+    let initial_max = max_depth.iter().fold(0.0_f64, |a, &h| a.max(h));
+    let flow_depth = flow_depth(initial_max, built.model.physics().h_dry());
+    let phys = *built.model.physics();
+    let hd = phys.h_dry();
+    let speed_of = |c: &talus_kernel::fv::Cell<f64>| {
+        if c.h > flow_depth {
+            velocity(c.hu, c.h, hd).hypot(velocity(c.hv, c.h, hd))
+        } else {
+            0.0
+        }
+    };
+    let mut peak_speed: Vec<f64> = built.grid.cells().iter().map(speed_of).collect();
+    let mut peak_basal: Vec<f64> = built
+        .grid
+        .cells()
+        .iter()
+        .map(|c| phys.bed_pressure(c, 0.0))
+        .collect();
+    let mut arrival: Vec<f64> = built
+        .grid
+        .cells()
+        .iter()
+        .map(|c| if c.h > flow_depth { 0.0 } else { f64::NAN })
+        .collect();
+    let disp = *built.model.dispersion();
     let mass_initial = built.grid.volume();
     let erodible_initial = built.grid.erodible_volume();
     let (mut steps, mut next) = (0_u64, 1_u64);
     let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
     let mut outflow = 0.0_f64;
+    let mut stopped: Option<Failure> = None;
     let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
     let mut last_report = started;
     while built.grid.time() < t_end {
@@ -300,42 +373,79 @@ fn step_loop(
             } else {
                 dt_min = dt_min.min(report.dt);
             }
+            let nh = g.nh();
             max_depth
                 .par_iter_mut()
+                .zip(peak_speed.par_iter_mut())
+                .zip(peak_basal.par_iter_mut())
+                .zip(arrival.par_iter_mut())
                 .zip(g.cells().par_iter())
-                .for_each(|(m, c)| {
+                .enumerate()
+                .for_each(|(k, ((((m, s), b), a), c))| {
                     if c.h > *m {
                         *m = c.h;
+                    }
+                    *s = s.max(speed_of(c));
+                    *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, k)));
+                    if a.is_nan() && c.h > flow_depth {
+                        *a = t;
                     }
                 });
             if last_report.elapsed() >= PROGRESS_EVERY {
                 last_report = Instant::now();
-                progress.update(started, t, t_end, steps);
+                let wet = g.cells().iter().filter(|c| c.h > hd).count();
+                progress.update(started, t, t_end, steps, report.dt, wet);
+            }
+            if INTERRUPT.load(std::sync::atomic::Ordering::Relaxed) != 0 {
+                return ControlFlow::Break(());
             }
             ControlFlow::Continue(())
         };
-        let done = built
+        let done = match built
             .model
             .advance_to(&mut built.grid, target, budget, on_step)
-            .map_err(Failure::from)?;
+        {
+            Ok(d) => d,
+            Err(e) => {
+                // The step left the grid as it was before it: the last good state.
+                let mut f = Failure::from(e);
+                f.message = format!("{} (at t = {} s)", f.message, built.grid.time());
+                stopped = Some(f);
+                break;
+            }
+        };
         match done.stop {
-            Stop::Reached | Stop::Halted => {}
+            Stop::Reached => {}
+            Stop::Halted => {
+                let signal = INTERRUPT.load(std::sync::atomic::Ordering::Relaxed);
+                stopped = Some(Failure {
+                    code: 128 + signal as i32,
+                    message: format!(
+                        "interrupted by signal {signal} at t = {} s, before t_end = {t_end} s",
+                        done.t
+                    ),
+                });
+                break;
+            }
             Stop::Budget => {
-                return Err(Failure::no_solution(format!(
+                stopped = Some(Failure::no_solution(format!(
                     "no solution: the step budget run.max_steps = {} is spent at t = {} s, before t_end = {t_end} s (raise max_steps)",
                     run.max_steps, done.t
                 )));
+                break;
             }
             Stop::Stalled => {
-                return Err(Failure::no_solution(format!(
+                stopped = Some(Failure::no_solution(format!(
                     "no solution: the time step fell below the resolution of t at t = {} s, before t_end = {t_end} s",
                     done.t
                 )));
+                break;
             }
         }
         record(built, &probe_cells, &mut probes)?;
         next += 1;
     }
+    let t_end = built.grid.time();
     if !dt_min.is_finite() {
         dt_min = dt_min_landing;
     }
@@ -353,9 +463,14 @@ fn step_loop(
         clamped,
         retries,
         max_depth,
+        flow_depth,
+        peak_speed,
+        peak_basal,
+        arrival,
         probes,
         nh_worst_residual: built.nh_worst_residual(),
         wall_seconds: started.elapsed().as_secs_f64(),
+        stopped,
     })
 }
 

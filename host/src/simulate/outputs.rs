@@ -6,9 +6,14 @@
 //! | `summary.json` | the scene, the scheme, the step statistics, volumes, maximum depth, affected area, run-out extent, wall time |
 //! | `probes.csv` | `t,probe,x,y,h,u,v,pb`: the cell containing each probe at t = 0, every `probe_interval` and t_end |
 //! | `final.csv` | `x,y,zb,h,u,v,pb` for every cell at t_end, rows from south to north, x fastest |
-//! | `max_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
+//! | `peak_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
 //! | `final_depth.asc` | depth at t_end (m), same grid |
-//! | `max_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
+//! | `peak_speed.asc` | maximum speed (m/s) while deeper than the run's flow depth ([`super::flow_depth`]) |
+//! | `peak_pressure.asc` | peak impact pressure ρ \|u\|² (Pa), ρ the material's `density` |
+//! | `peak_basal_pressure.asc` | peak basal normal stress ρ (g h + p_nh) (Pa), eq. (32) at the bed |
+//! | `arrival_time.asc` | first time deeper than the flow depth (s); NODATA: never reached |
+//! | `*.prj` | beside each `.asc`: the terrain's coordinate system (the DEM's `.prj`), where it has one |
+//! | `peak_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
 //!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
@@ -22,6 +27,7 @@
 use crate::failure::Failure;
 use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
+use crate::io::raster::Raster;
 use crate::scene::{Built, Scene};
 use crate::simulate::{RunResult, velocities};
 use serde::Serialize;
@@ -160,6 +166,35 @@ pub fn depth_stats(built: &Built, r: &RunResult) -> DepthStats {
     }
 }
 
+/// The largest finite value of `values` (row-major on the scene's grid) as JSON: the value,
+/// the centre of its cell, and whether that cell lies on the grid's edge or next to a wall cell
+/// (where a maximum may be the wall's doing: a flow banked against it, or leaving the domain).
+fn peak_json(built: &Built, values: &[f64]) -> serde_json::Value {
+    let (nx, ny) = built.grid.size();
+    let mut best: Option<(f64, usize)> = None;
+    for (k, &v) in values.iter().enumerate() {
+        if v.is_finite() && best.is_none_or(|(b, _)| v > b) {
+            best = Some((v, k));
+        }
+    }
+    let Some((v, k)) = best else {
+        return serde_json::Value::Null;
+    };
+    let (i, j) = (k % nx, k / nx);
+    let wall = |i: usize, j: usize| built.solid.get(j * nx + i).is_some_and(|&s| s);
+    let edge = i == 0 || j == 0 || i + 1 == nx || j + 1 == ny;
+    let beside_wall = (i > 0 && wall(i - 1, j))
+        || (i + 1 < nx && wall(i + 1, j))
+        || (j > 0 && wall(i, j - 1))
+        || (j + 1 < ny && wall(i, j + 1));
+    let g = &built.georef;
+    serde_json::json!({
+        "value": v,
+        "at": [g.xll + (i as f64 + 0.5) * g.cellsize, g.yll + (j as f64 + 0.5) * built.dy],
+        "beside_wall_or_edge": edge || beside_wall,
+    })
+}
+
 /// The JSON summary of a run (`summary.json`).
 pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failure> {
     let s = &built.scene;
@@ -169,6 +204,13 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         v.map_err(|e| Failure::io(format!("cannot render the summary: {e}")))
     };
     let stats = depth_stats(built, r);
+    let peaks = peak_rasters(built, r);
+    let peaks_json = serde_json::json!({
+        "depth_m": peak_json(built, &r.max_depth),
+        "speed_m_s": peak_json(built, &r.peak_speed),
+        "pressure_pa": peak_json(built, &peaks[2].data),
+        "basal_pressure_pa": peak_json(built, &peaks[3].data),
+    });
     // initial + entrained − outflow = final, relative to what the run ever held.
     let held = (r.mass_initial + r.entrained).max(f64::MIN_POSITIVE);
     let balance = (r.mass_initial + r.entrained - r.outflow - r.mass_final) / held;
@@ -177,7 +219,7 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
     } else {
         0.0
     };
-    Ok(serde_json::json!({
+    let mut v = serde_json::json!({
         "name": s.name,
         "description": s.description,
         "t_end": r.t_end,
@@ -192,7 +234,6 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "threads": r.threads,
         "scheme": json(serde_json::to_value(s.numerics))?,
         "material": json(serde_json::to_value(s.material))?,
-        "entrainment": json(serde_json::to_value(&s.entrainment))?,
         "boundaries": json(serde_json::to_value(&s.boundaries))?,
         "dt_min": r.dt_min,
         "dt_max": r.dt_max,
@@ -203,9 +244,6 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "mass_initial": r.mass_initial,
         "mass_final": r.mass_final,
         "mass_relative_change": relative,
-        "entrained_volume": r.entrained,
-        "outflow_volume": r.outflow,
-        "volume_balance_error": balance,
         "max_depth": stats.max_depth,
         "max_depth_at": [stats.max_depth_x, stats.max_depth_y],
         "extent_threshold": stats.threshold,
@@ -219,7 +257,26 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         "probes": s.probes.len(),
         "wall_seconds": r.wall_seconds,
         "units": "SI: m, s, m^3 (mass_* are volumes sum(h) dx dy; volume_balance_error = (mass_initial + entrained_volume - outflow_volume - mass_final) / (mass_initial + entrained_volume)), m^2 (areas)",
-    }))
+    });
+    if let Some(o) = v.as_object_mut() {
+        o.insert(
+            "entrainment".into(),
+            json(serde_json::to_value(&s.entrainment))?,
+        );
+        o.insert("entrained_volume".into(), r.entrained.into());
+        o.insert("outflow_volume".into(), r.outflow.into());
+        o.insert("volume_balance_error".into(), balance.into());
+        o.insert("flow_depth".into(), r.flow_depth.into());
+        o.insert("peaks".into(), peaks_json);
+        o.insert("complete".into(), r.stopped.is_none().into());
+        o.insert(
+            "stopped".into(),
+            r.stopped
+                .as_ref()
+                .map_or(serde_json::Value::Null, |f| f.message.clone().into()),
+        );
+    }
+    Ok(v)
 }
 
 /// `probes.csv`: `t,probe,x,y,h,u,v,pb`.
@@ -262,37 +319,67 @@ pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
     Ok(t.into_bytes())
 }
 
-/// The names of the output files, in the order [`render_outputs`] returns them.
-pub const OUTPUTS: [&str; 6] = [
+/// The names of the output files, in the order [`render_outputs`] returns them (each `.asc`
+/// with a `.prj` of the same name after it where the terrain has a coordinate system).
+pub const OUTPUTS: [&str; 10] = [
     "summary.json",
     "probes.csv",
     "final.csv",
-    "max_depth.asc",
+    "peak_depth.asc",
     "final_depth.asc",
-    "max_depth.png",
+    "peak_speed.asc",
+    "peak_pressure.asc",
+    "peak_basal_pressure.asc",
+    "arrival_time.asc",
+    "peak_depth.png",
 ];
 
-/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`]. The grid must
+/// The peak fields of a run as rasters on the scene's grid, wall cells NODATA: depth (m), speed
+/// (m/s), impact pressure ρ |u|² (Pa) from the peak speed, basal pressure ρ (g h + p_nh) (Pa),
+/// and arrival time (s; NODATA where the flow never arrived).
+pub fn peak_rasters(built: &Built, r: &RunResult) -> [Raster; 5] {
+    let rho = built.scene.material.density();
+    let speed = built.field_raster(&r.peak_speed);
+    let pressure: Vec<f64> = r.peak_speed.iter().map(|u| rho * u * u).collect();
+    let basal: Vec<f64> = r.peak_basal.iter().map(|s| rho * s).collect();
+    [
+        built.depth_raster(&r.max_depth),
+        speed,
+        built.field_raster(&pressure),
+        built.field_raster(&basal),
+        built.field_raster(&r.arrival),
+    ]
+}
+
+/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`], each `.asc`
+/// followed by its `.prj` (the terrain's coordinate system, WKT) where it has one. The grid must
 /// hold the state at the end of the run `r`.
-pub fn render_outputs(
-    built: &Built,
-    r: &RunResult,
-) -> Result<Vec<(&'static str, Vec<u8>)>, Failure> {
+pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u8>)>, Failure> {
     let summary = serde_json::to_vec_pretty(&summary(built, r)?)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let png = max_depth_png(built, r)?;
-    let mut files = vec![
-        (OUTPUTS[0], summary),
-        (OUTPUTS[1], probes_csv(&built.scene, r)),
-        (OUTPUTS[2], final_csv(built)?),
-        (
-            OUTPUTS[3],
-            built.depth_raster(&r.max_depth).to_asc().into_bytes(),
-        ),
-        (OUTPUTS[4], built.depth_raster(&depth).to_asc().into_bytes()),
+    let [peak_depth, speed, pressure, basal, arrival] = peak_rasters(built, r);
+    let rasters = [
+        (OUTPUTS[3], peak_depth),
+        (OUTPUTS[4], built.depth_raster(&depth)),
+        (OUTPUTS[5], speed),
+        (OUTPUTS[6], pressure),
+        (OUTPUTS[7], basal),
+        (OUTPUTS[8], arrival),
     ];
-    files.push((OUTPUTS[5], png));
+    let mut files = vec![
+        (OUTPUTS[0].to_string(), summary),
+        (OUTPUTS[1].to_string(), probes_csv(&built.scene, r)),
+        (OUTPUTS[2].to_string(), final_csv(built)?),
+    ];
+    for (name, raster) in rasters {
+        files.push((name.to_string(), raster.to_asc().into_bytes()));
+        if let Some(wkt) = &built.crs {
+            files.push((name.replace(".asc", ".prj"), wkt.clone().into_bytes()));
+        }
+    }
+    files.push((OUTPUTS[9].to_string(), png));
     Ok(files)
 }
 
@@ -326,8 +413,8 @@ pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
     maps::render(&map)
 }
 
-/// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all six
-/// as one (see [`write_all_atomic`]).
+/// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all of
+/// them as one (see [`write_all_atomic`]).
 pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Failure> {
     let files = render_outputs(built, r)?;
     std::fs::create_dir_all(dir)
