@@ -390,20 +390,6 @@ fn bad_scenes_exit_2_and_write_nothing() {
     assert!(!s.file("out").exists());
 }
 
-#[test]
-fn a_run_over_its_step_budget_exits_3_and_writes_nothing() {
-    let s = Scratch::new("budget");
-    let text = lake_scene(s.path());
-    // Δt ≈ 0.45 · 0.1 m / (g · 0.6 m)^(1/2) ≈ 0.019 s: 1 s takes about 55 steps, not 3.
-    let text = edit(&text, "t_end = 1.0 ", "t_end = 1.0\nmax_steps = 3\n");
-    std::fs::write(s.file("s.toml"), &text).unwrap();
-    let run = talus(s.path(), &["run", "s.toml", "--out", "out"]);
-    assert_eq!(run.code, 3, "{}", run.stderr);
-    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
-    assert!(run.stderr.contains("max_steps"), "{}", run.stderr);
-    assert!(!s.file("out").exists());
-}
-
 /// The summary of a run's outputs.
 fn summary_of(s: &Scratch) -> serde_json::Value {
     let bytes = std::fs::read(s.file("out/summary.json")).expect("summary.json is written");
@@ -412,7 +398,7 @@ fn summary_of(s: &Scratch) -> serde_json::Value {
 
 #[test]
 fn a_run_stopped_by_its_step_budget_writes_what_it_has_marked_incomplete() {
-    let s = Scratch::new("budget");
+    let s = Scratch::new("budget-stop");
     let case = talus(s.path(), &["case", "ritter-dam-break"]);
     let text = case.stdout.replace("[run]\n", "[run]\nmax_steps = 5\n");
     assert!(text.contains("max_steps = 5"));

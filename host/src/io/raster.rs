@@ -138,6 +138,82 @@ impl Raster {
         })
     }
 
+    /// The raster resampled to cells of `cellsize` (m) over the same extent (as many whole
+    /// cells as fit from the lower-left corner): bilinear interpolation of the elevations at the
+    /// new cell centres from the four nearest old ones, extrapolated linearly past the outer
+    /// centres (so a plane stays exact everywhere), NODATA-aware (the weights of NODATA cells
+    /// are dropped and the rest renormalised; NODATA where all four are).
+    pub fn resample(&self, cellsize: f64) -> Result<Raster, Failure> {
+        let c = self.georef.cellsize;
+        if !(cellsize.is_finite() && cellsize > 0.0) {
+            return Err(Failure::input(format!(
+                "invalid cellsize: {cellsize} (valid: a cell size > 0 m)"
+            )));
+        }
+        let ncols = ((self.ncols as f64 * c) / cellsize + 1e-9).floor() as usize;
+        let nrows = ((self.nrows as f64 * c) / cellsize + 1e-9).floor() as usize;
+        if ncols == 0 || nrows == 0 || ncols * nrows > 50_000_000 {
+            return Err(Failure::input(format!(
+                "invalid cellsize: {cellsize} m gives {ncols} x {nrows} cells (valid: 1 to 5e7 cells)"
+            )));
+        }
+        let at = |i: usize, j: usize| self.data[j * self.ncols + i];
+        // The index of the lower of the two old centres that bracket u (old cells), and the
+        // fraction past it: clamped to the first and last pair, so past the outer centres the
+        // fraction lies outside [0, 1] and the interpolation extrapolates.
+        let bracket = |u: f64, n: usize| -> (usize, f64) {
+            if n < 2 {
+                return (0, 0.0);
+            }
+            let k = (u.floor().max(0.0) as usize).min(n - 2);
+            (k, u - k as f64)
+        };
+        let mut data = Vec::with_capacity(ncols * nrows);
+        for j in 0..nrows {
+            let v = ((j as f64 + 0.5) * cellsize) / c - 0.5;
+            let (j0, fy) = bracket(v, self.nrows);
+            let j1 = (j0 + 1).min(self.nrows - 1);
+            for i in 0..ncols {
+                let u = ((i as f64 + 0.5) * cellsize) / c - 0.5;
+                let (i0, fx) = bracket(u, self.ncols);
+                let i1 = (i0 + 1).min(self.ncols - 1);
+                let taps = [
+                    (at(i0, j0), (1.0 - fx) * (1.0 - fy)),
+                    (at(i1, j0), fx * (1.0 - fy)),
+                    (at(i0, j1), (1.0 - fx) * fy),
+                    (at(i1, j1), fx * fy),
+                ];
+                let (mut sum, mut w) = (0.0, 0.0);
+                let mut all = true;
+                for (z, wt) in taps {
+                    if z.is_finite() {
+                        sum += wt * z;
+                        w += wt;
+                    } else {
+                        all = false;
+                    }
+                }
+                data.push(if all {
+                    sum
+                } else if w > 0.0 {
+                    sum / w
+                } else {
+                    f64::NAN
+                });
+            }
+        }
+        Ok(Raster {
+            ncols,
+            nrows,
+            georef: Georef {
+                xll: self.georef.xll,
+                yll: self.georef.yll,
+                cellsize,
+            },
+            data,
+        })
+    }
+
     /// Renders as ESRI ASCII (NaN as NODATA −9999), north row first.
     pub fn to_asc(&self) -> String {
         let g = &self.georef;
@@ -171,6 +247,80 @@ impl Raster {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A plane z = a + b x + c y sampled at cell centres, with NODATA where `hole` says.
+    fn plane(
+        ncols: usize,
+        nrows: usize,
+        cellsize: f64,
+        hole: impl Fn(usize, usize) -> bool,
+    ) -> Raster {
+        let (xll, yll) = (1000.0, 2000.0);
+        let mut data = Vec::new();
+        for j in 0..nrows {
+            for i in 0..ncols {
+                let x = xll + (i as f64 + 0.5) * cellsize;
+                let y = yll + (j as f64 + 0.5) * cellsize;
+                data.push(if hole(i, j) {
+                    f64::NAN
+                } else {
+                    500.0 - 0.3 * (x - xll) + 0.15 * (y - yll)
+                });
+            }
+        }
+        Raster {
+            ncols,
+            nrows,
+            georef: Georef { xll, yll, cellsize },
+            data,
+        }
+    }
+
+    #[test]
+    fn resampling_to_twice_the_cell_size_and_back_keeps_a_plane_exact() {
+        let r = plane(40, 30, 5.0, |_, _| false);
+        let coarse = r.resample(10.0).unwrap();
+        assert_eq!((coarse.ncols, coarse.nrows), (20, 15));
+        // The coarse cells are the plane at their own centres...
+        let exact = plane(20, 15, 10.0, |_, _| false);
+        for (a, b) in coarse.data.iter().zip(&exact.data) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        // ... and back at 5 m, also past the outer centres (extrapolated), the original.
+        let back = coarse.resample(5.0).unwrap();
+        assert_eq!((back.ncols, back.nrows), (40, 30));
+        for (a, b) in back.data.iter().zip(&r.data) {
+            assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+        }
+        assert_eq!(back.georef.xll, r.georef.xll);
+        assert!(r.resample(0.0).is_err() && r.resample(1e6).is_err());
+    }
+
+    #[test]
+    fn resampling_skips_nodata_and_keeps_it_where_nothing_is_left() {
+        // A 4 x 4 block of NODATA in a plane: at 2.5 m the cells whose four taps are all in
+        // the block stay NODATA; those beside it take the mean of their valid taps, within the
+        // plane's change over one old cell (0.45 m/m x 5 m); farther away the plane is exact.
+        let hole = |i: usize, j: usize| (10..14).contains(&i) && (10..14).contains(&j);
+        let r = plane(30, 30, 5.0, hole);
+        let fine = r.resample(2.5).unwrap();
+        let exact = plane(60, 60, 2.5, |_, _| false);
+        let (mut kept, mut nodata) = (0, 0);
+        for (k, (a, b)) in fine.data.iter().zip(&exact.data).enumerate() {
+            let (i, j) = ((k % 60) as f64 * 0.5, (k / 60) as f64 * 0.5);
+            let near = (8.5..15.0).contains(&i) && (8.5..15.0).contains(&j);
+            if a.is_nan() {
+                assert!(near, "NODATA far from the hole at {k}");
+                nodata += 1;
+            } else {
+                kept += 1;
+                let bound = if near { 0.45 * 5.0 } else { 1e-9 };
+                assert!((a - b).abs() <= bound, "{k}: {a} vs {b}");
+            }
+        }
+        assert!(nodata > 0 && nodata < 8 * 8, "{nodata} NODATA cells");
+        assert_eq!(kept + nodata, 3600);
+    }
 
     #[test]
     fn round_trip_with_nodata_and_row_order() {

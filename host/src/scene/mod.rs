@@ -320,15 +320,11 @@ impl Scene {
             mu: vec![0.0; n],
             mv: vec![0.0; n],
         };
-        let crop = match self.terrain {
-            Terrain::Dem { crop, .. } => crop,
-            _ => None,
-        };
         let site = Site {
             bed: &bed,
             g: model.physics().g(),
             base,
-            crop,
+            terrain: &self.terrain,
         };
         for r in &self.releases {
             r.place(&site, &mut mass)?;

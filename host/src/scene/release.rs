@@ -1,6 +1,6 @@
 //! The initial mass of a scene (`[[release]]`): shapes that add depth and momentum to the grid.
 
-use super::terrain::Bed;
+use super::terrain::{Bed, Terrain};
 use super::{Keyed, invalid};
 use crate::io::raster::Raster;
 use serde::{Deserialize, Serialize};
@@ -91,7 +91,7 @@ fn three() -> f64 {
 }
 
 /// Where releases are placed: the bed, gravity (for a wave's celerity), the directory of the
-/// scene's files and the DEM's crop (a release raster is cropped as the DEM is).
+/// scene's files and the terrain (a release raster is cropped and resampled as the DEM is).
 pub(super) struct Site<'a> {
     /// The bed and its grid.
     pub bed: &'a Bed,
@@ -99,8 +99,8 @@ pub(super) struct Site<'a> {
     pub g: f64,
     /// The directory relative paths are resolved against.
     pub base: &'a Path,
-    /// The DEM's crop [i0, i1, j0, j1], if any.
-    pub crop: Option<[usize; 4]>,
+    /// The terrain: a raster on the DEM's grid is cropped and resampled as it is.
+    pub terrain: &'a Terrain,
 }
 
 impl Site<'_> {
@@ -109,10 +109,7 @@ impl Site<'_> {
     pub fn raster(&self, path: &Path, what: &str) -> Result<Raster, Keyed> {
         let (nx, ny, georef) = (self.bed.nx, self.bed.ny, self.bed.georef);
         let p = self.base.join(path);
-        let mut r = Raster::read(&p)?;
-        if let Some([i0, i1, j0, j1]) = self.crop {
-            r = r.crop((i0, i1), (j0, j1))?;
-        }
+        let r = self.terrain.prepare(Raster::read(&p)?)?;
         if (r.ncols, r.nrows) != (nx, ny)
             || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
             || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize

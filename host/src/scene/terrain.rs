@@ -56,9 +56,18 @@ pub enum Terrain {
     Dem {
         /// The `.asc` file.
         path: PathBuf,
-        /// [i0, i1, j0, j1].
+        /// [i0, i1, j0, j1]: columns and rows from the south-west corner.
         #[serde(default)]
         crop: Option<[usize; 4]>,
+        /// [x_min, y_min, x_max, y_max] (m, the DEM's coordinates): the crop as a bounding box,
+        /// widened to whole cells (instead of `crop`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bbox: Option<[f64; 4]>,
+        /// Resample the (cropped) DEM to cells of this size (m): bilinear, NODATA-aware
+        /// ([`crate::io::raster::Raster::resample`]); rasters on the DEM's grid (releases,
+        /// erodible depths) are resampled alike.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cellsize: Option<f64>,
         /// What NODATA cells inside the grid are (default: an error).
         #[serde(default)]
         nodata: Nodata,
@@ -115,17 +124,54 @@ pub struct Bed {
 }
 
 impl Terrain {
+    /// A raster on the DEM's grid (the DEM itself, a release or erodible raster) cropped and
+    /// resampled as the scene says (`crop` or `bbox`, then `cellsize`); other terrains leave
+    /// it as it is.
+    pub(super) fn prepare(&self, r: Raster) -> Result<Raster, Keyed> {
+        let Terrain::Dem {
+            crop,
+            bbox,
+            cellsize,
+            ..
+        } = self
+        else {
+            return Ok(r);
+        };
+        let mut r = r;
+        match (crop, bbox) {
+            (Some(_), Some(_)) => {
+                return Err(Keyed::input(
+                    "invalid [terrain]: give crop (indices) or bbox (coordinates), not both",
+                ));
+            }
+            (Some([i0, i1, j0, j1]), None) => r = r.crop((*i0, *i1), (*j0, *j1))?,
+            (None, Some([x0, y0, x1, y1])) => {
+                let g = r.georef;
+                let col = |x: f64| ((x - g.xll) / g.cellsize).clamp(0.0, r.ncols as f64);
+                let row = |y: f64| ((y - g.yll) / g.cellsize).clamp(0.0, r.nrows as f64);
+                if !(x0 < x1 && y0 < y1) {
+                    return Err(Keyed::input(format!(
+                        "invalid bbox [{x0}, {y0}, {x1}, {y1}] (valid: x_min < x_max, y_min < y_max)"
+                    )));
+                }
+                let (i0, i1) = (col(*x0).floor() as usize, col(*x1).ceil() as usize);
+                let (j0, j1) = (row(*y0).floor() as usize, row(*y1).ceil() as usize);
+                r = r.crop((i0, i1), (j0, j1))?;
+            }
+            (None, None) => {}
+        }
+        if let Some(c) = cellsize {
+            limits::DX.check("cellsize", *c)?;
+            r = r.resample(*c)?;
+        }
+        Ok(r)
+    }
+
     /// The bed on the grid `grid` (a DEM brings its own grid), paths against `base`.
     pub(super) fn bed(&self, grid: &GridSpec, base: &Path) -> Result<Bed, Keyed> {
-        if let Terrain::Dem {
-            path, crop, nodata, ..
-        } = self
-        {
+        if let Terrain::Dem { path, nodata, .. } = self {
             let p = base.join(path);
-            let mut r = Raster::read(&p)?;
-            if let Some([i0, i1, j0, j1]) = crop {
-                r = r.crop((*i0, *i1), (*j0, *j1))?;
-            }
+            let mut r = self.prepare(Raster::read(&p)?)?;
             let solid: Vec<bool> = r.data.iter().map(|v| !v.is_finite()).collect();
             if let Some(k) = solid.iter().position(|&s| s) {
                 match nodata {

@@ -1,0 +1,90 @@
+//! Terrain preparation in the scene: a crop given as a bounding box in the DEM's coordinates,
+//! and resampling to a cell size, on the shipped avaKot DEM.
+#![allow(clippy::unwrap_used)]
+
+use std::path::Path;
+use talus_host::scene::{Scene, Terrain};
+
+fn avakot() -> (Scene, std::path::PathBuf) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    (Scene::read(&dir.join("avakot.toml")).unwrap(), dir)
+}
+
+fn set(sc: &mut Scene, crop: Option<[usize; 4]>, bbox: Option<[f64; 4]>, cellsize: Option<f64>) {
+    if let Terrain::Dem {
+        crop: c,
+        bbox: b,
+        cellsize: s,
+        ..
+    } = &mut sc.terrain
+    {
+        (*c, *b, *s) = (crop, bbox, cellsize);
+    }
+}
+
+#[test]
+fn a_bounding_box_crops_as_the_indices_do() {
+    let (mut by_index, dir) = avakot();
+    let (mut by_box, _) = avakot();
+    // The scene's crop, columns 0..360 and rows 30..480 of cells 4.997688906601 m from the
+    // corner (176973.4379983592, 376237.8363761630): the same box in metres, inside its cells.
+    let (xll, yll, c) = (176973.4379983592, 376237.836376163, 4.997688906601);
+    set(&mut by_index, Some([0, 360, 30, 480]), None, None);
+    set(
+        &mut by_box,
+        None,
+        Some([
+            xll + 0.2 * c,
+            yll + 30.1 * c,
+            xll + 359.9 * c,
+            yll + 479.5 * c,
+        ]),
+        None,
+    );
+    let (a, b) = (by_index.build(&dir).unwrap(), by_box.build(&dir).unwrap());
+    assert_eq!(a.grid.size(), b.grid.size());
+    assert_eq!(a.georef, b.georef);
+    assert_eq!(a.grid.bed(), b.grid.bed());
+    assert_eq!(a.grid.volume(), b.grid.volume());
+    set(
+        &mut by_box,
+        Some([0, 360, 30, 480]),
+        Some([0.0, 0.0, 1.0, 1.0]),
+        None,
+    );
+    assert!(by_box.build(&dir).is_err(), "crop and bbox together");
+}
+
+#[test]
+fn a_cell_size_resamples_the_dem_and_its_release() {
+    // avaKot at 10 m instead of 5 m: half the cells each way, the same corner, the bed within
+    // the DEM's range, and the release box (a shape, placed on the new cells) about as large.
+    let (mut sc, dir) = avakot();
+    let fine = sc.build(&dir).unwrap();
+    set(&mut sc, Some([0, 360, 30, 480]), None, Some(10.0));
+    let coarse = sc.build(&dir).unwrap();
+    assert_eq!(coarse.grid.size(), (179, 224));
+    assert_eq!(coarse.georef.cellsize, 10.0);
+    assert_eq!(
+        (coarse.georef.xll, coarse.georef.yll),
+        (fine.georef.xll, fine.georef.yll)
+    );
+    let range = |b: &[f64]| {
+        b.iter()
+            .zip(fine.solid.iter().chain(std::iter::repeat(&false)))
+            .filter(|(z, _)| z.is_finite())
+            .fold((f64::MAX, f64::MIN), |(lo, hi), (&z, _)| {
+                (lo.min(z), hi.max(z))
+            })
+    };
+    let ((lo, hi), (clo, chi)) = (range(fine.grid.bed()), range(coarse.grid.bed()));
+    assert!(
+        clo >= lo - 1e-9 && chi <= hi + 1e-9,
+        "{clo}..{chi} outside {lo}..{hi}"
+    );
+    let (v0, v1) = (fine.grid.volume(), coarse.grid.volume());
+    assert!((v1 - v0).abs() < 0.1 * v0, "{v0} -> {v1}");
+    assert!(sc.build(&dir).is_ok());
+    set(&mut sc, None, None, Some(-1.0));
+    assert!(sc.build(&dir).is_err());
+}
