@@ -142,7 +142,7 @@ fn lake_at_rest_writes_every_output_and_stays_at_rest() {
     );
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stderr.is_empty(), "--quiet: {}", run.stderr);
-    // Exactly the ten outputs, no temporaries (an analytic terrain has no coordinate system:
+    // Exactly the twelve outputs, no temporaries (an analytic terrain has no coordinate system:
     // no .prj).
     assert_eq!(
         s.listing("out"),
@@ -154,7 +154,9 @@ fn lake_at_rest_writes_every_output_and_stays_at_rest() {
             "peak_depth.asc",
             "peak_depth.png",
             "peak_pressure.asc",
+            "peak_pressure.png",
             "peak_speed.asc",
+            "peak_speed.png",
             "probes.csv",
             "summary.json"
         ]
@@ -320,7 +322,7 @@ fn a_one_dimensional_scene_runs_and_conserves_its_volume() {
     std::fs::write(s.file("s.toml"), &text).unwrap();
     let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert_eq!(s.listing("out").len(), 10);
+    assert_eq!(s.listing("out").len(), 12);
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(s.file("out/summary.json")).unwrap()).unwrap();
     let (m0, m1) = (
@@ -406,7 +408,7 @@ fn a_run_stopped_by_its_step_budget_writes_what_it_has_marked_incomplete() {
     let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
     assert_eq!(run.code, 3, "{}", run.stderr);
     assert!(run.stderr.contains("step budget"), "{}", run.stderr);
-    assert_eq!(s.listing("out").len(), 10);
+    assert_eq!(s.listing("out").len(), 12);
     let summary = summary_of(&s);
     assert_eq!(summary["complete"], false);
     assert!(summary["stopped"].as_str().unwrap().contains("step budget"));
@@ -455,7 +457,7 @@ fn a_run_stopped_by_sigterm_writes_what_it_has_marked_incomplete() {
         Some(128 + 15),
         "exit status 143 after SIGTERM"
     );
-    assert_eq!(s.listing("out").len(), 10, "every output written");
+    assert_eq!(s.listing("out").len(), 12, "every output written");
     let summary = summary_of(&s);
     assert_eq!(summary["complete"], false);
     assert!(summary["stopped"].as_str().unwrap().contains("signal 15"));

@@ -95,10 +95,15 @@ pub struct DepthMap<'a> {
     pub solid: &'a [bool],
     /// The depth mapped (the maximum over the run), row-major from the south (m).
     pub depth: &'a [f64],
-    /// The depth at the end of the run, drawn too in a 1-D profile (m).
+    /// The depth at the end of the run, drawn too in a 1-D profile (m); empty: not drawn.
     pub final_depth: &'a [f64],
     /// Depths at or below this are not coloured (m).
     pub threshold: f64,
+    /// What `depth` is, with its unit, for the colour bar and a profile's axis: "depth (m)",
+    /// or another field mapped the same way ("speed (m/s)").
+    pub label: &'a str,
+    /// The name of the mapped field in a profile's legend ("maximum depth").
+    pub name: &'a str,
 }
 
 /// A number in short form for labels: up to 3 significant digits, no trailing zeros.
@@ -263,7 +268,8 @@ impl Drop for TempPng {
 /// caller writes the bytes with the other outputs.
 pub fn render(map: &DepthMap) -> Result<Vec<u8>, Failure> {
     let n = map.nx * map.ny;
-    if map.zb.len() != n || map.depth.len() != n || map.final_depth.len() != n || n == 0 {
+    let final_ok = map.final_depth.is_empty() || map.final_depth.len() == n;
+    if map.zb.len() != n || map.depth.len() != n || !final_ok || n == 0 {
         return Err(Failure::io(format!(
             "cannot draw {}: the fields do not match the grid of {} x {} cells",
             map.title, map.nx, map.ny
@@ -304,13 +310,17 @@ fn profile(map: &DepthMap) -> LineChart {
     let axis = if along_x { "x (m)" } else { "y (m)" };
     let top = map.depth.iter().copied().fold(0.0, f64::max);
     let mut chart =
-        LineChart::new(map.title, Axis::new(axis), Axis::new("depth (m)")).subtitle(format!(
+        LineChart::new(map.title, Axis::new(axis), Axis::new(map.label)).subtitle(format!(
             "{} (a 1-D scene: a profile through the middle of the grid instead of a map)",
             map.subtitle
         ));
     chart.y = chart.y.range(0.0, scale_top(top.max(map.threshold)) * 1.05);
-    chart.push(Series::line("maximum depth", line(map.depth), PALETTE[1]).with_width(3));
-    chart.push(Series::dashed("depth at t_end", line(map.final_depth), PALETTE[2]).with_width(2));
+    chart.push(Series::line(map.name, line(map.depth), PALETTE[1]).with_width(3));
+    if !map.final_depth.is_empty() {
+        chart.push(
+            Series::dashed("depth at t_end", line(map.final_depth), PALETTE[2]).with_width(2),
+        );
+    }
     chart
 }
 
@@ -510,7 +520,7 @@ where
             .map_err(e)?;
     }
     root.draw_text(
-        "depth (m)",
+        map.label,
         &font(15.0)
             .into_text_style(root)
             .pos(Pos::new(HPos::Left, VPos::Bottom)),

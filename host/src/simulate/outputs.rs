@@ -14,6 +14,7 @@
 //! | `arrival_time.asc` | first time deeper than the flow depth (s); NODATA: never reached |
 //! | `*.prj` | beside each `.asc`: the terrain's coordinate system (the DEM's `.prj`), where it has one |
 //! | `peak_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
+//! | `peak_speed.png`, `peak_pressure.png` | the same for the peak speed and the peak impact pressure (kPa) |
 //!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
@@ -321,7 +322,7 @@ pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
 
 /// The names of the output files, in the order [`render_outputs`] returns them (each `.asc`
 /// with a `.prj` of the same name after it where the terrain has a coordinate system).
-pub const OUTPUTS: [&str; 10] = [
+pub const OUTPUTS: [&str; 12] = [
     "summary.json",
     "probes.csv",
     "final.csv",
@@ -332,6 +333,8 @@ pub const OUTPUTS: [&str; 10] = [
     "peak_basal_pressure.asc",
     "arrival_time.asc",
     "peak_depth.png",
+    "peak_speed.png",
+    "peak_pressure.png",
 ];
 
 /// The peak fields of a run as rasters on the scene's grid, wall cells NODATA: depth (m), speed
@@ -380,6 +383,9 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
         }
     }
     files.push((OUTPUTS[9].to_string(), png));
+    let [speed_png, pressure_png] = peak_pngs(built, r)?;
+    files.push((OUTPUTS[10].to_string(), speed_png));
+    files.push((OUTPUTS[11].to_string(), pressure_png));
     Ok(files)
 }
 
@@ -409,8 +415,53 @@ pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
         depth: &r.max_depth,
         final_depth: &depth,
         threshold: stats.threshold,
+        label: "depth (m)",
+        name: "maximum depth",
     };
     maps::render(&map)
+}
+
+/// The map of the peak speed (`peak_speed.png`) and of the peak impact pressure in kPa
+/// (`peak_pressure.png`) over the hillshade, drawn as the depth map is (square-root scale, cells
+/// the flow never reached not coloured).
+pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> {
+    let (nx, ny) = built.grid.size();
+    let rho = built.scene.material.density();
+    let kpa: Vec<f64> = r.peak_speed.iter().map(|u| rho * u * u / 1000.0).collect();
+    let draw = |what: &str, label: &str, name: &str, field: &[f64]| {
+        let title = format!("{}: {what}", built.scene.name);
+        let subtitle = format!(
+            "t = 0 to {} s, where deeper than {} m; colour on a square-root scale",
+            r.t_end,
+            maps::short(r.flow_depth)
+        );
+        maps::render(&DepthMap {
+            title: &title,
+            subtitle: &subtitle,
+            nx,
+            ny,
+            xll: built.georef.xll,
+            yll: built.georef.yll,
+            dx: built.georef.cellsize,
+            dy: built.dy,
+            zb: built.grid.bed(),
+            solid: &built.solid,
+            depth: field,
+            final_depth: &[],
+            threshold: 0.0,
+            label,
+            name,
+        })
+    };
+    Ok([
+        draw("peak speed", "speed (m/s)", "peak speed", &r.peak_speed)?,
+        draw(
+            "peak impact pressure",
+            "pressure (kPa)",
+            "peak impact pressure",
+            &kpa,
+        )?,
+    ])
 }
 
 /// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all of
