@@ -88,3 +88,68 @@ fn a_cell_size_resamples_the_dem_and_its_release() {
     set(&mut sc, None, None, Some(-1.0));
     assert!(sc.build(&dir).is_err());
 }
+
+/// A GeoJSON file with one polygon (a pentagon around (x, y) of radius `r`), in a directory of
+/// its own; returns its path.
+fn pentagon(name: &str, x: f64, y: f64, r: f64) -> std::path::PathBuf {
+    let ring: Vec<String> = (0..=5)
+        .map(|k| {
+            let a = std::f64::consts::TAU * (k % 5) as f64 / 5.0;
+            format!("[{}, {}]", x + r * a.cos(), y + r * a.sin())
+        })
+        .collect();
+    let text = format!(
+        r#"{{"type": "FeatureCollection", "features": [{{"type": "Feature", "properties": {{}},
+        "geometry": {{"type": "Polygon", "coordinates": [[{}]]}}}}]}}"#,
+        ring.join(", ")
+    );
+    let dir = std::env::temp_dir().join(format!("talus-polygon-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("release.geojson");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_polygon_release_by_volume_places_its_volume_on_each_shipped_dem() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for (scene, x, y) in [
+        ("avakot.toml", 177835.5, 376640.2),
+        ("ryggfonn-2021.toml", 409969.0, 6870496.0),
+    ] {
+        let mut sc = Scene::read(&dir.join(scene)).unwrap();
+        let path = pentagon(scene, x, y, 80.0);
+        let toml = format!(
+            "shape = \"polygon\"\npath = {:?}\nvolume = 100000.0\n",
+            path.display().to_string()
+        );
+        sc.releases = vec![toml::from_str(&toml).unwrap()];
+        let built = sc.build(&dir).unwrap();
+        let placed = built.grid.volume();
+        let err = (placed - 1e5).abs() / 1e5;
+        eprintln!("{scene}: {placed:.6} m^3 placed ({err:.1e}) over the pentagon");
+        assert!(err < 1e-9, "{scene}: {placed}");
+        assert_eq!(built.release_volumes.len(), 1);
+        assert!((built.release_volumes[0] - 1e5).abs() < 1e-9 * 1e5);
+        // The cells filled are those whose centre lies inside: the pentagon's area
+        // (5/2 r² sin 72°) to within its perimeter's cells.
+        let (dx, dy) = (built.georef.cellsize, built.dy);
+        let cells = built.grid.cells().iter().filter(|c| c.h > 0.0).count() as f64;
+        let area = 2.5 * 80.0f64.powi(2) * (72.0f64).to_radians().sin();
+        assert!(
+            (cells * dx * dy - area).abs() < 5.0 * 80.0 * 1.18 * dx,
+            "{cells} cells"
+        );
+        // By depth instead: 2 m everywhere inside.
+        let toml = format!(
+            "shape = \"polygon\"\npath = {:?}\ndepth = 2.0\n",
+            path.display().to_string()
+        );
+        sc.releases = vec![toml::from_str(&toml).unwrap()];
+        let built = sc.build(&dir).unwrap();
+        assert!((built.grid.volume() - 2.0 * cells * dx * dy).abs() < 1e-6);
+        let both = format!("{toml}volume = 5.0\n");
+        sc.releases = vec![toml::from_str(&both).unwrap()];
+        assert!(sc.build(&dir).is_err(), "depth and volume together");
+    }
+}

@@ -181,6 +181,8 @@ pub const MU_I_L: Range = open_closed(0.0, 1e3, "0 < l <= 1000 m");
 pub const ENTRAINMENT_RATE: Range = closed(0.0, 1.0, "0 <= entrainment rate <= 1 1/m");
 /// Erodible depth (m).
 pub const ERODIBLE: Range = closed(0.0, 1e4, "0 <= erodible depth <= 1e4 m");
+/// A release volume (m³): up to 1e12, a large rock avalanche times a thousand.
+pub const VOLUME: Range = open_closed(0.0, 1e12, "0 < volume <= 1e12 m^3");
 /// Velocity difference over which the active/passive switch of K is regularised (m/s).
 pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
 /// Speed below which K relaxes to its at-rest value (m/s); 0: never.

@@ -12,7 +12,7 @@
 //! [material]      # kind = "water" | "granular" | "coulomb" | "voellmy" | "mu-i" | "constant-k"
 //! kind = "water"
 //! [entrainment]   # rate (E_s, 1/m) and depth (m) or raster: an erodible bed (optional)
-//! [[release]]     # shape = "box" | "solitary" | "cylinder" | "lake" | "raster"; any number
+//! [[release]]     # shape = "box" | "solitary" | "cylinder" | "lake" | "raster" | "polygon"
 //! shape = "box"
 //! [boundaries]    # "wall" | "open" | { inflow = [[t, q, h], ...] } for west, east, south, north
 //! [numerics]      # flux, reconstruction, cfl, h_dry; pressure, alpha, nh_sweeps, nh_off_*
@@ -176,6 +176,8 @@ pub struct Built {
     pub solid: Vec<bool>,
     /// The terrain's coordinate system as WKT (a DEM's `.prj` beside it), if it has one.
     pub crs: Option<String>,
+    /// The volume each `[[release]]` placed (m³), in scene order.
+    pub release_volumes: Vec<f64>,
 }
 
 impl Built {
@@ -326,8 +328,19 @@ impl Scene {
             base,
             terrain: &self.terrain,
         };
+        // Each release's volume as placed (m³): what it adds on fluid cells.
+        let mut release_volumes = Vec::with_capacity(self.releases.len());
+        let fluid_sum = |h: &[f64]| -> f64 {
+            h.iter()
+                .zip(&bed.solid)
+                .filter(|(_, s)| !**s)
+                .map(|(h, _)| h)
+                .sum()
+        };
         for r in &self.releases {
+            let before = fluid_sum(&mass.h);
             r.place(&site, &mut mass)?;
+            release_volumes.push((fluid_sum(&mass.h) - before) * georef.cellsize * dy);
         }
         let erodible = match &self.entrainment {
             Some(e) => Some(e.depths(&site)?),
@@ -397,6 +410,7 @@ impl Scene {
             model,
             solid: bed.solid,
             crs,
+            release_volumes,
         })
     }
 

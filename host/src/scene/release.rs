@@ -74,6 +74,49 @@ pub enum Release {
         /// The `.asc` file.
         path: PathBuf,
     },
+    /// The release area of a practitioner's polygon: every (multi)polygon of a GeoJSON file
+    /// (`.geojson`, in the terrain's coordinates), the cells whose centre lies inside it, solid
+    /// cells excluded; filled to `depth`, or to the uniform depth that places `volume`.
+    Polygon {
+        /// The `.geojson` file (a FeatureCollection, a Feature or a geometry).
+        path: PathBuf,
+        /// Depth (m), vertical as the model's.
+        #[serde(default)]
+        depth: Option<f64>,
+        /// Volume (m³), placed exactly: depth = volume / (cells inside × dx dy).
+        #[serde(default)]
+        volume: Option<f64>,
+    },
+}
+
+/// The polygons of a GeoJSON document (a FeatureCollection, a Feature or a bare geometry).
+fn polygons(text: &str, name: &str) -> Result<geo::MultiPolygon<f64>, Keyed> {
+    let bad = |what: String| Keyed::input(format!("{name}: {what}"));
+    let doc: geojson::GeoJson = text
+        .parse()
+        .map_err(|e| bad(format!("not GeoJSON ({e})")))?;
+    let geometries: Vec<geojson::Geometry> = match doc {
+        geojson::GeoJson::FeatureCollection(fc) => {
+            fc.features.into_iter().filter_map(|f| f.geometry).collect()
+        }
+        geojson::GeoJson::Feature(f) => f.geometry.into_iter().collect(),
+        geojson::GeoJson::Geometry(g) => vec![g],
+    };
+    let mut out = Vec::new();
+    for g in geometries {
+        let g: geo::Geometry<f64> = g
+            .try_into()
+            .map_err(|e| bad(format!("a geometry that geo cannot read ({e})")))?;
+        match g {
+            geo::Geometry::Polygon(p) => out.push(p),
+            geo::Geometry::MultiPolygon(m) => out.extend(m.0),
+            _ => return Err(bad("a geometry that is not a polygon".to_string())),
+        }
+    }
+    if out.is_empty() {
+        return Err(bad("no polygon in it".to_string()));
+    }
+    Ok(geo::MultiPolygon(out))
 }
 
 fn neg_inf() -> f64 {
@@ -222,6 +265,45 @@ impl Release {
                 limits::ELEVATION.check("level", *level)?;
                 for (hk, z) in m.h.iter_mut().zip(&b.zb) {
                     *hk += (level - z).max(0.0);
+                }
+            }
+            Release::Polygon {
+                path,
+                depth,
+                volume,
+            } => {
+                let p = site.base.join(path);
+                let text = std::fs::read_to_string(&p)
+                    .map_err(|e| Keyed::input(format!("cannot read {}: {e}", p.display())))?;
+                let area = polygons(&text, &p.display().to_string())?;
+                let inside: Vec<usize> = (0..nx * ny)
+                    .filter(|&k| !b.solid.get(k).copied().unwrap_or(false))
+                    .filter(|&k| {
+                        let (x, y) = centre(k % nx, k / nx);
+                        geo::Contains::contains(&area, &geo::Point::new(x, y))
+                    })
+                    .collect();
+                if inside.is_empty() {
+                    return Err(Keyed::input(format!(
+                        "{}: no cell centre of the grid lies inside the polygon",
+                        p.display()
+                    )));
+                }
+                let cell_area = georef.cellsize * dy;
+                let d = match (depth, volume) {
+                    (Some(d), None) => limits::DEPTH.check("depth", *d)?,
+                    (None, Some(v)) => {
+                        limits::VOLUME.check("volume", *v)?;
+                        limits::DEPTH.check("depth", v / (inside.len() as f64 * cell_area))?
+                    }
+                    _ => {
+                        return Err(Keyed::input(
+                            "invalid polygon release: give exactly one of depth (m) or volume (m^3)",
+                        ));
+                    }
+                };
+                for k in inside {
+                    m.h[k] += d;
                 }
             }
             Release::Raster { path } => {

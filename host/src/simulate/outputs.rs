@@ -268,6 +268,10 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         o.insert("outflow_volume".into(), r.outflow.into());
         o.insert("volume_balance_error".into(), balance.into());
         o.insert("flow_depth".into(), r.flow_depth.into());
+        o.insert(
+            "release_volumes".into(),
+            json(serde_json::to_value(&built.release_volumes))?,
+        );
         o.insert("peaks".into(), peaks_json);
         o.insert("complete".into(), r.stopped.is_none().into());
         o.insert(
