@@ -153,3 +153,44 @@ fn a_polygon_release_by_volume_places_its_volume_on_each_shipped_dem() {
         assert!(sc.build(&dir).is_err(), "depth and volume together");
     }
 }
+
+#[test]
+fn a_release_raster_off_the_terrains_grid_is_an_error_that_says_how() {
+    // Ryggfonn's release raster is on the DEM's 5 m grid; the same numbers stated as 5.01 m
+    // cells are not, and the error gives both grids.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let sc = Scene::read(&dir.join("ryggfonn-2021.toml")).unwrap();
+    assert!(sc.build(&dir).is_ok());
+    let src = dir.join("../data/ngi_ryggfonn_2021-04-11/Ryggfonn_2021-04-11_05m_1.0m_h0.asc");
+    let text = std::fs::read_to_string(src).unwrap();
+    let off: String = text
+        .lines()
+        .map(|l| {
+            if l.to_ascii_lowercase().starts_with("cellsize") {
+                "cellsize 5.01".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let tmp = std::env::temp_dir().join(format!("talus-raster-{}.asc", std::process::id()));
+    std::fs::write(&tmp, off).unwrap();
+    let mut bad = sc.clone();
+    bad.releases = vec![
+        toml::from_str(&format!(
+            "shape = \"raster\"\npath = {:?}\n",
+            tmp.display().to_string()
+        ))
+        .unwrap(),
+    ];
+    let Err(e) = bad.build(&dir) else {
+        panic!("a raster of 5.01 m cells on a 5 m grid was accepted");
+    };
+    let msg = e.to_string();
+    assert!(
+        msg.contains("not on the terrain's grid") && msg.contains("5.01"),
+        "{msg}"
+    );
+    let _ = std::fs::remove_file(tmp);
+}

@@ -156,10 +156,20 @@ impl Site<'_> {
         if (r.ncols, r.nrows) != (nx, ny)
             || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
             || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize
+            || (r.georef.cellsize - georef.cellsize).abs() > 1e-9 * georef.cellsize
         {
             return Err(Keyed::input(format!(
-                "{}: the {what} raster is not on the terrain's grid",
-                p.display()
+                "{}: the {what} raster is not on the terrain's grid ({} x {} cells of {} m from \
+                 ({}, {}); the terrain has {nx} x {ny} cells of {} m from ({}, {}))",
+                p.display(),
+                r.ncols,
+                r.nrows,
+                r.georef.cellsize,
+                r.georef.xll,
+                r.georef.yll,
+                georef.cellsize,
+                georef.xll,
+                georef.yll
             )));
         }
         Ok(r)
