@@ -427,12 +427,11 @@ impl Scene {
         let phys = self.material.physics::<T>(n.h_dry)?;
         let law = *phys.friction();
         let law = match &self.entrainment {
-            Some(e) => Entraining::new(law, T::from_f64(e.rate)).map_err(|e| match e {
-                Error::InvalidParameter { value, valid, .. } => {
-                    Error::invalid("rate", value, valid)
-                }
-                other => other,
-            })?,
+            Some(e) => {
+                // Checked under its scene key first; the kernel checks it again.
+                limits::ENTRAINMENT_RATE.check("rate", e.rate)?;
+                Entraining::new(law, T::from_f64(e.rate))?
+            }
             None => Entraining::off(law),
         };
         let model = Model::new(

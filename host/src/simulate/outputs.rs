@@ -167,10 +167,11 @@ pub fn depth_stats(built: &Built, r: &RunResult) -> DepthStats {
     }
 }
 
-/// The largest finite value of `values` (row-major on the scene's grid) as JSON: the value,
-/// the centre of its cell, and whether that cell lies on the grid's edge or next to a wall cell
-/// (where a maximum may be the wall's doing: a flow banked against it, or leaving the domain).
-fn peak_json(built: &Built, values: &[f64]) -> serde_json::Value {
+/// The largest finite value of `values` (row-major on the scene's grid) as JSON, mapped
+/// through `to` (increasing: the peak of ρ u² is where u peaks): the value, the centre of its
+/// cell, and whether that cell lies on the grid's edge or next to a wall cell (where a maximum
+/// may be the wall's doing: a flow banked against it, or leaving the domain).
+fn peak_json(built: &Built, values: &[f64], to: impl Fn(f64) -> f64) -> serde_json::Value {
     let (nx, ny) = built.grid.size();
     let mut best: Option<(f64, usize)> = None;
     for (k, &v) in values.iter().enumerate() {
@@ -190,7 +191,7 @@ fn peak_json(built: &Built, values: &[f64]) -> serde_json::Value {
         || (j + 1 < ny && wall(i, j + 1));
     let g = &built.georef;
     serde_json::json!({
-        "value": v,
+        "value": to(v),
         "at": [g.xll + (i as f64 + 0.5) * g.cellsize, g.yll + (j as f64 + 0.5) * built.dy],
         "beside_wall_or_edge": edge || beside_wall,
     })
@@ -205,12 +206,12 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         v.map_err(|e| Failure::io(format!("cannot render the summary: {e}")))
     };
     let stats = depth_stats(built, r);
-    let peaks = peak_rasters(built, r);
+    let rho = s.material.density();
     let peaks_json = serde_json::json!({
-        "depth_m": peak_json(built, &r.max_depth),
-        "speed_m_s": peak_json(built, &r.peak_speed),
-        "pressure_pa": peak_json(built, &peaks[2].data),
-        "basal_pressure_pa": peak_json(built, &peaks[3].data),
+        "depth_m": peak_json(built, &r.max_depth, |h| h),
+        "speed_m_s": peak_json(built, &r.peak_speed, |u| u),
+        "pressure_pa": peak_json(built, &r.peak_speed, |u| rho * u * u),
+        "basal_pressure_pa": peak_json(built, &r.peak_basal, |b| rho * b),
     });
     // initial + entrained − outflow = final, relative to what the run ever held.
     let held = (r.mass_initial + r.entrained).max(f64::MIN_POSITIVE);

@@ -25,6 +25,34 @@ fn dopri<T: Real>(rtol: f64, atol: f64) -> DormandPrince<T> {
     DormandPrince::new(T::from_f64(rtol), T::from_f64(atol))
 }
 
+/// `m` with each of its settings in turn set to `v`, with the setting's name.
+fn with_each_setting<T: Real>(m: DormandPrince<T>, v: T) -> [(DormandPrince<T>, &'static str); 4] {
+    [
+        (DormandPrince { rtol: v, ..m }, "rtol"),
+        (DormandPrince { atol: v, ..m }, "atol"),
+        (DormandPrince { h_max: v, ..m }, "h_max"),
+        (
+            DormandPrince {
+                h_init: Some(v),
+                ..m
+            },
+            "h_init",
+        ),
+    ]
+}
+
+/// The system y' = −y with none of [`Wild`]'s traps in reach.
+fn tame<T: Real>() -> Wild<T> {
+    let c = T::from_f64;
+    Wild {
+        rate: -T::ONE,
+        none_below: c(f64::NEG_INFINITY),
+        nan_beyond: c(f64::INFINITY),
+        inf_below: c(f64::NEG_INFINITY),
+        event_above: c(f64::INFINITY),
+    }
+}
+
 pub(crate) fn paper_wave<T: Real>() -> SolitaryWave<T> {
     SolitaryWave::new(T::from_f64(1.5), T::ONE, T::from_f64(3.0)).unwrap()
 }
@@ -108,29 +136,11 @@ fn nan_everywhere<T: Real>() {
     let wave = paper_wave::<T>();
     let name = invalid_name(wave.profile(&Rk4::new(n), &chi, &mut y));
     assert_eq!(name, "step");
-    let settings: [(DormandPrince<T>, &str); 4] = [
-        (DormandPrince { rtol: n, ..m }, "rtol"),
-        (DormandPrince { atol: n, ..m }, "atol"),
-        (DormandPrince { h_max: n, ..m }, "h_max"),
-        (
-            DormandPrince {
-                h_init: Some(n),
-                ..m
-            },
-            "h_init",
-        ),
-    ];
-    for (method, name) in settings {
+    for (method, name) in with_each_setting(m, n) {
         assert_eq!(invalid_name(wave.profile(&method, &chi, &mut y)), name);
     }
     // integrate: every argument.
-    let sys = Wild {
-        rate: -T::ONE,
-        none_below: c(f64::NEG_INFINITY),
-        nan_beyond: c(f64::INFINITY),
-        inf_below: c(f64::NEG_INFINITY),
-        event_above: c(f64::INFINITY),
-    };
+    let sys = tame::<T>();
     let y0 = State::<T, 2>::new(T::ONE, T::ZERO);
     let xs = [T::ZERO, T::ONE];
     let mut ys = [State::<T, 2>::from_element(T::ZERO); 2];
@@ -279,29 +289,11 @@ fn negative_zero<T: Real>() {
         "step"
     );
     let m = dopri::<T>(1e-6, 1e-8);
-    let settings: [(DormandPrince<T>, &str); 4] = [
-        (DormandPrince { rtol: z, ..m }, "rtol"),
-        (DormandPrince { atol: z, ..m }, "atol"),
-        (DormandPrince { h_max: z, ..m }, "h_max"),
-        (
-            DormandPrince {
-                h_init: Some(z),
-                ..m
-            },
-            "h_init",
-        ),
-    ];
-    for (method, name) in settings {
+    for (method, name) in with_each_setting(m, z) {
         assert_eq!(invalid_name(wave.profile(&method, &chi, &mut y)), name);
     }
     // An interval from −0 to +0 is empty: the output at 0 is the initial state.
-    let sys = Wild {
-        rate: -T::ONE,
-        none_below: c(f64::NEG_INFINITY),
-        nan_beyond: c(f64::INFINITY),
-        inf_below: c(f64::NEG_INFINITY),
-        event_above: c(f64::INFINITY),
-    };
+    let sys = tame::<T>();
     let y0 = State::<T, 2>::new(T::ONE, T::ZERO);
     let mut ys = [State::<T, 2>::from_element(T::ZERO); 1];
     let run = integrate(&m, &sys, z, y0, T::ZERO, &[T::ZERO], &mut ys).unwrap();
