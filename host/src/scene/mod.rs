@@ -18,6 +18,7 @@
 //! [numerics]      # flux, reconstruction, cfl, h_dry; pressure, alpha, nh_sweeps, nh_off_*
 //! [run]           # t_end, max_steps, probe_interval, map
 //! [[probe]]       # name, x, y
+//! [summary]       # depth_thresholds, speed_thresholds, pressure_thresholds_kpa, runout_depth
 //! ```
 //!
 //! Units are SI, angles in degrees. Positions are in the scene's frame: the grid's lower-left
@@ -31,6 +32,7 @@ pub mod entrainment;
 pub mod material;
 pub mod numerics;
 pub mod release;
+pub mod summary;
 pub mod terrain;
 
 pub use boundary::{BcName, BcSpec, BoundarySpec};
@@ -38,6 +40,7 @@ pub use entrainment::EntrainmentSpec;
 pub use material::Material;
 pub use numerics::{Numerics, Pressure};
 pub use release::Release;
+pub use summary::SummarySpec;
 pub use terrain::{Bed, Bump, Nodata, Terrain};
 
 use crate::failure::Failure;
@@ -83,6 +86,9 @@ pub struct Scene {
     /// Points where depth and velocity are recorded over time.
     #[serde(default, rename = "probe")]
     pub probes: Vec<Probe>,
+    /// The thresholds of the summary's affected areas and run-out.
+    #[serde(default)]
+    pub summary: SummarySpec,
 }
 
 /// The grid of an analytic terrain.
@@ -308,6 +314,7 @@ impl Scene {
     }
 
     fn build_keyed(&self, base: &Path) -> Result<Built, Keyed> {
+        self.summary.validate()?;
         let bed = self.terrain.bed(&self.grid, base)?;
         let (nx, ny, georef, dy) = (bed.nx, bed.ny, bed.georef, bed.dy);
         let model = self.model_keyed::<f64>()?;

@@ -31,6 +31,7 @@
 //! [`outputs`].
 
 pub mod outputs;
+pub mod runout;
 
 use crate::failure::Failure;
 use crate::fv::HostGrid;

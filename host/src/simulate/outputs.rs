@@ -3,7 +3,7 @@
 //!
 //! | file | content |
 //! |---|---|
-//! | `summary.json` | the scene, the scheme, the step statistics, volumes, maximum depth, affected area, run-out extent, wall time |
+//! | `summary.json` | the scene, the scheme, the step statistics, volumes, maximum depth, affected area, run-out extent, the areas above the `[summary]` thresholds (`area_above`), the run-out along the flow with fall height and travel angle (`runout`, [`crate::simulate::runout`]), wall time |
 //! | `probes.csv` | `t,probe,x,y,h,u,v,pb`: the cell containing each probe at t = 0, every `probe_interval` and t_end |
 //! | `final.csv` | `x,y,zb,h,u,v,pb` for every cell at t_end, rows from south to north, x fastest |
 //! | `peak_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
@@ -30,6 +30,7 @@ use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
 use crate::io::raster::Raster;
 use crate::scene::{Built, Scene};
+use crate::simulate::runout::{Plan, Runout, areas_above, runout};
 use crate::simulate::{RunResult, velocities};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -172,7 +173,6 @@ pub fn depth_stats(built: &Built, r: &RunResult) -> DepthStats {
 /// cell, and whether that cell lies on the grid's edge or next to a wall cell (where a maximum
 /// may be the wall's doing: a flow banked against it, or leaving the domain).
 fn peak_json(built: &Built, values: &[f64], to: impl Fn(f64) -> f64) -> serde_json::Value {
-    let (nx, ny) = built.grid.size();
     let mut best: Option<(f64, usize)> = None;
     for (k, &v) in values.iter().enumerate() {
         if v.is_finite() && best.is_none_or(|(b, _)| v > b) {
@@ -182,18 +182,12 @@ fn peak_json(built: &Built, values: &[f64], to: impl Fn(f64) -> f64) -> serde_js
     let Some((v, k)) = best else {
         return serde_json::Value::Null;
     };
-    let (i, j) = (k % nx, k / nx);
-    let wall = |i: usize, j: usize| built.solid.get(j * nx + i).is_some_and(|&s| s);
-    let edge = i == 0 || j == 0 || i + 1 == nx || j + 1 == ny;
-    let beside_wall = (i > 0 && wall(i - 1, j))
-        || (i + 1 < nx && wall(i + 1, j))
-        || (j > 0 && wall(i, j - 1))
-        || (j + 1 < ny && wall(i, j + 1));
-    let g = &built.georef;
+    let plan = plan(built);
+    let [x, y, _] = plan.centre(k);
     serde_json::json!({
         "value": to(v),
-        "at": [g.xll + (i as f64 + 0.5) * g.cellsize, g.yll + (j as f64 + 0.5) * built.dy],
-        "beside_wall_or_edge": edge || beside_wall,
+        "at": [x, y],
+        "beside_wall_or_edge": plan.beside_wall_or_edge(k),
     })
 }
 
@@ -274,6 +268,12 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
             json(serde_json::to_value(&built.release_volumes))?,
         );
         o.insert("peaks".into(), peaks_json);
+        o.insert("area_above".into(), area_above_json(built, r)?);
+        let threshold = s.summary.runout_depth.unwrap_or(stats.threshold);
+        o.insert(
+            "runout".into(),
+            json(serde_json::to_value(runout_of(built, r, threshold)))?,
+        );
         o.insert("complete".into(), r.stopped.is_none().into());
         o.insert(
             "stopped".into(),
@@ -283,6 +283,46 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
         );
     }
     Ok(v)
+}
+
+/// The geometry and bed of the run's grid, for [`runout`].
+fn plan(built: &Built) -> Plan<'_> {
+    let (nx, ny) = built.grid.size();
+    Plan {
+        nx,
+        ny,
+        xll: built.georef.xll,
+        yll: built.georef.yll,
+        dx: built.georef.cellsize,
+        dy: built.dy,
+        zb: built.grid.bed(),
+        solid: &built.solid,
+    }
+}
+
+/// The run-out of the run `r` (see [`crate::simulate::runout`]) through the cells whose peak
+/// depth exceeded `threshold` (m), from the cells flowing at t = 0.
+pub fn runout_of(built: &Built, r: &RunResult, threshold: f64) -> Option<Runout> {
+    let release: Vec<bool> = r.arrival.iter().map(|&t| t == 0.0).collect();
+    runout(&plan(built), &r.max_depth, &release, threshold)
+}
+
+/// `area_above` of the summary: per field and threshold of `[summary]`, the area whose peak
+/// exceeded it.
+fn area_above_json(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failure> {
+    let spec = &built.scene.summary;
+    let cell = built.georef.cellsize * built.dy;
+    let kpa = built.scene.material.density() / 1000.0;
+    let pressure: Vec<f64> = r.peak_speed.iter().map(|u| kpa * u * u).collect();
+    let field = |peak: &[f64], t: &[f64]| {
+        serde_json::to_value(areas_above(peak, &built.solid, t, cell))
+            .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))
+    };
+    Ok(serde_json::json!({
+        "depth_m": field(&r.max_depth, &spec.depth_thresholds)?,
+        "speed_m_s": field(&r.peak_speed, &spec.speed_thresholds)?,
+        "pressure_kpa": field(&pressure, &spec.pressure_thresholds_kpa)?,
+    }))
 }
 
 /// `probes.csv`: `t,probe,x,y,h,u,v,pb`.
