@@ -298,9 +298,7 @@ mod tests {
         let zb = vec![0.0; nx * ny];
         let solid = vec![false; nx * ny];
         let mut peak = vec![0.0; nx * ny];
-        for i in 0..=10 {
-            peak[i] = 1.0;
-        }
+        peak[..=10].fill(1.0);
         for j in 0..=10 {
             peak[j * nx + 10] = 1.0;
         }
