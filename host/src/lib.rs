@@ -16,6 +16,7 @@
 //! | [`io::data`] | embedded laboratory data and comparisons |
 //! | [`io::plot`] | figure helpers: axes, lines, points, the embedded font |
 //! | [`io::maps`] | PNG maps: maximum depth over a hillshade |
+//! | [`progress`] | progress of a long command on stderr: a bar or lines, an ETA, `--quiet` |
 //! | [`fv`] | the full 2-D solver: the kernel's finite-volume operations on `Vec` storage, all cores |
 //! | [`steady`] | the kernel's steady solvers with `Vec` storage, in f64 or f32 |
 //! | [`steady::numerics`] | run-time choice of method and scalar |
@@ -23,6 +24,7 @@
 //! | [`scene::cases`] | the canonical scenes of the tests (`talus case` prints them) |
 //! | [`simulate`] | an unsteady run: the step loop and what it records |
 //! | [`simulate::outputs`] | a run's output files: summary, probes, final state, rasters, map |
+//! | [`simulate::checkpoint`] | a run's whole state in `checkpoint.bin`, for `talus run --resume` |
 //! | [`report`] | `talus report`: its topics, and `talus report all` |
 //! | [`report::common`] | what several topics share: scalars and their names, times, the hump reference |
 //! | [`report::ode`] | topic `ode`: error against run time of the steady problems |
@@ -48,11 +50,12 @@
 //! |---|---|
 //! | `failure` | nothing |
 //! | `io` | failure |
+//! | `progress` | nothing of the crate |
 //! | `fv` | nothing of the crate |
 //! | `steady` | failure, io |
 //! | `scene` | fv, io, failure |
-//! | `simulate` | scene, fv, io, failure |
-//! | `report` | simulate, scene, steady, fv, io, failure |
+//! | `simulate` | scene, fv, io, progress, failure |
+//! | `report` | simulate, scene, steady, fv, io, progress, failure |
 //! | `commands` | everything |
 //! | `lib.rs` | commands (and failure, for the type of [`run`]) |
 //!
@@ -66,6 +69,7 @@ pub mod commands;
 pub mod failure;
 pub mod fv;
 pub mod io;
+pub mod progress;
 pub mod report;
 pub mod scene;
 pub mod simulate;

@@ -28,6 +28,7 @@
 use crate::failure::Failure;
 use crate::fv::any::{AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use crate::io::output::write_all_atomic;
+use crate::progress::Progress;
 use crate::scene::{Material, Numerics};
 use clap::Args;
 use serde::{Deserialize, Serialize};
@@ -54,6 +55,9 @@ pub struct ReplayArgs {
     /// Output directory (created if missing): predictions.csv and summary.json.
     #[arg(long)]
     pub out: PathBuf,
+    /// No progress and no closing line on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// A station file.
@@ -316,11 +320,13 @@ impl StationFile {
     }
 }
 
-/// Runs the readings through a station built from `file` (relative paths against `base`).
+/// Runs the readings through a station built from `file` (relative paths against `base`),
+/// reporting the readings done to `progress`.
 pub fn replay(
     file: &StationFile,
     base: &Path,
     readings: &[Reading<f64>],
+    progress: &mut Progress,
 ) -> Result<Replay, Failure> {
     let disp = file
         .numerics
@@ -330,10 +336,10 @@ pub fn replay(
         ($nx:literal) => {
             match disp {
                 AnyDispersion::Hydrostatic => {
-                    run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic)
+                    run::<Hydrostatic, $nx>(file, base, readings, Hydrostatic, progress)
                 }
                 AnyDispersion::Boussinesq(nh) => {
-                    run::<Boussinesq<f64>, $nx>(file, base, readings, nh)
+                    run::<Boussinesq<f64>, $nx>(file, base, readings, nh, progress)
                 }
             }
         };
@@ -357,6 +363,7 @@ fn run<D, const NX: usize>(
     base: &Path,
     readings: &[Reading<f64>],
     disp: D,
+    progress: &mut Progress,
 ) -> Result<Replay, Failure>
 where
     D: FixedScratch<f64, NX, 1>,
@@ -386,7 +393,11 @@ where
         &channel, model, gauge, forecast, th, w.density,
     )?);
     let mut rows = Vec::with_capacity(readings.len());
-    for &r in readings {
+    let n = readings.len();
+    for (k, &r) in readings.iter().enumerate() {
+        progress.update(k as f64 / n as f64, || {
+            format!("reading {} of {n}, t = {} s", k + 1, r.t)
+        });
         let up = st.push(r)?;
         rows.push(Row {
             reading: r,
@@ -524,7 +535,8 @@ pub fn run_command(a: &ReplayArgs) -> Result<(), Failure> {
         .parent()
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
     let readings = read_readings(&a.readings)?;
-    let rep = replay(&file, &base, &readings)?;
+    let mut progress = Progress::new(!a.quiet, "talus replay");
+    let rep = replay(&file, &base, &readings, &mut progress)?;
     let csv = predictions_csv(&rep);
     let json = serde_json::to_vec_pretty(&summary(&rep))
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
@@ -533,5 +545,14 @@ pub fn run_command(a: &ReplayArgs) -> Result<(), Failure> {
     write_all_atomic(&[
         (a.out.join("predictions.csv").as_path(), &csv),
         (a.out.join("summary.json").as_path(), &json),
-    ])
+    ])?;
+    let elapsed = progress.elapsed();
+    progress.close(|| {
+        format!(
+            "{} readings in {elapsed:.1} s; outputs in {}",
+            readings.len(),
+            a.out.display()
+        )
+    });
+    Ok(())
 }

@@ -1,11 +1,19 @@
 //! `talus run SCENE --out DIR`: reads and builds the scene file, runs it ([`crate::simulate`])
 //! and writes its outputs into DIR ([`crate::simulate::outputs`]); on stderr a progress bar and a
 //! closing line, unless `--quiet`.
+//!
+//! `talus run --resume DIR` continues the run whose checkpoint is `DIR/checkpoint.bin`
+//! ([`crate::simulate::checkpoint`]) to its t_end and writes the outputs into DIR (or `--out`):
+//! the uninterrupted run's, byte for byte, except `wall_seconds` (and `threads`, if another
+//! number is given) in `summary.json`. Without SCENE the scene is the checkpoint's own text,
+//! its relative paths resolved against the directory of the scene file it was read from; with
+//! SCENE that file must have the same text. Either way the input files must be unchanged.
 
 use crate::failure::Failure;
-use crate::scene::{Built, Scene};
+use crate::scene::Built;
+use crate::simulate::checkpoint::{self, Checkpoint, Origin};
 use crate::simulate::outputs::write_outputs;
-use crate::simulate::{INTERRUPT, MAX_THREADS, Options, simulate_until_stopped};
+use crate::simulate::{INTERRUPT, MAX_THREADS, Options, RunState, simulate_from};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -13,11 +21,16 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, Args)]
 pub struct RunArgs {
     /// The scene file (TOML; `talus case NAME` prints one). Relative paths in it are resolved
-    /// against the scene file's directory.
-    pub scene: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    /// against the scene file's directory. With `--resume` optional: the checkpoint holds the
+    /// scene.
+    #[arg(required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
+    /// Output directory (created if missing); with `--resume`, default: the resumed directory.
+    #[arg(long, required_unless_present = "resume")]
+    pub out: Option<PathBuf>,
+    /// Continue the run whose checkpoint is DIR/checkpoint.bin to its end.
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -32,12 +45,31 @@ pub struct RunArgs {
 
 /// Reads and builds a scene file, relative paths resolved against its directory.
 pub fn build_scene(path: &Path) -> Result<Built, Failure> {
-    let scene = Scene::read(path)?;
-    let base = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    scene.build(&base)
+    let (origin, scene) = Origin::read(path)?;
+    scene.build(&origin.base)
+}
+
+/// The scene of a checkpoint's origin, read again: from `scene` if given, else from the text
+/// the checkpoint holds (relative paths against its base), with its input files hashed anew.
+fn origin_again(
+    ck: &Checkpoint,
+    scene: Option<&Path>,
+) -> Result<(Origin, crate::scene::Scene), Failure> {
+    match scene {
+        Some(path) => Origin::read(path),
+        None => {
+            let o = &ck.origin;
+            let parsed = crate::scene::Scene::from_toml(&o.text, &o.path.display().to_string())?;
+            let inputs = checkpoint::input_files(&parsed, &o.base)?;
+            Ok((
+                Origin {
+                    inputs,
+                    ..o.clone()
+                },
+                parsed,
+            ))
+        }
+    }
 }
 
 /// `talus run`.
@@ -49,7 +81,29 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             "invalid --threads: {n} (valid: 1 <= threads <= {MAX_THREADS})"
         )));
     }
-    let mut built = build_scene(&a.scene)?;
+    let (origin, mut built, from, out): (Origin, Built, Option<RunState>, PathBuf) = match &a.resume
+    {
+        Some(dir) => {
+            let source = dir.join(checkpoint::FILE).display().to_string();
+            let ck = Checkpoint::read(dir)?;
+            let (origin, scene) = origin_again(&ck, a.scene.as_deref())?;
+            ck.check_origin(&origin, &source)?;
+            let mut built = scene.build(&origin.base)?;
+            let state = ck.restore(&mut built, &source)?;
+            let out = a.out.clone().unwrap_or_else(|| dir.clone());
+            (origin, built, Some(state), out)
+        }
+        None => {
+            let (Some(scene), Some(out)) = (&a.scene, &a.out) else {
+                return Err(Failure::input(
+                    "talus run needs SCENE and --out DIR, or --resume DIR",
+                ));
+            };
+            let (origin, parsed) = Origin::read(scene)?;
+            let built = parsed.build(&origin.base)?;
+            (origin, built, None, out.clone())
+        }
+    };
     let opts = Options {
         threads: a.threads,
         progress: !a.quiet,
@@ -59,18 +113,30 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         signal_hook::flag::register_usize(signal, INTERRUPT.clone(), signal as usize)
             .map_err(|e| Failure::io(format!("cannot install the signal handler: {e}")))?;
     }
-    let r = simulate_until_stopped(&mut built, &opts)?;
-    write_outputs(&built, &r, &a.out)?;
+    let mut write_checkpoint = |b: &Built, s: &RunState| {
+        std::fs::create_dir_all(&out)
+            .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", out.display())))?;
+        Checkpoint::of(&origin, b, s).write(&out)
+    };
+    let r = simulate_from(&mut built, &opts, from, &mut write_checkpoint)?;
+    write_outputs(&built, &r, &out)?;
     if let Some(f) = &r.stopped {
         if !a.quiet {
             eprintln!(
-                "talus run: stopped at t = {} s after {} steps; the outputs in {} hold the run up to there, marked incomplete in summary.json",
+                "talus run: stopped at t = {} s after {} steps; the outputs in {} hold the run up to there, marked incomplete in summary.json; talus run --resume {} continues it",
                 r.t_end,
                 r.steps,
-                a.out.display()
+                out.display(),
+                out.display()
             );
         }
         return Err(f.clone());
+    }
+    // Complete: nothing to resume.
+    let stale = out.join(checkpoint::FILE);
+    if stale.exists() {
+        std::fs::remove_file(&stale)
+            .map_err(|e| Failure::io(format!("cannot remove {}: {e}", stale.display())))?;
     }
     if !a.quiet {
         let rel = if r.mass_initial > 0.0 {
@@ -87,7 +153,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             r.threads,
             r.mass_initial,
             r.mass_final,
-            a.out.display()
+            out.display()
         );
         if built.dy != built.georef.cellsize {
             eprintln!(

@@ -15,7 +15,9 @@ mod exec;
 pub mod nh;
 
 pub use exec::Rayon;
-pub use nh::HostNhScratch;
+pub use nh::{HostNhScratch, NhCarried};
+
+use serde::{Deserialize, Serialize};
 
 use talus_kernel::fv::{
     Arrays, Cell, FaceFlux, GridMut, NhMut, NhRef, NhStore, Storage, check_cell,
@@ -249,6 +251,74 @@ impl<T: Real> HostGrid<T> {
             s += c.h;
         }
         s * self.dx * self.dy
+    }
+}
+
+/// The part of a grid's content that a run changes and carries from one step to the next: the
+/// time, the state, the erodible layer and the correction's warm start. The rest of a
+/// [`HostGrid`] is the bed and the walls, which the scene gives, and the step's work arrays,
+/// which every step writes before it reads them: a grid built from the same scene and given
+/// this back steps on exactly as the one it was taken from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Carried {
+    /// The time of the state (s).
+    pub t: f64,
+    /// (h, hu, hv) of every cell (m, m²/s, m²/s), row-major.
+    pub cells: Vec<[f64; 3]>,
+    /// The erodible depths (m), row-major; empty without an erodible layer.
+    pub erodible: Vec<f64>,
+    /// The correction's warm start and residuals (empty for a hydrostatic grid).
+    pub nh: NhCarried,
+}
+
+impl HostGrid<f64> {
+    /// What the grid carries between steps ([`Carried`]).
+    pub fn carried(&self) -> Carried {
+        Carried {
+            t: self.t,
+            cells: self.cells.iter().map(|c| [c.h, c.hu, c.hv]).collect(),
+            erodible: self.erodible.clone(),
+            nh: self.nh.carried(),
+        }
+    }
+
+    /// Puts back what [`Self::carried`] took from a grid of the same size, bed, walls and
+    /// storage; an error names what does not fit, and leaves the grid as it was.
+    pub fn restore(&mut self, c: &Carried) -> Result<(), Error> {
+        let fits = |what: &'static str, needed: usize, provided: usize| {
+            if needed == provided {
+                Ok(())
+            } else {
+                Err(Error::Storage {
+                    what,
+                    needed,
+                    provided,
+                })
+            }
+        };
+        fits("cells", self.cells.len(), c.cells.len())?;
+        fits("erodible depths", self.erodible.len(), c.erodible.len())?;
+        let t = limits::TIME.check("t", c.t)?;
+        let mut cells = Vec::with_capacity(c.cells.len());
+        for (k, &[h, hu, hv]) in c.cells.iter().enumerate() {
+            let cell = Cell { h, hu, hv };
+            check_cell(&cell)?;
+            if self.is_solid(k) && cell != Cell::DRY {
+                return Err(Error::invalid(
+                    "h",
+                    h,
+                    "0 in a solid cell (a wall holds no mass)",
+                ));
+            }
+            cells.push(cell);
+        }
+        for &e in &c.erodible {
+            limits::ERODIBLE.check("erodible depth", e)?;
+        }
+        self.nh.restore(&c.nh)?;
+        (self.t, self.cells) = (t, cells);
+        self.erodible.clone_from(&c.erodible);
+        Ok(())
     }
 }
 

@@ -1,8 +1,26 @@
 //! The host's storage of the Boussinesq correction ([`talus_kernel::fv::nh`]): the kernel's
 //! arrays as `Vec`s, lent as the same view, so that the kernel's one solve runs over it.
 
-use talus_kernel::Real;
+use serde::{Deserialize, Serialize};
 use talus_kernel::fv::nh::{LineRow, NhArrays, NhField, NhMut, NhRef, NhStore};
+use talus_kernel::{Error, Real};
+
+/// What the correction carries from one solve to the next: the warm start D = (D_x, D_y)
+/// (m/s², x row-major, y column-major), the bed pressure p_nh/ρ (m²/s²) the next step's
+/// friction and a run's peaks read, and the residuals (latest, largest since the reset). The
+/// fields, the lines' rows, the stage rates and the line buffers are written by every solve
+/// before it reads them, so they are not carried. All empty for a hydrostatic run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct NhCarried {
+    /// D_x (m/s²), row-major.
+    pub ax: Vec<f64>,
+    /// D_y (m/s²), column-major.
+    pub ay: Vec<f64>,
+    /// p_nh/ρ at the bed (m²/s²), row-major.
+    pub pnh: Vec<f64>,
+    /// The relative residual of the latest solve and the largest since the reset.
+    pub residual: [f64; 2],
+}
 
 /// The correction's storage for an `nx` × `ny` grid (the kernel's `NhScratch` on the heap):
 /// about 34 words per cell; empty (no cells) for a hydrostatic run.
@@ -41,6 +59,39 @@ impl<T: Real> HostNhScratch<T> {
     /// No storage: a hydrostatic run's.
     pub const fn none() -> Self {
         <Self as NhStore<T>>::BLANK
+    }
+}
+
+impl HostNhScratch<f64> {
+    /// What the next solve carries over from this one ([`NhCarried`]).
+    pub fn carried(&self) -> NhCarried {
+        NhCarried {
+            ax: self.ax.clone(),
+            ay: self.ay.clone(),
+            pnh: self.pnh.clone(),
+            residual: self.residual,
+        }
+    }
+
+    /// Puts back what [`Self::carried`] took; an error (and nothing changed) if the arrays do not
+    /// have this storage's sizes.
+    pub fn restore(&mut self, c: &NhCarried) -> Result<(), Error> {
+        let n = self.pnh.len();
+        if let Some(&provided) = [c.ax.len(), c.ay.len(), c.pnh.len()]
+            .iter()
+            .find(|&&l| l != n)
+        {
+            return Err(Error::Storage {
+                what: "the correction's warm start",
+                needed: n,
+                provided,
+            });
+        }
+        self.ax.clone_from(&c.ax);
+        self.ay.clone_from(&c.ay);
+        self.pnh.clone_from(&c.pnh);
+        self.residual = c.residual;
+        Ok(())
     }
 }
 

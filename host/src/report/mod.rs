@@ -25,6 +25,7 @@ pub mod stability;
 use crate::failure::Failure;
 use crate::io::output;
 use crate::io::plot::LineChart;
+use crate::progress::Progress;
 use crate::report::ode::Problem;
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
@@ -74,6 +75,9 @@ pub struct ReportArgs {
     /// A reduced sweep (fewer steps and tolerances), for tests.
     #[arg(long)]
     pub quick: bool,
+    /// No progress and no closing line on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `talus report`.
@@ -84,12 +88,18 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             args.repeats
         )));
     }
+    let mut progress = Progress::new(!args.quiet, "talus report");
+    let topic = format!("{:?}", args.topic).to_lowercase();
     match args.topic {
         Topic::Ode => {
             if cfg!(debug_assertions) {
                 eprintln!("note: a debug build; the times are not those of a release build");
             }
-            let rows = ode::measure(&ode::cases(args.quick), args.repeats);
+            let rows = ode::measure(&ode::cases(args.quick), args.repeats, &mut |k, n| {
+                progress.update(k as f64 / n as f64, || {
+                    format!("ode: {k} of {n} cases done")
+                });
+            });
             let bytes = match args.format {
                 Format::Markdown => {
                     let check = ode::hump_reference_check();
@@ -97,7 +107,7 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                 }
                 Format::Csv => ode::render_csv(&rows),
             };
-            output::emit(args.out.as_deref(), &bytes)
+            output::emit(args.out.as_deref(), &bytes)?;
         }
         Topic::All => {
             let Some(dir) = args.out.as_deref() else {
@@ -105,29 +115,40 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                     "talus report all needs --out DIR (a directory for report.md and its plots)",
                 ));
             };
-            write_all(dir, args.repeats, args.quick)
+            write_all(dir, args.repeats, args.quick, &mut progress)?;
         }
         Topic::Fv => {
+            progress.update(0.0, || "fv: the Ritter dam break".to_string());
             let rows = fv::measure(args.quick)?;
+            progress.update(0.5, || "fv: the dispersive family".to_string());
             let nh = fv::measure_dispersive(args.quick)?;
             let mut text = fv::render_markdown(&rows);
             text.push_str(&fv::render_dispersive(&nh));
             let bytes = text.into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
+            output::emit(args.out.as_deref(), &bytes)?;
         }
         Topic::Scalar => {
             let bytes =
                 scalar::render_markdown(&scalar::function_errors(), &scalar::physics_errors())
                     .into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
+            output::emit(args.out.as_deref(), &bytes)?;
         }
         Topic::Stability => {
             let steps = if args.quick { 10_000 } else { 1_000_000 };
             let rows = stability::matrix(steps);
             let bytes = stability::render_markdown(&rows).into_bytes();
-            output::emit(args.out.as_deref(), &bytes)
+            output::emit(args.out.as_deref(), &bytes)?;
         }
     }
+    let elapsed = progress.elapsed();
+    progress.close(|| {
+        let to = match &args.out {
+            Some(p) => format!("; written to {}", p.display()),
+            None => String::new(),
+        };
+        format!("{topic} in {elapsed:.1} s{to}")
+    });
+    Ok(())
 }
 
 /// The case of the report's map of maximum depth: a built-in case the host runs in about a
@@ -221,22 +242,57 @@ fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
     Ok((png, s))
 }
 
+/// The parts of `talus report all`, in the order it computes them (its progress).
+pub const ALL_PARTS: [&str; 8] = [
+    "the steady problems",
+    "the Ritter dam break",
+    "the dispersive family",
+    "kernel against host",
+    "the paper's figures",
+    "the map of maximum depth",
+    "the stability matrix",
+    "the scalar backends",
+];
+
 /// `talus report all --out DIR`: `report.md` and its plots in DIR (module [`crate::report`] and
 /// the sections it calls); nothing is written until every section and plot is computed.
-pub fn write_all(dir: &std::path::Path, repeats: usize, quick: bool) -> Result<(), Failure> {
+/// `progress` is told which of the [`ALL_PARTS`] parts are done.
+pub fn write_all(
+    dir: &std::path::Path,
+    repeats: usize,
+    quick: bool,
+    progress: &mut Progress,
+) -> Result<(), Failure> {
     use crate::io::plot::{ImageFormat, Staged};
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
     let started = Instant::now();
-    let ode = ode::measure(&ode::cases(quick), repeats);
+    let parts = ALL_PARTS.len() as f64;
+    let mut part = |k: usize, within: f64| {
+        let name = ALL_PARTS.get(k).copied().unwrap_or_default();
+        progress.update((k as f64 + within) / parts, || {
+            format!("all: {name}, part {} of {}", k + 1, ALL_PARTS.len())
+        });
+    };
+    part(0, 0.0);
+    let ode = ode::measure(&ode::cases(quick), repeats, &mut |k, n| {
+        part(0, k as f64 / n as f64);
+    });
     let check = ode::hump_reference_check();
+    part(1, 0.0);
     let fv = fv::measure(quick)?;
+    part(2, 0.0);
     let nh = fv::measure_dispersive(quick)?;
+    part(3, 0.0);
     let kh = kernel_host::measure(quick)?;
+    part(4, 0.0);
     let paper = paper::figures()?;
+    part(5, 0.0);
     let (map_png, map_md) = map_section(quick)?;
     let steps = if quick { 10_000 } else { 1_000_000 };
+    part(6, 0.0);
     let stability = stability::matrix(steps);
+    part(7, 0.0);
     let scalar = scalar::render_markdown(&scalar::function_errors(), &scalar::physics_errors());
     let demote = |md: String| md.replacen("# ", "## ", 1);
     let png = |stem: &str| format!("{stem}.png");
@@ -353,7 +409,7 @@ mod tests {
     fn the_quick_full_report_writes_every_plot_it_links() {
         let dir = std::env::temp_dir().join(format!("talus-report-all-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        write_all(&dir, 1, true).unwrap();
+        write_all(&dir, 1, true, &mut Progress::new(false, "talus report")).unwrap();
         let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
         let paper: Vec<&str> = paper::figures()
             .unwrap()

@@ -632,11 +632,14 @@ pub struct Measured {
     pub evaluations: u64,
 }
 
-/// Measures every case of the sweep.
-pub fn measure(cases: &[Case], repeats: usize) -> Vec<Row> {
+/// Measures every case of the sweep; `done(k, n)` is told after each that k of the n cases
+/// are done.
+pub fn measure(cases: &[Case], repeats: usize, done: &mut dyn FnMut(usize, usize)) -> Vec<Row> {
+    let n = cases.len();
     cases
         .iter()
-        .map(|case| {
+        .enumerate()
+        .map(|(k, case)| {
             let result = time_case(case, repeats)
                 .and_then(|(timing, out)| {
                     Ok(Measured {
@@ -646,6 +649,7 @@ pub fn measure(cases: &[Case], repeats: usize) -> Vec<Row> {
                     })
                 })
                 .map_err(|e| Failure::from(e).message);
+            done(k + 1, n);
             Row {
                 case: *case,
                 result,

@@ -16,7 +16,7 @@
 //! shape = "box"
 //! [boundaries]    # "wall" | "open" | { inflow = [[t, q, h], ...] } for west, east, south, north
 //! [numerics]      # flux, reconstruction, cfl, h_dry; pressure, alpha, nh_sweeps, nh_off_*
-//! [run]           # t_end, max_steps, probe_interval, map
+//! [run]           # t_end, max_steps, probe_interval, dt_max, checkpoint_interval, snapshot_times
 //! [[probe]]       # name, x, y
 //! ```
 //!
@@ -120,7 +120,7 @@ impl Default for GridSpec {
 }
 
 /// How long to run and what to record.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// End time (s).
@@ -134,6 +134,15 @@ pub struct RunSpec {
     /// Largest time step (s).
     #[serde(default = "default_dt_max")]
     pub dt_max: f64,
+    /// A checkpoint (`checkpoint.bin` in the output directory, see
+    /// [`crate::simulate::checkpoint`]) is written at the first record time at least this long
+    /// (s of simulated time) after the previous one; none: only when the run stops early.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<f64>,
+    /// Times (s, increasing, in (0, t_end]) at which the depth and speed fields are written as
+    /// rasters (`depth_t<t>.asc`, `speed_t<t>.asc`); the steps land on them as on probe times.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub snapshot_times: Vec<f64>,
 }
 
 fn default_max_steps() -> u64 {
@@ -373,6 +382,19 @@ impl Scene {
             return Err(invalid("t_end", run.t_end, "a finite t_end > 0 s"));
         }
         limits::STEP.check("probe_interval", run.probe_interval)?;
+        if let Some(every) = run.checkpoint_interval {
+            limits::STEP.check("checkpoint_interval", every)?;
+        }
+        let mut previous = 0.0_f64;
+        for (k, &t) in run.snapshot_times.iter().enumerate() {
+            if !(t > previous && t <= run.t_end) {
+                return Err(Keyed::input(format!(
+                    "invalid run.snapshot_times[{k}] in the scene: {t} (valid: {previous} < t <= t_end = {} s, each time later than the one before)",
+                    run.t_end
+                )));
+            }
+            previous = t;
+        }
         for p in &self.probes {
             let inside = p.x >= georef.xll
                 && p.x <= georef.xll + nx as f64 * georef.cellsize

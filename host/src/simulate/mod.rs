@@ -30,16 +30,17 @@
 //! The outputs, and what their velocities and pressure heads are, are described in
 //! [`outputs`].
 
+pub mod checkpoint;
 pub mod outputs;
 
 use crate::failure::Failure;
 use crate::fv::HostGrid;
+use crate::progress::Progress;
 use crate::scene::Built;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use std::io::IsTerminal;
+use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 use talus_kernel::fv::Dispersion;
 use talus_kernel::fv::cell::velocity;
 use talus_kernel::fv::{Cell, StepReport, Stop};
@@ -47,17 +48,9 @@ use talus_kernel::fv::{Cell, StepReport, Stop};
 /// Largest accepted `--threads`.
 pub const MAX_THREADS: usize = 1024;
 
-/// Probe times closer than this fraction of t_end to t_end are merged with t_end.
+/// Probe and snapshot times closer than this fraction of t_end to t_end, and snapshot times
+/// this close to a probe time, are merged with it.
 const MERGE_FRACTION: f64 = 1e-9;
-
-/// Progress updates are at least this far apart.
-const PROGRESS_EVERY: Duration = Duration::from_millis(250);
-
-/// Plain progress lines (stderr not a terminal, `--progress`) are at least this far apart.
-const LINES_EVERY: Duration = Duration::from_secs(5);
-
-/// A bar is only shown once a run has taken this long (short runs stay silent).
-const BAR_AFTER: Duration = Duration::from_millis(500);
 
 /// How [`simulate`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -69,7 +62,7 @@ pub struct Options {
 }
 
 /// One probe record.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ProbeSample {
     /// Time (s).
     pub t: f64,
@@ -83,6 +76,124 @@ pub struct ProbeSample {
     pub v: f64,
     /// Bed pressure head (m).
     pub pb: f64,
+}
+
+/// The depth and speed fields at one of `run.snapshot_times`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// The time as the scene gives it (s); it names the files ([`outputs::snapshot_names`]).
+    pub at: f64,
+    /// The time of the state (s): `at`, or the probe time or t_end it was merged with.
+    pub t: f64,
+    /// Depth of every cell (m), row-major from the south.
+    pub depth: Vec<f64>,
+    /// Speed (u² + v²)^½ of every cell (m/s; 0 where dry, h ≤ h_dry), row-major.
+    pub speed: Vec<f64>,
+}
+
+/// Where a run stands and what it has recorded, besides the grid's state
+/// ([`crate::fv::Carried`]): with it a run continues exactly as it would have
+/// ([`simulate_from`]), and a checkpoint holds both ([`checkpoint`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunState {
+    /// Steps taken.
+    pub steps: u64,
+    /// Index k of the next probe time k · `probe_interval`.
+    pub next_probe: u64,
+    /// Index of the next of `run.snapshot_times`.
+    pub next_snapshot: usize,
+    /// The first record time at which the next checkpoint is written (s).
+    pub next_checkpoint: f64,
+    /// Σ h dx dy at t = 0 (m³).
+    pub mass_initial: f64,
+    /// Σ e dx dy of the erodible layer at t = 0 (m³).
+    pub erodible_initial: f64,
+    /// [`RunResult::flow_depth`] (m).
+    pub flow_depth: f64,
+    /// [`RunResult::max_courant`].
+    pub max_courant: f64,
+    /// [`RunResult::clamped`].
+    pub clamped: u64,
+    /// [`RunResult::retries`].
+    pub retries: u64,
+    /// [`RunResult::outflow`] (m³).
+    pub outflow: f64,
+    /// Smallest Δt of the steps not cut to land on a record time (s).
+    pub dt_min: f64,
+    /// Smallest Δt of the steps cut to land on a record time (s).
+    pub dt_min_landing: f64,
+    /// [`RunResult::dt_max`] (s).
+    pub dt_max: f64,
+    /// [`RunResult::max_depth`] (m).
+    pub max_depth: Vec<f64>,
+    /// [`RunResult::peak_speed`] (m/s).
+    pub peak_speed: Vec<f64>,
+    /// [`RunResult::peak_basal`] (m²/s²).
+    pub peak_basal: Vec<f64>,
+    /// [`RunResult::arrival`] (s).
+    pub arrival: Vec<f64>,
+    /// [`RunResult::probes`].
+    pub probes: Vec<ProbeSample>,
+    /// [`RunResult::snapshots`].
+    pub snapshots: Vec<Snapshot>,
+}
+
+impl RunState {
+    /// The state of a run at t = 0 of the built scene: nothing stepped, the probes recorded and
+    /// the peaks set from the initial state.
+    pub fn start(built: &Built) -> Result<RunState, Failure> {
+        let mut probes = Vec::new();
+        record(built, &probe_cells(built), &mut probes)?;
+        let max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
+        let initial_max = max_depth.iter().fold(0.0_f64, |a, &h| a.max(h));
+        let phys = *built.model.physics();
+        let flow_depth = flow_depth(initial_max, phys.h_dry());
+        let cells = built.grid.cells();
+        Ok(RunState {
+            steps: 0,
+            next_probe: 1,
+            next_snapshot: 0,
+            next_checkpoint: built.scene.run.checkpoint_interval.unwrap_or(f64::INFINITY),
+            mass_initial: built.grid.volume(),
+            erodible_initial: built.grid.erodible_volume(),
+            flow_depth,
+            max_courant: 0.0,
+            clamped: 0,
+            retries: 0,
+            outflow: 0.0,
+            dt_min: f64::INFINITY,
+            dt_min_landing: f64::INFINITY,
+            dt_max: 0.0,
+            peak_speed: cells
+                .iter()
+                .map(|c| flowing_speed(c, flow_depth, phys.h_dry()))
+                .collect(),
+            peak_basal: cells.iter().map(|c| phys.bed_pressure(c, 0.0)).collect(),
+            arrival: cells
+                .iter()
+                .map(|c| if c.h > flow_depth { 0.0 } else { f64::NAN })
+                .collect(),
+            max_depth,
+            probes,
+            snapshots: Vec::new(),
+        })
+    }
+
+    /// Whether the arrays fit a grid of `n` cells.
+    pub fn fits(&self, n: usize) -> bool {
+        [
+            self.max_depth.len(),
+            self.peak_speed.len(),
+            self.peak_basal.len(),
+            self.arrival.len(),
+        ]
+        .iter()
+        .all(|&l| l == n)
+            && self
+                .snapshots
+                .iter()
+                .all(|s| s.depth.len() == n && s.speed.len() == n)
+    }
 }
 
 /// What a run recorded.
@@ -129,14 +240,17 @@ pub struct RunResult {
     pub arrival: Vec<f64>,
     /// Probe records in time order, probes in scene order within one time.
     pub probes: Vec<ProbeSample>,
+    /// The fields at the `run.snapshot_times` reached, in time order.
+    pub snapshots: Vec<Snapshot>,
     /// With the Boussinesq correction: the largest relative residual of its elliptic solves over
     /// the run (`pressure = "boussinesq"`; a measure of what the fixed sweep budget left).
     pub nh_worst_residual: Option<f64>,
-    /// Wall-clock time of the step loop (s).
+    /// Wall-clock time of the step loop (s; of a resumed run, since it was resumed).
     pub wall_seconds: f64,
     /// Why the run stopped before `run.t_end`, if it did: the step budget, a stalled or
-    /// non-finite step, or a signal ([`INTERRUPT`]). The grid then holds the last good state,
-    /// `t_end` is the time reached, and the outputs are written marked incomplete.
+    /// non-finite step, a signal ([`INTERRUPT`]) or a checkpoint that could not be written. The
+    /// grid then holds the last good state, `t_end` is the time reached, and the outputs are
+    /// written marked incomplete.
     pub stopped: Option<Failure>,
 }
 
@@ -151,6 +265,15 @@ pub static INTERRUPT: std::sync::LazyLock<std::sync::Arc<std::sync::atomic::Atom
 /// `h_dry`, so that films at the margins, whose speed is noise, do not set the peaks.
 pub fn flow_depth(initial_max_depth: f64, h_dry: f64) -> f64 {
     0.01_f64.min(0.01 * initial_max_depth).max(h_dry)
+}
+
+/// The speed (m/s) of a cell deeper than `flow_depth`, else 0.
+fn flowing_speed(c: &Cell<f64>, flow_depth: f64, h_dry: f64) -> f64 {
+    if c.h > flow_depth {
+        velocity(c.hu, c.h, h_dry).hypot(velocity(c.hv, c.h, h_dry))
+    } else {
+        0.0
+    }
 }
 
 /// The cell containing (x, y), clamped to the grid (a probe on the east or north edge belongs to
@@ -176,6 +299,16 @@ pub fn velocities(built: &Built, c: &Cell<f64>) -> (f64, f64) {
     (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd))
 }
 
+/// The cells of the scene's probes, in scene order.
+fn probe_cells(built: &Built) -> Vec<usize> {
+    built
+        .scene
+        .probes
+        .iter()
+        .map(|p| cell_index(built, p.x, p.y))
+        .collect()
+}
+
 fn record(built: &Built, cells: &[usize], out: &mut Vec<ProbeSample>) -> Result<(), Failure> {
     if cells.is_empty() {
         return Ok(());
@@ -197,74 +330,26 @@ fn record(built: &Built, cells: &[usize], out: &mut Vec<ProbeSample>) -> Result<
     Ok(())
 }
 
-/// Progress reporting on stderr.
-enum Progress {
-    Off,
-    /// A bar on a terminal, made once the run has taken [`BAR_AFTER`].
-    Bar(Option<ProgressBar>),
-    /// Plain lines.
-    Lines(Instant),
-}
-
-/// Resolution of the bar (per mille of t_end).
-const BAR_LENGTH: u64 = 1000;
-
-impl Progress {
-    fn new(on: bool) -> Self {
-        match (on, std::io::stderr().is_terminal()) {
-            (false, _) => Progress::Off,
-            (true, true) => Progress::Bar(None),
-            (true, false) => Progress::Lines(Instant::now()),
-        }
-    }
-
-    fn update(&mut self, started: Instant, t: f64, t_end: f64, steps: u64, dt: f64, wet: usize) {
-        match self {
-            Progress::Off => {}
-            Progress::Bar(bar) => {
-                if bar.is_none() && started.elapsed() >= BAR_AFTER {
-                    let b = ProgressBar::with_draw_target(
-                        Some(BAR_LENGTH),
-                        ProgressDrawTarget::stderr_with_hz(4),
-                    );
-                    let style = ProgressStyle::with_template(
-                        "{elapsed_precise} [{wide_bar}] {percent:>3}% {msg} (eta {eta})",
-                    )
-                    .unwrap_or_else(|_| ProgressStyle::default_bar());
-                    b.set_style(style.progress_chars("=> "));
-                    *bar = Some(b.with_elapsed(started.elapsed()));
-                }
-                if let Some(b) = bar {
-                    b.set_message(format!(
-                        "t = {t:.3} s of {t_end} s, {steps} steps, dt {dt:.2e} s, {wet} wet cells"
-                    ));
-                    b.set_position(((t / t_end) * BAR_LENGTH as f64) as u64);
-                }
-            }
-            Progress::Lines(last) => {
-                if last.elapsed() >= LINES_EVERY {
-                    *last = Instant::now();
-                    let elapsed = started.elapsed().as_secs_f64();
-                    let eta = if t > 0.0 {
-                        format!("{:.0} s", elapsed * (t_end - t) / t)
-                    } else {
-                        "-".to_string()
-                    };
-                    eprintln!(
-                        "talus run: t = {t:.3} s of {t_end} s ({:.0} %), {steps} steps, dt {dt:.2e} s, {wet} wet cells, {elapsed:.1} s, eta {eta}",
-                        100.0 * t / t_end,
-                    );
-                }
-            }
-        }
-    }
-
-    fn finish(self) {
-        if let Progress::Bar(Some(b)) = self {
-            b.finish_and_clear();
-        }
+/// The depth and speed fields of the grid's current state, for the snapshot time `at` (s).
+fn snapshot(built: &Built, at: f64) -> Snapshot {
+    let cells = built.grid.cells();
+    Snapshot {
+        at,
+        t: built.grid.time(),
+        depth: cells.iter().map(|c| c.h).collect(),
+        speed: cells
+            .iter()
+            .map(|c| {
+                let (u, v) = velocities(built, c);
+                u.hypot(v)
+            })
+            .collect(),
     }
 }
+
+/// What a run calls at each checkpoint ([`simulate_from`]): it gets the scene with the grid's
+/// state and the run's; an error stops the run as an early stop does.
+pub type CheckpointSink<'a> = dyn FnMut(&Built, &RunState) -> Result<(), Failure> + Send + 'a;
 
 /// Runs a built scene from its initial state to `run.t_end` (see the module documentation for
 /// the time stepping). On success the grid holds the state at t_end; on failure (exit status 3:
@@ -281,6 +366,21 @@ pub fn simulate(built: &mut Built, opts: &Options) -> Result<RunResult, Failure>
 /// non-finite step, a signal) returns what it recorded up to its last good state, with the
 /// reason in [`RunResult::stopped`]; only a failure before the first step is an error.
 pub fn simulate_until_stopped(built: &mut Built, opts: &Options) -> Result<RunResult, Failure> {
+    simulate_from(built, opts, None, &mut |_, _| Ok(()))
+}
+
+/// [`simulate_until_stopped`] from `from` (a run's state, with the grid holding the state it
+/// goes with; `None`: from the start, [`RunState::start`]), calling `checkpoint` at the
+/// checkpoint times (module documentation) and, with the last good state, when the run stops
+/// early. A run resumed from the state at some step ends with the same grid and the same
+/// [`RunResult`], bit for bit, as the run it was taken from (`wall_seconds` and `threads`
+/// aside).
+pub fn simulate_from(
+    built: &mut Built,
+    opts: &Options,
+    from: Option<RunState>,
+    checkpoint: &mut CheckpointSink<'_>,
+) -> Result<RunResult, Failure> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = opts.threads {
         if !(1..=MAX_THREADS).contains(&n) {
@@ -294,108 +394,98 @@ pub fn simulate_until_stopped(built: &mut Built, opts: &Options) -> Result<RunRe
         .build()
         .map_err(|e| Failure::io(format!("cannot start the worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let mut progress = Progress::new(opts.progress);
-    let result = pool.install(|| step_loop(built, threads, &mut progress));
+    let state = match from {
+        Some(s) => s,
+        None => RunState::start(built)?,
+    };
+    if !state.fits(built.grid.cells().len()) {
+        return Err(Failure::input(
+            "the run's state does not fit the scene's grid (another scene's?)",
+        ));
+    }
+    let mut progress = Progress::new(opts.progress, "talus run");
+    let result = pool.install(|| step_loop(built, state, threads, &mut progress, checkpoint));
     progress.finish();
     result
 }
 
 fn step_loop(
     built: &mut Built,
+    mut st: RunState,
     threads: usize,
     progress: &mut Progress,
+    checkpoint: &mut CheckpointSink<'_>,
 ) -> Result<RunResult, Failure> {
     let started = Instant::now();
-    let run = built.scene.run;
+    let run = built.scene.run.clone();
     let t_end = run.t_end;
-    let probe_cells: Vec<usize> = built
-        .scene
-        .probes
-        .iter()
-        .map(|p| cell_index(built, p.x, p.y))
-        .collect();
+    let t_start = built.grid.time();
+    let probe_cells = probe_cells(built);
     let merge_after = t_end * (1.0 - MERGE_FRACTION);
+    let near = t_end * MERGE_FRACTION;
     // The k-th probe time, or t_end once the probe times reach it.
-    let record_time = |k: u64| -> f64 {
+    let probe_time = |k: u64| -> f64 {
         let tk = k as f64 * run.probe_interval;
         if tk < merge_after { tk } else { t_end }
     };
-    let mut probes = Vec::new();
-    record(built, &probe_cells, &mut probes)?;
-    let mut max_depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
-    let initial_max = max_depth.iter().fold(0.0_f64, |a, &h| a.max(h));
-    let flow_depth = flow_depth(initial_max, built.model.physics().h_dry());
+    // The s-th snapshot time, t_end where it is within `near` of it.
+    let snapshot_time = |s: usize| -> Option<f64> {
+        let ts = *run.snapshot_times.get(s)?;
+        Some(if ts < merge_after { ts } else { t_end })
+    };
     let phys = *built.model.physics();
     let hd = phys.h_dry();
-    let speed_of = |c: &talus_kernel::fv::Cell<f64>| {
-        if c.h > flow_depth {
-            velocity(c.hu, c.h, hd).hypot(velocity(c.hv, c.h, hd))
-        } else {
-            0.0
-        }
-    };
-    let mut peak_speed: Vec<f64> = built.grid.cells().iter().map(speed_of).collect();
-    let mut peak_basal: Vec<f64> = built
-        .grid
-        .cells()
-        .iter()
-        .map(|c| phys.bed_pressure(c, 0.0))
-        .collect();
-    let mut arrival: Vec<f64> = built
-        .grid
-        .cells()
-        .iter()
-        .map(|c| if c.h > flow_depth { 0.0 } else { f64::NAN })
-        .collect();
+    let flow_depth = st.flow_depth;
     let disp = *built.model.dispersion();
-    let mass_initial = built.grid.volume();
-    let erodible_initial = built.grid.erodible_volume();
-    let (mut steps, mut next) = (0_u64, 1_u64);
-    let (mut max_courant, mut clamped, mut retries) = (0.0_f64, 0_u64, 0_u64);
-    let mut outflow = 0.0_f64;
     let mut stopped: Option<Failure> = None;
-    let (mut dt_min, mut dt_min_landing, mut dt_max) = (f64::INFINITY, f64::INFINITY, 0.0_f64);
-    let mut last_report = started;
+    // Whether a checkpoint of the last good state is to be written when the run stops early.
+    let mut checkpoint_at_stop = true;
     while built.grid.time() < t_end {
-        let target = record_time(next);
-        let budget = run.max_steps.saturating_sub(steps);
+        let probe_at = probe_time(st.next_probe);
+        // A snapshot time before the next probe time is landed on; one within `near` of it is
+        // taken there.
+        let target = match snapshot_time(st.next_snapshot) {
+            Some(ts) if ts < probe_at - near => ts,
+            _ => probe_at,
+        };
+        let budget = run.max_steps.saturating_sub(st.steps);
         let on_step = |g: &HostGrid<f64>, report: &StepReport<f64>| {
             let t = g.time();
-            steps += 1;
-            max_courant = max_courant.max(report.courant);
-            clamped += u64::from(report.clamped);
-            retries += u64::from(report.retries);
-            outflow += report.outflow;
-            dt_max = dt_max.max(report.dt);
+            st.steps += 1;
+            st.max_courant = st.max_courant.max(report.courant);
+            st.clamped += u64::from(report.clamped);
+            st.retries += u64::from(report.retries);
+            st.outflow += report.outflow;
+            st.dt_max = st.dt_max.max(report.dt);
             // A step shortened to land on the record time is not the CFL's.
             if t == target && report.cap < run.dt_max {
-                dt_min_landing = dt_min_landing.min(report.dt);
+                st.dt_min_landing = st.dt_min_landing.min(report.dt);
             } else {
-                dt_min = dt_min.min(report.dt);
+                st.dt_min = st.dt_min.min(report.dt);
             }
             let nh = g.nh();
-            max_depth
+            st.max_depth
                 .par_iter_mut()
-                .zip(peak_speed.par_iter_mut())
-                .zip(peak_basal.par_iter_mut())
-                .zip(arrival.par_iter_mut())
+                .zip(st.peak_speed.par_iter_mut())
+                .zip(st.peak_basal.par_iter_mut())
+                .zip(st.arrival.par_iter_mut())
                 .zip(g.cells().par_iter())
                 .enumerate()
                 .for_each(|(k, ((((m, s), b), a), c))| {
                     if c.h > *m {
                         *m = c.h;
                     }
-                    *s = s.max(speed_of(c));
+                    *s = s.max(flowing_speed(c, flow_depth, hd));
                     *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, k)));
                     if a.is_nan() && c.h > flow_depth {
                         *a = t;
                     }
                 });
-            if last_report.elapsed() >= PROGRESS_EVERY {
-                last_report = Instant::now();
+            let (steps, dt) = (st.steps, report.dt);
+            progress.update((t - t_start) / (t_end - t_start), || {
                 let wet = g.cells().iter().filter(|c| c.h > hd).count();
-                progress.update(started, t, t_end, steps, report.dt, wet);
-            }
+                format!("t = {t:.3} s of {t_end} s, {steps} steps, dt {dt:.2e} s, {wet} wet cells")
+            });
             if INTERRUPT.load(std::sync::atomic::Ordering::Relaxed) != 0 {
                 return ControlFlow::Break(());
             }
@@ -442,32 +532,73 @@ fn step_loop(
                 break;
             }
         }
-        record(built, &probe_cells, &mut probes)?;
-        next += 1;
+        if target == probe_at {
+            record(built, &probe_cells, &mut st.probes)?;
+            st.next_probe += 1;
+        }
+        while let Some(ts) = snapshot_time(st.next_snapshot)
+            && (ts - target).abs() <= near
+        {
+            let at = run
+                .snapshot_times
+                .get(st.next_snapshot)
+                .copied()
+                .unwrap_or(ts);
+            st.snapshots.push(snapshot(built, at));
+            st.next_snapshot += 1;
+        }
+        if let Some(every) = run.checkpoint_interval
+            && target >= st.next_checkpoint
+            && target < t_end
+        {
+            st.next_checkpoint = target + every;
+            if let Err(f) = checkpoint(built, &st) {
+                stopped = Some(Failure {
+                    code: f.code,
+                    message: format!(
+                        "{} (at t = {target} s, before t_end = {t_end} s)",
+                        f.message
+                    ),
+                });
+                checkpoint_at_stop = false;
+                break;
+            }
+        }
     }
-    let t_end = built.grid.time();
-    if !dt_min.is_finite() {
-        dt_min = dt_min_landing;
+    if checkpoint_at_stop
+        && let Some(f) = &mut stopped
+        && let Err(e) = checkpoint(built, &st)
+    {
+        f.message = format!(
+            "{}; no checkpoint could be written: {}",
+            f.message, e.message
+        );
     }
+    let dt_min = if st.dt_min.is_finite() {
+        st.dt_min
+    } else {
+        st.dt_min_landing
+    };
     Ok(RunResult {
-        t_end,
-        steps,
+        t_end: built.grid.time(),
+        steps: st.steps,
         threads,
-        mass_initial,
+        mass_initial: st.mass_initial,
         mass_final: built.grid.volume(),
-        entrained: erodible_initial - built.grid.erodible_volume(),
-        outflow,
-        max_courant,
+        entrained: st.erodible_initial - built.grid.erodible_volume(),
+        outflow: st.outflow,
+        max_courant: st.max_courant,
         dt_min,
-        dt_max,
-        clamped,
-        retries,
-        max_depth,
+        dt_max: st.dt_max,
+        clamped: st.clamped,
+        retries: st.retries,
+        max_depth: st.max_depth,
         flow_depth,
-        peak_speed,
-        peak_basal,
-        arrival,
-        probes,
+        peak_speed: st.peak_speed,
+        peak_basal: st.peak_basal,
+        arrival: st.arrival,
+        probes: st.probes,
+        snapshots: st.snapshots,
         nh_worst_residual: built.nh_worst_residual(),
         wall_seconds: started.elapsed().as_secs_f64(),
         stopped,

@@ -12,6 +12,7 @@
 //! | `peak_pressure.asc` | peak impact pressure ρ \|u\|² (Pa), ρ the material's `density` |
 //! | `peak_basal_pressure.asc` | peak basal normal stress ρ (g h + p_nh) (Pa), eq. (32) at the bed |
 //! | `arrival_time.asc` | first time deeper than the flow depth (s); NODATA: never reached |
+//! | `depth_t<t>.asc`, `speed_t<t>.asc` | depth (m) and speed (m/s) at each of `run.snapshot_times`, `<t>` the time in s as [`snapshot_labels`] writes it (`depth_t012.5.asc`) |
 //! | `*.prj` | beside each `.asc`: the terrain's coordinate system (the DEM's `.prj`), where it has one |
 //! | `peak_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
 //! | `peak_speed.png`, `peak_pressure.png` | the same for the peak speed and the peak impact pressure (kPa) |
@@ -30,7 +31,7 @@ use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
 use crate::io::raster::Raster;
 use crate::scene::{Built, Scene};
-use crate::simulate::{RunResult, velocities};
+use crate::simulate::{RunResult, Snapshot, velocities};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -359,7 +360,52 @@ pub fn peak_rasters(built: &Built, r: &RunResult) -> [Raster; 5] {
     ]
 }
 
-/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`], each `.asc`
+/// The labels of the snapshot times `times` (s, increasing, at most `t_end`) in the snapshots'
+/// file names: each time's shortest decimal form, its integer part padded with zeros to the
+/// digits of t_end's and its fraction with zeros to the decimals of the most precise time, so
+/// that the names sort in time order, are distinct, and hold only digits and a point
+/// (`[2.5, 10, 60]` with t_end = 100 s: `002.5`, `010.0`, `060.0`).
+pub fn snapshot_labels(times: &[f64], t_end: f64) -> Vec<String> {
+    let split = |t: f64| -> (String, String) {
+        let s = format!("{t}");
+        match s.split_once('.') {
+            Some((i, f)) => (i.to_string(), f.to_string()),
+            None => (s, String::new()),
+        }
+    };
+    let decimals = times.iter().map(|&t| split(t).1.len()).max().unwrap_or(0);
+    let digits = split(t_end.trunc()).0.len();
+    times
+        .iter()
+        .map(|&t| {
+            let (int, frac) = split(t);
+            let mut label = format!("{int:0>digits$}");
+            if decimals > 0 {
+                label.push('.');
+                label.push_str(&format!("{frac:0<decimals$}"));
+            }
+            label
+        })
+        .collect()
+}
+
+/// The snapshots of a run as rasters on the scene's grid (wall cells NODATA):
+/// `depth_t<t>.asc` (m, dry cells 0) and `speed_t<t>.asc` (m/s) of each, in time order, the
+/// labels those of all of `run.snapshot_times` (so that a run stopped early names the ones it
+/// has as the whole run would).
+pub fn snapshot_rasters(built: &Built, snapshots: &[Snapshot]) -> Vec<(String, Raster)> {
+    let run = &built.scene.run;
+    let labels = snapshot_labels(&run.snapshot_times, run.t_end);
+    let mut out = Vec::with_capacity(2 * snapshots.len());
+    for (s, label) in snapshots.iter().zip(labels) {
+        out.push((format!("depth_t{label}.asc"), built.depth_raster(&s.depth)));
+        out.push((format!("speed_t{label}.asc"), built.field_raster(&s.speed)));
+    }
+    out
+}
+
+/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`] (the
+/// snapshots' rasters, [`snapshot_rasters`], after `arrival_time.asc`), each `.asc`
 /// followed by its `.prj` (the terrain's coordinate system, WKT) where it has one. The grid must
 /// hold the state at the end of the run `r`.
 pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u8>)>, Failure> {
@@ -368,14 +414,18 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
     let png = max_depth_png(built, r)?;
     let [peak_depth, speed, pressure, basal, arrival] = peak_rasters(built, r);
-    let rasters = [
+    let mut rasters: Vec<(String, Raster)> = [
         (OUTPUTS[3], peak_depth),
         (OUTPUTS[4], built.depth_raster(&depth)),
         (OUTPUTS[5], speed),
         (OUTPUTS[6], pressure),
         (OUTPUTS[7], basal),
         (OUTPUTS[8], arrival),
-    ];
+    ]
+    .into_iter()
+    .map(|(name, raster)| (name.to_string(), raster))
+    .collect();
+    rasters.extend(snapshot_rasters(built, &r.snapshots));
     let mut files = vec![
         (OUTPUTS[0].to_string(), summary),
         (OUTPUTS[1].to_string(), probes_csv(&built.scene, r)),
