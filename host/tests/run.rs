@@ -408,7 +408,9 @@ fn a_run_stopped_by_its_step_budget_writes_what_it_has_marked_incomplete() {
     let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
     assert_eq!(run.code, 3, "{}", run.stderr);
     assert!(run.stderr.contains("step budget"), "{}", run.stderr);
-    assert_eq!(s.listing("out").len(), 12);
+    // The twelve outputs and the checkpoint of the state it stopped at.
+    assert_eq!(s.listing("out").len(), 13);
+    assert!(s.file("out/checkpoint.bin").is_file());
     let summary = summary_of(&s);
     assert_eq!(summary["complete"], false);
     assert!(summary["stopped"].as_str().unwrap().contains("step budget"));
@@ -457,7 +459,11 @@ fn a_run_stopped_by_sigterm_writes_what_it_has_marked_incomplete() {
         Some(128 + 15),
         "exit status 143 after SIGTERM"
     );
-    assert_eq!(s.listing("out").len(), 12, "every output written");
+    assert_eq!(
+        s.listing("out").len(),
+        13,
+        "every output written, and the checkpoint"
+    );
     let summary = summary_of(&s);
     assert_eq!(summary["complete"], false);
     assert!(summary["stopped"].as_str().unwrap().contains("signal 15"));

@@ -563,6 +563,7 @@ fn replay_gives_the_flags_the_example_was_built_with() {
         readings: dir.join("readings.csv"),
         station: dir.join("station.toml"),
         out: out.clone(),
+        quiet: true,
     })
     .unwrap();
     let csv = std::fs::read_to_string(out.join("predictions.csv")).unwrap();

@@ -1,0 +1,81 @@
+//! Progress on stderr: on by default in `talus replay`, `talus report` and `talus run`, at least
+//! their closing line; nothing at all with `--quiet`. (The lines in between depend on the wall
+//! clock, so only the closing line, which does not, is asserted.)
+//!
+//! Every test works in its own directory under the system's temporary directory (process id and
+//! test name), removed when the test ends.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A directory of its own for one test, removed when dropped (also when the test fails).
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Self {
+        let dir =
+            std::env::temp_dir().join(format!("talus-progress-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create the test directory");
+        Scratch(dir)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs `talus` with `args` in `dir`: exit status and stderr.
+fn talus(dir: &Path, args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_talus"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("talus runs");
+    let stderr = String::from_utf8(out.stderr).expect("stderr is UTF-8");
+    (out.status.code().unwrap_or(-1), stderr)
+}
+
+/// The example station of `tests/data/station`.
+fn station_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/station")
+}
+
+#[test]
+fn replay_reports_its_readings_unless_quiet() {
+    let s = Scratch::new("replay");
+    // The example's first five readings (a replay of all 57 takes half a minute).
+    let all = std::fs::read_to_string(station_dir().join("readings.csv")).expect("readings");
+    let five: Vec<&str> = all.lines().take(6).collect();
+    std::fs::write(s.0.join("r.csv"), five.join("\n") + "\n").expect("write");
+    let station = station_dir().join("station.toml");
+    let station = station.to_str().expect("a UTF-8 path");
+    let args = ["replay", "r.csv", "--station", station, "--out", "out"];
+    let (code, stderr) = talus(&s.0, &args);
+    assert_eq!(code, 0, "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("talus replay: 5 readings in ") && last.ends_with("; outputs in out"),
+        "{stderr}"
+    );
+    let (code, stderr) = talus(&s.0, &[&args[..], &["--quiet"]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stderr, "", "--quiet prints nothing");
+}
+
+#[test]
+fn report_closes_with_its_topic_unless_quiet() {
+    let s = Scratch::new("report");
+    let (code, stderr) = talus(&s.0, &["report", "scalar", "--out", "scalar.md"]);
+    assert_eq!(code, 0, "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert!(
+        last.starts_with("talus report: scalar in ") && last.ends_with("; written to scalar.md"),
+        "{stderr}"
+    );
+    let (code, stderr) = talus(&s.0, &["report", "scalar", "--out", "scalar.md", "--quiet"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(stderr, "", "--quiet prints nothing");
+}
