@@ -559,7 +559,7 @@ fn sigterm_leaves_a_resumable_checkpoint_and_the_resumed_run_is_the_uninterrupte
     let why = summary["stopped"].as_str().expect("why");
     assert!(why.contains("signal 15"), "{why}");
     let t = summary["t_end"].as_f64().expect("t_end");
-    assert!(t >= 0.3 && t < 2.0, "stopped at {t} s");
+    assert!((0.3..2.0).contains(&t), "stopped at {t} s");
     // Every output of the whole run but the snapshots after t, and the checkpoint.
     let snapshot_time = |name: &str| -> Option<f64> {
         let label = name

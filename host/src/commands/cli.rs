@@ -28,7 +28,8 @@ pub enum Command {
     Case(crate::commands::case::CaseArgs),
     /// Runs a scene: writes summary.json, probes.csv, final.csv, the peak depth, speed, impact and
     /// basal pressure and arrival-time rasters (.asc, with the DEM's .prj), final_depth.asc and a
-    /// map into the output directory.
+    /// map into the output directory; or, with --resume DIR, continues a stopped run from its
+    /// checkpoint.
     Run(crate::commands::run::RunArgs),
     /// Replays recorded gauge readings (CSV t,depth,velocity) through the station loop: per
     /// reading its flag, the prediction at the target and the warning level.

@@ -446,6 +446,7 @@ mod tests {
             out: Some(path.clone()),
             format: Format::Markdown,
             quick: true,
+            quiet: true,
         };
         run(&args).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();

@@ -117,7 +117,7 @@ impl Origin {
 
 /// Side files that go with an input file of the same stem (`dem.prj` for `dem.asc`, a
 /// shapefile's index and attributes, a world file).
-const SIDE_FILES: [&str; 8] = ["prj", "shx", "dbf", "cpg", "qpj", "tfw", "tifw", "aux.xml"];
+pub const SIDE_FILES: [&str; 8] = ["prj", "shx", "dbf", "cpg", "qpj", "tfw", "tifw", "aux.xml"];
 
 /// The input files of `scene` with their SHA-256: every string value of the scene that names
 /// an existing file (resolved against `base` where relative), and the side files beside each

@@ -1,31 +1,50 @@
 //! An unsteady run of the depth-averaged model (25)-(26) with the hydrostatic granular closure
-//! (39)-(43): the step loop, what it records, and its progress on stderr. `talus run SCENE --out
-//! DIR` is this run and its outputs.
+//! (39)-(43): the step loop, what it records, its checkpoints, and its progress on stderr
+//! ([`crate::progress`]). `talus run SCENE --out DIR` is this run and its outputs; `talus run
+//! --resume DIR` continues one from its checkpoint.
 //!
 //! The run is split in three, so that tests and benchmarks can run a scene without the command
-//! line and the step loop does no I/O:
+//! line and the step loop does no I/O of its own:
 //!
 //! 1. [`simulate`] advances a [`Built`] scene's grid with its model
 //!    ([`talus_kernel::fv::Model::advance_to`], the kernel's step; with `pressure =
 //!    "boussinesq"`, `summary.json`'s `nh_worst_residual` is the correction's worst residual)
 //!    from t = 0 to `run.t_end` on a rayon pool of the requested size, one record time at a
-//!    time, recording the probes, the maximum depth of every cell and the step statistics into
-//!    a [`RunResult`];
+//!    time, recording the probes, the snapshots, the peak fields of every cell and the step
+//!    statistics ([`RunState`]) into a [`RunResult`]; [`simulate_from`] does the same from a
+//!    given state, handing the state to a checkpoint writer at the checkpoint times;
 //! 2. [`outputs::render_outputs`] renders every output file in memory (the PNG map through a
 //!    temporary file, see [`crate::io::maps`]);
 //! 3. [`outputs::write_outputs`] creates the output directory and writes all files as one
-//!    ([`write_all_atomic`](crate::io::output::write_all_atomic)): either all six appear, whole,
+//!    ([`write_all_atomic`](crate::io::output::write_all_atomic)): either all appear, whole,
 //!    or none does.
 //!
-//! A run that fails (a non-finite state, `NoSolution::NonFinite`, or more than `run.max_steps`
-//! steps) exits with status 3 and writes nothing.
+//! # Early stops
+//!
+//! A run that stops before t_end (a non-finite state, `NoSolution::NonFinite`, or more than
+//! `run.max_steps` steps: exit status 3; SIGINT or SIGTERM, [`INTERRUPT`]: 128 + the signal)
+//! keeps its last good state: the outputs are written from it, marked incomplete in
+//! `summary.json` (`complete: false`, `stopped`), and so is a checkpoint, from which `talus run
+//! --resume DIR` continues.
 //!
 //! # Time stepping
 //!
 //! Each step is the kernel's SSP-RK2 step with its CFL time step, capped at `run.dt_max` and so
-//! that it lands exactly on the next record time: every probe time k · `probe_interval` and
-//! `t_end` (Δt_max = min(run.dt_max, t_record − t)). Probe times within 10⁻⁹ t_end of t_end
-//! are merged with it.
+//! that it lands exactly on the next record time: every probe time k · `probe_interval`, every
+//! one of `run.snapshot_times`, and `t_end` (Δt_max = min(run.dt_max, t_record − t)). Probe and
+//! snapshot times within 10⁻⁹ t_end of t_end are merged with it, and a snapshot time within
+//! 10⁻⁹ t_end of a probe time is taken at the probe time (so 0.3 s is taken at 3 × 0.1 s, with
+//! no extra step). Checkpoints ([`checkpoint`]) are written at record times only, so they change
+//! no step.
+//!
+//! # Resuming
+//!
+//! The state between two steps is the grid's [`crate::fv::Carried`] (time, cells, erodible
+//! layer, the nonhydrostatic solve's warm start) and the run's [`RunState`] (counters,
+//! accumulators, records, the next record times); the next step depends on nothing else. A run
+//! restored from both into a grid built afresh from the same scene therefore takes the same
+//! steps and ends with the same numbers, bit for bit, whether it was checkpointed at a record
+//! time or stopped between two (`host/tests/resume.rs`).
 //!
 //! The outputs, and what their velocities and pressure heads are, are described in
 //! [`outputs`].
@@ -81,7 +100,7 @@ pub struct ProbeSample {
 /// The depth and speed fields at one of `run.snapshot_times`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
-    /// The time as the scene gives it (s); it names the files ([`outputs::snapshot_names`]).
+    /// The time as the scene gives it (s); it names the files ([`outputs::snapshot_labels`]).
     pub at: f64,
     /// The time of the state (s): `at`, or the probe time or t_end it was merged with.
     pub t: f64,
