@@ -38,6 +38,8 @@ pub struct Progress {
     command: &'static str,
     started: Instant,
     last_update: Instant,
+    /// The fraction that was done when the clock started (a resumed run's).
+    offset: f64,
 }
 
 impl Progress {
@@ -55,7 +57,19 @@ impl Progress {
             command,
             started: now,
             last_update: now,
+            offset: 0.0,
         }
+    }
+
+    /// The same, for work of which `fraction` (0 to 1) was done before the clock started (a
+    /// resumed run): the ETA is then from the rate since.
+    pub fn resumed_at(self, fraction: f64) -> Self {
+        let offset = if fraction.is_finite() {
+            fraction.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        Progress { offset, ..self }
     }
 
     /// Whether anything is shown (not `--quiet`).
@@ -104,8 +118,9 @@ impl Progress {
                 if last.elapsed() >= LINES_EVERY {
                     *last = Instant::now();
                     let secs = elapsed.as_secs_f64();
-                    let eta = if fraction > 0.0 {
-                        format!("{:.0} s", secs * (1.0 - fraction) / fraction)
+                    let since = fraction - self.offset;
+                    let eta = if since > 0.0 {
+                        format!("{:.0} s", secs * (1.0 - fraction) / since)
                     } else {
                         "-".to_string()
                     };

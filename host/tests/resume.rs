@@ -622,3 +622,41 @@ fn sigterm_leaves_a_resumable_checkpoint_and_the_resumed_run_is_the_uninterrupte
     }
     assert!(a.iter().any(|(n, _)| n == "depth_t0.35.asc"));
 }
+
+/// A checkpoint names its format and talus version: another one, a file that is not a
+/// checkpoint and a truncated one are refused, each saying so.
+#[test]
+fn a_checkpoint_of_another_format_or_not_one_at_all_is_refused() {
+    use talus_host::simulate::checkpoint::sha256;
+    let s = Scratch::new("format");
+    let scene = cylinder(4);
+    let origin = origin_of(&scene, &s);
+    let built = scene.build(&origin.base).expect("build");
+    let state = RunState::start(&built).expect("start");
+    let bytes = Checkpoint::of(&origin, &built, &state)
+        .to_bytes()
+        .expect("encode");
+    let back = Checkpoint::from_bytes(&bytes, "ck").expect("its own bytes");
+    assert_eq!(back.run.probes, state.probes);
+    // The format (a postcard varint after the 8-byte magic: 1) made 2, the checksum made anew.
+    assert_eq!(bytes[8], 1);
+    let mut other = bytes[..bytes.len() - 32].to_vec();
+    other[8] = 2;
+    let digest = sha256(&other);
+    other.extend_from_slice(&digest);
+    let e = Checkpoint::from_bytes(&other, "ck").expect_err("another format");
+    assert_eq!(e.code, 2);
+    assert!(
+        e.message.contains("format 2") && e.message.contains("this is talus"),
+        "{}",
+        e.message
+    );
+    let e = Checkpoint::from_bytes(b"ncols 4\n", "ck").expect_err("not a checkpoint");
+    assert!(
+        e.message.contains("not a talus checkpoint"),
+        "{}",
+        e.message
+    );
+    let e = Checkpoint::from_bytes(&bytes[..bytes.len() / 2], "ck").expect_err("truncated");
+    assert!(e.message.contains("corrupt"), "{}", e.message);
+}

@@ -233,8 +233,13 @@ impl Checkpoint {
     /// Reads the checkpoint file in `dir`.
     pub fn read(dir: &Path) -> Result<Checkpoint, Failure> {
         let path = dir.join(FILE);
-        let bytes = std::fs::read(&path)
-            .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+        let bytes = std::fs::read(&path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => Failure::input(format!(
+                "cannot resume from {}: there is no {FILE} (a run writes one when it stops early, and at [run] checkpoint_interval; a complete run removes it)",
+                dir.display()
+            )),
+            _ => Failure::input(format!("cannot read {}: {e}", path.display())),
+        })?;
         Checkpoint::from_bytes(&bytes, &path.display().to_string())
     }
 
@@ -250,10 +255,17 @@ impl Checkpoint {
         let refuse = |why: String| Failure::input(format!("cannot resume from {source}: {why}"));
         let mine = &self.origin;
         if origin.sha256 != mine.sha256 {
+            let why = if origin.path == mine.path {
+                format!("{} has changed since", mine.path.display())
+            } else {
+                format!(
+                    "{} is not {}, the scene the run started from",
+                    origin.path.display(),
+                    mine.path.display()
+                )
+            };
             return Err(refuse(format!(
-                "it was written for another scene: {} is not the text of {} the run started from (run it without --resume to start again)",
-                origin.path.display(),
-                mine.path.display()
+                "it was written for another scene: {why} (run it without --resume to start again)"
             )));
         }
         for f in &mine.inputs {

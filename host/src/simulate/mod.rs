@@ -422,7 +422,9 @@ pub fn simulate_from(
             "the run's state does not fit the scene's grid (another scene's?)",
         ));
     }
-    let mut progress = Progress::new(opts.progress, "talus run");
+    let t_end = built.scene.run.t_end;
+    let mut progress =
+        Progress::new(opts.progress, "talus run").resumed_at(built.grid.time() / t_end);
     let result = pool.install(|| step_loop(built, state, threads, &mut progress, checkpoint));
     progress.finish();
     result
@@ -438,7 +440,6 @@ fn step_loop(
     let started = Instant::now();
     let run = built.scene.run.clone();
     let t_end = run.t_end;
-    let t_start = built.grid.time();
     let probe_cells = probe_cells(built);
     let merge_after = t_end * (1.0 - MERGE_FRACTION);
     let near = t_end * MERGE_FRACTION;
@@ -501,7 +502,7 @@ fn step_loop(
                     }
                 });
             let (steps, dt) = (st.steps, report.dt);
-            progress.update((t - t_start) / (t_end - t_start), || {
+            progress.update(t / t_end, || {
                 let wet = g.cells().iter().filter(|c| c.h > hd).count();
                 format!("t = {t:.3} s of {t_end} s, {steps} steps, dt {dt:.2e} s, {wet} wet cells")
             });
