@@ -660,3 +660,49 @@ fn a_checkpoint_of_another_format_or_not_one_at_all_is_refused() {
     let e = Checkpoint::from_bytes(&bytes[..bytes.len() / 2], "ck").expect_err("truncated");
     assert!(e.message.contains("corrupt"), "{}", e.message);
 }
+
+/// A run stopped by its step budget (exit status 3) resumes with `--max-steps`, which replaces
+/// the budget and nothing else: the resumed run's files are those of a run that had the larger
+/// budget from the start, byte for byte; without it the budget is spent again at once.
+#[test]
+fn a_budget_stop_resumes_with_a_larger_budget_to_the_uninterrupted_result() {
+    let s = Scratch::new("max-steps");
+    let mut scene = case("ritter-dam-break");
+    scene.run.max_steps = 40;
+    std::fs::write(s.file("s.toml"), scene.to_toml()).expect("write");
+    let whole = {
+        let mut big = scene.clone();
+        big.run.max_steps = 1_000_000;
+        std::fs::write(s.file("big.toml"), big.to_toml()).expect("write");
+        talus(&s.0, &["run", "big.toml", "--out", "whole", "--quiet"])
+    };
+    assert_eq!(whole.code, 0, "{}", whole.stderr);
+    let short = talus(&s.0, &["run", "s.toml", "--out", "out", "--quiet"]);
+    assert_eq!(short.code, 3, "{}", short.stderr);
+    assert!(s.file("out").join(FILE).exists());
+    let again = talus(&s.0, &["run", "--resume", "out", "--quiet"]);
+    assert_eq!(again.code, 3, "{}", again.stderr);
+    let zero = talus(&s.0, &["run", "--resume", "out", "--max-steps", "0"]);
+    assert_eq!(zero.code, 2, "{}", zero.stderr);
+    assert!(zero.stderr.contains("--max-steps"), "{}", zero.stderr);
+    let resumed = talus(
+        &s.0,
+        &[
+            "run",
+            "--resume",
+            "out",
+            "--max-steps",
+            "1000000",
+            "--quiet",
+        ],
+    );
+    assert_eq!(resumed.code, 0, "{}", resumed.stderr);
+    let (a, b) = (outputs(&s, "whole"), outputs(&s, "out"));
+    assert_eq!(
+        a.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        b.iter().map(|(n, _)| n).collect::<Vec<_>>()
+    );
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} differs from the uninterrupted run's");
+    }
+}

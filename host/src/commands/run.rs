@@ -31,6 +31,11 @@ pub struct RunArgs {
     /// Continue the run whose checkpoint is DIR/checkpoint.bin to its end.
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
+    /// With `--resume`: the step budget of the resumed run, replacing the scene's
+    /// `run.max_steps` (steps counted from the run's start), so that a run stopped by its
+    /// budget can go on; the budget changes no step.
+    #[arg(long, requires = "resume", value_name = "N")]
+    pub max_steps: Option<u64>,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -89,6 +94,14 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             let (origin, scene) = origin_again(&ck, a.scene.as_deref())?;
             ck.check_origin(&origin, &source)?;
             let mut built = scene.build(&origin.base)?;
+            if let Some(n) = a.max_steps {
+                if n == 0 {
+                    return Err(Failure::input(
+                        "invalid --max-steps: 0 (valid: a step budget >= 1)",
+                    ));
+                }
+                built.scene.run.max_steps = n;
+            }
             let state = ck.restore(&mut built, &source)?;
             let out = a.out.clone().unwrap_or_else(|| dir.clone());
             (origin, built, Some(state), out)
