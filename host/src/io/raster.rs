@@ -1,24 +1,64 @@
-//! ESRI ASCII grids (`.asc`): the DEMs and release rasters Talus reads, and the depth maps it
-//! writes so that QGIS opens them on the input's coordinates.
+//! Rasters: the DEMs and release rasters Talus reads and the maps it writes, as ESRI ASCII grids
+//! (`.asc`, here) or GeoTIFFs (`.tif`, [`super::geotiff`]), with the coordinate system of the
+//! input ([`Crs`]) so that QGIS opens them on the input's coordinates.
 //!
-//! The format is six header lines (`ncols`, `nrows`, `xllcorner` or `xllcenter`, `yllcorner` or
-//! `yllcenter`, `cellsize`, optional `NODATA_value`) and `nrows` rows of `ncols` numbers, the first
-//! row the northernmost. Talus's grids count rows from the south (j = 0 at the lower edge); the
-//! conversion is here and nowhere else.
+//! The ESRI ASCII format is six header lines (`ncols`, `nrows`, `xllcorner` or `xllcenter`,
+//! `yllcorner` or `yllcenter`, `cellsize` or `dx` and `dy` as GDAL writes non-square cells,
+//! optional `NODATA_value`) and `nrows` rows of `ncols` numbers, the first row the northernmost.
+//! Talus's grids count rows from the south (j = 0 at the lower edge); the conversion is here and
+//! in the GeoTIFF reader, nowhere else.
 
+use super::geotiff::{self, GeoKeys};
 use crate::failure::Failure;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Georeferencing of a grid: lower-left corner and square cell size (m), in the CRS of the input.
+/// Georeferencing of a grid: lower-left corner and cell sizes (m), in the CRS of the input.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct Georef {
     /// x of the lower-left corner of the lower-left cell (m).
     pub xll: f64,
     /// y of the lower-left corner (m).
     pub yll: f64,
-    /// Cell size (m).
+    /// Cell size along x (m).
     pub cellsize: f64,
+    /// Cell size along y (m): `cellsize` for square cells.
+    pub dy: f64,
+}
+
+/// The coordinate system of a terrain, carried to every output raster; its kind also chooses
+/// the format the rasters are written in ([`raster_files`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Crs {
+    /// WKT, from a `.prj` (an ESRI ASCII DEM's): the outputs are `.asc`, each with this `.prj`.
+    Wkt(String),
+    /// The GeoKeys of a GeoTIFF DEM (possibly none): the outputs are `.tif` with these keys.
+    GeoKeys(GeoKeys),
+}
+
+/// The file(s) that hold the raster `r` named `stem`, as (name, bytes): with a GeoTIFF's
+/// [`Crs::GeoKeys`] `stem.tif` carrying them; else `stem.asc`, followed by `stem.prj` with the
+/// WKT where there is one.
+pub fn raster_files(
+    stem: &str,
+    r: &Raster,
+    crs: Option<&Crs>,
+) -> Result<Vec<(String, Vec<u8>)>, Failure> {
+    Ok(match crs {
+        Some(Crs::GeoKeys(keys)) => vec![(format!("{stem}.tif"), geotiff::encode(r, keys)?)],
+        Some(Crs::Wkt(wkt)) => vec![
+            (format!("{stem}.asc"), r.to_asc().into_bytes()),
+            (format!("{stem}.prj"), wkt.clone().into_bytes()),
+        ],
+        None => vec![(format!("{stem}.asc"), r.to_asc().into_bytes())],
+    })
+}
+
+/// Whether `path` names a GeoTIFF (`.tif` or `.tiff`, any case).
+pub fn is_geotiff(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("tif") || e.eq_ignore_ascii_case("tiff"))
 }
 
 /// A raster with rows counted from the south: `data[j * ncols + i]`, NaN where there is no data.
@@ -56,25 +96,30 @@ impl Raster {
         let get = |k: &str| header.get(k).copied();
         let ncols = get("ncols").ok_or_else(|| bad("no ncols".into()))?;
         let nrows = get("nrows").ok_or_else(|| bad("no nrows".into()))?;
-        let cellsize = get("cellsize").ok_or_else(|| bad("no cellsize".into()))?;
+        let (dx, dy) = match (get("cellsize"), get("dx"), get("dy")) {
+            (Some(c), None, None) => (c, c),
+            (None, Some(dx), Some(dy)) => (dx, dy),
+            _ => return Err(bad("no cellsize (or dx and dy, without cellsize)".into())),
+        };
         if !(ncols >= 1.0 && nrows >= 1.0 && ncols.fract() == 0.0 && nrows.fract() == 0.0) {
             return Err(bad(format!(
                 "ncols {ncols}, nrows {nrows}: positive integers"
             )));
         }
-        if !(cellsize.is_finite() && cellsize > 0.0) {
-            return Err(bad(format!("cellsize {cellsize}: > 0")));
+        for (key, c) in [("cellsize (dx)", dx), ("dy", dy)] {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(bad(format!("{key} {c}: > 0")));
+            }
         }
         let (ncols, nrows) = (ncols as usize, nrows as usize);
-        let half = cellsize / 2.0;
         let xll = match (get("xllcorner"), get("xllcenter")) {
             (Some(x), _) => x,
-            (None, Some(x)) => x - half,
+            (None, Some(x)) => x - dx / 2.0,
             _ => return Err(bad("no xllcorner or xllcenter".into())),
         };
         let yll = match (get("yllcorner"), get("yllcenter")) {
             (Some(y), _) => y,
-            (None, Some(y)) => y - half,
+            (None, Some(y)) => y - dy / 2.0,
             _ => return Err(bad("no yllcorner or yllcenter".into())),
         };
         let nodata = get("nodata_value");
@@ -97,13 +142,21 @@ impl Raster {
         Ok(Raster {
             ncols,
             nrows,
-            georef: Georef { xll, yll, cellsize },
+            georef: Georef {
+                xll,
+                yll,
+                cellsize: dx,
+                dy,
+            },
             data,
         })
     }
 
-    /// Reads and parses a file.
+    /// Reads a raster file: a GeoTIFF ([`is_geotiff`]: `.tif`, `.tiff`), else ESRI ASCII.
     pub fn read(path: &Path) -> Result<Raster, Failure> {
+        if is_geotiff(path) {
+            return Ok(geotiff::read(path)?.0);
+        }
         let text = std::fs::read_to_string(path)
             .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
         Raster::parse(&text, &path.display().to_string())
@@ -125,33 +178,51 @@ impl Raster {
         for j in j0..j1 {
             data.extend_from_slice(&self.data[j * self.ncols + i0..j * self.ncols + i1]);
         }
-        let c = self.georef.cellsize;
+        let g = self.georef;
         Ok(Raster {
             ncols: i1 - i0,
             nrows: j1 - j0,
             georef: Georef {
-                xll: self.georef.xll + i0 as f64 * c,
-                yll: self.georef.yll + j0 as f64 * c,
-                cellsize: c,
+                xll: g.xll + i0 as f64 * g.cellsize,
+                yll: g.yll + j0 as f64 * g.dy,
+                ..g
             },
             data,
         })
     }
 
-    /// The raster resampled to cells of `cellsize` (m) over the same extent (as many whole
-    /// cells as fit from the lower-left corner): bilinear interpolation of the elevations at the
-    /// new cell centres from the four nearest old ones, extrapolated linearly past the outer
-    /// centres (so a plane stays exact everywhere), NODATA-aware (the weights of NODATA cells
-    /// are dropped and the rest renormalised; NODATA where all four are).
+    /// The raster on square cells: resampled to `cellsize` (m) if given, else, where dx ≠ dy, to
+    /// the smaller of the two ([`Raster::resample`]); square cells (to 1e-9 relative) are kept.
+    pub fn square_cells(self, cellsize: Option<f64>) -> Result<Raster, Failure> {
+        let g = self.georef;
+        match cellsize {
+            Some(c) => self.resample(c),
+            None if (g.dy - g.cellsize).abs() <= 1e-9 * g.cellsize => Ok(Raster {
+                georef: Georef {
+                    dy: g.cellsize,
+                    ..g
+                },
+                ..self
+            }),
+            None => self.resample(g.cellsize.min(g.dy)),
+        }
+    }
+
+    /// The raster resampled to square cells of `cellsize` (m) over the same extent (as many
+    /// whole cells as fit from the lower-left corner), from cells of dx × dy (square or not):
+    /// bilinear interpolation of the elevations at the new cell centres from the four nearest
+    /// old ones, extrapolated linearly past the outer centres (so a plane stays exact
+    /// everywhere), NODATA-aware (the weights of NODATA cells are dropped and the rest
+    /// renormalised; NODATA where all four are).
     pub fn resample(&self, cellsize: f64) -> Result<Raster, Failure> {
-        let c = self.georef.cellsize;
+        let (cx, cy) = (self.georef.cellsize, self.georef.dy);
         if !(cellsize.is_finite() && cellsize > 0.0) {
             return Err(Failure::input(format!(
                 "invalid cellsize: {cellsize} (valid: a cell size > 0 m)"
             )));
         }
-        let ncols = ((self.ncols as f64 * c) / cellsize + 1e-9).floor() as usize;
-        let nrows = ((self.nrows as f64 * c) / cellsize + 1e-9).floor() as usize;
+        let ncols = ((self.ncols as f64 * cx) / cellsize + 1e-9).floor() as usize;
+        let nrows = ((self.nrows as f64 * cy) / cellsize + 1e-9).floor() as usize;
         if ncols == 0 || nrows == 0 || ncols * nrows > 50_000_000 {
             return Err(Failure::input(format!(
                 "invalid cellsize: {cellsize} m gives {ncols} x {nrows} cells (valid: 1 to 5e7 cells)"
@@ -170,11 +241,11 @@ impl Raster {
         };
         let mut data = Vec::with_capacity(ncols * nrows);
         for j in 0..nrows {
-            let v = ((j as f64 + 0.5) * cellsize) / c - 0.5;
+            let v = ((j as f64 + 0.5) * cellsize) / cy - 0.5;
             let (j0, fy) = bracket(v, self.nrows);
             let j1 = (j0 + 1).min(self.nrows - 1);
             for i in 0..ncols {
-                let u = ((i as f64 + 0.5) * cellsize) / c - 0.5;
+                let u = ((i as f64 + 0.5) * cellsize) / cx - 0.5;
                 let (i0, fx) = bracket(u, self.ncols);
                 let i1 = (i0 + 1).min(self.ncols - 1);
                 let taps = [
@@ -209,12 +280,14 @@ impl Raster {
                 xll: self.georef.xll,
                 yll: self.georef.yll,
                 cellsize,
+                dy: cellsize,
             },
             data,
         })
     }
 
-    /// Renders as ESRI ASCII (NaN as NODATA −9999), north row first.
+    /// Renders as ESRI ASCII (NaN as NODATA −9999), north row first; non-square cells as GDAL
+    /// writes them, `dx` and `dy` instead of `cellsize`.
     pub fn to_asc(&self) -> String {
         let g = &self.georef;
         let mut s = String::with_capacity(self.data.len() * 10 + 200);
@@ -222,7 +295,12 @@ impl Raster {
         let _ = writeln!(s, "nrows        {}", self.nrows);
         let _ = writeln!(s, "xllcorner    {}", g.xll);
         let _ = writeln!(s, "yllcorner    {}", g.yll);
-        let _ = writeln!(s, "cellsize     {}", g.cellsize);
+        if g.dy == g.cellsize {
+            let _ = writeln!(s, "cellsize     {}", g.cellsize);
+        } else {
+            let _ = writeln!(s, "dx           {}", g.cellsize);
+            let _ = writeln!(s, "dy           {}", g.dy);
+        }
         let _ = writeln!(s, "NODATA_value -9999");
         for r in (0..self.nrows).rev() {
             let row = &self.data[r * self.ncols..(r + 1) * self.ncols];
@@ -271,7 +349,12 @@ mod tests {
         Raster {
             ncols,
             nrows,
-            georef: Georef { xll, yll, cellsize },
+            georef: Georef {
+                xll,
+                yll,
+                cellsize,
+                dy: cellsize,
+            },
             data,
         }
     }
@@ -322,6 +405,48 @@ mod tests {
         assert_eq!(kept + nodata, 3600);
     }
 
+    /// A plane z = a + b x + c y at the centres of cells of dx × dy from (1000, 2000).
+    fn plane_on(ncols: usize, nrows: usize, dx: f64, dy: f64) -> Raster {
+        let mut r = plane(ncols, nrows, dx, |_, _| false);
+        r.georef.dy = dy;
+        for j in 0..nrows {
+            for i in 0..ncols {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dy);
+                r.data[j * ncols + i] = 500.0 - 0.3 * x + 0.15 * y;
+            }
+        }
+        r
+    }
+
+    #[test]
+    fn a_plane_on_non_square_cells_becomes_the_same_plane_on_square_cells() {
+        // 30 x 20 cells of 3 m x 2 m, through the ESRI ASCII text GDAL writes for them (dx, dy).
+        let r = plane_on(30, 20, 3.0, 2.0);
+        let text = r.to_asc();
+        assert!(text.contains("\ndx           3\ndy           2\n"), "{text:.120}");
+        let read = Raster::parse(&text, "t").expect("dx/dy grid");
+        assert_eq!(read, r);
+        // Square at the smaller size (2 m: 45 x 20 cells), and at a chosen 2.5 m (36 x 16).
+        for (c, n) in [(None, (45, 20)), (Some(2.5), (36, 16))] {
+            let sq = read.clone().square_cells(c).expect("square");
+            let size = c.unwrap_or(2.0);
+            assert_eq!((sq.ncols, sq.nrows), n);
+            assert_eq!((sq.georef.cellsize, sq.georef.dy), (size, size));
+            assert_eq!((sq.georef.xll, sq.georef.yll), (1000.0, 2000.0));
+            let exact = plane_on(n.0, n.1, size, size);
+            for (a, b) in sq.data.iter().zip(&exact.data) {
+                assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+            }
+        }
+        // Square cells stay as they are.
+        let sq = plane_on(4, 3, 2.0, 2.0);
+        assert_eq!(sq.clone().square_cells(None).expect("kept"), sq);
+        // A crop of non-square cells moves the corner by whole cells of each size.
+        let c = read.crop((2, 5), (3, 7)).expect("crop");
+        assert_eq!((c.georef.xll, c.georef.yll), (1006.0, 2006.0));
+        assert!(Raster::parse("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ndx 1\n5\n", "t").is_err());
+    }
+
     #[test]
     fn round_trip_with_nodata_and_row_order() {
         let text = "ncols 3\nnrows 2\nxllcenter 10.5\nyllcenter 20.5\ncellsize 1\nNODATA_value -9999\n1 2 3\n4 -9999 6\n";
@@ -332,7 +457,8 @@ mod tests {
             Georef {
                 xll: 10.0,
                 yll: 20.0,
-                cellsize: 1.0
+                cellsize: 1.0,
+                dy: 1.0
             }
         );
         // South row first: the file's last line.

@@ -43,7 +43,8 @@ pub use terrain::{Bed, Bump, Nodata, Terrain};
 use crate::failure::Failure;
 use crate::fv::HostGrid;
 use crate::fv::any::{AnyConfig, AnyDispersion};
-use crate::io::raster::{Georef, Raster};
+use crate::io::geotiff;
+use crate::io::raster::{Crs, Georef, Raster, is_geotiff};
 use release::{Mass, Site};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -174,8 +175,9 @@ pub struct Built {
     pub model: Model<AnyConfig<f64>>,
     /// Cells that are walls (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
     pub solid: Vec<bool>,
-    /// The terrain's coordinate system as WKT (a DEM's `.prj` beside it), if it has one.
-    pub crs: Option<String>,
+    /// The terrain's coordinate system, carried to every output raster: a GeoTIFF DEM's GeoKeys
+    /// (the outputs are then GeoTIFFs), or the WKT of an ESRI ASCII DEM's `.prj`, if it has one.
+    pub crs: Option<Crs>,
     /// The volume each `[[release]]` placed (m³), in scene order.
     pub release_volumes: Vec<f64>,
 }
@@ -386,6 +388,17 @@ impl Scene {
             }
         }
         let crs = match &self.terrain {
+            Terrain::Dem { path, prj, .. } if is_geotiff(path) => {
+                if let Some(p) = prj {
+                    return Err(Keyed::input(format!(
+                        "invalid [terrain] prj = {:?}: a GeoTIFF DEM ({}) carries its coordinate \
+                         system in its GeoKeys (valid: no prj with a .tif DEM; prj is for .asc)",
+                        p.display(),
+                        path.display()
+                    )));
+                }
+                Some(Crs::GeoKeys(geotiff::read_keys(&base.join(path))?))
+            }
             Terrain::Dem { path, prj, .. } => {
                 let given = prj.is_some();
                 let prj = match prj {
@@ -393,7 +406,7 @@ impl Scene {
                     None => base.join(path).with_extension("prj"),
                 };
                 match std::fs::read_to_string(&prj) {
-                    Ok(wkt) => Some(wkt),
+                    Ok(wkt) => Some(Crs::Wkt(wkt)),
                     Err(e) if e.kind() == std::io::ErrorKind::NotFound && !given => None,
                     Err(e) => {
                         return Err(Keyed::input(format!("cannot read {}: {e}", prj.display())));

@@ -51,10 +51,10 @@ pub enum Terrain {
         /// The bumps.
         bumps: Vec<Bump>,
     },
-    /// A DEM (ESRI ASCII grid), path relative to the scene file, optionally cropped to
-    /// columns [i0, i1) and rows [j0, j1), counted from the south-west corner.
+    /// A DEM (ESRI ASCII grid or GeoTIFF), path relative to the scene file, optionally cropped
+    /// to columns [i0, i1) and rows [j0, j1), counted from the south-west corner.
     Dem {
-        /// The `.asc` file.
+        /// The `.asc` file, or a `.tif` / `.tiff` (GeoTIFF) one.
         path: PathBuf,
         /// [i0, i1, j0, j1]: columns and rows from the south-west corner.
         #[serde(default)]
@@ -65,14 +65,16 @@ pub enum Terrain {
         bbox: Option<[f64; 4]>,
         /// Resample the (cropped) DEM to cells of this size (m): bilinear, NODATA-aware
         /// ([`crate::io::raster::Raster::resample`]); rasters on the DEM's grid (releases,
-        /// erodible depths) are resampled alike.
+        /// erodible depths) are resampled alike. Without it a DEM of non-square cells is
+        /// resampled to square ones of the smaller side.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         cellsize: Option<f64>,
         /// What NODATA cells inside the grid are (default: an error).
         #[serde(default)]
         nodata: Nodata,
-        /// The DEM's coordinate system, a `.prj` file (WKT) whose text every output raster
-        /// gets beside it; default: the DEM's path with `.prj`, if that file exists.
+        /// The coordinate system of an ESRI ASCII DEM, a `.prj` file (WKT) whose text every
+        /// output raster gets beside it; default: the DEM's path with `.prj`, if that file
+        /// exists. A GeoTIFF DEM carries its own (GeoKeys), and its outputs are GeoTIFFs.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         prj: Option<PathBuf>,
     },
@@ -148,7 +150,7 @@ impl Terrain {
             (None, Some([x0, y0, x1, y1])) => {
                 let g = r.georef;
                 let col = |x: f64| ((x - g.xll) / g.cellsize).clamp(0.0, r.ncols as f64);
-                let row = |y: f64| ((y - g.yll) / g.cellsize).clamp(0.0, r.nrows as f64);
+                let row = |y: f64| ((y - g.yll) / g.dy).clamp(0.0, r.nrows as f64);
                 if !(x0 < x1 && y0 < y1) {
                     return Err(Keyed::input(format!(
                         "invalid bbox [{x0}, {y0}, {x1}, {y1}] (valid: x_min < x_max, y_min < y_max)"
@@ -162,9 +164,8 @@ impl Terrain {
         }
         if let Some(c) = cellsize {
             limits::DX.check("cellsize", *c)?;
-            r = r.resample(*c)?;
         }
-        Ok(r)
+        Ok(r.square_cells(*cellsize)?)
     }
 
     /// The bed on the grid `grid` (a DEM brings its own grid), paths against `base`.
@@ -205,7 +206,7 @@ impl Terrain {
                     }
                 }
             }
-            let dy = r.georef.cellsize;
+            let dy = r.georef.dy;
             return Ok(Bed {
                 nx: r.ncols,
                 ny: r.nrows,
@@ -230,6 +231,7 @@ impl Terrain {
             xll: g.x0,
             yll: g.y0,
             cellsize: g.dx,
+            dy,
         };
         let mut zb = Vec::with_capacity(g.nx * g.ny);
         for j in 0..g.ny {

@@ -6,13 +6,14 @@
 //! | `summary.json` | the scene, the scheme, the step statistics, volumes, maximum depth, affected area, run-out extent, wall time |
 //! | `probes.csv` | `t,probe,x,y,h,u,v,pb`: the cell containing each probe at t = 0, every `probe_interval` and t_end |
 //! | `final.csv` | `x,y,zb,h,u,v,pb` for every cell at t_end, rows from south to north, x fastest |
-//! | `peak_depth.asc` | maximum depth over the run (m), ESRI ASCII on the scene's grid and georeference |
+//! | `peak_depth.asc` | maximum depth over the run (m), on the scene's grid and georeference |
 //! | `final_depth.asc` | depth at t_end (m), same grid |
 //! | `peak_speed.asc` | maximum speed (m/s) while deeper than the run's flow depth ([`super::flow_depth`]) |
 //! | `peak_pressure.asc` | peak impact pressure ρ \|u\|² (Pa), ρ the material's `density` |
 //! | `peak_basal_pressure.asc` | peak basal normal stress ρ (g h + p_nh) (Pa), eq. (32) at the bed |
 //! | `arrival_time.asc` | first time deeper than the flow depth (s); NODATA: never reached |
 //! | `*.prj` | beside each `.asc`: the terrain's coordinate system (the DEM's `.prj`), where it has one |
+//! | `*.tif` | instead of each `.asc` and `.prj` when the DEM is a GeoTIFF: 64-bit floats carrying the DEM's GeoKeys |
 //! | `peak_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
 //! | `peak_speed.png`, `peak_pressure.png` | the same for the peak speed and the peak impact pressure (kPa) |
 //!
@@ -22,13 +23,14 @@
 //! `pressure = "boussinesq"`, (g h + p_nh)/g of eq. 32 at the bed, clamped at 0). In the
 //! `.asc` files a dry cell (h ≤ h_dry) is 0, not NODATA, so that a GIS shows the extent of the
 //! flow against a defined background; only wall cells (a DEM's NODATA with `nodata = "wall"`) are
-//! NODATA, as in the input, and `final.csv` gives them their wall elevation. The ESRI ASCII format has
-//! one cell size: on a grid with dy ≠ dx it is dx (a note says so).
+//! NODATA, as in the input, and `final.csv` gives them their wall elevation. The rasters are
+//! written by [`raster_files`]: ESRI ASCII on a DEM in that format or an analytic terrain (with
+//! `dx` and `dy` header keys on a grid of dy ≠ dx), GeoTIFF on a GeoTIFF DEM; NODATA is −9999.
 
 use crate::failure::Failure;
 use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
-use crate::io::raster::Raster;
+use crate::io::raster::{Raster, raster_files};
 use crate::scene::{Built, Scene};
 use crate::simulate::{RunResult, velocities};
 use serde::Serialize;
@@ -325,18 +327,19 @@ pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
     Ok(t.into_bytes())
 }
 
-/// The names of the output files, in the order [`render_outputs`] returns them (each `.asc`
-/// with a `.prj` of the same name after it where the terrain has a coordinate system).
+/// The names of the output files, in the order [`render_outputs`] returns them; the rasters by
+/// their stem, each written as [`raster_files`] says (`.asc`, with a `.prj` after it where the
+/// terrain has a WKT coordinate system, or `.tif`).
 pub const OUTPUTS: [&str; 12] = [
     "summary.json",
     "probes.csv",
     "final.csv",
-    "peak_depth.asc",
-    "final_depth.asc",
-    "peak_speed.asc",
-    "peak_pressure.asc",
-    "peak_basal_pressure.asc",
-    "arrival_time.asc",
+    "peak_depth",
+    "final_depth",
+    "peak_speed",
+    "peak_pressure",
+    "peak_basal_pressure",
+    "arrival_time",
     "peak_depth.png",
     "peak_speed.png",
     "peak_pressure.png",
@@ -359,9 +362,9 @@ pub fn peak_rasters(built: &Built, r: &RunResult) -> [Raster; 5] {
     ]
 }
 
-/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`], each `.asc`
-/// followed by its `.prj` (the terrain's coordinate system, WKT) where it has one. The grid must
-/// hold the state at the end of the run `r`.
+/// Renders every output file in memory: (name, bytes) in the order of [`OUTPUTS`], each raster
+/// as the file(s) [`raster_files`] makes of it with the terrain's coordinate system. The grid
+/// must hold the state at the end of the run `r`.
 pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u8>)>, Failure> {
     let summary = serde_json::to_vec_pretty(&summary(built, r)?)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
@@ -381,11 +384,8 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
         (OUTPUTS[1].to_string(), probes_csv(&built.scene, r)),
         (OUTPUTS[2].to_string(), final_csv(built)?),
     ];
-    for (name, raster) in rasters {
-        files.push((name.to_string(), raster.to_asc().into_bytes()));
-        if let Some(wkt) = &built.crs {
-            files.push((name.replace(".asc", ".prj"), wkt.clone().into_bytes()));
-        }
+    for (stem, raster) in rasters {
+        files.extend(raster_files(stem, &raster, built.crs.as_ref())?);
     }
     files.push((OUTPUTS[9].to_string(), png));
     let [speed_png, pressure_png] = peak_pngs(built, r)?;
