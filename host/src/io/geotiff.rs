@@ -2,8 +2,8 @@
 //! through the pure-Rust `tiff` crate.
 //!
 //! Read: one band of 8-, 16-, 32- or 64-bit integers or 32- or 64-bit floats, in strips or
-//! tiles, uncompressed, LZW or Deflate; values equal to the `GDAL_NODATA` tag (42113) and NaN
-//! become NaN. The georeference is ModelPixelScale (33550) with ModelTiepoint (33922), or a
+//! tiles, uncompressed, LZW or Deflate; values equal to the `GDAL_NODATA` tag (42113; rounded to
+//! 32 bits for 32-bit floats, as GDAL compares them) and NaN become NaN. The georeference is ModelPixelScale (33550) with ModelTiepoint (33922), or a
 //! ModelTransformation (34264) without rotation or shear, north up; GTRasterTypeGeoKey (1025)
 //! says whether a tiepoint is a pixel's corner (PixelIsArea, the default) or its centre
 //! (PixelIsPoint). The coordinate system is kept as the file has it: the GeoKeyDirectory
@@ -55,7 +55,7 @@ impl GeoKeys {
     }
 
     /// Whether raster coordinates refer to pixel centres (GTRasterTypeGeoKey = PixelIsPoint).
-    fn pixel_is_point(&self) -> bool {
+    pub fn pixel_is_point(&self) -> bool {
         self.short(GT_RASTER_TYPE) == Some(PIXEL_IS_POINT)
     }
 }
@@ -149,14 +149,12 @@ pub fn parse(bytes: &[u8], name: &str) -> Result<(Raster, GeoKeys), Failure> {
         }
     }
     let keys = geokeys(&mut d, name)?;
-    let nodata = match d.find_tag(Tag::GdalNodata) {
+    let mut nodata = match d.find_tag(Tag::GdalNodata) {
         Ok(Some(v)) => {
             let text = v.into_string().map_err(|e| bad(name, e))?;
             let t = text.trim();
             Some(t.parse::<f64>().map_err(|e| {
-                Failure::input(format!(
-                    "{name}: GDAL_NODATA {t:?}: {e} (valid: a number)"
-                ))
+                Failure::input(format!("{name}: GDAL_NODATA {t:?}: {e} (valid: a number)"))
             })?)
         }
         Ok(None) => None,
@@ -221,7 +219,11 @@ pub fn parse(bytes: &[u8], name: &str) -> Result<(Raster, GeoKeys), Failure> {
         DecodingResult::I16(v) => v.into_iter().map(f64::from).collect(),
         DecodingResult::U32(v) => v.into_iter().map(f64::from).collect(),
         DecodingResult::I32(v) => v.into_iter().map(f64::from).collect(),
-        DecodingResult::F32(v) => v.into_iter().map(f64::from).collect(),
+        DecodingResult::F32(v) => {
+            // GDAL compares a 32-bit band with its NODATA rounded to 32 bits.
+            nodata = nodata.map(|n| f64::from(n as f32));
+            v.into_iter().map(f64::from).collect()
+        }
         DecodingResult::F64(v) => v,
         other => {
             return Err(Failure::input(format!(
@@ -338,7 +340,13 @@ mod tests {
     fn raster(dx: f64, dy: f64) -> Raster {
         let (ncols, nrows) = (5, 3);
         let data = (0..ncols * nrows)
-            .map(|k| if k == 7 { f64::NAN } else { 0.1 * k as f64 + 1e-13 })
+            .map(|k| {
+                if k == 7 {
+                    f64::NAN
+                } else {
+                    0.1 * k as f64 + 1e-13
+                }
+            })
             .collect();
         Raster {
             ncols,
@@ -356,7 +364,10 @@ mod tests {
     fn same(a: &Raster, b: &Raster) {
         assert_eq!((a.ncols, a.nrows, a.georef), (b.ncols, b.nrows, b.georef));
         for (x, y) in a.data.iter().zip(&b.data) {
-            assert!(x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()), "{x} {y}");
+            assert!(
+                x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                "{x} {y}"
+            );
         }
     }
 
@@ -371,10 +382,7 @@ mod tests {
         }
         // A file without GeoKeys writes none and reads none back.
         let bytes = encode(&raster(1.0, 1.0), &GeoKeys::default()).expect("encode");
-        assert_eq!(
-            parse(&bytes, "t.tif").expect("parse").1,
-            GeoKeys::default()
-        );
+        assert_eq!(parse(&bytes, "t.tif").expect("parse").1, GeoKeys::default());
     }
 
     #[test]

@@ -423,7 +423,10 @@ mod tests {
         // 30 x 20 cells of 3 m x 2 m, through the ESRI ASCII text GDAL writes for them (dx, dy).
         let r = plane_on(30, 20, 3.0, 2.0);
         let text = r.to_asc();
-        assert!(text.contains("\ndx           3\ndy           2\n"), "{text:.120}");
+        assert!(
+            text.contains("\ndx           3\ndy           2\n"),
+            "{text:.120}"
+        );
         let read = Raster::parse(&text, "t").expect("dx/dy grid");
         assert_eq!(read, r);
         // Square at the smaller size (2 m: 45 x 20 cells), and at a chosen 2.5 m (36 x 16).
@@ -444,7 +447,9 @@ mod tests {
         // A crop of non-square cells moves the corner by whole cells of each size.
         let c = read.crop((2, 5), (3, 7)).expect("crop");
         assert_eq!((c.georef.xll, c.georef.yll), (1006.0, 2006.0));
-        assert!(Raster::parse("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ndx 1\n5\n", "t").is_err());
+        assert!(
+            Raster::parse("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ndx 1\n5\n", "t").is_err()
+        );
     }
 
     #[test]
