@@ -12,7 +12,8 @@
 //! | [`failure`] | exit statuses and one-line messages |
 //! | [`io`] | files in and out |
 //! | [`io::output`] | atomic files, CSV tables |
-//! | [`io::raster`] | ESRI ASCII grids: DEMs in, depth maps out |
+//! | [`io::raster`] | rasters and their CRS; ESRI ASCII grids: DEMs in, depth maps out |
+//! | [`io::geotiff`] | GeoTIFF rasters in and out, with their GeoKeys |
 //! | [`io::data`] | embedded laboratory data and comparisons |
 //! | [`io::plot`] | figure helpers: axes, lines, points, the embedded font |
 //! | [`io::maps`] | PNG maps: maximum depth over a hillshade |

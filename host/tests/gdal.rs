@@ -398,3 +398,27 @@ fn geotiffs_written_by_gdal_are_read_to_the_exact_values_and_georeference() {
         }),
     );
 }
+
+#[test]
+fn a_geotiff_dem_with_a_prj_key_is_refused_by_name() {
+    // A GeoTIFF carries its coordinate system; a .prj beside it would be a second, silent one.
+    let text = scene(
+        &format!(
+            "path = {}\nprj = \"other.prj\"\n{}\nnodata = \"wall\"",
+            toml_path(&data("avaframe_avaKot_dem/avaKot.tif")),
+            bbox(AVAKOT_BBOX)
+        ),
+        AVAKOT_RELEASE,
+    );
+    let e = talus_host::scene::Scene::from_toml(&text, "t")
+        .expect("parses")
+        .build(Path::new("."))
+        .err()
+        .expect("refused");
+    assert_eq!(e.code, 2);
+    assert!(
+        e.message.contains("prj = \"other.prj\"") && e.message.contains("GeoKeys"),
+        "{}",
+        e.message
+    );
+}

@@ -27,8 +27,8 @@ pub enum Command {
     /// Prints a canonical scene as TOML, or lists them with --list.
     Case(crate::commands::case::CaseArgs),
     /// Runs a scene: writes summary.json, probes.csv, final.csv, the peak depth, speed, impact and
-    /// basal pressure and arrival-time rasters (.asc, with the DEM's .prj), final_depth.asc and a
-    /// map into the output directory.
+    /// basal pressure and arrival-time rasters and final_depth (.tif with the DEM's GeoKeys for a
+    /// GeoTIFF DEM, else .asc with the DEM's .prj) and maps into the output directory.
     Run(crate::commands::run::RunArgs),
     /// Replays recorded gauge readings (CSV t,depth,velocity) through the station loop: per
     /// reading its flag, the prediction at the target and the warning level.

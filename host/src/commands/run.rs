@@ -89,12 +89,6 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             r.mass_final,
             a.out.display()
         );
-        if built.dy != built.georef.cellsize {
-            eprintln!(
-                "note: dy = {} m differs from dx = {} m; the .asc files can only state cellsize = dx",
-                built.dy, built.georef.cellsize
-            );
-        }
     }
     Ok(())
 }

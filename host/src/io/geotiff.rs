@@ -352,8 +352,8 @@ mod tests {
             ncols,
             nrows,
             georef: Georef {
-                xll: 176973.437998359208,
-                yll: 376237.836376162944,
+                xll: 176_973.437_998_359_2,
+                yll: 376_237.836_376_162_94,
                 cellsize: dx,
                 dy,
             },

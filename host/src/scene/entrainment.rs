@@ -23,7 +23,7 @@ pub struct EntrainmentSpec {
     /// A uniform erodible depth (m).
     #[serde(default)]
     pub depth: Option<f64>,
-    /// Erodible depths on the terrain's grid, an ESRI ASCII raster (m).
+    /// Erodible depths on the terrain's grid, an ESRI ASCII or GeoTIFF raster (m).
     #[serde(default)]
     pub raster: Option<PathBuf>,
 }

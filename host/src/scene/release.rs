@@ -71,7 +71,7 @@ pub enum Release {
     /// Depths from a raster on the terrain's grid (a DEM's release area), path relative to the
     /// scene file; NODATA and negative values are dry.
     Raster {
-        /// The `.asc` file.
+        /// The `.asc` or `.tif` file.
         path: PathBuf,
     },
     /// The release area of a practitioner's polygon: every (multi)polygon of a GeoJSON file
