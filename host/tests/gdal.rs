@@ -1,7 +1,9 @@
 //! Talus's rasters as GDAL sees them (through rasterio, `tests/gdal_check.py`): every output
 //! raster of `talus run` on each shipped DEM opens with the input's CRS and the geotransform that
 //! the scene's crop and cell size give; the GeoTIFF outputs of the avaKot GeoTIFF hold the very
-//! numbers of the ESRI ASCII outputs of avaKot.asc; and GeoTIFFs that GDAL writes (planes of
+//! numbers of the ESRI ASCII outputs of avaKot.asc; a release raster given as a GeoTIFF (GDAL's
+//! copy of the Ryggfonn one) gives the run of the ESRI ASCII one, byte for byte; GeoTIFFs that
+//! GDAL writes (planes of
 //! exactly representable values, 16-bit integers to 64-bit floats, strips and tiles, NODATA
 //! holes, PixelIsArea and PixelIsPoint) are read by Talus to the exact values and georeference.
 //!
@@ -197,6 +199,30 @@ fn every_output_of_each_shipped_dem_opens_in_gdal_with_its_crs_and_geotransform(
             None,
         ),
     ];
+    // The Ryggfonn release raster as a GeoTIFF (GDAL's copy), for a run that must be the one with
+    // the ESRI ASCII release bit for bit.
+    let rygg_release_tif = s.file("release.tif");
+    gdal_check(
+        &s,
+        "plane",
+        &serde_json::json!({ "files": [], "copies": [{ "src": rygg_release, "dst": rygg_release_tif }] }),
+    );
+    let rygg_tif_run = talus_run(
+        &s,
+        &scene(
+            &format!(
+                "path = {}\nprj = {}\n{}",
+                toml_path(&rygg),
+                toml_path(&rygg_prj),
+                bbox(RYGGFONN_BBOX)
+            ),
+            &format!(
+                "shape = \"raster\"\npath = {}",
+                toml_path(&rygg_release_tif)
+            ),
+        ),
+        "rygg-tif-release",
+    );
     for (out, text, dem, prj, cellsize, format, epsg) in &runs {
         let dir = talus_run(&s, text, out);
         let b = if out.starts_with("rygg") {
@@ -219,6 +245,14 @@ fn every_output_of_each_shipped_dem_opens_in_gdal_with_its_crs_and_geotransform(
             spec["same_as_format"] = "asc".into();
         }
         gdal_check(&s, "check", &spec);
+    }
+    // A release raster read from a GeoTIFF places what the ESRI ASCII one does: the same run.
+    for name in ["peak_depth.asc", "final_depth.asc", "final.csv"] {
+        let read = |dir: &Path| std::fs::read(dir.join(name)).expect("an output");
+        assert!(
+            read(&rygg_tif_run) == read(&s.file("rygg-asc")),
+            "{name} differs with the release as a GeoTIFF"
+        );
     }
     // Talus reads the GeoTIFF DEM to the numbers and georeference of the ESRI ASCII one.
     let asc = Raster::read(&kot_asc).expect("avaKot.asc");

@@ -11,7 +11,7 @@ here from the DEM as GDAL reads it, not from Talus's numbers), the shape in summ
 set; final_depth must hold final.csv's depths at the centres final.csv gives. Exits non-zero with a
 message on the first failure.
 
-plane: SPEC lists files to write: a plane z = z0 + a (x - x0) + b (y - y0) at the pixel centres of
+plane: SPEC lists files to write (and ESRI ASCII grids to copy as GeoTIFFs): a plane z = z0 + a (x - x0) + b (y - y0) at the pixel centres of
 a grid from its upper-left corner (x0, y_top) with pixels dx by dy, NODATA at the listed (row, col)
 holes, in the dtype, compression, tiling and AREA_OR_POINT given, with EPSG:25832.
 """
@@ -200,7 +200,14 @@ def plane(spec):
         with rasterio.open(f["path"], "w", **profile) as dst:
             dst.write(z, 1)
             dst.update_tags(AREA_OR_POINT=f["area_or_point"])
-    print(f"gdal_check: wrote {len(spec['files'])} GeoTIFF planes")
+    for c in spec.get("copies", []):
+        # An ESRI ASCII grid as a 64-bit GeoTIFF, values and georeference as GDAL reads them.
+        with open_raster(c["src"]) as src:
+            profile = src.profile | {"driver": "GTiff", "compress": "deflate"}
+            with rasterio.open(c["dst"], "w", **profile) as dst:
+                dst.write(src.read(1), 1)
+    print(f"gdal_check: wrote {len(spec['files'])} GeoTIFF planes, "
+          f"{len(spec.get('copies', []))} copies")
 
 
 if __name__ == "__main__":

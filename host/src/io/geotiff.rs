@@ -143,8 +143,13 @@ pub fn parse(bytes: &[u8], name: &str) -> Result<(Raster, GeoKeys), Failure> {
     match d.colortype().map_err(|e| bad(name, e))? {
         tiff::ColorType::Gray(_) => {}
         other => {
+            let what = match other.num_samples() {
+                1 => format!("{other:?} pixels, not values"),
+                n => format!("{n} bands ({other:?} pixels)"),
+            };
             return Err(Failure::input(format!(
-                "{name}: holds {other:?} pixels; Talus reads a single band (one sample per pixel)"
+                "{name}: holds {what}; Talus reads a single band of values (take one out \
+                 first, e.g. gdal_translate -b 1)"
             )));
         }
     }
@@ -416,7 +421,8 @@ mod tests {
             .expect("rgb");
         let e = parse(out.get_ref(), name).expect_err("rgb");
         assert!(
-            e.message.contains("RGB") && e.message.contains("single band"),
+            e.message.contains("holds 3 bands (RGB(8) pixels)")
+                && e.message.contains("single band"),
             "{}",
             e.message
         );
