@@ -2,10 +2,10 @@
 //! raster of `talus run` on each shipped DEM opens with the input's CRS and the geotransform that
 //! the scene's crop and cell size give; the GeoTIFF outputs of the avaKot GeoTIFF hold the very
 //! numbers of the ESRI ASCII outputs of avaKot.asc; a release raster given as a GeoTIFF (GDAL's
-//! copy of the Ryggfonn one) gives the run of the ESRI ASCII one, byte for byte; GeoTIFFs that
-//! GDAL writes (planes of
-//! exactly representable values, 16-bit integers to 64-bit floats, strips and tiles, NODATA
-//! holes, PixelIsArea and PixelIsPoint) are read by Talus to the exact values and georeference.
+//! copy of the Ryggfonn one) gives the run of the ESRI ASCII one, byte for byte; and GeoTIFFs
+//! that GDAL writes (planes of exactly representable values, 16-bit integers to 64-bit floats,
+//! strips and tiles, NODATA holes, PixelIsArea and PixelIsPoint) are read by Talus to the exact
+//! values and georeference.
 //!
 //! Python 3 with rasterio is required: without it these tests fail, saying `pip install
 //! rasterio` (.ci/run installs it).
