@@ -6,7 +6,7 @@
 //! `yllcorner` or `yllcenter`, `cellsize` or `dx` and `dy` as GDAL writes non-square cells,
 //! optional `NODATA_value`) and `nrows` rows of `ncols` numbers, the first row the northernmost.
 //! Talus's grids count rows from the south (j = 0 at the lower edge); the conversion is here and
-//! in the GeoTIFF reader, nowhere else.
+//! in [`super::geotiff`], nowhere else.
 
 use super::geotiff::{self, GeoKeys};
 use crate::failure::Failure;
