@@ -219,12 +219,26 @@ pub fn ramp(f: f64) -> (u8, u8, u8) {
     (mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-/// Hillshade s ∈ [0, 1] of every cell (row-major from the south), sun at [`AZIMUTH_DEG`],
-/// [`ALTITUDE_DEG`].
-pub fn hillshade(nx: usize, ny: usize, dx: f64, dy: f64, zb: &[f64]) -> Vec<f64> {
-    let (az, alt) = (AZIMUTH_DEG.to_radians(), ALTITUDE_DEG.to_radians());
-    let sun = (az.sin() * alt.cos(), az.cos() * alt.cos(), alt.sin());
+/// The bed's gradient (∂z_b/∂x, ∂z_b/∂y) (dimensionless, m/m) of every cell, row-major from the
+/// south, on cells of `dx` × `dy` (m): central differences (z_{i+1} − z_{i−1}) / (2 dx), one-sided
+/// (z_{i+1} − z_i) / dx or (z_i − z_{i−1}) / dx where a neighbour lies off the grid or is solid
+/// (`solid`, row-major; empty for none), and 0 along an axis where both are. Exact on a plane.
+pub fn bed_gradient(
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    dy: f64,
+    zb: &[f64],
+    solid: &[bool],
+) -> Vec<(f64, f64)> {
     let z = |i: usize, j: usize| zb.get(j * nx + i).copied().unwrap_or(0.0);
+    let open = |i: usize, j: usize| !solid.get(j * nx + i).copied().unwrap_or(false);
+    // The neighbours (lower, upper) along one axis of index `a` in 0..n, fluid or the cell itself.
+    let span = |a: usize, n: usize, fluid: &dyn Fn(usize) -> bool| {
+        let lo = if a > 0 && fluid(a - 1) { a - 1 } else { a };
+        let hi = if a + 1 < n && fluid(a + 1) { a + 1 } else { a };
+        (lo, hi)
+    };
     let diff = |a: f64, b: f64, steps: usize, h: f64| {
         if steps == 0 {
             0.0
@@ -235,15 +249,29 @@ pub fn hillshade(nx: usize, ny: usize, dx: f64, dy: f64, zb: &[f64]) -> Vec<f64>
     let mut out = Vec::with_capacity(nx * ny);
     for j in 0..ny {
         for i in 0..nx {
-            let (iw, ie) = (i.saturating_sub(1), (i + 1).min(nx - 1));
-            let (js, jn) = (j.saturating_sub(1), (j + 1).min(ny - 1));
-            let zx = diff(z(iw, j), z(ie, j), ie - iw, dx);
-            let zy = diff(z(i, js), z(i, jn), jn - js, dy);
-            let s = (-zx * sun.0 - zy * sun.1 + sun.2) / (1.0 + zx * zx + zy * zy).sqrt();
-            out.push(s.max(0.0));
+            let (iw, ie) = span(i, nx, &|a| open(a, j));
+            let (js, jn) = span(j, ny, &|b| open(i, b));
+            out.push((
+                diff(z(iw, j), z(ie, j), ie - iw, dx),
+                diff(z(i, js), z(i, jn), jn - js, dy),
+            ));
         }
     }
     out
+}
+
+/// Hillshade s ∈ [0, 1] of every cell (row-major from the south), sun at [`AZIMUTH_DEG`],
+/// [`ALTITUDE_DEG`], the gradient from [`bed_gradient`].
+pub fn hillshade(nx: usize, ny: usize, dx: f64, dy: f64, zb: &[f64]) -> Vec<f64> {
+    let (az, alt) = (AZIMUTH_DEG.to_radians(), ALTITUDE_DEG.to_radians());
+    let sun = (az.sin() * alt.cos(), az.cos() * alt.cos(), alt.sin());
+    bed_gradient(nx, ny, dx, dy, zb, &[])
+        .into_iter()
+        .map(|(zx, zy)| {
+            let s = (-zx * sun.0 - zy * sun.1 + sun.2) / (1.0 + zx * zx + zy * zy).sqrt();
+            s.max(0.0)
+        })
+        .collect()
 }
 
 /// A temporary PNG path in the system's temporary directory, removed when dropped.

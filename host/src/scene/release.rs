@@ -23,8 +23,11 @@ pub enum Release {
         /// (m)
         #[serde(default = "pos_inf")]
         y_max: f64,
-        /// Depth (m).
+        /// Depth (m), as `thickness` says.
         depth: f64,
+        /// How `depth` is measured: vertically (the default) or normal to the bed.
+        #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
+        thickness: Thickness,
         /// Initial velocity along x (m/s).
         #[serde(default)]
         u: f64,
@@ -73,25 +76,152 @@ pub enum Release {
     Raster {
         /// The `.asc` file.
         path: PathBuf,
+        /// How the raster's depths (m) are measured: vertically (the default) or normal to the
+        /// bed.
+        #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
+        thickness: Thickness,
     },
-    /// The release area of a practitioner's polygon: every (multi)polygon of a GeoJSON file
-    /// (`.geojson`, in the terrain's coordinates), the cells whose centre lies inside it, solid
-    /// cells excluded; filled to `depth`, or to the uniform depth that places `volume`.
+    /// The release area of a practitioner's polygon: every polygon of a GeoJSON file or an ESRI
+    /// shapefile (in the terrain's coordinates; holes are kept), the cells whose centre lies
+    /// inside, solid cells excluded; filled to `depth`, or to the uniform depth that places
+    /// `volume`, measured as `thickness` says.
     Polygon {
-        /// The `.geojson` file (a FeatureCollection, a Feature or a geometry).
+        /// The `.geojson` (or `.json`: a FeatureCollection, a Feature or a geometry) or `.shp`
+        /// file (Polygon, PolygonZ or PolygonM shapes, with its `.shx` and `.dbf` beside it),
+        /// relative to the scene file.
         path: PathBuf,
-        /// Depth (m), vertical as the model's.
+        /// Depth (m).
         #[serde(default)]
         depth: Option<f64>,
-        /// Volume (m³), placed exactly: depth = volume / (cells inside × dx dy).
+        /// Volume (m³), placed exactly: the uniform thickness d with Σ d f_k dx dy = volume over
+        /// the cells inside (f_k of [`Thickness`]).
         #[serde(default)]
         volume: Option<f64>,
+        /// How `depth` is measured: vertically (the default) or normal to the bed.
+        #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
+        thickness: Thickness,
     },
+}
+
+/// How a release's depth is measured. The model's depth h is vertical (`talus_kernel::fv::Cell`),
+/// so a thickness d measured normal to the bed is placed as the vertical depth of the same
+/// column, h = d f_k with f_k = 1 / cos θ_k = (1 + (∂z_b/∂x)² + (∂z_b/∂y)²)^½, θ_k the bed's
+/// slope at cell k from its elevations ([`crate::io::maps::bed_gradient`]: central differences,
+/// one-sided at the grid's edges and next to solid cells). Over a cell's plan area dx dy the
+/// volume is then d dx dy / cos θ, the slope-normal thickness times the bed's surface area.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Thickness {
+    /// Vertical, as the model's h: f_k = 1.
+    #[default]
+    Vertical,
+    /// Normal to the bed, as avalanche practice gives a release's thickness (AvaFrame's relTh,
+    /// RAMMS's release depth): f_k = 1 / cos θ_k.
+    SlopeNormal,
+}
+
+impl Thickness {
+    /// Whether this is the default, vertical.
+    pub fn is_vertical(&self) -> bool {
+        *self == Thickness::Vertical
+    }
+
+    /// The factor f_k (dimensionless) from this thickness to the vertical depth, of every cell
+    /// of `bed`, row-major.
+    fn factors(self, bed: &Bed) -> Vec<f64> {
+        match self {
+            Thickness::Vertical => vec![1.0; bed.nx * bed.ny],
+            Thickness::SlopeNormal => {
+                crate::io::maps::bed_gradient(
+                    bed.nx,
+                    bed.ny,
+                    bed.georef.cellsize,
+                    bed.dy,
+                    &bed.zb,
+                    &bed.solid,
+                )
+                .into_iter()
+                .map(|(zx, zy)| (1.0 + zx * zx + zy * zy).sqrt())
+                .collect()
+            }
+        }
+    }
+}
+
+/// The polygons of the file at `p`, by its extension: a GeoJSON document or an ESRI shapefile.
+fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
+    let name = p.display().to_string();
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("geojson" | "json") => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| Keyed::input(format!("cannot read {name}: {e}")))?;
+            polygons(&text, &name)
+        }
+        Some("shp") => shapefile_polygons(p, &name),
+        _ => Err(Keyed::input(format!(
+            "invalid release path {name} (valid: a .geojson or .json file, or a .shp file)"
+        ))),
+    }
+}
+
+/// The polygons of an ESRI shapefile (Polygon, PolygonZ or PolygonM shapes; null shapes are
+/// skipped; z and m are dropped), each outer ring with the holes the file gives it.
+fn shapefile_polygons(p: &Path, name: &str) -> Result<geo::MultiPolygon<f64>, Keyed> {
+    use shapefile::{Shape, ShapeType};
+    let bad = |what: String| Keyed::input(format!("invalid release path {name}: {what}"));
+    for (ext, what) in [("shx", "index"), ("dbf", "attribute table")] {
+        let side = p.with_extension(ext);
+        if !side.is_file() {
+            return Err(bad(format!(
+                "its {what} {} is missing (a shapefile is a .shp with its .shx and .dbf beside it)",
+                side.display()
+            )));
+        }
+    }
+    let reader = shapefile::ShapeReader::from_path(p)
+        .map_err(|e| bad(format!("not a readable shapefile ({e})")))?;
+    let kind = reader.header().shape_type;
+    if !matches!(
+        kind,
+        ShapeType::Polygon | ShapeType::PolygonZ | ShapeType::PolygonM
+    ) {
+        return Err(bad(format!(
+            "a shapefile of {kind} shapes (valid: Polygon, PolygonZ or PolygonM)"
+        )));
+    }
+    let shapes = reader
+        .read()
+        .map_err(|e| bad(format!("not a readable shapefile ({e})")))?;
+    let ring_error = |e: shapefile::Error| bad(format!("a polygon that geo cannot read ({e})"));
+    let mut out = Vec::new();
+    for s in shapes {
+        let m: geo::MultiPolygon<f64> = match s {
+            Shape::NullShape => continue,
+            Shape::Polygon(q) => q.try_into().map_err(ring_error)?,
+            Shape::PolygonZ(q) => q.try_into().map_err(ring_error)?,
+            Shape::PolygonM(q) => q.try_into().map_err(ring_error)?,
+            other => {
+                return Err(bad(format!(
+                    "a {} shape (valid: Polygon, PolygonZ or PolygonM)",
+                    other.shapetype()
+                )));
+            }
+        };
+        out.extend(m.0);
+    }
+    if out.is_empty() {
+        return Err(bad("no polygon in it".to_string()));
+    }
+    Ok(geo::MultiPolygon(out))
 }
 
 /// The polygons of a GeoJSON document (a FeatureCollection, a Feature or a bare geometry).
 fn polygons(text: &str, name: &str) -> Result<geo::MultiPolygon<f64>, Keyed> {
-    let bad = |what: String| Keyed::input(format!("{name}: {what}"));
+    let bad = |what: String| Keyed::input(format!("invalid release path {name}: {what}"));
     let doc: geojson::GeoJson = text
         .parse()
         .map_err(|e| bad(format!("not GeoJSON ({e})")))?;
@@ -204,20 +334,23 @@ impl Release {
                 y_min,
                 y_max,
                 depth,
+                thickness,
                 u,
                 v,
             } => {
                 limits::DEPTH.check("depth", *depth)?;
                 limits::SPEED.check("u", *u)?;
                 limits::SPEED.check("v", *v)?;
+                let f = thickness.factors(b);
                 for j in 0..ny {
                     for i in 0..nx {
                         let (x, y) = centre(i, j);
                         if x >= *x_min && x <= *x_max && y >= *y_min && y <= *y_max {
                             let k = j * nx + i;
-                            m.h[k] += depth;
-                            m.mu[k] += depth * u;
-                            m.mv[k] += depth * v;
+                            let h = depth * f[k];
+                            m.h[k] += h;
+                            m.mu[k] += h * u;
+                            m.mv[k] += h * v;
                         }
                     }
                 }
@@ -281,30 +414,55 @@ impl Release {
                 path,
                 depth,
                 volume,
+                thickness,
             } => {
                 let p = site.base.join(path);
-                let text = std::fs::read_to_string(&p)
-                    .map_err(|e| Keyed::input(format!("cannot read {}: {e}", p.display())))?;
-                let area = polygons(&text, &p.display().to_string())?;
-                let inside: Vec<usize> = (0..nx * ny)
-                    .filter(|&k| !b.solid.get(k).copied().unwrap_or(false))
-                    .filter(|&k| {
-                        let (x, y) = centre(k % nx, k / nx);
-                        geo::Contains::contains(&area, &geo::Point::new(x, y))
-                    })
-                    .collect();
+                let area = area(&p)?;
+                let inside: Vec<usize> = match geo::BoundingRect::bounding_rect(&area) {
+                    Some(r) => (0..nx * ny)
+                        .filter(|&k| !b.solid.get(k).copied().unwrap_or(false))
+                        .filter(|&k| {
+                            let (x, y) = centre(k % nx, k / nx);
+                            let (lo, hi) = (r.min(), r.max());
+                            x >= lo.x
+                                && x <= hi.x
+                                && y >= lo.y
+                                && y <= hi.y
+                                && geo::Contains::contains(&area, &geo::Point::new(x, y))
+                        })
+                        .collect(),
+                    None => Vec::new(),
+                };
                 if inside.is_empty() {
+                    let extent = geo::BoundingRect::bounding_rect(&area)
+                        .map(|r| {
+                            format!(
+                                "; the polygons span x {}..{}, y {}..{}",
+                                r.min().x,
+                                r.max().x,
+                                r.min().y,
+                                r.max().y
+                            )
+                        })
+                        .unwrap_or_default();
                     return Err(Keyed::input(format!(
-                        "{}: no cell centre of the grid lies inside the polygon",
-                        p.display()
+                        "invalid release path {}: no fluid cell's centre lies inside its polygons                          (the grid spans x {}..{}, y {}..{}{extent})",
+                        p.display(),
+                        georef.xll,
+                        georef.xll + nx as f64 * georef.cellsize,
+                        georef.yll,
+                        georef.yll + ny as f64 * dy,
                     )));
                 }
-                let cell_area = georef.cellsize * dy;
+                let f = thickness.factors(b);
                 let d = match (depth, volume) {
                     (Some(d), None) => limits::DEPTH.check("depth", *d)?,
                     (None, Some(v)) => {
                         limits::VOLUME.check("volume", *v)?;
-                        limits::DEPTH.check("depth", v / (inside.len() as f64 * cell_area))?
+                        let plan: f64 = inside.iter().map(|&k| f[k]).sum::<f64>()
+                            * georef.cellsize
+                            * dy;
+                        limits::DEPTH.check("depth", v / plan)?
                     }
                     _ => {
                         return Err(Keyed::input(
@@ -313,14 +471,15 @@ impl Release {
                     }
                 };
                 for k in inside {
-                    m.h[k] += d;
+                    m.h[k] += d * f[k];
                 }
             }
-            Release::Raster { path } => {
+            Release::Raster { path, thickness } => {
                 let r = site.raster(path, "release")?;
-                for (hk, v) in m.h.iter_mut().zip(&r.data) {
+                let f = thickness.factors(b);
+                for ((hk, v), fk) in m.h.iter_mut().zip(&r.data).zip(&f) {
                     if v.is_finite() && *v > 0.0 {
-                        *hk += v;
+                        *hk += v * fk;
                     }
                 }
             }

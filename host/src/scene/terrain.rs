@@ -52,7 +52,9 @@ pub enum Terrain {
         bumps: Vec<Bump>,
     },
     /// A DEM (ESRI ASCII grid), path relative to the scene file, optionally cropped to
-    /// columns [i0, i1) and rows [j0, j1), counted from the south-west corner.
+    /// columns [i0, i1) and rows [j0, j1), counted from the south-west corner (`crop`), or to
+    /// the cells that a bounding box in the DEM's coordinates touches (`bbox`, widened by
+    /// `buffer` on every side), then optionally resampled (`cellsize`).
     Dem {
         /// The `.asc` file.
         path: PathBuf,
@@ -63,6 +65,11 @@ pub enum Terrain {
         /// widened to whole cells (instead of `crop`).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         bbox: Option<[f64; 4]>,
+        /// A margin (m, ≥ 0) that widens `bbox` on every side before it is widened to whole
+        /// cells: [x_min − buffer, y_min − buffer, x_max + buffer, y_max + buffer], clamped to
+        /// the DEM; only with `bbox`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        buffer: Option<f64>,
         /// Resample the (cropped) DEM to cells of this size (m): bilinear, NODATA-aware
         /// ([`crate::io::raster::Raster::resample`]); rasters on the DEM's grid (releases,
         /// erodible depths) are resampled alike.
@@ -131,12 +138,19 @@ impl Terrain {
         let Terrain::Dem {
             crop,
             bbox,
+            buffer,
             cellsize,
             ..
         } = self
         else {
             return Ok(r);
         };
+        if let (Some(w), None) = (buffer, bbox) {
+            return Err(Keyed::input(format!(
+                "invalid [terrain] buffer = {w}: it widens bbox, which is not given (valid: a \
+                 finite buffer >= 0 m, with bbox)"
+            )));
+        }
         let mut r = r;
         match (crop, bbox) {
             (Some(_), Some(_)) => {
@@ -154,8 +168,14 @@ impl Terrain {
                         "invalid bbox [{x0}, {y0}, {x1}, {y1}] (valid: x_min < x_max, y_min < y_max)"
                     )));
                 }
-                let (i0, i1) = (col(*x0).floor() as usize, col(*x1).ceil() as usize);
-                let (j0, j1) = (row(*y0).floor() as usize, row(*y1).ceil() as usize);
+                let w = match buffer {
+                    None => 0.0,
+                    Some(w) if w.is_finite() && *w >= 0.0 => *w,
+                    Some(w) => return Err(invalid("buffer", *w, "a finite buffer >= 0 m")),
+                };
+                let (x0, y0, x1, y1) = (x0 - w, y0 - w, x1 + w, y1 + w);
+                let (i0, i1) = (col(x0).floor() as usize, col(x1).ceil() as usize);
+                let (j0, j1) = (row(y0).floor() as usize, row(y1).ceil() as usize);
                 r = r.crop((i0, i1), (j0, j1))?;
             }
             (None, None) => {}
