@@ -131,19 +131,17 @@ impl Thickness {
     fn factors(self, bed: &Bed) -> Vec<f64> {
         match self {
             Thickness::Vertical => vec![1.0; bed.nx * bed.ny],
-            Thickness::SlopeNormal => {
-                crate::io::maps::bed_gradient(
-                    bed.nx,
-                    bed.ny,
-                    bed.georef.cellsize,
-                    bed.dy,
-                    &bed.zb,
-                    &bed.solid,
-                )
-                .into_iter()
-                .map(|(zx, zy)| (1.0 + zx * zx + zy * zy).sqrt())
-                .collect()
-            }
+            Thickness::SlopeNormal => crate::io::maps::bed_gradient(
+                bed.nx,
+                bed.ny,
+                bed.georef.cellsize,
+                bed.dy,
+                &bed.zb,
+                &bed.solid,
+            )
+            .into_iter()
+            .map(|(zx, zy)| (1.0 + zx * zx + zy * zy).sqrt())
+            .collect(),
         }
     }
 }
@@ -168,8 +166,9 @@ fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
     }
 }
 
-/// The polygons of an ESRI shapefile (Polygon, PolygonZ or PolygonM shapes; null shapes are
-/// skipped; z and m are dropped), each outer ring with the holes the file gives it.
+/// The polygons of an ESRI shapefile (Polygon, PolygonZ or PolygonM shapes; null shapes, and the
+/// null type of a file without shapes, are skipped; z and m are dropped), each outer ring with
+/// the holes the file gives it.
 fn shapefile_polygons(p: &Path, name: &str) -> Result<geo::MultiPolygon<f64>, Keyed> {
     use shapefile::{Shape, ShapeType};
     let bad = |what: String| Keyed::input(format!("invalid release path {name}: {what}"));
@@ -187,7 +186,7 @@ fn shapefile_polygons(p: &Path, name: &str) -> Result<geo::MultiPolygon<f64>, Ke
     let kind = reader.header().shape_type;
     if !matches!(
         kind,
-        ShapeType::Polygon | ShapeType::PolygonZ | ShapeType::PolygonM
+        ShapeType::NullShape | ShapeType::Polygon | ShapeType::PolygonZ | ShapeType::PolygonM
     ) {
         return Err(bad(format!(
             "a shapefile of {kind} shapes (valid: Polygon, PolygonZ or PolygonM)"
@@ -459,9 +458,8 @@ impl Release {
                     (Some(d), None) => limits::DEPTH.check("depth", *d)?,
                     (None, Some(v)) => {
                         limits::VOLUME.check("volume", *v)?;
-                        let plan: f64 = inside.iter().map(|&k| f[k]).sum::<f64>()
-                            * georef.cellsize
-                            * dy;
+                        let plan: f64 =
+                            inside.iter().map(|&k| f[k]).sum::<f64>() * georef.cellsize * dy;
                         limits::DEPTH.check("depth", v / plan)?
                     }
                     _ => {
