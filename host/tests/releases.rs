@@ -101,9 +101,12 @@ fn write_geojson(path: &Path, outer: &[(f64, f64)], holes: &[Vec<(f64, f64)>]) {
     std::fs::write(path, text).expect("write the GeoJSON file");
 }
 
+/// A polygon: its outer ring and its holes, rings of (x, y) corners (m).
+type Rings = (Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>);
+
 /// A shapefile at `path` (.shp, .shx, .dbf) of one polygon per entry of `polygons`: an outer
 /// ring with its holes, in whatever orientation (the crate orders them as the format wants).
-fn write_shapefile(path: &Path, polygons: &[(Vec<(f64, f64)>, Vec<Vec<(f64, f64)>>)]) {
+fn write_shapefile(path: &Path, polygons: &[Rings]) {
     use shapefile::dbase::{FieldName, FieldValue, Record, TableWriterBuilder};
     use shapefile::{Point, Polygon, PolygonRing};
     let name = FieldName::try_from("name").expect("a field name");
@@ -358,6 +361,54 @@ fn next_to_a_wall_the_slope_is_taken_one_sided_from_the_fluid_cells() {
     assert_eq!(b.solid.iter().filter(|s| **s).count(), 2);
 }
 
+/// 1 / cos θ = (1 + z_x² + z_y²)^½ of cell (i, j) of `b` from the bed's central differences, or
+/// `None` at the grid's edge or beside a wall.
+fn secant(b: &Built, i: usize, j: usize) -> Option<f64> {
+    let (nx, ny) = b.grid.size();
+    if i == 0 || j == 0 || i + 1 == nx || j + 1 == ny {
+        return None;
+    }
+    let k = j * nx + i;
+    if [k - 1, k + 1, k - nx, k + nx].iter().any(|&n| b.solid[n]) {
+        return None;
+    }
+    let zb = b.grid.bed();
+    let zx = (zb[k + 1] - zb[k - 1]) / (2.0 * b.georef.cellsize);
+    let zy = (zb[k + nx] - zb[k - nx]) / (2.0 * b.dy);
+    Some((1.0 + zx * zx + zy * zy).sqrt())
+}
+
+#[test]
+fn a_release_raster_read_as_slope_normal_is_each_depth_over_cos_theta() {
+    // Ryggfonn's release raster, read vertical and then slope-normal: cell by cell the second is
+    // the first times 1 / cos θ of the bed (worked here from the bed).
+    let dir = scenes();
+    let mut sc = Scene::read(&dir.join("ryggfonn-2021.toml")).expect("ryggfonn-2021.toml");
+    let vertical = build(&sc, &dir);
+    let Release::Raster { thickness, .. } = &mut sc.releases[0] else {
+        panic!("ryggfonn-2021.toml's release is a raster");
+    };
+    *thickness = talus_host::scene::release::Thickness::SlopeNormal;
+    let normal = build(&sc, &dir);
+    let (nx, ny) = vertical.grid.size();
+    let mut checked = 0;
+    for j in 0..ny {
+        for i in 0..nx {
+            let k = j * nx + i;
+            let (hv, hn) = (vertical.grid.cells()[k].h, normal.grid.cells()[k].h);
+            match secant(&vertical, i, j) {
+                Some(f) => {
+                    assert!((hn - hv * f).abs() <= 1e-12 * hn.max(1.0), "{hv} {hn} {f}");
+                    checked += usize::from(hv > 0.0);
+                }
+                None => assert_eq!(hn > 0.0, hv > 0.0),
+            }
+        }
+    }
+    assert!(checked > 100, "{checked}");
+    assert!(normal.release_volumes[0] > vertical.release_volumes[0]);
+}
+
 #[test]
 fn avaframes_kot_release_is_placed_slope_normal_on_the_avakot_dem() {
     // AvaFrame's relKot polygon on the 5 m avaKot grid of avakot.toml. By depth, 1 m normal to
@@ -373,25 +424,15 @@ fn avaframes_kot_release_is_placed_slope_normal_on_the_avakot_dem() {
         "depth = 1.0\nthickness = \"slope-normal\"\n",
     )];
     let b = build(&sc, &dir);
-    let (nx, _) = b.grid.size();
     let (dx, dy) = (b.georef.cellsize, b.dy);
-    let zb = b.grid.bed();
     let cells = b.grid.cells();
     let mut inner = 0;
     for (i, j) in wet(&b) {
-        let k = j * nx + i;
-        let around = [k - 1, k + 1, k - nx, k + nx];
-        if around.iter().any(|&n| b.solid[n]) {
+        let Some(want) = secant(&b, i, j) else {
             continue;
-        }
-        let zx = (zb[k + 1] - zb[k - 1]) / (2.0 * dx);
-        let zy = (zb[k + nx] - zb[k - nx]) / (2.0 * dy);
-        let want = (1.0 + zx * zx + zy * zy).sqrt();
-        assert!(
-            (cells[k].h - want).abs() < 1e-12 * want,
-            "{} {want}",
-            cells[k].h
-        );
+        };
+        let h = cells[j * b.grid.size().0 + i].h;
+        assert!((h - want).abs() < 1e-12 * want, "{h} {want}");
         assert!(want > 1.0);
         inner += 1;
     }
@@ -448,7 +489,7 @@ fn a_buffer_widens_the_bounding_box_by_whole_cells_on_every_side() {
     // DEM cells of c = 4.997688906601 m from (xll, yll). The box spans columns 100.2..200.7 and
     // rows 50.3..300.1 (in cells); a buffer of 3.5 c makes that 96.7..204.2 and 46.8..303.6,
     // whole cells 96..205 and 46..304: 109 × 258 cells from (xll + 96 c, yll + 46 c).
-    let (xll, yll, c) = (176973.437998359208, 376237.836376162944, 4.997688906601);
+    let (xll, yll, c) = (176973.4379983592, 376237.83637616294, 4.997688906601);
     let bbox = [
         xll + 100.2 * c,
         yll + 50.3 * c,
