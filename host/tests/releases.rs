@@ -537,7 +537,8 @@ fn a_bad_polygon_file_is_one_error_naming_the_file_and_the_key() {
             msg.contains("release path")
                 && msg.contains(&file.display().to_string())
                 && msg.contains(says)
-                && !msg.contains('\n'),
+                && !msg.contains('\n')
+                && !msg.contains("  "),
             "{msg}"
         );
     };
@@ -580,6 +581,9 @@ fn a_bad_polygon_file_is_one_error_naming_the_file_and_the_key() {
     let thin = s.join("thin.shp");
     write_shapefile(&thin, &[(rectangle(2.6, 2.6, 3.4, 3.4), vec![])]);
     check(&mut sc, &thin, "no fluid cell");
+    // No such file.
+    check(&mut sc, &s.join("none.shp"), "no such file");
+    check(&mut sc, &s.join("none.geojson"), "no such file");
     // A file of another kind.
     let other = s.join("a.kml");
     std::fs::write(&other, "<kml/>").expect("write the file");

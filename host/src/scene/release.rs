@@ -153,10 +153,17 @@ fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    let known = matches!(ext.as_deref(), Some("geojson" | "json" | "shp"));
+    if known && !p.is_file() {
+        return Err(Keyed::input(format!(
+            "invalid release path {name}: no such file (paths are relative to the scene file)"
+        )));
+    }
     match ext.as_deref() {
         Some("geojson" | "json") => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| Keyed::input(format!("cannot read {name}: {e}")))?;
+            let text = std::fs::read_to_string(p).map_err(|e| {
+                Keyed::input(format!("invalid release path {name}: cannot read it ({e})"))
+            })?;
             polygons(&text, &name)
         }
         Some("shp") => shapefile_polygons(p, &name),
@@ -171,7 +178,10 @@ fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
 /// the holes the file gives it.
 fn shapefile_polygons(p: &Path, name: &str) -> Result<geo::MultiPolygon<f64>, Keyed> {
     use shapefile::{Shape, ShapeType};
-    let bad = |what: String| Keyed::input(format!("invalid release path {name}: {what}"));
+    let bad = |what: String| {
+        let what = what.split_whitespace().collect::<Vec<_>>().join(" ");
+        Keyed::input(format!("invalid release path {name}: {what}"))
+    };
     for (ext, what) in [("shx", "index"), ("dbf", "attribute table")] {
         let side = p.with_extension(ext);
         if !side.is_file() {
@@ -445,7 +455,8 @@ impl Release {
                         })
                         .unwrap_or_default();
                     return Err(Keyed::input(format!(
-                        "invalid release path {}: no fluid cell's centre lies inside its polygons                          (the grid spans x {}..{}, y {}..{}{extent})",
+                        "invalid release path {}: no fluid cell's centre lies inside its polygons \
+                         (the grid spans x {}..{}, y {}..{}{extent})",
                         p.display(),
                         georef.xll,
                         georef.xll + nx as f64 * georef.cellsize,
