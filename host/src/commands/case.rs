@@ -1,5 +1,5 @@
-//! `talus case [NAME | --list]`: prints a canonical scene ([`crate::scene::cases`]) as TOML, or
-//! lists them, one a line: name, then description.
+//! `talus case [NAME | --list | --reference]`: prints a canonical scene ([`crate::scene::cases`])
+//! as TOML, lists them, one a line: name, then description, or prints the scene reference.
 
 use crate::failure::Failure;
 use crate::io::output::emit;
@@ -14,11 +14,24 @@ pub struct CaseArgs {
     /// List the cases, one a line: name, then description.
     #[arg(long)]
     pub list: bool,
+    /// Print the scene reference (every key: type, default, valid range, meaning) as Markdown,
+    /// generated from the scene types ([`crate::commands::reference`]).
+    #[arg(long, conflicts_with_all = ["name", "list"])]
+    pub reference: bool,
+}
+
+/// The scene reference as Markdown (`talus case --reference`).
+pub fn reference() -> String {
+    let schema = schemars::schema_for!(crate::scene::Scene);
+    crate::commands::reference::markdown(&schema.to_value())
 }
 
 /// `talus case`.
 pub fn run(a: &CaseArgs) -> Result<(), Failure> {
     let mut out = String::new();
+    if a.reference {
+        return emit(None, reference().as_bytes());
+    }
     match (&a.name, a.list) {
         (None, true) | (None, false) => {
             for c in CASES {

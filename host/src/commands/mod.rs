@@ -7,7 +7,7 @@
 //! | `solitary`, `overfall`, `hump` | [`steady`] |
 //! | `paper` | [`crate::report::paper`] |
 //! | `report` | [`crate::report`] |
-//! | `case` | [`case`] |
+//! | `case` | [`case`]; `case --reference` renders [`mod@reference`] |
 //! | `run` | [`run`] |
 //! | `replay` | [`replay`] |
 //! | `export-firmware` | [`export`] |
@@ -17,6 +17,7 @@
 pub mod case;
 pub mod cli;
 pub mod export;
+pub mod reference;
 pub mod replay;
 pub mod run;
 pub mod steady;

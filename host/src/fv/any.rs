@@ -12,7 +12,9 @@ use talus_kernel::{Error, Real};
 pub type AnyConfig<T> = Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyBasal<T>, AnyDispersion<T>>;
 
 /// Which approximate Riemann solver.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum AnyRiemann {
     /// HLL.
@@ -50,7 +52,9 @@ impl<T: Real> Riemann<T> for AnyRiemann {
 }
 
 /// Which reconstruction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum AnyRecon {
     /// First order.

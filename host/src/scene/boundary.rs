@@ -5,7 +5,7 @@ use talus_kernel::fv::{Bc, Boundaries, Hydrograph};
 use talus_kernel::{Error, Real};
 
 /// A boundary condition as written in a scene.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum BcSpec {
     /// `"wall"` or `"open"`.
@@ -19,7 +19,7 @@ pub enum BcSpec {
 }
 
 /// A named boundary condition.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum BcName {
     /// Reflecting wall.
@@ -35,7 +35,7 @@ impl Default for BcSpec {
 }
 
 /// The four boundaries; walls by default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BoundarySpec {
     /// x = x0.

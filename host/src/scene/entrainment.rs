@@ -15,13 +15,15 @@ use std::path::PathBuf;
 use talus_kernel::limits;
 
 /// The erodible bed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EntrainmentSpec {
     /// E_s (1/m).
+    #[schemars(extend("x-valid" = talus_kernel::limits::ENTRAINMENT_RATE.valid))]
     pub rate: f64,
     /// A uniform erodible depth (m).
     #[serde(default)]
+    #[schemars(extend("x-valid" = talus_kernel::limits::ERODIBLE.valid))]
     pub depth: Option<f64>,
     /// Erodible depths on the terrain's grid, an ESRI ASCII or GeoTIFF raster (m).
     #[serde(default)]

@@ -9,16 +9,18 @@ use talus_kernel::{Error, Real, limits};
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The flowing material.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Material {
     /// Water: K = 1, no bed friction.
     Water {
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
         /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
         #[serde(default = "water_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
     },
     /// A dry granular material: K active/passive from φ_int and φ_bed (eq. 41), Coulomb friction
@@ -27,51 +29,66 @@ pub enum Material {
         /// Internal friction angle (degrees).
         phi_int_deg: f64,
         /// Bed friction angle (degrees), ≤ φ_int.
+        #[schemars(extend("x-valid" = talus_kernel::limits::PHI_BED_TEXT))]
         phi_bed_deg: f64,
         /// Regularisation of the active/passive switch (m/s).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::K_DELTA.valid))]
         k_delta: Option<f64>,
         /// Speed below which K relaxes to its at-rest value (m/s).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::K_REST_SPEED.valid))]
         k_rest_speed: Option<f64>,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
         /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
         #[serde(default = "default_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
     },
     /// A fixed K with Coulomb friction (K = 1: the isotropic model of Mangeney et al. 2000).
     Coulomb {
         /// Earth pressure coefficient.
+        #[schemars(extend("x-valid" = talus_kernel::limits::K.valid))]
         k: f64,
         /// Bed friction angle (degrees).
+        #[schemars(extend("x-valid" = talus_kernel::limits::PHI_BED_TEXT))]
         phi_bed_deg: f64,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
         /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
         #[serde(default = "default_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
     },
     /// Voellmy friction μ σ + τ_y/ρ + g |u|²/ξ with a fixed K (K = 1: isotropic, as RAMMS and
     /// AvaFrame): the avalanche and debris-flow practitioners' law.
     Voellmy {
         /// Dry-Coulomb coefficient μ (–).
+        #[schemars(extend("x-valid" = talus_kernel::limits::MU.valid))]
         mu: f64,
         /// Turbulence coefficient ξ (m/s²).
+        #[schemars(extend("x-valid" = talus_kernel::limits::XI.valid))]
         xi: f64,
         /// Yield stress τ_y (Pa); 0 (the default): plain Voellmy.
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::YIELD_STRESS.valid))]
         yield_stress: f64,
         /// Bulk density ρ (kg/m³) that turns the yield stress into τ_y/ρ.
         #[serde(default = "default_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
         /// Earth pressure coefficient (–).
         #[serde(default = "one")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::K.valid))]
         k: f64,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
     },
     /// Pouliquen & Forterre's depth-averaged μ(h, Fr) with a fixed K.
@@ -79,30 +96,39 @@ pub enum Material {
         /// μ1 = tan δ1 (–), the friction of thick slow layers.
         mu1: f64,
         /// μ2 = tan δ2 (–), the friction of thin fast layers, > μ1.
+        #[schemars(extend("x-valid" = talus_kernel::limits::MU2_TEXT))]
         mu2: f64,
         /// β (–) of the flow rule Fr = β h / h_stop.
+        #[schemars(extend("x-valid" = talus_kernel::limits::BETA.valid))]
         beta: f64,
         /// Depth scale L of h_stop (m).
+        #[schemars(extend("x-valid" = talus_kernel::limits::MU_I_L.valid))]
         l: f64,
         /// Earth pressure coefficient (–).
         #[serde(default = "one")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::K.valid))]
         k: f64,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
         /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
         #[serde(default = "default_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
     },
     /// A fixed K without friction.
     ConstantK {
         /// Earth pressure coefficient.
+        #[schemars(extend("x-valid" = talus_kernel::limits::K.valid))]
         k: f64,
         /// Gravity (m/s²).
         #[serde(default = "default_g")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::G.valid))]
         g: f64,
         /// Bulk density ρ (kg/m³): the impact and basal pressures in Pa.
         #[serde(default = "default_density")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DENSITY.valid))]
         density: f64,
     },
 }

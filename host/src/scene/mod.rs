@@ -55,7 +55,7 @@ use talus_kernel::fv::{Cell, Entraining, Model};
 use talus_kernel::{Error, Real, limits};
 
 /// A scene as read from TOML.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Short name (lower case, digits, `-`).
@@ -93,7 +93,7 @@ pub struct Scene {
 }
 
 /// The grid of an analytic terrain.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GridSpec {
     /// Cells along x.
@@ -101,9 +101,11 @@ pub struct GridSpec {
     /// Cells along y (1 for a 1-D case).
     pub ny: usize,
     /// Cell size along x (m).
+    #[schemars(extend("x-valid" = talus_kernel::limits::DX.valid))]
     pub dx: f64,
     /// Cell size along y (m); default dx.
     #[serde(default)]
+    #[schemars(extend("x-valid" = talus_kernel::limits::DX.valid))]
     pub dy: Option<f64>,
     /// x of the lower-left corner (m).
     #[serde(default)]
@@ -127,7 +129,7 @@ impl Default for GridSpec {
 }
 
 /// How long to run and what to record.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// End time (s).
@@ -137,6 +139,7 @@ pub struct RunSpec {
     pub max_steps: u64,
     /// Probes are recorded every `probe_interval` seconds (and at the start and the end).
     #[serde(default = "default_probe_interval")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::STEP.valid))]
     pub probe_interval: f64,
     /// Largest time step (s).
     #[serde(default = "default_dt_max")]
@@ -145,6 +148,7 @@ pub struct RunSpec {
     /// [`crate::simulate::checkpoint`]) is written at the first record time at least this long
     /// (s of simulated time) after the previous one; none: only when the run stops early.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::STEP.valid))]
     pub checkpoint_interval: Option<f64>,
     /// Times (s, increasing, in (0, t_end]) at which the depth and speed fields are written as
     /// rasters (`depth_t<t>.asc`, `speed_t<t>.asc`); the steps land on them as on probe times.
@@ -163,7 +167,7 @@ fn default_dt_max() -> f64 {
 }
 
 /// A probe.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Probe {
     /// Name in probes.csv.

@@ -7,7 +7,7 @@ use talus_kernel::fv::{Boussinesq, Scheme};
 use talus_kernel::{Error, Real, limits};
 
 /// The numerical scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Numerics {
     /// `hll` or `hllc`.
@@ -18,9 +18,11 @@ pub struct Numerics {
     pub reconstruction: AnyRecon,
     /// Courant number, ≤ 0.5.
     #[serde(default = "default_cfl")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::CFL.valid))]
     pub cfl: f64,
     /// Depth below which a cell is dry (m).
     #[serde(default = "default_h_dry")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::H_DRY.valid))]
     pub h_dry: f64,
     /// The vertical stress: `hydrostatic` (default) or `boussinesq` (the nonhydrostatic
     /// correction of eqs. 29-32, [`talus_kernel::fv::nh`]).
@@ -29,9 +31,11 @@ pub struct Numerics {
     /// The dispersion coefficient α of the Boussinesq correction (eq. 62; 3: the paper's theory,
     /// 4: Denlinger & Iverson), 0.01 ≤ α ≤ 100.
     #[serde(default = "default_alpha")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::ALPHA.valid))]
     pub alpha: f64,
     /// Line sweeps per elliptic solve, 1 ≤ nh_sweeps ≤ 64.
     #[serde(default = "default_nh_sweeps")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::NH_SWEEPS.valid))]
     pub nh_sweeps: u32,
     /// The correction is switched off where a cell or a neighbour is not deeper than this (m);
     /// default: at dry margins only.
@@ -44,7 +48,9 @@ pub struct Numerics {
 }
 
 /// The vertical stress of a scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Pressure {
     /// Hydrostatic (the shallow-water closure).

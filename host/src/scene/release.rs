@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use talus_kernel::{exact, limits};
 
 /// A shape of initial mass, at rest unless a velocity is given.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Release {
     /// Depth `depth` over x ∈ [x_min, x_max], y ∈ [y_min, y_max] (cell centres inside).
@@ -24,15 +24,18 @@ pub enum Release {
         #[serde(default = "pos_inf")]
         y_max: f64,
         /// Depth (m), as `thickness` says.
+        #[schemars(extend("x-valid" = talus_kernel::limits::DEPTH.valid))]
         depth: f64,
         /// How `depth` is measured: vertically (the default) or normal to the bed.
         #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
         thickness: Thickness,
         /// Initial velocity along x (m/s).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::SPEED.valid))]
         u: f64,
         /// Initial velocity along y (m/s).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::SPEED.valid))]
         v: f64,
     },
     /// A solitary wave of eq. (66) travelling towards +x, crest at `x`, on still water of depth
@@ -45,14 +48,17 @@ pub enum Release {
         /// Crest (m).
         x: f64,
         /// Depth of the still water (m).
+        #[schemars(extend("x-valid" = talus_kernel::limits::DEPTH.valid))]
         depth: f64,
         /// F0 = c / (g depth)^½.
+        #[schemars(extend("x-valid" = talus_kernel::limits::FROUDE.valid))]
         froude: f64,
         /// K of eq. (66).
         #[serde(default = "one")]
         k: f64,
         /// α of eq. (66).
         #[serde(default = "three")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::ALPHA.valid))]
         alpha: f64,
     },
     /// Depth `depth` within `radius` of (x, y).
@@ -62,13 +68,16 @@ pub enum Release {
         /// Centre (m).
         y: f64,
         /// Radius (m).
+        #[schemars(extend("x-valid" = talus_kernel::limits::DX.valid))]
         radius: f64,
         /// Depth (m).
+        #[schemars(extend("x-valid" = talus_kernel::limits::DEPTH.valid))]
         depth: f64,
     },
     /// Water up to the level `level`: h = max(0, level − z_b) (a lake at rest).
     Lake {
         /// Free-surface elevation (m).
+        #[schemars(extend("x-valid" = talus_kernel::limits::ELEVATION.valid))]
         level: f64,
     },
     /// Depths from a raster on the terrain's grid (a DEM's release area), path relative to the
@@ -92,10 +101,12 @@ pub enum Release {
         path: PathBuf,
         /// Depth (m).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DEPTH.valid))]
         depth: Option<f64>,
         /// Volume (m³), placed exactly: the uniform thickness d with Σ d f_k dx dy = volume over
         /// the cells inside (f_k of [`Thickness`]).
         #[serde(default)]
+        #[schemars(extend("x-valid" = talus_kernel::limits::VOLUME.valid))]
         volume: Option<f64>,
         /// How `depth` is measured: vertically (the default) or normal to the bed.
         #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
@@ -109,7 +120,9 @@ pub enum Release {
 /// slope at cell k from its elevations ([`crate::io::maps::bed_gradient`]: central differences,
 /// one-sided at the grid's edges and next to solid cells). Over a cell's plan area dx dy the
 /// volume is then d dx dy / cos θ, the slope-normal thickness times the bed's surface area.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Thickness {
     /// Vertical, as the model's h: f_k = 1.

@@ -13,7 +13,7 @@ pub const MAX_THRESHOLDS: usize = 32;
 /// pressures of 1 kPa (AvaFrame's run-out threshold), 3 and 30 kPa (the Swiss blue and red
 /// zones for avalanches) and 10 kPa (the Austrian red zone); depths of 0.1, 0.5 and 1 m;
 /// speeds of 1, 5 and 10 m/s.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SummarySpec {
     /// Peak-depth thresholds (m), increasing, > 0.

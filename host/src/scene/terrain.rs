@@ -10,7 +10,7 @@ use talus_kernel::limits;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 /// The bed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Terrain {
     /// z_b = elevation.
@@ -75,6 +75,7 @@ pub enum Terrain {
         /// erodible depths) are resampled alike. Without it a DEM of non-square cells is
         /// resampled to square ones of the smaller side.
         #[serde(default, skip_serializing_if = "Option::is_none")]
+        #[schemars(extend("x-valid" = talus_kernel::limits::DX.valid))]
         cellsize: Option<f64>,
         /// What NODATA cells inside the grid are (default: an error).
         #[serde(default)]
@@ -88,7 +89,9 @@ pub enum Terrain {
 }
 
 /// What a DEM's NODATA cells inside the grid become.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Nodata {
     /// NODATA inside the grid is an error (crop it away).
@@ -102,7 +105,7 @@ pub enum Nodata {
 }
 
 /// One Gaussian bump.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Bump {
     /// Centre x (m).
