@@ -41,6 +41,63 @@
 //! * The hot loops (ODE right-hand sides) use only + − × ÷ and `sqrt`; `exp` and `cos` appear in
 //!   set-up code and in analytic bed shapes.
 
+//!
+//! ## Examples
+//!
+//! A steady solve: the solitary wave of eq. (66) for F0 = 1.5, K = 1, α = 3, integrated with RK4
+//! on caller storage, against its closed form (eq. 67, [`exact::solitary`]).
+//!
+//! ```
+//! use talus_kernel::ode::Rk4;
+//! use talus_kernel::steady::SolitaryWave;
+//!
+//! let wave = SolitaryWave::new(1.5_f64, 1.0, 3.0)?;
+//! let chi: [f64; 41] = core::array::from_fn(|i| 0.1 * i as f64);
+//! let mut y = [0.0; 41];
+//! wave.profile(&Rk4::new(1e-3), &chi, &mut y)?;
+//! for (c, y) in chi.iter().zip(&y) {
+//!     let exact = talus_kernel::exact::solitary(1.5, 1.0, 3.0, *c);
+//!     assert!((y - exact).abs() < 1e-9, "chi = {c}: {y} vs {exact}");
+//! }
+//! # Ok::<(), talus_kernel::Error>(())
+//! ```
+//!
+//! A 2-D step: Ritter's dam break of 1 m of water on 200 cells of 0.1 m in a fixed-size grid
+//! (no allocation: the grid is a value; here boxed only to keep it off the test's stack),
+//! advanced with HLLC and MUSCL to t = 1 s, against the closed form ([`exact::ritter`]).
+//!
+//! ```
+//! use talus_kernel::fv::{
+//!     Bc, Boundaries, Cell, Frictionless, Grid, Hllc, Hydrostatic, Model, Muscl, Physics,
+//!     Scheme, VanLeer, Water, unobserved,
+//! };
+//!
+//! const NX: usize = 200;
+//! let dx = 0.1;
+//! let mut grid = Box::new(Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1])?);
+//! for i in 0..NX / 2 {
+//!     grid.set(i, 0, Cell::at_rest(1.0))?;
+//! }
+//! let physics = Physics::new(9.81, Water, Frictionless, 1e-8)?;
+//! let scheme = Scheme::new(Hllc, Muscl(VanLeer), 0.45)?;
+//! let model = Model::of(scheme, physics, Hydrostatic, Boundaries::all(Bc::Wall));
+//! let done = model.advance_to(&mut *grid, 1.0, 10_000, unobserved)?;
+//! assert_eq!(done.t, 1.0);
+//! let l1: f64 = grid.cells()[0]
+//!     .iter()
+//!     .enumerate()
+//!     .map(|(i, c)| {
+//!         let x = (i as f64 + 0.5) * dx - 10.0;
+//!         (c.h - talus_kernel::exact::ritter(9.81, 1.0, x, 1.0)).abs() * dx
+//!     })
+//!     .sum();
+//! assert!(l1 < 0.5 * dx, "L1 error {l1} m²");
+//! # Ok::<(), talus_kernel::Error>(())
+//! ```
+//!
+//! The station loop ([`station`]) is built from a surveyed channel and pushed one gauge reading
+//! at a time; its module documentation shows it whole.
+
 pub mod bed;
 pub mod error;
 pub mod exact;
