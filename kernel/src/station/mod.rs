@@ -75,6 +75,50 @@
 //! above: `tests/tests/station.rs` checks that each injected fault gets its flag and that the
 //! rejected ones change nothing.
 //!
+//! # Example
+//!
+//! A 1 km flat, frictionless channel of 200 cells with the target at 500 m; the gauge reads a
+//! 1 m surge at F = 1.5 (u = 1.5 (g h)^½, given as the surface velocity with c_s = 1). The first
+//! reading's forecast routes it down the dry channel: the depth of 5 cm arrives at the target
+//! when the rarefaction's front of depth h_a gets there, t = x / (u0 + 2 c0 − 3 (g h_a)^½).
+//!
+//! ```
+//! use talus_kernel::fv::{
+//!     Bc, Boundaries, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme,
+//!     Water,
+//! };
+//! use talus_kernel::station::{
+//!     Channel, Forecast, Gauge, InflowForecast, Reading, ReadingFlag, Station, Thresholds,
+//! };
+//!
+//! let (g, h0, ha): (f64, f64, f64) = (9.81, 1.0, 0.05);
+//! let u0 = 1.5 * (g * h0).sqrt();
+//! let channel = Channel::<f64, 200>::uniform(5.0, 0.0, 500.0)?;
+//! let model = Model::of(
+//!     Scheme::new(Hllc, Muscl(Minmod), 0.45)?,
+//!     Physics::new(g, Water, Frictionless, 1e-8)?,
+//!     Hydrostatic,
+//!     Boundaries::all(Bc::Wall),
+//! );
+//! // Gauge range 10 m deep, 50 m/s, 30 s between readings; arrival at 5 cm, warning levels at
+//! // 0.5 and 2 m, lead time 30 s; a 120 s forecast holding the last reading; ρ = 1000 kg/m³.
+//! let mut station: Box<Station<_, 64, 200>> = Box::new(Station::new(
+//!     &channel,
+//!     model,
+//!     Gauge::new(10.0, 50.0, 30.0)?,
+//!     Forecast::new(120.0, 1_000_000, InflowForecast::Hold)?,
+//!     Thresholds::new(ha, 0.5, 2.0, 30.0)?,
+//!     1000.0,
+//! )?);
+//! let update = station.push(Reading { t: 0.0, depth: h0, velocity: Some(u0) })?;
+//! assert_eq!(update.flag, ReadingFlag::Ok);
+//! let arrival = update.prediction.and_then(|p| p.arrival).expect("the surge arrives");
+//! let x = channel.target_x();
+//! let exact = x / (u0 + 2.0 * (g * h0).sqrt() - 3.0 * (g * ha).sqrt());
+//! assert!((arrival - exact).abs() < 0.02 * exact, "{arrival} s vs {exact} s");
+//! # Ok::<(), talus_kernel::Error>(())
+//! ```
+//!
 //! # Bounds and memory
 //!
 //! Every loop is bounded: the advance and the forecast by their step budgets, the history by
