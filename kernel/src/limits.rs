@@ -183,8 +183,12 @@ pub const ENTRAINMENT_RATE: Range = closed(0.0, 1.0, "0 <= entrainment rate <= 1
 pub const ERODIBLE: Range = closed(0.0, 1e4, "0 <= erodible depth <= 1e4 m");
 /// A release volume (m³): up to 1e12, a large rock avalanche times a thousand.
 pub const VOLUME: Range = open_closed(0.0, 1e12, "0 < volume <= 1e12 m^3");
-/// Velocity difference over which the active/passive switch of K is regularised (m/s).
-pub const K_DELTA: Range = open_closed(0.0, 1e2, "0 < k_delta <= 100 m/s");
+/// Velocity difference δ over which the active/passive switch of K is regularised (m/s). The
+/// switch divides by (Δu² + δ²)^½ ([`crate::fv::Granular`]), so δ² must be a normal number of
+/// every scalar the step runs in: δ = 1e-170 squares to 0 in f64, δ below 1e-19 to a subnormal
+/// in f32, and δ² = 1e-8 is 43 ε of the fixed-point `Fx32`; from 1e-4 m/s the division is
+/// finite for every Δu, 0 included.
+pub const K_DELTA: Range = closed(1e-4, 1e2, "1e-4 <= k_delta <= 100 m/s");
 /// Speed below which K relaxes to its at-rest value (m/s); 0: never.
 pub const K_REST_SPEED: Range = closed(0.0, 1e2, "0 <= k_rest_speed <= 100 m/s");
 /// Depth below which a cell is dry (m): it keeps its mass but carries no velocity.

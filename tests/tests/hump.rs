@@ -293,3 +293,66 @@ fn alpha_four_gives_a_different_upstream_depth() {
         assert!(hc < h && h < h_sv, "{hc} {h} {h_sv}");
     }
 }
+
+/// Eq. (75) from a point's h, h_x, h_xx and the Gaussian bed's own derivatives in closed form:
+/// z_b = a exp(−x²/(2σ²)), z_bx = −x z_b/σ², z_bxx = (x²/σ² − 1) z_b/σ².
+fn eq75(i: &HumpInputs, x: f64, h: f64, hx: f64, hxx: f64) -> f64 {
+    let s2 = i.sigma * i.sigma;
+    let zb = i.amplitude * (-x * x / (2.0 * s2)).exp();
+    let (zbx, zbxx) = (-x * zb / s2, (x * x / s2 - 1.0) * zb / s2);
+    let u2 = (i.q / h).powi(2);
+    h + u2 / (2.0 * i.g) * (2.0 * h * zbxx + h * hxx - hx * hx - 2.0 * hx * zbx)
+}
+
+#[test]
+fn a_profile_where_the_bed_pressure_is_negative_is_flagged_as_separated() {
+    // Sivakumaran's flow stays on its bed; q = 1e4 m²/s and σ = 1e-6 m (the inputs)
+    // would need the bed to pull the flow down.
+    for (inputs, separates) in [
+        (HumpInputs::default(), false),
+        (
+            HumpInputs {
+                q: 1e4,
+                ..HumpInputs::default()
+            },
+            true,
+        ),
+        (
+            HumpInputs {
+                sigma: 1e-6,
+                ..HumpInputs::default()
+            },
+            true,
+        ),
+    ] {
+        let r = run(&inputs, HumpModel::Boussinesq);
+        let mut negative = 0;
+        let mut least = f64::INFINITY;
+        for p in &r.points {
+            let pb = eq75(&inputs, p.x, p.h, p.hx, p.hxx);
+            let scale = p.h + (inputs.q / p.h).powi(2) / (2.0 * inputs.g);
+            assert!(
+                (p.pb - pb).abs() <= 1e-9 * scale.max(pb.abs()),
+                "p_b {} against eq. (75) {pb} at x = {}",
+                p.pb,
+                p.x
+            );
+            negative += usize::from(p.pb < 0.0);
+            least = least.min(p.pb);
+        }
+        let s = &r.summary;
+        println!(
+            "q {} sigma {}: {} of {} points separated, least p_b {:.4e} m at x = {:.4e} m",
+            inputs.q,
+            inputs.sigma,
+            s.separated_points,
+            r.points.len(),
+            s.min_bed_pressure_head,
+            s.x_min_bed_pressure_head
+        );
+        assert_eq!(s.separated_points, negative);
+        assert_eq!(s.separated_points > 0, separates);
+        assert_eq!(s.min_bed_pressure_head, least);
+        assert_eq!(least < 0.0, separates);
+    }
+}

@@ -70,24 +70,87 @@ fn lit(v: f64, scalar: ScalarKind) -> String {
     }
 }
 
-fn table(out: &mut String, name: &str, doc: &str, values: &[f64], nx: usize, s: ScalarKind) {
+/// `Ok` if the scalar holds `v`: finite after rounding, and not rounded to 0 unless it is 0;
+/// else the error naming `key`, the value as given and the range of the scalar.
+fn representable(key: &str, v: f64, scalar: ScalarKind) -> Result<(), Failure> {
+    let (rounded, name, max, min) = match scalar {
+        ScalarKind::F32 | ScalarKind::Micromath => (
+            f64::from(v as f32),
+            "f32",
+            f64::from(f32::MAX),
+            f64::from(f32::from_bits(1)),
+        ),
+        ScalarKind::F64 | ScalarKind::Fixed => (v, "f64", f64::MAX, f64::from_bits(1)),
+    };
+    if rounded.is_finite() && (rounded != 0.0 || v == 0.0) {
+        Ok(())
+    } else {
+        Err(Failure::input(format!(
+            "invalid {key} = {v:?} for an {name} firmware scene (valid: 0 or a finite value with \
+             {min:e} <= |value| <= {max:e}, which {name} holds)"
+        )))
+    }
+}
+
+/// The literals of one module: each checked by [`representable`] as it is written, the first
+/// value the scalar cannot hold kept for the error.
+struct Literals {
+    scalar: ScalarKind,
+    bad: std::cell::RefCell<Option<Failure>>,
+}
+
+impl Literals {
+    fn new(scalar: ScalarKind) -> Self {
+        Literals {
+            scalar,
+            bad: std::cell::RefCell::new(None),
+        }
+    }
+
+    /// `v` (the scene's `key`) as a literal of the scalar.
+    fn lit(&self, key: &str, v: f64) -> String {
+        if let Err(e) = representable(key, v, self.scalar) {
+            self.bad.borrow_mut().get_or_insert(e);
+        }
+        lit(v, self.scalar)
+    }
+
+    /// `Ok` if every literal written was representable.
+    fn finish(self) -> Result<(), Failure> {
+        self.bad.into_inner().map_or(Ok(()), Err)
+    }
+}
+
+fn table(out: &mut String, name: &str, doc: &str, values: &[f64], nx: usize, l: &Literals) {
     let _ = writeln!(out, "/// {doc}");
     let _ = writeln!(out, "pub static {name}: [[T; NX]; NY] = [");
-    for row in values.chunks(nx) {
-        let items: Vec<String> = row.iter().map(|&v| lit(v, s)).collect();
+    for (j, row) in values.chunks(nx).enumerate() {
+        let items: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| l.lit(&format!("{name} of cell ({i}, {j})"), v))
+            .collect();
         let _ = writeln!(out, "    [{}],", items.join(", "));
     }
     let _ = writeln!(out, "];");
 }
 
-fn bc_expr(spec: &BcSpec, s: ScalarKind) -> String {
+fn bc_expr(edge: &str, spec: &BcSpec, l: &Literals) -> String {
     match spec {
         BcSpec::Named(BcName::Wall) => "Bc::Wall".into(),
         BcSpec::Named(BcName::Open) => "Bc::Open".into(),
         BcSpec::Inflow { inflow } => {
+            let key = format!("boundaries.{edge}.inflow");
             let pts: Vec<String> = inflow
                 .iter()
-                .map(|[t, q, h]| format!("[{}, {}, {}]", lit(*t, s), lit(*q, s), lit(*h, s)))
+                .map(|[t, q, h]| {
+                    format!(
+                        "[{}, {}, {}]",
+                        l.lit(&key, *t),
+                        l.lit(&key, *q),
+                        l.lit(&key, *h)
+                    )
+                })
                 .collect();
             format!("Bc::Inflow(Hydrograph::new(&[{}])?)", pts.join(", "))
         }
@@ -120,7 +183,8 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         ));
     }
     let s = scalar;
-    let l = |v: f64| lit(v, s);
+    let lits = Literals::new(s);
+    let l = |key: &str, v: f64| lits.lit(key, v);
     let n = &scene.numerics;
     let (flux, flux_value, flux_uses) = n.flux.rust();
     let (recon, recon_value, recon_uses) = n.reconstruction.rust();
@@ -136,14 +200,14 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         } => {
             let mut e = format!(
                 "Granular::from_angles({}, {})?",
-                l(phi_int_deg * DEG),
-                l(phi_bed_deg * DEG)
+                l("material.phi_int_deg", phi_int_deg * DEG),
+                l("material.phi_bed_deg", phi_bed_deg * DEG)
             );
             if let Some(d) = k_delta {
-                e = format!("{e}.with_delta({})?", l(d));
+                e = format!("{e}.with_delta({})?", l("material.k_delta", d));
             }
             if let Some(r) = k_rest_speed {
-                e = format!("{e}.with_rest_speed({})?", l(r));
+                e = format!("{e}.with_rest_speed({})?", l("material.k_rest_speed", r));
             }
             ("Granular<T>".to_string(), e)
         }
@@ -152,7 +216,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         | Material::MuI { k, .. }
         | Material::ConstantK { k, .. } => (
             "ConstantK<T>".to_string(),
-            format!("ConstantK::new({})?", l(k)),
+            format!("ConstantK::new({})?", l("material.k", k)),
         ),
     };
     let g = scene.material.g();
@@ -162,12 +226,19 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         AnyFriction::None => ("Frictionless".to_string(), "Frictionless".to_string()),
         AnyFriction::Coulomb(c) => (
             "Coulomb<T>".to_string(),
-            format!("Coulomb::new({})?", l(c.tan_phi())),
+            format!("Coulomb::new({})?", l("material.phi_bed_deg", c.tan_phi())),
         ),
         AnyFriction::Voellmy(v) => {
-            let mut e = format!("Voellmy::new({}, {})?", l(v.mu()), l(v.xi()));
+            let mut e = format!(
+                "Voellmy::new({}, {})?",
+                l("material.mu", v.mu()),
+                l("material.xi", v.xi())
+            );
             if v.yield_per_density() > 0.0 {
-                e = format!("{e}.with_yield({})?", l(v.yield_per_density()));
+                e = format!(
+                    "{e}.with_yield({})?",
+                    l("material.yield_stress", v.yield_per_density())
+                );
             }
             ("Voellmy<T>".to_string(), e)
         }
@@ -175,7 +246,13 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
             let (mu1, mu2, beta, len) = m.parameters();
             (
                 "MuI<T>".to_string(),
-                format!("MuI::new({}, {}, {}, {})?", l(mu1), l(mu2), l(beta), l(len)),
+                format!(
+                    "MuI::new({}, {}, {}, {})?",
+                    l("material.mu1", mu1),
+                    l("material.mu2", mu2),
+                    l("material.beta", beta),
+                    l("material.l", len)
+                ),
             )
         }
     };
@@ -184,7 +261,10 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let (friction, friction_value) = if entrains {
         (
             format!("Entraining<{friction}, T>"),
-            format!("Entraining::new({friction_value}, {})?", l(basal.growth())),
+            format!(
+                "Entraining::new({friction_value}, {})?",
+                l("entrainment.rate", basal.growth())
+            ),
         )
     } else {
         (friction, friction_value)
@@ -263,20 +343,28 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w, "/// Cells along y.");
     let _ = writeln!(w, "pub const NY: usize = {ny};");
     let _ = writeln!(w, "/// Cell size along x (m).");
-    let _ = writeln!(w, "pub const DX: T = {};", l(dx));
+    let _ = writeln!(w, "pub const DX: T = {};", l("grid.dx", dx));
     let _ = writeln!(w, "/// Cell size along y (m).");
-    let _ = writeln!(w, "pub const DY: T = {};", l(dy));
+    let _ = writeln!(w, "pub const DY: T = {};", l("grid.dy", dy));
     let _ = writeln!(
         w,
         "/// x of the grid's lower-left corner in the scene's frame (m)."
     );
-    let _ = writeln!(w, "pub const X0: T = {};", l(built.georef.xll));
+    let _ = writeln!(w, "pub const X0: T = {};", l("grid.x0", built.georef.xll));
     let _ = writeln!(w, "/// y of the grid's lower-left corner (m).");
-    let _ = writeln!(w, "pub const Y0: T = {};", l(built.georef.yll));
+    let _ = writeln!(w, "pub const Y0: T = {};", l("grid.y0", built.georef.yll));
     let _ = writeln!(w, "/// End time of the scene's run (s).");
-    let _ = writeln!(w, "pub const T_END: T = {};", l(scene.run.t_end));
+    let _ = writeln!(
+        w,
+        "pub const T_END: T = {};",
+        l("run.t_end", scene.run.t_end)
+    );
     let _ = writeln!(w, "/// Largest time step (s).");
-    let _ = writeln!(w, "pub const DT_MAX: T = {};", l(scene.run.dt_max));
+    let _ = writeln!(
+        w,
+        "pub const DT_MAX: T = {};",
+        l("run.dt_max", scene.run.dt_max)
+    );
     let _ = writeln!(w);
     let _ = writeln!(w, "/// The approximate Riemann solver.");
     let _ = writeln!(w, "pub type Flux = {flux};");
@@ -329,10 +417,10 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let disp_value = if boussinesq {
         format!(
             "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?",
-            l(n.alpha),
+            l("numerics.alpha", n.alpha),
             n.nh_sweeps,
-            l(n.nh_off_depth),
-            l(n.nh_off_froude)
+            l("numerics.nh_off_depth", n.nh_off_depth),
+            l("numerics.nh_off_froude", n.nh_off_froude)
         )
     } else {
         "Hydrostatic".to_string()
@@ -351,13 +439,13 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
          let boundaries = Boundaries {{\n        west: {},\n        east: {},\n        \
          south: {},\n        north: {},\n    }};\n    \
          Model::new(scheme, physics, {disp_value}, boundaries).with_dt_max(DT_MAX)\n}}",
-        l(n.cfl),
-        l(g),
-        l(n.h_dry),
-        bc_expr(&b.west, s),
-        bc_expr(&b.east, s),
-        bc_expr(&b.south, s),
-        bc_expr(&b.north, s)
+        l("numerics.cfl", n.cfl),
+        l("material.g", g),
+        l("numerics.h_dry", n.h_dry),
+        bc_expr("west", &b.west, &lits),
+        bc_expr("east", &b.east, &lits),
+        bc_expr("south", &b.south, &lits),
+        bc_expr("north", &b.north, &lits)
     );
     let _ = writeln!(w);
     let _ = writeln!(
@@ -383,16 +471,31 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     );
     let _ = writeln!(w);
     let cells = built.grid.cells();
-    table(w, "ZB", "Bed elevation z_b (m).", built.grid.bed(), nx, s);
+    table(
+        w,
+        "ZB",
+        "Bed elevation z_b (m).",
+        built.grid.bed(),
+        nx,
+        &lits,
+    );
     let h: Vec<f64> = cells.iter().map(|c| c.h).collect();
     let hu: Vec<f64> = cells.iter().map(|c| c.hu).collect();
     let hv: Vec<f64> = cells.iter().map(|c| c.hv).collect();
-    table(w, "H", "Initial depth h (m).", &h, nx, s);
-    table(w, "HU", "Initial momentum hu (m²/s).", &hu, nx, s);
-    table(w, "HV", "Initial momentum hv (m²/s).", &hv, nx, s);
+    table(w, "H", "Initial depth h (m).", &h, nx, &lits);
+    table(w, "HU", "Initial momentum hu (m²/s).", &hu, nx, &lits);
+    table(w, "HV", "Initial momentum hv (m²/s).", &hv, nx, &lits);
     if entrains {
-        table(w, "E", "Erodible depth (m).", built.grid.erodible(), nx, s);
+        table(
+            w,
+            "E",
+            "Erodible depth (m).",
+            built.grid.erodible(),
+            nx,
+            &lits,
+        );
     }
+    lits.finish()?;
     Ok(o)
 }
 

@@ -230,6 +230,15 @@ pub fn hump(a: &HumpArgs) -> Result<(), Failure> {
         (None, out) => emit(out.as_deref(), &csv)?,
     }
     let s = &run.summary;
+    if s.separated_points > 0 {
+        eprintln!(
+            "warning: the bed pressure head is negative at {} of {} points (least p_b = {:.5e} m at x = {:.4} m): the flow separates from the bed there, and eqs. (74)-(75) do not describe it (summary: separated_points)",
+            s.separated_points,
+            run.points.len(),
+            s.min_bed_pressure_head,
+            s.x_min_bed_pressure_head
+        );
+    }
     if s.x_valid < s.x_end {
         eprintln!(
             "note: the profile is reported to x = {:.4} m, where the two bracketing shots part (the precision limit of {}); requested x_end = {:.4} m",

@@ -195,6 +195,26 @@ pub struct HumpSummary {
     pub evaluations: u64,
     /// Specific energy of the Saint-Venant solution (m); `null` for Boussinesq.
     pub energy: Option<f64>,
+    /// The least bed pressure head p_b of the reported profile (m), eq. (75).
+    pub min_bed_pressure_head: f64,
+    /// Where p_b is least (m).
+    pub x_min_bed_pressure_head: f64,
+    /// Points of the profile where p_b < 0: the bed would have to pull the flow down, so the flow
+    /// separates from the bed there and the theory of eqs. (74)-(75), which keeps it attached,
+    /// does not describe it (0 for a valid profile).
+    pub separated_points: usize,
+}
+
+/// The least p_b of `points`, where it is, and how many points have p_b < 0 (the flow
+/// separates from the bed there).
+pub fn bed_separation(points: &[HumpPoint<f64>]) -> (f64, f64, usize) {
+    let (mut least, mut at) = (f64::INFINITY, f64::NAN);
+    for p in points {
+        if p.pb < least {
+            (least, at) = (p.pb, p.x);
+        }
+    }
+    (least, at, points.iter().filter(|p| p.pb < 0.0).count())
 }
 
 fn point_to_f64<T: Real>(p: &HumpPoint<T>) -> HumpPoint<f64> {
@@ -245,6 +265,17 @@ pub fn hump<T: Real>(
         shots: 0,
         evaluations: 0,
         energy: None,
+        min_bed_pressure_head: f64::NAN,
+        x_min_bed_pressure_head: f64::NAN,
+        separated_points: 0,
+    };
+    let with_separation = |points: Vec<HumpPoint<f64>>, mut summary: HumpSummary| {
+        (
+            summary.min_bed_pressure_head,
+            summary.x_min_bed_pressure_head,
+            summary.separated_points,
+        ) = bed_separation(&points);
+        HumpRun { points, summary }
     };
     match model {
         HumpModel::Boussinesq => {
@@ -254,14 +285,14 @@ pub fn hump<T: Real>(
             summary.residual = sol.residual.to_f64();
             summary.shots = sol.shots.len();
             summary.evaluations = sol.evaluations;
-            Ok(HumpRun { points, summary })
+            Ok(with_separation(points, summary))
         }
         HumpModel::SaintVenant => {
             let sol = problem.solve_saint_venant(&xs, &mut out)?;
             let points = out.iter().map(point_to_f64).collect();
             let mut summary = summary_base(sol.upstream_depth, &sol.crest, x_end);
             summary.energy = Some(sol.energy.to_f64());
-            Ok(HumpRun { points, summary })
+            Ok(with_separation(points, summary))
         }
     }
 }

@@ -165,4 +165,71 @@ mod tests {
         assert_eq!(g.k_max(), ep.passive);
         assert_eq!(EarthPressureLaw::<f64>::k(&Water, -3.0, 1.0), 1.0);
     }
+
+    /// Bounds of a range and the values just inside them, as f64.
+    fn edges(r: &limits::Range) -> [f64; 4] {
+        let inside = |v: f64, towards: f64| v + (towards - v) * 1e-6;
+        [r.lo, inside(r.lo, r.hi), inside(r.hi, r.lo), r.hi]
+    }
+
+    /// K for every k_delta and k_rest_speed at and near their bounds, Δu from 0 (the resting
+    /// mass) through the rounding noise to ±2e4 m/s (two cells at the speed limit) and speeds from
+    /// rest to the speed limit: finite and between K_act and K_pas in the scalar `T`, as eq. (41)
+    /// bounds it, for every value the ranges let through.
+    fn switch_is_finite_over_its_ranges<T: Real>() {
+        let d = core::f64::consts::PI / 180.0;
+        let base = Granular::<T>::from_angles(T::from_f64(34.0 * d), T::from_f64(28.0 * d))
+            .expect("valid angles");
+        let ep = base.coefficients();
+        let (lo, hi) = (ep.active.min(ep.passive), ep.active.max(ep.passive));
+        let slack = T::from_f64(1e-3) * hi;
+        let mut checked = 0;
+        for delta in edges(&limits::K_DELTA) {
+            for rest in edges(&limits::K_REST_SPEED) {
+                let g = base
+                    .with_delta(T::from_f64(delta))
+                    .and_then(|g| g.with_rest_speed(T::from_f64(rest)));
+                // The open bound is refused; every other value is in the law.
+                let Ok(g) = g else {
+                    assert!(
+                        !limits::K_DELTA.contains(T::from_f64(delta))
+                            || !limits::K_REST_SPEED.contains(T::from_f64(rest)),
+                        "{delta} {rest} refused"
+                    );
+                    continue;
+                };
+                for du in [0.0, 1e-30, -1e-30, 1e-7, -1e-3, 1.0, -2e4, 2e4] {
+                    for speed in [0.0, 1e-20, 1e-3, 1.0, 1e4] {
+                        let k = g.k(T::from_f64(du), T::from_f64(speed * speed));
+                        assert!(
+                            k.is_finite() && k >= lo - slack && k <= hi + slack,
+                            "{}: K = {} at k_delta {delta}, k_rest_speed {rest}, du {du}, |u| {speed}",
+                            T::NAME,
+                            k.to_f64()
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 4 * 4 * 8 * 5);
+    }
+
+    #[test]
+    fn the_switch_is_finite_over_the_ranges_of_its_parameters() {
+        switch_is_finite_over_its_ranges::<f64>();
+        switch_is_finite_over_its_ranges::<f32>();
+        #[cfg(feature = "fixed-point")]
+        switch_is_finite_over_its_ranges::<crate::scalar::Fx32>();
+        // The value of the issue, inside the old (0, 100] and 0/0 at Δu = 0: refused, naming it.
+        let g = Granular::<f64>::from_angles(0.6, 0.5).expect("valid angles");
+        assert!(matches!(
+            g.with_delta(1e-170),
+            Err(Error::InvalidParameter {
+                name: "k_delta",
+                ..
+            })
+        ));
+        assert!(g.with_delta(1e-4).is_ok());
+    }
 }
