@@ -77,8 +77,12 @@
 //! would move mass (HLL: −S_L S_R (h*_R − h*_L)/(S_R − S_L)) although friction holds both. With a
 //! friction law, a face between two cells that were at rest when the step began (a dry cell is
 //! always at rest) therefore carries no mass flux; its momentum flux (the pressure that friction
-//! has to hold) is kept. A mass resting on a slope gentler than φ_bed stays exactly at rest, edges
-//! included; a mass released from rest starts to move its mass one step after its momentum.
+//! has to hold) is kept for a wet cell. A dry cell gets nothing through such a face: no mass
+//! crosses it, so for the dry cell it is a wall. (Given the resting mass's pressure, a dry cell
+//! that a thin front had wetted below h_dry held momentum without mass, and once the front lifted
+//! it over h_dry it moved at 1e5 m/s: every step was redone at a ten-thousandth of its Δt.) A mass
+//! resting on a slope gentler than φ_bed stays exactly at rest, edges included; a mass released
+//! from rest starts to move its mass one step after its momentum.
 
 use super::boundary::{Boundaries, Edge};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
@@ -369,9 +373,17 @@ pub(crate) fn face_flux<C: Config>(
     } else {
         f0
     };
+    let held = is_static && !phys.friction().none();
+    let side = |c: &LineCell<C::T>, m: C::T| {
+        if held && c.h < hd {
+            [zero; 3]
+        } else {
+            [f0, m, f2]
+        }
+    };
     FaceFlux {
-        left: [f0, f1 + half_g * (h_l + hl_s) * (z_star - z_l), f2],
-        right: [f0, f1 + half_g * (h_r + hr_s) * (z_star - z_r), f2],
+        left: side(c1, f1 + half_g * (h_l + hl_s) * (z_star - z_l)),
+        right: side(c2, f1 + half_g * (h_r + hr_s) * (z_star - z_r)),
         speed,
     }
 }
