@@ -96,3 +96,71 @@ fn a_step_is_finite_at_every_corner_of_the_ranges_it_reads() {
     assert_eq!(corners::<f64>(), 192);
     assert_eq!(corners::<f32>(), 192);
 }
+
+/// A friction law's `apply`, boxed.
+type Law<T> = Box<dyn Fn(T, T, &talus_kernel::fv::Basal<T>, T) -> (T, T)>;
+
+/// Every law at the corners of its parameters' ranges, on momenta up to h u = 1e4 · 1e4, depths
+/// from 0 to 1e4 m and Δt from 1e-12 to 1 s: finite, never longer, never turned.
+fn laws<T: Real>() -> usize {
+    use talus_kernel::fv::{Basal, FrictionLaw, MuI, Voellmy};
+    let t = T::from_f64;
+    let mut laws: Vec<(String, Law<T>)> = Vec::new();
+    for mu in ends(&limits::MU) {
+        for xi in ends(&limits::XI) {
+            for y in ends(&limits::YIELD) {
+                let v = Voellmy::new(t(mu), t(xi))
+                    .and_then(|v| v.with_yield(t(y)))
+                    .expect("voellmy");
+                laws.push((
+                    format!("voellmy {mu} {xi} {y}"),
+                    Box::new(move |a, b, c, d| v.apply(a, b, c, d)),
+                ));
+            }
+        }
+    }
+    // μ1 < μ2 ≤ 10.
+    for (mu1, mu2) in [(0.0, 1e-6), (0.0, 10.0), (9.9, 10.0)] {
+        for beta in ends(&limits::BETA) {
+            for l in ends(&limits::MU_I_L) {
+                let m = MuI::new(t(mu1), t(mu2), t(beta), t(l)).expect("mu(i)");
+                laws.push((
+                    format!("mu(i) {mu1} {mu2} {beta} {l}"),
+                    Box::new(move |a, b, c, d| m.apply(a, b, c, d)),
+                ));
+            }
+        }
+    }
+    let mut n = 0;
+    for (name, apply) in &laws {
+        for h in [0.0, 1e-20, 1e-3, limits::DEPTH.hi] {
+            for u in [0.0, 1e-30, 1.0, limits::SPEED.hi] {
+                for g in ends(&limits::G) {
+                    for dt in [1e-12, 1.0] {
+                        let (mx, my) = (t(h * u), t(-0.5 * h * u));
+                        let bed = Basal {
+                            h: t(h),
+                            normal: t(g * h),
+                            g: t(g),
+                        };
+                        let (ax, ay) = apply(mx, my, &bed, t(dt));
+                        let what = format!("{}: {name}, h {h}, u {u}, g {g}, dt {dt}", T::NAME);
+                        assert!(ax.is_finite() && ay.is_finite(), "{what}");
+                        let before = (mx * mx + my * my).to_f64();
+                        let after = (ax * ax + ay * ay).to_f64();
+                        assert!(after <= before * (1.0 + 1e-6), "{what}: longer");
+                        assert!((ax * mx + ay * my).to_f64() >= 0.0, "{what}: turned");
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn every_friction_law_is_finite_at_the_corners_of_its_ranges() {
+    assert_eq!(laws::<f64>(), (8 + 12) * 64);
+    assert_eq!(laws::<f32>(), (8 + 12) * 64);
+}
