@@ -356,3 +356,53 @@ fn a_profile_where_the_bed_pressure_is_negative_is_flagged_as_separated() {
         assert_eq!(least < 0.0, separates);
     }
 }
+
+/// Every corner of the ranges of q, g, a, σ and K (issue 15, class 10), in f64 and f32: a
+/// profile whose every value is finite, or an error (no transcritical flow, a crest that the
+/// scalar cannot tell from the flat bed), never a NaN.
+#[test]
+fn the_hump_is_finite_or_an_error_at_every_corner_of_its_ranges() {
+    use talus_kernel::limits;
+    let ends = |r: &limits::Range| [r.lo, r.hi];
+    let (mut solved, mut refused) = (0, 0);
+    for q in ends(&limits::Q) {
+        for g in ends(&limits::G) {
+            for amplitude in [1e-4, limits::AMPLITUDE.hi] {
+                for sigma in ends(&limits::SIGMA) {
+                    for k in ends(&limits::K) {
+                        let inputs = HumpInputs {
+                            q,
+                            g,
+                            amplitude,
+                            sigma,
+                            k,
+                            points: 50,
+                            ..HumpInputs::default()
+                        };
+                        let f32_method = AnyMethod::Dopri(DormandPrince::new(1e-5, 1e-7));
+                        for r in [
+                            hump::<f64>(&inputs, HumpModel::Boussinesq, &dopri64()),
+                            hump::<f32>(&inputs, HumpModel::Boussinesq, &f32_method),
+                        ] {
+                            match r {
+                                Ok(run) => {
+                                    assert!(
+                                        run.points.iter().all(|p| [p.x, p.zb, p.h, p.eta, p.pb]
+                                            .iter()
+                                            .all(|v| v.is_finite())),
+                                        "{inputs:?}"
+                                    );
+                                    solved += 1;
+                                }
+                                Err(_) => refused += 1,
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!("{solved} solved, {refused} refused");
+    assert_eq!(solved + refused, 64);
+    assert!(solved > 0);
+}
