@@ -629,7 +629,7 @@ fn sigterm_leaves_a_resumable_checkpoint_and_the_resumed_run_is_the_uninterrupte
 fn a_checkpoint_of_another_format_or_not_one_at_all_is_refused() {
     use talus_host::simulate::checkpoint::sha256;
     let s = Scratch::new("format");
-    let scene = cylinder(4);
+    let scene = cylinder(5);
     let origin = origin_of(&scene, &s);
     let built = scene.build(&origin.base).expect("build");
     let state = RunState::start(&built).expect("start");

@@ -204,10 +204,14 @@ fn input(msg: impl Into<String>) -> Failure {
     Failure::input(msg)
 }
 
+/// A kernel error about a value of the station file, named by its key there (not by a flag).
+fn station(e: talus_kernel::Error) -> Failure {
+    Failure::in_file(e, "station file")
+}
+
 /// Reads the readings CSV.
 pub fn read_readings(path: &Path) -> Result<Vec<Reading<f64>>, Failure> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| input(format!("cannot read {}: {e}", path.display())))?;
+    let text = crate::io::input::read_text(path, "readings", crate::io::input::MAX_DATA_BYTES)?;
     parse_readings(&text, &path.display().to_string())
 }
 
@@ -222,11 +226,16 @@ pub fn parse_readings(text: &str, source: &str) -> Result<Vec<Reading<f64>>, Fai
         .map_err(|e| input(format!("{source}: {e}")))?
         .clone();
     let col = |name: &str| {
-        header.iter().position(|h| h == name).ok_or_else(|| {
-            input(format!(
+        let mut at = header.iter().enumerate().filter(|(_, h)| *h == name);
+        match (at.next(), at.next()) {
+            (Some((k, _)), None) => Ok(k),
+            (None, _) => Err(input(format!(
                 "{source}: no column '{name}' (need t,depth,velocity)"
-            ))
-        })
+            ))),
+            (Some(_), Some(_)) => Err(input(format!(
+                "{source}: column '{name}' given twice (valid: each of t,depth,velocity once)"
+            ))),
+        }
     };
     let (ct, cd, cv) = (col("t")?, col("depth")?, col("velocity")?);
     let num = |s: Option<&str>| s.map_or(f64::NAN, |s| s.parse::<f64>().unwrap_or(f64::NAN));
@@ -250,11 +259,15 @@ pub fn parse_readings(text: &str, source: &str) -> Result<Vec<Reading<f64>>, Fai
 impl StationFile {
     /// Reads a station file.
     pub fn read(path: &Path) -> Result<Self, Failure> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| input(format!("cannot read {}: {e}", path.display())))?;
+        let text =
+            crate::io::input::read_text(path, "station file", crate::io::input::MAX_TEXT_BYTES)?;
         toml::from_str(&text).map_err(|e| {
             let msg = e.to_string().replace('\n', " ");
-            input(format!("{}: {}", path.display(), msg.trim()))
+            input(format!(
+                "{}: {}",
+                path.display(),
+                crate::io::input::escape(msg.trim())
+            ))
         })
     }
 
@@ -281,8 +294,11 @@ impl StationFile {
         match (&c.profile, c.length, c.slope_deg) {
             (Some(p), None, None) => {
                 let path = base.join(p);
-                let text = std::fs::read_to_string(&path)
-                    .map_err(|e| input(format!("cannot read {}: {e}", path.display())))?;
+                let text = crate::io::input::read_text(
+                    &path,
+                    "channel profile",
+                    crate::io::input::MAX_DATA_BYTES,
+                )?;
                 let mut r = csv::ReaderBuilder::new()
                     .trim(csv::Trim::All)
                     .from_reader(text.as_bytes());
@@ -302,16 +318,16 @@ impl StationFile {
                     };
                     pts.push([num(0)?, num(1)?]);
                 }
-                Ok(Channel::from_profile(&pts, c.target_x)?)
+                Channel::from_profile(&pts, c.target_x).map_err(station)
             }
             (None, Some(length), Some(slope)) => {
-                talus_kernel::limits::PHI.check("slope_deg", slope.to_radians())?;
-                talus_kernel::limits::X.check("length", length)?;
-                Ok(Channel::uniform(
-                    length / NX as f64,
-                    slope.to_radians().tan(),
-                    c.target_x,
-                )?)
+                let slope =
+                    crate::scene::material::degrees(&talus_kernel::limits::PHI, "slope_deg", slope)
+                        .map_err(station)?;
+                talus_kernel::limits::X
+                    .check("length", length)
+                    .map_err(station)?;
+                Channel::uniform(length / NX as f64, slope.tan(), c.target_x).map_err(station)
             }
             _ => Err(input(
                 "[channel]: give either profile = \"FILE\" or both length and slope_deg",
@@ -371,8 +387,9 @@ where
     let channel = file.channel::<NX>(base)?;
     let (phys, scheme) = file.physics()?;
     let g = &file.gauge;
-    let gauge = Gauge::new(g.max_depth, g.max_speed, g.max_gap)?
-        .with_velocity_rule(g.surface_factor, g.froude)?;
+    let gauge = Gauge::new(g.max_depth, g.max_speed, g.max_gap)
+        .and_then(|g0| g0.with_velocity_rule(g.surface_factor, g.froude))
+        .map_err(station)?;
     let f = &file.forecast;
     let inflow = match f.inflow {
         InflowRule::Hold => InflowForecast::Hold,
@@ -380,18 +397,18 @@ where
             window: f.trend_window,
         },
     };
-    let forecast = Forecast::new(f.horizon, f.max_steps, inflow)?;
+    let forecast = Forecast::new(f.horizon, f.max_steps, inflow).map_err(station)?;
     let w = &file.warning;
     let th = Thresholds::new(
         w.arrival_depth,
         w.warning_depth,
         w.alarm_depth,
         w.alarm_lead,
-    )?;
+    )
+    .map_err(station)?;
     let model = Model::<StationConfig<D>>::new(scheme, phys, disp, Boundaries::all(Bc::Wall));
-    let mut st: Box<Station<StationConfig<D>, HISTORY, NX>> = Box::new(Station::new(
-        &channel, model, gauge, forecast, th, w.density,
-    )?);
+    let mut st: Box<Station<StationConfig<D>, HISTORY, NX>> =
+        Box::new(Station::new(&channel, model, gauge, forecast, th, w.density).map_err(station)?);
     let mut rows = Vec::with_capacity(readings.len());
     let n = readings.len();
     for (k, &r) in readings.iter().enumerate() {

@@ -13,6 +13,7 @@
 //! `final.csv` print, bit for bit), Deflate-compressed, one strip per megabyte, NODATA −9999 in
 //! `GDAL_NODATA`, the raster's own pixel scale and tiepoint, and the input's GeoKeys.
 
+use super::input;
 use super::raster::{Georef, Raster};
 use crate::failure::Failure;
 use std::io::Cursor;
@@ -26,9 +27,8 @@ const GT_RASTER_TYPE: u16 = 1025;
 /// GTRasterTypeGeoKey: a tiepoint is the centre of its pixel.
 const PIXEL_IS_POINT: u16 = 2;
 
-/// The largest image read (bytes of decoded samples): 5e7 cells of 8 bytes, the largest grid a
-/// scene may have.
-const MAX_IMAGE_BYTES: usize = 400_000_000;
+/// The largest image read (bytes of decoded samples): [`input::MAX_CELLS`] cells of 8 bytes.
+const MAX_IMAGE_BYTES: usize = input::MAX_CELLS * 8;
 
 /// A GeoTIFF's coordinate system as its three GeoKey tags hold it, verbatim: written into every
 /// output `.tif` as read. Empty vectors and string: the file had none.
@@ -68,8 +68,7 @@ fn bad(name: &str, e: impl std::fmt::Display) -> Failure {
 /// Reads the GeoTIFF at `path`: the raster (rows from the south, NaN for NODATA) and its
 /// coordinate system.
 pub fn read(path: &Path) -> Result<(Raster, GeoKeys), Failure> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+    let bytes = input::read_bytes(path, "raster", input::MAX_DATA_BYTES)?;
     parse(&bytes, &path.display().to_string())
 }
 
@@ -139,7 +138,7 @@ pub fn parse(bytes: &[u8], name: &str) -> Result<(Raster, GeoKeys), Failure> {
         .map_err(|e| bad(name, e))?
         .with_limits(limits);
     let (w, h) = d.dimensions().map_err(|e| bad(name, e))?;
-    let (ncols, nrows) = (w as usize, h as usize);
+    let (ncols, nrows) = input::cells(name, f64::from(w), f64::from(h))?;
     match d.colortype().map_err(|e| bad(name, e))? {
         tiff::ColorType::Gray(_) => {}
         other => {

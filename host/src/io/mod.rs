@@ -4,6 +4,7 @@
 
 pub mod data;
 pub mod geotiff;
+pub mod input;
 pub mod maps;
 pub mod output;
 pub mod plot;

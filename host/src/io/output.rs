@@ -2,7 +2,16 @@
 //!
 //! Every command renders its whole output in memory first; [`write_atomic`] then writes it to a
 //! temporary file in the destination's directory and renames it into place, so a reader never
-//! sees a half-written file and a failed command leaves no file behind.
+//! sees a half-written file and a failed command leaves no file behind. A set of files
+//! ([`write_all_atomic`]) is staged in full before the first rename, and its last file is its
+//! marker: the old marker is removed before the first rename and the new one renamed last, so a
+//! set whose marker is present is whole, from one command (a run's `summary.json`).
+//!
+//! Only regular files are replaced: a destination that exists and is a directory, a device
+//! node, a FIFO or a socket is refused before anything is written (`--out /dev/null` would
+//! otherwise replace the device); `-` writes to stdout where a command's output may go there
+//! ([`emit`]). Temporaries left by a killed command (`.NAME.tmpPID` of a process that is gone)
+//! are removed when NAME is next written.
 
 use crate::failure::Failure;
 use std::io::Write;
@@ -13,34 +22,111 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     write_all_atomic(&[(path, bytes)])
 }
 
-/// The temporary sibling `.NAME.tmpPID` of `path`.
-fn temporary(path: &Path) -> Result<PathBuf, Failure> {
-    let dir = match path.parent() {
+/// The directory of `path` (`.` for a bare name).
+fn directory(path: &Path) -> PathBuf {
+    match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
-    };
+    }
+}
+
+/// The prefix `.NAME.tmp` of the temporaries of `path`.
+fn temporary_prefix(path: &Path) -> Result<std::ffi::OsString, Failure> {
     let name = path
         .file_name()
         .ok_or_else(|| Failure::input(format!("invalid output path: {}", path.display())))?;
     let mut tmp_name = std::ffi::OsString::from(".");
     tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    Ok(dir.join(tmp_name))
+    tmp_name.push(".tmp");
+    Ok(tmp_name)
 }
 
-/// Writes several files as one: every file is first written in full to a temporary sibling, and
-/// only when all of them are staged are they renamed into place. If any cannot be staged, none is
-/// written and no temporary is left behind.
-pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
-    // A destination that is a directory would fail at its rename, after earlier files were
-    // already in place: refuse before writing anything.
+/// The temporary sibling `.NAME.tmpPID` of `path`.
+fn temporary(path: &Path) -> Result<PathBuf, Failure> {
+    let mut tmp_name = temporary_prefix(path)?;
+    tmp_name.push(std::process::id().to_string());
+    Ok(directory(path).join(tmp_name))
+}
+
+/// Removes the temporaries `.NAME.tmpPID` of `path` whose process no longer runs (a command
+/// killed while writing); only where `/proc` tells which processes run.
+fn remove_stale_temporaries(path: &Path) -> Result<(), Failure> {
+    if !Path::new("/proc/self").exists() {
+        return Ok(());
+    }
+    let prefix = temporary_prefix(path)?;
+    let prefix = prefix.to_string_lossy();
+    let Ok(entries) = std::fs::read_dir(directory(path)) else {
+        return Ok(());
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        let Some(pid) = name.strip_prefix(prefix.as_ref()) else {
+            continue;
+        };
+        let gone = !pid.is_empty()
+            && pid.bytes().all(|b| b.is_ascii_digit())
+            && !Path::new("/proc").join(pid).exists();
+        if gone && entry.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+    Ok(())
+}
+
+/// Refuses, before anything is written, a destination that exists and is not a regular file,
+/// and two destinations that are the same file.
+fn check_destinations(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
+    let mut seen: Vec<PathBuf> = Vec::with_capacity(files.len());
     for (path, _) in files {
-        if path.is_dir() {
-            return Err(Failure::io(format!(
-                "cannot write {}: it is a directory",
+        if let Ok(meta) = std::fs::metadata(path)
+            && !meta.is_file()
+        {
+            // A directory keeps the status of the I/O failure its rename would be.
+            if meta.is_dir() {
+                return Err(Failure::io(format!(
+                    "cannot write {}: it is a directory",
+                    path.display()
+                )));
+            }
+            return Err(Failure::input(format!(
+                "cannot write {}: it is a device, FIFO or socket (valid: a regular file, or a new \
+                 one; - for stdout where the command can write there)",
                 path.display()
             )));
         }
+        // The same file under two spellings (`a.csv`, `./a.csv`): its directory resolved.
+        let dir = directory(path);
+        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+        let key = dir.join(path.file_name().unwrap_or_default());
+        if seen.contains(&key) {
+            return Err(Failure::input(format!(
+                "cannot write {}: it is given for two outputs (valid: a different file for each)",
+                path.display()
+            )));
+        }
+        seen.push(key);
+    }
+    Ok(())
+}
+
+/// Writes several files as one: every file is first written in full to a temporary sibling, and
+/// only when all of them are staged are they renamed into place, the last one (the set's
+/// marker) after the others and after its old version is removed. If any cannot be staged, none
+/// is written and no temporary is left behind.
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
+    write_all_with(files, |from, to| std::fs::rename(from, to))
+}
+
+/// [`write_all_atomic`] with the rename `rename` (a test's failing one).
+fn write_all_with(
+    files: &[(&Path, &[u8])],
+    mut rename: impl FnMut(&Path, &Path) -> std::io::Result<()>,
+) -> Result<(), Failure> {
+    check_destinations(files)?;
+    for (path, _) in files {
+        remove_stale_temporaries(path)?;
     }
     let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
     let cleanup = |staged: &[(PathBuf, &Path)]| {
@@ -68,8 +154,23 @@ pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
         }
         staged.push((tmp, path));
     }
+    if staged.len() > 1
+        && let Some((_, marker)) = staged.last()
+    {
+        match std::fs::remove_file(marker) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                cleanup(&staged);
+                return Err(Failure::io(format!(
+                    "cannot replace {}: {e}",
+                    marker.display()
+                )));
+            }
+        }
+    }
     for (i, (tmp, path)) in staged.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, path) {
+        if let Err(e) = rename(tmp, path) {
             cleanup(&staged[i..]);
             return Err(Failure::io(format!("cannot write {}: {e}", path.display())));
         }
@@ -77,11 +178,11 @@ pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Writes `bytes` to `path`, or to stdout when `path` is `None`.
+/// Writes `bytes` to `path`, or to stdout when `path` is `None` or `-`.
 pub fn emit(path: Option<&Path>, bytes: &[u8]) -> Result<(), Failure> {
     match path {
-        Some(p) => write_atomic(p, bytes),
-        None => {
+        Some(p) if p != Path::new("-") => write_atomic(p, bytes),
+        _ => {
             let mut out = std::io::stdout().lock();
             out.write_all(bytes)?;
             out.flush()?;
@@ -149,6 +250,73 @@ mod tests {
         let names: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         assert_eq!(names.len(), 1);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn non_regular_and_repeated_destinations_are_refused_before_writing() {
+        let dir = std::env::temp_dir().join(format!("talus-dest-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let a = dir.join("a.csv");
+        for device in ["/dev/null", "/dev/full"] {
+            let e = write_all_atomic(&[(&a, b"1"), (Path::new(device), b"x")]).expect_err(device);
+            assert_eq!(e.code, 2);
+            assert!(
+                e.message.contains("a device, FIFO or socket"),
+                "{}",
+                e.message
+            );
+        }
+        let e = write_atomic(&dir, b"x").expect_err("a directory");
+        assert!(e.message.contains("it is a directory"), "{}", e.message);
+        let again = dir.join(".").join("a.csv");
+        let e = write_all_atomic(&[(&a, b"1"), (&again, b"2")]).expect_err("twice");
+        assert!(e.message.contains("given for two outputs"), "{}", e.message);
+        // Nothing was written by any refused set.
+        assert_eq!(std::fs::read_dir(&dir).expect("list").count(), 0);
+        std::fs::remove_dir_all(&dir).expect("remove");
+    }
+
+    #[test]
+    fn a_set_interrupted_between_renames_has_no_marker_and_stale_temporaries_go() {
+        let dir = std::env::temp_dir().join(format!("talus-set-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let (a, b, m) = (
+            dir.join("a.asc"),
+            dir.join("b.asc"),
+            dir.join("summary.json"),
+        );
+        write_all_atomic(&[(&a, b"old a"), (&b, b"old b"), (&m, b"old")]).expect("first set");
+        // A temporary left by a killed writer (no process has this id: above Linux's pid_max).
+        let stale = dir.join(".a.asc.tmp99999999");
+        std::fs::write(&stale, b"half").expect("stale");
+        // The second set fails at its second rename, as a kill there would stop it.
+        let mut renames = 0;
+        let e = write_all_with(
+            &[(&a, b"new a"), (&b, b"new b"), (&m, b"new")],
+            |from, to| {
+                renames += 1;
+                if renames == 2 {
+                    return Err(std::io::Error::other("interrupted"));
+                }
+                std::fs::rename(from, to)
+            },
+        )
+        .expect_err("interrupted");
+        assert_eq!(e.code, 1);
+        assert!(!stale.exists(), "the stale temporary is removed");
+        // The new a.asc beside the old b.asc, and no marker: the set is known incomplete.
+        assert_eq!(std::fs::read(&a).expect("a"), b"new a");
+        assert_eq!(std::fs::read(&b).expect("b"), b"old b");
+        assert!(!m.exists(), "no summary beside a mixed set");
+        let mut names: Vec<_> = std::fs::read_dir(&dir)
+            .expect("list")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["a.asc", "b.asc"], "no temporary left");
+        write_all_atomic(&[(&a, b"new a"), (&b, b"new b"), (&m, b"new")]).expect("again");
+        assert_eq!(std::fs::read(&m).expect("marker"), b"new");
+        std::fs::remove_dir_all(&dir).expect("remove");
     }
 
     #[test]

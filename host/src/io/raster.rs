@@ -9,6 +9,7 @@
 //! in [`super::geotiff`], nowhere else.
 
 use super::geotiff::{self, GeoKeys};
+use super::input::{self, escape};
 use crate::failure::Failure;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -79,19 +80,43 @@ impl Raster {
     pub fn parse(text: &str, name: &str) -> Result<Raster, Failure> {
         let bad = |what: String| Failure::input(format!("{name}: {what}"));
         let mut words = text.split_ascii_whitespace().peekable();
+        const KEYS: [&str; 10] = [
+            "ncols",
+            "nrows",
+            "xllcorner",
+            "xllcenter",
+            "yllcorner",
+            "yllcenter",
+            "cellsize",
+            "dx",
+            "dy",
+            "nodata_value",
+        ];
         let mut header = std::collections::HashMap::new();
         while let Some(&w) = words.peek() {
             if w.parse::<f64>().is_ok() {
                 break;
             }
             let key = w.to_ascii_lowercase();
+            if !KEYS.contains(&key.as_str()) {
+                return Err(bad(format!(
+                    "unknown header key {} (valid: {})",
+                    escape(w),
+                    KEYS.join(", ")
+                )));
+            }
             words.next();
             let value = words
                 .next()
-                .ok_or_else(|| bad(format!("header key {key} has no value")))?
+                .ok_or_else(|| bad(format!("header key {} has no value", escape(&key))))?
                 .parse::<f64>()
-                .map_err(|e| bad(format!("header {key}: {e}")))?;
-            header.insert(key, value);
+                .map_err(|e| bad(format!("header {}: {e}", escape(&key))))?;
+            if header.insert(key, value).is_some() {
+                return Err(bad(format!(
+                    "header key {} given twice (valid: once)",
+                    escape(w)
+                )));
+            }
         }
         let get = |k: &str| header.get(k).copied();
         let ncols = get("ncols").ok_or_else(|| bad("no ncols".into()))?;
@@ -101,32 +126,52 @@ impl Raster {
             (None, Some(dx), Some(dy)) => (dx, dy),
             _ => return Err(bad("no cellsize (or dx and dy, without cellsize)".into())),
         };
-        if !(ncols >= 1.0 && nrows >= 1.0 && ncols.fract() == 0.0 && nrows.fract() == 0.0) {
-            return Err(bad(format!(
-                "ncols {ncols}, nrows {nrows}: positive integers"
-            )));
-        }
+        let (ncols, nrows) = input::cells(name, ncols, nrows)?;
         for (key, c) in [("cellsize (dx)", dx), ("dy", dy)] {
             if !(c.is_finite() && c > 0.0) {
                 return Err(bad(format!("{key} {c}: > 0")));
             }
         }
-        let (ncols, nrows) = (ncols as usize, nrows as usize);
-        let xll = match (get("xllcorner"), get("xllcenter")) {
-            (Some(x), _) => x,
-            (None, Some(x)) => x - dx / 2.0,
-            _ => return Err(bad("no xllcorner or xllcenter".into())),
+        let corner = |axis: &str, d: f64| -> Result<f64, Failure> {
+            let (c, m) = (format!("{axis}llcorner"), format!("{axis}llcenter"));
+            let v = match (get(&c), get(&m)) {
+                (Some(_), Some(_)) => {
+                    return Err(bad(format!("{c} and {m} both given (valid: one of them)")));
+                }
+                (Some(x), None) => x,
+                (None, Some(x)) => x - d / 2.0,
+                (None, None) => return Err(bad(format!("no {c} or {m}"))),
+            };
+            if !v.is_finite() {
+                return Err(bad(format!(
+                    "{c} {} (valid: a finite coordinate, m)",
+                    talus_kernel::error::Number(v)
+                )));
+            }
+            Ok(v)
         };
-        let yll = match (get("yllcorner"), get("yllcenter")) {
-            (Some(y), _) => y,
-            (None, Some(y)) => y - dy / 2.0,
-            _ => return Err(bad("no yllcorner or yllcenter".into())),
-        };
+        let xll = corner("x", dx)?;
+        let yll = corner("y", dy)?;
         let nodata = get("nodata_value");
         let mut values = Vec::with_capacity(ncols * nrows);
         for w in words {
-            let v: f64 = w.parse().map_err(|e| bad(format!("value {:?}: {e}", w)))?;
-            values.push(if Some(v) == nodata { f64::NAN } else { v });
+            if values.len() == ncols * nrows {
+                return Err(bad(format!("more than {ncols} x {nrows} values")));
+            }
+            let v: f64 = w
+                .parse()
+                .map_err(|e| bad(format!("value {}: {e}", escape(w))))?;
+            if Some(v) == nodata || (v.is_nan() && nodata.is_some_and(f64::is_nan)) {
+                values.push(f64::NAN);
+            } else if v.is_finite() {
+                values.push(v);
+            } else {
+                return Err(bad(format!(
+                    "value {} at cell {} (valid: a finite elevation, or NODATA_value)",
+                    escape(w),
+                    values.len()
+                )));
+            }
         }
         if values.len() != ncols * nrows {
             return Err(bad(format!(
@@ -157,8 +202,7 @@ impl Raster {
         if is_geotiff(path) {
             return Ok(geotiff::read(path)?.0);
         }
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+        let text = input::read_text(path, "raster", input::MAX_DATA_BYTES)?;
         Raster::parse(&text, &path.display().to_string())
     }
 
@@ -223,9 +267,11 @@ impl Raster {
         }
         let ncols = ((self.ncols as f64 * cx) / cellsize + 1e-9).floor() as usize;
         let nrows = ((self.nrows as f64 * cy) / cellsize + 1e-9).floor() as usize;
-        if ncols == 0 || nrows == 0 || ncols * nrows > 50_000_000 {
+        let cells = ncols.checked_mul(nrows).unwrap_or(usize::MAX);
+        if ncols == 0 || nrows == 0 || cells > input::MAX_CELLS {
             return Err(Failure::input(format!(
-                "invalid cellsize: {cellsize} m gives {ncols} x {nrows} cells (valid: 1 to 5e7 cells)"
+                "invalid cellsize: {cellsize} m gives {ncols} x {nrows} cells (valid: 1 to {} cells)",
+                input::MAX_CELLS
             )));
         }
         let at = |i: usize, j: usize| self.data[j * self.ncols + i];

@@ -1,12 +1,17 @@
 //! The boundaries of a scene (`[boundaries]`) and the kernel's boundary conditions they make.
 
 use serde::{Deserialize, Serialize};
+use talus_kernel::fv::boundary::HYDROGRAPH_POINTS;
 use talus_kernel::fv::{Bc, Boundaries, Hydrograph};
 use talus_kernel::{Error, Real};
 
 /// A boundary condition as written in a scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    deny_unknown_fields,
+    expecting = "a boundary: \"wall\", \"open\" or { inflow = [[t, q, h], ...] } (no other keys)"
+)]
 pub enum BcSpec {
     /// `"wall"` or `"open"`.
     Named(BcName),
@@ -59,6 +64,13 @@ impl BcSpec {
             BcSpec::Named(BcName::Wall) => Bc::Wall,
             BcSpec::Named(BcName::Open) => Bc::Open,
             BcSpec::Inflow { inflow } => {
+                if inflow.is_empty() || inflow.len() > HYDROGRAPH_POINTS {
+                    return Err(Error::invalid(
+                        "inflow (number of points)",
+                        inflow.len() as f64,
+                        "1 to 32 points [t, q, h], at most 32",
+                    ));
+                }
                 let points: Vec<[T; 3]> = inflow.iter().map(|p| p.map(T::from_f64)).collect();
                 Bc::Inflow(Hydrograph::new(&points)?)
             }
@@ -75,5 +87,34 @@ impl BoundarySpec {
             south: self.south.bc()?,
             north: self.north.bc()?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hydrographs_say_at_most_32_points_and_unknown_keys_are_refused() {
+        let row = [0.0, 1.0, 0.5];
+        let bc = |n: usize| BcSpec::Inflow {
+            inflow: (0..n).map(|k| [k as f64, row[1], row[2]]).collect(),
+        };
+        assert!(bc(HYDROGRAPH_POINTS).bc::<f64>().is_ok());
+        for n in [0, HYDROGRAPH_POINTS + 1, 1000] {
+            let e =
+                crate::failure::Failure::in_file(bc(n).bc::<f64>().expect_err("count"), "scene");
+            assert!(
+                e.message.contains(&format!(": {n} (valid: 1 to 32 points")),
+                "{}",
+                e.message
+            );
+            assert!(e.message.contains("at most 32"), "{}", e.message);
+        }
+        let e =
+            toml::from_str::<BoundarySpec>("west = { inflow = [[0, 1, 1]], inflow_scale = 100 }")
+                .expect_err("unknown key");
+        assert!(e.to_string().contains("no other keys"), "{e}");
+        assert!(toml::from_str::<BoundarySpec>("west = { inflow = [[0, 1, 1]] }").is_ok());
     }
 }

@@ -8,6 +8,17 @@ use talus_kernel::{Error, Real, limits};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
+/// The angle `deg` (degrees, as the scene's `*_deg` key `key` gives it) in radians, if `range`
+/// (radians) holds it; else the error names `key` with the value in degrees, as written.
+pub fn degrees(range: &limits::Range, key: &'static str, deg: f64) -> Result<f64, Error> {
+    let rad = deg * DEG;
+    if range.contains(rad) {
+        Ok(rad)
+    } else {
+        Err(Error::invalid(key, deg, range.valid))
+    }
+}
+
 /// The flowing material.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
@@ -192,6 +203,16 @@ impl Material {
                 k_rest_speed,
                 ..
             } => {
+                degrees(&limits::PHI_INT, "phi_int_deg", phi_int_deg)?;
+                degrees(&limits::PHI, "phi_bed_deg", phi_bed_deg)?;
+                if phi_bed_deg > phi_int_deg {
+                    return Err(Error::invalid(
+                        "phi_bed_deg",
+                        phi_bed_deg,
+                        "0 <= phi_bed_deg <= phi_int_deg (a bed rougher than the internal \
+                         friction angle has no real K, eq. 41)",
+                    ));
+                }
                 let mut e = Granular::from_angles(f(phi_int_deg * DEG), f(phi_bed_deg * DEG))?;
                 if let Some(d) = k_delta {
                     e = e.with_delta(f(d))?;
@@ -214,7 +235,7 @@ impl Material {
     pub fn friction<T: Real>(&self) -> Result<AnyFriction<T>, Error> {
         let f = T::from_f64;
         let coulomb = |phi_bed_deg: f64| -> Result<AnyFriction<T>, Error> {
-            limits::PHI.check("phi_bed", phi_bed_deg * DEG)?;
+            degrees(&limits::PHI, "phi_bed_deg", phi_bed_deg)?;
             Ok(AnyFriction::Coulomb(Coulomb::new(f(
                 (phi_bed_deg * DEG).tan()
             ))?))

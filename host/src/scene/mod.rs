@@ -29,7 +29,9 @@
 pub mod boundary;
 pub mod cases;
 pub mod entrainment;
+pub mod feasible;
 pub mod material;
+pub mod memory;
 pub mod numerics;
 pub mod release;
 pub mod summary;
@@ -115,11 +117,45 @@ pub struct GridSpec {
     pub y0: f64,
 }
 
+impl GridSpec {
+    /// The number of cells, refused (exit 2) unless `[grid]` is given, nx, ny ≥ 1 and
+    /// nx · ny ≤ [`crate::io::input::MAX_CELLS`] (checked without overflow), and the corner
+    /// (x0, y0) is finite.
+    pub fn cells(&self) -> Result<usize, Failure> {
+        let max = crate::io::input::MAX_CELLS;
+        if *self == GridSpec::default() {
+            return Err(Failure::input(
+                "invalid scene: no [grid] (valid: an analytic terrain needs [grid] with nx, ny and dx)",
+            ));
+        }
+        let n = self
+            .nx
+            .checked_mul(self.ny)
+            .filter(|&n| n >= 1 && n <= max)
+            .ok_or_else(|| {
+                Failure::input(format!(
+                    "invalid [grid] nx = {}, ny = {} in the scene (valid: nx, ny >= 1 and \
+                     nx * ny <= {max} cells)",
+                    self.nx, self.ny
+                ))
+            })?;
+        for (key, v) in [("x0", self.x0), ("y0", self.y0)] {
+            if !v.is_finite() {
+                return Err(Failure::input(format!(
+                    "invalid [grid] {key} in the scene: {v} (valid: a finite coordinate, m)"
+                )));
+            }
+        }
+        Ok(n)
+    }
+}
+
 impl Default for GridSpec {
     fn default() -> Self {
+        // No cells: a scene without `[grid]` has none, which an analytic terrain refuses.
         GridSpec {
-            nx: 1,
-            ny: 1,
+            nx: 0,
+            ny: 0,
             dx: 1.0,
             dy: None,
             x0: 0.0,
@@ -307,14 +343,17 @@ impl Scene {
     pub fn from_toml(text: &str, source: &str) -> Result<Scene, Failure> {
         toml::from_str(text).map_err(|e| {
             let msg = e.to_string().replace('\n', " ");
-            Failure::input(format!("{source}: {}", msg.trim()))
+            Failure::input(format!(
+                "{}: {}",
+                crate::io::input::escape(source),
+                crate::io::input::escape(msg.trim())
+            ))
         })
     }
 
     /// Reads a scene file.
     pub fn read(path: &Path) -> Result<Scene, Failure> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::input::read_text(path, "scene", crate::io::input::MAX_TEXT_BYTES)?;
         Scene::from_toml(&text, &path.display().to_string())
     }
 
@@ -324,15 +363,34 @@ impl Scene {
     }
 
     /// Validates the scene and sets it up; relative paths are resolved against `base`.
+    /// The estimated memory is checked against [`memory::limit`].
     pub fn build(&self, base: &Path) -> Result<Built, Failure> {
-        Ok(self.build_keyed(base)?)
+        Ok(self.build_keyed(base, memory::limit()?)?)
     }
 
-    fn build_keyed(&self, base: &Path) -> Result<Built, Keyed> {
+    /// [`Scene::build`] with the memory limit `limit` (bytes) instead of [`memory::limit`].
+    pub fn build_within(&self, base: &Path, limit: u64) -> Result<Built, Failure> {
+        Ok(self.build_keyed(base, limit)?)
+    }
+
+    fn build_keyed(&self, base: &Path, limit: u64) -> Result<Built, Keyed> {
         self.summary.validate()?;
+        let model = self.model_keyed::<f64>()?;
+        let plan = memory::Plan {
+            dispersive: matches!(model.dispersion(), AnyDispersion::Boussinesq(_)),
+            erodible: self.entrainment.is_some(),
+            snapshots: self.run.snapshot_times.len(),
+        };
+        // An analytic grid is checked before its bed is made, a DEM's once it is read.
+        let dem = matches!(self.terrain, Terrain::Dem { .. });
+        if !dem {
+            plan.check(self.grid.cells()?, limit)?;
+        }
         let bed = self.terrain.bed(&self.grid, base)?;
         let (nx, ny, georef, dy) = (bed.nx, bed.ny, bed.georef, bed.dy);
-        let model = self.model_keyed::<f64>()?;
+        if dem {
+            plan.check(nx * ny, limit)?;
+        }
         let mut grid = HostGrid::new(nx, ny, georef.cellsize, dy, bed.zb.clone())?;
         if matches!(model.dispersion(), AnyDispersion::Boussinesq(_)) {
             grid = grid.with_dispersion();
@@ -359,10 +417,21 @@ impl Scene {
                 .map(|(h, _)| h)
                 .sum()
         };
-        for r in &self.releases {
+        for (k, r) in self.releases.iter().enumerate() {
             let before = fluid_sum(&mass.h);
             r.place(&site, &mut mass)?;
-            release_volumes.push((fluid_sum(&mass.h) - before) * georef.cellsize * dy);
+            let volume = (fluid_sum(&mass.h) - before) * georef.cellsize * dy;
+            // A release that places nothing (outside the grid, between cell centres, at a
+            // non-finite position, an empty range) is a mistake, not an empty run.
+            if !(volume.is_finite() && volume > 0.0) {
+                return Err(Keyed::input(format!(
+                    "invalid [[release]] {} in the scene: it places a volume of {volume} m^3 \
+                     (valid: a release that covers at least one fluid cell centre of the grid, \
+                     at finite positions, with min < max)",
+                    k + 1
+                )));
+            }
+            release_volumes.push(volume);
         }
         let erodible = match &self.entrainment {
             Some(e) => Some(e.depths(&site)?),
@@ -420,6 +489,7 @@ impl Scene {
                 )));
             }
         }
+        feasible::check(self, &model, &grid)?;
         let crs = match &self.terrain {
             Terrain::Dem { path, prj, .. } if is_geotiff(path) => {
                 if let Some(p) = prj {
@@ -438,12 +508,15 @@ impl Scene {
                     Some(p) => base.join(p),
                     None => base.join(path).with_extension("prj"),
                 };
-                match std::fs::read_to_string(&prj) {
-                    Ok(wkt) => Some(Crs::Wkt(wkt)),
-                    Err(e) if e.kind() == std::io::ErrorKind::NotFound && !given => None,
-                    Err(e) => {
-                        return Err(Keyed::input(format!("cannot read {}: {e}", prj.display())));
-                    }
+                if !given && !prj.exists() {
+                    None
+                } else {
+                    let wkt = crate::io::input::read_text(
+                        &prj,
+                        "coordinate system",
+                        crate::io::input::MAX_TEXT_BYTES,
+                    )?;
+                    Some(Crs::Wkt(wkt))
                 }
             }
             _ => None,

@@ -174,9 +174,11 @@ fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
     }
     match ext.as_deref() {
         Some("geojson" | "json") => {
-            let text = std::fs::read_to_string(p).map_err(|e| {
-                Keyed::input(format!("invalid release path {name}: cannot read it ({e})"))
-            })?;
+            let text = crate::io::input::read_text(
+                p,
+                "release polygons",
+                crate::io::input::MAX_TEXT_BYTES,
+            )?;
             polygons(&text, &name)
         }
         Some("shp") => shapefile_polygons(p, &name),

@@ -240,13 +240,7 @@ impl Terrain {
             });
         }
         let g = grid;
-        if g.nx == 0 || g.ny == 0 || g.nx * g.ny > 50_000_000 {
-            return Err(invalid(
-                "nx",
-                g.nx as f64,
-                "1 <= nx, ny and nx * ny <= 5e7 cells",
-            ));
-        }
+        let n = g.cells()?;
         limits::DX.check("dx", g.dx)?;
         let dy = g.dy.unwrap_or(g.dx);
         limits::DX.check("dy", dy)?;
@@ -256,7 +250,7 @@ impl Terrain {
             cellsize: g.dx,
             dy,
         };
-        let mut zb = Vec::with_capacity(g.nx * g.ny);
+        let mut zb = Vec::with_capacity(n);
         for j in 0..g.ny {
             for i in 0..g.nx {
                 let x = g.x0 + (i as f64 + 0.5) * g.dx;
@@ -270,7 +264,7 @@ impl Terrain {
             georef,
             dy,
             zb,
-            solid: vec![false; g.nx * g.ny],
+            solid: vec![false; n],
         })
     }
 
@@ -295,6 +289,9 @@ impl Terrain {
                     - slope(*slope_y_deg, "slope_y_deg")? * y
             }
             Terrain::SlopeToFlat { slope_deg, x_break } => {
+                if !x_break.is_finite() {
+                    return Err(invalid("x_break", *x_break, "a finite position (m)"));
+                }
                 (x_break - x).max(0.0) * slope(*slope_deg, "slope_deg")?
             }
             Terrain::Bumps {
@@ -304,6 +301,11 @@ impl Terrain {
             } => {
                 let mut z = elevation - slope(*slope_x_deg, "slope_x_deg")? * x;
                 for b in bumps {
+                    for (key, v) in [("bumps.x", b.x), ("bumps.y", b.y)] {
+                        if !v.is_finite() {
+                            return Err(invalid(key, v, "a finite position (m)"));
+                        }
+                    }
                     z += talus_kernel::bed::Bump::new(b.x, b.y, b.height, b.radius)?.at(x, y);
                 }
                 z

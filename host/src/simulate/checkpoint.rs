@@ -91,8 +91,7 @@ pub struct Origin {
 impl Origin {
     /// Reads the scene file at `path`: its origin and the parsed scene.
     pub fn read(path: &Path) -> Result<(Origin, Scene), Failure> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+        let text = crate::io::input::read_text(path, "scene", crate::io::input::MAX_TEXT_BYTES)?;
         let scene = Scene::from_toml(&text, &path.display().to_string())?;
         let path = std::path::absolute(path)
             .map_err(|e| Failure::io(format!("cannot resolve {}: {e}", path.display())))?;
@@ -147,8 +146,11 @@ pub fn input_files(scene: &Scene, base: &Path) -> Result<Vec<InputFile>, Failure
     paths
         .into_iter()
         .map(|path| {
-            let bytes = std::fs::read(&path)
-                .map_err(|e| Failure::input(format!("cannot read {}: {e}", path.display())))?;
+            let bytes = crate::io::input::read_bytes(
+                &path,
+                "input file",
+                crate::io::input::MAX_DATA_BYTES,
+            )?;
             Ok(InputFile {
                 sha256: sha256(&bytes),
                 path,

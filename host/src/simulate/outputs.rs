@@ -560,9 +560,13 @@ pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> 
 }
 
 /// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all of
-/// them as one (see [`write_all_atomic`]).
+/// them as one (see [`write_all_atomic`]) with `summary.json` as the set's marker: removed
+/// before the first file is replaced and written last, so a `summary.json` is always beside
+/// the files of its own run.
 pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Failure> {
-    let files = render_outputs(built, r)?;
+    let mut files = render_outputs(built, r)?;
+    // summary.json (first in OUTPUTS) is renamed last.
+    files.rotate_left(1);
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", dir.display())))?;
     let paths: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();

@@ -30,6 +30,7 @@ mod flow;
 mod fv;
 mod fv_parts;
 mod hump;
+mod inputs;
 mod limits;
 mod material;
 mod ode;
