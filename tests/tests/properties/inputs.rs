@@ -222,3 +222,18 @@ proptest! {
         }
     }
 }
+
+/// The unmutated texts are valid, so that the mutations explore the neighbourhood of inputs
+/// that are accepted.
+#[test]
+fn the_base_texts_are_accepted() {
+    let scene = Scene::from_toml(SCENE, "fuzz.toml").expect("the scene parses");
+    let built = scene
+        .build_within(&std::env::temp_dir(), 64 << 20)
+        .expect("the scene builds");
+    assert_eq!(built.grid.size(), (20, 2));
+    let r = Raster::parse(DEM, "fuzz.asc").expect("the DEM parses");
+    assert_eq!((r.ncols, r.nrows), (3, 2));
+    assert_eq!(r.data.iter().filter(|v| v.is_nan()).count(), 1);
+    assert_eq!(parse_readings(READINGS, "fuzz.csv").expect("readings").len(), 3);
+}
