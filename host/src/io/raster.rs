@@ -267,7 +267,7 @@ impl Raster {
         }
         let ncols = ((self.ncols as f64 * cx) / cellsize + 1e-9).floor() as usize;
         let nrows = ((self.nrows as f64 * cy) / cellsize + 1e-9).floor() as usize;
-        let cells = ncols.checked_mul(nrows).unwrap_or(usize::MAX);
+        let cells = ncols.saturating_mul(nrows);
         if ncols == 0 || nrows == 0 || cells > input::MAX_CELLS {
             return Err(Failure::input(format!(
                 "invalid cellsize: {cellsize} m gives {ncols} x {nrows} cells (valid: 1 to {} cells)",

@@ -235,5 +235,10 @@ fn the_base_texts_are_accepted() {
     let r = Raster::parse(DEM, "fuzz.asc").expect("the DEM parses");
     assert_eq!((r.ncols, r.nrows), (3, 2));
     assert_eq!(r.data.iter().filter(|v| v.is_nan()).count(), 1);
-    assert_eq!(parse_readings(READINGS, "fuzz.csv").expect("readings").len(), 3);
+    assert_eq!(
+        parse_readings(READINGS, "fuzz.csv")
+            .expect("readings")
+            .len(),
+        3
+    );
 }
