@@ -70,6 +70,55 @@ pub const PLOT_MAX: u32 = 760;
 /// Grids narrower than this (cells) are drawn as a profile.
 pub const MIN_CELLS_2D: usize = 4;
 
+/// A grid's geometry and bed, row-major from the south.
+#[derive(Debug, Clone, Copy)]
+pub struct Plan<'a> {
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// Lower-left corner x (m).
+    pub xll: f64,
+    /// Lower-left corner y (m).
+    pub yll: f64,
+    /// Cell size along x (m).
+    pub dx: f64,
+    /// Cell size along y (m).
+    pub dy: f64,
+    /// Bed elevation z_b (m).
+    pub zb: &'a [f64],
+    /// Wall cells.
+    pub solid: &'a [bool],
+}
+
+impl Plan<'_> {
+    /// The centre of cell k and its bed: x, y, z_b (m).
+    pub fn centre(&self, k: usize) -> [f64; 3] {
+        let (i, j) = (k % self.nx, k / self.nx);
+        [
+            self.xll + (i as f64 + 0.5) * self.dx,
+            self.yll + (j as f64 + 0.5) * self.dy,
+            self.zb.get(k).copied().unwrap_or(f64::NAN),
+        ]
+    }
+
+    /// Whether cell k lies on the grid's edge or next to a wall cell (where a maximum or a
+    /// run-out may be the wall's or the domain's doing). On a one-cell-wide grid (1-D) the long
+    /// sides are not edges.
+    pub fn beside_wall_or_edge(&self, k: usize) -> bool {
+        let (i, j) = (k % self.nx, k / self.nx);
+        let wall = |i: usize, j: usize| self.solid.get(j * self.nx + i).is_some_and(|&s| s);
+        let edge_x = self.nx > 1 && (i == 0 || i + 1 == self.nx);
+        let edge_y = self.ny > 1 && (j == 0 || j + 1 == self.ny);
+        edge_x
+            || edge_y
+            || (i > 0 && wall(i - 1, j))
+            || (i + 1 < self.nx && wall(i + 1, j))
+            || (j > 0 && wall(i, j - 1))
+            || (j + 1 < self.ny && wall(i, j + 1))
+    }
+}
+
 /// What a depth map shows.
 #[derive(Debug, Clone, Copy)]
 pub struct DepthMap<'a> {
@@ -77,22 +126,8 @@ pub struct DepthMap<'a> {
     pub title: &'a str,
     /// One line under the title.
     pub subtitle: &'a str,
-    /// Cells along x.
-    pub nx: usize,
-    /// Cells along y.
-    pub ny: usize,
-    /// x of the grid's lower-left corner (m).
-    pub xll: f64,
-    /// y of the grid's lower-left corner (m).
-    pub yll: f64,
-    /// Cell size along x (m).
-    pub dx: f64,
-    /// Cell size along y (m).
-    pub dy: f64,
-    /// Bed elevation, row-major from the south (m).
-    pub zb: &'a [f64],
-    /// Wall cells (no terrain: a DEM's NODATA), drawn blank; empty for none.
-    pub solid: &'a [bool],
+    /// The grid, its bed and its wall cells (drawn blank).
+    pub plan: Plan<'a>,
     /// The depth mapped (the maximum over the run), row-major from the south (m).
     pub depth: &'a [f64],
     /// The depth at the end of the run, drawn too in a 1-D profile (m); empty: not drawn.
@@ -295,16 +330,16 @@ impl Drop for TempPng {
 /// into files, so the image goes through a temporary file that is read back and removed; the
 /// caller writes the bytes with the other outputs.
 pub fn render(map: &DepthMap) -> Result<Vec<u8>, Failure> {
-    let n = map.nx * map.ny;
+    let n = map.plan.nx * map.plan.ny;
     let final_ok = map.final_depth.is_empty() || map.final_depth.len() == n;
-    if map.zb.len() != n || map.depth.len() != n || !final_ok || n == 0 {
+    if map.plan.zb.len() != n || map.depth.len() != n || !final_ok || n == 0 {
         return Err(Failure::io(format!(
             "cannot draw {}: the fields do not match the grid of {} x {} cells",
-            map.title, map.nx, map.ny
+            map.title, map.plan.nx, map.plan.ny
         )));
     }
     let tmp = TempPng::new();
-    if map.nx.min(map.ny) < MIN_CELLS_2D {
+    if map.plan.nx.min(map.plan.ny) < MIN_CELLS_2D {
         profile(map).render_png(&tmp.0)?;
     } else {
         draw_map(map, &tmp.0)?;
@@ -315,22 +350,22 @@ pub fn render(map: &DepthMap) -> Result<Vec<u8>, Failure> {
 
 /// The 1-D profile: maximum and final depth along the longer axis, through the middle.
 fn profile(map: &DepthMap) -> LineChart {
-    let along_x = map.nx >= map.ny;
+    let along_x = map.plan.nx >= map.plan.ny;
     let line = |field: &[f64]| -> Vec<(f64, f64)> {
         if along_x {
-            let j = map.ny / 2;
-            (0..map.nx)
+            let j = map.plan.ny / 2;
+            (0..map.plan.nx)
                 .map(|i| {
-                    let x = map.xll + (i as f64 + 0.5) * map.dx;
-                    (x, field[j * map.nx + i])
+                    let x = map.plan.xll + (i as f64 + 0.5) * map.plan.dx;
+                    (x, field[j * map.plan.nx + i])
                 })
                 .collect()
         } else {
-            let i = map.nx / 2;
-            (0..map.ny)
+            let i = map.plan.nx / 2;
+            (0..map.plan.ny)
                 .map(|j| {
-                    let y = map.yll + (j as f64 + 0.5) * map.dy;
-                    (y, field[j * map.nx + i])
+                    let y = map.plan.yll + (j as f64 + 0.5) * map.plan.dy;
+                    (y, field[j * map.plan.nx + i])
                 })
                 .collect()
         }
@@ -368,7 +403,10 @@ const MARGIN_LEFT: u32 = 14;
 fn draw_map(map: &DepthMap, path: &Path) -> Result<(), Failure> {
     plot::register_font()?;
     let fail = |e: String| Failure::io(format!("cannot draw {}: {e}", path.display()));
-    let (w_m, h_m) = (map.nx as f64 * map.dx, map.ny as f64 * map.dy);
+    let (w_m, h_m) = (
+        map.plan.nx as f64 * map.plan.dx,
+        map.plan.ny as f64 * map.plan.dy,
+    );
     // Pixels per metre: the longer side PLOT_MAX pixels, the shorter at least 1 pixel.
     let scale = PLOT_MAX as f64 / w_m.max(h_m);
     let pw = ((w_m * scale).round() as u32).max(1);
@@ -405,8 +443,14 @@ where
         (w as i32 / 2, 42),
     )
     .map_err(e)?;
-    let (x0, x1) = (map.xll, map.xll + map.nx as f64 * map.dx);
-    let (y0, y1) = (map.yll, map.yll + map.ny as f64 * map.dy);
+    let (x0, x1) = (
+        map.plan.xll,
+        map.plan.xll + map.plan.nx as f64 * map.plan.dx,
+    );
+    let (y0, y1) = (
+        map.plan.yll,
+        map.plan.yll + map.plan.ny as f64 * map.plan.dy,
+    );
     let body = root.margin(TITLE_H + TOP_PAD, 0, 0, 0);
     let mut chart = ChartBuilder::on(&body)
         .margin_right(RIGHT)
@@ -437,20 +481,20 @@ where
         .map_err(e)?;
     // Walls stand far above the terrain: shade the terrain with each wall cell at the mean of
     // its valid neighbours' beds, so the cliff does not dominate the shading, then blank them.
-    let wall = |k: usize| map.solid.get(k).copied().unwrap_or(false);
-    let zb_shaded: Vec<f64> = (0..map.zb.len())
+    let wall = |k: usize| map.plan.solid.get(k).copied().unwrap_or(false);
+    let zb_shaded: Vec<f64> = (0..map.plan.zb.len())
         .map(|k| {
             if !wall(k) {
-                return map.zb[k];
+                return map.plan.zb[k];
             }
-            let (i, j) = (k % map.nx, k / map.nx);
+            let (i, j) = (k % map.plan.nx, k / map.plan.nx);
             let mut sum = (0.0, 0);
             for (di, dj) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
                 let (a, b) = (i as i64 + di, j as i64 + dj);
-                if a >= 0 && b >= 0 && (a as usize) < map.nx && (b as usize) < map.ny {
-                    let n = b as usize * map.nx + a as usize;
+                if a >= 0 && b >= 0 && (a as usize) < map.plan.nx && (b as usize) < map.plan.ny {
+                    let n = b as usize * map.plan.nx + a as usize;
                     if !wall(n) {
-                        sum = (sum.0 + map.zb[n], sum.1 + 1);
+                        sum = (sum.0 + map.plan.zb[n], sum.1 + 1);
                     }
                 }
             }
@@ -470,7 +514,13 @@ where
         .into_iter()
         .map(|z| if z.is_finite() { z } else { floor })
         .collect();
-    let grey = stretch(&hillshade(map.nx, map.ny, map.dx, map.dy, &zb_shaded));
+    let grey = stretch(&hillshade(
+        map.plan.nx,
+        map.plan.ny,
+        map.plan.dx,
+        map.plan.dy,
+        &zb_shaded,
+    ));
     let top = scale_top(
         map.depth
             .iter()
@@ -488,20 +538,22 @@ where
     };
     for py in ys.start..ys.end {
         let yt = y1 - (py - ys.start) as f64 * my;
-        let (ja, jb) = cell_range(yt - my, yt, y0, map.dy, map.ny);
-        let jc = (((yt - 0.5 * my - y0) / map.dy).floor().max(0.0) as usize).min(map.ny - 1);
+        let (ja, jb) = cell_range(yt - my, yt, y0, map.plan.dy, map.plan.ny);
+        let jc =
+            (((yt - 0.5 * my - y0) / map.plan.dy).floor().max(0.0) as usize).min(map.plan.ny - 1);
         for px in xs.start..xs.end {
             let xl = x0 + (px - xs.start) as f64 * mx;
-            let (ia, ib) = cell_range(xl, xl + mx, x0, map.dx, map.nx);
-            let ic = (((xl + 0.5 * mx - x0) / map.dx).floor().max(0.0) as usize).min(map.nx - 1);
+            let (ia, ib) = cell_range(xl, xl + mx, x0, map.plan.dx, map.plan.nx);
+            let ic = (((xl + 0.5 * mx - x0) / map.plan.dx).floor().max(0.0) as usize)
+                .min(map.plan.nx - 1);
             let mut h = 0.0_f64;
             for j in ja..jb {
                 for i in ia..ib {
-                    h = h.max(map.depth[j * map.nx + i]);
+                    h = h.max(map.depth[j * map.plan.nx + i]);
                 }
             }
-            let g = grey[jc * map.nx + ic];
-            let (r, gr, b) = if wall(jc * map.nx + ic) {
+            let g = grey[jc * map.plan.nx + ic];
+            let (r, gr, b) = if wall(jc * map.plan.nx + ic) {
                 (255, 255, 255)
             } else if h > map.threshold {
                 let f = scale_position(h, top);

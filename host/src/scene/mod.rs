@@ -238,6 +238,21 @@ pub struct Built {
 }
 
 impl Built {
+    /// The grid's geometry, bed and wall cells, as the maps and the run-out read them.
+    pub fn plan(&self) -> crate::io::maps::Plan<'_> {
+        let (nx, ny) = self.grid.size();
+        crate::io::maps::Plan {
+            nx,
+            ny,
+            xll: self.georef.xll,
+            yll: self.georef.yll,
+            dx: self.georef.cellsize,
+            dy: self.dy,
+            zb: self.grid.bed(),
+            solid: &self.solid,
+        }
+    }
+
     /// The bed pressure head (τ_zz)_b/(ρ g) (m) of every cell of the current state, row-major:
     /// h, and with the Boussinesq correction (g h + p_nh)/g with p_nh solved for the current
     /// state (eq. 32 at the bed, clamped at 0: [`talus_kernel::fv::Physics::bed_pressure`]) on a copy of the

@@ -33,7 +33,7 @@ use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
 use crate::io::raster::{Raster, raster_files};
 use crate::scene::{Built, Scene};
-use crate::simulate::runout::{Plan, Runout, areas_above, runout};
+use crate::simulate::runout::{Runout, areas_above, runout};
 use crate::simulate::{RunResult, Snapshot, velocities};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -185,7 +185,7 @@ fn peak_json(built: &Built, values: &[f64], to: impl Fn(f64) -> f64) -> serde_js
     let Some((v, k)) = best else {
         return serde_json::Value::Null;
     };
-    let plan = plan(built);
+    let plan = built.plan();
     let [x, y, _] = plan.centre(k);
     serde_json::json!({
         "value": to(v),
@@ -288,26 +288,11 @@ pub fn summary(built: &Built, r: &RunResult) -> Result<serde_json::Value, Failur
     Ok(v)
 }
 
-/// The geometry and bed of the run's grid, for [`runout`].
-fn plan(built: &Built) -> Plan<'_> {
-    let (nx, ny) = built.grid.size();
-    Plan {
-        nx,
-        ny,
-        xll: built.georef.xll,
-        yll: built.georef.yll,
-        dx: built.georef.cellsize,
-        dy: built.dy,
-        zb: built.grid.bed(),
-        solid: &built.solid,
-    }
-}
-
 /// The run-out of the run `r` (see [`crate::simulate::runout`]) through the cells whose peak
 /// depth exceeded `threshold` (m), from the cells flowing at t = 0.
 pub fn runout_of(built: &Built, r: &RunResult, threshold: f64) -> Option<Runout> {
     let release: Vec<bool> = r.arrival.iter().map(|&t| t == 0.0).collect();
-    runout(&plan(built), &r.max_depth, &release, threshold)
+    runout(&built.plan(), &r.max_depth, &release, threshold)
 }
 
 /// `area_above` of the summary: per field and threshold of `[summary]`, the area whose peak
@@ -488,7 +473,6 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
 /// see [`crate::io::maps`]); the grid must hold the state at the end of the run.
 pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
-    let (nx, ny) = built.grid.size();
     let stats = depth_stats(built, r);
     let title = format!("{}: maximum depth", built.scene.name);
     let subtitle = format!(
@@ -499,14 +483,7 @@ pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
     let map = DepthMap {
         title: &title,
         subtitle: &subtitle,
-        nx,
-        ny,
-        xll: built.georef.xll,
-        yll: built.georef.yll,
-        dx: built.georef.cellsize,
-        dy: built.dy,
-        zb: built.grid.bed(),
-        solid: &built.solid,
+        plan: built.plan(),
         depth: &r.max_depth,
         final_depth: &depth,
         threshold: stats.threshold,
@@ -520,7 +497,6 @@ pub fn max_depth_png(built: &Built, r: &RunResult) -> Result<Vec<u8>, Failure> {
 /// (`peak_pressure.png`) over the hillshade, drawn as the depth map is (square-root scale, cells
 /// the flow never reached not coloured).
 pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> {
-    let (nx, ny) = built.grid.size();
     let rho = built.scene.material.density();
     let kpa: Vec<f64> = r.peak_speed.iter().map(|u| rho * u * u / 1000.0).collect();
     let draw = |what: &str, label: &str, name: &str, field: &[f64]| {
@@ -533,14 +509,7 @@ pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> 
         maps::render(&DepthMap {
             title: &title,
             subtitle: &subtitle,
-            nx,
-            ny,
-            xll: built.georef.xll,
-            yll: built.georef.yll,
-            dx: built.georef.cellsize,
-            dy: built.dy,
-            zb: built.grid.bed(),
-            solid: &built.solid,
+            plan: built.plan(),
             depth: field,
             final_depth: &[],
             threshold: 0.0,

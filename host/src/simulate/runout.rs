@@ -19,6 +19,7 @@
 //! [`super::flow_depth`]: arrival time 0). A tip on the grid's edge or beside a wall cell is
 //! flagged: there the run-out may be cut short by the domain rather than by the flow.
 
+use crate::io::maps::Plan;
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -42,55 +43,6 @@ const MOVES: [(i64, i64); 16] = [
     (-1, 2),
     (-1, -2),
 ];
-
-/// A grid's geometry and bed, row-major from the south.
-#[derive(Debug, Clone, Copy)]
-pub struct Plan<'a> {
-    /// Cells along x.
-    pub nx: usize,
-    /// Cells along y.
-    pub ny: usize,
-    /// Lower-left corner x (m).
-    pub xll: f64,
-    /// Lower-left corner y (m).
-    pub yll: f64,
-    /// Cell size along x (m).
-    pub dx: f64,
-    /// Cell size along y (m).
-    pub dy: f64,
-    /// Bed elevation z_b (m).
-    pub zb: &'a [f64],
-    /// Wall cells.
-    pub solid: &'a [bool],
-}
-
-impl Plan<'_> {
-    /// The centre of cell k and its bed: x, y, z_b (m).
-    pub fn centre(&self, k: usize) -> [f64; 3] {
-        let (i, j) = (k % self.nx, k / self.nx);
-        [
-            self.xll + (i as f64 + 0.5) * self.dx,
-            self.yll + (j as f64 + 0.5) * self.dy,
-            self.zb.get(k).copied().unwrap_or(f64::NAN),
-        ]
-    }
-
-    /// Whether cell k lies on the grid's edge or next to a wall cell (where a maximum or a
-    /// run-out may be the wall's or the domain's doing). On a one-cell-wide grid (1-D) the long
-    /// sides are not edges.
-    pub fn beside_wall_or_edge(&self, k: usize) -> bool {
-        let (i, j) = (k % self.nx, k / self.nx);
-        let wall = |i: usize, j: usize| self.solid.get(j * self.nx + i).is_some_and(|&s| s);
-        let edge_x = self.nx > 1 && (i == 0 || i + 1 == self.nx);
-        let edge_y = self.ny > 1 && (j == 0 || j + 1 == self.ny);
-        edge_x
-            || edge_y
-            || (i > 0 && wall(i - 1, j))
-            || (i + 1 < self.nx && wall(i + 1, j))
-            || (j > 0 && wall(i, j - 1))
-            || (j + 1 < self.ny && wall(i, j + 1))
-    }
-}
 
 /// The run-out of a run (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
