@@ -214,4 +214,11 @@ impl<T: Real> Dispersion<T> for AnyDispersion<T> {
             AnyDispersion::Boussinesq(b) => b.bed_pressure_nh(nh, k),
         }
     }
+
+    fn local(&self) -> bool {
+        match self {
+            AnyDispersion::Hydrostatic => Dispersion::<T>::local(&Hydrostatic),
+            AnyDispersion::Boussinesq(b) => b.local(),
+        }
+    }
 }

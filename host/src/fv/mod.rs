@@ -40,6 +40,7 @@ pub struct HostGrid<T> {
     start: Vec<Cell<T>>,
     rate: Vec<[T; 3]>,
     faces: Vec<FaceFlux<T>>,
+    spans: Vec<[usize; 2]>,
     solid: Vec<bool>,
     erodible: Vec<T>,
     nh: HostNhScratch<T>,
@@ -81,6 +82,7 @@ impl<T: Real> HostGrid<T> {
             start: vec![Cell::default(); n],
             rate: vec![[T::ZERO; 3]; n],
             faces: vec![FaceFlux::default(); nx],
+            spans: vec![[0; 2]; ny],
             solid: Vec::new(),
             erodible: Vec::new(),
             nh: HostNhScratch::none(),
@@ -204,6 +206,13 @@ impl<T: Real> HostGrid<T> {
             }
         }
         Ok(())
+    }
+
+    /// The active region of the latest step: the columns [lo, hi) of each row that it worked
+    /// on (empty where lo ≥ hi; `talus_kernel::fv::step`'s documentation). Zeroed before the
+    /// first step.
+    pub fn active_spans(&self) -> &[[usize; 2]] {
+        &self.spans
     }
 
     /// The erodible depths (m, row-major); empty without an erodible layer.
@@ -343,6 +352,7 @@ impl<T: Real> Storage<T> for HostGrid<T> {
             rate: &mut self.rate,
             faces: &mut self.faces,
             erodible: &mut self.erodible,
+            spans: &mut self.spans,
         };
         let grid = GridMut::new(self.nx, self.ny, (self.dx, self.dy), arrays)?;
         Ok((grid, self.nh.view()))

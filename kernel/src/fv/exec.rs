@@ -103,6 +103,48 @@ impl<A: Lines, B: Lines, C: Lines> Lines for (A, B, C) {
     }
 }
 
+/// Lines with the part of each that a pass works on: line `l` of `data` with the columns
+/// `spans[l]` = [lo, hi) (empty where lo ≥ hi; the step's active region, [`super::step`]).
+/// Its measure of work is the cells inside the spans, so an executor that balances strips by
+/// [`Lines::elements`] cuts where the work is and leaves lines without any in one strip.
+#[derive(Debug)]
+pub struct Spanned<'s, D> {
+    data: D,
+    spans: &'s [[usize; 2]],
+}
+
+impl<'s, D: Lines> Spanned<'s, D> {
+    /// `data` with the spans of its lines (one per line; lines beyond `spans` have none).
+    pub fn new(data: D, spans: &'s [[usize; 2]]) -> Self {
+        Spanned { data, spans }
+    }
+
+    /// The data and the spans of its lines.
+    pub fn into_parts(self) -> (D, &'s [[usize; 2]]) {
+        (self.data, self.spans)
+    }
+}
+
+impl<D: Lines> Lines for Spanned<'_, D> {
+    fn lines(&self) -> usize {
+        self.data.lines()
+    }
+    fn elements(&self) -> usize {
+        self.spans
+            .iter()
+            .map(|&[lo, hi]| hi.saturating_sub(lo))
+            .fold(0usize, usize::saturating_add)
+    }
+    fn split(self, k: usize) -> (Self, Self) {
+        let (a, b) = self.data.split(k);
+        let (sa, sb) = self.spans.split_at(k.min(self.spans.len()));
+        (
+            Spanned { data: a, spans: sa },
+            Spanned { data: b, spans: sb },
+        )
+    }
+}
+
 /// Runs a pass over strips of lines.
 ///
 /// `run(data, work, pass, join)` calls `pass(first, strip, work)` for strips of `data` that

@@ -16,9 +16,9 @@ use crate::{Error, Real, limits};
 ///
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
-/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX bytes plus a few words: the state, a
-/// copy of it for the two-stage step, the rate, the bed, the solid mask and one row of face
-/// fluxes.
+/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX + 2 NY words plus a few words: the
+/// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
+/// face fluxes and the active region's span of each row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     cells: [[Cell<T>; NX]; NY],
@@ -26,6 +26,7 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     start: [[Cell<T>; NX]; NY],
     rate: [[[T; 3]; NX]; NY],
     faces: [FaceFlux<T>; NX],
+    spans: [[usize; 2]; NY],
     solid: [[bool; NX]; NY],
     any_solid: bool,
     dx: T,
@@ -62,6 +63,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
             faces: [FaceFlux::ZERO; NX],
+            spans: [[0; 2]; NY],
             solid: [[false; NX]; NY],
             any_solid: false,
             dx: T::ONE,
@@ -90,6 +92,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             row.fill([T::ZERO; 3]);
         }
         self.faces.fill(FaceFlux::default());
+        self.spans.fill([0; 2]);
         for row in self.solid.iter_mut() {
             row.fill(false);
         }
@@ -270,6 +273,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             rate: self.rate.as_flattened_mut(),
             faces: &mut self.faces,
             erodible: self.erodible.depths_mut(),
+            spans: &mut self.spans,
         };
         Ok((
             GridMut::checked(NX, NY, (self.dx, self.dy), arrays),

@@ -79,7 +79,7 @@ pub use boundary::{Bc, Boundaries, Edge, Hydrograph};
 pub use cell::{Axis, Cell, LineCell};
 pub use earth::{ConstantK, EarthPressureLaw, Granular, Water};
 pub use entrain::{Entraining, Erodible, ErodibleStore};
-pub use exec::{Executor, Lines, Rows, Serial};
+pub use exec::{Executor, Lines, Rows, Serial, Spanned};
 pub use friction::{Basal, Coulomb, FrictionLaw, Frictionless, MuI, Voellmy};
 pub use grid::{Grid, check_cell};
 pub use model::{Config, Model, Parts, Scheme, Storage};

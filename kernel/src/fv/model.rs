@@ -145,6 +145,7 @@ pub struct Model<C: Config> {
     pub(crate) disp: C::Disp,
     pub(crate) bcs: Boundaries<C::T>,
     pub(crate) dt_max: C::T,
+    pub(crate) active: bool,
 }
 
 impl<C: Config> Model<C> {
@@ -162,6 +163,7 @@ impl<C: Config> Model<C> {
             disp,
             bcs,
             dt_max: C::T::MAX,
+            active: true,
         }
     }
 
@@ -169,6 +171,18 @@ impl<C: Config> Model<C> {
     pub fn with_dt_max(self, dt_max: C::T) -> Result<Self, Error> {
         limits::STEP.check("dt_max", dt_max)?;
         Ok(Model { dt_max, ..self })
+    }
+
+    /// The same stepping only its active region (`true`, the default: dry cells away from the
+    /// flow are skipped, [`super::step`]) or every cell (`false`). The results are the same to
+    /// the bit; the whole grid is the reference the active region is tested against.
+    pub fn with_active_region(self, active: bool) -> Self {
+        Model { active, ..self }
+    }
+
+    /// Whether a step works only on its active region ([`Self::with_active_region`]).
+    pub fn active_region(&self) -> bool {
+        self.active
     }
 
     /// The same with the boundaries `bcs` (a station's inflow changes with every reading).
@@ -226,6 +240,7 @@ impl<C: Config> Clone for Model<C> {
             disp: self.disp,
             bcs: self.bcs.clone(),
             dt_max: self.dt_max,
+            active: self.active,
         }
     }
 }
@@ -237,6 +252,7 @@ impl<C: Config> PartialEq for Model<C> {
             && self.disp == o.disp
             && self.bcs == o.bcs
             && self.dt_max == o.dt_max
+            && self.active == o.active
     }
 }
 
@@ -248,6 +264,7 @@ impl<C: Config> Debug for Model<C> {
             .field("disp", &self.disp)
             .field("bcs", &self.bcs)
             .field("dt_max", &self.dt_max)
+            .field("active", &self.active)
             .finish()
     }
 }

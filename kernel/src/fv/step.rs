@@ -27,10 +27,35 @@
 //! row: every x face is computed once, every y face once per strip (a strip computes the south
 //! faces of its first row, which the strip below also computes as its north faces), and the
 //! values do not depend on the strips: kernel and host agree to the last bit.
+//!
+//! # The active region
+//!
+//! A cell's rate reads the cells up to two away along its row and its column (the four-cell
+//! stencils of its faces, the five-cell line of its bed source). A cell whose stencil holds
+//! nothing (no depth, no momentum, no inflow ghost) gets exactly no update: its faces carry no
+//! flux and have no wave speed, and friction leaves a cell without momentum as it is. Within a
+//! step the first stage moves what there is at most two cells, and the second stage's rate
+//! reads two cells further: a cell more than [`HALO`] = 4 cells (in x or in y) from every cell
+//! that holds something at the start of the step, and from every inflow edge, is unchanged by
+//! the step, in both stages and every retry.
+//!
+//! The step therefore works on its active region only: for each row j the columns
+//! [lo_j, hi_j) that hold something or lie within [`HALO`] cells of such a cell in rows
+//! j − 4 … j + 4 (one interval per row, the hull of what is there: a superset, never fewer
+//! cells), kept in the storage's `spans` (two words per row, computed once per step from the
+//! start state). The rates, both stages, friction, the wave-speed maxima of the time step and
+//! the edge outflow visit only the spans; the rows' strips are cut by the cells in the spans
+//! ([`super::exec::Spanned`]), so an executor balances the work and a row without active
+//! cells costs nothing. The faces and cells left out are exactly those whose flux, speed and
+//! update are zero, and every sum the step takes skips only zero terms, so the result is the
+//! full step's to the bit (tested against [`Model::with_active_region`]`(false)`, which
+//! steps every cell). A dispersive part that solves over the whole grid
+//! ([`Dispersion::local`] false: the Boussinesq part's elliptic solve) makes every row whole.
 
+use super::boundary::Bc;
 use super::cell::Cell;
 use super::entrain::erode;
-use super::exec::{Executor, Rows};
+use super::exec::{Executor, Rows, Spanned};
 use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
@@ -42,6 +67,10 @@ use super::riemann::FaceFlux;
 use super::view::{Arrays, GridMut, StateRef};
 use crate::{Error, NoSolution, Real, limits};
 use core::ops::ControlFlow;
+
+/// How far beyond the cells that hold something the step's active region reaches (cells): twice
+/// the reach of a cell's rate, two cells (module documentation).
+pub const HALO: usize = 4;
 
 /// What one step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -210,6 +239,7 @@ impl<C: Config> Model<C> {
         }
         let a = &mut g.a;
         copy(a.start, a.cells);
+        self.find_active_region(a.start, nx, a.spans);
         let cap = dt_max.min(self.dt_max);
         let cfl = self.scheme.cfl();
         let mut dt_cap = cap;
@@ -232,8 +262,8 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds = self.rates(&st, a.rate, a.faces, exec, t, false);
-            let q0 = self.edge_outflow(&st, t);
+            let speeds = self.rates(&st, a.rate, a.faces, a.spans, exec, t, false);
+            let q0 = self.edge_outflow(&st, a.spans, t);
             self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
             let dt = time_step(cfl, speeds, spacing, dt_cap);
             let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
@@ -246,8 +276,8 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds2 = self.rates(&st, a.rate, a.faces, exec, t + dt, true);
-            let q1 = self.edge_outflow(&st, t + dt);
+            let speeds2 = self.rates(&st, a.rate, a.faces, a.spans, exec, t + dt, true);
+            let q1 = self.edge_outflow(&st, a.spans, t + dt);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
                 copy(a.cells, a.start);
                 return Err(e);
@@ -285,33 +315,93 @@ impl<C: Config> Model<C> {
     /// mass fluxes of the edge faces, the same values the rates pass used (a wall's are not
     /// computed: no mass crosses it). One serial pass over the 2 (nx + ny) edge faces, so the
     /// sum does not depend on the executor.
-    fn edge_outflow(&self, st: &StateRef<'_, C::T>, t: C::T) -> C::T {
+    ///
+    /// Only the edge faces of active cells (`spans`) are computed: the others carry no mass, and
+    /// a sum that skips zero terms is the same to the bit.
+    fn edge_outflow(&self, st: &StateRef<'_, C::T>, spans: &[[usize; 2]], t: C::T) -> C::T {
         let (nx, ny) = (st.nx, st.ny);
         let (dx, dy) = st.spacing;
         let b = &self.bcs;
         let mut q = C::T::ZERO;
-        let open = |bc: &super::boundary::Bc<C::T>| !matches!(bc, super::boundary::Bc::Wall);
+        let open = |bc: &Bc<C::T>| !matches!(bc, Bc::Wall);
+        let inside =
+            |span: Option<&[usize; 2]>, i: usize| span.is_some_and(|s| s[0] <= i && i < s[1]);
         if open(&b.west) || open(&b.east) {
-            for j in 0..ny {
-                if open(&b.east) {
+            for (j, span) in spans.iter().enumerate().take(ny) {
+                if open(&b.east) && inside(Some(span), nx - 1) {
                     q += dy * x_face(self, st, t, nx, j).left[0];
                 }
-                if open(&b.west) {
+                if open(&b.west) && inside(Some(span), 0) {
                     q -= dy * x_face(self, st, t, 0, j).right[0];
                 }
             }
         }
         if open(&b.south) || open(&b.north) {
+            let (first, last) = (spans.first(), spans.get(ny.saturating_sub(1)));
             for i in 0..nx {
-                if open(&b.north) {
+                if open(&b.north) && inside(last, i) {
                     q += dx * y_face(self, st, t, i, ny).left[0];
                 }
-                if open(&b.south) {
+                if open(&b.south) && inside(first, i) {
                     q -= dx * y_face(self, st, t, i, 0).right[0];
                 }
             }
         }
         q
+    }
+
+    /// The step's active region of the start state `start` into `spans`, one [lo, hi) per row
+    /// (module documentation); every row whole where the model steps every cell or its
+    /// dispersive part is not local.
+    fn find_active_region(&self, start: &[Cell<C::T>], nx: usize, spans: &mut [[usize; 2]]) {
+        if !self.active || !self.disp.local() {
+            spans.fill([0, nx]);
+            return;
+        }
+        let ny = spans.len();
+        let b = &self.bcs;
+        let inflow = |bc: &Bc<C::T>| matches!(bc, Bc::Inflow(_));
+        let (west, east) = (inflow(&b.west), inflow(&b.east));
+        let (south, north) = (inflow(&b.south), inflow(&b.north));
+        let zero = C::T::ZERO;
+        let holds = |c: &Cell<C::T>| c.h != zero || c.hu != zero || c.hv != zero;
+        let empty = [nx, 0];
+        for (j, (span, row)) in spans.iter_mut().zip(start.chunks(nx.max(1))).enumerate() {
+            let (mut lo, mut hi) = match row.iter().position(holds) {
+                Some(lo) => (lo, row.iter().rposition(holds).map_or(nx, |h| h + 1)),
+                None => (nx, 0),
+            };
+            if west {
+                (lo, hi) = (0, hi.max(1));
+            }
+            if east {
+                (lo, hi) = (lo.min(nx.saturating_sub(1)), nx);
+            }
+            if (south && j == 0) || (north && j + 1 == ny) {
+                (lo, hi) = (0, nx);
+            }
+            *span = if lo < hi {
+                [lo.saturating_sub(HALO), hi.saturating_add(HALO).min(nx)]
+            } else {
+                empty
+            };
+        }
+        // The hull over rows j − HALO … j + HALO, in place: `below` keeps the rows' own spans
+        // of the HALO rows below j, which are overwritten by then.
+        let mut below = [empty; HALO];
+        for j in 0..ny {
+            let own = spans.get(j).copied().unwrap_or(empty);
+            let mut s = below.iter().fold(own, |s, &o| union(s, o));
+            for o in spans.iter().skip(j + 1).take(HALO) {
+                s = union(s, *o);
+            }
+            if let Some(slot) = below.get_mut(j % HALO) {
+                *slot = own;
+            }
+            if let Some(d) = spans.get_mut(j) {
+                *d = s;
+            }
+        }
     }
 
     /// The dispersive part's momentum rate of the state `st` added to `rate`.
@@ -337,29 +427,50 @@ impl<C: Config> Model<C> {
     /// The rate dU/dt of every cell of `st` into `rate` (added to it with `accumulate`: Heun's
     /// second stage); returns the largest x- and y-face wave speeds. `faces` is one row of
     /// face fluxes: the south faces of the row being done, rolled north (module documentation).
+    /// Only the cells in `spans` (the active region) get a rate; a south face is computed
+    /// afresh where the row below did not compute it as its north face.
+    #[allow(clippy::too_many_arguments)]
     fn rates<X: Executor>(
         &self,
         st: &StateRef<'_, C::T>,
         rate: &mut [[C::T; 3]],
         faces: &mut [FaceFlux<C::T>],
+        spans: &[[usize; 2]],
         exec: X,
         t: C::T,
         accumulate: bool,
     ) -> (C::T, C::T) {
         let nx = st.nx;
         let zero = C::T::ZERO;
-        let strip = |first: usize, rows: Rows<'_, [C::T; 3]>, south: &mut [FaceFlux<C::T>]| {
+        let strip = |first: usize,
+                     data: Spanned<'_, Rows<'_, [C::T; 3]>>,
+                     south: &mut [FaceFlux<C::T>]| {
+            let (rows, spans) = data.into_parts();
             let (mut sx, mut sy) = (zero, zero);
             let south = south.get_mut(..nx).unwrap_or_default();
-            for (i, s) in south.iter_mut().enumerate() {
-                *s = y_face(self, st, t, i, first);
-                sy = sy.max(s.speed);
-            }
-            for (dj, row) in rows.into_slice().chunks_mut(nx.max(1)).enumerate() {
+            // The span of the row below in this strip: its north faces are this row's south.
+            let mut below = [0usize, 0];
+            let rows = rows.into_slice().chunks_mut(nx.max(1)).zip(spans);
+            for (dj, (row, &[lo, hi])) in rows.enumerate() {
                 let j = first + dj;
-                let mut west = x_face(self, st, t, 0, j);
+                let done = below;
+                below = [0, 0];
+                if lo >= hi {
+                    continue;
+                }
+                let (Some(row), Some(south)) = (row.get_mut(lo..hi), south.get_mut(lo..hi)) else {
+                    continue;
+                };
+                below = [lo, hi];
+                for (i, s) in (lo..).zip(south.iter_mut()) {
+                    if !(done[0] <= i && i < done[1]) {
+                        *s = y_face(self, st, t, i, j);
+                        sy = sy.max(s.speed);
+                    }
+                }
+                let mut west = x_face(self, st, t, lo, j);
                 sx = sx.max(west.speed);
-                for (i, (r, s)) in row.iter_mut().zip(south.iter_mut()).enumerate() {
+                for (i, (r, s)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
                     let east = x_face(self, st, t, i + 1, j);
                     let north = y_face(self, st, t, i, j + 1);
                     sx = sx.max(east.speed);
@@ -373,7 +484,7 @@ impl<C: Config> Model<C> {
             (sx, sy)
         };
         exec.run(
-            Rows::new(rate, nx),
+            Spanned::new(Rows::new(rate, nx), spans),
             faces,
             &strip,
             &|a: (C::T, C::T), b: (C::T, C::T)| (a.0.max(b.0), a.1.max(b.1)),
@@ -392,21 +503,23 @@ impl<C: Config> Model<C> {
     ) -> u32 {
         let (phys, disp) = (&self.phys, &self.disp);
         let (start, rate) = (&*a.start, &*a.rate);
-        let pass = |first: usize, strip: Rows<'_, Cell<C::T>>, _: &mut [()]| {
-            let cells = strip.into_slice();
-            let k0 = first * nx;
+        let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
             let mut clamped = 0u32;
-            let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
-                return clamped;
-            };
-            for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
-                let (next, cl) = first_stage(c0, r, dt, phys, disp.bed_pressure_nh(&nh, k0 + k));
-                *c = next;
-                clamped += u32::from(cl);
+            for (k0, cells) in active_cells(first, nx, strip) {
+                let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
+                    continue;
+                };
+                for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
+                    let p_nh = disp.bed_pressure_nh(&nh, k0 + k);
+                    let (next, cl) = first_stage(c0, r, dt, phys, p_nh);
+                    *c = next;
+                    clamped += u32::from(cl);
+                }
             }
             clamped
         };
-        exec.run(Rows::new(a.cells, nx), &mut [], &pass, &|a, b| a + b)
+        let cells = Spanned::new(Rows::new(a.cells, nx), a.spans);
+        exec.run(cells, &mut [], &pass, &|a, b| a + b)
     }
 
     /// The second stage U⁰ + Δt (R(U⁰) + R(U¹))/2 of `a` and friction into its cells; returns
@@ -422,28 +535,58 @@ impl<C: Config> Model<C> {
         let (phys, disp) = (&self.phys, &self.disp);
         let (half, hd) = (C::T::from_f64(0.5), phys.h_dry());
         let (start, rate) = (&*a.start, &*a.rate);
-        let pass = |first: usize, strip: Rows<'_, Cell<C::T>>, _: &mut [()]| {
-            let cells = strip.into_slice();
-            let k0 = first * nx;
+        let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
             let (mut clamped, mut finite) = (0u32, true);
-            let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
-                return (clamped, false);
-            };
-            for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
-                let (next, cl) = advance(c0, r, half * dt, hd);
-                clamped += u32::from(cl);
-                *c = rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k));
-                finite &= c.is_finite();
+            for (k0, cells) in active_cells(first, nx, strip) {
+                let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
+                    finite = false;
+                    continue;
+                };
+                for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
+                    let (next, cl) = advance(c0, r, half * dt, hd);
+                    clamped += u32::from(cl);
+                    *c = rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k));
+                    finite &= c.is_finite();
+                }
             }
             (clamped, finite)
         };
         exec.run(
-            Rows::new(a.cells, nx),
+            Spanned::new(Rows::new(a.cells, nx), a.spans),
             &mut [],
             &pass,
             &|a: (u32, bool), b: (u32, bool)| (a.0 + b.0, a.1 && b.1),
         )
     }
+}
+
+/// The union of two spans [lo, hi) as one span (their hull); an empty span (lo ≥ hi) adds
+/// nothing.
+#[inline]
+fn union(a: [usize; 2], b: [usize; 2]) -> [usize; 2] {
+    if a[0] >= a[1] {
+        b
+    } else if b[0] >= b[1] {
+        a
+    } else {
+        [a[0].min(b[0]), a[1].max(b[1])]
+    }
+}
+
+/// The active cells of a strip of rows whose first row is `first`: for each row with a
+/// non-empty span, the index of its first active cell in the grid and those cells.
+#[inline]
+fn active_cells<'a, A: Send>(
+    first: usize,
+    nx: usize,
+    strip: Spanned<'_, Rows<'a, A>>,
+) -> impl Iterator<Item = (usize, &'a mut [A])> {
+    let (rows, spans) = strip.into_parts();
+    let rows = rows.into_slice().chunks_mut(nx.max(1)).zip(spans.iter());
+    rows.enumerate().filter_map(move |(dj, (row, &[lo, hi]))| {
+        let k0 = (first + dj).saturating_mul(nx).saturating_add(lo);
+        row.get_mut(lo..hi).map(|cells| (k0, cells))
+    })
 }
 
 /// `dst` ← `src`, element by element over the shorter of the two: no length check that could

@@ -102,6 +102,7 @@ impl<'a, T: Real> StateRef<'a, T> {
 }
 
 /// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`),
+/// `spans` (`ny`),
 /// `solid` (`nx * ny`, or empty where no cell is solid) and `erodible` (`nx * ny`, or empty).
 #[derive(Debug)]
 pub struct Arrays<'a, T> {
@@ -122,6 +123,9 @@ pub struct Arrays<'a, T> {
     /// The erodible depth of each cell (m, [`super::entrain`]); empty where the storage has no
     /// erodible layer.
     pub erodible: &'a mut [T],
+    /// Work: the step's active region, the columns [lo, hi) of each row (`ny` of them,
+    /// [`super::step`]).
+    pub spans: &'a mut [[usize; 2]],
 }
 
 /// A grid's storage lent to a step: size, spacing, time, state, bed and the step's work arrays.
@@ -160,6 +164,7 @@ impl<'a, T: Real> GridMut<'a, T> {
                 arrays.solid.len(),
                 if arrays.solid.is_empty() { 0 } else { n },
             ),
+            ("active row spans", arrays.spans.len(), ny),
             (
                 "erodible depths",
                 arrays.erodible.len(),

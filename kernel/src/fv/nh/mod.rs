@@ -194,6 +194,14 @@ pub trait Dispersion<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// (row-major) from the latest solve in `nh`: what the bed friction adds to g h (see
     /// [`Physics::bed_pressure`]). 0 for [`Hydrostatic`].
     fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T;
+
+    /// Whether the part adds nothing where the state and its neighbours are dry, so that the
+    /// step may skip dry cells (its active region, [`super::step`]): true for [`Hydrostatic`];
+    /// a solve over the whole grid (the Boussinesq part's elliptic one) keeps the whole grid
+    /// active.
+    fn local(&self) -> bool {
+        false
+    }
 }
 
 /// The storage a dispersive part needs on the kernel's fixed-size grid of NX × NY cells.
@@ -236,6 +244,11 @@ impl<T: Real> Dispersion<T> for Hydrostatic {
     #[inline(always)]
     fn bed_pressure_nh(&self, _nh: &NhRef<'_, T>, _k: usize) -> T {
         T::ZERO
+    }
+
+    #[inline(always)]
+    fn local(&self) -> bool {
+        true
     }
 }
 
