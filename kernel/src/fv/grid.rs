@@ -16,9 +16,9 @@ use crate::{Error, Real, limits};
 ///
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
-/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX + 2 NY words plus a few words: the
+/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX bytes and 2 NY + a few words: the
 /// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
-/// face fluxes and the active region's span of each row.
+/// face fluxes and the active region's span of each row ([`super::step`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     cells: [[Cell<T>; NX]; NY],

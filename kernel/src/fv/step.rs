@@ -30,26 +30,29 @@
 //!
 //! # The active region
 //!
-//! A cell's rate reads the cells up to two away along its row and its column (the four-cell
-//! stencils of its faces, the five-cell line of its bed source). A cell whose stencil holds
-//! nothing (no depth, no momentum, no inflow ghost) gets exactly no update: its faces carry no
-//! flux and have no wave speed, and friction leaves a cell without momentum as it is. Within a
-//! step the first stage moves what there is at most two cells, and the second stage's rate
-//! reads two cells further: a cell more than [`HALO`] = 4 cells (in x or in y) from every cell
-//! that holds something at the start of the step, and from every inflow edge, is unchanged by
-//! the step, in both stages and every retry.
+//! A cell *holds something* if its depth or its momentum is not zero (a film thinner than the
+//! dry threshold counts), and an inflow edge holds something along its whole length. A face
+//! carries flux only if one of its two cells holds something: where any cell of a face's
+//! stencil is dry the face takes h, u, v at first order (`super::ops`, wet/dry margins), so
+//! between two empty cells both sides have h* = 0, and the Riemann solver gives no flux and no
+//! wave speed; an empty cell's bed source is zero for the same reason, and friction leaves a
+//! cell without momentum as it is. What a stage changes therefore lies at most one cell (in x
+//! or in y) from what held something before it, and a step of two stages, every retry
+//! included, changes nothing more than [`HALO`] = 2 cells from every cell that held something
+//! at its start.
 //!
-//! The step therefore works on its active region only: for each row j the columns
-//! [lo_j, hi_j) that hold something or lie within [`HALO`] cells of such a cell in rows
-//! j − 4 … j + 4 (one interval per row, the hull of what is there: a superset, never fewer
-//! cells), kept in the storage's `spans` (two words per row, computed once per step from the
-//! start state). The rates, both stages, friction, the wave-speed maxima of the time step and
-//! the edge outflow visit only the spans; the rows' strips are cut by the cells in the spans
-//! ([`super::exec::Spanned`]), so an executor balances the work and a row without active
-//! cells costs nothing. The faces and cells left out are exactly those whose flux, speed and
-//! update are zero, and every sum the step takes skips only zero terms, so the result is the
-//! full step's to the bit (tested against [`Model::with_active_region`]`(false)`, which
-//! steps every cell). A dispersive part that solves over the whole grid
+//! The step works on that active region only: for each row j the columns [lo_j, hi_j) within
+//! [`HALO`] cells of a cell that holds something in rows j − 2 … j + 2 (one interval per row,
+//! the hull of what is there: never fewer cells), kept in the storage's `spans` (two words per
+//! row, computed once per step from the start state; solid cells inside a span are done as
+//! before, at the cost of a test). The rates, both stages, friction, the wave-speed maxima of
+//! the time step and the edge outflow visit only the spans; the rows' strips are cut by the
+//! cells in the spans ([`super::exec::Spanned`]), so an executor balances the work and a row
+//! without active cells costs nothing. The faces and cells left out are exactly ones whose
+//! flux, speed and update are zero, and every sum the step takes skips only zero terms, so the
+//! result is the full step's to the bit (tested on every case, the shipped DEMs and random
+//! patches against [`Model::with_active_region`]`(false)`, which steps every cell; a halo of
+//! one cell fails those tests). A dispersive part that solves over the whole grid
 //! ([`Dispersion::local`] false: the Boussinesq part's elliptic solve) makes every row whole.
 
 use super::boundary::Bc;
@@ -68,9 +71,10 @@ use super::view::{Arrays, GridMut, StateRef};
 use crate::{Error, NoSolution, Real, limits};
 use core::ops::ControlFlow;
 
-/// How far beyond the cells that hold something the step's active region reaches (cells): twice
-/// the reach of a cell's rate, two cells (module documentation).
-pub const HALO: usize = 4;
+/// How far beyond the cells that hold something the step's active region reaches (cells): what
+/// one stage changes lies at most one cell from what held something, and a step has two stages
+/// (module documentation).
+pub const HALO: usize = 2;
 
 /// What one step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -366,7 +370,9 @@ impl<C: Config> Model<C> {
         let zero = C::T::ZERO;
         let holds = |c: &Cell<C::T>| c.h != zero || c.hu != zero || c.hv != zero;
         let empty = [nx, 0];
-        for (j, (span, row)) in spans.iter_mut().zip(start.chunks(nx.max(1))).enumerate() {
+        for (j, span) in spans.iter_mut().enumerate() {
+            let k0 = j.saturating_mul(nx);
+            let row = start.get(k0..k0.saturating_add(nx)).unwrap_or_default();
             let (mut lo, mut hi) = match row.iter().position(holds) {
                 Some(lo) => (lo, row.iter().rposition(holds).map_or(nx, |h| h + 1)),
                 None => (nx, 0),
@@ -450,15 +456,17 @@ impl<C: Config> Model<C> {
             let south = south.get_mut(..nx).unwrap_or_default();
             // The span of the row below in this strip: its north faces are this row's south.
             let mut below = [0usize, 0];
-            let rows = rows.into_slice().chunks_mut(nx.max(1)).zip(spans);
-            for (dj, (row, &[lo, hi])) in rows.enumerate() {
+            let rows = rows.into_slice();
+            for (dj, &[lo, hi]) in spans.iter().enumerate() {
                 let j = first + dj;
                 let done = below;
                 below = [0, 0];
                 if lo >= hi {
                     continue;
                 }
-                let (Some(row), Some(south)) = (row.get_mut(lo..hi), south.get_mut(lo..hi)) else {
+                let k0 = dj.saturating_mul(nx);
+                let cells = k0.saturating_add(lo)..k0.saturating_add(hi);
+                let (Some(row), Some(south)) = (rows.get_mut(cells), south.get_mut(lo..hi)) else {
                     continue;
                 };
                 below = [lo, hi];
@@ -582,8 +590,14 @@ fn active_cells<'a, A: Send>(
     strip: Spanned<'_, Rows<'a, A>>,
 ) -> impl Iterator<Item = (usize, &'a mut [A])> {
     let (rows, spans) = strip.into_parts();
-    let rows = rows.into_slice().chunks_mut(nx.max(1)).zip(spans.iter());
-    rows.enumerate().filter_map(move |(dj, (row, &[lo, hi]))| {
+    let mut rest = rows.into_slice();
+    spans.iter().enumerate().filter_map(move |(dj, &[lo, hi])| {
+        // Each row is taken off the front of the strip, so that the cells lent out do not
+        // overlap.
+        let strip = core::mem::take(&mut rest);
+        let at = nx.min(strip.len());
+        let (row, tail) = strip.split_at_mut(at);
+        rest = tail;
         let k0 = (first + dj).saturating_mul(nx).saturating_add(lo);
         row.get_mut(lo..hi).map(|cells| (k0, cells))
     })

@@ -25,6 +25,7 @@
 mod checks;
 mod strategies;
 
+mod active;
 mod bed;
 mod flow;
 mod fv;
