@@ -6,7 +6,7 @@
 //!
 //! The host's [`HostGrid`] of 256 × 256 cells (dx = 0.025 m, 6.4 m × 6.4 m, walls), a plane
 //! falling 30° towards +x, and a granular cylinder of radius 0.25 m and 0.5 m high at (1.6,
-//! 3.2) m (about 0.5 % of the cells), φ_int = 34°, φ_bed = 22°, HLLC with MUSCL-minmod,
+//! 3.2) m (about 0.5 % of the cells, 2.8 % wet after the spin-up), φ_int = 34°, φ_bed = 22°, HLLC with MUSCL-minmod,
 //! spun up to t = [`SPIN_UP`] s so that the mass is moving. One measured iteration is
 //! [`STEPS`] steps from the saved state on one rayon thread.
 //!
