@@ -86,7 +86,9 @@ fn a_value_outside_the_scalar_is_refused_naming_its_key() {
             "run.dt_max",
             (|s: &mut talus_host::scene::Scene| s.run.dt_max = 1e39) as fn(&mut _),
         ),
-        ("run.dt_max", |s| s.run.dt_max = 1e-50),
+        // A nonzero value that f32 rounds to 0 (a step budget check refuses a dt_max this
+        // small in any scalar, so the grid's origin carries it).
+        ("grid.x0", |s| s.grid.x0 = 1e-50),
     ] {
         let mut s = scene.clone();
         edit(&mut s);
