@@ -69,8 +69,9 @@ fn run<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scene = match format {
         "toml" => Scene::from_toml(text, "scene"),
-        "json" => serde_json::from_str::<Scene>(text)
-            .map_err(|e| Failure::input(format!("scene: {e}"))),
+        "json" => {
+            serde_json::from_str::<Scene>(text).map_err(|e| Failure::input(format!("scene: {e}")))
+        }
         other => Err(Failure::input(format!(
             "invalid format: {other:?} (valid: \"toml\" or \"json\")"
         ))),
@@ -108,7 +109,14 @@ fn run<'py>(
     // GDAL's geotransform of a north-up grid: x0, dx, 0, y_top, 0, −dy.
     out.set_item(
         "transform",
-        (g.xll, g.cellsize, 0.0, g.yll + ny as f64 * built.dy, 0.0, -built.dy),
+        (
+            g.xll,
+            g.cellsize,
+            0.0,
+            g.yll + ny as f64 * built.dy,
+            0.0,
+            -built.dy,
+        ),
     )?;
     out.set_item("shape", (ny, nx))?;
     Ok(out)
@@ -117,7 +125,10 @@ fn run<'py>(
 /// The canonical scenes: (name, description) pairs.
 #[pyfunction]
 fn case_names() -> Vec<(&'static str, &'static str)> {
-    cases::CASES.iter().map(|c| (c.name, c.description)).collect()
+    cases::CASES
+        .iter()
+        .map(|c| (c.name, c.description))
+        .collect()
 }
 
 /// A canonical scene as commented TOML.
