@@ -24,17 +24,6 @@ from ._talus import run as _run
 
 __all__ = ["run", "Result", "cases", "case_toml", "InputError", "NoSolution", "__version__"]
 
-FIELDS = (
-    "peak_depth",
-    "peak_speed",
-    "peak_pressure",
-    "peak_basal_pressure",
-    "arrival_time",
-    "final_depth",
-    "bed",
-)
-
-
 class Result:
     """One run: ``summary`` (the dict of ``summary.json``), the fields as (rows, columns) float64
     arrays with the north row first, as rasterio reads the run's rasters (``peak_depth`` m,
@@ -45,9 +34,10 @@ class Result:
 
     def __init__(self, raw):
         self.summary = json.loads(raw["summary_json"])
+        # The extension names the fields; each is also an attribute.
         self.fields = dict(raw["fields"])
-        for name in FIELDS:
-            setattr(self, name, self.fields[name])
+        for name, values in self.fields.items():
+            setattr(self, name, values)
         self.transform = tuple(raw["transform"])
         ny, nx = raw["shape"]
         x0, dx, _, ytop, _, mdy = self.transform
