@@ -507,6 +507,33 @@ fn bad_inputs_once_accepted_are_refused() {
         let run = talus(&s.0, &["run", "s.toml", "--out", "ok", "--quiet"]);
         assert_eq!(run.code, 0, "{}", run.stderr);
     }
+    // A release raster must be on the DEM's own grid, even where `cellsize` would resample both
+    // onto one grid: a 2 m raster over a 1 m DEM of the same extent.
+    s.write(
+        "dem.asc",
+        &asc(
+            "ncols 4\nnrows 4\nxllcorner 0\nyllcorner 0\ncellsize 1",
+            "1 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1",
+        ),
+    );
+    s.write(
+        "rel.asc",
+        &asc(
+            "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 2",
+            "1 1 1 1",
+        ),
+    );
+    let text = dem_scene("cellsize = 2.0").replace(
+        "shape = \"box\"\nx_min = 0.0\nx_max = 1.0\ndepth = 1.0",
+        "shape = \"raster\"\npath = \"rel.asc\"",
+    );
+    assert!(text.contains("rel.asc"));
+    let run = run_scene(&s, &text);
+    refused(
+        &s,
+        &run,
+        &["rel.asc", "not on the DEM's grid", "2 x 2 cells of 2"],
+    );
     // Duplicate columns in replay's readings.
     s.write("r.csv", "t,depth,depth,velocity\n0,1,2,\n");
     let run = talus(
@@ -559,4 +586,244 @@ fn messages_show_values_as_written() {
     );
     let run = talus(&s.0, &["run", "s.toml", "--out", "out", "--quiet"]);
     refused(&s, &run, &["foo\\u{1b}[2J"]);
+}
+
+/// Class 7: a report's `--format csv` writes CSV where the report is a table (ode, stability)
+/// and is refused where it is not.
+#[test]
+fn report_formats_are_what_they_say() {
+    let s = Scratch::new("formats");
+    let run = talus(
+        &s.0,
+        &[
+            "report",
+            "stability",
+            "--quick",
+            "--format",
+            "csv",
+            "--quiet",
+        ],
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    assert_eq!(
+        lines.next(),
+        Some("family,case,measured,truth,verdict"),
+        "{}",
+        run.stdout
+    );
+    let mut rows = 0;
+    let mut reader = csv::Reader::from_reader(run.stdout.as_bytes());
+    for record in reader.records() {
+        let record = record.expect("a CSV record");
+        assert_eq!(record.len(), 5, "{record:?}");
+        rows += 1;
+    }
+    assert!(rows > 10, "{rows} rows");
+    assert!(
+        !run.stdout
+            .lines()
+            .any(|l| l.starts_with('|') || l.starts_with('#')),
+        "markdown in the CSV"
+    );
+    for topic in ["fv", "scalar"] {
+        let run = talus(&s.0, &["report", topic, "--format", "csv", "--quiet"]);
+        refused(&s, &run, &["--format", "csv", topic, "valid: markdown"]);
+    }
+}
+
+/// The files of a run's output directory, by name (hidden temporaries included).
+fn listing(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .expect("list")
+        .map(|e| {
+            let e = e.expect("entry");
+            let name = e.file_name().to_string_lossy().into_owned();
+            (name, std::fs::read(e.path()).unwrap_or_default())
+        })
+        .collect()
+}
+
+/// Class 8: a run killed with SIGKILL at any moment leaves its output directory either with the
+/// old run's set whole, or without `summary.json` (the set's marker, written last, which a
+/// reader trusts), or with the new set whole; the next run removes the killed one's temporaries.
+#[test]
+fn a_run_killed_at_any_moment_leaves_a_whole_set_or_no_marker() {
+    let s = Scratch::new("sigkill");
+    // Two runs whose every output differs: the old one in `out`, the new one killed over it.
+    let old = scene("", "", "").replace("name = \"t\"", "name = \"old\"");
+    // Large outputs on a short run: the writing is a good part of the run's time.
+    let new = scene("nx = 300\nny = 200", "", "")
+        .replace("name = \"t\"", "name = \"new\"")
+        .replace("nx = 20\nny = 1\n", "")
+        .replace("t_end = 0.1", "t_end = 0.01")
+        .replace("depth = 1.0", "depth = 0.7");
+    s.write("old.toml", &old);
+    s.write("new.toml", &new);
+    for (scene, out) in [("old.toml", "ref-old"), ("new.toml", "ref-new")] {
+        let run = talus(&s.0, &["run", scene, "--out", out, "--quiet"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+    }
+    let started = std::time::Instant::now();
+    let run = talus(&s.0, &["run", "new.toml", "--out", "timed", "--quiet"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let span = started.elapsed().as_secs_f64();
+    let (ref_old, ref_new) = (listing(&s.file("ref-old")), listing(&s.file("ref-new")));
+    assert_eq!(
+        ref_old.keys().collect::<Vec<_>>(),
+        ref_new.keys().collect::<Vec<_>>()
+    );
+    let name = |summary: &[u8]| -> String {
+        let v: serde_json::Value = serde_json::from_slice(summary).expect("summary.json parses");
+        v["name"].as_str().unwrap_or_default().to_string()
+    };
+    // The temporaries the killed runs left (their processes are gone).
+    let left = std::cell::RefCell::new(std::collections::BTreeMap::<String, Vec<u8>>::new());
+    // One kill after `delay` s: which set `out` holds then (None: no marker).
+    let trial = |delay: f64| -> Option<String> {
+        let out = s.file("out");
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&out).expect("out");
+        for (f, bytes) in &ref_old {
+            std::fs::write(out.join(f), bytes).expect("copy the old set");
+        }
+        let mut child = Command::new(env!("CARGO_BIN_EXE_talus"))
+            .args(["run", "new.toml", "--out", "out", "--quiet"])
+            .current_dir(&s.0)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("talus starts");
+        std::thread::sleep(std::time::Duration::from_secs_f64(delay));
+        let _ = child.kill();
+        let _ = child.wait();
+        let files = listing(&out);
+        for (f, bytes) in &files {
+            if f.starts_with('.') {
+                left.borrow_mut().insert(f.clone(), bytes.clone());
+            }
+        }
+        let which = name(files.get("summary.json")?);
+        let reference = if which == "old" { &ref_old } else { &ref_new };
+        for (f, bytes) in reference {
+            assert!(
+                f == "summary.json" || files.get(f) == Some(bytes),
+                "killed after {delay:.4} s: summary.json of the {which} run beside another \
+                 run's {f}"
+            );
+        }
+        Some(which)
+    };
+    // Kill times spread over the whole run, then packed between the last kill that found the
+    // old set and the first that found the new one: the writing.
+    let (mut last_old, mut first_new) = (0.0f64, 1.5 * span);
+    let mut seen = std::collections::BTreeMap::<String, usize>::new();
+    let trials = 20;
+    for k in 0..trials {
+        let delay = 1.5 * span * (k as f64 + 0.5) / trials as f64;
+        let which = trial(delay);
+        match which.as_deref() {
+            Some("old") => last_old = last_old.max(delay),
+            Some("new") => first_new = first_new.min(delay),
+            _ => {}
+        }
+        *seen
+            .entry(which.unwrap_or_else(|| "none".into()))
+            .or_default() += 1;
+    }
+    for k in 0..trials {
+        let delay = last_old + (first_new - last_old) * (k as f64 + 0.5) / trials as f64;
+        *seen
+            .entry(trial(delay).unwrap_or_else(|| "none".into()))
+            .or_default() += 1;
+    }
+    let trials = 2 * trials;
+    let left = left.into_inner();
+    println!(
+        "{trials} kills over a run of {span:.3} s: the sets found {seen:?}; {} temporaries left \
+         by kills while writing",
+        left.len()
+    );
+    // The next run completes the set and removes whatever temporaries the kills left.
+    for (f, bytes) in &left {
+        std::fs::write(s.file("out").join(f), bytes).expect("a killed run's temporary");
+    }
+    let run = talus(&s.0, &["run", "new.toml", "--out", "out", "--quiet"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let files = listing(&s.file("out"));
+    let hidden: Vec<&String> = files.keys().filter(|f| f.starts_with('.')).collect();
+    assert!(hidden.is_empty(), "temporaries left: {hidden:?}");
+    assert_eq!(name(&files["summary.json"]), "new");
+}
+
+/// Class 12 for shapefiles: a release `.shp` is read bounded, and a record whose part or point
+/// counts or lengths do not fit the file is refused before anything is sized by them.
+#[test]
+fn malformed_shapefiles_are_refused_before_allocating() {
+    let s = Scratch::new("shapefiles");
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/avaframe_avaKot_rel");
+    let shp = std::fs::read(data.join("relKot.shp")).expect("relKot.shp");
+    for ext in ["shx", "dbf"] {
+        std::fs::copy(
+            data.join(format!("relKot.{ext}")),
+            s.file(&format!("r.{ext}")),
+        )
+        .expect("copy");
+    }
+    s.write("dem.asc", &asc(HEADER_2X2, "1 2 3 4"));
+    let text = dem_scene("").replace(
+        "shape = \"box\"\nx_min = 0.0\nx_max = 1.0\ndepth = 1.0",
+        "shape = \"polygon\"\npath = \"r.shp\"\ndepth = 1.0",
+    );
+    assert!(text.contains("r.shp"));
+    // Record 1 starts at byte 100: its content at 108, the part count at 144, the points at 148.
+    let set = |bytes: &mut Vec<u8>, at: usize, v: i32, big_endian: bool| {
+        let b = if big_endian {
+            v.to_be_bytes()
+        } else {
+            v.to_le_bytes()
+        };
+        bytes[at..at + 4].copy_from_slice(&b);
+    };
+    let cases: Vec<(Vec<u8>, Vec<&str>)> = vec![
+        (
+            {
+                let mut b = shp.clone();
+                set(&mut b, 144, -1, false);
+                b
+            },
+            vec!["record 1", "-1 parts"],
+        ),
+        (
+            {
+                let mut b = shp.clone();
+                set(&mut b, 148, i32::MAX, false);
+                b
+            },
+            vec!["record 1", "2147483647 points"],
+        ),
+        (
+            {
+                let mut b = shp.clone();
+                set(&mut b, 24, i32::MAX, true);
+                b
+            },
+            vec!["header gives a length"],
+        ),
+        (
+            {
+                let mut b = shp.clone();
+                set(&mut b, 104, i32::MAX, true);
+                b
+            },
+            vec!["record 1", "past the file"],
+        ),
+        (shp[..60].to_vec(), vec!["not a shapefile"]),
+    ];
+    for (bytes, needles) in cases {
+        std::fs::write(s.file("r.shp"), &bytes).expect("write r.shp");
+        let run = run_scene(&s, &text);
+        let mut needles = needles;
+        needles.push("r.shp");
+        refused(&s, &run, &needles);
+    }
 }

@@ -189,7 +189,7 @@ fn a_release_raster_off_the_terrains_grid_is_an_error_that_says_how() {
     };
     let msg = e.to_string();
     assert!(
-        msg.contains("not on the terrain's grid") && msg.contains("5.01"),
+        msg.contains("not on the DEM's grid") && msg.contains("5.01"),
         "{msg}"
     );
     let _ = std::fs::remove_file(tmp);

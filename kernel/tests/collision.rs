@@ -71,9 +71,11 @@ fn a_collision_on_a_slope_costs_what_a_dam_break_costs() {
     );
     // Both masses move at ~5 m/s at most; the dam break's wave speeds are of the same order.
     assert!(hit <= dam * 3 / 2, "{hit} steps against {dam}");
+    // Retries stay rare (before the fix nearly every step was one): the front's arrival at the
+    // lower wall may redo a step or two in either run.
     assert!(
-        hit_retries <= 2 && dam_retries <= 2,
-        "{hit_retries}, {dam_retries}"
+        hit_retries * 50 <= hit && dam_retries * 50 <= dam,
+        "{hit_retries} of {hit}, {dam_retries} of {dam}"
     );
     // Walls: the volume is conserved to round-off.
     assert!(

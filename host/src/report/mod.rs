@@ -37,7 +37,7 @@ use std::time::Instant;
 pub enum Topic {
     /// Error against run time of the steady problems, eqs. (66), (70), (74)-(75).
     Ode,
-    /// The stability matrix on stiff and extreme cases (markdown only).
+    /// The stability matrix on stiff and extreme cases.
     Stability,
     /// Error against run time of the 2-D step on the Ritter dam break (markdown only).
     Fv,
@@ -53,7 +53,7 @@ pub enum Topic {
 pub enum Format {
     /// A markdown table, then notes and the summary.
     Markdown,
-    /// The table as CSV only.
+    /// The table as CSV only (`ode` and `stability`; the other reports are markdown only).
     Csv,
 }
 
@@ -88,8 +88,13 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             args.repeats
         )));
     }
-    let mut progress = Progress::new(!args.quiet, "talus report");
     let topic = format!("{:?}", args.topic).to_lowercase();
+    if args.format == Format::Csv && !matches!(args.topic, Topic::Ode | Topic::Stability) {
+        return Err(Failure::input(format!(
+            "invalid --format: csv for report {topic} (valid: markdown; csv for ode and stability)"
+        )));
+    }
+    let mut progress = Progress::new(!args.quiet, "talus report");
     match args.topic {
         Topic::Ode => {
             if cfg!(debug_assertions) {
@@ -136,7 +141,10 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
         Topic::Stability => {
             let steps = if args.quick { 10_000 } else { 1_000_000 };
             let rows = stability::matrix(steps);
-            let bytes = stability::render_markdown(&rows).into_bytes();
+            let bytes = match args.format {
+                Format::Markdown => stability::render_markdown(&rows).into_bytes(),
+                Format::Csv => stability::render_csv(&rows),
+            };
             output::emit(args.out.as_deref(), &bytes)?;
         }
     }

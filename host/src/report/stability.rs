@@ -735,6 +735,17 @@ pub fn matrix(long_steps: usize) -> Vec<Row> {
     rows
 }
 
+/// The matrix as CSV: one row per case (family, case, measured, truth, verdict), the verdict as
+/// in the markdown table.
+pub fn render_csv(rows: &[Row]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let _ = w.write_record(["family", "case", "measured", "truth", "verdict"]);
+    for r in rows {
+        let _ = w.write_record([r.group, &r.case, &r.measured, &r.truth, r.verdict.label()]);
+    }
+    w.into_inner().unwrap_or_default()
+}
+
 /// The matrix as markdown.
 pub fn render_markdown(rows: &[Row]) -> String {
     use std::fmt::Write as _;

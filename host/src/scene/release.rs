@@ -188,6 +188,66 @@ fn area(p: &Path) -> Result<geo::MultiPolygon<f64>, Keyed> {
     }
 }
 
+/// Checks the records of a `.shp` file (ESRI Shapefile Technical Description, 1998) before the
+/// `shapefile` crate reads them: the header's length within the file, every record within the
+/// header's length, and in every polygon record the part and point counts non-negative and
+/// within the record (44 + 4 parts + 16 points bytes at least), so that nothing read from the
+/// file sizes an allocation beyond the file's own size.
+fn check_shp(bytes: &[u8]) -> Result<(), String> {
+    let be = |at: usize| -> Option<i64> {
+        let b = bytes.get(at..at + 4)?;
+        Some(i64::from(i32::from_be_bytes([b[0], b[1], b[2], b[3]])))
+    };
+    let le = |at: usize| -> Option<i64> {
+        let b = bytes.get(at..at + 4)?;
+        Some(i64::from(i32::from_le_bytes([b[0], b[1], b[2], b[3]])))
+    };
+    const HEADER: usize = 100;
+    if bytes.len() < HEADER || be(0) != Some(9994) {
+        return Err(format!(
+            "not a shapefile ({} bytes, without the 100-byte header of file code 9994)",
+            bytes.len()
+        ));
+    }
+    let declared = be(24).unwrap_or(0) * 2;
+    if declared < HEADER as i64 || declared > bytes.len() as i64 {
+        return Err(format!(
+            "its header gives a length of {declared} bytes; the file has {} (valid: 100 to the \
+             file's size)",
+            bytes.len()
+        ));
+    }
+    let end = declared as usize;
+    let mut at = HEADER;
+    let mut record = 0usize;
+    while at < end {
+        record += 1;
+        let content = be(at + 4).unwrap_or(-1) * 2;
+        let start = at + 8;
+        if content < 4 || start as i64 + content > end as i64 {
+            return Err(format!(
+                "record {record} at byte {at} gives {content} bytes of content, past the \
+                 file's {end} (valid: 4 or more, within the file)"
+            ));
+        }
+        let content = content as usize;
+        let kind = le(start).unwrap_or(-1);
+        if matches!(kind, 5 | 15 | 25) {
+            let (parts, points) = (le(start + 36).unwrap_or(-1), le(start + 40).unwrap_or(-1));
+            let need = 44 + 4 * parts.max(0) + 16 * points.max(0);
+            if parts < 0 || points < 0 || need > content as i64 {
+                return Err(format!(
+                    "record {record} gives {parts} parts and {points} points in {content} \
+                     bytes (valid: counts >= 0 that fit in the record, 44 + 4 parts + 16 \
+                     points bytes)"
+                ));
+            }
+        }
+        at = start + content;
+    }
+    Ok(())
+}
+
 /// The polygons of an ESRI shapefile (Polygon, PolygonZ or PolygonM shapes; null shapes, and the
 /// null type of a file without shapes, are skipped; z and m are dropped), each outer ring with
 /// the holes the file gives it.
@@ -206,7 +266,13 @@ fn shapefile_polygons(p: &Path, name: &str) -> Result<geo::MultiPolygon<f64>, Ke
             )));
         }
     }
-    let reader = shapefile::ShapeReader::from_path(p)
+    // Read whole and bounded, and its records checked against its size before the crate
+    // reads them: the crate sizes its vectors by the counts the file gives (a negative or huge
+    // part or point count is a capacity overflow or an allocation of gigabytes).
+    let bytes =
+        crate::io::input::read_bytes(p, "release shapefile", crate::io::input::MAX_TEXT_BYTES)?;
+    check_shp(&bytes).map_err(bad)?;
+    let reader = shapefile::ShapeReader::new(std::io::Cursor::new(bytes))
         .map_err(|e| bad(format!("not a readable shapefile ({e})")))?;
     let kind = reader.header().shape_type;
     if !matches!(
@@ -301,12 +367,42 @@ pub(super) struct Site<'a> {
 }
 
 impl Site<'_> {
-    /// The raster at `path` (against the scene's directory), cropped as the DEM is and checked
-    /// to lie on the terrain's grid; `what` names it in the error.
+    /// The raster at `path` (against the scene's directory), checked to lie on the DEM's own
+    /// grid, then cropped and resampled as the DEM is and checked to lie on the terrain's grid;
+    /// `what` names it in the error.
     pub fn raster(&self, path: &Path, what: &str) -> Result<Raster, Keyed> {
         let (nx, ny, georef) = (self.bed.nx, self.bed.ny, self.bed.georef);
         let p = self.base.join(path);
-        let r = self.terrain.prepare(Raster::read(&p)?)?;
+        let raw = Raster::read(&p)?;
+        if let Some((nx0, ny0, g0)) = self.bed.source {
+            let g = raw.georef;
+            let tol = 1e-6 * g0.cellsize;
+            if (raw.ncols, raw.nrows) != (nx0, ny0)
+                || (g.xll - g0.xll).abs() > tol
+                || (g.yll - g0.yll).abs() > tol
+                || (g.cellsize - g0.cellsize).abs() > 1e-9 * g0.cellsize
+                || (g.dy - g0.dy).abs() > 1e-9 * g0.dy
+            {
+                return Err(Keyed::input(format!(
+                    "{}: the {what} raster is not on the DEM's grid ({} x {} cells of {} x {} m \
+                     from ({}, {}); the DEM has {nx0} x {ny0} cells of {} x {} m from ({}, {})): \
+                     it is cropped and resampled as the DEM is, so it must be made on the DEM's \
+                     own grid",
+                    p.display(),
+                    raw.ncols,
+                    raw.nrows,
+                    g.cellsize,
+                    g.dy,
+                    g.xll,
+                    g.yll,
+                    g0.cellsize,
+                    g0.dy,
+                    g0.xll,
+                    g0.yll
+                )));
+            }
+        }
+        let r = self.terrain.prepare(raw)?;
         if (r.ncols, r.nrows) != (nx, ny)
             || (r.georef.xll - georef.xll).abs() > 1e-6 * georef.cellsize
             || (r.georef.yll - georef.yll).abs() > 1e-6 * georef.cellsize

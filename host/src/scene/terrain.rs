@@ -133,6 +133,9 @@ pub struct Bed {
     pub zb: Vec<f64>,
     /// The solid cells (a DEM's NODATA with `nodata = "wall"`), row-major from the south.
     pub solid: Vec<bool>,
+    /// A DEM's own grid before it was cropped and resampled (columns, rows, georeference): the
+    /// grid a release or erodible raster of the DEM must be on.
+    pub source: Option<(usize, usize, Georef)>,
 }
 
 impl Terrain {
@@ -195,7 +198,9 @@ impl Terrain {
     pub(super) fn bed(&self, grid: &GridSpec, base: &Path) -> Result<Bed, Keyed> {
         if let Terrain::Dem { path, nodata, .. } = self {
             let p = base.join(path);
-            let mut r = self.prepare(Raster::read(&p)?)?;
+            let raw = Raster::read(&p)?;
+            let source = Some((raw.ncols, raw.nrows, raw.georef));
+            let mut r = self.prepare(raw)?;
             let solid: Vec<bool> = r.data.iter().map(|v| !v.is_finite()).collect();
             if let Some(k) = solid.iter().position(|&s| s) {
                 match nodata {
@@ -237,6 +242,7 @@ impl Terrain {
                 dy,
                 zb: r.data,
                 solid,
+                source,
             });
         }
         let g = grid;
@@ -265,6 +271,7 @@ impl Terrain {
             dy,
             zb,
             solid: vec![false; n],
+            source: None,
         })
     }
 

@@ -4,8 +4,8 @@
 //! layers. The ghost of layer k (k = 1 next to the edge) is made from the interior cell k − 1 away
 //! from the edge:
 //!
-//! * [`Bc::Wall`]: the mirror image, with the normal momentum reversed: no flow through the wall,
-//!   free slip along it;
+//! * [`Bc::Wall`]: the mirror image in depth and momenta, with the normal momentum reversed: no
+//!   flow through the wall, free slip along it;
 //! * [`Bc::Open`]: a copy of the edge cell's depth and momenta in both layers (zero gradient,
 //!   transmissive), which lets waves and the mass leave; the normal momentum of the ghost is kept only where it points out of
 //!   the domain, so an edge cell flowing inwards does not draw mass in through the boundary (a copy
@@ -13,8 +13,15 @@
 //! * [`Bc::Inflow`]: a prescribed depth h(t) and discharge per unit width q(t) into the domain, from
 //!   a [`Hydrograph`].
 //!
-//! The bed of an open or inflow ghost continues the edge cell's slope (layer k at
-//! z_edge + k (z_edge − z_inner)). On a flat ghost (the edge cell's bed) the
+//! The bed of every ghost continues the edge cell's slope (layer k at
+//! z_edge + k (z_edge − z_inner)), a wall's where the edge cell and the one inside it are wet
+//! (elsewhere the wall mirrors the bed, which keeps still water in a pit against a wall still):
+//! a wall stands on the terrain, it does not fold it. The face
+//! flux through a wall does not use the ghosts' reconstruction: it is made from the interior
+//! side's face values and their mirror image (`fv::ops`), so no mass crosses it. With a mirrored
+//! bed the wall cell's surface had a local extremum, the limiter zeroed its slope and with it the
+//! cell's bed drive, and a granular layer resting on a 25° slope against φ_bed = 28° crept away
+//! from both walls (0.4848–0.5084 m from 0.5 m in 5 s; `tests/tests/walls.rs`). On a flat ghost the
 //! limiter zeroed the edge cell's η slope and with it its bed drive: a Coulomb flow down a 10°
 //! slope with tan δ = tan θ, which is steady and uniform, choked at the inflow edge (1.46 m at
 //! 1.70 m/s instead of 1 m at 4.70 m/s) and backed up at the outflow edge. Now it passes both
@@ -165,8 +172,8 @@ impl<T: Real> Boundaries<T> {
     /// The ghost cell beyond `edge` built from the interior cell `mirror` (the cell k − 1 away from
     /// the edge for ghost layer k; the edge cell itself for open and inflow boundaries, which the
     /// caller passes as `edge_cell`), at time `t`, in the line frame of `axis`. `z_out` is the bed
-    /// of an open or inflow ghost (m): the caller continues the edge cell's bed slope, so that a
-    /// uniform flow down a slope passes the edge (a wall's ghost mirrors its bed).
+    /// of the ghost (m): the caller continues the edge cell's bed slope, so that a uniform flow
+    /// down a slope passes an open edge and a layer resting on a slope rests against a wall.
     pub fn ghost(
         &self,
         edge: Edge,
@@ -181,8 +188,8 @@ impl<T: Real> Boundaries<T> {
     }
 
     /// [`Self::ghost`] with the cells it needs made only when it needs them: `mirror` for a
-    /// wall, `outside` (the edge cell and z_out) for an open or inflow edge. The step's ghosts
-    /// are made with it.
+    /// wall, `outside` (the edge cell and z_out) for every edge. The step's ghosts are made with
+    /// it.
     #[inline]
     pub(crate) fn ghost_with(
         &self,
@@ -194,8 +201,10 @@ impl<T: Real> Boundaries<T> {
         match self.on(edge) {
             Bc::Wall => {
                 let mirror = mirror();
+                let (_, z_out) = outside();
                 LineCell {
                     qn: -mirror.qn,
+                    z: z_out,
                     ..mirror
                 }
             }

@@ -65,10 +65,19 @@
 //! grid, which holds no mass. A solid cell's rate is 0, and the face between a fluid and a solid
 //! cell is a reflecting wall, made exactly as the edge walls of [`Boundaries`] are: a stencil
 //! that reaches across a solid cell sees, from there on, the mirror image of the cells on its
-//! own side (depth, tangential momentum and bed the mirrored cell's, normal momentum reversed).
-//! For two mirrored states every Riemann solver here gives zero mass flux, so the volume between
-//! walls is conserved to round-off, and a lake at rest against a wall stays at rest. A face
-//! between two solid cells, or between a solid cell and the grid's edge, carries nothing.
+//! own side (depth and tangential momentum the mirrored cell's, normal momentum reversed) on the
+//! bed continued from its side (z_edge + k (z_edge − z_inner) in layer k), so that the wall
+//! cell's surface slope, and with it its bed drive, is the terrain's. The bed is continued where
+//! the cell before the wall and the one inside it are wet, and mirrored elsewhere: still water
+//! in a pit against a wall, with dry and higher ground inside, would on a continued bed see a
+//! surface falling into the wall, and the pit's water was driven into it (found by the lake at
+//! rest property, `tests/tests/properties/fv.rs`). The flux through a wall
+//! face is made from the fluid side's face values and their mirror image, not from the ghosts'
+//! reconstruction: for two mirrored states every Riemann solver here gives zero mass flux, so
+//! the volume between walls is conserved to round-off, a lake at rest against a wall stays at
+//! rest, and a layer that friction holds on a slope stays at rest against a wall as it does
+//! anywhere else. A face between two solid cells, or between a solid cell and the grid's edge,
+//! carries nothing.
 //!
 //! # Static faces
 //!
@@ -84,7 +93,7 @@
 //! resting on a slope gentler than φ_bed stays exactly at rest, edges included; a mass released
 //! from rest starts to move its mass one step after its momentum.
 
-use super::boundary::{Boundaries, Edge};
+use super::boundary::{Bc, Boundaries, Edge};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
 use super::earth::EarthPressureLaw;
 use super::friction::{Basal, FrictionLaw};
@@ -102,16 +111,16 @@ use crate::Real;
 #[inline]
 pub(crate) fn line_cell<T: Real>(
     st: &StateRef<'_, T>,
-    bcs: &Boundaries<T>,
+    (bcs, hd): (&Boundaries<T>, T),
     line: (Axis, usize),
     anchor: isize,
     k: isize,
     t: T,
 ) -> LineCell<T> {
     if st.solid.is_empty() {
-        edge_cell(st, bcs, line, k, t)
+        edge_cell(st, (bcs, hd), line, k, t)
     } else {
-        walled_cell(st, bcs, line, anchor, k, t)
+        walled_cell(st, (bcs, hd), line, anchor, k, t)
     }
 }
 
@@ -120,13 +129,15 @@ pub(crate) fn line_cell<T: Real>(
 #[inline(never)]
 fn walled_cell<T: Real>(
     st: &StateRef<'_, T>,
-    bcs: &Boundaries<T>,
+    (bcs, hd): (&Boundaries<T>, T),
     (axis, line): (Axis, usize),
     anchor: isize,
     k: isize,
     t: T,
 ) -> LineCell<T> {
-    let (mut k, mut flip) = (k, false);
+    let (k0, mut k, mut flips) = (k, k, 0u32);
+    // The fluid cell before the first wall, and the direction towards that wall.
+    let mut first = (anchor, 1isize);
     // A stencil reaches two cells beyond its anchor: at most two walls to reflect across.
     for _ in 0..4 {
         let step = if k > anchor { 1 } else { -1 };
@@ -140,16 +151,42 @@ fn walled_cell<T: Real>(
             }
         }
         let Some(s) = wall else { break };
+        if flips == 0 {
+            first = (s - step, step);
+        }
         // The wall face is at s − ½ (k > anchor) or s + ½: k's mirror across it.
         k = if step > 0 {
             2 * s - 1 - k
         } else {
             2 * s + 1 - k
         };
-        flip = !flip;
+        flips += 1;
     }
-    let c = edge_cell(st, bcs, (axis, line), k, t);
-    if flip { LineCell { qn: -c.qn, ..c } } else { c }
+    let c = edge_cell(st, (bcs, hd), (axis, line), k, t);
+    match flips {
+        0 => c,
+        1 => {
+            // One wall: its ghost stands on the bed continued from the fluid side, where the
+            // cell before the wall and the one inside it are wet (module documentation).
+            let (edge, step) = first;
+            let n = st.len(axis) as isize;
+            let inner = edge - step;
+            let cell = |m: isize| st.line_cell(axis, line, m.clamp(0, n - 1) as usize);
+            let (e, i) = (cell(edge), cell(inner));
+            let continued =
+                (0..n).contains(&inner) && !st.is_solid(axis, line, inner) && e.h > hd && i.h > hd;
+            let z = if continued {
+                let layer = T::from_u32((k0 - edge).unsigned_abs().min(8) as u32);
+                e.z + layer * (e.z - i.z)
+            } else {
+                c.z
+            };
+            LineCell { qn: -c.qn, z, ..c }
+        }
+        // Between two walls (a channel one or two cells wide) the mirror image of the mirror.
+        f if f % 2 == 1 => LineCell { qn: -c.qn, ..c },
+        _ => c,
+    }
 }
 
 /// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame:
@@ -157,7 +194,7 @@ fn walled_cell<T: Real>(
 #[inline]
 fn edge_cell<T: Real>(
     st: &StateRef<'_, T>,
-    bcs: &Boundaries<T>,
+    bcs: (&Boundaries<T>, T),
     (axis, line): (Axis, usize),
     k: isize,
     t: T,
@@ -193,21 +230,28 @@ fn ghost_layer(axis: Axis, n: isize, k: isize) -> (Edge, isize, isize, isize, is
 /// that edge's ghost (a line one cell long between walls is the cell between two mirrors).
 fn edge_ghost<T: Real>(
     st: &StateRef<'_, T>,
-    bcs: &Boundaries<T>,
+    (bcs, hd): (&Boundaries<T>, T),
     (axis, line): (Axis, usize),
     k: isize,
     t: T,
 ) -> LineCell<T> {
     let n = st.len(axis) as isize;
-    let at = |m: isize| st.line_cell(axis, line, m.max(0) as usize);
+    let at = |m: isize| st.line_cell(axis, line, m.clamp(0, n - 1) as usize);
     // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
     // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
-    // uniform flow down a slope chokes at the edge.
-    let outside = |edge_index: isize, inner: isize, layer: isize| {
+    // uniform flow down a slope chokes at the edge. Beyond a wall it does so where the edge
+    // cell and the one inside it are wet; elsewhere the wall mirrors the bed (`mirror`).
+    let outside = |edge: Edge, edge_index: isize, inner: isize, (layer, mirror): (isize, isize)| {
         move || {
             let c = at(edge_index);
-            let i = at(inner.min(n - 1)).z;
-            (c, c.z + T::from_u32(layer.min(8) as u32) * (c.z - i))
+            let i = at(inner);
+            let wall = matches!(bcs.on(edge), Bc::Wall);
+            let z = if wall && !(n > 1 && c.h > hd && i.h > hd) {
+                at(mirror).z
+            } else {
+                c.z + T::from_u32(layer.min(8) as u32) * (c.z - i.z)
+            };
+            (c, z)
         }
     };
     let (edge, mirror, edge_index, inner, layer) = ghost_layer(axis, n, k);
@@ -216,10 +260,15 @@ fn edge_ghost<T: Real>(
             at(mirror)
         } else {
             let (far, m, e, i, l) = ghost_layer(axis, n, mirror);
-            bcs.ghost_with(far, || at(m), outside(e, i, l), t)
+            bcs.ghost_with(far, || at(m), outside(far, e, i, (l, m)), t)
         }
     };
-    bcs.ghost_with(edge, mirrored, outside(edge_index, inner, layer), t)
+    bcs.ghost_with(
+        edge,
+        mirrored,
+        outside(edge, edge_index, inner, (layer, mirror)),
+        t,
+    )
 }
 
 /// The flux through face `f` of a line (between cells f − 1 and f), from the cells as the
@@ -249,12 +298,38 @@ fn line_face<C: Config>(
         (false, true) if k > 0 => (k - 1, k - 1),
         _ => return FaceFlux::ZERO,
     };
-    let c = |a: isize, q: isize| line_cell(st, &m.bcs, (axis, line), a, q, t);
+    let (lower, upper) = match axis {
+        Axis::X => (Edge::West, Edge::East),
+        Axis::Y => (Edge::South, Edge::North),
+    };
+    let is_wall = |e: Edge| matches!(m.bcs.on(e), Bc::Wall);
+    let wall = if sl || (k == 0 && is_wall(lower)) {
+        Wall::Left
+    } else if sr || (k == n && is_wall(upper)) {
+        Wall::Right
+    } else {
+        Wall::None
+    };
+    let hd = m.phys.h_dry();
+    let c = |a: isize, q: isize| line_cell(st, (&m.bcs, hd), (axis, line), a, q, t);
     face_flux(
         m,
         &[c(al, k - 2), c(al, k - 1), c(ar, k), c(ar, k + 1)],
         is_static,
+        wall,
     )
+}
+
+/// Which side of a face is a wall (an edge wall or a solid cell), whose face values are the
+/// mirror image of the other side's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Wall {
+    /// Fluid on both sides.
+    None,
+    /// The left (lower) side is the wall.
+    Left,
+    /// The right (upper) side is the wall.
+    Right,
 }
 
 /// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
@@ -332,6 +407,7 @@ pub(crate) fn face_flux<C: Config>(
     m: &Model<C>,
     s: &[LineCell<C::T>; 4],
     is_static: bool,
+    wall: Wall,
 ) -> FaceFlux<C::T> {
     let [c0, c1, c2, c3] = s;
     let phys = &m.phys;
@@ -343,8 +419,27 @@ pub(crate) fn face_flux<C: Config>(
     // The east face of c1 and the west face of c2. Only the rule of this face matters for the
     // values at it; the other face of each cell gets the same rule, unused.
     let rule = face_rule([c0, c1, c2, c3], rc, hd);
-    let [(_, h_l), (_, eta_l), (_, u_l), (_, v_l)] = faces([c0, c1, c2], rc, hd, (rule, rule));
-    let [(h_r, _), (eta_r, _), (u_r, _), (v_r, _)] = faces([c1, c2, c3], rc, hd, (rule, rule));
+    let left = || {
+        let [(_, h), (_, eta), (_, u), (_, v)] = faces([c0, c1, c2], rc, hd, (rule, rule));
+        (h, eta, u, v)
+    };
+    let right = || {
+        let [(h, _), (eta, _), (u, _), (v, _)] = faces([c1, c2, c3], rc, hd, (rule, rule));
+        (h, eta, u, v)
+    };
+    // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
+    let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
+    let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match wall {
+        Wall::None => (left(), right()),
+        Wall::Left => {
+            let r = right();
+            (mirror(r), r)
+        }
+        Wall::Right => {
+            let l = left();
+            (l, mirror(l))
+        }
+    };
     let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
     let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
     let zero = C::T::ZERO;
@@ -452,8 +547,9 @@ pub(crate) fn cell_rate<C: Config>(
     let rc = m.scheme.recon();
     let (dx, dy) = st.spacing;
     let (ii, jj) = (i as isize, j as isize);
-    let cx = |q: isize| line_cell(st, &m.bcs, (Axis::X, j), ii, q, t);
-    let cy = |q: isize| line_cell(st, &m.bcs, (Axis::Y, i), jj, q, t);
+    let hd = m.phys.h_dry();
+    let cx = |q: isize| line_cell(st, (&m.bcs, hd), (Axis::X, j), ii, q, t);
+    let cy = |q: isize| line_cell(st, (&m.bcs, hd), (Axis::Y, i), jj, q, t);
     let mut rx = [zero; 3];
     let mut ry = [zero; 3];
     for k in 0..3 {

@@ -301,8 +301,8 @@ fn line_cell() -> BoxedStrategy<LineCell<f64>> {
         .boxed()
 }
 
-/// The ghost cell beyond an edge (module documentation of `boundary`): a wall mirrors its cell
-/// and reverses the normal momentum (free slip along it); an open edge copies the edge cell with
+/// The ghost cell beyond an edge (module documentation of `boundary`): a wall mirrors its cell's
+/// depth and momenta on the bed it is given and reverses the normal momentum (free slip along it); an open edge copies the edge cell with
 /// the bed it is given and keeps the normal momentum only where it leaves the domain; an inflow
 /// is the hydrograph's depth and discharge into the domain, with no momentum along the edge.
 fn ghost_case(
@@ -318,6 +318,7 @@ fn ghost_case(
         wall,
         LineCell {
             qn: -mirror.qn,
+            z: z_out,
             ..mirror
         }
     );
