@@ -171,7 +171,7 @@ fn walled_cell<T: Real>(
             let (edge, step) = first;
             let n = st.len(axis) as isize;
             let inner = edge - step;
-            let cell = |m: isize| st.line_cell(axis, line, m.clamp(0, n - 1) as usize);
+            let cell = |m: isize| st.line_cell(axis, line, m.min(n - 1).max(0) as usize);
             let (e, i) = (cell(edge), cell(inner));
             let continued =
                 (0..n).contains(&inner) && !st.is_solid(axis, line, inner) && e.h > hd && i.h > hd;
@@ -236,7 +236,7 @@ fn edge_ghost<T: Real>(
     t: T,
 ) -> LineCell<T> {
     let n = st.len(axis) as isize;
-    let at = |m: isize| st.line_cell(axis, line, m.clamp(0, n - 1) as usize);
+    let at = |m: isize| st.line_cell(axis, line, m.min(n - 1).max(0) as usize);
     // The bed beyond an open or inflow edge continues the edge cell's slope: on a flat ghost
     // the limiter zeroes the edge cell's η slope and with it the cell's bed drive, and a
     // uniform flow down a slope chokes at the edge. Beyond a wall it does so where the edge
@@ -429,16 +429,14 @@ pub(crate) fn face_flux<C: Config>(
     };
     // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
     let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
-    let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match wall {
-        Wall::None => (left(), right()),
-        Wall::Left => {
-            let r = right();
-            (mirror(r), r)
-        }
-        Wall::Right => {
-            let l = left();
-            (l, mirror(l))
-        }
+    // Each side's values made once (one copy of each in the code).
+    let l = (wall != Wall::Left).then(left);
+    let r = (wall != Wall::Right).then(right);
+    let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match (l, r) {
+        (Some(l), Some(r)) => (l, r),
+        (Some(l), None) => (l, mirror(l)),
+        (None, Some(r)) => (mirror(r), r),
+        (None, None) => return FaceFlux::ZERO,
     };
     let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
     let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
