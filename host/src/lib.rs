@@ -41,6 +41,7 @@
 //! | [`commands::run`] | `talus run`: a scene run and its outputs written |
 //! | [`commands::replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
 //! | [`commands::export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
+//! | [`commands::export_station`] | `talus export-station`: a station file as a Rust module for a station's firmware |
 //!
 //! # Who may import whom
 //!

@@ -37,4 +37,7 @@ pub enum Command {
     /// Writes a scene as a Rust module for a firmware build: terrain and initial state as
     /// constant tables, the physics as types.
     ExportFirmware(crate::commands::export::ExportArgs),
+    /// Writes a station file as a Rust module for a station's firmware: the surveyed channel as
+    /// a constant table, the physics as types, the gauge, forecast and warnings in `station()`.
+    ExportStation(crate::commands::export_station::ExportStationArgs),
 }

@@ -60,7 +60,7 @@ pub fn load(arg: &str) -> Result<(Scene, PathBuf), Failure> {
 
 /// A number as a Rust literal of the scalar: rounded to it, printed as the shortest text that
 /// reads back to the same value.
-fn lit(v: f64, scalar: ScalarKind) -> String {
+pub(crate) fn lit(v: f64, scalar: ScalarKind) -> String {
     // Debug prints a float with a point or an exponent (`2.0`, `1e-10`), so the text is a float
     // literal, never an integer one.
     match scalar {
@@ -94,13 +94,13 @@ fn representable(key: &str, v: f64, scalar: ScalarKind) -> Result<(), Failure> {
 
 /// The literals of one module: each checked by [`representable`] as it is written, the first
 /// value the scalar cannot hold kept for the error.
-struct Literals {
+pub(crate) struct Literals {
     scalar: ScalarKind,
     bad: std::cell::RefCell<Option<Failure>>,
 }
 
 impl Literals {
-    fn new(scalar: ScalarKind) -> Self {
+    pub(crate) fn new(scalar: ScalarKind) -> Self {
         Literals {
             scalar,
             bad: std::cell::RefCell::new(None),
@@ -108,7 +108,7 @@ impl Literals {
     }
 
     /// `v` (the scene's `key`) as a literal of the scalar.
-    fn lit(&self, key: &str, v: f64) -> String {
+    pub(crate) fn lit(&self, key: &str, v: f64) -> String {
         if let Err(e) = representable(key, v, self.scalar) {
             self.bad.borrow_mut().get_or_insert(e);
         }
@@ -116,7 +116,7 @@ impl Literals {
     }
 
     /// `Ok` if every literal written was representable.
-    fn finish(self) -> Result<(), Failure> {
+    pub(crate) fn finish(self) -> Result<(), Failure> {
         self.bad.into_inner().map_or(Ok(()), Err)
     }
 }
@@ -157,39 +157,70 @@ fn bc_expr(edge: &str, spec: &BcSpec, l: &Literals) -> String {
     }
 }
 
-/// The module text of `scene` (relative paths against `base`) in the scalar `scalar`.
-pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, Failure> {
-    let built = scene.build(base)?;
-    let (nx, ny) = built.grid.size();
-    if nx * ny > MAX_CELLS {
-        return Err(Failure::input(format!(
-            "invalid grid in the scene: {nx} x {ny} = {} cells (valid: nx * ny <= {MAX_CELLS}, \
-             64 x 64, for a firmware grid)",
-            nx * ny
-        )));
+/// The parts of a model as Rust source: each part's type and the expression that makes it,
+/// as `talus export-firmware` and `talus export-station` write them.
+pub(crate) struct ModelParts {
+    pub(crate) flux: &'static str,
+    pub(crate) flux_value: &'static str,
+    pub(crate) recon: &'static str,
+    pub(crate) recon_value: &'static str,
+    pub(crate) earth: String,
+    pub(crate) earth_value: String,
+    pub(crate) friction: String,
+    pub(crate) friction_value: String,
+    pub(crate) entrains: bool,
+    pub(crate) boussinesq: bool,
+    pub(crate) disp_ty: &'static str,
+    pub(crate) disp_value: String,
+}
+
+impl ModelParts {
+    /// The names of the kernel's `fv` items the parts use.
+    pub(crate) fn uses(&self) -> Vec<&str> {
+        let mut words: Vec<&str> = Vec::new();
+        for w in [self.flux, self.recon, &self.earth, &self.friction, self.disp_ty]
+            .iter()
+            .flat_map(|t| t.split(['<', '>', ',', ' ']))
+        {
+            if !w.is_empty() && w != "T" && !words.contains(&w) {
+                words.push(w);
+            }
+        }
+        words
     }
-    if scalar == ScalarKind::Micromath {
-        return Err(Failure::input(
-            "invalid scalar f32-micromath for export-firmware (valid: f32 or f64; micromath's \
-             functions are rejected for the physics)"
-                .to_string(),
-        ));
+
+    /// The type aliases `Flux`, `Recon`, `Earth`, `Friction` and `Disp`.
+    pub(crate) fn write_types(&self, w: &mut String) {
+        let _ = writeln!(w, "/// The approximate Riemann solver.");
+        let _ = writeln!(w, "pub type Flux = {};", self.flux);
+        let _ = writeln!(w, "/// The reconstruction.");
+        let _ = writeln!(w, "pub type Recon = {};", self.recon);
+        let _ = writeln!(w, "/// The earth-pressure law (eqs. 39, 41).");
+        let _ = writeln!(w, "pub type Earth = {};", self.earth);
+        let _ = writeln!(w, "/// The bed friction law (eqs. 41, 43).");
+        let _ = writeln!(w, "pub type Friction = {};", self.friction);
+        let _ = writeln!(
+            w,
+            "/// The vertical stress: hydrostatic, or the Boussinesq correction of eqs. (29)-(32)."
+        );
+        let _ = writeln!(w, "pub type Disp = {};", self.disp_ty);
     }
-    if scalar == ScalarKind::Fixed {
-        return Err(Failure::input(
-            "invalid --scalar fixed for export-firmware (valid: f32 or f64; a fixed-point \
-             scene's tables are not written yet: `Fx32` has no float literals)"
-                .to_string(),
-        ));
-    }
-    let s = scalar;
-    let lits = Literals::new(s);
+}
+
+/// The parts of the model of `material` and `numerics` whose friction law, as the host made
+/// it, is `basal`; literals through `lits`.
+pub(crate) fn model_parts(
+    material: &Material,
+    numerics: &crate::scene::Numerics,
+    (law, growth): (&AnyFriction<f64>, f64),
+    lits: &Literals,
+) -> ModelParts {
     let l = |key: &str, v: f64| lits.lit(key, v);
-    let n = &scene.numerics;
-    let (flux, flux_value, flux_uses) = n.flux.rust();
-    let (recon, recon_value, recon_uses) = n.reconstruction.rust();
+    let n = numerics;
+    let (flux, flux_value, _) = n.flux.rust();
+    let (recon, recon_value, _) = n.reconstruction.rust();
     const DEG: f64 = std::f64::consts::PI / 180.0;
-    let (earth, earth_value) = match scene.material {
+    let (earth, earth_value) = match *material {
         Material::Water { .. } => ("Water".to_string(), "Water".to_string()),
         Material::Granular {
             phi_int_deg,
@@ -219,10 +250,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
             format!("ConstantK::new({})?", l("material.k", k)),
         ),
     };
-    let g = scene.material.g();
-    // The friction coefficients as the host computes them (in f64), then rounded.
-    let basal = built.model.physics().friction();
-    let (friction, friction_value) = match basal.law() {
+    let (friction, friction_value) = match law {
         AnyFriction::None => ("Frictionless".to_string(), "Frictionless".to_string()),
         AnyFriction::Coulomb(c) => (
             "Coulomb<T>".to_string(),
@@ -257,19 +285,100 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         }
     };
     // A law that entrains is wrapped, and the grid carries the erodible layer.
-    let entrains = basal.growth() > 0.0;
+    let entrains = growth > 0.0;
     let (friction, friction_value) = if entrains {
         (
             format!("Entraining<{friction}, T>"),
             format!(
                 "Entraining::new({friction_value}, {})?",
-                l("entrainment.rate", basal.growth())
+                l("entrainment.rate", growth)
             ),
         )
     } else {
         (friction, friction_value)
     };
     let boussinesq = n.pressure == Pressure::Boussinesq;
+    let (disp_ty, disp_value) = if boussinesq {
+        (
+            "Boussinesq<T>",
+            format!(
+                "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?",
+                l("numerics.alpha", n.alpha),
+                n.nh_sweeps,
+                l("numerics.nh_off_depth", n.nh_off_depth),
+                l("numerics.nh_off_froude", n.nh_off_froude)
+            ),
+        )
+    } else {
+        ("Hydrostatic", "Hydrostatic".to_string())
+    };
+    ModelParts {
+        flux,
+        flux_value,
+        recon,
+        recon_value,
+        earth,
+        earth_value,
+        friction,
+        friction_value,
+        entrains,
+        boussinesq,
+        disp_ty,
+        disp_value,
+    }
+}
+
+/// The module text of `scene` (relative paths against `base`) in the scalar `scalar`.
+pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, Failure> {
+    let built = scene.build(base)?;
+    let (nx, ny) = built.grid.size();
+    if nx * ny > MAX_CELLS {
+        return Err(Failure::input(format!(
+            "invalid grid in the scene: {nx} x {ny} = {} cells (valid: nx * ny <= {MAX_CELLS}, \
+             64 x 64, for a firmware grid)",
+            nx * ny
+        )));
+    }
+    if scalar == ScalarKind::Micromath {
+        return Err(Failure::input(
+            "invalid scalar f32-micromath for export-firmware (valid: f32 or f64; micromath's \
+             functions are rejected for the physics)"
+                .to_string(),
+        ));
+    }
+    if scalar == ScalarKind::Fixed {
+        return Err(Failure::input(
+            "invalid --scalar fixed for export-firmware (valid: f32 or f64; a fixed-point \
+             scene's tables are not written yet: `Fx32` has no float literals)"
+                .to_string(),
+        ));
+    }
+    let s = scalar;
+    let lits = Literals::new(s);
+    let l = |key: &str, v: f64| lits.lit(key, v);
+    let n = &scene.numerics;
+    let basal = built.model.physics().friction();
+    let parts = model_parts(
+        &scene.material,
+        n,
+        (basal.law(), basal.growth()),
+        &lits,
+    );
+    let ModelParts {
+        flux,
+        flux_value,
+        recon,
+        recon_value,
+        earth,
+        earth_value,
+        friction,
+        friction_value,
+        entrains,
+        boussinesq,
+        disp_ty,
+        disp_value,
+    } = &parts;
+    let g = scene.material.g();
     let (dx, dy) = built.grid.spacing();
     let scalar_name = match s {
         ScalarKind::F32 | ScalarKind::Micromath => "f32",
@@ -299,27 +408,11 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "Physics",
         "Scheme",
     ];
-    uses.extend(flux_uses.iter().chain(recon_uses));
-    let mut words: Vec<&str> = vec![earth.trim_end_matches("<T>")];
-    for w in friction.split(['<', '>', ',', ' ']) {
-        if !w.is_empty() && w != "T" {
-            words.push(w);
-        }
+    uses.extend(parts.uses());
+    if *entrains {
+        uses.push("Erodible");
     }
-    if entrains {
-        words.push("Erodible");
-    }
-    for base in words {
-        if !uses.contains(&base) {
-            uses.push(base);
-        }
-    }
-    uses.push(if boussinesq {
-        "Boussinesq"
-    } else {
-        "Hydrostatic"
-    });
-    if boussinesq {
+    if *boussinesq {
         uses.push("NhScratch");
     }
     let b = &scene.boundaries;
@@ -366,26 +459,9 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         l("run.dt_max", scene.run.dt_max)
     );
     let _ = writeln!(w);
-    let _ = writeln!(w, "/// The approximate Riemann solver.");
-    let _ = writeln!(w, "pub type Flux = {flux};");
-    let _ = writeln!(w, "/// The reconstruction.");
-    let _ = writeln!(w, "pub type Recon = {recon};");
-    let _ = writeln!(w, "/// The earth-pressure law (eqs. 39, 41).");
-    let _ = writeln!(w, "pub type Earth = {earth};");
-    let _ = writeln!(w, "/// The bed friction law (eqs. 41, 43).");
-    let _ = writeln!(w, "pub type Friction = {friction};");
-    let _ = writeln!(
-        w,
-        "/// The vertical stress: hydrostatic, or the Boussinesq correction of eqs. (29)-(32)."
-    );
-    let disp_ty = if boussinesq {
-        "Boussinesq<T>"
-    } else {
-        "Hydrostatic"
-    };
-    let _ = writeln!(w, "pub type Disp = {disp_ty};");
+    parts.write_types(w);
     let _ = writeln!(w, "/// The storage of the dispersive part.");
-    let scratch_ty = if boussinesq {
+    let scratch_ty = if *boussinesq {
         "NhScratch<T, NX, NY>"
     } else {
         "()"
@@ -396,7 +472,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         "/// The scene's grid: state, bed, the step's work arrays and the dispersive part's \
          storage."
     );
-    if entrains {
+    if *entrains {
         let _ = writeln!(
             w,
             "pub type SceneGrid = Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>>;"
@@ -414,17 +490,6 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
          type Earth = Earth;\n    type Friction = Friction;\n    type Disp = Disp;\n}}"
     );
     let _ = writeln!(w);
-    let disp_value = if boussinesq {
-        format!(
-            "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?",
-            l("numerics.alpha", n.alpha),
-            n.nh_sweeps,
-            l("numerics.nh_off_depth", n.nh_off_depth),
-            l("numerics.nh_off_froude", n.nh_off_froude)
-        )
-    } else {
-        "Hydrostatic".to_string()
-    };
     let _ = writeln!(
         w,
         "/// The model: the scheme (flux, reconstruction, Courant number), gravity, earth \
@@ -461,7 +526,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
          for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        \
          for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            \
          grid.set(i, j, Cell {{ h, hu, hv }})?;\n        }}\n    }}\n{}    Ok(())\n}}",
-        if entrains {
+        if *entrains {
             "    for (j, row) in E.iter().enumerate() {\n        \
              for (i, &e) in row.iter().enumerate() {\n            \
              grid.set_erodible(i, j, e)?;\n        }\n    }\n"
@@ -485,7 +550,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     table(w, "H", "Initial depth h (m).", &h, nx, &lits);
     table(w, "HU", "Initial momentum hu (m²/s).", &hu, nx, &lits);
     table(w, "HV", "Initial momentum hv (m²/s).", &hv, nx, &lits);
-    if entrains {
+    if *entrains {
         table(
             w,
             "E",

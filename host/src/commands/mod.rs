@@ -11,12 +11,14 @@
 //! | `run` | [`run`] |
 //! | `replay` | [`replay`] |
 //! | `export-firmware` | [`export`] |
+//! | `export-station` | [`export_station`] |
 //!
 //! The flags of a command are defined next to its code and gathered by [`cli`].
 
 pub mod case;
 pub mod cli;
 pub mod export;
+pub mod export_station;
 pub mod reference;
 pub mod replay;
 pub mod run;
@@ -38,5 +40,6 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Run(a) => run::run(a),
         Command::Replay(a) => replay::run_command(a),
         Command::ExportFirmware(a) => export::run(a),
+        Command::ExportStation(a) => export_station::run(a),
     }
 }

@@ -274,7 +274,7 @@ impl StationFile {
     /// The material's physics and the scheme, made as a scene makes them
     /// ([`Material::physics`], [`Numerics::scheme`]); a bad value is named by its key.
     #[allow(clippy::type_complexity)]
-    fn physics(
+    pub(crate) fn physics(
         &self,
     ) -> Result<
         (
@@ -289,7 +289,8 @@ impl StationFile {
         Ok((phys, scheme))
     }
 
-    fn channel<const NX: usize>(&self, base: &Path) -> Result<Channel<f64, NX>, Failure> {
+    /// The channel of `[channel]` in NX cells (relative paths against `base`).
+    pub(crate) fn channel<const NX: usize>(&self, base: &Path) -> Result<Channel<f64, NX>, Failure> {
         let c = &self.channel;
         match (&c.profile, c.length, c.slope_deg) {
             (Some(p), None, None) => {

@@ -1,0 +1,205 @@
+//! `talus export-station` against `talus replay`, and the firmware's station against the host.
+//!
+//! The truths: `talus replay` is the station loop of the kernel driven from a station file; the
+//! exported module must build the same station, so in f64 (`stations/example_f64.rs`, exported
+//! from `tests/data/station/station.toml`) it gives the same flag and prediction after every
+//! example reading, bit for bit. The firmware's modules (`kernel/firmware/src/stations/`,
+//! f32, a 10-minute forecast at 100, 200 and 400 cells) must be what the exporter writes now,
+//! and their warning levels those of replay in f64. Under QEMU the firmware's predictions are
+//! the host's run of the same f32 module, bit for bit (`--ignored`, with the output that
+//! `scripts/check` hands over in `TALUS_STATION_OUTPUT`).
+
+// Helpers outside #[test] functions unwrap too: a panic there is a failing test (clippy.toml).
+#![allow(clippy::unwrap_used)]
+
+use std::path::{Path, PathBuf};
+use talus_host::commands::export_station::render;
+use talus_host::commands::replay::{self, HISTORY, StationFile, read_readings};
+use talus_host::progress::Progress;
+use talus_host::steady::numerics::ScalarKind;
+use talus_kernel::station::{Prediction, Reading, ReadingFlag, WarningLevel};
+
+#[rustfmt::skip]
+#[allow(dead_code)]
+#[path = "stations/example_f64.rs"]
+mod example_f64;
+
+#[rustfmt::skip]
+#[allow(dead_code)]
+#[path = "../../kernel/firmware/src/stations/torrent_100.rs"]
+mod torrent_100;
+#[rustfmt::skip]
+#[allow(dead_code)]
+#[path = "../../kernel/firmware/src/stations/torrent_200.rs"]
+mod torrent_200;
+#[rustfmt::skip]
+#[allow(dead_code)]
+#[path = "../../kernel/firmware/src/stations/torrent_400.rs"]
+mod torrent_400;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn station_dir() -> PathBuf {
+    root().join("tests/data/station")
+}
+
+fn readings() -> Vec<Reading<f64>> {
+    read_readings(&station_dir().join("readings.csv")).unwrap()
+}
+
+/// `talus replay` of the station file `path` on the example readings: flag and prediction
+/// after every reading.
+fn replayed(path: &Path) -> Vec<(ReadingFlag, Option<Prediction<f64>>)> {
+    let file = StationFile::read(path).unwrap();
+    let base = path.parent().unwrap();
+    let mut quiet = Progress::new(false, "test");
+    let rep = replay::replay(&file, base, &readings(), &mut quiet).unwrap();
+    rep.rows.iter().map(|r| (r.flag, r.prediction)).collect()
+}
+
+/// The firmware modules: (module file, station file, history).
+const FIRMWARE: [(&str, &str, usize); 3] = [
+    ("torrent_100.rs", "torrent-100.toml", 16),
+    ("torrent_200.rs", "torrent-200.toml", 16),
+    ("torrent_400.rs", "torrent-400.toml", 16),
+];
+
+/// The module `talus export-station` writes for `station` with the example readings.
+fn export(station: &Path, history: usize, scalar: ScalarKind) -> String {
+    let file = StationFile::read(station).unwrap();
+    let name = station.file_stem().unwrap().to_string_lossy().into_owned();
+    render(
+        &file,
+        station.parent().unwrap(),
+        (&name, history),
+        scalar,
+        Some(&readings()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_committed_modules_are_what_the_exporter_writes() {
+    let fw = root().join("kernel/firmware");
+    for (module, station, history) in FIRMWARE {
+        let now = export(&fw.join("stations").join(station), history, ScalarKind::F32);
+        let committed = std::fs::read_to_string(fw.join("src/stations").join(module)).unwrap();
+        assert!(
+            now == committed,
+            "kernel/firmware/src/stations/{module} is stale: talus export-station \
+             kernel/firmware/stations/{station} --history {history} --readings \
+             tests/data/station/readings.csv --out kernel/firmware/src/stations/{module}"
+        );
+    }
+    let now = export(&station_dir().join("station.toml"), HISTORY, ScalarKind::F64);
+    let committed =
+        std::fs::read_to_string(root().join("tests/tests/stations/example_f64.rs")).unwrap();
+    assert!(
+        now == committed,
+        "tests/tests/stations/example_f64.rs is stale: talus export-station \
+         tests/data/station/station.toml --scalar f64 --readings tests/data/station/readings.csv \
+         --out tests/tests/stations/example_f64.rs"
+    );
+}
+
+/// Runs a station module's station on its readings: flag and prediction after each (the
+/// standing one after a skipped reading, as replay reports it), and whether it is new.
+macro_rules! run_module {
+    ($m:ident) => {{
+        let mut st = $m::station().unwrap();
+        let mut out = Vec::new();
+        for r in $m::READINGS.iter() {
+            let up = st.push(*r).unwrap();
+            let fresh = up.prediction.is_some();
+            out.push((up.flag, up.prediction.or(st.prediction().copied()), fresh));
+        }
+        out
+    }};
+}
+
+#[test]
+fn the_exported_station_in_f64_is_replay_bit_for_bit() {
+    let exported = run_module!(example_f64);
+    let replayed = replayed(&station_dir().join("station.toml"));
+    assert_eq!(exported.len(), replayed.len());
+    let mut levels = Vec::new();
+    for (k, ((flag, p, _), r)) in exported.iter().zip(&replayed).enumerate() {
+        assert_eq!(&(*flag, *p), r, "reading {}: the exported station differs from replay", k + 1);
+        levels.push(p.map_or(WarningLevel::None, |p| p.level));
+    }
+    println!("{} readings, levels {levels:?}", exported.len());
+    assert!(
+        levels.contains(&WarningLevel::Alarm),
+        "the example surge raises no alarm"
+    );
+}
+
+#[test]
+fn the_firmware_stations_warn_as_replay_does() {
+    let fw = root().join("kernel/firmware/stations");
+    let runs = [
+        run_module!(torrent_100),
+        run_module!(torrent_200),
+        run_module!(torrent_400),
+    ];
+    for ((_, station, _), f32_run) in FIRMWARE.iter().zip(&runs) {
+        let replayed = replayed(&fw.join(station));
+        let level = |p: &Option<Prediction<f64>>| p.map_or(WarningLevel::None, |p| p.level);
+        let host: Vec<WarningLevel> = replayed.iter().map(|(_, p)| level(p)).collect();
+        let device: Vec<WarningLevel> = f32_run
+            .iter()
+            .map(|(_, p, _)| p.map_or(WarningLevel::None, |p| p.level))
+            .collect();
+        println!("{station}: {device:?}");
+        assert_eq!(device, host, "{station}: f32 warning levels differ from replay's f64");
+    }
+}
+
+/// The firmware's `station NX K level arrival peak covered steps` lines against the host's run
+/// of the same modules, bit for bit.
+#[test]
+#[ignore = "needs the QEMU run's output (scripts/check sets TALUS_STATION_OUTPUT)"]
+fn the_firmware_station_is_the_host_station_bit_for_bit() {
+    let path = std::env::var("TALUS_STATION_OUTPUT").expect("TALUS_STATION_OUTPUT");
+    let text = std::fs::read_to_string(path).unwrap();
+    let lines: Vec<Vec<&str>> = text
+        .lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>())
+        .filter(|w| w.first() == Some(&"station"))
+        .collect();
+    let hex = |v: f32| format!("0x{:08x}", v.to_bits());
+    let mut expected = Vec::new();
+    for (nx, run) in [
+        (100, run_module!(torrent_100)),
+        (200, run_module!(torrent_200)),
+        (400, run_module!(torrent_400)),
+    ] {
+        for (k, (_, p, fresh)) in run.iter().enumerate() {
+            let (Some(p), true) = (p, fresh) else {
+                continue;
+            };
+            let level = match p.level {
+                WarningLevel::None => 0,
+                WarningLevel::Watch => 1,
+                WarningLevel::Warning => 2,
+                WarningLevel::Alarm => 3,
+            };
+            expected.push(vec![
+                "station".to_string(),
+                nx.to_string(),
+                k.to_string(),
+                level.to_string(),
+                hex(p.arrival.unwrap_or(-1.0)),
+                hex(p.peak_depth),
+                hex(p.covered),
+                p.steps.to_string(),
+            ]);
+        }
+    }
+    assert_eq!(lines.len(), expected.len(), "prediction lines");
+    for (got, want) in lines.iter().zip(&expected) {
+        assert_eq!(got, want);
+    }
+}
