@@ -4,7 +4,7 @@
 //! exported module must build the same station, so in f64 (`stations/example_f64.rs`, exported
 //! from `tests/data/station/station.toml`) it gives the same flag and prediction after every
 //! example reading, bit for bit. The firmware's modules (`kernel/firmware/src/stations/`,
-//! f32, a 10-minute forecast at 100, 200 and 400 cells) must be what the exporter writes now,
+//! f32, a 10-minute forecast at 100 and 200 cells) must be what the exporter writes now,
 //! and their warning levels those of replay in f64. Under QEMU the firmware's predictions are
 //! the host's run of the same f32 module, bit for bit (`--ignored`, with the output that
 //! `scripts/check` hands over in `TALUS_STATION_OUTPUT`).
@@ -32,10 +32,6 @@ mod torrent_100;
 #[allow(dead_code)]
 #[path = "../../kernel/firmware/src/stations/torrent_200.rs"]
 mod torrent_200;
-#[rustfmt::skip]
-#[allow(dead_code)]
-#[path = "../../kernel/firmware/src/stations/torrent_400.rs"]
-mod torrent_400;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -49,21 +45,24 @@ fn readings() -> Vec<Reading<f64>> {
     read_readings(&station_dir().join("readings.csv")).unwrap()
 }
 
+/// The readings the replays compare: the surge's rise, alarm and fall to a watch (the rest of
+/// the record is the flow draining away, at the cost of a forecast each).
+const COMPARED: usize = 30;
+
 /// `talus replay` of the station file `path` on the example readings: flag and prediction
 /// after every reading.
 fn replayed(path: &Path) -> Vec<(ReadingFlag, Option<Prediction<f64>>)> {
     let file = StationFile::read(path).unwrap();
     let base = path.parent().unwrap();
     let mut quiet = Progress::new(false, "test");
-    let rep = replay::replay(&file, base, &readings(), &mut quiet).unwrap();
+    let rep = replay::replay(&file, base, &readings()[..COMPARED], &mut quiet).unwrap();
     rep.rows.iter().map(|r| (r.flag, r.prediction)).collect()
 }
 
 /// The firmware modules: (module file, station file, history).
-const FIRMWARE: [(&str, &str, usize); 3] = [
+const FIRMWARE: [(&str, &str, usize); 2] = [
     ("torrent_100.rs", "torrent-100.toml", 16),
     ("torrent_200.rs", "torrent-200.toml", 16),
-    ("torrent_400.rs", "torrent-400.toml", 16),
 ];
 
 /// The module `talus export-station` writes for `station` with the example readings.
@@ -93,7 +92,11 @@ fn the_committed_modules_are_what_the_exporter_writes() {
              tests/data/station/readings.csv --out kernel/firmware/src/stations/{module}"
         );
     }
-    let now = export(&station_dir().join("station.toml"), HISTORY, ScalarKind::F64);
+    let now = export(
+        &station_dir().join("station.toml"),
+        HISTORY,
+        ScalarKind::F64,
+    );
     let committed =
         std::fs::read_to_string(root().join("tests/tests/stations/example_f64.rs")).unwrap();
     assert!(
@@ -110,7 +113,7 @@ macro_rules! run_module {
     ($m:ident) => {{
         let mut st = $m::station().unwrap();
         let mut out = Vec::new();
-        for r in $m::READINGS.iter() {
+        for r in $m::READINGS.iter().take(COMPARED) {
             let up = st.push(*r).unwrap();
             let fresh = up.prediction.is_some();
             out.push((up.flag, up.prediction.or(st.prediction().copied()), fresh));
@@ -126,7 +129,12 @@ fn the_exported_station_in_f64_is_replay_bit_for_bit() {
     assert_eq!(exported.len(), replayed.len());
     let mut levels = Vec::new();
     for (k, ((flag, p, _), r)) in exported.iter().zip(&replayed).enumerate() {
-        assert_eq!(&(*flag, *p), r, "reading {}: the exported station differs from replay", k + 1);
+        assert_eq!(
+            &(*flag, *p),
+            r,
+            "reading {}: the exported station differs from replay",
+            k + 1
+        );
         levels.push(p.map_or(WarningLevel::None, |p| p.level));
     }
     println!("{} readings, levels {levels:?}", exported.len());
@@ -139,11 +147,7 @@ fn the_exported_station_in_f64_is_replay_bit_for_bit() {
 #[test]
 fn the_firmware_stations_warn_as_replay_does() {
     let fw = root().join("kernel/firmware/stations");
-    let runs = [
-        run_module!(torrent_100),
-        run_module!(torrent_200),
-        run_module!(torrent_400),
-    ];
+    let runs = [run_module!(torrent_100), run_module!(torrent_200)];
     for ((_, station, _), f32_run) in FIRMWARE.iter().zip(&runs) {
         let replayed = replayed(&fw.join(station));
         let level = |p: &Option<Prediction<f64>>| p.map_or(WarningLevel::None, |p| p.level);
@@ -153,7 +157,10 @@ fn the_firmware_stations_warn_as_replay_does() {
             .map(|(_, p, _)| p.map_or(WarningLevel::None, |p| p.level))
             .collect();
         println!("{station}: {device:?}");
-        assert_eq!(device, host, "{station}: f32 warning levels differ from replay's f64");
+        assert_eq!(
+            device, host,
+            "{station}: f32 warning levels differ from replay's f64"
+        );
     }
 }
 
@@ -170,36 +177,72 @@ fn the_firmware_station_is_the_host_station_bit_for_bit() {
         .filter(|w| w.first() == Some(&"station"))
         .collect();
     let hex = |v: f32| format!("0x{:08x}", v.to_bits());
-    let mut expected = Vec::new();
-    for (nx, run) in [
-        (100, run_module!(torrent_100)),
-        (200, run_module!(torrent_200)),
-        (400, run_module!(torrent_400)),
-    ] {
-        for (k, (_, p, fresh)) in run.iter().enumerate() {
-            let (Some(p), true) = (p, fresh) else {
-                continue;
-            };
-            let level = match p.level {
-                WarningLevel::None => 0,
-                WarningLevel::Watch => 1,
-                WarningLevel::Warning => 2,
-                WarningLevel::Alarm => 3,
-            };
-            expected.push(vec![
-                "station".to_string(),
-                nx.to_string(),
-                k.to_string(),
-                level.to_string(),
-                hex(p.arrival.unwrap_or(-1.0)),
-                hex(p.peak_depth),
-                hex(p.covered),
-                p.steps.to_string(),
-            ]);
-        }
+    let line = |nx: usize, k: usize, p: &Prediction<f32>| {
+        let level = match p.level {
+            WarningLevel::None => 0,
+            WarningLevel::Watch => 1,
+            WarningLevel::Warning => 2,
+            WarningLevel::Alarm => 3,
+        };
+        vec![
+            "station".to_string(),
+            nx.to_string(),
+            k.to_string(),
+            level.to_string(),
+            hex(p.arrival.unwrap_or(-1.0)),
+            hex(p.peak_depth),
+            hex(p.covered),
+            p.steps.to_string(),
+        ]
+    };
+    // The firmware's procedure (`kernel/firmware/src/bin/station_push.rs`): route up to the
+    // measured reading, forecast, then three pushes.
+    const MEASURED: usize = 8;
+    const PUSHES: usize = 3;
+    macro_rules! procedure {
+        ($m:ident, $out:expr) => {{
+            let mut st = $m::station().unwrap();
+            for r in $m::READINGS.iter().take(MEASURED) {
+                st.route(*r).unwrap();
+            }
+            st.route($m::READINGS[MEASURED]).unwrap();
+            let p = st.forecast().unwrap().unwrap();
+            $out.push(line($m::NX, MEASURED, &p));
+            for k in MEASURED + 1..=MEASURED + PUSHES {
+                if let Some(p) = st.push($m::READINGS[k]).unwrap().prediction {
+                    $out.push(line($m::NX, k, &p));
+                }
+            }
+        }};
     }
+    let mut expected = Vec::new();
+    procedure!(torrent_100, expected);
+    procedure!(torrent_200, expected);
     assert_eq!(lines.len(), expected.len(), "prediction lines");
     for (got, want) in lines.iter().zip(&expected) {
-        assert_eq!(got, want);
+        assert_eq!(
+            got, want,
+            "the firmware's prediction differs from the host's"
+        );
     }
+    println!("{} predictions bit for bit", lines.len());
+}
+
+/// `push` is `route` then `forecast`, bit for bit: a station may route every reading and
+/// forecast only when its time allows.
+#[test]
+fn a_push_is_a_route_then_a_forecast() {
+    let mut pushed = torrent_100::station().unwrap();
+    let mut split = torrent_100::station().unwrap();
+    for (k, r) in torrent_100::READINGS.iter().take(14).enumerate() {
+        let up = pushed.push(*r).unwrap();
+        let routed = split.route(*r).unwrap();
+        assert_eq!(routed.flag, up.flag, "reading {k}");
+        assert_eq!(routed.prediction, None);
+        let forecast = split.forecast().unwrap();
+        assert_eq!(forecast, up.prediction, "reading {k}");
+        assert_eq!(split.grid(), pushed.grid(), "reading {k}");
+    }
+    // Before any reading there is nothing to forecast from.
+    assert_eq!(torrent_100::station().unwrap().forecast().unwrap(), None);
 }

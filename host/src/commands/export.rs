@@ -178,9 +178,15 @@ impl ModelParts {
     /// The names of the kernel's `fv` items the parts use.
     pub(crate) fn uses(&self) -> Vec<&str> {
         let mut words: Vec<&str> = Vec::new();
-        for w in [self.flux, self.recon, &self.earth, &self.friction, self.disp_ty]
-            .iter()
-            .flat_map(|t| t.split(['<', '>', ',', ' ']))
+        for w in [
+            self.flux,
+            self.recon,
+            &self.earth,
+            &self.friction,
+            self.disp_ty,
+        ]
+        .iter()
+        .flat_map(|t| t.split(['<', '>', ',', ' ']))
         {
             if !w.is_empty() && w != "T" && !words.contains(&w) {
                 words.push(w);
@@ -358,25 +364,16 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let l = |key: &str, v: f64| lits.lit(key, v);
     let n = &scene.numerics;
     let basal = built.model.physics().friction();
-    let parts = model_parts(
-        &scene.material,
-        n,
-        (basal.law(), basal.growth()),
-        &lits,
-    );
+    let parts = model_parts(&scene.material, n, (basal.law(), basal.growth()), &lits);
     let ModelParts {
-        flux,
         flux_value,
-        recon,
         recon_value,
-        earth,
         earth_value,
-        friction,
         friction_value,
         entrains,
         boussinesq,
-        disp_ty,
         disp_value,
+        ..
     } = &parts;
     let g = scene.material.g();
     let (dx, dy) = built.grid.spacing();

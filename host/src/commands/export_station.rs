@@ -86,7 +86,7 @@ fn body<const NX: usize>(
     let channel: Channel<f64, NX> = file.channel::<NX>(base)?;
     let (phys, _) = file.physics()?;
     file.numerics
-        .dispersion()
+        .dispersion::<f64>()
         .map_err(|e| Failure::in_file(e, "station file"))?;
     let lits = Literals::new(scalar);
     let l = |key: &str, v: f64| lits.lit(key, v);
@@ -142,10 +142,7 @@ fn body<const NX: usize>(
         "pub const TARGET_X: T = {};",
         l("channel.target_x", channel.target_x())
     );
-    let _ = writeln!(
-        w,
-        "/// Bulk density, for the basal pressure in Pa (kg/m³)."
-    );
+    let _ = writeln!(w, "/// Bulk density, for the basal pressure in Pa (kg/m³).");
     let wn = &file.warning;
     let _ = writeln!(
         w,
@@ -163,10 +160,7 @@ fn body<const NX: usize>(
         w,
         "/// The station: the channel's state and working copy, the history, the settings."
     );
-    let _ = writeln!(
-        w,
-        "pub type SiteStation = Station<Site, HISTORY, NX>;"
-    );
+    let _ = writeln!(w, "pub type SiteStation = Station<Site, HISTORY, NX>;");
     let _ = writeln!(w);
     let _ = writeln!(
         w,
@@ -279,10 +273,10 @@ fn body<const NX: usize>(
 pub fn run(a: &ExportStationArgs) -> Result<(), Failure> {
     let file = StationFile::read(&a.station)?;
     let base = a.station.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let name = a
-        .station
-        .file_stem()
-        .map_or_else(|| "station".to_string(), |s| s.to_string_lossy().into_owned());
+    let name = a.station.file_stem().map_or_else(
+        || "station".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
     let readings = match &a.readings {
         Some(p) => Some(read_readings(p)?),
         None => None,

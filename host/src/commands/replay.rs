@@ -290,7 +290,10 @@ impl StationFile {
     }
 
     /// The channel of `[channel]` in NX cells (relative paths against `base`).
-    pub(crate) fn channel<const NX: usize>(&self, base: &Path) -> Result<Channel<f64, NX>, Failure> {
+    pub(crate) fn channel<const NX: usize>(
+        &self,
+        base: &Path,
+    ) -> Result<Channel<f64, NX>, Failure> {
         let c = &self.channel;
         match (&c.profile, c.length, c.slope_deg) {
             (Some(p), None, None) => {

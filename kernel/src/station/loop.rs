@@ -189,41 +189,80 @@ where
     }
 
     /// Takes one reading: flags it and, if it is accepted, routes the channel to its time and
-    /// forecasts (module documentation). A skipped reading changes nothing. An error of the
-    /// advance (a step that produced a non-finite state) leaves the station as it was; an error
-    /// of the forecast leaves the reading routed and the previous prediction standing.
+    /// forecasts (module documentation): [`Self::route`] and then [`Self::forecast`]. A skipped
+    /// reading changes nothing. An error of the advance (a step that produced a non-finite
+    /// state) leaves the station as it was; an error of the forecast leaves the reading routed
+    /// and the previous prediction standing.
     pub fn push(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
-        let now = match self.gauge.accept(&r, self.model.physics().g()) {
-            Ok(now) => now,
-            Err(flag) => return Ok(Update::skipped(flag)),
+        let routed = self.route_to(r);
+        let up = match routed {
+            Ok(Ok((flag, now))) => self.forecast_from(&now).map(|p| {
+                self.last = Some(p);
+                Update {
+                    flag,
+                    prediction: Some(p),
+                }
+            }),
+            Ok(Err(flag)) => Ok(Update::skipped(flag)),
+            Err(e) => Err(e),
         };
-        let prev = self.latest().copied();
-        if let Some(prev) = prev {
-            let dt = now.t - prev.t;
-            if !(dt > C::T::ZERO) {
-                return Ok(Update::skipped(ReadingFlag::TimeBackwards {
-                    dt: dt.to_f64(),
-                }));
-            }
-        }
-        let up = self.route_and_forecast(prev, now);
         // The working copy is the state again (type documentation).
         self.work.clone_from(&self.grid);
         up
     }
 
-    /// [`Self::push`] of the reading `now`, checked and after `prev` (the latest accepted
-    /// reading, if any): routes the channel from `prev` to `now` on the working copy, commits it
-    /// and forecasts. Leaves the working copy dirty.
-    fn route_and_forecast(
+    /// Takes one reading as [`Self::push`] does, without the forecast: the channel is routed to
+    /// its time and the reading enters the history, and the prediction of an earlier reading
+    /// stands until [`Self::forecast`]. A station that must answer within its reading interval
+    /// routes every reading and forecasts as often as its budget allows; `push` is `route` then
+    /// `forecast`, bit for bit. The update's prediction is always `None`.
+    pub fn route(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
+        let routed = self.route_to(r);
+        self.work.clone_from(&self.grid);
+        match routed? {
+            Ok((flag, _)) => Ok(Update {
+                flag,
+                prediction: None,
+            }),
+            Err(flag) => Ok(Update::skipped(flag)),
+        }
+    }
+
+    /// The forecast from the latest accepted reading (`None` before the first), as
+    /// [`Self::push`] makes it; it becomes [`Self::prediction`]. Its cost is bounded by the
+    /// forecast's step budget ([`Forecast::max_steps`]); [`Prediction::covered`] says how far
+    /// ahead it got.
+    pub fn forecast(&mut self) -> Result<Option<Prediction<C::T>>, Error> {
+        let Some(now) = self.latest().copied() else {
+            return Ok(None);
+        };
+        let p = self.forecast_from(&now);
+        self.work.clone_from(&self.grid);
+        let p = p?;
+        self.last = Some(p);
+        Ok(Some(p))
+    }
+
+    /// Checks the reading `r` and routes the channel to it (module documentation): the flag
+    /// and the accepted reading, now the latest, or the flag of a skipped reading. Leaves the
+    /// working copy dirty.
+    #[allow(clippy::type_complexity)]
+    fn route_to(
         &mut self,
-        prev: Option<Accepted<C::T>>,
-        now: Accepted<C::T>,
-    ) -> Result<Update<C::T>, Error> {
+        r: Reading<C::T>,
+    ) -> Result<Result<(ReadingFlag, Accepted<C::T>), ReadingFlag>, Error> {
+        let now = match self.gauge.accept(&r, self.model.physics().g()) {
+            Ok(now) => now,
+            Err(flag) => return Ok(Err(flag)),
+        };
+        let prev = self.latest().copied();
         let mut flag = ReadingFlag::Ok;
         let mut arrived = self.arrived;
         if let Some(prev) = prev {
             let dt = now.t - prev.t;
+            if !(dt > C::T::ZERO) {
+                return Ok(Err(ReadingFlag::TimeBackwards { dt: dt.to_f64() }));
+            }
             let gap = dt > self.gauge.max_gap();
             if gap {
                 flag = ReadingFlag::Gap { dt: dt.to_f64() };
@@ -236,7 +275,7 @@ where
             self.work.clone_from(&self.grid);
             let watch = self.run(Self::boundaries(hg), (prev.t, now.t))?;
             if watch.reached < now.t {
-                return Ok(Update::skipped(ReadingFlag::TooLong { dt: dt.to_f64() }));
+                return Ok(Err(ReadingFlag::TooLong { dt: dt.to_f64() }));
             }
             // Arrival in the nowcast: the first crossing, forgotten once the target is below the
             // arrival depth again (the surge has passed).
@@ -256,12 +295,7 @@ where
         }
         self.arrived = arrived;
         self.history.write(now);
-        let prediction = self.forecast_from(&now)?;
-        self.last = Some(prediction);
-        Ok(Update {
-            flag,
-            prediction: Some(prediction),
-        })
+        Ok(Ok((flag, now)))
     }
 
     /// Steps the working copy from t0 (its state's time) to t1 with the boundaries `bcs` (at
