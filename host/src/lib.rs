@@ -34,6 +34,7 @@
 //! | [`report::stability`] | topic `stability`: the stability matrix on stiff and extreme cases |
 //! | [`report::kernel_host`] | the kernel's grid against the host's (`talus report all`) |
 //! | [`report::paper`] | `talus paper`: the paper's figures |
+//! | [`sweep`] | ensembles: sweep plans, members, probability and quantile maps |
 //! | [`commands`] | the commands: dispatch of a parsed command line |
 //! | [`commands::cli`] | the command-line interface (clap) |
 //! | [`commands::steady`] | `talus solitary`, `overfall`, `hump` |
@@ -57,6 +58,7 @@
 //! | `scene` | fv, io, failure |
 //! | `simulate` | scene, fv, io, progress, failure |
 //! | `report` | simulate, scene, steady, fv, io, progress, failure |
+//! | `sweep` | simulate, scene, io, failure |
 //! | `commands` | everything |
 //! | `lib.rs` | commands (and failure, for the type of [`run`]) |
 //!
@@ -75,6 +77,7 @@ pub mod report;
 pub mod scene;
 pub mod simulate;
 pub mod steady;
+pub mod sweep;
 
 use commands::cli::Cli;
 use failure::Failure;

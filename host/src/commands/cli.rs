@@ -37,4 +37,8 @@ pub enum Command {
     /// Writes a scene as a Rust module for a firmware build: terrain and initial state as
     /// constant tables, the physics as types.
     ExportFirmware(crate::commands::export::ExportArgs),
+    /// Runs the members of a sweep plan (a base scene with keys varied) on the local cores and
+    /// writes members.csv, probability-of-exceedance and quantile maps of the peak depth, speed
+    /// and pressure, and sweep.json into the output directory; --example prints a plan.
+    Sweep(crate::commands::sweep::SweepArgs),
 }

@@ -11,6 +11,7 @@
 //! | `run` | [`run`] |
 //! | `replay` | [`replay`] |
 //! | `export-firmware` | [`export`] |
+//! | `sweep` | [`sweep`] (the plan and the reduction: [`crate::sweep`]) |
 //!
 //! The flags of a command are defined next to its code and gathered by [`cli`].
 
@@ -21,6 +22,7 @@ pub mod reference;
 pub mod replay;
 pub mod run;
 pub mod steady;
+pub mod sweep;
 
 use crate::failure::Failure;
 use crate::report;
@@ -38,5 +40,6 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Run(a) => run::run(a),
         Command::Replay(a) => replay::run_command(a),
         Command::ExportFirmware(a) => export::run(a),
+        Command::Sweep(a) => sweep::run(a),
     }
 }
