@@ -8,18 +8,27 @@
 //! `talus.InputError` (a `ValueError`) with the same one line naming the key, the value and the
 //! valid range; a run with no solution (status 3) raises `talus.NoSolution` (a `RuntimeError`);
 //! an I/O failure raises `OSError`.
+//!
+//! Sweeps (`talus.sweep`) use four entry points, so that the members and the reduction are the
+//! host's ([`talus_host::sweep`]) and Python only schedules: `sweep_members` lists a plan's
+//! members, `sweep_run_member` runs one (a pure function of its scene text and base directory,
+//! safe to retry; what a Dask task calls), `sweep_failed_outcome` records a task that could not
+//! run, and `SweepReducer` takes the outcomes in any order and writes the files `talus sweep`
+//! writes.
 
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 use std::path::Path;
 use talus_host::failure::Failure;
 use talus_host::io::raster::Raster;
 use talus_host::scene::{Scene, cases};
 use talus_host::simulate::outputs::{peak_rasters, summary};
 use talus_host::simulate::{Options, simulate};
+use talus_host::sweep::plan::Plan;
+use talus_host::sweep::reduce::Reducer;
 
 create_exception!(
     _talus,
@@ -143,12 +152,88 @@ fn case(name: &str) -> PyResult<&'static str> {
     })
 }
 
+/// The members of the sweep plan at `plan`: (id, scene text, base directory) of each, in id
+/// order. A bad plan raises `InputError`.
+#[pyfunction]
+fn sweep_members(plan: &str) -> PyResult<Vec<(String, String, String)>> {
+    let plan = Plan::read(Path::new(plan)).map_err(raise)?;
+    let base = plan.base_dir.display().to_string();
+    Ok(plan
+        .members
+        .into_iter()
+        .map(|m| (m.id, m.text, base.clone()))
+        .collect())
+}
+
+/// Runs one member (its scene text, relative paths against `base`) on one thread, without the
+/// GIL; returns its outcome as bytes for `SweepReducer.add`. A member that fails is an outcome
+/// too (its message), not an exception.
+#[pyfunction]
+fn sweep_run_member<'py>(py: Python<'py>, text: &str, base: &str) -> PyResult<Bound<'py, PyBytes>> {
+    let (text, base) = (text.to_string(), Path::new(base).to_path_buf());
+    let bytes = py
+        .detach(move || talus_host::sweep::encode(&talus_host::sweep::run_member(&text, &base)))
+        .map_err(raise)?;
+    Ok(PyBytes::new(py, &bytes))
+}
+
+/// The outcome of a member that could not be run (its task failed): `message` in members.csv.
+#[pyfunction]
+fn sweep_failed_outcome<'py>(py: Python<'py>, message: &str) -> PyResult<Bound<'py, PyBytes>> {
+    let bytes = talus_host::sweep::encode(&Err(message.replace('\n', " "))).map_err(raise)?;
+    Ok(PyBytes::new(py, &bytes))
+}
+
+/// The reduction of a sweep: made from the plan's path, fed each member's outcome in any order
+/// (`add(id, outcome)`; a second outcome of a member is ignored), finished by writing the files
+/// into a directory (`finish(out_dir)`).
+#[pyclass]
+struct SweepReducer {
+    inner: Reducer,
+}
+
+#[pymethods]
+impl SweepReducer {
+    #[new]
+    fn new(plan: &str) -> PyResult<Self> {
+        let plan = Plan::read(Path::new(plan)).map_err(raise)?;
+        Ok(SweepReducer {
+            inner: Reducer::new(plan).map_err(raise)?,
+        })
+    }
+
+    /// Takes in the outcome (bytes of `sweep_run_member`) of the member `id`.
+    fn add(&mut self, id: &str, outcome: &[u8]) -> PyResult<()> {
+        let outcome = talus_host::sweep::decode(outcome).map_err(raise)?;
+        self.inner.add(id, outcome).map_err(raise)
+    }
+
+    /// Whether the member `id` is in.
+    fn has(&self, id: &str) -> bool {
+        self.inner.has(id)
+    }
+
+    /// Writes the files into `out_dir`; returns a dict: members, failed, files.
+    fn finish<'py>(&self, py: Python<'py>, out_dir: &str) -> PyResult<Bound<'py, PyDict>> {
+        let f = self.inner.finish(Path::new(out_dir)).map_err(raise)?;
+        let out = PyDict::new(py);
+        out.set_item("members", f.members)?;
+        out.set_item("failed", f.failed)?;
+        out.set_item("files", f.files)?;
+        Ok(out)
+    }
+}
+
 /// The module `talus._talus`.
 #[pymodule]
 fn _talus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(case, m)?)?;
     m.add_function(wrap_pyfunction!(case_names, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_members, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_run_member, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_failed_outcome, m)?)?;
+    m.add_class::<SweepReducer>()?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add("NoSolution", m.py().get_type::<NoSolution>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

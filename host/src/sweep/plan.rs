@@ -564,12 +564,21 @@ impl Plan {
                 })?;
                 let text = toml::to_string(&t).unwrap_or_default();
                 Scene::from_toml(&text, "member").map_err(|e| {
-                    bad(
-                        p,
-                        &what("value"),
-                        show(&value),
-                        &format!("a value the scene's key accepts: {}", e.message),
-                    )
+                    if e.message.contains("unknown field") {
+                        bad(
+                            p,
+                            "vary key",
+                            format!("{:?}", v.key),
+                            &format!("a key the scene accepts: {}", e.message),
+                        )
+                    } else {
+                        bad(
+                            p,
+                            &what("value"),
+                            show(&value),
+                            &format!("a value the scene's key accepts: {}", e.message),
+                        )
+                    }
                 })?;
             }
         }
