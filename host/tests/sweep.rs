@@ -307,7 +307,7 @@ fn the_rasters_carry_the_geotiff_dems_geokeys() {
     }
     // The release cells are deeper than 0.5 m in both members.
     let (p, _) = geotiff::read(&s.path().join("out/p_depth_gt_0.5.tif")).expect("p");
-    assert!(p.data.iter().any(|&v| v == 1.0));
+    assert!(p.data.contains(&1.0));
     assert!(
         p.data
             .iter()
