@@ -42,6 +42,7 @@
 //! | [`commands::run`] | `talus run`: a scene run and its outputs written |
 //! | [`commands::replay`] | `talus replay`: recorded gauge readings through the kernel's station loop |
 //! | [`commands::export`] | `talus export-firmware`: a scene as a Rust module for a firmware build |
+//! | [`commands::sweep`] | `talus sweep`: a sweep plan's members on the local cores, reduced to maps |
 //!
 //! # Who may import whom
 //!

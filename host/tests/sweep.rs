@@ -245,7 +245,8 @@ fn the_same_plan_gives_the_same_bytes_twice_and_on_one_thread() {
         "base = \"base.toml\"\nmembers = 5\nseed = 11\n[set]\nrun.t_end = 0.5\n\
          [[vary]]\nkey = \"release.0.depth\"\nrange = [0.3, 1.0]\ndistribution = \"normal\"\n\
          mean = 0.6\nsd = 0.2\n[[vary]]\nkey = \"numerics.cfl\"\nrange = [0.3, 0.45]\n\
-         [[vary]]\nkey = \"numerics.reconstruction\"\nchoice = [\"minmod\", \"van-leer\"]\n",
+         [[vary]]\nkey = \"numerics.reconstruction\"\nchoice = [\"minmod\", \"van-leer\"]\n\
+         [[vary]]\nkey = \"numerics.nh_sweeps\"\nrange = [1.0, 8.0]\n",
     );
     for (dir, threads) in [("a", None), ("b", None), ("c", Some("1"))] {
         let mut args = vec!["sweep", "plan.toml", "--out", dir, "--quiet"];
@@ -270,6 +271,9 @@ fn the_same_plan_gives_the_same_bytes_twice_and_on_one_thread() {
             "{r:?}"
         );
         assert!(["minmod", "van-leer"].contains(&r["numerics.reconstruction"].as_str()));
+        // A count sampled from a range is rounded to an integer the scene accepts.
+        let sweeps: u32 = r["numerics.nh_sweeps"].parse().expect("an integer");
+        assert!((1..=8).contains(&sweeps), "{sweeps}");
         assert_eq!(r["status"], "ok", "{r:?}");
     }
 }

@@ -446,7 +446,7 @@ impl Plan {
         })?;
         // `[[vary]]`.
         let mut lists: Vec<(usize, Vec<toml::Value>)> = Vec::new();
-        let mut sampled: Vec<(usize, Sampled)> = Vec::new();
+        let mut sampled: Vec<(usize, Sampled, bool)> = Vec::new();
         if spec.vary.is_empty() {
             return Err(bad(p, "vary", "none", "at least one [[vary]] table"));
         }
@@ -542,8 +542,24 @@ impl Plan {
                         Sampled::Normal { lo, hi, mean, sd }
                     }
                 };
-                sampled.push((k, s));
-                vec![toml::Value::Float(lo), toml::Value::Float(hi)]
+                // A key the scene reads as an integer (a count) is sampled and rounded.
+                let accepts = |value: toml::Value| -> bool {
+                    let mut t = table.clone();
+                    set_path(&mut t, &v.key, value).is_ok()
+                        && toml::to_string(&t)
+                            .ok()
+                            .is_some_and(|text| Scene::from_toml(&text, "member").is_ok())
+                };
+                let (ilo, ihi) = (lo.round() as i64, hi.round() as i64);
+                let integer = !accepts(toml::Value::Float(lo))
+                    && accepts(toml::Value::Integer(ilo))
+                    && accepts(toml::Value::Integer(ihi));
+                sampled.push((k, s, integer));
+                if integer {
+                    vec![toml::Value::Integer(ilo), toml::Value::Integer(ihi)]
+                } else {
+                    vec![toml::Value::Float(lo), toml::Value::Float(hi)]
+                }
             } else {
                 let c = v.choice.clone().unwrap_or_default();
                 if c.is_empty() || c.len() > MAX_LIST {
@@ -554,7 +570,7 @@ impl Plan {
                         &format!("1 to {MAX_LIST} strings"),
                     ));
                 }
-                sampled.push((k, Sampled::Choice(c.clone())));
+                sampled.push((k, Sampled::Choice(c.clone()), false));
                 c.into_iter().map(toml::Value::String).collect()
             };
             for value in probe {
@@ -631,8 +647,11 @@ impl Plan {
                 values[*k] = list[f % list.len()].clone();
                 f /= list.len();
             }
-            for (d, (k, dist)) in sampled.iter().enumerate() {
-                values[*k] = dist.at(points[s][d]);
+            for (d, (k, dist, integer)) in sampled.iter().enumerate() {
+                values[*k] = match dist.at(points[s][d]) {
+                    toml::Value::Float(x) if *integer => toml::Value::Integer(x.round() as i64),
+                    other => other,
+                };
             }
             let mut t = table.clone();
             for (v, value) in spec.vary.iter().zip(&values) {
