@@ -59,7 +59,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Failure> {
             "invalid --threads: {n} (valid: 1 <= threads <= {MAX_THREADS})"
         )));
     }
-    let plan = Plan::read(path)?;
+    let plan = std::sync::Arc::new(Plan::read(path)?);
     let reducer = Mutex::new(Reducer::new(plan.clone())?);
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = a.threads {

@@ -22,6 +22,7 @@ use crate::simulate::checkpoint::{InputFile, input_files, sha256};
 use crate::simulate::runout::areas_above;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The three mapped fields: name in file names, what it is, unit of its thresholds.
 pub const FIELDS: [(&str, &str, &str); 3] = [
@@ -57,7 +58,7 @@ pub struct Finished {
 
 /// The reduction of a sweep (module documentation).
 pub struct Reducer {
-    plan: Plan,
+    plan: Arc<Plan>,
     nx: usize,
     ny: usize,
     georef: Georef,
@@ -81,8 +82,9 @@ fn hex(bytes: &[u8]) -> String {
 impl Reducer {
     /// A reducer for `plan`: the base scene (with `[set]`) is built for its grid, bed, walls and
     /// coordinate system, which every member must share; the input files of the members are
-    /// hashed.
-    pub fn new(plan: Plan) -> Result<Reducer, Failure> {
+    /// hashed. The plan is shared (`Arc`) with whoever runs the members.
+    pub fn new(plan: impl Into<Arc<Plan>>) -> Result<Reducer, Failure> {
+        let plan: Arc<Plan> = plan.into();
         let template = Scene::from_toml(&plan.template, &plan.base.display().to_string())?;
         let built = template.build(&plan.base_dir)?;
         let (nx, ny) = built.grid.size();
