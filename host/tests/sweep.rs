@@ -324,7 +324,7 @@ fn the_example_is_the_shipped_plan_and_is_valid() {
     let s = Scratch::new("example");
     let r = talus(s.path(), &["sweep", "--example"]);
     assert_eq!(r.code, 0, "{}", r.stderr);
-    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/avakot-sweep.toml");
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/sweeps/avakot-sweep.toml");
     assert_eq!(
         r.stdout,
         std::fs::read_to_string(&shipped).expect("shipped")

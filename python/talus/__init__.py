@@ -11,7 +11,7 @@ scene reference lists every key). Validation is the command line's: a bad scene 
 ``talus.InputError`` (a ``ValueError``) naming the key, the value and the valid range; a run
 with no solution raises ``talus.NoSolution`` (a ``RuntimeError``).
 
-Sweeps: ``talus.sweep("host/scenes/avakot-sweep.toml", "runs/sweep")`` runs the members of a
+Sweeps: ``talus.sweep("host/scenes/sweeps/avakot-sweep.toml", "runs/sweep")`` runs the members of a
 plan (``talus sweep --example`` prints one) as Dask tasks on a LocalCluster of this machine, or
 on the cluster of a ``dask.distributed.Client`` given as ``client``, and writes the files that
 ``talus sweep`` writes, the same bytes.

@@ -1,7 +1,7 @@
 //! `talus sweep PLAN --out DIR`: runs the members of a sweep plan ([`crate::sweep`]) on the
 //! local cores, each member on one thread, and writes the probability and quantile maps,
 //! `members.csv` and `sweep.json` into DIR; `talus sweep --example` prints a commented plan
-//! over a shipped scene (`host/scenes/avakot-sweep.toml`).
+//! over a shipped scene (`host/scenes/sweeps/avakot-sweep.toml`).
 //!
 //! A member that fails is recorded in `members.csv` and `sweep.json`; the sweep goes on and
 //! exits 0 if at least one member succeeded, 3 (no solution) if none did. A bad plan exits 2
@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 /// The example plan printed by `talus sweep --example`.
-pub const EXAMPLE: &str = include_str!("../../scenes/avakot-sweep.toml");
+pub const EXAMPLE: &str = include_str!("../../scenes/sweeps/avakot-sweep.toml");
 
 /// Flags of `talus sweep`.
 #[derive(Debug, Clone, Args)]
