@@ -256,6 +256,20 @@ fn the_same_plan_gives_the_same_bytes_twice_and_on_one_thread() {
         let r = talus(s.path(), &args);
         assert_eq!(r.code, 0, "{}", r.stderr);
     }
+    // A Sobol design of the same keys, twice.
+    let sobol = std::fs::read_to_string(s.path().join("plan.toml"))
+        .expect("plan")
+        .replace("seed = 11\n", "seed = 11\ndesign = \"sobol\"\n");
+    s.write("sobol.toml", &sobol);
+    for dir in ["s1", "s2"] {
+        let r = talus(s.path(), &["sweep", "sobol.toml", "--out", dir, "--quiet"]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+    }
+    assert_eq!(
+        files(&s.path().join("s1")),
+        files(&s.path().join("s2")),
+        "sobol twice"
+    );
     let a = files(&s.path().join("a"));
     assert!(a.contains_key("p_depth_gt_0.5.asc") && a.contains_key("q_speed_0.9.asc"));
     assert_eq!(a, files(&s.path().join("b")), "the same plan twice");

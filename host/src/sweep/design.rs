@@ -7,7 +7,10 @@
 //! probability; key k of member i takes the point u = (π_k(i) + v) / n, π_k a random
 //! permutation of 0..n (Fisher-Yates) and v uniform in [0, 1), so that every stratum of every key
 //! holds exactly one member (McKay, Beckman & Conover 1979). With `design = "monte-carlo"` each
-//! u is uniform in [0, 1) on its own.
+//! u is uniform in [0, 1) on its own. With `design = "sobol"` the points are the first n of an
+//! Owen-scrambled Sobol sequence (Joe & Kuo's direction numbers, Burley 2020's hash-based
+//! scrambling, `sobol_burley`), scrambled by the seed: a low-discrepancy design, best with n a
+//! power of two, in f32 precision, for at most 65 536 members and 256 sampled keys.
 //!
 //! # Generator
 //!
@@ -55,13 +58,45 @@ impl Draws {
     }
 }
 
-/// `n` points of `d` dimensions in [0, 1)^d, point-major (`points[i][k]`): a Latin hypercube
-/// (`latin = true`) or independent uniforms.
-pub fn unit_points(n: usize, d: usize, seed: u64, latin: bool) -> Vec<Vec<f64>> {
+/// Most points of a Sobol design.
+pub const SOBOL_MAX_POINTS: usize = 1 << 16;
+
+/// Most dimensions (sampled keys) of a Sobol design.
+pub const SOBOL_MAX_DIMENSIONS: usize = sobol_burley::NUM_DIMENSIONS as usize;
+
+/// How the unit points are laid out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// A Latin hypercube.
+    Latin,
+    /// Independent uniforms.
+    Random,
+    /// An Owen-scrambled Sobol sequence (n ≤ [`SOBOL_MAX_POINTS`], d ≤
+    /// [`SOBOL_MAX_DIMENSIONS`]; beyond them the points are NaN, which the plan refuses first).
+    Sobol,
+}
+
+/// `n` points of `d` dimensions in [0, 1)^d, point-major (`points[i][k]`), laid out as
+/// `layout` says.
+pub fn unit_points(n: usize, d: usize, seed: u64, layout: Layout) -> Vec<Vec<f64>> {
     let mut draws = Draws::new(seed);
     let mut points = vec![vec![0.0; d]; n];
+    if layout == Layout::Sobol {
+        let fits = n <= SOBOL_MAX_POINTS && d <= SOBOL_MAX_DIMENSIONS;
+        let scramble = (seed as u32) ^ ((seed >> 32) as u32);
+        for (i, p) in points.iter_mut().enumerate() {
+            for (k, x) in p.iter_mut().enumerate() {
+                *x = if fits {
+                    f64::from(sobol_burley::sample(i as u32, k as u32, scramble))
+                } else {
+                    f64::NAN
+                };
+            }
+        }
+        return points;
+    }
     for k in 0..d {
-        if latin {
+        if layout == Layout::Latin {
             let mut perm: Vec<usize> = (0..n).collect();
             for i in (1..n).rev() {
                 let j = draws.below(i as u64 + 1) as usize;
@@ -157,7 +192,7 @@ mod tests {
     #[test]
     fn a_latin_hypercube_puts_one_point_in_every_stratum() {
         let (n, d) = (16, 3);
-        let p = unit_points(n, d, 7, true);
+        let p = unit_points(n, d, 7, Layout::Latin);
         for k in 0..d {
             let mut strata: Vec<usize> = p.iter().map(|x| (x[k] * n as f64) as usize).collect();
             strata.sort();
@@ -165,10 +200,28 @@ mod tests {
         }
         assert_eq!(
             p,
-            unit_points(n, d, 7, true),
+            unit_points(n, d, 7, Layout::Latin),
             "the same seed, the same points"
         );
-        assert_ne!(p, unit_points(n, d, 8, true));
+        assert_ne!(p, unit_points(n, d, 8, Layout::Latin));
+    }
+
+    #[test]
+    fn a_sobol_design_of_a_power_of_two_fills_each_dyadic_interval_once() {
+        // The first 2^m points of a (scrambled) Sobol sequence are a (0, m, 1)-net in each
+        // dimension: one point in each of the 2^m intervals [j/2^m, (j+1)/2^m).
+        let n = 16;
+        let p = unit_points(n, 4, 5, Layout::Sobol);
+        for k in 0..4 {
+            let mut cells: Vec<usize> = p.iter().map(|x| (x[k] * n as f64) as usize).collect();
+            cells.sort();
+            assert_eq!(cells, (0..n).collect::<Vec<_>>(), "dimension {k}");
+        }
+        assert_ne!(
+            p,
+            unit_points(n, 4, 6, Layout::Sobol),
+            "another seed, another scrambling"
+        );
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! base = "avakot-release.toml"   # the base scene, relative to the plan file
 //! members = 12                   # samples of the range/choice keys (per factorial point)
 //! seed = 1                       # any u64; the same plan gives the same members
-//! design = "latin-hypercube"     # or "monte-carlo"
+//! design = "latin-hypercube"     # or "monte-carlo", "sobol"
 //! [set]                          # keys set in every member (dotted paths)
 //! "terrain.cellsize" = 20.0
 //! [[vary]]

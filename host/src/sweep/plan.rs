@@ -2,7 +2,9 @@
 //! See [`super`] for the format; [`Plan::read`] validates a plan and [`Plan::members`] lists its
 //! members, the same ones every time.
 
-use super::design::{truncated_normal, unit_points};
+use super::design::{
+    Layout, SOBOL_MAX_DIMENSIONS, SOBOL_MAX_POINTS, truncated_normal, unit_points,
+};
 use crate::failure::Failure;
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
@@ -51,6 +53,8 @@ pub enum Design {
     LatinHypercube,
     /// Independent uniform points.
     MonteCarlo,
+    /// An Owen-scrambled Sobol sequence (at most 65 536 members and 256 sampled keys).
+    Sobol,
 }
 
 /// The distribution of a `range` key.
@@ -632,12 +636,27 @@ impl Plan {
                 &format!("1 <= members x product of the values lists' lengths <= {MAX_MEMBERS}"),
             ));
         };
-        let points = unit_points(
-            samples,
-            sampled.len(),
-            spec.seed,
-            spec.design == Design::LatinHypercube,
-        );
+        if spec.design == Design::Sobol
+            && (samples > SOBOL_MAX_POINTS || sampled.len() > SOBOL_MAX_DIMENSIONS)
+        {
+            return Err(bad(
+                p,
+                "design",
+                format!(
+                    "\"sobol\" with {samples} members of {} sampled keys",
+                    sampled.len()
+                ),
+                &format!(
+                    "\"sobol\" for at most {SOBOL_MAX_POINTS} members and {SOBOL_MAX_DIMENSIONS} sampled keys; \"latin-hypercube\" beyond"
+                ),
+            ));
+        }
+        let layout = match spec.design {
+            Design::LatinHypercube => Layout::Latin,
+            Design::MonteCarlo => Layout::Random,
+            Design::Sobol => Layout::Sobol,
+        };
+        let points = unit_points(samples, sampled.len(), spec.seed, layout);
         let width = format!("{}", total - 1).len().max(4);
         let mut members = Vec::with_capacity(total);
         for index in 0..total {
