@@ -353,3 +353,35 @@ fn the_example_is_the_shipped_plan_and_is_valid() {
             .members
     );
 }
+
+#[test]
+fn a_member_off_the_base_grid_fails_alone_and_a_sweep_of_failures_exits_3() {
+    let s = Scratch::new("grid");
+    ritter_base(&s);
+    // 800 cells of 5 cm: a 40 m channel, not the base scene's grid.
+    s.write(
+        "plan.toml",
+        "base = \"base.toml\"\n[[vary]]\nkey = \"grid.nx\"\nvalues = [400, 800]\n",
+    );
+    let r = talus(s.path(), &["sweep", "plan.toml", "--out", "out", "--quiet"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let rows = csv_rows(&s.path().join("out/members.csv"));
+    assert_eq!(
+        (rows[0]["status"].as_str(), rows[1]["status"].as_str()),
+        ("ok", "failed")
+    );
+    assert!(rows[1]["error"].contains("800 x 1"), "{}", rows[1]["error"]);
+    // Every member out of range: the files are written, and the status says no solution.
+    s.write(
+        "plan.toml",
+        "base = \"base.toml\"\n[[vary]]\nkey = \"release.0.depth\"\nvalues = [-1.0, -2.0]\n",
+    );
+    let r = talus(
+        s.path(),
+        &["sweep", "plan.toml", "--out", "none", "--quiet"],
+    );
+    assert_eq!(r.code, 3, "{}", r.stderr);
+    assert!(r.stderr.contains("every member"), "{}", r.stderr);
+    let rows = csv_rows(&s.path().join("none/members.csv"));
+    assert!(rows.iter().all(|r| r["status"] == "failed"), "{rows:?}");
+}
