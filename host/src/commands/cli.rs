@@ -40,4 +40,8 @@ pub enum Command {
     /// Writes a station file as a Rust module for a station's firmware: the surveyed channel as
     /// a constant table, the physics as types, the gauge, forecast and warnings in `station()`.
     ExportStation(crate::commands::export_station::ExportStationArgs),
+    /// Runs the members of a sweep plan (a base scene with keys varied) on the local cores and
+    /// writes members.csv, probability-of-exceedance and quantile maps of the peak depth, speed
+    /// and pressure, and sweep.json into the output directory; --example prints a plan.
+    Sweep(crate::commands::sweep::SweepArgs),
 }

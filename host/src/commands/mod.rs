@@ -12,6 +12,7 @@
 //! | `replay` | [`replay`] |
 //! | `export-firmware` | [`export`] |
 //! | `export-station` | [`export_station`] |
+//! | `sweep` | [`sweep`] (the plan and the reduction: [`crate::sweep`]) |
 //!
 //! The flags of a command are defined next to its code and gathered by [`cli`].
 
@@ -23,6 +24,7 @@ pub mod reference;
 pub mod replay;
 pub mod run;
 pub mod steady;
+pub mod sweep;
 
 use crate::failure::Failure;
 use crate::report;
@@ -41,5 +43,6 @@ pub fn dispatch(cli: &Cli) -> Result<(), Failure> {
         Command::Replay(a) => replay::run_command(a),
         Command::ExportFirmware(a) => export::run(a),
         Command::ExportStation(a) => export_station::run(a),
+        Command::Sweep(a) => sweep::run(a),
     }
 }
