@@ -195,24 +195,21 @@ fn the_firmware_station_is_the_host_station_bit_for_bit() {
             p.steps.to_string(),
         ]
     };
-    // The firmware's procedure (`kernel/firmware/src/bin/station_push.rs`): route up to the
-    // measured reading, forecast, then three pushes.
-    const MEASURED: usize = 8;
-    const PUSHES: usize = 3;
+    // The firmware's procedure (`kernel/firmware/src/bin/station_push.rs`): route up to and
+    // through the measured reading, then push the next.
+    const MEASURED: usize = 9;
     macro_rules! procedure {
         ($m:ident, $out:expr) => {{
             let mut st = $m::station().unwrap();
-            for r in $m::READINGS.iter().take(MEASURED) {
+            for r in $m::READINGS.iter().take(MEASURED + 1) {
                 st.route(*r).unwrap();
             }
-            st.route($m::READINGS[MEASURED]).unwrap();
-            let p = st.forecast().unwrap().unwrap();
-            $out.push(line($m::NX, MEASURED, &p));
-            for k in MEASURED + 1..=MEASURED + PUSHES {
-                if let Some(p) = st.push($m::READINGS[k]).unwrap().prediction {
-                    $out.push(line($m::NX, k, &p));
-                }
-            }
+            let p = st
+                .push($m::READINGS[MEASURED + 1])
+                .unwrap()
+                .prediction
+                .unwrap();
+            $out.push(line($m::NX, MEASURED + 1, &p));
         }};
     }
     let mut expected = Vec::new();
@@ -239,8 +236,12 @@ fn a_push_is_a_route_then_a_forecast() {
         let routed = split.route(*r).unwrap();
         assert_eq!(routed.flag, up.flag, "reading {k}");
         assert_eq!(routed.prediction, None);
-        let forecast = split.forecast().unwrap();
-        assert_eq!(forecast, up.prediction, "reading {k}");
+        // A skipped reading has no forecast of its own (the standing one stays).
+        if up.prediction.is_some() {
+            let forecast = split.forecast().unwrap();
+            assert_eq!(forecast, up.prediction, "reading {k}");
+        }
+        assert_eq!(split.prediction(), pushed.prediction(), "reading {k}");
         assert_eq!(split.grid(), pushed.grid(), "reading {k}");
     }
     // Before any reading there is nothing to forecast from.

@@ -214,8 +214,8 @@ where
     /// Takes one reading as [`Self::push`] does, without the forecast: the channel is routed to
     /// its time and the reading enters the history, and the prediction of an earlier reading
     /// stands until [`Self::forecast`]. A station that must answer within its reading interval
-    /// routes every reading and forecasts as often as its budget allows; `push` is `route` then
-    /// `forecast`, bit for bit. The update's prediction is always `None`.
+    /// routes every reading and forecasts as often as its budget allows; `push` of an accepted
+    /// reading is `route` then `forecast`, bit for bit. The update's prediction is always `None`.
     pub fn route(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
         let routed = self.route_to(r);
         self.work.clone_from(&self.grid);

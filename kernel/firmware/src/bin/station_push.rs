@@ -3,11 +3,10 @@
 //! `talus export-station` from `kernel/firmware/stations/torrent-*.toml` (100 and 200 cells of
 //! 20 m and 10 m) with a 10-minute
 //! forecast, fed the example readings (one every 10 s). `scripts/measure-firmware` counts the
-//! instructions of `Station::route` (routing the channel 10 s to a reading), of
-//! `Station::forecast` (the 600 s forecast from it) and of whole `Station::push`es (both). The
-//! binary prints each prediction (`station NX K level arrival peak covered steps`), which the
-//! host compares bit for bit with the same module run on the host
-//! (`tests/tests/station_export.rs`).
+//! instructions of `Station::route` (routing the channel 10 s to a reading) and of a whole
+//! `Station::push` (routing to the next reading and the 600 s forecast from it) at the surge. The
+//! binary prints the prediction (`station NX K level arrival peak covered steps`), which the host
+//! compares bit for bit with the same module run on the host (`tests/tests/station_export.rs`).
 #![no_std]
 #![no_main]
 
@@ -34,13 +33,10 @@ fn level(l: WarningLevel) -> u64 {
     }
 }
 
-/// The reading whose routing and forecast are measured: t = 80 s, the surge rising at the
-/// gauge (the readings before it are routed unmeasured); the three after it are measured as
-/// whole pushes.
-pub const MEASURED: usize = 8;
-
-/// Pushes measured after [`MEASURED`].
-pub const PUSHES: usize = 3;
+/// The reading whose routing is measured: t = 90 s, the surge rising at the gauge (the readings
+/// before it are routed unmeasured, without forecasts); the reading after it is measured as a
+/// whole push (routing and the forecast).
+pub const MEASURED: usize = 9;
 
 /// Prints a prediction as `station NX K level arrival peak covered steps`.
 fn print(nx: usize, k: usize, p: &talus_kernel::station::Prediction<f32>) {
@@ -55,10 +51,9 @@ fn print(nx: usize, k: usize, p: &talus_kernel::station::Prediction<f32>) {
         .end();
 }
 
-/// Routes a station module's readings up to [`MEASURED`], then measures the routing to it
-/// (`route`), the forecast from it (`forecast`) and the [`PUSHES`] pushes after it (`push`),
-/// each a region of its own, and prints each prediction; `true` if every forecast covered its
-/// horizon.
+/// Routes a station module's readings up to [`MEASURED`] (`route`: the routing to it, 10 s of
+/// channel) and pushes the next one (`push`: its routing and the 600 s forecast), each a region
+/// of its own, and prints the prediction; `true` if the forecast covered its horizon.
 macro_rules! measure {
     ($m:ident, $regions:expr) => {{
         let regions: &mut Regions = $regions;
@@ -69,7 +64,8 @@ macro_rules! measure {
             for r in readings.iter().take(MEASURED) {
                 st.route(*r)?;
             }
-            let Some(&r) = readings.get(MEASURED) else {
+            let (Some(&r), Some(&next)) = (readings.get(MEASURED), readings.get(MEASURED + 1))
+            else {
                 return Ok(false);
             };
             regions.close();
@@ -77,24 +73,14 @@ macro_rules! measure {
             let at = regions.close();
             Regions::report(at, &["route", stringify!($m)], "push", 1);
             regions.close();
-            let p = st.forecast()?;
+            let up = st.push(next)?;
             let at = regions.close();
-            Regions::report(at, &["forecast", stringify!($m)], "push", 1);
-            let mut covered = p.is_some_and(|p| p.covered == horizon);
-            if let Some(p) = p {
-                print($m::NX, MEASURED, &p);
-            }
-            for (k, r) in readings.iter().enumerate().skip(MEASURED + 1).take(PUSHES) {
-                regions.close();
-                let up = st.push(*r)?;
-                let at = regions.close();
-                Regions::report(at, &["push", stringify!($m)], "push", 1);
-                if let Some(p) = up.prediction {
-                    covered &= p.covered == horizon;
-                    print($m::NX, k, &p);
-                }
-            }
-            Ok(covered)
+            Regions::report(at, &["push", stringify!($m)], "push", 1);
+            let Some(p) = up.prediction else {
+                return Ok(false);
+            };
+            print($m::NX, MEASURED + 1, &p);
+            Ok(p.covered == horizon)
         };
         match run() {
             Ok(ok) => ok,
