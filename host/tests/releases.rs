@@ -410,6 +410,36 @@ fn a_release_raster_read_as_slope_normal_is_each_depth_over_cos_theta() {
 }
 
 #[test]
+fn a_scaled_release_raster_is_each_depth_times_the_scale() {
+    // Ryggfonn's release raster at scale 2.5: cell by cell 2.5 times the depth, and the volume
+    // 2.5 times; a scale outside (0, 100] is refused naming the key.
+    let dir = scenes();
+    let mut sc = Scene::read(&dir.join("ryggfonn-2021.toml")).expect("ryggfonn-2021.toml");
+    let once = build(&sc, &dir);
+    let Release::Raster { scale, .. } = &mut sc.releases[0] else {
+        panic!("ryggfonn-2021.toml's release is a raster");
+    };
+    *scale = 2.5;
+    let scaled = build(&sc, &dir);
+    let mut wet = 0;
+    for (a, b) in once.grid.cells().iter().zip(scaled.grid.cells()) {
+        assert!((b.h - 2.5 * a.h).abs() <= 4.0 * f64::EPSILON * b.h, "{} {}", a.h, b.h);
+        wet += usize::from(a.h > 0.0);
+    }
+    assert!(wet > 100, "{wet}");
+    let ratio = scaled.release_volumes[0] / once.release_volumes[0];
+    assert!((ratio - 2.5).abs() < 1e-12, "{ratio}");
+    for bad in [0.0, -1.0, 101.0, f64::NAN] {
+        let Release::Raster { scale, .. } = &mut sc.releases[0] else {
+            unreachable!()
+        };
+        *scale = bad;
+        let e = error(&sc, &dir);
+        assert!(e.contains("scale") && e.contains("0 < scale <= 100"), "{e}");
+    }
+}
+
+#[test]
 fn avaframes_kot_release_is_placed_slope_normal_on_the_avakot_dem() {
     // AvaFrame's relKot polygon on the 5 m avaKot grid of avakot.toml. By depth, 1 m normal to
     // the bed: each cell with no wall beside it gets the vertical depth (1 + z_x² + z_y²)^½, z_x

@@ -89,6 +89,11 @@ pub enum Release {
         /// bed.
         #[serde(default, skip_serializing_if = "Thickness::is_vertical")]
         thickness: Thickness,
+        /// A factor on the raster's depths (1: as given), as a sweep varies a release's size
+        /// over one raster.
+        #[serde(default = "one", skip_serializing_if = "is_one")]
+        #[schemars(extend("x-valid" = "0 < scale <= 100"))]
+        scale: f64,
     },
     /// The release area of a practitioner's polygon: every polygon of a GeoJSON file or an ESRI
     /// shapefile (in the terrain's coordinates; holes are kept), the cells whose centre lies
@@ -594,16 +599,28 @@ impl Release {
                     m.h[k] += d * f[k];
                 }
             }
-            Release::Raster { path, thickness } => {
+            Release::Raster {
+                path,
+                thickness,
+                scale,
+            } => {
+                if !(*scale > 0.0 && *scale <= 100.0) {
+                    return Err(invalid("scale", *scale, "0 < scale <= 100"));
+                }
                 let r = site.raster(path, "release")?;
                 let f = thickness.factors(b);
                 for ((hk, v), fk) in m.h.iter_mut().zip(&r.data).zip(&f) {
                     if v.is_finite() && *v > 0.0 {
-                        *hk += v * fk;
+                        *hk += scale * v * fk;
                     }
                 }
             }
         }
         Ok(())
     }
+}
+
+/// Whether a factor is its default, 1 (not written back).
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
