@@ -7,9 +7,12 @@
 //! rows of `members.csv` are in id order; so the outputs are the same bytes whatever the order
 //! or the number of workers.
 //!
-//! The quantile maps need every member's peak maps until the end: 3 × 8 bytes per cell and
-//! member, checked against the memory limit ([`crate::scene::memory::limit`]) when the reducer
-//! is made; without quantiles (`quantiles = []`) only the counts are kept.
+//! The quantile maps need every member's peak maps at the end, 3 × 8 bytes per cell and member:
+//! they are streamed to a spill file as the members come in (each member at the place of its
+//! index, so the file does not depend on the order of arrival either), not held in memory, and
+//! read back a block of cells at a time, its values for every member within
+//! [`QUANTILE_BLOCK_BYTES`]. Memory stays that block and the counts, whatever the number of
+//! members; without quantiles (`quantiles = []`) there is no spill file.
 
 use super::MemberOutcome;
 use super::plan::{Plan, cell, show};
@@ -21,8 +24,91 @@ use crate::scene::Scene;
 use crate::simulate::checkpoint::{InputFile, input_files, sha256};
 use crate::simulate::runout::areas_above;
 use std::collections::{BTreeMap, BTreeSet};
+use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// The most bytes of members' values the quantile maps read back at once: a block of cells
+/// times the successful members times 8 bytes.
+pub const QUANTILE_BLOCK_BYTES: usize = 64 << 20;
+
+/// The members' peak maps on disk for the quantiles: a temporary file, member `index` at byte
+/// `index × 3 × cells × 8`, each of its three maps in turn as little-endian f64; removed when
+/// dropped.
+struct Spill {
+    file: std::fs::File,
+    path: PathBuf,
+    cells: usize,
+}
+
+impl Spill {
+    /// A new spill file for maps of `cells` cells, in the system's temporary directory.
+    fn new(cells: usize) -> Result<Spill, Failure> {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static NEXT: AtomicUsize = AtomicUsize::new(0);
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let path = std::env::temp_dir().join(format!(
+            "talus-sweep-{}-{n}.peaks",
+            std::process::id()
+        ));
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create_new(true)
+            .open(&path)
+            .map_err(|e| Failure::io(format!("cannot create {}: {e}", path.display())))?;
+        Ok(Spill { file, path, cells })
+    }
+
+    fn io(&self, e: std::io::Error) -> Failure {
+        Failure::io(format!("spill file {}: {e}", self.path.display()))
+    }
+
+    /// Writes member `index`'s three maps.
+    fn write(&mut self, index: usize, maps: [&[f64]; 3]) -> Result<(), Failure> {
+        let mut bytes = Vec::with_capacity(3 * self.cells * 8);
+        for m in maps {
+            for v in m {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        let at = (index * 3 * self.cells * 8) as u64;
+        let done = self
+            .file
+            .seek(SeekFrom::Start(at))
+            .and_then(|_| self.file.write_all(&bytes));
+        done.map_err(|e| self.io(e))
+    }
+
+    /// Member `index`'s values of field `f` at cells `range`, appended to `out`.
+    fn read(
+        &self,
+        index: usize,
+        f: usize,
+        range: std::ops::Range<usize>,
+        out: &mut Vec<f64>,
+    ) -> Result<(), Failure> {
+        let at = ((index * 3 + f) * self.cells + range.start) * 8;
+        let mut bytes = vec![0u8; range.len() * 8];
+        let mut file = &self.file;
+        let done = file
+            .seek(SeekFrom::Start(at as u64))
+            .and_then(|_| file.read_exact(&mut bytes));
+        done.map_err(|e| self.io(e))?;
+        out.extend(
+            bytes
+                .chunks_exact(8)
+                .map(|b| f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])),
+        );
+        Ok(())
+    }
+}
+
+impl Drop for Spill {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
 
 /// The three mapped fields: name in file names, what it is, unit of its thresholds.
 pub const FIELDS: [(&str, &str, &str); 3] = [
@@ -69,8 +155,9 @@ pub struct Reducer {
     /// Per field and threshold (depth first, then speed, pressure), the members exceeding it
     /// at each cell.
     counts: Vec<Vec<u32>>,
-    /// The peak maps of the successful members, by index (only with quantiles).
-    kept: BTreeMap<usize, [Vec<f64>; 3]>,
+    /// The peak maps of the successful members on disk (only with quantiles), and their indices.
+    spill: Option<Spill>,
+    kept: BTreeSet<usize>,
     rows: BTreeMap<usize, Row>,
     ok: usize,
 }
@@ -90,21 +177,11 @@ impl Reducer {
         let (nx, ny) = built.grid.size();
         let maps = &plan.spec.maps;
         let thresholds = maps.depth.len() + maps.speed.len() + maps.pressure.len();
-        if !maps.quantiles.is_empty() {
-            let bytes = (nx * ny) as u64 * 24 * plan.members.len() as u64;
-            let limit = crate::scene::memory::limit()?;
-            if bytes > limit {
-                return Err(Failure::input(format!(
-                    "invalid maps.quantiles in the plan {}: {:?} needs {bytes} bytes to keep the \
-                     peak maps of {} members of {} cells (valid: at most the memory limit of \
-                     {limit} bytes: fewer members or cells, or quantiles = [])",
-                    plan.name,
-                    maps.quantiles,
-                    plan.members.len(),
-                    nx * ny
-                )));
-            }
-        }
+        let spill = if maps.quantiles.is_empty() {
+            None
+        } else {
+            Some(Spill::new(nx * ny)?)
+        };
         // The input files of every distinct set of string values.
         let mut seen: BTreeSet<Vec<String>> = BTreeSet::new();
         let mut inputs: BTreeMap<PathBuf, InputFile> = BTreeMap::new();
@@ -131,7 +208,8 @@ impl Reducer {
             zb: built.grid.bed().to_vec(),
             inputs: inputs.into_values().collect(),
             counts: vec![vec![0; nx * ny]; thresholds],
-            kept: BTreeMap::new(),
+            spill,
+            kept: BTreeSet::new(),
             rows: BTreeMap::new(),
             ok: 0,
             plan,
@@ -217,8 +295,9 @@ impl Reducer {
                     areas,
                 };
                 self.ok += 1;
-                if !maps.quantiles.is_empty() {
-                    self.kept.insert(index, [r.depth, r.speed, r.pressure_kpa]);
+                if let Some(spill) = &mut self.spill {
+                    spill.write(index, [&r.depth, &r.speed, &r.pressure_kpa])?;
+                    self.kept.insert(index);
                 }
                 Row {
                     outcome: Ok(numbers),
@@ -341,32 +420,49 @@ impl Reducer {
 
     /// The quantile maps: (stem, values); quantile q of a cell's n values sorted x₀ ≤ … ≤
     /// xₙ₋₁ is x_l + (h − l)(x_{l+1} − x_l), h = (n − 1) q, l = ⌊h⌋.
-    fn quantiles(&self) -> Vec<(String, Vec<f64>)> {
+    fn quantiles(&self) -> Result<Vec<(String, Vec<f64>)>, Failure> {
         let qs = &self.plan.spec.maps.quantiles;
         let cells = self.nx * self.ny;
         let mut out = Vec::new();
+        let Some(spill) = &self.spill else {
+            return Ok(out);
+        };
+        let members = self.kept.len();
+        // Cells per block: every member's values of a block within QUANTILE_BLOCK_BYTES.
+        let block = (QUANTILE_BLOCK_BYTES / (8 * members.max(1))).clamp(1, cells.max(1));
+        let mut values = Vec::with_capacity(members);
+        let mut column = Vec::with_capacity(block * members);
         for (f, (name, _, _)) in FIELDS.iter().enumerate() {
             let mut maps: Vec<Vec<f64>> = vec![vec![f64::NAN; cells]; qs.len()];
-            let mut values = Vec::with_capacity(self.kept.len());
-            for k in 0..cells {
-                values.clear();
-                values.extend(self.kept.values().map(|m| m[f][k]));
-                values.sort_by(f64::total_cmp);
-                if values.is_empty() {
-                    continue;
+            let mut start = 0;
+            while start < cells {
+                let range = start..(start + block).min(cells);
+                column.clear();
+                for &index in &self.kept {
+                    spill.read(index, f, range.clone(), &mut column)?;
                 }
-                for (map, &q) in maps.iter_mut().zip(qs) {
-                    let h = (values.len() - 1) as f64 * q;
-                    let l = (h.floor() as usize).min(values.len() - 1);
-                    let u = (l + 1).min(values.len() - 1);
-                    map[k] = values[l] + (h - l as f64) * (values[u] - values[l]);
+                let width = range.len();
+                for (c, k) in range.clone().enumerate() {
+                    values.clear();
+                    values.extend((0..members).map(|m| column[m * width + c]));
+                    values.sort_by(f64::total_cmp);
+                    if values.is_empty() {
+                        continue;
+                    }
+                    for (map, &q) in maps.iter_mut().zip(qs) {
+                        let h = (values.len() - 1) as f64 * q;
+                        let l = (h.floor() as usize).min(values.len() - 1);
+                        let u = (l + 1).min(values.len() - 1);
+                        map[k] = values[l] + (h - l as f64) * (values[u] - values[l]);
+                    }
                 }
+                start = range.end;
             }
             for (map, q) in maps.into_iter().zip(qs) {
                 out.push((format!("q_{name}_{q}"), map));
             }
         }
-        out
+        Ok(out)
     }
 
     /// `sweep.json`.
@@ -469,7 +565,7 @@ impl Reducer {
             })?;
             pngs.push((format!("{stem}.png"), png));
         }
-        for (stem, q) in self.quantiles() {
+        for (stem, q) in self.quantiles()? {
             files.extend(raster_files(&stem, &self.raster(q), crs)?);
         }
         files.extend(pngs);
@@ -497,5 +593,33 @@ impl Reducer {
             failed: self.plan.members.len() - self.ok,
             files: files.into_iter().map(|(n, _)| n).collect(),
         })
+    }
+}
+
+#[cfg(test)]
+mod spill_tests {
+    use super::Spill;
+
+    #[test]
+    fn members_written_in_any_order_read_back_by_index_and_block() {
+        let mut s = Spill::new(5).unwrap();
+        let map = |m: usize, f: usize| -> Vec<f64> {
+            (0..5).map(|c| (100 * m + 10 * f + c) as f64 + 0.25).collect()
+        };
+        for m in [2, 0, 1] {
+            let (a, b, c) = (map(m, 0), map(m, 1), map(m, 2));
+            s.write(m, [&a, &b, &c]).unwrap();
+        }
+        for m in 0..3 {
+            for f in 0..3 {
+                let mut out = Vec::new();
+                s.read(m, f, 1..4, &mut out).unwrap();
+                assert_eq!(out, map(m, f)[1..4].to_vec());
+            }
+        }
+        let path = s.path.clone();
+        assert!(path.exists());
+        drop(s);
+        assert!(!path.exists(), "the spill file is removed");
     }
 }
