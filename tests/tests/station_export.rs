@@ -247,3 +247,24 @@ fn a_push_is_a_route_then_a_forecast() {
     // Before any reading there is nothing to forecast from.
     assert_eq!(torrent_100::station().unwrap().forecast().unwrap(), None);
 }
+
+/// A station made in place in a store (`Station::new_in`, as a firmware does in a `static`)
+/// is the station made by value, reading for reading; made again in the same store it starts
+/// afresh.
+#[test]
+fn a_station_made_in_place_is_the_station_made_by_value() {
+    let mut store = Box::new(torrent_100::SiteStore::blank());
+    let mut by_value = torrent_100::station().unwrap();
+    {
+        let mut in_place = torrent_100::station_in(&mut store).unwrap();
+        for (k, r) in torrent_100::READINGS.iter().take(14).enumerate() {
+            assert_eq!(in_place.push(*r).unwrap(), by_value.push(*r).unwrap(), "reading {k}");
+            assert_eq!(in_place.grid(), by_value.grid(), "reading {k}");
+        }
+        assert!(in_place.latest().is_some());
+    }
+    let again = torrent_100::station_in(&mut store).unwrap();
+    let fresh = torrent_100::station().unwrap();
+    assert_eq!(again.grid(), fresh.grid());
+    assert!(again.latest().is_none() && again.prediction().is_none());
+}

@@ -113,7 +113,7 @@ fn body<const NX: usize>(
     let _ = writeln!(w, "use talus_kernel::Error;");
     let _ = writeln!(w, "use talus_kernel::fv::{{{}}};", uses.join(", "));
     let mut station_uses = vec!["Channel", "Forecast", "Gauge", "InflowForecast", "Station"];
-    station_uses.push("Thresholds");
+    station_uses.extend(["StationStore", "Thresholds"]);
     if readings.is_some() {
         station_uses.push("Reading");
     }
@@ -161,6 +161,12 @@ fn body<const NX: usize>(
         "/// The station: the channel's state and working copy, the history, the settings."
     );
     let _ = writeln!(w, "pub type SiteStation = Station<Site, HISTORY, NX>;");
+    let _ = writeln!(
+        w,
+        "/// The station's storage, for [`station_in`]: keep it in a `static` \
+         (`SiteStore::blank()`)."
+    );
+    let _ = writeln!(w, "pub type SiteStore = StationStore<Site, HISTORY, NX>;");
     let _ = writeln!(w);
     let _ = writeln!(
         w,
@@ -210,7 +216,12 @@ fn body<const NX: usize>(
          Thresholds::new({}, {}, {}, {})\n}}\n\n\
          /// The station, validated, with no reading yet.\n\
          pub fn station() -> Result<SiteStation, Error> {{\n    \
-         Station::new(&channel()?, model()?, gauge()?, forecast()?, thresholds()?, DENSITY)\n}}",
+         Station::new(&channel()?, model()?, gauge()?, forecast()?, thresholds()?, DENSITY)\n}}\n\n\
+         /// The station made in place in `store` (no copy of its grids on the stack).\n\
+         pub fn station_in(\n    store: &mut SiteStore,\n\
+         ) -> Result<Station<Site, HISTORY, NX, &mut SiteStore>, Error> {{\n    \
+         Station::new_in(\n        store,\n        &channel()?,\n        model()?,\n        \
+         gauge()?,\n        forecast()?,\n        thresholds()?,\n        DENSITY,\n    )\n}}",
         l("gauge.max_depth", g.max_depth),
         l("gauge.max_speed", g.max_speed),
         l("gauge.max_gap", g.max_gap),

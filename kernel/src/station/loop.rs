@@ -9,6 +9,7 @@ use crate::fv::{
     StepReport, Storage,
 };
 use crate::{Error, Real};
+use core::borrow::{Borrow, BorrowMut};
 use core::ops::ControlFlow;
 use heapless::HistoryBuf;
 
@@ -52,10 +53,11 @@ pub type ChannelGrid<C, const NX: usize> = Grid<
 /// whatever it returned. So two stations that are equal stay equal after the same reading, and
 /// a skipped reading leaves the station equal to what it was.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Station<C, const N_HIST: usize, const NX: usize>
+pub struct Station<C, const N_HIST: usize, const NX: usize, S = StationStore<C, N_HIST, NX>>
 where
     C: Config,
     C::Disp: FixedScratch<C::T, NX, 1>,
+    S: BorrowMut<StationStore<C, N_HIST, NX>>,
 {
     model: Model<C>,
     gauge: Gauge<C::T>,
@@ -63,11 +65,40 @@ where
     thresholds: Thresholds<C::T>,
     density: C::T,
     target: usize,
+    store: S,
+    arrived: Option<C::T>,
+    last: Option<Prediction<C::T>>,
+}
+
+/// The bulk of a station's memory: the channel's state, its working copy and the accepted
+/// readings. A [`Station`] owns one ([`Station::new`], built on the stack and moved) or borrows
+/// one ([`Station::new_in`]): a firmware keeps it in a `static`, made at compile time by the
+/// constant [`StationStore::blank`] in `.bss`, so that the station's kilobytes are never on the
+/// stack (as [`Grid::blank`] and [`Grid::reset`] do for a grid).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StationStore<C, const N_HIST: usize, const NX: usize>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
     grid: ChannelGrid<C, NX>,
     work: ChannelGrid<C, NX>,
     history: HistoryBuf<Accepted<C::T>, N_HIST>,
-    arrived: Option<C::T>,
-    last: Option<Prediction<C::T>>,
+}
+
+impl<C, const N_HIST: usize, const NX: usize> StationStore<C, N_HIST, NX>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    /// Empty storage for [`Station::new_in`]: a constant function, for a `static`.
+    pub const fn blank() -> Self {
+        StationStore {
+            grid: Grid::blank(),
+            work: Grid::blank(),
+            history: HistoryBuf::new(),
+        }
+    }
 }
 
 /// The target's record over a run of steps, with the time the run reached and its steps.
@@ -86,11 +117,10 @@ where
     C: Config,
     C::Disp: FixedScratch<C::T, NX, 1>,
 {
-    const HISTORY_OK: () = assert!(N_HIST >= 2, "a station keeps at least two readings");
-
     /// A station over a dry channel, stepped by `model` (its boundaries are the station's: the
     /// gauge's inflow upstream, open downstream, walls across); `density` ρ (kg/m³, 1 to 1e5)
-    /// turns the basal stress per unit density into Pa.
+    /// turns the basal stress per unit density into Pa. The station owns its storage and is
+    /// returned by value; [`Station::new_in`] makes it in storage the caller keeps.
     pub fn new(
         channel: &Channel<C::T, NX>,
         model: Model<C>,
@@ -99,33 +129,109 @@ where
         thresholds: Thresholds<C::T>,
         density: C::T,
     ) -> Result<Self, Error> {
-        let () = Self::HISTORY_OK;
-        if !(density >= C::T::ONE && density <= C::T::from_f64(1e5)) {
-            return Err(Error::invalid(
-                "density",
-                density.to_f64(),
-                "1 <= density <= 1e5 kg/m^3",
-            ));
-        }
+        check_density(density)?;
         let grid = ChannelGrid::<C, NX>::new(channel.dx(), channel.dx(), [*channel.bed()])?;
-        Ok(Station {
+        let store = StationStore {
+            work: grid.clone(),
+            grid,
+            history: HistoryBuf::new(),
+        };
+        Ok(Self::with_store(
+            store,
+            channel,
+            (model, gauge, forecast, thresholds),
+            density,
+        ))
+    }
+}
+
+impl<'a, C, const N_HIST: usize, const NX: usize>
+    Station<C, N_HIST, NX, &'a mut StationStore<C, N_HIST, NX>>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+{
+    /// [`Station::new`] in the storage `store` (from [`StationStore::blank`], or a station's
+    /// earlier), made in place: its grids reset over the channel's bed, its history emptied.
+    /// Everything is checked first: on an error `store` is unchanged.
+    pub fn new_in(
+        store: &'a mut StationStore<C, N_HIST, NX>,
+        channel: &Channel<C::T, NX>,
+        model: Model<C>,
+        gauge: Gauge<C::T>,
+        forecast: Forecast<C::T>,
+        thresholds: Thresholds<C::T>,
+        density: C::T,
+    ) -> Result<Self, Error> {
+        check_density(density)?;
+        let bed = core::array::from_ref(channel.bed());
+        store.grid.reset(channel.dx(), channel.dx(), bed)?;
+        store.work.reset(channel.dx(), channel.dx(), bed)?;
+        store.history.clear();
+        Ok(Self::with_store(
+            store,
+            channel,
+            (model, gauge, forecast, thresholds),
+            density,
+        ))
+    }
+}
+
+/// `density` ρ in 1 to 1e5 kg/m³.
+fn check_density<T: Real>(density: T) -> Result<(), Error> {
+    if density >= T::ONE && density <= T::from_f64(1e5) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "density",
+            density.to_f64(),
+            "1 <= density <= 1e5 kg/m^3",
+        ))
+    }
+}
+
+impl<C, const N_HIST: usize, const NX: usize, S> Station<C, N_HIST, NX, S>
+where
+    C: Config,
+    C::Disp: FixedScratch<C::T, NX, 1>,
+    S: BorrowMut<StationStore<C, N_HIST, NX>>,
+{
+    const HISTORY_OK: () = assert!(N_HIST >= 2, "a station keeps at least two readings");
+
+    /// The station over `store` (dry, at t = 0, no reading).
+    fn with_store(
+        store: S,
+        channel: &Channel<C::T, NX>,
+        (model, gauge, forecast, thresholds): (Model<C>, Gauge<C::T>, Forecast<C::T>, Thresholds<C::T>),
+        density: C::T,
+    ) -> Self {
+        let () = Self::HISTORY_OK;
+        Station {
             model,
             gauge,
             forecast,
             thresholds,
             density,
             target: channel.target(),
-            work: grid.clone(),
-            grid,
-            history: HistoryBuf::new(),
+            store,
             arrived: None,
             last: None,
-        })
+        }
+    }
+
+    fn store(&self) -> &StationStore<C, N_HIST, NX> {
+        self.store.borrow()
+    }
+
+    /// The working copy made the state again.
+    fn restore_work(&mut self) {
+        let s = self.store.borrow_mut();
+        s.work.clone_from(&s.grid);
     }
 
     /// The channel's state at the latest accepted reading.
     pub fn grid(&self) -> &ChannelGrid<C, NX> {
-        &self.grid
+        &self.store().grid
     }
 
     /// The accepted readings, oldest first (at most N_HIST).
@@ -133,8 +239,9 @@ where
         // `HistoryBuf::oldest_ordered` without its panic path: it slices the buffer at the write
         // position, which the optimiser cannot bound (`history_in_bounds`); `get` makes the same
         // cut. The oldest reading is at `oldest_index()`, 0 until the buffer is full.
-        let all = self.history.as_slice();
-        let cut = self.history.oldest_index().unwrap_or(0);
+        let history = &self.store().history;
+        let all = history.as_slice();
+        let cut = history.oldest_index().unwrap_or(0);
         let (old, new) = (all.get(cut..), all.get(..cut));
         old.unwrap_or_default()
             .iter()
@@ -144,8 +251,9 @@ where
     /// The latest accepted reading.
     pub fn latest(&self) -> Option<&Accepted<C::T>> {
         // `HistoryBuf::recent` without its panic path, as in `history`.
-        let i = self.history.recent_index()?;
-        self.history.as_slice().get(i)
+        let history = &self.store().history;
+        let i = history.recent_index()?;
+        history.as_slice().get(i)
     }
 
     /// Whether the history's write position lies inside its buffer. It always does (heapless
@@ -155,7 +263,7 @@ where
     /// firmware's panic-never check; `history` and `latest` read through `get` instead). The
     /// position is `len()` until the buffer is full, and `oldest_index()` after.
     fn history_in_bounds(&self) -> bool {
-        let h = &self.history;
+        let h = &self.store().history;
         if h.is_full() {
             h.oldest_index().is_some_and(|i| i < N_HIST)
         } else {
@@ -169,7 +277,7 @@ where
         Error::Storage {
             what: "station history",
             needed: N_HIST,
-            provided: self.history.len(),
+            provided: self.store().history.len(),
         }
     }
 
@@ -207,7 +315,7 @@ where
             Err(e) => Err(e),
         };
         // The working copy is the state again (type documentation).
-        self.work.clone_from(&self.grid);
+        self.restore_work();
         up
     }
 
@@ -218,7 +326,7 @@ where
     /// reading is `route` then `forecast`, bit for bit. The update's prediction is always `None`.
     pub fn route(&mut self, r: Reading<C::T>) -> Result<Update<C::T>, Error> {
         let routed = self.route_to(r);
-        self.work.clone_from(&self.grid);
+        self.restore_work();
         match routed? {
             Ok((flag, _)) => Ok(Update {
                 flag,
@@ -237,7 +345,7 @@ where
             return Ok(None);
         };
         let p = self.forecast_from(&now);
-        self.work.clone_from(&self.grid);
+        self.restore_work();
         let p = p?;
         self.last = Some(p);
         Ok(Some(p))
@@ -272,7 +380,7 @@ where
             } else {
                 Hydrograph::new(&[[prev.t, prev.q, prev.depth], [now.t, now.q, now.depth]])?
             };
-            self.work.clone_from(&self.grid);
+            self.restore_work();
             let watch = self.run(Self::boundaries(hg), (prev.t, now.t))?;
             if watch.reached < now.t {
                 return Ok(Err(ReadingFlag::TooLong { dt: dt.to_f64() }));
@@ -282,9 +390,10 @@ where
             if arrived.is_none() {
                 arrived = watch.arrival;
             }
-            core::mem::swap(&mut self.grid, &mut self.work);
+            let s = self.store.borrow_mut();
+            core::mem::swap(&mut s.grid, &mut s.work);
         }
-        let depth_now = target_cell(&self.grid, self.target).h;
+        let depth_now = target_cell(&self.store().grid, self.target).h;
         if depth_now < self.thresholds.arrival_depth() {
             arrived = None;
         } else if arrived.is_none() {
@@ -294,7 +403,7 @@ where
             return Err(self.history_broken());
         }
         self.arrived = arrived;
-        self.history.write(now);
+        self.store.borrow_mut().history.write(now);
         Ok(Ok((flag, now)))
     }
 
@@ -312,7 +421,7 @@ where
             steps: 0,
         };
         let model = self.model.clone().with_boundaries(bcs);
-        self.work.set_time(t0)?;
+        self.store.borrow_mut().work.set_time(t0)?;
         let (target, arrival_depth, density) =
             (self.target, self.thresholds.arrival_depth(), self.density);
         let watching = |g: &ChannelGrid<C, NX>, _: &StepReport<C::T>| {
@@ -329,7 +438,7 @@ where
             ControlFlow::Continue(())
         };
         let steps = u64::from(self.forecast.max_steps());
-        let done = model.advance_to(&mut self.work, t1, steps, watching)?;
+        let done = model.advance_to(&mut self.store.borrow_mut().work, t1, steps, watching)?;
         watch.reached = done.t;
         watch.steps = done.steps as u32;
         Ok(watch)
@@ -341,13 +450,14 @@ where
         let hg = self
             .forecast
             .inflow_from(now, self.history(), self.gauge.max_depth())?;
-        self.work.clone_from(&self.grid);
+        self.restore_work();
         let now_t = now.t;
         let end = now_t + self.forecast.horizon();
         let watch = self.run(Self::boundaries(hg), (now_t, end))?;
         // The state now counts too (peak and arrival).
-        let c = target_cell(&self.grid, self.target);
-        let p_now = basal_stress(&self.model, &self.grid, self.target, self.density);
+        let grid = &self.store().grid;
+        let c = target_cell(grid, self.target);
+        let p_now = basal_stress(&self.model, grid, self.target, self.density);
         let (mut peak, mut peak_time, mut peak_pb) = (watch.peak, watch.peak_time, watch.peak_pb);
         if !(c.h < peak) {
             peak = c.h;

@@ -151,4 +151,4 @@ mod tests;
 pub use channel::Channel;
 pub use forecast::{Forecast, InflowForecast, Prediction, Thresholds, WarningLevel};
 pub use gauge::{Accepted, Gauge, Reading, ReadingFlag};
-pub use r#loop::{ChannelGrid, Station, Update};
+pub use r#loop::{ChannelGrid, Station, StationStore, Update};

@@ -55,10 +55,14 @@ fn print(nx: usize, k: usize, p: &talus_kernel::station::Prediction<f32>) {
 /// channel) and pushes the next one (`push`: its routing and the 600 s forecast), each a region
 /// of its own, and prints the prediction; `true` if the forecast covered its horizon.
 macro_rules! measure {
-    ($m:ident, $regions:expr) => {{
+    ($m:ident, $store:ident, $regions:expr) => {{
         let regions: &mut Regions = $regions;
         let mut run = || -> Result<bool, Error> {
-            let mut st = $m::station()?;
+            // SAFETY: `main` calls each measurement once and nothing else names the store, so
+            // this is the one reference to it.
+            #[allow(unsafe_code)]
+            let store = unsafe { &mut *core::ptr::addr_of_mut!($store) };
+            let mut st = $m::station_in(store)?;
             let horizon = $m::forecast()?.horizon();
             let readings = &$m::READINGS;
             for r in readings.iter().take(MEASURED) {
@@ -92,17 +96,23 @@ macro_rules! measure {
     }};
 }
 
-/// Each resolution in a function of its own, so that one station at a time is on the stack.
+/// Each resolution in a function of its own.
 #[inline(never)]
 fn measure_100(regions: &mut Regions) -> bool {
-    measure!(torrent_100, regions)
+    measure!(torrent_100, STORE_100, regions)
 }
 
 /// The 200-cell station ([`measure_100`]).
 #[inline(never)]
 fn measure_200(regions: &mut Regions) -> bool {
-    measure!(torrent_200, regions)
+    measure!(torrent_200, STORE_200, regions)
 }
+
+/// The stations' storage, made at compile time in `.bss` (`Station::new_in`): no copy of a
+/// station's grids on the stack.
+static mut STORE_100: torrent_100::SiteStore = torrent_100::SiteStore::blank();
+/// The 200-cell station's storage.
+static mut STORE_200: torrent_200::SiteStore = torrent_200::SiteStore::blank();
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
