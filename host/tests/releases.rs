@@ -423,7 +423,12 @@ fn a_scaled_release_raster_is_each_depth_times_the_scale() {
     let scaled = build(&sc, &dir);
     let mut wet = 0;
     for (a, b) in once.grid.cells().iter().zip(scaled.grid.cells()) {
-        assert!((b.h - 2.5 * a.h).abs() <= 4.0 * f64::EPSILON * b.h, "{} {}", a.h, b.h);
+        assert!(
+            (b.h - 2.5 * a.h).abs() <= 4.0 * f64::EPSILON * b.h,
+            "{} {}",
+            a.h,
+            b.h
+        );
         wet += usize::from(a.h > 0.0);
     }
     assert!(wet > 100, "{wet}");

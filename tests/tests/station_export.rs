@@ -258,7 +258,11 @@ fn a_station_made_in_place_is_the_station_made_by_value() {
     {
         let mut in_place = torrent_100::station_in(&mut store).unwrap();
         for (k, r) in torrent_100::READINGS.iter().take(14).enumerate() {
-            assert_eq!(in_place.push(*r).unwrap(), by_value.push(*r).unwrap(), "reading {k}");
+            assert_eq!(
+                in_place.push(*r).unwrap(),
+                by_value.push(*r).unwrap(),
+                "reading {k}"
+            );
             assert_eq!(in_place.grid(), by_value.grid(), "reading {k}");
         }
         assert!(in_place.latest().is_some());

@@ -47,10 +47,8 @@ impl Spill {
         use std::sync::atomic::{AtomicUsize, Ordering};
         static NEXT: AtomicUsize = AtomicUsize::new(0);
         let n = NEXT.fetch_add(1, Ordering::Relaxed);
-        let path = std::env::temp_dir().join(format!(
-            "talus-sweep-{}-{n}.peaks",
-            std::process::id()
-        ));
+        let path =
+            std::env::temp_dir().join(format!("talus-sweep-{}-{n}.peaks", std::process::id()));
         let file = std::fs::OpenOptions::new()
             .read(true)
             .write(true)
@@ -604,7 +602,9 @@ mod spill_tests {
     fn members_written_in_any_order_read_back_by_index_and_block() {
         let mut s = Spill::new(5).unwrap();
         let map = |m: usize, f: usize| -> Vec<f64> {
-            (0..5).map(|c| (100 * m + 10 * f + c) as f64 + 0.25).collect()
+            (0..5)
+                .map(|c| (100 * m + 10 * f + c) as f64 + 0.25)
+                .collect()
         };
         for m in [2, 0, 1] {
             let (a, b, c) = (map(m, 0), map(m, 1), map(m, 2));

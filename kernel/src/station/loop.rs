@@ -9,7 +9,7 @@ use crate::fv::{
     StepReport, Storage,
 };
 use crate::{Error, Real};
-use core::borrow::{Borrow, BorrowMut};
+use core::borrow::BorrowMut;
 use core::ops::ControlFlow;
 use heapless::HistoryBuf;
 
@@ -73,7 +73,7 @@ where
 /// The bulk of a station's memory: the channel's state, its working copy and the accepted
 /// readings. A [`Station`] owns one ([`Station::new`], built on the stack and moved) or borrows
 /// one ([`Station::new_in`]): a firmware keeps it in a `static`, made at compile time by the
-/// constant [`StationStore::blank`] in `.bss`, so that the station's kilobytes are never on the
+/// constant [`StationStore::blank`] in the image (`.data`), so that its kilobytes are never on the
 /// stack (as [`Grid::blank`] and [`Grid::reset`] do for a grid).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StationStore<C, const N_HIST: usize, const NX: usize>
@@ -202,7 +202,12 @@ where
     fn with_store(
         store: S,
         channel: &Channel<C::T, NX>,
-        (model, gauge, forecast, thresholds): (Model<C>, Gauge<C::T>, Forecast<C::T>, Thresholds<C::T>),
+        (model, gauge, forecast, thresholds): (
+            Model<C>,
+            Gauge<C::T>,
+            Forecast<C::T>,
+            Thresholds<C::T>,
+        ),
         density: C::T,
     ) -> Self {
         let () = Self::HISTORY_OK;

@@ -108,8 +108,8 @@ fn measure_200(regions: &mut Regions) -> bool {
     measure!(torrent_200, STORE_200, regions)
 }
 
-/// The stations' storage, made at compile time in `.bss` (`Station::new_in`): no copy of a
-/// station's grids on the stack.
+/// The stations' storage, made at compile time in the image (`.data`; `Station::new_in`): no
+/// copy of a station's grids on the stack.
 static mut STORE_100: torrent_100::SiteStore = torrent_100::SiteStore::blank();
 /// The 200-cell station's storage.
 static mut STORE_200: torrent_200::SiteStore = torrent_200::SiteStore::blank();

@@ -4,7 +4,7 @@
 
 use talus_kernel::Error;
 use talus_kernel::fv::{Bc, Boundaries, ConstantK, Coulomb, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics, Scheme};
-use talus_kernel::station::{Channel, Forecast, Gauge, InflowForecast, Station, Thresholds, Reading};
+use talus_kernel::station::{Channel, Forecast, Gauge, InflowForecast, Station, StationStore, Thresholds, Reading};
 
 /// The scalar of the tables and of the arithmetic.
 pub type T = f32;
@@ -35,6 +35,8 @@ pub type Disp = Hydrostatic;
 pub type Site = Parts<T, Flux, Recon, Earth, Friction, Disp>;
 /// The station: the channel's state and working copy, the history, the settings.
 pub type SiteStation = Station<Site, HISTORY, NX>;
+/// The station's storage, for [`station_in`]: keep it in a `static` (`SiteStore::blank()`).
+pub type SiteStore = StationStore<Site, HISTORY, NX>;
 
 /// The model: the scheme (flux, reconstruction, Courant number), gravity, earth pressure,
 /// friction and the dry threshold, the dispersive part, walls (the station sets the
@@ -69,6 +71,21 @@ pub fn thresholds() -> Result<Thresholds<T>, Error> {
 /// The station, validated, with no reading yet.
 pub fn station() -> Result<SiteStation, Error> {
     Station::new(&channel()?, model()?, gauge()?, forecast()?, thresholds()?, DENSITY)
+}
+
+/// The station made in place in `store` (no copy of its grids on the stack).
+pub fn station_in(
+    store: &mut SiteStore,
+) -> Result<Station<Site, HISTORY, NX, &mut SiteStore>, Error> {
+    Station::new_in(
+        store,
+        &channel()?,
+        model()?,
+        gauge()?,
+        forecast()?,
+        thresholds()?,
+        DENSITY,
+    )
 }
 
 /// Bed elevation z_b at the cell centres (m).
