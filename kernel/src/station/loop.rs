@@ -177,6 +177,14 @@ where
     }
 }
 
+/// A station's model, gauge, forecast and thresholds.
+type Settings<C> = (
+    Model<C>,
+    Gauge<<C as Config>::T>,
+    Forecast<<C as Config>::T>,
+    Thresholds<<C as Config>::T>,
+);
+
 /// `density` ρ in 1 to 1e5 kg/m³.
 fn check_density<T: Real>(density: T) -> Result<(), Error> {
     if density >= T::ONE && density <= T::from_f64(1e5) {
@@ -202,12 +210,7 @@ where
     fn with_store(
         store: S,
         channel: &Channel<C::T, NX>,
-        (model, gauge, forecast, thresholds): (
-            Model<C>,
-            Gauge<C::T>,
-            Forecast<C::T>,
-            Thresholds<C::T>,
-        ),
+        (model, gauge, forecast, thresholds): Settings<C>,
         density: C::T,
     ) -> Self {
         let () = Self::HISTORY_OK;
