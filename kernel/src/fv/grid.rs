@@ -19,7 +19,7 @@ use crate::{Error, Real, limits};
 /// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX bytes and 2 NY + a few words: the
 /// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
 /// face fluxes and the active region's span of each row ([`super::step`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     cells: [[Cell<T>; NX]; NY],
     zb: [[T; NX]; NY],
@@ -34,6 +34,47 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     t: T,
     nh: S,
     erodible: B,
+}
+
+/// `clone_from` copies field by field into the grid it is given, so that a firmware's working
+/// copy (the station's, every reading) is made in place: the derived one built the whole grid
+/// as a temporary on the stack first.
+impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone> Clone
+    for Grid<T, NX, NY, S, B>
+{
+    fn clone(&self) -> Self {
+        Grid {
+            cells: self.cells,
+            zb: self.zb,
+            start: self.start,
+            rate: self.rate,
+            faces: self.faces,
+            spans: self.spans,
+            solid: self.solid,
+            any_solid: self.any_solid,
+            dx: self.dx,
+            dy: self.dy,
+            t: self.t,
+            nh: self.nh.clone(),
+            erodible: self.erodible.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, src: &Self) {
+        self.cells = src.cells;
+        self.zb = src.zb;
+        self.start = src.start;
+        self.rate = src.rate;
+        self.faces = src.faces;
+        self.spans = src.spans;
+        self.solid = src.solid;
+        self.any_solid = src.any_solid;
+        self.dx = src.dx;
+        self.dy = src.dy;
+        self.t = src.t;
+        self.nh.clone_from(&src.nh);
+        self.erodible.clone_from(&src.erodible);
+    }
 }
 
 impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>>
