@@ -178,17 +178,11 @@ fn the_firmware_station_is_the_host_station_bit_for_bit() {
         .collect();
     let hex = |v: f32| format!("0x{:08x}", v.to_bits());
     let line = |nx: usize, k: usize, p: &Prediction<f32>| {
-        let level = match p.level {
-            WarningLevel::None => 0,
-            WarningLevel::Watch => 1,
-            WarningLevel::Warning => 2,
-            WarningLevel::Alarm => 3,
-        };
         vec![
             "station".to_string(),
             nx.to_string(),
             k.to_string(),
-            level.to_string(),
+            p.level.name().to_string(),
             hex(p.arrival.unwrap_or(-1.0)),
             hex(p.peak_depth),
             hex(p.covered),

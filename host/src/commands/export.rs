@@ -223,8 +223,8 @@ pub(crate) fn model_parts(
 ) -> ModelParts {
     let l = |key: &str, v: f64| lits.lit(key, v);
     let n = numerics;
-    let (flux, flux_value, _) = n.flux.rust();
-    let (recon, recon_value, _) = n.reconstruction.rust();
+    let (flux, flux_value) = n.flux.rust();
+    let (recon, recon_value) = n.reconstruction.rust();
     const DEG: f64 = std::f64::consts::PI / 180.0;
     let (earth, earth_value) = match *material {
         Material::Water { .. } => ("Water".to_string(), "Water".to_string()),

@@ -25,12 +25,12 @@ pub enum AnyRiemann {
 }
 
 impl AnyRiemann {
-    /// The kernel's type of this solver as Rust source, its value, and the names to import
-    /// (what `talus export-firmware` writes).
-    pub fn rust(&self) -> (&'static str, &'static str, &'static [&'static str]) {
+    /// The kernel's type of this solver as Rust source and its value (what `talus
+    /// export-firmware` writes; the names to import are read from the type).
+    pub fn rust(&self) -> (&'static str, &'static str) {
         match self {
-            AnyRiemann::Hll => ("Hll", "Hll", &["Hll"]),
-            AnyRiemann::Hllc => ("Hllc", "Hllc", &["Hllc"]),
+            AnyRiemann::Hll => ("Hll", "Hll"),
+            AnyRiemann::Hllc => ("Hllc", "Hllc"),
         }
     }
 }
@@ -69,14 +69,14 @@ pub enum AnyRecon {
 }
 
 impl AnyRecon {
-    /// The kernel's type of this reconstruction as Rust source, its value, and the names to
-    /// import (what `talus export-firmware` writes).
-    pub fn rust(&self) -> (&'static str, &'static str, &'static [&'static str]) {
+    /// The kernel's type of this reconstruction as Rust source and its value (what `talus
+    /// export-firmware` writes; the names to import are read from the type).
+    pub fn rust(&self) -> (&'static str, &'static str) {
         match self {
-            AnyRecon::FirstOrder => ("FirstOrder", "FirstOrder", &["FirstOrder"]),
-            AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)", &["Muscl", "Minmod"]),
-            AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)", &["Muscl", "VanLeer"]),
-            AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)", &["Muscl", "Superbee"]),
+            AnyRecon::FirstOrder => ("FirstOrder", "FirstOrder"),
+            AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)"),
+            AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)"),
+            AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)"),
         }
     }
 }

@@ -172,15 +172,10 @@ fn walled_cell<T: Real>(
             let n = st.len(axis) as isize;
             let inner = edge - step;
             let cell = |m: isize| st.line_cell(axis, line, m.min(n - 1).max(0) as usize);
-            let (e, i) = (cell(edge), cell(inner));
-            let continued =
-                (0..n).contains(&inner) && !st.is_solid(axis, line, inner) && e.h > hd && i.h > hd;
-            let z = if continued {
-                let layer = T::from_u32((k0 - edge).unsigned_abs().min(8) as u32);
-                e.z + layer * (e.z - i.z)
-            } else {
-                c.z
-            };
+            let fluid = (0..n).contains(&inner) && !st.is_solid(axis, line, inner);
+            let layer = (k0 - edge).abs();
+            let e = cell(edge);
+            let z = ghost_bed(&e, fluid.then(|| cell(inner)), (layer, true), c.z, hd);
             LineCell { qn: -c.qn, z, ..c }
         }
         // Between two walls (a channel one or two cells wide) the mirror image of the mirror.
@@ -225,6 +220,29 @@ fn ghost_layer(axis: Axis, n: isize, k: isize) -> (Edge, isize, isize, isize, is
     }
 }
 
+/// The bed of ghost layer `layer` (1 next to the edge) beyond the fluid cell `edge`, whose
+/// neighbour away from the edge is `inner` (`None`: there is none, a line one cell long, or a
+/// solid cell): the edge cell's slope continued, z_edge + layer (z_edge − z_inner). Beyond a
+/// wall (`wall`) only where both cells are wet; elsewhere the wall mirrors the bed, `mirror_z`
+/// (the mirrored cell's own). One rule for the edges' walls and the solid cells' (module
+/// documentation, solid cells; [`Boundaries`]).
+#[inline]
+fn ghost_bed<T: Real>(
+    edge: &LineCell<T>,
+    inner: Option<LineCell<T>>,
+    (layer, wall): (isize, bool),
+    mirror_z: T,
+    hd: T,
+) -> T {
+    match inner {
+        Some(i) if !wall || (edge.h > hd && i.h > hd) => {
+            edge.z + T::from_u32(layer.unsigned_abs().min(8) as u32) * (edge.z - i.z)
+        }
+        None if !wall => edge.z,
+        _ => mirror_z,
+    }
+}
+
 /// The ghost `k` (k < 0 or k ≥ n) of a line: its edge's boundary condition applied to the cell
 /// it mirrors. On a line shorter than the stencil that cell lies beyond the other edge, and is
 /// that edge's ghost (a line one cell long between walls is the cell between two mirrors).
@@ -244,14 +262,9 @@ fn edge_ghost<T: Real>(
     let outside = |edge: Edge, edge_index: isize, inner: isize, (layer, mirror): (isize, isize)| {
         move || {
             let c = at(edge_index);
-            let i = at(inner);
             let wall = matches!(bcs.on(edge), Bc::Wall);
-            let z = if wall && !(n > 1 && c.h > hd && i.h > hd) {
-                at(mirror).z
-            } else {
-                c.z + T::from_u32(layer.min(8) as u32) * (c.z - i.z)
-            };
-            (c, z)
+            let inside = (n > 1).then(|| at(inner));
+            (c, ghost_bed(&c, inside, (layer, wall), at(mirror).z, hd))
         }
     };
     let (edge, mirror, edge_index, inner, layer) = ghost_layer(axis, n, k);

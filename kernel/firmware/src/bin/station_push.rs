@@ -12,7 +12,6 @@
 
 use talus_firmware::{Line, Regions, exit, paint_stack, report_stack};
 use talus_kernel::Error;
-use talus_kernel::station::WarningLevel;
 
 #[rustfmt::skip]
 #[allow(dead_code)]
@@ -22,16 +21,6 @@ mod torrent_100;
 #[allow(dead_code)]
 #[path = "../stations/torrent_200.rs"]
 mod torrent_200;
-
-/// The warning level as a number: 0 none, 1 watch, 2 warning, 3 alarm.
-fn level(l: WarningLevel) -> u64 {
-    match l {
-        WarningLevel::None => 0,
-        WarningLevel::Watch => 1,
-        WarningLevel::Warning => 2,
-        WarningLevel::Alarm => 3,
-    }
-}
 
 /// The reading whose routing is measured: t = 90 s, the surge rising at the gauge (the readings
 /// before it are routed unmeasured, without forecasts); the reading after it is measured as a
@@ -43,7 +32,7 @@ fn print(nx: usize, k: usize, p: &talus_kernel::station::Prediction<f32>) {
     Line::new("station")
         .uint(nx as u64)
         .uint(k as u64)
-        .uint(level(p.level))
+        .text(p.level.name())
         .f32(p.arrival.unwrap_or(-1.0))
         .f32(p.peak_depth)
         .f32(p.covered)
