@@ -431,6 +431,16 @@ pub fn simulate_from(
     result
 }
 
+/// The stop of a run halted by the signal in [`INTERRUPT`] at `t` (s): exit status 128 + the
+/// signal.
+fn interrupted(t: f64, t_end: f64) -> Failure {
+    let signal = INTERRUPT.load(std::sync::atomic::Ordering::Relaxed);
+    Failure {
+        code: 128 + signal as i32,
+        message: format!("interrupted by signal {signal} at t = {t} s, before t_end = {t_end} s"),
+    }
+}
+
 fn step_loop(
     built: &mut Built,
     mut st: RunState,
@@ -525,17 +535,15 @@ fn step_loop(
                 break;
             }
         };
+        // A signal that arrives on the step landing on the record time stops the run after
+        // the record is taken, so that the outputs and the checkpoint hold it (and one on
+        // the step landing on t_end stops nothing).
+        let halted = done.stop == Stop::Halted;
         match done.stop {
             Stop::Reached => {}
+            Stop::Halted if done.t >= target => {}
             Stop::Halted => {
-                let signal = INTERRUPT.load(std::sync::atomic::Ordering::Relaxed);
-                stopped = Some(Failure {
-                    code: 128 + signal as i32,
-                    message: format!(
-                        "interrupted by signal {signal} at t = {} s, before t_end = {t_end} s",
-                        done.t
-                    ),
-                });
+                stopped = Some(interrupted(done.t, t_end));
                 break;
             }
             Stop::Budget => {
@@ -567,6 +575,10 @@ fn step_loop(
                 .unwrap_or(ts);
             st.snapshots.push(snapshot(built, at));
             st.next_snapshot += 1;
+        }
+        if halted && done.t < t_end {
+            stopped = Some(interrupted(done.t, t_end));
+            break;
         }
         if let Some(every) = run.checkpoint_interval
             && target >= st.next_checkpoint
