@@ -54,6 +54,100 @@
 //! Water h0 deep at x < 0 released at t = 0 onto a dry flat bed without friction (Ritter 1892):
 //! with c0 = (g h0)^½, h = h0 for x ≤ −c0 t, h = (2c0 − x/t)²/(9g) in the rarefaction, 0 beyond
 //! the front x = 2c0 t ([`ritter`], [`ritter_xi`]).
+//!
+//! # Steady flow over a bump
+//!
+//! Water at discharge q per unit width over a bed z(x) without friction keeps Bernoulli's head
+//! H = q²/(2 g h²) + h + z between jumps: at each x the depth is a root of
+//! q²/(2 g h²) + h = H − z, subcritical (h > h_c = (q²/g)^⅓) or supercritical ([`bernoulli_depth`],
+//! the benchmarks of Goutal & Maurel 1997 collected in SWASHES, Delestre et al. 2013). A
+//! subcritical flow takes H from the depth imposed downstream; a transcritical one passes
+//! critical at the crest, H = 3/2 h_c + z_crest; and where the downstream depth is too high for
+//! the supercritical branch to reach the outlet, a hydraulic jump joins the two heads where the
+//! momentum fluxes q²/h + g h²/2 of the two roots are equal ([`bump_jump`]).
+
+/// The depth (m) at which discharge `q` (m²/s) has specific energy `e` = H − z (m) under
+/// gravity `g`: the subcritical root (`subcritical`) or the supercritical one; `None` where `e`
+/// is below the critical 3/2 h_c (no steady flow passes). By bisection to the last bit.
+pub fn bernoulli_depth(q: f64, g: f64, e: f64, subcritical: bool) -> Option<f64> {
+    let hc = libm::cbrt(q * q / g);
+    let f = |h: f64| q * q / (2.0 * g * h * h) + h - e;
+    if !(e.is_finite() && f(hc) <= 0.0) {
+        return None;
+    }
+    // f falls on (0, h_c) and rises beyond; h = e and h = q/(2 g e)^½ bracket the two roots.
+    let (mut lo, mut hi) = if subcritical {
+        (hc, e.max(hc))
+    } else {
+        (q / libm::sqrt(2.0 * g * e), hc)
+    };
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        // On the subcritical branch f rises with h, on the supercritical one it falls.
+        if (f(mid) > 0.0) == subcritical {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// The hydraulic jump of a transcritical flow of `q` (m²/s) over the bed `z` (m) whose crest
+/// (x, z) is `crest` and whose outlet (x, z, h) is `outlet`: the position (m) between them where
+/// the supercritical depth of the crest's head H0 = 3/2 h_c + z_crest and the subcritical depth
+/// of the outlet's head have equal momentum fluxes q²/h + g h²/2; `None` if they are equal
+/// nowhere (no jump: the outlet does not drown the flow, or drowns it up to the crest).
+pub fn bump_jump(
+    q: f64,
+    g: f64,
+    z: impl Fn(f64) -> f64,
+    crest: (f64, f64),
+    outlet: (f64, f64, f64),
+) -> Option<f64> {
+    let hc = libm::cbrt(q * q / g);
+    let h0 = 1.5 * hc + crest.1;
+    let (xo, zo, ho) = outlet;
+    let h1 = q * q / (2.0 * g * ho * ho) + ho + zo;
+    let m = |h: f64| q * q / h + 0.5 * g * h * h;
+    // Momentum of the supercritical root minus that of the subcritical one: positive upstream
+    // of the jump (infinite where the outlet's head passes no subcritical flow).
+    let gap = |x: f64| -> Option<f64> {
+        let sup = bernoulli_depth(q, g, h0 - z(x), false)?;
+        Some(match bernoulli_depth(q, g, h1 - z(x), true) {
+            Some(sub) => m(sup) - m(sub),
+            None => f64::INFINITY,
+        })
+    };
+    // Scan from the crest for the first sign change, then bisect.
+    let n = 1000;
+    let x_at = |k: usize| crest.0 + (xo - crest.0) * k as f64 / n as f64;
+    let mut prev = (crest.0, gap(crest.0)?);
+    for k in 1..=n {
+        let x = x_at(k);
+        let d = gap(x)?;
+        if (prev.1 > 0.0) != (d > 0.0) {
+            let (mut lo, mut hi) = (prev.0, x);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if !(mid > lo && mid < hi) {
+                    break;
+                }
+                if (gap(mid)? > 0.0) == (prev.1 > 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Some(0.5 * (lo + hi));
+        }
+        prev = (x, d);
+    }
+    None
+}
 
 /// Eq. (67): the solitary wave for K = 1, y(χ) = 1 + (F0² − 1) sech²((α/3)^½ χ).
 pub fn solitary_k1(froude: f64, alpha: f64, chi: f64) -> f64 {
@@ -188,6 +282,42 @@ pub fn ritter(g: f64, h0: f64, x: f64, t: f64) -> f64 {
 /// Where Ritter's depth is `level` (0 < level < h0), as ξ = x/t (m/s): 2c0 − (9 g level)^½.
 pub fn ritter_xi(g: f64, h0: f64, level: f64) -> f64 {
     2.0 * libm::sqrt(g * h0) - libm::sqrt(9.0 * g * level)
+}
+
+#[cfg(test)]
+mod bump_tests {
+    use super::*;
+
+    #[test]
+    fn bernoulli_roots_keep_the_head_and_straddle_the_critical_depth() {
+        let (q, g) = (1.53, 9.81);
+        let hc = libm::cbrt(q * q / g);
+        for e in [1.5 * hc * (1.0 + 1e-9), 1.0, 2.0, 10.0] {
+            let sub = bernoulli_depth(q, g, e, true).unwrap();
+            let sup = bernoulli_depth(q, g, e, false).unwrap();
+            assert!(sup <= hc && hc <= sub);
+            for h in [sub, sup] {
+                let head = q * q / (2.0 * g * h * h) + h;
+                assert!((head - e).abs() <= 4e-15 * e, "{e} {h} {head}");
+            }
+        }
+        assert!(bernoulli_depth(q, g, 1.4 * hc, true).is_none());
+    }
+
+    #[test]
+    fn the_jump_joins_equal_momenta() {
+        // SWASHES's transcritical bump with a shock: q = 0.18 m²/s, h = 0.33 m at x = 25 m over
+        // z = 0.2 − 0.05 (x − 10)² on 8 < x < 12: the jump stands at x ≈ 11.7 m.
+        let z = |x: f64| {
+            if (8.0..12.0).contains(&x) {
+                0.2 - 0.05 * (x - 10.0) * (x - 10.0)
+            } else {
+                0.0
+            }
+        };
+        let x = bump_jump(0.18, 9.81, z, (10.0, 0.2), (25.0, 0.0, 0.33)).unwrap();
+        assert!((11.6..11.75).contains(&x), "{x}");
+    }
 }
 
 #[cfg(test)]

@@ -139,6 +139,9 @@ fn bc_expr(edge: &str, spec: &BcSpec, l: &Literals) -> String {
     match spec {
         BcSpec::Named(BcName::Wall) => "Bc::Wall".into(),
         BcSpec::Named(BcName::Open) => "Bc::Open".into(),
+        BcSpec::Named(BcName::Critical) => "Bc::Critical".into(),
+        BcSpec::Discharge { discharge } => series(edge, "discharge", discharge, l),
+        BcSpec::Level { level } => series(edge, "level", level, l),
         BcSpec::Inflow { inflow } => {
             let key = format!("boundaries.{edge}.inflow");
             let pts: Vec<String> = inflow
@@ -155,6 +158,24 @@ fn bc_expr(edge: &str, spec: &BcSpec, l: &Literals) -> String {
             format!("Bc::Inflow(Hydrograph::new(&[{}])?)", pts.join(", "))
         }
     }
+}
+
+/// A discharge or level series (`kind`: "discharge" or "level", the name of its constructor).
+fn series(edge: &str, kind: &str, points: &[[f64; 2]], l: &Literals) -> String {
+    let key = format!("boundaries.{edge}.{kind}");
+    let pts: Vec<String> = points
+        .iter()
+        .map(|[t, v]| format!("[{}, {}]", l.lit(&key, *t), l.lit(&key, *v)))
+        .collect();
+    format!(
+        "Bc::{}(Series::{kind}(&[{}])?)",
+        if kind == "level" {
+            "Level"
+        } else {
+            "Discharge"
+        },
+        pts.join(", ")
+    )
 }
 
 /// The parts of a model as Rust source: each part's type and the expression that makes it,
@@ -418,6 +439,12 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         .any(|bc| matches!(bc, BcSpec::Inflow { .. }))
     {
         uses.push("Hydrograph");
+    }
+    if [&b.west, &b.east, &b.south, &b.north]
+        .iter()
+        .any(|bc| matches!(bc, BcSpec::Discharge { .. } | BcSpec::Level { .. }))
+    {
+        uses.push("Series");
     }
     uses.sort_unstable();
     uses.dedup();

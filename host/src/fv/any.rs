@@ -134,6 +134,13 @@ impl<T: Real> EarthPressureLaw<T> for AnyEarth<T> {
             AnyEarth::Granular(g) => g.k_max(),
         }
     }
+    fn k_neutral(&self) -> T {
+        match self {
+            AnyEarth::Water => EarthPressureLaw::<T>::k_neutral(&Water),
+            AnyEarth::Constant(c) => c.k_neutral(),
+            AnyEarth::Granular(g) => g.k_neutral(),
+        }
+    }
 }
 
 /// The friction law with the scene's entrainment (E_s = 0 where it has none).

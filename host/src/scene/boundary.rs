@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::boundary::HYDROGRAPH_POINTS;
-use talus_kernel::fv::{Bc, Boundaries, Hydrograph};
+use talus_kernel::fv::{Bc, Boundaries, Hydrograph, Series};
 use talus_kernel::{Error, Real};
 
 /// A boundary condition as written in a scene.
@@ -10,16 +10,32 @@ use talus_kernel::{Error, Real};
 #[serde(
     untagged,
     deny_unknown_fields,
-    expecting = "a boundary: \"wall\", \"open\" or { inflow = [[t, q, h], ...] } (no other keys)"
+    expecting = "a boundary: \"wall\", \"open\", \"critical\", { inflow = [[t, q, h], ...] }, { discharge = [[t, q], ...] } or { level = [[t, eta], ...] } (no other keys)"
 )]
 pub enum BcSpec {
-    /// `"wall"` or `"open"`.
+    /// `"wall"`, `"open"` or `"critical"`.
     Named(BcName),
     /// `{ inflow = [[t, q, h], ...] }`: discharge per unit width q (m²/s) and depth h (m) at
-    /// times t (s).
+    /// times t (s). Both are imposed where (q, h) is supercritical; where it is subcritical the
+    /// discharge is, with the depth from the flow (h is then the depth of a front arriving on a
+    /// dry edge).
     Inflow {
         /// The hydrograph points.
         inflow: Vec<[f64; 3]>,
+    },
+    /// `{ discharge = [[t, q], ...] }`: a discharge per unit width q ≥ 0 (m²/s) into the domain
+    /// at times t (s), its depth from the outgoing characteristic (critical where that would be
+    /// supercritical).
+    Discharge {
+        /// The (t, q) points.
+        discharge: Vec<[f64; 2]>,
+    },
+    /// `{ level = [[t, eta], ...] }`: the surface level η (m, the terrain's datum) beyond the
+    /// edge at times t (s): a lake, a reservoir, a tide, a wave maker; the velocity from the
+    /// outgoing characteristic, and a supercritical outflow leaves freely.
+    Level {
+        /// The (t, η) points.
+        level: Vec<[f64; 2]>,
     },
 }
 
@@ -29,8 +45,11 @@ pub enum BcSpec {
 pub enum BcName {
     /// Reflecting wall.
     Wall,
-    /// Transmissive.
+    /// Transmissive: zero-gradient outflow.
     Open,
+    /// Free outflow through the critical state (a free overfall): lets a subcritical flow
+    /// drain at critical depth where `open` keeps whatever level a transient leaves.
+    Critical,
 }
 
 impl Default for BcSpec {
@@ -63,19 +82,45 @@ impl BcSpec {
         Ok(match self {
             BcSpec::Named(BcName::Wall) => Bc::Wall,
             BcSpec::Named(BcName::Open) => Bc::Open,
+            BcSpec::Named(BcName::Critical) => Bc::Critical,
             BcSpec::Inflow { inflow } => {
-                if inflow.is_empty() || inflow.len() > HYDROGRAPH_POINTS {
-                    return Err(Error::invalid(
-                        "inflow (number of points)",
-                        inflow.len() as f64,
-                        "1 to 32 points [t, q, h], at most 32",
-                    ));
-                }
+                count(
+                    "inflow (number of points)",
+                    inflow.len(),
+                    "1 to 32 points [t, q, h], at most 32",
+                )?;
                 let points: Vec<[T; 3]> = inflow.iter().map(|p| p.map(T::from_f64)).collect();
                 Bc::Inflow(Hydrograph::new(&points)?)
             }
+            BcSpec::Discharge { discharge } => {
+                count(
+                    "discharge (number of points)",
+                    discharge.len(),
+                    "1 to 32 points [t, q], at most 32",
+                )?;
+                let points: Vec<[T; 2]> = discharge.iter().map(|p| p.map(T::from_f64)).collect();
+                Bc::Discharge(Series::discharge(&points)?)
+            }
+            BcSpec::Level { level } => {
+                count(
+                    "level (number of points)",
+                    level.len(),
+                    "1 to 32 points [t, eta], at most 32",
+                )?;
+                let points: Vec<[T; 2]> = level.iter().map(|p| p.map(T::from_f64)).collect();
+                Bc::Level(Series::level(&points)?)
+            }
         })
     }
+}
+
+/// Refuses a table of `n` points that is empty or longer than a kernel series holds
+/// ([`HYDROGRAPH_POINTS`], 32).
+fn count(key: &'static str, n: usize, valid: &'static str) -> Result<(), Error> {
+    if n == 0 || n > HYDROGRAPH_POINTS {
+        return Err(Error::invalid(key, n as f64, valid));
+    }
+    Ok(())
 }
 
 impl BoundarySpec {

@@ -91,6 +91,12 @@ pub fn check(
                 }
             }
         }
+        if let BcSpec::Discharge { discharge } = bc {
+            // At most the critical state's u + c = 2 (g h_c)^½ enters.
+            for &[_, q] in discharge {
+                speed = speed.max(2.0 * (g * (q * q / g).cbrt()).sqrt());
+            }
+        }
     }
     let (dx, dy) = grid.spacing();
     let cfl = scene.numerics.cfl;

@@ -10,8 +10,38 @@
 //!   transmissive), which lets waves and the mass leave; the normal momentum of the ghost is kept only where it points out of
 //!   the domain, so an edge cell flowing inwards does not draw mass in through the boundary (a copy
 //!   would: on a DEM crop whose edge cells flowed inwards a run ended with 97 times its volume);
-//! * [`Bc::Inflow`]: a prescribed depth h(t) and discharge per unit width q(t) into the domain, from
-//!   a [`Hydrograph`].
+//! * [`Bc::Inflow`]: a hydrograph of discharge per unit width q(t) and depth h(t) into the
+//!   domain ([`Hydrograph`]). Where the given state is supercritical (q² > g K h³) both
+//!   characteristics enter and the ghost is that state. Where it is subcritical one
+//!   characteristic leaves the domain, so only one quantity can be imposed: the discharge, with
+//!   the depth from the outgoing characteristic ([`Bc::Discharge`]); the given h is then only
+//!   the depth used while the edge cell is dry (a front arriving). A ghost of the given (q, h)
+//!   would fix the outgoing Riemann invariant instead of the discharge, and a steady flow over a
+//!   bump entered with 17-42 % less than q (`tests/tests/boundaries.rs`);
+//! * [`Bc::Discharge`]: a discharge q(t) into the domain, the depth from the outgoing
+//!   characteristic (below), and the critical depth (q²/(g K))^⅓ where that depth would be
+//!   supercritical or the edge cell is dry: a discharge alone fixes a supercritical inflow only
+//!   with the depth it enters at, and critical is the least energy that carries it;
+//! * [`Bc::Level`]: a surface level η(t) (a lake, a reservoir, a tide, a wave maker): the ghost's
+//!   depth is η − z_ghost and its normal velocity comes from the outgoing characteristic. A
+//!   supercritical outflow takes no condition from outside and leaves as through
+//!   [`Bc::Open`]; next to a dry edge cell the ghost is the lake at rest, and the Riemann solver
+//!   makes the dam break of the level onto the dry bed;
+//! * [`Bc::Critical`]: free outflow, a free overfall: a subcritical edge cell drains at the
+//!   critical state its outgoing characteristic reaches, a supercritical one leaves as through
+//!   [`Bc::Open`]. Zero-gradient outflow keeps whatever subcritical level a transient leaves;
+//!   this one lets a drowned transcritical flow go critical.
+//!
+//! # Characteristics at an edge
+//!
+//! In the frame of the inward normal, with u the normal velocity and c = (g K h)^½ (K of a
+//! flowing mass without deformation, [`super::EarthPressureLaw::k_neutral`]), the characteristic
+//! u − c leaves the domain wherever the flow at the edge is subcritical, and carries the Riemann
+//! invariant R = u − 2c from the edge cell to the ghost. For a discharge q ≥ 0 the ghost depth
+//! solves q/h − 2 (g K h)^½ = R: the left side falls strictly from +∞ to −∞ and is convex, so the
+//! root is unique, and Newton's method from the critical depth (left of it when it is
+//! subcritical) climbs to it monotonically ([`discharge_depth`]). For a level the ghost velocity
+//! is u = R + 2 (g K h)^½; for critical outflow u = −c with 3c = −R.
 //!
 //! The bed of every ghost continues the edge cell's slope (layer k at
 //! z_edge + k (z_edge − z_inner)), a wall's where the edge cell and the one inside it are wet
@@ -29,7 +59,7 @@
 //! The cost: a lake at rest against an open edge on a sloping bed is not at rest there (the
 //! ghost's surface follows the bed), which an open edge does not promise anyway.
 
-use super::cell::{Axis, LineCell};
+use super::cell::LineCell;
 use crate::{Error, Real, limits};
 use heapless::Vec;
 
@@ -56,16 +86,7 @@ impl<T: Real> Hydrograph<T> {
         let mut v: Vec<[T; 3], HYDROGRAPH_POINTS> = Vec::new();
         let mut last: Option<T> = None;
         for &[t, q, h] in points {
-            limits::TIME.check("hydrograph_t", t)?;
-            if let Some(prev) = last
-                && !(t > prev)
-            {
-                return Err(Error::invalid(
-                    "hydrograph_t",
-                    t.to_f64(),
-                    "increasing times",
-                ));
-            }
+            check_time("hydrograph_t", t, last)?;
             limits::DISCHARGE.check("hydrograph_q", q)?;
             limits::DEPTH.check("hydrograph_h", h)?;
             if q > T::ZERO && !(h > T::ZERO) {
@@ -89,26 +110,126 @@ impl<T: Real> Hydrograph<T> {
 
     /// (q, h) at time `t`.
     pub fn at(&self, t: T) -> (T, T) {
-        let pts = self.points.as_slice();
-        let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
-            return (T::ZERO, T::ZERO);
-        };
-        if !(t > first[0]) {
-            return (first[1], first[2]);
-        }
-        if !(t < last[0]) {
-            return (last[1], last[2]);
-        }
-        for w in pts.windows(2) {
-            if let [a, b] = w
-                && t <= b[0]
-            {
-                let s = (t - a[0]) / (b[0] - a[0]);
-                return (a[1] + s * (b[1] - a[1]), a[2] + s * (b[2] - a[2]));
-            }
-        }
-        (last[1], last[2])
+        let [_, q, h] = interpolate(&self.points, t);
+        (q, h)
     }
+}
+
+/// The points of a time table (t in the first column, increasing) linearly interpolated at `t`,
+/// held constant before the first and after the last point; zeros for no points.
+fn interpolate<T: Real, const C: usize>(pts: &[[T; C]], t: T) -> [T; C] {
+    let (Some(first), Some(last)) = (pts.first(), pts.last()) else {
+        return [T::ZERO; C];
+    };
+    if !(t > first[0]) {
+        return *first;
+    }
+    if !(t < last[0]) {
+        return *last;
+    }
+    for w in pts.windows(2) {
+        if let [a, b] = w
+            && t <= b[0]
+        {
+            let s = (t - a[0]) / (b[0] - a[0]);
+            let mut out = *a;
+            for (o, (x, y)) in out.iter_mut().zip(a.iter().zip(b)).skip(1) {
+                *o = *x + s * (*y - *x);
+            }
+            out[0] = t;
+            return out;
+        }
+    }
+    *last
+}
+
+/// Checks that the times of a table increase and lie in [`limits::TIME`].
+fn check_time<T: Real>(name: &'static str, t: T, last: Option<T>) -> Result<T, Error> {
+    limits::TIME.check(name, t)?;
+    if let Some(prev) = last
+        && !(t > prev)
+    {
+        return Err(Error::invalid(name, t.to_f64(), "increasing times"));
+    }
+    Ok(t)
+}
+
+/// A value given in time, v(t), at up to [`HYDROGRAPH_POINTS`] points, linearly interpolated
+/// and held constant before the first and after the last: the discharge of [`Bc::Discharge`]
+/// (m²/s) or the level of [`Bc::Level`] (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series<T> {
+    points: Vec<[T; 2], HYDROGRAPH_POINTS>,
+}
+
+impl<T: Real> Series<T> {
+    /// From (t, v) points with increasing t (named `{what}_t`) and every v in `range` (named
+    /// `what`); 1 to [`HYDROGRAPH_POINTS`] points.
+    fn new(
+        points: &[[T; 2]],
+        names: (&'static str, &'static str),
+        range: &limits::Range,
+    ) -> Result<Self, Error> {
+        if points.is_empty() || points.len() > HYDROGRAPH_POINTS {
+            return Err(Error::Storage {
+                what: names.1,
+                needed: points.len().clamp(1, HYDROGRAPH_POINTS),
+                provided: points.len(),
+            });
+        }
+        let mut v: Vec<[T; 2], HYDROGRAPH_POINTS> = Vec::new();
+        let mut last = None;
+        for &[t, x] in points {
+            last = Some(check_time(names.0, t, last)?);
+            range.check(names.1, x)?;
+            // Capacity is checked above.
+            let _ = v.push([t, x]);
+        }
+        Ok(Series { points: v })
+    }
+
+    /// A discharge per unit width q(t) (m²/s, in [`limits::DISCHARGE`]) at (t, q) points.
+    pub fn discharge(points: &[[T; 2]]) -> Result<Self, Error> {
+        Self::new(points, ("discharge_t", "discharge_q"), &limits::DISCHARGE)
+    }
+
+    /// A surface level η(t) (m, in [`limits::ELEVATION`]) at (t, η) points.
+    pub fn level(points: &[[T; 2]]) -> Result<Self, Error> {
+        Self::new(points, ("level_t", "level_eta"), &limits::ELEVATION)
+    }
+
+    /// The value at time `t`.
+    pub fn at(&self, t: T) -> T {
+        interpolate(&self.points, t)[1]
+    }
+}
+
+/// The ghost depth (m) of a discharge `q` ≥ 0 (m²/s) into the domain whose edge cell carries the
+/// outgoing Riemann invariant `r` = u − 2c (m/s, inward frame; module documentation), with
+/// c² = `gk` h: the root of q/h − 2 (gk h)^½ = r where it is subcritical, else the critical depth.
+/// At most 40 Newton steps, each moving up towards the root.
+pub fn discharge_depth<T: Real>(q: T, r: T, gk: T) -> T {
+    let two = T::from_u32(2);
+    if !(q > T::ZERO) {
+        // q/h vanishes: 2c = −r.
+        let c = (-r / two).max(T::ZERO);
+        return c * c / gk;
+    }
+    let hc = (q * q / gk).cbrt();
+    let f = |h: T| q / h - two * (gk * h).sqrt() - r;
+    if !(f(hc) > T::ZERO) {
+        return hc;
+    }
+    let mut h = hc;
+    for _ in 0..40 {
+        let slope = -q / (h * h) - (gk / h).sqrt();
+        let next = h - f(h) / slope;
+        if !(next > h) || !next.is_finite() {
+            break;
+        }
+        h = next;
+    }
+    h
 }
 
 /// One boundary condition.
@@ -116,10 +237,24 @@ impl<T: Real> Hydrograph<T> {
 pub enum Bc<T> {
     /// A reflecting wall.
     Wall,
-    /// A transmissive (open) boundary.
+    /// A transmissive (open) boundary: zero-gradient outflow.
     Open,
-    /// A prescribed inflow.
+    /// Free outflow through the critical state (module documentation).
+    Critical,
+    /// A prescribed inflow hydrograph of discharge and depth (module documentation).
     Inflow(Hydrograph<T>),
+    /// A prescribed discharge into the domain, its depth from the flow (module documentation).
+    Discharge(Series<T>),
+    /// A prescribed surface level (module documentation).
+    Level(Series<T>),
+}
+
+impl<T> Bc<T> {
+    /// Whether mass can enter the domain through this edge where the cells next to it are
+    /// empty (the edge cells then belong to the step's active region).
+    pub fn feeds(&self) -> bool {
+        matches!(self, Bc::Inflow(_) | Bc::Discharge(_) | Bc::Level(_))
+    }
 }
 
 /// An edge of the grid.
@@ -170,10 +305,12 @@ impl<T: Real> Boundaries<T> {
     }
 
     /// The ghost cell beyond `edge` built from the interior cell `mirror` (the cell k − 1 away from
-    /// the edge for ghost layer k; the edge cell itself for open and inflow boundaries, which the
-    /// caller passes as `edge_cell`), at time `t`, in the line frame of `axis`. `z_out` is the bed
-    /// of the ghost (m): the caller continues the edge cell's bed slope, so that a uniform flow
-    /// down a slope passes an open edge and a layer resting on a slope rests against a wall.
+    /// the edge for ghost layer k; the edge cell itself for the other conditions, which the
+    /// caller passes as `edge_cell`), at time `t`, in the line frame of the edge's axis. `z_out`
+    /// is the bed of the ghost (m): the caller continues the edge cell's bed slope, so that a
+    /// uniform flow down a slope passes an open edge and a layer resting on a slope rests against
+    /// a wall. `waves` is (g K, h_dry): c² = g K h for the characteristics (m/s²), and the depth
+    /// (m) at or below which the edge cell is dry.
     pub fn ghost(
         &self,
         edge: Edge,
@@ -181,10 +318,9 @@ impl<T: Real> Boundaries<T> {
         edge_cell: LineCell<T>,
         z_out: T,
         t: T,
-        axis: Axis,
+        waves: (T, T),
     ) -> LineCell<T> {
-        let _ = axis;
-        self.ghost_with(edge, || mirror, || (edge_cell, z_out), t)
+        self.ghost_with(edge, || mirror, || (edge_cell, z_out), t, waves)
     }
 
     /// [`Self::ghost`] with the cells it needs made only when it needs them: `mirror` for a
@@ -197,7 +333,40 @@ impl<T: Real> Boundaries<T> {
         mirror: impl FnOnce() -> LineCell<T>,
         outside: impl FnOnce() -> (LineCell<T>, T),
         t: T,
+        (gk, hd): (T, T),
     ) -> LineCell<T> {
+        // The inward normal is +n at the west/south edges, −n at the east/north edges.
+        let inward = match edge {
+            Edge::West | Edge::South => T::ONE,
+            Edge::East | Edge::North => -T::ONE,
+        };
+        // The edge cell's inward normal velocity and celerity (zero where it is dry).
+        let flow = |c: &LineCell<T>| {
+            if c.h > hd {
+                (inward * c.qn / c.h, (gk * c.h).sqrt())
+            } else {
+                (T::ZERO, T::ZERO)
+            }
+        };
+        // Outflow only, as a copy of the edge cell.
+        let open = |c: LineCell<T>, z: T| LineCell {
+            qn: inward * (inward * c.qn).min(T::ZERO),
+            z,
+            ..c
+        };
+        // A ghost of depth h moving inwards at u, keeping the edge cell's tangential velocity
+        // where it flows out.
+        let state = |c: &LineCell<T>, h: T, u: T, z: T| LineCell {
+            h,
+            qn: inward * h * u,
+            qt: if u < T::ZERO && c.h > hd {
+                h * c.qt / c.h
+            } else {
+                T::ZERO
+            },
+            z,
+        };
+        let two = T::from_u32(2);
         match self.on(edge) {
             Bc::Wall => {
                 let mirror = mirror();
@@ -209,32 +378,63 @@ impl<T: Real> Boundaries<T> {
                 }
             }
             Bc::Open => {
-                let (edge_cell, z_out) = outside();
-                // Outflow only: the outward normal is −n at the west/south edges, +n east/north.
-                let qn = match edge {
-                    Edge::West | Edge::South => edge_cell.qn.min(T::ZERO),
-                    Edge::East | Edge::North => edge_cell.qn.max(T::ZERO),
-                };
-                LineCell {
-                    qn,
-                    z: z_out,
-                    ..edge_cell
+                let (c, z_out) = outside();
+                open(c, z_out)
+            }
+            Bc::Critical => {
+                let (c, z_out) = outside();
+                let (u, a) = flow(&c);
+                if !(c.h > hd) || u <= -a {
+                    return open(c, z_out);
                 }
+                let a = (two * a - u) / T::from_u32(3);
+                state(&c, a * a / gk, -a, z_out)
             }
             Bc::Inflow(hg) => {
-                let (_, z_out) = outside();
+                let (c, z_out) = outside();
                 let (q, h) = hg.at(t);
-                // Into the domain: +n at the west/south edges, −n at the east/north edges.
-                let qn = match edge {
-                    Edge::West | Edge::South => q,
-                    Edge::East | Edge::North => -q,
+                let supercritical = q * q > gk * h * h * h;
+                let h = if supercritical || !(c.h > hd) {
+                    h
+                } else {
+                    let (u, a) = flow(&c);
+                    discharge_depth(q, u - two * a, gk)
                 };
                 LineCell {
                     h,
-                    qn,
+                    qn: inward * q,
                     qt: T::ZERO,
                     z: z_out,
                 }
+            }
+            Bc::Discharge(series) => {
+                let (c, z_out) = outside();
+                let q = series.at(t);
+                let (u, a) = flow(&c);
+                LineCell {
+                    h: discharge_depth(q, u - two * a, gk),
+                    qn: inward * q,
+                    qt: T::ZERO,
+                    z: z_out,
+                }
+            }
+            Bc::Level(series) => {
+                let (c, z_out) = outside();
+                let h = (series.at(t) - z_out).max(T::ZERO);
+                let (u, a) = flow(&c);
+                if !(c.h > hd) || !(h > T::ZERO) {
+                    // The lake at rest beyond a dry edge cell (or no water beyond the edge).
+                    return LineCell {
+                        h,
+                        qn: T::ZERO,
+                        qt: T::ZERO,
+                        z: z_out,
+                    };
+                }
+                if u <= -a {
+                    return open(c, z_out);
+                }
+                state(&c, h, u - two * a + two * (gk * h).sqrt(), z_out)
             }
         }
     }
@@ -258,6 +458,76 @@ mod tests {
     }
 
     #[test]
+    fn a_discharge_ghost_keeps_the_outgoing_invariant_and_a_steady_edge() {
+        let (g, q) = (9.81, 0.8);
+        let hc: f64 = (q * q / g).cbrt();
+        // A subcritical edge state at discharge q: the ghost is that state.
+        for h in [0.5, 1.0, 3.0] {
+            let r = q / h - 2.0 * (g * h).sqrt();
+            let hg = discharge_depth(q, r, g);
+            assert!((hg - h).abs() <= 1e-14 * h, "{h} {hg}");
+        }
+        // Any invariant: the root or, where that would be supercritical, the critical depth.
+        for r in [-20.0, -5.0, -1.0, 0.0, 3.0] {
+            let hg = discharge_depth(q, r, g);
+            let f = q / hg - 2.0 * (g * hg).sqrt() - r;
+            assert!(
+                hg >= hc && (f.abs() <= 1e-12 || (hg == hc && f <= 0.0)),
+                "{r} {hg} {f}"
+            );
+        }
+        assert!((discharge_depth(0.0, -2.0 * (g * 0.7_f64).sqrt(), g) - 0.7).abs() < 1e-15);
+    }
+
+    #[test]
+    fn level_and_critical_ghosts_carry_the_outgoing_invariant() {
+        let (g, hd) = (9.81, 1e-6);
+        let edge = LineCell {
+            h: 2.0,
+            qn: 2.0,
+            qt: 0.4,
+            z: 0.0,
+        };
+        let (u, c) = (1.0, (g * 2.0_f64).sqrt());
+        // An east edge: inward is −x, so the outgoing invariant is −u − 2c.
+        let level = Boundaries::all(Bc::Level(Series::level(&[[0.0, 1.5]]).unwrap()));
+        let gh = level.ghost(Edge::East, edge, edge, 0.0, 0.0, (g, hd));
+        let (ug, cg) = (gh.qn / gh.h, (g * gh.h).sqrt());
+        assert_eq!(gh.h, 1.5);
+        assert!(((-ug - 2.0 * cg) - (-u - 2.0 * c)).abs() < 1e-14);
+        assert!(
+            (gh.qt / gh.h - 0.2).abs() < 1e-15,
+            "tangential velocity kept"
+        );
+        // Critical outflow: |u| = c in the ghost, the same invariant.
+        let free = Boundaries::all(Bc::Critical);
+        let gh = free.ghost(Edge::East, edge, edge, 0.0, 0.0, (g, hd));
+        let (ug, cg) = (gh.qn / gh.h, (g * gh.h).sqrt());
+        assert!((ug - cg).abs() < 1e-14 && ((-ug - 2.0 * cg) - (-u - 2.0 * c)).abs() < 1e-14);
+        // Supercritical outflow passes both as through an open edge.
+        let fast = LineCell {
+            qn: 2.0 * 6.0,
+            ..edge
+        };
+        for b in [&level, &free] {
+            assert_eq!(b.ghost(Edge::East, fast, fast, 0.0, 0.0, (g, hd)), fast);
+        }
+        // A level beyond a dry edge: the lake at rest.
+        let dry = LineCell {
+            h: 0.0,
+            qn: 0.0,
+            qt: 0.0,
+            z: 0.5,
+        };
+        let gh = level.ghost(Edge::West, dry, dry, 0.5, 0.0, (g, hd));
+        assert_eq!((gh.h, gh.qn), (1.0, 0.0));
+        assert!(Series::level(&[[0.0, 1.0], [0.0, 2.0]]).is_err());
+        assert!(Series::discharge(&[[0.0, -1.0]]).is_err());
+        let s = Series::discharge(&[[0.0, 1.0], [10.0, 3.0]]).unwrap();
+        assert_eq!((s.at(-1.0), s.at(5.0), s.at(20.0)), (1.0, 2.0, 3.0));
+    }
+
+    #[test]
     fn ghosts() {
         let b = Boundaries::all(Bc::<f64>::Wall);
         let c = LineCell {
@@ -266,16 +536,17 @@ mod tests {
             qt: 0.2,
             z: 0.1,
         };
-        let g = b.ghost(Edge::West, c, c, c.z, 0.0, Axis::X);
+        let w = (9.81, 1e-6);
+        let g = b.ghost(Edge::West, c, c, c.z, 0.0, w);
         assert_eq!((g.h, g.qn, g.qt, g.z), (1.0, -0.5, 0.2, 0.1));
         // Open: outflow kept, inflow cut.
         let b = Boundaries::all(Bc::<f64>::Open);
-        assert_eq!(b.ghost(Edge::West, c, c, c.z, 0.0, Axis::X).qn, 0.0);
-        assert_eq!(b.ghost(Edge::East, c, c, c.z, 0.0, Axis::X).qn, 0.5);
+        assert_eq!(b.ghost(Edge::West, c, c, c.z, 0.0, w).qn, 0.0);
+        assert_eq!(b.ghost(Edge::East, c, c, c.z, 0.0, w).qn, 0.5);
         let out = LineCell { qn: -0.5, ..c };
-        assert_eq!(b.ghost(Edge::West, out, out, out.z, 0.0, Axis::X).qn, -0.5);
+        assert_eq!(b.ghost(Edge::West, out, out, out.z, 0.0, w).qn, -0.5);
         let b = Boundaries::all(Bc::Inflow(Hydrograph::constant(2.0, 1.0).unwrap()));
-        assert_eq!(b.ghost(Edge::East, c, c, c.z, 3.0, Axis::X).qn, -2.0);
-        assert_eq!(b.ghost(Edge::South, c, c, c.z, 3.0, Axis::Y).qn, 2.0);
+        assert_eq!(b.ghost(Edge::East, c, c, c.z, 3.0, w).qn, -2.0);
+        assert_eq!(b.ghost(Edge::South, c, c, c.z, 3.0, w).qn, 2.0);
     }
 }

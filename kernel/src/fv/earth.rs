@@ -14,6 +14,9 @@ pub trait EarthPressureLaw<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn k(&self, du: T, speed2: T) -> T;
     /// The largest K the law gives (for wave-speed bounds).
     fn k_max(&self) -> T;
+    /// K of a flowing mass without deformation along the direction (Δu = 0, |u| far above
+    /// any at-rest speed): the K of the characteristics at a boundary ([`super::boundary`]).
+    fn k_neutral(&self) -> T;
 }
 
 /// Water: isotropic stress, K = 1.
@@ -26,6 +29,9 @@ impl<T: Real> EarthPressureLaw<T> for Water {
         T::ONE
     }
     fn k_max(&self) -> T {
+        T::ONE
+    }
+    fn k_neutral(&self) -> T {
         T::ONE
     }
 }
@@ -47,6 +53,9 @@ impl<T: Real> EarthPressureLaw<T> for ConstantK<T> {
         self.0
     }
     fn k_max(&self) -> T {
+        self.0
+    }
+    fn k_neutral(&self) -> T {
         self.0
     }
 }
@@ -134,6 +143,10 @@ impl<T: Real> EarthPressureLaw<T> for Granular<T> {
     }
     fn k_max(&self) -> T {
         self.ep.passive.max(self.ep.active)
+    }
+    /// The mean of the active and passive states, the switch's value at Δu = 0 and w = 1.
+    fn k_neutral(&self) -> T {
+        (self.ep.active + self.ep.passive) / T::from_u32(2)
     }
 }
 

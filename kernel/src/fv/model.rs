@@ -206,6 +206,15 @@ impl<C: Config> Model<C> {
     pub fn boundaries(&self) -> &Boundaries<C::T> {
         &self.bcs
     }
+    /// The boundaries with what their ghosts need from the physics.
+    #[inline]
+    pub(crate) fn edges(&self) -> super::ops::Edges<'_, C::T> {
+        super::ops::Edges {
+            bcs: &self.bcs,
+            gk: self.phys.g() * self.phys.earth().k_neutral(),
+            hd: self.phys.h_dry(),
+        }
+    }
     /// The largest time step (s).
     pub fn dt_max(&self) -> C::T {
         self.dt_max

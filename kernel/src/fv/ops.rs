@@ -104,6 +104,15 @@ use super::riemann::{FaceFlux, Riemann, Side};
 use super::view::StateRef;
 use crate::Real;
 
+/// What the ghosts of a step need: the boundary conditions, g K of their characteristics
+/// (m/s², [`super::boundary`]) and the dry depth (m).
+#[derive(Clone, Copy)]
+pub(crate) struct Edges<'a, T> {
+    pub(crate) bcs: &'a Boundaries<T>,
+    pub(crate) gk: T,
+    pub(crate) hd: T,
+}
+
 /// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame,
 /// as the cell `anchor` of the same line sees it (see solid cells in the module documentation):
 /// beyond a solid cell between them it is the mirror image across that wall, and beyond the
@@ -111,16 +120,16 @@ use crate::Real;
 #[inline]
 pub(crate) fn line_cell<T: Real>(
     st: &StateRef<'_, T>,
-    (bcs, hd): (&Boundaries<T>, T),
+    edges: Edges<'_, T>,
     line: (Axis, usize),
     anchor: isize,
     k: isize,
     t: T,
 ) -> LineCell<T> {
     if st.solid.is_empty() {
-        edge_cell(st, (bcs, hd), line, k, t)
+        edge_cell(st, edges, line, k, t)
     } else {
-        walled_cell(st, (bcs, hd), line, anchor, k, t)
+        walled_cell(st, edges, line, anchor, k, t)
     }
 }
 
@@ -129,7 +138,7 @@ pub(crate) fn line_cell<T: Real>(
 #[inline(never)]
 fn walled_cell<T: Real>(
     st: &StateRef<'_, T>,
-    (bcs, hd): (&Boundaries<T>, T),
+    edges: Edges<'_, T>,
     (axis, line): (Axis, usize),
     anchor: isize,
     k: isize,
@@ -162,7 +171,7 @@ fn walled_cell<T: Real>(
         };
         flips += 1;
     }
-    let c = edge_cell(st, (bcs, hd), (axis, line), k, t);
+    let c = edge_cell(st, edges, (axis, line), k, t);
     match flips {
         0 => c,
         1 => {
@@ -175,7 +184,7 @@ fn walled_cell<T: Real>(
             let fluid = (0..n).contains(&inner) && !st.is_solid(axis, line, inner);
             let layer = (k0 - edge).abs();
             let e = cell(edge);
-            let z = ghost_bed(&e, fluid.then(|| cell(inner)), (layer, true), c.z, hd);
+            let z = ghost_bed(&e, fluid.then(|| cell(inner)), (layer, true), c.z, edges.hd);
             LineCell { qn: -c.qn, z, ..c }
         }
         // Between two walls (a channel one or two cells wide) the mirror image of the mirror.
@@ -189,7 +198,7 @@ fn walled_cell<T: Real>(
 #[inline]
 fn edge_cell<T: Real>(
     st: &StateRef<'_, T>,
-    bcs: (&Boundaries<T>, T),
+    edges: Edges<'_, T>,
     (axis, line): (Axis, usize),
     k: isize,
     t: T,
@@ -198,7 +207,7 @@ fn edge_cell<T: Real>(
     if k >= 0 && (k as usize) < n {
         return st.line_cell(axis, line, k as usize);
     }
-    edge_ghost(st, bcs, (axis, line), k, t)
+    edge_ghost(st, edges, (axis, line), k, t)
 }
 
 /// Where ghost `k` (k < 0 or k ≥ n) of a line of `n` cells stands: its edge, the index of the
@@ -248,7 +257,7 @@ fn ghost_bed<T: Real>(
 /// that edge's ghost (a line one cell long between walls is the cell between two mirrors).
 fn edge_ghost<T: Real>(
     st: &StateRef<'_, T>,
-    (bcs, hd): (&Boundaries<T>, T),
+    edges: Edges<'_, T>,
     (axis, line): (Axis, usize),
     k: isize,
     t: T,
@@ -262,25 +271,32 @@ fn edge_ghost<T: Real>(
     let outside = |edge: Edge, edge_index: isize, inner: isize, (layer, mirror): (isize, isize)| {
         move || {
             let c = at(edge_index);
-            let wall = matches!(bcs.on(edge), Bc::Wall);
+            let wall = matches!(edges.bcs.on(edge), Bc::Wall);
             let inside = (n > 1).then(|| at(inner));
-            (c, ghost_bed(&c, inside, (layer, wall), at(mirror).z, hd))
+            (
+                c,
+                ghost_bed(&c, inside, (layer, wall), at(mirror).z, edges.hd),
+            )
         }
     };
+    let waves = (edges.gk, edges.hd);
     let (edge, mirror, edge_index, inner, layer) = ghost_layer(axis, n, k);
     let mirrored = || {
         if (0..n).contains(&mirror) {
             at(mirror)
         } else {
             let (far, m, e, i, l) = ghost_layer(axis, n, mirror);
-            bcs.ghost_with(far, || at(m), outside(far, e, i, (l, m)), t)
+            edges
+                .bcs
+                .ghost_with(far, || at(m), outside(far, e, i, (l, m)), t, waves)
         }
     };
-    bcs.ghost_with(
+    edges.bcs.ghost_with(
         edge,
         mirrored,
         outside(edge, edge_index, inner, (layer, mirror)),
         t,
+        waves,
     )
 }
 
@@ -323,8 +339,8 @@ fn line_face<C: Config>(
     } else {
         Wall::None
     };
-    let hd = m.phys.h_dry();
-    let c = |a: isize, q: isize| line_cell(st, (&m.bcs, hd), (axis, line), a, q, t);
+    let edges = m.edges();
+    let c = |a: isize, q: isize| line_cell(st, edges, (axis, line), a, q, t);
     face_flux(
         m,
         &[c(al, k - 2), c(al, k - 1), c(ar, k), c(ar, k + 1)],
@@ -558,9 +574,9 @@ pub(crate) fn cell_rate<C: Config>(
     let rc = m.scheme.recon();
     let (dx, dy) = st.spacing;
     let (ii, jj) = (i as isize, j as isize);
-    let hd = m.phys.h_dry();
-    let cx = |q: isize| line_cell(st, (&m.bcs, hd), (Axis::X, j), ii, q, t);
-    let cy = |q: isize| line_cell(st, (&m.bcs, hd), (Axis::Y, i), jj, q, t);
+    let edges = m.edges();
+    let cx = |q: isize| line_cell(st, edges, (Axis::X, j), ii, q, t);
+    let cy = |q: isize| line_cell(st, edges, (Axis::Y, i), jj, q, t);
     let mut rx = [zero; 3];
     let mut ry = [zero; 3];
     for k in 0..3 {

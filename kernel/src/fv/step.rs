@@ -364,7 +364,7 @@ impl<C: Config> Model<C> {
         }
         let ny = spans.len();
         let b = &self.bcs;
-        let inflow = |bc: &Bc<C::T>| matches!(bc, Bc::Inflow(_));
+        let inflow = |bc: &Bc<C::T>| bc.feeds();
         let (west, east) = (inflow(&b.west), inflow(&b.east));
         let (south, north) = (inflow(&b.south), inflow(&b.north));
         let zero = C::T::ZERO;

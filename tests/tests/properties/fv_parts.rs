@@ -13,7 +13,7 @@ use proptest::prelude::*;
 use proptest::sample::select;
 use talus_host::fv::HostGrid;
 use talus_kernel::fv::{
-    Axis, Basal, Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, EarthPressureLaw, Edge,
+    Basal, Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, EarthPressureLaw, Edge,
     Entraining, FirstOrder, FrictionLaw, Frictionless, Granular, Grid, Hll, Hllc, Hydrograph,
     LineCell, Minmod, Model, MuI, Muscl, Physics, Reconstruction, Riemann, Scheme, Side, Superbee,
     VanLeer, Voellmy, Water,
@@ -295,6 +295,9 @@ fn hydrograph_points() -> BoxedStrategy<Vec<[f64; 3]>> {
         .boxed()
 }
 
+/// g K and the dry depth of the ghosts' characteristics (water).
+const WAVES: (f64, f64) = (9.81, 1e-8);
+
 fn line_cell() -> BoxedStrategy<LineCell<f64>> {
     (0.0..5.0f64, -10.0..10.0f64, -10.0..10.0f64, -5.0..5.0f64)
         .prop_map(|(h, qn, qt, z)| LineCell { h, qn, qt, z })
@@ -304,16 +307,17 @@ fn line_cell() -> BoxedStrategy<LineCell<f64>> {
 /// The ghost cell beyond an edge (module documentation of `boundary`): a wall mirrors its cell's
 /// depth and momenta on the bed it is given and reverses the normal momentum (free slip along it); an open edge copies the edge cell with
 /// the bed it is given and keeps the normal momentum only where it leaves the domain; an inflow
-/// is the hydrograph's depth and discharge into the domain, with no momentum along the edge.
+/// is the hydrograph's discharge into the domain, with no momentum along the edge, at the
+/// hydrograph's depth where that is supercritical and at the outgoing characteristic's else.
 fn ghost_case(
     mirror: LineCell<f64>,
     edge_cell: LineCell<f64>,
     z_out: f64,
     t: f64,
-    (edge, axis): (Edge, Axis),
+    edge: Edge,
     hg: &Hydrograph<f64>,
 ) -> R {
-    let wall = Boundaries::all(Bc::Wall).ghost(edge, mirror, edge_cell, z_out, t, axis);
+    let wall = Boundaries::all(Bc::Wall).ghost(edge, mirror, edge_cell, z_out, t, WAVES);
     prop_assert_eq!(
         wall,
         LineCell {
@@ -322,7 +326,7 @@ fn ghost_case(
             ..mirror
         }
     );
-    let open = Boundaries::all(Bc::Open).ghost(edge, mirror, edge_cell, z_out, t, axis);
+    let open = Boundaries::all(Bc::Open).ghost(edge, mirror, edge_cell, z_out, t, WAVES);
     // The outward normal is −n at the west and south edges, +n at the east and north edges.
     let outward = match edge {
         Edge::West | Edge::South => -1.0,
@@ -347,17 +351,24 @@ fn ghost_case(
         north: Bc::Inflow(hg.clone()),
     };
     prop_assert_eq!(bcs.on(edge), &Bc::Inflow(hg.clone()));
-    let inflow = bcs.ghost(edge, mirror, edge_cell, z_out, t, axis);
+    let inflow = bcs.ghost(edge, mirror, edge_cell, z_out, t, WAVES);
     let (q, h) = hg.at(t);
-    prop_assert_eq!(
-        inflow,
-        LineCell {
-            h,
-            qn: -outward * q,
-            qt: 0.0,
-            z: z_out,
-        }
-    );
+    prop_assert_eq!((inflow.qn, inflow.qt, inflow.z), (-outward * q, 0.0, z_out));
+    // The given depth where (q, h) is supercritical or the edge cell dry; else the depth that
+    // keeps the edge cell's outgoing invariant u − 2c (inward frame), or the critical depth.
+    let (gk, hd) = WAVES;
+    if q * q > gk * h * h * h || edge_cell.h <= hd {
+        prop_assert_eq!(inflow.h, h);
+    } else {
+        let u = -outward * edge_cell.qn / edge_cell.h;
+        let r = u - 2.0 * (gk * edge_cell.h).sqrt();
+        let hc = (q * q / gk).cbrt();
+        let f = q / inflow.h - 2.0 * (gk * inflow.h).sqrt() - r;
+        prop_assert!(
+            inflow.h >= hc && (f.abs() <= 1e-9 * (1.0 + r.abs()) || (inflow.h == hc && f <= 0.0)),
+            "inflow ghost {inflow:?} from {edge_cell:?} at q = {q}"
+        );
+    }
     Ok(())
 }
 
@@ -378,10 +389,7 @@ proptest! {
         edge_cell in line_cell(),
         z_out in -5.0..5.0f64,
         t in -10.0..50.0f64,
-        side in (
-            select(vec![Edge::West, Edge::East, Edge::South, Edge::North]),
-            select(vec![Axis::X, Axis::Y]),
-        ),
+        side in select(vec![Edge::West, Edge::East, Edge::South, Edge::North]),
         q in (0.0..5.0f64, 0.1..3.0f64, 0.0..5.0f64, 0.1..3.0f64),
     ) {
         let hg = Hydrograph::new(&[[0.0, q.0, q.1], [20.0, q.2, q.3]]).unwrap();
