@@ -7,7 +7,8 @@
 //! f32, a 10-minute forecast at 100 and 200 cells) must be what the exporter writes now,
 //! and their warning levels those of replay in f64. Under QEMU the firmware's predictions are
 //! the host's run of the same f32 module, bit for bit (`--ignored`, with the output that
-//! `scripts/check` hands over in `TALUS_STATION_OUTPUT`).
+//! `scripts/check` hands over in `TALUS_STATION_OUTPUT`), and so are the Embassy example's
+//! levels and forecasts (`TALUS_EMBASSY_OUTPUT`).
 
 // Helpers outside #[test] functions unwrap too: a panic there is a failing test (clippy.toml).
 #![allow(clippy::unwrap_used)]
@@ -265,4 +266,79 @@ fn a_station_made_in_place_is_the_station_made_by_value() {
     let fresh = torrent_100::station().unwrap();
     assert_eq!(again.grid(), fresh.grid());
     assert!(again.latest().is_none() && again.prediction().is_none());
+}
+
+/// The Embassy example's `reading` lines (`kernel/firmware-embassy`) against the host's run of
+/// the same module on the same schedule (its `schedule budget N every K` line: the forecast's
+/// step budget, and a forecast from every K-th reading that is accepted), bit for bit: the
+/// flag and the warning level after every reading, and each forecast's arrival, peak, covered
+/// horizon and steps.
+#[test]
+#[ignore = "needs the QEMU run's output (scripts/check sets TALUS_EMBASSY_OUTPUT)"]
+fn the_embassy_station_is_the_host_station_bit_for_bit() {
+    use talus_kernel::station::Forecast;
+    let path = std::env::var("TALUS_EMBASSY_OUTPUT").expect("TALUS_EMBASSY_OUTPUT");
+    let text = std::fs::read_to_string(path).unwrap();
+    let words = |l: &str| l.split_whitespace().map(str::to_string).collect::<Vec<_>>();
+    let schedule = text
+        .lines()
+        .map(words)
+        .find(|w| w.first().map(String::as_str) == Some("schedule"))
+        .expect("the schedule line");
+    let (budget, every): (u32, usize) =
+        (schedule[2].parse().unwrap(), schedule[4].parse().unwrap());
+    let got: Vec<Vec<String>> = text
+        .lines()
+        .map(words)
+        .filter(|w| w.first().map(String::as_str) == Some("reading"))
+        .collect();
+    let exported = torrent_100::forecast().unwrap();
+    let forecast = Forecast::new(exported.horizon(), budget, exported.inflow()).unwrap();
+    let mut st = torrent_100::SiteStation::new(
+        &torrent_100::channel().unwrap(),
+        torrent_100::model().unwrap(),
+        torrent_100::gauge().unwrap(),
+        forecast,
+        torrent_100::thresholds().unwrap(),
+        torrent_100::DENSITY,
+    )
+    .unwrap();
+    let hex = |v: f32| format!("0x{:08x}", v.to_bits());
+    assert_eq!(
+        got.len(),
+        torrent_100::READINGS.len(),
+        "one line per reading"
+    );
+    let mut forecasts = 0;
+    for (k, (r, line)) in torrent_100::READINGS.iter().zip(&got).enumerate() {
+        let flag = st.route(*r).unwrap().flag;
+        let p = if flag.accepted() && k.is_multiple_of(every) {
+            st.forecast().unwrap()
+        } else {
+            None
+        };
+        let level = st.prediction().map_or(WarningLevel::None, |p| p.level);
+        assert_eq!(line[1], k.to_string());
+        assert_eq!(line[4], flag.name(), "the flag of reading {k}");
+        assert_eq!(line[6], level.name(), "the level after reading {k}");
+        match p {
+            Some(p) => {
+                forecasts += 1;
+                let n = line.len();
+                assert_eq!(line[n - 5], p.steps.to_string(), "steps, reading {k}");
+                assert_eq!(
+                    line[n - 3..],
+                    [
+                        hex(p.arrival.unwrap_or(-1.0)),
+                        hex(p.peak_depth),
+                        hex(p.covered)
+                    ],
+                    "the forecast of reading {k}"
+                );
+            }
+            None => assert_eq!(line.len(), 7, "no forecast at reading {k}"),
+        }
+    }
+    assert!(forecasts > 10, "{forecasts} forecasts");
+    println!("{} readings, {forecasts} forecasts bit for bit", got.len());
 }

@@ -364,6 +364,12 @@ fn ghost_case(
         let r = u - 2.0 * (gk * edge_cell.h).sqrt();
         let hc = (q * q / gk).cbrt();
         let f = q / inflow.h - 2.0 * (gk * inflow.h).sqrt() - r;
+        if q == 0.0 {
+            // No discharge: 2c = −r, or a dry ghost where the edge cell flows in faster.
+            let c = (-r / 2.0).max(0.0);
+            prop_assert!((inflow.h - c * c / gk).abs() <= 1e-12 * (1.0 + inflow.h));
+            return Ok(());
+        }
         prop_assert!(
             inflow.h >= hc && (f.abs() <= 1e-9 * (1.0 + r.abs()) || (inflow.h == hc && f <= 0.0)),
             "inflow ghost {inflow:?} from {edge_cell:?} at q = {q}"

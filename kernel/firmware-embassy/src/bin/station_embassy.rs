@@ -8,10 +8,12 @@
 //!
 //! Output (semihosting text; defmt with the `defmt` feature): one line per reading, `reading K
 //! t T FLAG level LEVEL`, followed on the readings with a forecast by `arrival A peak P covered
-//! C steps N` (s, m, s; arrival `-` if none in sight), then `stack_bytes` and `verdict`. The
-//! exit code is the verdict: 0 if every reading got the flag its fault was built to get and the
-//! warning level after each reading is [`expected_level`], 1 otherwise (or on any error of the
-//! station, which is a value, never a panic).
+//! C steps N bits …` (s, m, s; arrival `-` if none in sight; the three as IEEE bits), then
+//! `stack_bytes` and `verdict`. The exit code is the verdict: 0 if every reading arrived and got
+//! the flag its fault was built to get, 1 otherwise (or on any error of the station, which is a
+//! value, never a panic). The levels and forecasts are checked on the host: the same module
+//! on the same schedule (the `schedule` line) gives the same lines, bit for bit
+//! (`tests/tests/station_export.rs`, `the_embassy_station_is_the_host_station_bit_for_bit`).
 #![no_std]
 #![no_main]
 
@@ -61,20 +63,6 @@ fn built_flag(k: usize) -> &'static str {
         21 | 27 => "time-backwards",
         43 => "gap",
         _ => "ok",
-    }
-}
-
-/// The warning level after each reading with this budget and schedule, as the first run under
-/// QEMU gave it (a regression check: `talus replay` forecasts 10 minutes at every reading):
-/// none until the surge, watch from the forecast at 60 s (as replay's), alarm from the forecast
-/// at 120 s (the flow at the road since 106.7 s, the peak above the warning depth, so no lead
-/// time left; replay's 10-minute forecast sees the pile-up ahead and alarms from 100 s), watch
-/// again from 230 s and none from 310 s as the surge drains.
-fn expected_level(k: usize) -> WarningLevel {
-    match k {
-        6..=11 | 24..=32 => WarningLevel::Watch,
-        12..=23 => WarningLevel::Alarm,
-        _ => WarningLevel::None,
     }
 }
 
@@ -131,6 +119,7 @@ async fn station_task(rx: Receiver<'static, CriticalSectionRawMutex, Message, 4>
             let mut ok = true;
             let mut k = 0;
             let mut regions = Regions::new();
+            report::schedule(BUDGET, FORECAST_EVERY);
             while let Some(r) = rx.receive().await {
                 match take(&mut st, k, r, &mut regions) {
                     Ok(good) => ok &= good,
@@ -152,8 +141,8 @@ async fn station_task(rx: Receiver<'static, CriticalSectionRawMutex, Message, 4>
     report::exit(ok)
 }
 
-/// Reading `k`: routed, forecast from if it is its turn, reported; `true` if its flag and the
-/// level after it are the expected ones.
+/// Reading `k`: routed, forecast from if it is its turn, reported; `true` if its flag is the
+/// one it was built to get.
 fn take(st: &mut Site, k: usize, r: Reading<f32>, regions: &mut Regions) -> Result<bool, Error> {
     regions.close();
     let flag = st.route(r)?.flag;
@@ -170,7 +159,7 @@ fn take(st: &mut Site, k: usize, r: Reading<f32>, regions: &mut Regions) -> Resu
     };
     let level = st.prediction().map_or(WarningLevel::None, |p| p.level);
     report::reading(k, r.t, flag, level, forecast.as_ref());
-    Ok(flag.name() == built_flag(k) && level == expected_level(k))
+    Ok(flag.name() == built_flag(k))
 }
 
 #[embassy_executor::main]

@@ -73,7 +73,8 @@ impl Decimal {
     }
 }
 
-/// `reading K t T FLAG level LEVEL [arrival A peak P covered C steps N]`.
+/// `reading K t T FLAG level LEVEL [arrival A peak P covered C steps N bits A P C]`, the last
+/// three the forecast's numbers as IEEE bits for the host's comparison.
 #[cfg(not(feature = "defmt"))]
 pub fn reading(
     k: usize,
@@ -99,9 +100,27 @@ pub fn reading(
             .text("covered")
             .text(Decimal::new(p.covered, 1).as_str())
             .text("steps")
-            .uint(u64::from(p.steps));
+            .uint(u64::from(p.steps))
+            .text("bits")
+            .f32(p.arrival.unwrap_or(-1.0))
+            .f32(p.peak_depth)
+            .f32(p.covered);
     }
     l.end();
+}
+
+/// `schedule budget N every K`: the forecast's step budget and how often it forecasts, for the
+/// host's run of the same schedule.
+pub fn schedule(budget: u32, every: usize) {
+    #[cfg(not(feature = "defmt"))]
+    talus_firmware::Line::new("schedule")
+        .text("budget")
+        .uint(u64::from(budget))
+        .text("every")
+        .uint(every as u64)
+        .end();
+    #[cfg(feature = "defmt")]
+    defmt::info!("schedule budget {} every {}", budget, every);
 }
 
 /// The same as a defmt frame.
