@@ -218,6 +218,10 @@ pub const POINTS: Range = closed(2.0, 1e6, "2 <= points <= 1000000");
 pub const CHI_MAX: Range = open_closed(0.0, 1e3, "0 < chi-max <= 1e3");
 /// Horizon of a station's forecast (s).
 pub const HORIZON: Range = open_closed(0.0, 1e6, "0 < horizon <= 1e6 s");
+/// The period of a wave maker (s).
+pub const PERIOD: Range = open_closed(0.0, 1e6, "0 < period <= 1e6 s");
+/// The time a wave maker takes to reach its amplitude (s).
+pub const RAMP: Range = closed(0.0, 1e6, "0 <= ramp <= 1e6 s");
 /// Step budget of a station's advance and forecast (–).
 pub const FORECAST_STEPS: Range = closed(1.0, 1e7, "1 <= max_steps <= 1e7");
 

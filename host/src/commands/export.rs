@@ -142,6 +142,16 @@ fn bc_expr(edge: &str, spec: &BcSpec, l: &Literals) -> String {
         BcSpec::Named(BcName::Critical) => "Bc::Critical".into(),
         BcSpec::Discharge { discharge } => series(edge, "discharge", discharge, l),
         BcSpec::Level { level } => series(edge, "level", level, l),
+        BcSpec::Wave { wave } => {
+            let key = format!("boundaries.{edge}.wave");
+            format!(
+                "Bc::Wave(Wave::new({}, {}, {}, {})?)",
+                l.lit(&key, wave.level),
+                l.lit(&key, wave.amplitude),
+                l.lit(&key, wave.period),
+                l.lit(&key, wave.ramp)
+            )
+        }
         BcSpec::Inflow { inflow } => {
             let key = format!("boundaries.{edge}.inflow");
             let pts: Vec<String> = inflow
@@ -445,6 +455,12 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         .any(|bc| matches!(bc, BcSpec::Discharge { .. } | BcSpec::Level { .. }))
     {
         uses.push("Series");
+    }
+    if [&b.west, &b.east, &b.south, &b.north]
+        .iter()
+        .any(|bc| matches!(bc, BcSpec::Wave { .. }))
+    {
+        uses.push("Wave");
     }
     uses.sort_unstable();
     uses.dedup();

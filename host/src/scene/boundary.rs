@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::boundary::HYDROGRAPH_POINTS;
-use talus_kernel::fv::{Bc, Boundaries, Hydrograph, Series};
+use talus_kernel::fv::{Bc, Boundaries, Hydrograph, Series, Wave};
 use talus_kernel::{Error, Real};
 
 /// A boundary condition as written in a scene.
@@ -10,7 +10,7 @@ use talus_kernel::{Error, Real};
 #[serde(
     untagged,
     deny_unknown_fields,
-    expecting = "a boundary: \"wall\", \"open\", \"critical\", { inflow = [[t, q, h], ...] }, { discharge = [[t, q], ...] } or { level = [[t, eta], ...] } (no other keys)"
+    expecting = "a boundary: \"wall\", \"open\", \"critical\", { inflow = [[t, q, h], ...] }, { discharge = [[t, q], ...] }, { level = [[t, eta], ...] } or { wave = { level, amplitude, period, ramp } } (no other keys)"
 )]
 pub enum BcSpec {
     /// `"wall"`, `"open"` or `"critical"`.
@@ -37,6 +37,28 @@ pub enum BcSpec {
         /// The (t, η) points.
         level: Vec<[f64; 2]>,
     },
+    /// `{ wave = { level = 0.0, amplitude = 0.01, period = 2.02, ramp = 4.0 } }`: a wave maker,
+    /// the surface level η = level + amplitude sin(2π t / period) beyond the edge (m, s), ramped
+    /// up smoothly over `ramp` seconds; otherwise as `level`.
+    Wave {
+        /// The wave.
+        wave: WaveSpec,
+    },
+}
+
+/// A regular wave at an edge (`{ wave = { ... } }`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WaveSpec {
+    /// The still level (m, the terrain's datum).
+    pub level: f64,
+    /// The amplitude (m).
+    pub amplitude: f64,
+    /// The period (s).
+    pub period: f64,
+    /// The time over which the wave starts (s; 0: at once).
+    #[serde(default)]
+    pub ramp: f64,
 }
 
 /// A named boundary condition.
@@ -109,6 +131,15 @@ impl BcSpec {
                 )?;
                 let points: Vec<[T; 2]> = level.iter().map(|p| p.map(T::from_f64)).collect();
                 Bc::Level(Series::level(&points)?)
+            }
+            BcSpec::Wave { wave } => {
+                let f = T::from_f64;
+                Bc::Wave(Wave::new(
+                    f(wave.level),
+                    f(wave.amplitude),
+                    f(wave.period),
+                    f(wave.ramp),
+                )?)
             }
         })
     }

@@ -27,6 +27,9 @@
 //!   supercritical outflow takes no condition from outside and leaves as through
 //!   [`Bc::Open`]; next to a dry edge cell the ghost is the lake at rest, and the Riemann solver
 //!   makes the dam break of the level onto the dry bed;
+//! * [`Bc::Wave`]: the same with a regular wave of the level, η = η0 + a sin(2π t/T), started
+//!   smoothly ([`Wave`]): a wave maker, which also lets the waves coming back leave through the
+//!   outgoing characteristic;
 //! * [`Bc::Critical`]: free outflow, a free overfall: a subcritical edge cell drains at the
 //!   critical state its outgoing characteristic reaches, a supercritical one leaves as through
 //!   [`Bc::Open`]. Zero-gradient outflow keeps whatever subcritical level a transient leaves;
@@ -204,6 +207,52 @@ impl<T: Real> Series<T> {
     }
 }
 
+/// A regular wave of the surface level at an edge, a wave maker:
+/// η(t) = level + amplitude · r(t) · sin(2π t / period), started smoothly over the `ramp`
+/// (s) by r(t) = (1 − cos(π t / ramp))/2 (r = 1 after it; r = 1 throughout for ramp = 0), so
+/// that the still water is not struck at t = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave<T> {
+    level: T,
+    amplitude: T,
+    period: T,
+    ramp: T,
+}
+
+impl<T: Real> Wave<T> {
+    /// The wave about the still level `level` (m, in [`limits::ELEVATION`]) of `amplitude` (m,
+    /// in [`limits::AMPLITUDE`]) and `period` (s, in [`limits::PERIOD`]), ramped up over `ramp`
+    /// (s, in [`limits::RAMP`]).
+    pub fn new(level: T, amplitude: T, period: T, ramp: T) -> Result<Self, Error> {
+        limits::ELEVATION.check("wave_level", level)?;
+        limits::AMPLITUDE.check("wave_amplitude", amplitude)?;
+        limits::PERIOD.check("wave_period", period)?;
+        limits::RAMP.check("wave_ramp", ramp)?;
+        Ok(Wave {
+            level,
+            amplitude,
+            period,
+            ramp,
+        })
+    }
+
+    /// η (m) at time `t` (s).
+    pub fn at(&self, t: T) -> T {
+        let pi = T::from_f64(core::f64::consts::PI);
+        let two = T::from_u32(2);
+        let t = t.max(T::ZERO);
+        let r = if t < self.ramp {
+            (T::ONE - (pi * t / self.ramp).cos()) / two
+        } else {
+            T::ONE
+        };
+        // sin x = cos(x − π/2); the phase taken modulo the period keeps it small.
+        let cycles = t / self.period;
+        let phase = cycles - T::from_f64(libm::floor(cycles.to_f64()));
+        self.level + self.amplitude * r * (two * pi * phase - pi / two).cos()
+    }
+}
+
 /// The ghost depth (m) of a discharge `q` ≥ 0 (m²/s) into the domain whose edge cell carries the
 /// outgoing Riemann invariant `r` = u − 2c (m/s, inward frame; module documentation), with
 /// c² = `gk` h: the root of q/h − 2 (gk h)^½ = r where it is subcritical, else the critical depth.
@@ -247,13 +296,18 @@ pub enum Bc<T> {
     Discharge(Series<T>),
     /// A prescribed surface level (module documentation).
     Level(Series<T>),
+    /// A regular wave of the surface level, a wave maker (module documentation).
+    Wave(Wave<T>),
 }
 
 impl<T> Bc<T> {
     /// Whether mass can enter the domain through this edge where the cells next to it are
     /// empty (the edge cells then belong to the step's active region).
     pub fn feeds(&self) -> bool {
-        matches!(self, Bc::Inflow(_) | Bc::Discharge(_) | Bc::Level(_))
+        matches!(
+            self,
+            Bc::Inflow(_) | Bc::Discharge(_) | Bc::Level(_) | Bc::Wave(_)
+        )
     }
 }
 
@@ -418,24 +472,42 @@ impl<T: Real> Boundaries<T> {
                     z: z_out,
                 }
             }
-            Bc::Level(series) => {
-                let (c, z_out) = outside();
-                let h = (series.at(t) - z_out).max(T::ZERO);
-                let (u, a) = flow(&c);
-                if !(c.h > hd) || !(h > T::ZERO) {
-                    // The lake at rest beyond a dry edge cell (or no water beyond the edge).
-                    return LineCell {
-                        h,
-                        qn: T::ZERO,
-                        qt: T::ZERO,
-                        z: z_out,
-                    };
-                }
-                if u <= -a {
-                    return open(c, z_out);
-                }
-                state(&c, h, u - two * a + two * (gk * h).sqrt(), z_out)
-            }
+            Bc::Level(series) => self.level_ghost(series.at(t), outside(), (inward, gk, hd)),
+            Bc::Wave(wave) => self.level_ghost(wave.at(t), outside(), (inward, gk, hd)),
+        }
+    }
+
+    /// The ghost of the surface level `eta` (m) beyond the edge cell and bed `(c, z_out)`
+    /// (module documentation), `inward` the sign of the inward normal.
+    #[inline]
+    fn level_ghost(
+        &self,
+        eta: T,
+        (c, z_out): (LineCell<T>, T),
+        (inward, gk, hd): (T, T, T),
+    ) -> LineCell<T> {
+        let two = T::from_u32(2);
+        let h = (eta - z_out).max(T::ZERO);
+        if !(c.h > hd) || !(h > T::ZERO) {
+            // The lake at rest beyond a dry edge cell (or no water beyond the edge).
+            return LineCell {
+                h,
+                qn: T::ZERO,
+                qt: T::ZERO,
+                z: z_out,
+            };
+        }
+        let (u, a) = (inward * c.qn / c.h, (gk * c.h).sqrt());
+        if u <= -a {
+            // Supercritical outflow: as through an open edge.
+            return LineCell { z: z_out, ..c };
+        }
+        let u = u - two * a + two * (gk * h).sqrt();
+        LineCell {
+            h,
+            qn: inward * h * u,
+            qt: if u < T::ZERO { h * c.qt / c.h } else { T::ZERO },
+            z: z_out,
         }
     }
 }
@@ -525,6 +597,37 @@ mod tests {
         assert!(Series::discharge(&[[0.0, -1.0]]).is_err());
         let s = Series::discharge(&[[0.0, 1.0], [10.0, 3.0]]).unwrap();
         assert_eq!((s.at(-1.0), s.at(5.0), s.at(20.0)), (1.0, 2.0, 3.0));
+    }
+
+    #[test]
+    fn a_wave_maker_starts_smoothly_and_keeps_its_period() {
+        let w = Wave::new(0.5, 0.01, 2.0, 4.0).unwrap();
+        assert_eq!(w.at(0.0), 0.5);
+        assert_eq!(w.at(-1.0), 0.5);
+        for k in [3u32, 10, 1000] {
+            // A crest a quarter period after each whole period past the ramp.
+            let t = 2.0 * f64::from(k) + 0.5;
+            assert!((w.at(t) - 0.51).abs() < 1e-12, "{t} {}", w.at(t));
+            assert!((w.at(t + 1.0) - 0.49).abs() < 1e-12);
+        }
+        // Half the amplitude at half the ramp's time (a crest at 2.5 s: (1 - cos(π 5/8))/2).
+        let r = (1.0 - (core::f64::consts::PI * 2.5 / 4.0).cos()) / 2.0;
+        assert!((w.at(2.5) - (0.5 + 0.01 * r)).abs() < 1e-12);
+        assert!(Wave::new(0.0, 0.01, 0.0, 0.0).is_err());
+        assert!(Wave::new(0.0, -0.01, 1.0, 0.0).is_err());
+        assert!(Wave::new(0.0, 0.01, 1.0, -1.0).is_err());
+        // Its ghost is the level's at η(t).
+        let edge = LineCell {
+            h: 0.5,
+            qn: 0.1,
+            qt: 0.0,
+            z: 0.0,
+        };
+        let at = |bc: Bc<f64>| {
+            Boundaries::all(bc).ghost(Edge::West, edge, edge, 0.0, 10.5, (9.81, 1e-8))
+        };
+        let level = Series::level(&[[0.0, w.at(10.5)]]).unwrap();
+        assert_eq!(at(Bc::Wave(w)), at(Bc::Level(level)));
     }
 
     #[test]

@@ -35,7 +35,7 @@
 //!   onto a dry bed accelerates within the step) is redone from its start with the Δt the second
 //!   stage allows, at most three times; [`StepReport`] counts the retries.
 //! * Boundaries: wall, open, critical (free) outflow, an inflow hydrograph q(t), h(t), a
-//!   discharge q(t) and a surface level η(t), the last three by characteristics ([`boundary`]); solid
+//!   discharge q(t), a surface level η(t) and a wave maker, the last four by characteristics ([`boundary`]); solid
 //!   cells inside the grid are walls made the same way (see solid cells in [`ops`]).
 //! * Dispersion (optional, a part of the [`Config`]): the Boussinesq-type correction of eqs.
 //!   (29)-(32), an elliptic solve for the nonhydrostatic acceleration in each stage ([`nh`]);
@@ -76,7 +76,7 @@ pub mod riemann;
 pub mod step;
 pub mod view;
 
-pub use boundary::{Bc, Boundaries, Edge, Hydrograph, Series};
+pub use boundary::{Bc, Boundaries, Edge, Hydrograph, Series, Wave};
 pub use cell::{Axis, Cell, LineCell};
 pub use earth::{ConstantK, EarthPressureLaw, Granular, Water};
 pub use entrain::{Entraining, Erodible, ErodibleStore};

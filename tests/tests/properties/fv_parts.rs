@@ -371,7 +371,10 @@ fn ghost_case(
             return Ok(());
         }
         prop_assert!(
-            inflow.h >= hc && (f.abs() <= 1e-9 * (1.0 + r.abs()) || (inflow.h == hc && f <= 0.0)),
+            // The kernel's cube root may differ from std's in the last bit.
+            inflow.h >= hc * (1.0 - 1e-14)
+                && (f.abs() <= 1e-9 * (1.0 + r.abs())
+                    || ((inflow.h - hc).abs() <= 1e-14 * hc && f <= 1e-12 * (1.0 + r.abs()))),
             "inflow ghost {inflow:?} from {edge_cell:?} at q = {q}"
         );
     }
