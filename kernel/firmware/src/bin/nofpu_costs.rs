@@ -1,10 +1,12 @@
 //! What the kernel's arithmetic costs where there is no FPU: exact instruction counts of the same
 //! work in the fixed-point scalar `Fx32` (I32F32), in f32 and in f64.
 //!
-//! One source for two targets: `kernel/firmware` builds it for the Cortex-M4F
-//! (thumbv7em-none-eabihf: f32 in its FPU, f64 soft float), `kernel/firmware-riscv` for RV32IMAC
-//! (riscv32imac-unknown-none-elf, QEMU `virt`: f32 and f64 soft float). The regions it reports
-//! (`scripts/measure-firmware` counts them with the QEMU plugin) are, in each scalar:
+//! One source for three builds: `kernel/firmware` builds it for the Cortex-M4F
+//! (thumbv7em-none-eabihf: f32 in its FPU, f64 soft float) and for the Cortex-M4 without its FPU
+//! (thumbv7em-none-eabi: f32 and f64 soft float), `kernel/firmware-riscv` for RV32IMAC
+//! (riscv32imac-unknown-none-elf, QEMU `virt`: f32 and f64 soft float). All three print the same
+//! check values, bit for bit. The regions it reports (`scripts/measure-firmware` counts them with
+//! the QEMU plugin) are, in each scalar:
 //!
 //! * `hump-SCALAR-rk4-solve` per right-hand-side evaluation: the Sivakumaran et al. (1983) hump
 //!   of `qemu_demo` solved by shooting with RK4 of step [`RK4_STEP`] (as `tests/tests/fixed.rs`
@@ -64,14 +66,15 @@ const POINTS: usize = 21;
 const RK4_STEP: f64 = 1e-3;
 
 /// Fixed-step runs of the scenes: steps, and Δt (s) of each, below its CFL limit (the dam break:
-/// c = (g h)^½ ≈ 4.4 m/s at h = 2 m, Δx = 0.1 m, CFL 0.45 allows about 5e-3 s; the avalanche
-/// on 5 m cells is slower than about 20 m/s in its first second, which allows about 0.1 s).
+/// c = (g h)^½ ≈ 4.4 m/s at h = 2 m, Δx = 0.1 m, CFL 0.45 allows about 5e-3 s; the avalanche,
+/// 2 m deep on 5 m cells, starts at rest and stays below about 12 m/s (c + |u|) in its first
+/// second, which allows about 0.2 s). The verdict checks that every step took Δt.
 const STEPS: usize = 40;
 const WATER_DT: f64 = 2.5e-3;
 const VOELLMY_DT: f64 = 2.5e-2;
 
 /// The largest difference of a run's depths to the f32 run's (m): the runs compute the same
-/// thing, apart from f32's rounding (below 1e-6 m here, on depths up to 2 m and 5 m).
+/// thing, apart from f32's rounding (below 1e-6 m here, on depths up to 2 m).
 const AGREE: f64 = 1e-5;
 
 /// `x` (f32) in the scalar `U`, rounded to nearest.
