@@ -8,6 +8,8 @@
 //! check values, bit for bit. The regions it reports (`scripts/measure-firmware` counts them with
 //! the QEMU plugin) are, in each scalar:
 //!
+//! * `ops-SCALAR-OP` per operation: + × ÷ √ on operands the optimiser cannot see, and the loop
+//!   alone (`copy`), which each of the others includes;
 //! * `hump-SCALAR-rk4-solve` per right-hand-side evaluation: the Sivakumaran et al. (1983) hump
 //!   of `qemu_demo` solved by shooting with RK4 of step [`RK4_STEP`] (as `tests/tests/fixed.rs`
 //!   solves it in fixed point), on [-0.5, 0.5] m at 21 points;
@@ -153,6 +155,37 @@ fn hump<T: Real + Bits>(regions: &mut Regions) -> Option<T> {
     };
     let ulps = sol.residual / ulp;
     (sol.valid > POINTS / 2 && ulps <= f(8.0)).then_some(sol.upstream_depth)
+}
+
+/// Operations per region of [`ops`].
+const OPS: u64 = 256;
+
+/// Instructions per arithmetic operation in `T`: [`OPS`] of each on operands the optimiser
+/// cannot see (`black_box`), each its own region `ops-SCALAR-OP` per op; OP `copy` is the loop
+/// alone (an operand through `black_box`), which every other count includes.
+fn ops<T: Real + Bits>(regions: &mut Regions) -> bool {
+    use core::hint::black_box;
+    let (a, b) = (T::from_f64(1.2345), T::from_f64(0.6789));
+    let mut ok = true;
+    macro_rules! op {
+        ($name:literal, $x:ident, $y:ident, $e:expr) => {{
+            regions.close();
+            let mut last = T::ZERO;
+            for _ in 0..OPS {
+                let ($x, $y) = (black_box(a), black_box(b));
+                last = black_box($e);
+            }
+            let k = regions.close();
+            Regions::report(k, &["ops", T::NAME, $name], "op", OPS);
+            ok &= last.is_finite();
+        }};
+    }
+    op!("copy", x, _y, x);
+    op!("add", x, y, x + y);
+    op!("mul", x, y, x * y);
+    op!("div", x, y, x / y);
+    op!("sqrt", x, _y, x.sqrt());
+    ok
 }
 
 /// Whether `h0` agrees with f64's `h64` within the rounding bound of the scalar `T`: upstream of
@@ -477,6 +510,7 @@ static mut DOUBLE: Grid<f64, { water::NX }, { water::NY }> = Grid::blank();
 fn main() -> ! {
     paint_stack();
     let mut regions = Regions::new();
+    let ok_ops = ops::<f32>(&mut regions) & ops::<f64>(&mut regions) & ops::<Fx32>(&mut regions);
     let h64 = hump::<f64>(&mut regions);
     let h32 = hump::<f32>(&mut regions);
     let hfx = hump::<Fx32>(&mut regions);
@@ -518,7 +552,7 @@ fn main() -> ! {
     report_stack();
     // The grids leave little RAM: a stack that reached the end of the free RAM overflowed.
     let ok_stack = stack_high_water() < free_ram();
-    exit(ok_hump && ok_scenes && ok_stack)
+    exit(ok_ops && ok_hump && ok_scenes && ok_stack)
 }
 
 talus_firmware::panic_never_handler!(
