@@ -474,3 +474,33 @@ fn a_run_stopped_by_sigterm_writes_what_it_has_marked_incomplete() {
     let r = Raster::parse(&text, "peak_depth.asc").unwrap();
     assert_eq!(r.data.len(), 120 * 120);
 }
+
+/// A cfl at the second stage's Courant limit (0.5) leaves no headroom for wave speeds that grow
+/// within a step, so most steps are done twice: measured on the granular incline, 552 retries
+/// in 581 steps at cfl = 0.5 against none in 640 at the default 0.45. `talus run` says so and
+/// names the cfl; at the default it says nothing.
+#[test]
+fn a_cfl_that_redoes_most_steps_is_warned_about() {
+    let s = Scratch::new("cfl");
+    let case = talus(s.path(), &["case", "granular-incline"]);
+    assert_eq!(case.code, 0, "{}", case.stderr);
+    for (cfl, warned) in [(0.5, true), (0.45, false)] {
+        let text = edit(&case.stdout, "cfl = 0.45", &format!("cfl = {cfl}"));
+        std::fs::write(s.file("s.toml"), &text).unwrap();
+        let run = talus(s.path(), &["run", "s.toml", "--out", "out"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let summary = summary_of(&s);
+        let (steps, retries) = (
+            summary["steps"].as_u64().unwrap(),
+            summary["step_retries"].as_u64().unwrap(),
+        );
+        println!("cfl {cfl}: {retries} retries in {steps} steps");
+        assert_eq!(retries * 4 > steps, warned, "{retries} of {steps}");
+        assert_eq!(
+            run.stderr.contains("numerics.cfl = 0.5"),
+            warned,
+            "{}",
+            run.stderr
+        );
+    }
+}

@@ -151,6 +151,17 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         std::fs::remove_file(&stale)
             .map_err(|e| Failure::io(format!("cannot remove {}: {e}", stale.display())))?;
     }
+    if !a.quiet && r.retries.saturating_mul(4) > r.steps {
+        // A cfl at the second stage's limit leaves no headroom for speeds that grow within a
+        // step (README, Stability): each such step is done twice.
+        eprintln!(
+            "talus run: warning: {} of {} steps were redone because the second stage's Courant number exceeded {} (numerics.cfl = {}): a cfl of 0.45-0.47 takes less work",
+            r.retries,
+            r.steps,
+            talus_kernel::fv::COURANT_LIMIT,
+            built.scene.numerics.cfl
+        );
+    }
     if !a.quiet {
         let rel = if r.mass_initial > 0.0 {
             (r.mass_final - r.mass_initial) / r.mass_initial
