@@ -3,8 +3,9 @@
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
     Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Entraining, Executor,
-    FirstOrder, FrictionLaw, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI, Muscl, NhMut, NhRef,
-    Parts, Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy, Water,
+    FirstOrder, FrictionLaw, GeneralizedMinmod, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI,
+    Muscl, NhMut, NhRef, Parts, Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy,
+    Water,
 };
 use talus_kernel::{Error, Real};
 
@@ -66,6 +67,8 @@ pub enum AnyRecon {
     VanLeer,
     /// MUSCL with superbee.
     Superbee,
+    /// MUSCL with the generalised minmod, θ = 1.3.
+    GeneralizedMinmod,
 }
 
 impl AnyRecon {
@@ -77,6 +80,7 @@ impl AnyRecon {
             AnyRecon::Minmod => ("Muscl<Minmod>", "Muscl(Minmod)"),
             AnyRecon::VanLeer => ("Muscl<VanLeer>", "Muscl(VanLeer)"),
             AnyRecon::Superbee => ("Muscl<Superbee>", "Muscl(Superbee)"),
+            AnyRecon::GeneralizedMinmod => ("Muscl<GeneralizedMinmod>", "Muscl(GeneralizedMinmod)"),
         }
     }
 }
@@ -88,6 +92,7 @@ impl<T: Real> Reconstruction<T> for AnyRecon {
             AnyRecon::Minmod => Reconstruction::<T>::name(&Muscl(Minmod)),
             AnyRecon::VanLeer => Reconstruction::<T>::name(&Muscl(VanLeer)),
             AnyRecon::Superbee => Reconstruction::<T>::name(&Muscl(Superbee)),
+            AnyRecon::GeneralizedMinmod => Reconstruction::<T>::name(&Muscl(GeneralizedMinmod)),
         }
     }
     fn order(&self) -> u32 {
@@ -103,6 +108,18 @@ impl<T: Real> Reconstruction<T> for AnyRecon {
             AnyRecon::Minmod => Muscl(Minmod).faces(a, b, c),
             AnyRecon::VanLeer => Muscl(VanLeer).faces(a, b, c),
             AnyRecon::Superbee => Muscl(Superbee).faces(a, b, c),
+            AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces(a, b, c),
+        }
+    }
+    const SHORE_DIFFERS: bool = true;
+    #[inline]
+    fn faces_at_shore(&self, a: T, b: T, c: T) -> (T, T) {
+        match self {
+            AnyRecon::FirstOrder => FirstOrder.faces_at_shore(a, b, c),
+            AnyRecon::Minmod => Muscl(Minmod).faces_at_shore(a, b, c),
+            AnyRecon::VanLeer => Muscl(VanLeer).faces_at_shore(a, b, c),
+            AnyRecon::Superbee => Muscl(Superbee).faces_at_shore(a, b, c),
+            AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces_at_shore(a, b, c),
         }
     }
 }

@@ -125,7 +125,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-10          # depth below which a cell is dry (m)
 
@@ -179,7 +179,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "van-leer" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "van-leer" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-10          # depth below which a cell is dry (m)
 
@@ -241,7 +241,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-10          # depth below which a cell is dry (m)
 
@@ -292,7 +292,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-10          # depth below which a cell is dry (m)
 
@@ -351,7 +351,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hll"           # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-6           # depth below which a cell is dry (m)
 
@@ -410,7 +410,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hll"           # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-9           # depth below which a cell is dry (m)
 
@@ -470,7 +470,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hll"           # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-6           # depth below which a cell is dry (m)
 
@@ -522,7 +522,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-10          # depth below which a cell is dry (m)
 
@@ -578,7 +578,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-4           # depth below which a cell is dry (m)
 pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)
@@ -636,7 +636,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-4           # depth below which a cell is dry (m)
 pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)
@@ -701,7 +701,7 @@ north = "wall"         # y = y0 + ny dy
 
 [numerics]
 flux = "hllc"          # "hll" or "hllc"
-reconstruction = "minmod" # "first-order", "minmod", "van-leer" or "superbee"
+reconstruction = "minmod" # "first-order", "minmod", "van-leer", "superbee" or "generalized-minmod"
 cfl = 0.45             # Courant number, <= 0.5
 h_dry = 1e-6           # depth below which a cell is dry (m)
 pressure = "boussinesq" # "hydrostatic" or "boussinesq" (eqs. 29-32)

@@ -13,7 +13,8 @@ pub struct Numerics {
     /// `hll` or `hllc`.
     #[serde(default)]
     pub flux: AnyRiemann,
-    /// `first-order`, `minmod`, `van-leer` or `superbee` (the last three are MUSCL).
+    /// `first-order`, `minmod`, `van-leer`, `superbee` or `generalized-minmod` (θ = 1.3; the
+    /// last four are MUSCL; superbee is minmod at a shoreline).
     #[serde(default)]
     pub reconstruction: AnyRecon,
     /// Courant number, ≤ 0.5.

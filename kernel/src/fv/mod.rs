@@ -17,7 +17,8 @@
 //!
 //! * Fluxes: an approximate Riemann solver per face, [`riemann::Hll`] or [`riemann::Hllc`], with
 //!   wave speeds u ± c, c² = K g h, and the exact front speed u ± 2c next to a dry bed.
-//! * Reconstruction: first order or MUSCL with minmod, van Leer or superbee ([`reconstruct`]) of
+//! * Reconstruction: first order or MUSCL with minmod, van Leer, superbee or the generalised
+//!   minmod ([`reconstruct`]) of
 //!   h, η = h + z_b, u and v.
 //! * Well balancing and positivity: the subcell hydrostatic reconstruction of Chen & Noelle
 //!   (2017), with first-order h, u, v but reconstructed η next to dry cells ([`ops`]). A lake at
@@ -90,7 +91,9 @@ pub use nh::{
 };
 pub use ops::{COURANT_LIMIT, MAX_RETRIES};
 pub use physics::Physics;
-pub use reconstruct::{FirstOrder, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer};
+pub use reconstruct::{
+    FirstOrder, GeneralizedMinmod, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer,
+};
 pub use riemann::{FaceFlux, Hll, Hllc, Riemann, Side};
 pub use step::{Advance, StepReport, Stop, unobserved};
 pub use view::{Arrays, GridMut, StateRef};

@@ -99,7 +99,7 @@ use super::earth::EarthPressureLaw;
 use super::friction::{Basal, FrictionLaw};
 use super::model::{Config, Model};
 use super::physics::Physics;
-use super::reconstruct::Reconstruction;
+use super::reconstruct::{Reconstruction, SHORE_RATIO};
 use super::riemann::{FaceFlux, Riemann, Side};
 use super::view::StateRef;
 use crate::Real;
@@ -375,8 +375,21 @@ fn faces<T: Real, Rc: Reconstruction<T>>(
     let (first_w, first_e) = (west.margin, east.margin);
     let u = |x: &LineCell<T>| velocity(x.qn, x.h, hd);
     let v = |x: &LineCell<T>| velocity(x.qt, x.h, hd);
+    // Each face value by its own face's rule: the shoreline's reconstruction where it is one.
+    let recon = |a: T, b: T, c: T| {
+        let (w, e) = rc.faces(a, b, c);
+        if Rc::SHORE_DIFFERS && (west.shore || east.shore) {
+            let (ws, es) = rc.faces_at_shore(a, b, c);
+            (
+                if west.shore { ws } else { w },
+                if east.shore { es } else { e },
+            )
+        } else {
+            (w, e)
+        }
+    };
     let eta_b = b.h + b.z;
-    let (eta_w, eta_e) = rc.faces(a.h + a.z, eta_b, c.h + c.z);
+    let (eta_w, eta_e) = recon(a.h + a.z, eta_b, c.h + c.z);
     // b is the right cell of its west face and the left cell of its east face.
     let eta = (
         if west.eta_first.1 { eta_b } else { eta_w },
@@ -388,10 +401,10 @@ fn faces<T: Real, Rc: Reconstruction<T>>(
     }
     let pick = |(w, e): (T, T), x: T| (if first_w { x } else { w }, if first_e { x } else { e });
     [
-        pick(rc.faces(a.h, b.h, c.h), b.h),
+        pick(recon(a.h, b.h, c.h), b.h),
         eta,
-        pick(rc.faces(u(a), ub, u(c)), ub),
-        pick(rc.faces(v(a), vb, v(c)), vb),
+        pick(recon(u(a), ub, u(c)), ub),
+        pick(recon(v(a), vb, v(c)), vb),
     ]
 }
 
@@ -404,21 +417,37 @@ fn faces<T: Real, Rc: Reconstruction<T>>(
 struct FaceRule {
     margin: bool,
     eta_first: (bool, bool),
+    shore: bool,
 }
 
 #[inline]
 fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, hd: T) -> FaceRule {
     let margin = !cells.iter().all(|c| c.h > hd);
+    // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
+    let shore = Rc::SHORE_DIFFERS && {
+        let (lo, hi) = cells
+            .iter()
+            .fold((T::MAX, T::ZERO), |(lo, hi), c| (lo.min(c.h), hi.max(c.h)));
+        lo < T::from_f64(SHORE_RATIO) * hi
+    };
     if !margin {
         return FaceRule {
             margin,
             eta_first: (false, false),
+            shore,
         };
     }
     let [c0, c1, c2, c3] = cells;
     let eta = |c: &LineCell<T>| c.h + c.z;
-    let (_, eta_l) = rc.faces(eta(c0), eta(c1), eta(c2));
-    let (eta_r, _) = rc.faces(eta(c1), eta(c2), eta(c3));
+    let recon = |a: T, b: T, c: T| {
+        if shore {
+            rc.faces_at_shore(a, b, c)
+        } else {
+            rc.faces(a, b, c)
+        }
+    };
+    let (_, eta_l) = recon(eta(c0), eta(c1), eta(c2));
+    let (eta_r, _) = recon(eta(c1), eta(c2), eta(c3));
     let (wet_l, wet_r) = (c1.h > hd, c2.h > hd);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.
@@ -427,6 +456,7 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, 
     FaceRule {
         margin,
         eta_first: (first_l, first_r),
+        shore,
     }
 }
 

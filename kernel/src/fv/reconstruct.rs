@@ -10,6 +10,7 @@
 //! minmod    σ = sgn · min(|Δ⁻|, |Δ⁺|)                              (most diffusive)
 //! van Leer  σ = 2 Δ⁻ Δ⁺ / (Δ⁻ + Δ⁺)
 //! superbee  σ = sgn · max(min(2|Δ⁻|, |Δ⁺|), min(|Δ⁻|, 2|Δ⁺|))       (most compressive)
+//! generalised minmod  σ = minmod(θ Δ⁻, (Δ⁻ + Δ⁺)/2, θ Δ⁺),  θ = 1.3
 //! ```
 //!
 //! all zero where Δ⁻ Δ⁺ ≤ 0 (an extremum).
@@ -23,6 +24,8 @@ pub trait Limiter<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn name(&self) -> &'static str;
     /// The limited slope (per cell) from Δ⁻ = b − a and Δ⁺ = c − b.
     fn slope(&self, dl: T, dr: T) -> T;
+    /// Whether the limiter is replaced by minmod at a shoreline ([`Reconstruction::faces_at_shore`]).
+    const MINMOD_AT_SHORE: bool = false;
 }
 
 /// minmod.
@@ -36,6 +39,18 @@ pub struct VanLeer;
 /// Roe's superbee.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Superbee;
+
+/// The generalised minmod limiter of van Leer (1979) with θ = [`GeneralizedMinmod::THETA`]:
+/// the central slope, limited to θ times either one-sided one. θ = 1 is minmod's bound and
+/// θ = 2 the monotonised central limiter; 1.3 is the value Basilisk's shallow-water and
+/// Green-Naghdi solvers use by default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct GeneralizedMinmod;
+
+impl GeneralizedMinmod {
+    /// θ.
+    pub const THETA: f64 = 1.3;
+}
 
 impl<T: Real> Limiter<T> for Minmod {
     fn name(&self) -> &'static str {
@@ -67,7 +82,12 @@ impl<T: Real> Limiter<T> for VanLeer {
     }
 }
 
+/// Superbee steepens the thin film ahead of a moving shoreline into a front of its own: in
+/// Thacker's bowl (`tests/tests/shoreline.rs`) films of 1e-8 to 1e-3 m reached 24 m/s against
+/// the exact 0.5 m/s, the time step fell 17 times, and on 400 cells the L1 error grew 35 times
+/// above minmod's. At a shoreline it is minmod.
 impl<T: Real> Limiter<T> for Superbee {
+    const MINMOD_AT_SHORE: bool = true;
     fn name(&self) -> &'static str {
         "superbee"
     }
@@ -83,6 +103,22 @@ impl<T: Real> Limiter<T> for Superbee {
     }
 }
 
+impl<T: Real> Limiter<T> for GeneralizedMinmod {
+    fn name(&self) -> &'static str {
+        "generalized-minmod"
+    }
+    #[inline]
+    fn slope(&self, dl: T, dr: T) -> T {
+        if !(dl * dr > T::ZERO) {
+            return T::ZERO;
+        }
+        let theta = T::from_f64(Self::THETA);
+        let (a, b) = (dl.abs(), dr.abs());
+        let s = (theta * a).min(theta * b).min((a + b) / T::from_u32(2));
+        if dl > T::ZERO { s } else { -s }
+    }
+}
+
 /// How face values are obtained from cell averages.
 pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
@@ -91,7 +127,19 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn order(&self) -> u32;
     /// The values of cell `b` at its left and right faces, from its neighbours `a` and `c`.
     fn faces(&self, a: T, b: T, c: T) -> (T, T);
+    /// Whether [`Self::faces_at_shore`] differs from [`Self::faces`].
+    const SHORE_DIFFERS: bool = false;
+    /// The same at a face of a shoreline (a face whose stencil holds a cell less than
+    /// [`SHORE_RATIO`] as deep as its deepest, `super::ops`): a limiter that steepens thin films
+    /// is replaced there.
+    fn faces_at_shore(&self, a: T, b: T, c: T) -> (T, T) {
+        self.faces(a, b, c)
+    }
 }
+
+/// A face is at a shoreline where a cell of its stencil is less than this fraction of the
+/// stencil's deepest cell deep.
+pub const SHORE_RATIO: f64 = 0.1;
 
 /// First order: the face value is the cell average (Godunov).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -126,6 +174,15 @@ impl<T: Real, L: Limiter<T>> Reconstruction<T> for Muscl<L> {
         let half = self.0.slope(b - a, c - b) / T::from_u32(2);
         (b - half, b + half)
     }
+    const SHORE_DIFFERS: bool = L::MINMOD_AT_SHORE;
+    #[inline]
+    fn faces_at_shore(&self, a: T, b: T, c: T) -> (T, T) {
+        if L::MINMOD_AT_SHORE {
+            Muscl(Minmod).faces(a, b, c)
+        } else {
+            self.faces(a, b, c)
+        }
+    }
 }
 
 #[cfg(test)]
@@ -157,6 +214,10 @@ mod tests {
         bounded(Minmod);
         bounded(VanLeer);
         bounded(Superbee);
+        bounded(GeneralizedMinmod);
+        // θ = 1.3 on Δ⁻ = 1, Δ⁺ = 3: min(1.3, 2, 3.9); on 1, 1.2 the central 1.1.
+        assert_eq!(Limiter::<f64>::slope(&GeneralizedMinmod, 1.0, 3.0), 1.3);
+        assert!((Limiter::<f64>::slope(&GeneralizedMinmod, -1.0, -1.2) + 1.1).abs() < 1e-15);
         // On Δ⁻ = 1, Δ⁺ = 3: minmod 1, van Leer 1.5, superbee 2.
         assert_eq!(Limiter::<f64>::slope(&Minmod, 1.0, 3.0), 1.0);
         assert_eq!(Limiter::<f64>::slope(&VanLeer, 1.0, 3.0), 1.5);
@@ -167,6 +228,7 @@ mod tests {
             Limiter::<f64>::slope(&Minmod, 2.0, 2.0),
             Limiter::<f64>::slope(&VanLeer, 2.0, 2.0),
             Limiter::<f64>::slope(&Superbee, 2.0, 2.0),
+            Limiter::<f64>::slope(&GeneralizedMinmod, 2.0, 2.0),
         ] {
             assert_eq!(s, 2.0);
         }

@@ -172,7 +172,8 @@ fn scene() -> impl Strategy<Value = Scene> {
                     Just(AnyRecon::FirstOrder),
                     Just(AnyRecon::Minmod),
                     Just(AnyRecon::VanLeer),
-                    Just(AnyRecon::Superbee)
+                    Just(AnyRecon::Superbee),
+                    Just(AnyRecon::GeneralizedMinmod)
                 ],
                 0.1..0.5f64,
                 1usize..=8,

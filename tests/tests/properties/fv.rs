@@ -40,9 +40,9 @@ use talus_host::fv::any::{
 use talus_host::fv::{HostGrid, Rayon};
 use talus_kernel::fv::{
     Advance, Bc, Boundaries, Boussinesq, Cell, Config, ConstantK, Coulomb, Entraining, FirstOrder,
-    Frictionless, Granular, Grid, Hll, Hllc, Hydrostatic, MAX_RETRIES, Minmod, Model, Muscl,
-    NhScratch, NhStore, Parts, Physics, Reconstruction, Riemann, Scheme, StepReport, Stop, Storage,
-    Superbee, VanLeer, Water,
+    Frictionless, GeneralizedMinmod, Granular, Grid, Hll, Hllc, Hydrostatic, MAX_RETRIES, Minmod,
+    Model, Muscl, NhScratch, NhStore, Parts, Physics, Reconstruction, Riemann, Scheme, StepReport,
+    Stop, Storage, Superbee, VanLeer, Water,
 };
 use talus_kernel::{Error, NoSolution, limits};
 
@@ -394,6 +394,7 @@ fn numerics() -> BoxedStrategy<(AnyRiemann, AnyRecon, f64, f64, f64)> {
             AnyRecon::Minmod,
             AnyRecon::VanLeer,
             AnyRecon::Superbee,
+            AnyRecon::GeneralizedMinmod,
         ]),
         prop_oneof![3 => Just(0.45), 1 => Just(0.5), 2 => 0.05..0.5f64],
         prop_oneof![3 => Just(9.81), 1 => 1.0..20.0f64],
@@ -792,6 +793,12 @@ fn run_kernel_concrete(s: &Scene, plan: &Plan) -> Result<Trace, TestCaseError> {
         (AnyRiemann::Hllc, AnyRecon::Minmod) => with(s, plan, Hllc, Muscl(Minmod)),
         (AnyRiemann::Hllc, AnyRecon::VanLeer) => with(s, plan, Hllc, Muscl(VanLeer)),
         (AnyRiemann::Hllc, AnyRecon::Superbee) => with(s, plan, Hllc, Muscl(Superbee)),
+        (AnyRiemann::Hll, AnyRecon::GeneralizedMinmod) => {
+            with(s, plan, Hll, Muscl(GeneralizedMinmod))
+        }
+        (AnyRiemann::Hllc, AnyRecon::GeneralizedMinmod) => {
+            with(s, plan, Hllc, Muscl(GeneralizedMinmod))
+        }
     }
 }
 

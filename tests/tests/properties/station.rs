@@ -131,6 +131,7 @@ fn spec() -> BoxedStrategy<Spec> {
                 AnyRecon::Minmod,
                 AnyRecon::VanLeer,
                 AnyRecon::Superbee,
+                AnyRecon::GeneralizedMinmod,
             ]),
             prop_oneof![3 => Just(0.45), 1 => 0.1..0.5f64],
         ),
