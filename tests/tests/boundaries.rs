@@ -267,3 +267,32 @@ fn a_jump_stands_where_the_level_downstream_puts_it() {
         b.h_l1
     );
 }
+
+/// The same jump with van Leer's limiter, which steepens it most: the faces of a stencil where
+/// supercritical flow meets subcritical flow take first order (`talus_kernel::fv::ops`), so the
+/// discharge behind the jump settles. Without that rule, on 250 cells the discharge away from
+/// the jump was 2.4 % off and on 1000 cells 0.174-0.223 m²/s stood in the ten cells behind it.
+#[test]
+fn a_jump_with_van_leer_settles_to_its_discharge() {
+    let (q0, h_out) = (0.18, 0.33);
+    let xs = bump_jump(q0, G, bed, (BUMP_X, BUMP_HEIGHT), (LENGTH, 0.0, h_out)).unwrap();
+    let discharge = format!("{{ discharge = [[0.0, {q0}]] }}");
+    let level = format!("{{ level = [[0.0, {h_out}]] }}");
+    let cells = steady(&scene(250, h_out, &discharge, &level, "van-leer", 300.0));
+    let dx = LENGTH / 250.0;
+    let (mut away, mut behind) = (0.0_f64, 0.0_f64);
+    for (i, c) in cells.iter().enumerate() {
+        let x = (i as f64 + 0.5) * dx;
+        let e = (c.hu - q0).abs() / q0;
+        if (x - xs).abs() > 1.0 {
+            away = away.max(e);
+        } else if x > xs {
+            behind = behind.max(e);
+        }
+    }
+    println!(
+        "van Leer, 250 cells: largest |q - q0|/q0 {away:.2e} away from the jump, {behind:.2e} in the metre behind it; jump at {:.3} m, exact {xs:.3} m",
+        jump_position(&cells)
+    );
+    assert!(away < 5e-3, "{away}");
+}

@@ -169,12 +169,13 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     let mut sim = HostSim::from_scene(&sc).unwrap();
     let (nx, _) = sim.size();
     let (v0, e0) = (sim.grid.volume(), sim.grid.erodible_volume());
-    let mut outflow = 0.0;
+    let (mut outflow, mut steps) = (0.0, 0u32);
     let (mut worst_h, mut worst_u, mut t) = (0.0f64, 0.0f64, 0.0);
     while t < sc.run.t_end - 1e-9 {
         let next = t + sc.run.probe_interval;
         run_to(&mut sim, t, next, sc.run.dt_max, 10_000_000, |_, _, r| {
             outflow += r.outflow;
+            steps += 1;
         })
         .unwrap();
         let c = sim.state()[220];
@@ -198,7 +199,12 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
         e0 - e1
     );
     assert!(outflow > 0.1 * v0, "{outflow}");
-    assert!(balance.abs() < 1e-13, "{balance:e}");
+    // Round-off: a few rounding errors of the volume per step, summed over the steps.
+    let bound = 4.0 * f64::from(steps) * f64::EPSILON;
+    assert!(
+        balance.abs() < bound,
+        "{balance:e} against {bound:e} ({steps} steps)"
+    );
     assert_eq!(nx, 240);
     // Closed, on a slope onto a floor: what the bed lost the flow gained, to round-off.
     let mut closed = scene("entrainment-slide");
@@ -218,13 +224,16 @@ fn entrainment_slide_follows_the_growth_law_and_balances_its_volume() {
     };
     let mut sim = HostSim::from_scene(&closed).unwrap();
     let (v0, e0) = (sim.grid.volume(), sim.grid.erodible_volume());
-    run_to(&mut sim, 0.0, 6.0, 0.01, 10_000_000, |_, _, _| {}).unwrap();
+    let steps = run_to(&mut sim, 0.0, 6.0, 0.01, 10_000_000, |_, _, _| {})
+        .unwrap()
+        .steps;
     let (v1, e1) = (sim.grid.volume(), sim.grid.erodible_volume());
     let entrained = e0 - e1;
     let err = (v0 + entrained - v1).abs() / v1;
     eprintln!("closed slope: entrained {entrained:.4} m^3 onto {v0:.4}; balance {err:.1e}");
     assert!(entrained > 0.1 * v0, "{entrained}");
-    assert!(err < 1e-13, "{err:e}");
+    let bound = 4.0 * steps as f64 * f64::EPSILON;
+    assert!(err < bound, "{err:e} against {bound:e} ({steps} steps)");
 }
 
 /// With entrainment too: the kernel's grid with its `Erodible` layer and the host's grid take

@@ -421,8 +421,12 @@ struct FaceRule {
 }
 
 #[inline]
-fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, hd: T) -> FaceRule {
-    let margin = !cells.iter().all(|c| c.h > hd);
+fn face_rule<T: Real, Rc: Reconstruction<T>>(
+    cells: [&LineCell<T>; 4],
+    rc: &Rc,
+    (gk, hd): (T, T),
+) -> FaceRule {
+    let margin = !cells.iter().all(|c| c.h > hd) || (Rc::ORDER2 && jump(cells, gk, hd));
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
     let shore = Rc::SHORE_DIFFERS && {
         let (lo, hi) = cells
@@ -460,6 +464,33 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: [&LineCell<T>; 4], rc: &Rc, 
     }
 }
 
+/// Whether a hydraulic jump stands in the stencil: two neighbours whose characteristics of one
+/// family cross the face between them from both sides, supercritical flow meeting subcritical
+/// flow against it (u > c on the upstream side, u < c on the downstream one, in the direction of
+/// the flow; c² = g K h). The faces of such a stencil take h, u and v at first order, as a
+/// margin does: a second-order reconstruction across a standing jump makes the cells behind it
+/// carry an oscillating, non-uniform discharge (`tests/tests/boundaries.rs`).
+#[inline]
+fn jump<T: Real>(cells: [&LineCell<T>; 4], gk: T, hd: T) -> bool {
+    // +1: supercritical along +n, −1: along −n, 0: subcritical (u² < g K h) or at rest.
+    let regime = |c: &LineCell<T>| {
+        let (q2, c2) = (c.qn * c.qn, gk * c.h * c.h * c.h);
+        if c.h > hd && q2 > c2 {
+            if c.qn > T::ZERO { 1 } else { -1 }
+        } else {
+            0
+        }
+    };
+    let r = [
+        regime(cells[0]),
+        regime(cells[1]),
+        regime(cells[2]),
+        regime(cells[3]),
+    ];
+    r.windows(2)
+        .any(|w| matches!(w, [1, x] if *x != 1) || matches!(w, [x, -1] if *x != -1))
+}
+
 /// The face flux from the stencil of the four cells around the face, in the line frame.
 #[inline]
 pub(crate) fn face_flux<C: Config>(
@@ -477,7 +508,7 @@ pub(crate) fn face_flux<C: Config>(
     let rc = m.scheme.recon();
     // The east face of c1 and the west face of c2. Only the rule of this face matters for the
     // values at it; the other face of each cell gets the same rule, unused.
-    let rule = face_rule([c0, c1, c2, c3], rc, hd);
+    let rule = face_rule([c0, c1, c2, c3], rc, (m.edges().gk, hd));
     let left = || {
         let [(_, h), (_, eta), (_, u), (_, v)] = faces([c0, c1, c2], rc, hd, (rule, rule));
         (h, eta, u, v)
@@ -573,13 +604,13 @@ pub(crate) fn y_face<C: Config>(
 fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
     line: [&LineCell<T>; 5],
     rc: &Rc,
-    (g, hd): (T, T),
+    (g, gk, hd): (T, T, T),
     delta: T,
 ) -> T {
     let [a2, a, b, c, c2] = line;
     let rules = (
-        face_rule([a2, a, b, c], rc, hd),
-        face_rule([a, b, c, c2], rc, hd),
+        face_rule([a2, a, b, c], rc, (gk, hd)),
+        face_rule([a, b, c, c2], rc, (gk, hd)),
     );
     let [(h_w, h_e), (eta_w, eta_e), _, _] = faces([a, b, c], rc, hd, rules);
     let (z_w, z_e) = (eta_w - h_w, eta_e - h_e);
@@ -621,7 +652,7 @@ pub(crate) fn cell_rate<C: Config>(
         }
     }
     if rc.order() > 1 {
-        let gh = (g, m.phys.h_dry());
+        let gh = (g, edges.gk, m.phys.h_dry());
         let x = [cx(ii - 2), cx(ii - 1), cx(ii), cx(ii + 1), cx(ii + 2)];
         let y = [cy(jj - 2), cy(jj - 1), cy(jj), cy(jj + 1), cy(jj + 2)];
         let (x, y) = (x.each_ref(), y.each_ref());

@@ -129,6 +129,8 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn faces(&self, a: T, b: T, c: T) -> (T, T);
     /// Whether [`Self::faces_at_shore`] differs from [`Self::faces`].
     const SHORE_DIFFERS: bool = false;
+    /// Whether the reconstruction may be second order (its face values not the averages).
+    const ORDER2: bool = true;
     /// The same at a face of a shoreline (a face whose stencil holds a cell less than
     /// [`SHORE_RATIO`] as deep as its deepest, `super::ops`): a limiter that steepens thin films
     /// is replaced there.
@@ -146,6 +148,7 @@ pub const SHORE_RATIO: f64 = 0.1;
 pub struct FirstOrder;
 
 impl<T: Real> Reconstruction<T> for FirstOrder {
+    const ORDER2: bool = false;
     fn name(&self) -> &'static str {
         "first-order"
     }
