@@ -8,6 +8,7 @@
 //! | `fv` | [`fv`] | error against run time of the 2-D step: the Ritter dam break and the dispersive family |
 //! | `scalar` | [`scalar`] | the scalar backends: error of sqrt, exp, cos and of the steady problems |
 //! | `stability` | [`stability`] | the stability matrix on stiff and extreme cases |
+//! | `lab` | [`lab`] | the dispersive laboratory cases: Dingemans's bar, Synolakis's beach |
 //! | `all` only | [`kernel_host`] | the kernel's grid against the host's on one 2-D case |
 //! | `all` only | [`paper`] | the paper's Figures 2 to 6 (also `talus paper`) |
 //!
@@ -17,6 +18,7 @@
 pub mod common;
 pub mod fv;
 pub mod kernel_host;
+pub mod lab;
 pub mod ode;
 pub mod paper;
 pub mod scalar;
@@ -44,6 +46,10 @@ pub enum Topic {
     /// The scalar backends (f32, micromath, fixed point): error of sqrt, exp, cos and of the
     /// steady problems (markdown only).
     Scalar,
+    /// The dispersive laboratory cases against their data: Dingemans's submerged bar and
+    /// Synolakis's solitary wave on a beach (markdown; `--out FILE.md` also writes the plots
+    /// next to it).
+    Lab,
     /// Everything above in one report: `--out DIR` gets `report.md` and its plots.
     All,
 }
@@ -138,6 +144,23 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
                     .into_bytes();
             output::emit(args.out.as_deref(), &bytes)?;
         }
+        Topic::Lab => {
+            progress.update(0.0, || "lab: Dingemans and Synolakis".to_string());
+            let lab = lab::measure(args.quick)?;
+            let text = lab::render_markdown(&lab);
+            if let Some(out) = args.out.as_deref() {
+                use crate::io::plot::{ImageFormat, Staged};
+                let dir = out.parent().unwrap_or(std::path::Path::new("."));
+                let mut files: Vec<Staged> = Vec::new();
+                for (stem, chart) in lab::charts(&lab) {
+                    files.push(chart.stage(&dir.join(format!("{stem}.png")), ImageFormat::Png)?);
+                }
+                files.push(Staged::bytes(out, text.into_bytes()));
+                crate::io::plot::commit_all(files)?;
+            } else {
+                output::emit(None, text.as_bytes())?;
+            }
+        }
         Topic::Stability => {
             let steps = if args.quick { 10_000 } else { 1_000_000 };
             let rows = stability::matrix(steps);
@@ -174,6 +197,7 @@ pub fn plot_files() -> Vec<&'static str> {
         "kernel_host",
         "max_depth",
     ]);
+    names.extend(lab::PLOTS);
     names
 }
 
@@ -251,10 +275,11 @@ fn map_section(quick: bool) -> Result<(Vec<u8>, String), Failure> {
 }
 
 /// The parts of `talus report all`, in the order it computes them (its progress).
-pub const ALL_PARTS: [&str; 8] = [
+pub const ALL_PARTS: [&str; 9] = [
     "the steady problems",
     "the Ritter dam break",
     "the dispersive family",
+    "the dispersive laboratory cases",
     "kernel against host",
     "the paper's figures",
     "the map of maximum depth",
@@ -292,15 +317,17 @@ pub fn write_all(
     part(2, 0.0);
     let nh = fv::measure_dispersive(quick)?;
     part(3, 0.0);
-    let kh = kernel_host::measure(quick)?;
+    let lab = lab::measure(quick)?;
     part(4, 0.0);
-    let paper = paper::figures()?;
+    let kh = kernel_host::measure(quick)?;
     part(5, 0.0);
+    let paper = paper::figures()?;
+    part(6, 0.0);
     let (map_png, map_md) = map_section(quick)?;
     let steps = if quick { 10_000 } else { 1_000_000 };
-    part(6, 0.0);
-    let stability = stability::matrix(steps);
     part(7, 0.0);
+    let stability = stability::matrix(steps);
+    part(8, 0.0);
     let scalar = scalar::render_markdown(&scalar::function_errors(), &scalar::physics_errors());
     let demote = |md: String| md.replacen("# ", "## ", 1);
     let png = |stem: &str| format!("{stem}.png");
@@ -327,6 +354,9 @@ pub fn write_all(
     stage("fv_convergence", &fv::convergence_chart(&fv))?;
     stage("nh_work_precision", &fv::dispersive_chart(&nh))?;
     stage("kernel_host", &kernel_host::chart(&kh))?;
+    for (stem, chart) in lab::charts(&lab) {
+        stage(stem, &chart)?;
+    }
     let mut profiles = String::new();
     let _ = writeln!(
         profiles,
@@ -368,13 +398,14 @@ pub fn write_all(
          ## Error against run time of the steady problems\n\n{}\n{}\n{}\n\
          ![L1 error against run time](fv_work_precision.png)\n\n\
          ![L1 error against Δx](fv_convergence.png)\n{}\n\
-         ![L∞ error against run time](nh_work_precision.png)\n\n{}\n{}\n{}\n{}\n{}",
+         ![L∞ error against run time](nh_work_precision.png)\n\n{}\n{}\n{}\n{}\n{}\n{}",
         if quick { " --quick" } else { "" },
         started.elapsed().as_secs_f64(),
         ode::render_markdown(&ode, repeats, Some(&check)),
         ode_plots,
         demote(fv::render_markdown(&fv)),
         demote(fv::render_dispersive(&nh)),
+        demote(lab::render_markdown(&lab)),
         kernel_host::render_markdown(&kh, Some("kernel_host.png")),
         profiles,
         map_md,
