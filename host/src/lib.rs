@@ -32,6 +32,7 @@
 //! | [`report::fv`] | topic `fv`: error against run time of the 2-D step |
 //! | [`report::scalar`] | topic `scalar`: the scalar backends |
 //! | [`report::stability`] | topic `stability`: the stability matrix on stiff and extreme cases |
+//! | [`report::lab`] | topic `lab`: the dispersive laboratory cases (Dingemans's bar, Synolakis's beach) |
 //! | [`report::kernel_host`] | the kernel's grid against the host's (`talus report all`) |
 //! | [`report::paper`] | `talus paper`: the paper's figures |
 //! | [`sweep`] | ensembles: sweep plans, members, probability and quantile maps |

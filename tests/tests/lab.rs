@@ -177,6 +177,7 @@ fn synolakis_non_breaking_solitary_wave() {
 #[test]
 fn synolakis_breaking_solitary_wave() {
     let b = beach(lab::beach_cases(true)[1].clone());
+    assert_eq!(b.case.froude_off, Some(BREAKING_FROUDE));
     let tol = [0.2, 0.35, 0.15, 0.1];
     for ((t, e), tol) in b.case.times.iter().zip(&b.errors).zip(tol) {
         assert!(*e < tol, "T = {t}: {e}");

@@ -805,7 +805,8 @@ pub struct Lab {
 /// gauges by at most 0.09 in nRMS.
 pub const DINGEMANS_DX: f64 = 0.05;
 
-/// Runs the section's cases (`quick`: Dingemans in cells of 8 cm, the beaches in cells of d/10).
+/// Runs the section's cases (`quick`: Dingemans in cells of 20 cm, the beaches in cells of d/5:
+/// the plots and the tables, not the accuracy).
 pub fn measure(quick: bool) -> Result<Lab, Failure> {
     let gauges = parse_gauges(DINGEMANS_CSV)?;
     let dx = if quick {
@@ -819,7 +820,7 @@ pub fn measure(quick: bool) -> Result<Lab, Failure> {
     let mut beaches = Vec::new();
     for mut c in beach_cases(true) {
         if quick {
-            c.dx *= 2.0;
+            c.dx *= 4.0;
         }
         let p = embedded_profiles(c.height)?;
         beaches.push(beach(c, p, &runup)?);
@@ -849,16 +850,18 @@ pub fn dingemans_chart(lab: &Lab) -> LineChart {
         lab.dingemans_dx
     ))
     .legend(LegendPosition::UpperLeft);
-    for g in 0..6 {
+    chart.size = (1100, 900);
+    for (g, &(a, b)) in DINGEMANS_WINDOWS.iter().enumerate() {
         let off = g as f64 * GAUGE_OFFSET;
         let pts = window_samples(&lab.gauges, g)
             .into_iter()
             .map(|(t, e)| (t, e + off))
             .collect();
         let label = |s: &str| if g == 0 { s.to_string() } else { String::new() };
-        chart.push(Series::markers(label("data"), pts, PALETTE[0], Marker::Dot).with_width(1));
+        let mut dots = Series::markers(label("data"), pts, PALETTE[0], Marker::Dot);
+        dots.marker_size = 2;
+        chart.push(dots);
         for (k, d) in lab.dingemans.iter().enumerate() {
-            let (a, b) = DINGEMANS_WINDOWS[g];
             let pts = d
                 .run
                 .t
@@ -925,10 +928,11 @@ pub fn beach_chart(b: &Beach) -> LineChart {
             PALETTE[0],
             Marker::Circle,
         ));
+        // The model's surface where it is wet (on the dry beach it is the bed, −x/(19.85 d)).
         chart.push(Series::line(
             label("Boussinesq α = 3"),
             m.iter()
-                .filter(|(x, _)| *x >= lo && *x <= hi)
+                .filter(|(x, e)| *x >= lo && *x <= hi && *e > -x / BEACH_COT + RUNUP_WET)
                 .map(|(x, e)| (*x, e + o))
                 .collect(),
             PALETTE[1],

@@ -150,7 +150,12 @@ pub fn run(args: &ReportArgs) -> Result<(), Failure> {
             let text = lab::render_markdown(&lab);
             if let Some(out) = args.out.as_deref() {
                 use crate::io::plot::{ImageFormat, Staged};
-                let dir = out.parent().unwrap_or(std::path::Path::new("."));
+                let dir = match out.parent() {
+                    Some(p) if !p.as_os_str().is_empty() => p,
+                    _ => std::path::Path::new("."),
+                };
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| Failure::io(format!("cannot create {}: {e}", dir.display())))?;
                 let mut files: Vec<Staged> = Vec::new();
                 for (stem, chart) in lab::charts(&lab) {
                     files.push(chart.stage(&dir.join(format!("{stem}.png")), ImageFormat::Png)?);
