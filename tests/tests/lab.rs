@@ -51,7 +51,7 @@ fn print_gauges(name: &str, d: &Dingemans) {
 
 /// The tolerance on nRMS at each gauge (Boussinesq, α = 3): the wave before and on the bar
 /// (gauges 1-4) within 0.2-0.3 of the measured RMS; behind it (5, 6), where the wave has split
-/// into free second and third harmonics of kh ≈ 1.7 and 3.4, beyond the range in which α = 3
+/// into free second and third harmonics of kh ≈ 1.7 and 3.6, beyond the range in which α = 3
 /// disperses them as the Airy relation does, within 0.7 and 0.95.
 const NRMS_TOL: [f64; 6] = [0.1, 0.2, 0.2, 0.3, 0.7, 0.95];
 

@@ -57,7 +57,8 @@ pub const DINGEMANS_WINDOWS: [(f64, f64); 6] = [
 /// The wave maker's position, the west edge (m).
 pub const DINGEMANS_WEST: f64 = -10.0;
 /// The east edge (m), far enough behind gauge 6 that nothing reflected there reaches it
-/// within the run.
+/// within the run: the open (zero-gradient) edge reflects part of the wave train; with it at
+/// 55 m the amplitude ratio at gauges 5 and 6 rose from 0.93 and 0.89 to 1.31 and 1.30.
 pub const DINGEMANS_EAST: f64 = 82.0;
 /// The wave maker's ramp (s): two periods.
 pub const DINGEMANS_RAMP: f64 = 2.0 * DINGEMANS_PERIOD;
@@ -81,10 +82,11 @@ pub fn dingemans_bed(x: f64) -> f64 {
 /// The 1:19.85 beach of Synolakis's case.
 pub const BEACH_COT: f64 = 19.85;
 /// The Froude number above which the correction is switched off for the breaking case
-/// (H/d = 0.3): 0.6 is |u|/(g h)^½ of a long wave whose height is 0.8 of the depth below
-/// it (u = c η/h, c = (g (h + η))^½ … ≈ 0.6 at η/h = 0.8), the breaking index of the
-/// wave-height criterion of Tonelli & Petti (2009). A solitary wave of H/d = 0.3 starts at
-/// F = 0.26 at its crest, so the switch acts only on the steep front near the shore.
+/// (H/d = 0.3): 0.6 is the breaking index H/h = 0.8 of the wave-height criterion of Tonelli &
+/// Petti (2009) as a Froude number: a long wave of height η on depth h carries
+/// u = (g h)^½ η/h, so F = u/(g (h + η))^½ = 0.8/1.8^½ = 0.60 at η/h = 0.8. The solitary wave of
+/// H/d = 0.3 starts at F = 0.26 at its crest, so the switch acts only on the steepened front
+/// near the shore.
 pub const BREAKING_FROUDE: f64 = 0.6;
 /// The depth above which a cell counts as wet for the run-up (m, with d = 1 m).
 pub const RUNUP_WET: f64 = 1e-3;
