@@ -393,15 +393,52 @@ fn bad_readings_are_flagged_and_change_nothing() {
         assert!(st == before, "{r:?} changed the station");
         assert_eq!(format!("{st:?}"), before_bytes);
     }
-    // A clock jump far ahead that the step budget cannot route: skipped, nothing changed.
+    // A clock jump far ahead that the step budget cannot route: skipped, the state unchanged,
+    // and the true reading after it is routed as if it had not come.
     let mut tight = small_station(1e9);
     tight.push(reading(0.0, 0.5, Some(2.0))).unwrap();
     tight.push(reading(1.0, 0.5, Some(2.0))).unwrap();
-    let before = tight.clone();
+    let mut control = tight.clone();
     let up = tight.push(reading(1e9, 0.5, Some(2.0))).unwrap();
     println!("clock jump: {:?}", up.flag);
     assert_eq!(up.flag.name(), "too-long");
-    assert!(tight == before);
+    let a = tight.push(reading(2.0, 0.5, Some(2.0))).unwrap();
+    let b = control.push(reading(2.0, 0.5, Some(2.0))).unwrap();
+    assert_eq!(a, b, "the reading after the jump");
+    assert!(tight == control, "the jump changed the station");
+    // Two in a row: the readings go on after the jump; the channel keeps what it routed, the
+    // readings behind it are skipped, and the next after it routes on.
+    assert_eq!(
+        tight
+            .push(reading(1e9, 0.5, Some(2.0)))
+            .unwrap()
+            .flag
+            .name(),
+        "too-long"
+    );
+    assert_eq!(
+        tight
+            .push(reading(1e9 + 1.0, 0.5, Some(2.0)))
+            .unwrap()
+            .flag
+            .name(),
+        "too-long"
+    );
+    let mut t = 3.0;
+    let after = loop {
+        let up = tight.push(reading(t, 0.5, Some(2.0))).unwrap();
+        if up.flag.name() != "time-backwards" {
+            break up;
+        }
+        t += 1.0;
+        assert!(t < 1e5, "the readings never pass the routed time");
+    };
+    println!(
+        "true readings skipped up to t = {t} s; then {:?}",
+        after.flag
+    );
+    assert!(t > 3.0 && after.flag.accepted(), "{:?}", after.flag);
+    assert_eq!(after.prediction.unwrap().time, t);
 }
 
 #[test]

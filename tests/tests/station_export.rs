@@ -342,3 +342,51 @@ fn the_embassy_station_is_the_host_station_bit_for_bit() {
     assert!(forecasts > 10, "{forecasts} forecasts");
     println!("{} readings, {forecasts} forecasts bit for bit", got.len());
 }
+
+/// A budget too small to route an interval in one reading does not lock the station out: the
+/// reading is skipped (`too-long`), the channel keeps the part it was routed, and the next
+/// readings route on from there until the station has caught up. With a budget of 300 steps the
+/// example's 70 s outage before t = 470 s cannot be routed at once; before the channel kept its
+/// partial routing, that reading and every one after it were `too-long`.
+#[test]
+fn a_station_catches_up_after_an_interval_longer_than_its_budget() {
+    use talus_kernel::station::Forecast;
+    let exported = torrent_100::forecast().unwrap();
+    let forecast = Forecast::new(exported.horizon(), 300, exported.inflow()).unwrap();
+    let mut st = torrent_100::SiteStation::new(
+        &torrent_100::channel().unwrap(),
+        torrent_100::model().unwrap(),
+        torrent_100::gauge().unwrap(),
+        forecast,
+        torrent_100::thresholds().unwrap(),
+        torrent_100::DENSITY,
+    )
+    .unwrap();
+    let flags: Vec<&str> = torrent_100::READINGS
+        .iter()
+        .map(|r| st.route(*r).unwrap().flag.name())
+        .collect();
+    println!("{flags:?}");
+    let first = flags
+        .iter()
+        .position(|f| *f == "too-long")
+        .expect("a too-long interval");
+    let too_long = flags.iter().filter(|f| **f == "too-long").count();
+    assert!(too_long <= 3, "{too_long} readings too long: {flags:?}");
+    assert!(
+        first >= 40,
+        "the outage is the first interval too long: {first}"
+    );
+    // The reading that catches up follows the outage, so it is a gap; every later one is ok.
+    assert_eq!(flags[first + too_long], "gap", "{flags:?}");
+    assert!(
+        flags[first + too_long + 1..].iter().all(|f| *f == "ok"),
+        "caught up: {flags:?}"
+    );
+    // Caught up: the channel is at the last reading's time, and a forecast starts from it.
+    let p = st.forecast().unwrap().unwrap();
+    assert_eq!(
+        p.time,
+        torrent_100::READINGS[torrent_100::READINGS.len() - 1].t
+    );
+}

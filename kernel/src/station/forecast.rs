@@ -228,7 +228,8 @@ impl<T: Real> Thresholds<T> {
 /// The station's prediction at the target after a reading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prediction<T> {
-    /// The time of the reading (s): now.
+    /// The time the forecast starts from (s): the reading's, now, or the later time a
+    /// too-long interval was routed to ([`super::ReadingFlag::TooLong`]).
     pub time: T,
     /// When the target's depth reaches the arrival depth (s); `None`: not within the forecast.
     pub arrival: Option<T>,

@@ -54,7 +54,8 @@ pub enum ReadingFlag {
         dt: f64,
     },
     /// The interval since the last accepted reading could not be routed within
-    /// the step budget of [`super::Forecast::new`] (a clock jump far ahead): skipped.
+    /// the step budget of [`super::Forecast::new`] (a clock jump far ahead): skipped; the
+    /// channel keeps the part it was routed, and the next reading routes on from there.
     TooLong {
         /// t − t_last (s).
         dt: f64,

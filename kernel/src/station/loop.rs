@@ -68,6 +68,13 @@ where
     store: S,
     arrived: Option<C::T>,
     last: Option<Prediction<C::T>>,
+    /// The time of the channel's state (s): the latest accepted reading's, or later where a
+    /// too-long interval was routed part of the way (module documentation); `None` before the
+    /// first reading.
+    routed: Option<C::T>,
+    /// Whether the reading before was too long to route (the second in a row is routed part of
+    /// the way and kept).
+    too_long: bool,
 }
 
 /// The bulk of a station's memory: the channel's state, its working copy and the accepted
@@ -224,6 +231,8 @@ where
             store,
             arrived: None,
             last: None,
+            routed: None,
+            too_long: false,
         }
     }
 
@@ -379,6 +388,15 @@ where
             if !(dt > C::T::ZERO) {
                 return Ok(Err(ReadingFlag::TimeBackwards { dt: dt.to_f64() }));
             }
+            // The channel was routed past this reading towards a too-long interval's end (a
+            // clock that jumped ahead): skipped until the readings pass it.
+            if let Some(at) = self.routed
+                && !(now.t > at)
+            {
+                return Ok(Err(ReadingFlag::TimeBackwards {
+                    dt: (now.t - at).to_f64(),
+                }));
+            }
             let gap = dt > self.gauge.max_gap();
             if gap {
                 flag = ReadingFlag::Gap { dt: dt.to_f64() };
@@ -389,10 +407,8 @@ where
                 Hydrograph::new(&[[prev.t, prev.q, prev.depth], [now.t, now.q, now.depth]])?
             };
             self.restore_work();
-            let watch = self.run(Self::boundaries(hg), (prev.t, now.t))?;
-            if watch.reached < now.t {
-                return Ok(Err(ReadingFlag::TooLong { dt: dt.to_f64() }));
-            }
+            let from = self.routed.unwrap_or(prev.t).max(prev.t);
+            let watch = self.run(Self::boundaries(hg), (from, now.t))?;
             // Arrival in the nowcast: the first crossing, forgotten once the target is below the
             // arrival depth again (the surge has passed).
             if arrived.is_none() {
@@ -400,6 +416,20 @@ where
             }
             let s = self.store.borrow_mut();
             core::mem::swap(&mut s.grid, &mut s.work);
+            if watch.reached < now.t {
+                // The first too-long reading may be a clock that jumped ahead: nothing changes.
+                // The second in a row means the readings go on after a long outage: the part
+                // routed is kept, and the next reading routes on from there.
+                if self.too_long {
+                    self.routed = Some(watch.reached);
+                    self.arrived = arrived;
+                } else {
+                    let s = self.store.borrow_mut();
+                    core::mem::swap(&mut s.grid, &mut s.work);
+                }
+                self.too_long = true;
+                return Ok(Err(ReadingFlag::TooLong { dt: dt.to_f64() }));
+            }
         }
         let depth_now = target_cell(&self.store().grid, self.target).h;
         if depth_now < self.thresholds.arrival_depth() {
@@ -411,6 +441,8 @@ where
             return Err(self.history_broken());
         }
         self.arrived = arrived;
+        self.routed = Some(now.t);
+        self.too_long = false;
         self.store.borrow_mut().history.write(now);
         Ok(Ok((flag, now)))
     }
@@ -459,7 +491,8 @@ where
             .forecast
             .inflow_from(now, self.history(), self.gauge.max_depth())?;
         self.restore_work();
-        let now_t = now.t;
+        // From the channel's state: the reading's time, or later after a too-long interval.
+        let now_t = self.routed.unwrap_or(now.t).max(now.t);
         let end = now_t + self.forecast.horizon();
         let watch = self.run(Self::boundaries(hg), (now_t, end))?;
         // The state now counts too (peak and arrival).

@@ -26,6 +26,16 @@
 //! and the reading after the gap starts the record again. Skipping it would lock the station out
 //! for good after any outage, since every later reading would follow the same gap.
 //!
+//! An interval that the step budget ([`Forecast::new`]) cannot route to its end is
+//! [`ReadingFlag::TooLong`] and the reading is skipped. The first such reading changes nothing:
+//! it may be a clock that jumped ahead, and the true readings after it are routed as if it had
+//! not come. A second one in a row means the readings go on after a long outage: the channel
+//! keeps the state it was routed to, at the time it reached, the readings before that time are
+//! skipped as behind it, and the next one routes on from there. So the channel catches up, a
+//! budget's worth per reading, instead of starting the same interval again at every reading,
+//! which every later reading would make longer (with a budget of 300 steps the example's 70 s
+//! outage locked the station out for good).
+//!
 //! # Inflow
 //!
 //! The gauge is the upstream end of the channel, an inflow boundary ([`crate::fv::Bc::Inflow`])
@@ -42,8 +52,9 @@
 //! the control a steep torrent's gauge section usually is. Between two accepted readings the
 //! inflow is linear in time. The inflow boundary prescribes both h and q in the ghost cell: for
 //! F ≥ 1 at the gauge (supercritical or critical, every wave runs downstream) that is the exact
-//! boundary of the hyperbolic system; a subcritical reading is over-determined, and the channel
-//! takes the discharge the Riemann problem at its edge lets through.
+//! boundary of the hyperbolic system; for a subcritical reading the boundary imposes the
+//! discharge and takes the depth from the channel's outgoing characteristic
+//! ([`crate::fv::boundary`]).
 //!
 //! The model is per unit width, 1-D along the thalweg ([`Channel`]: NX cells of the kernel's
 //! `Grid<T, NX, 1>` between walls, the far end open), on a horizontal x axis with vertical
