@@ -151,9 +151,10 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         std::fs::remove_file(&stale)
             .map_err(|e| Failure::io(format!("cannot remove {}: {e}", stale.display())))?;
     }
-    if !a.quiet && r.retries.saturating_mul(4) > r.steps {
+    if !a.quiet && built.scene.numerics.cfl > 0.47 && r.retries.saturating_mul(4) > r.steps {
         // A cfl at the second stage's limit leaves no headroom for speeds that grow within a
-        // step (README, Stability): each such step is done twice.
+        // step (README, Stability): each such step is done twice. (Below 0.47 the retries are
+        // the flow's own accelerations: a mass released on steep terrain is redone at any cfl.)
         eprintln!(
             "talus run: warning: {} of {} steps were redone because the second stage's Courant number exceeded {} (numerics.cfl = {}): a cfl of 0.45-0.47 takes less work",
             r.retries,
