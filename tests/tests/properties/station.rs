@@ -440,6 +440,16 @@ fn station_case<T: Real>(s: &Spec) -> R {
         );
         if !flag.accepted() {
             prop_assert!(update.prediction.is_none());
+            if let ReadingFlag::TooLong { .. } = flag {
+                // Skipped with the history, the latest reading and the prediction as they were;
+                // what the channel keeps of the interval (a second one in a row keeps what it
+                // routed) is the catch-up rule's, tested on its own (tests/tests/station.rs,
+                // tests/tests/station_export.rs): the documented model here ends.
+                prop_assert_eq!(st.latest(), before.latest());
+                prop_assert_eq!(st.prediction(), before.prediction());
+                prop_assert!(st.history().eq(before.history()));
+                break;
+            }
             prop_assert!(
                 st == before,
                 "rejected reading {n} {r:?} ({flag:?}) changed the station"
