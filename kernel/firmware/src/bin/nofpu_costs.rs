@@ -76,8 +76,11 @@ const WATER_DT: f64 = 2.5e-3;
 const VOELLMY_DT: f64 = 2.5e-2;
 
 /// The largest difference of a run's depths to the f32 run's (m): the runs compute the same
-/// thing, apart from f32's rounding (below 1e-6 m here, on depths up to 2 m).
-const AGREE: f64 = 1e-5;
+/// thing, apart from rounding (f64: below 1e-6 m here, on depths up to 2 m) and the step's
+/// decisions on the state, which rounding can tip: a face of the Voellmy scene whose stencil holds
+/// flow at Froude 1 takes first order as a standing jump in one scalar and not in the other
+/// (I32F32: 2.4e-5 m).
+const AGREE: f64 = 1e-4;
 
 /// `x` (f32) in the scalar `U`, rounded to nearest.
 fn to<U: Real>(x: f32) -> U {
@@ -248,16 +251,19 @@ impl<U: Real> InScalar<U> for Voellmy<f32> {
     }
 }
 
-/// A boundary in `U`: walls and open edges (the scenes measured have no inflow).
+/// A boundary in `U`: walls, open and critical edges (the scenes measured have no inflow).
 fn bc_in<U: Real>(bc: &Bc<f32>) -> Result<Bc<U>, Error> {
     match bc {
         Bc::Wall => Ok(Bc::Wall),
         Bc::Open => Ok(Bc::Open),
-        Bc::Inflow(_) => Err(Error::InvalidParameter {
-            name: "boundary",
-            value: f64::NAN,
-            valid: "a wall or an open edge (no hydrograph is converted)",
-        }),
+        Bc::Critical => Ok(Bc::Critical),
+        Bc::Inflow(_) | Bc::Discharge(_) | Bc::Level(_) | Bc::Wave(_) => {
+            Err(Error::InvalidParameter {
+                name: "boundary",
+                value: f64::NAN,
+                valid: "a wall, an open or a critical edge (no time series is converted)",
+            })
+        }
     }
 }
 
