@@ -504,3 +504,35 @@ fn a_cfl_that_redoes_most_steps_is_warned_about() {
         );
     }
 }
+
+/// The README's table of the work at each cfl: steps and retries of three canonical cases at
+/// cfl 0.45-0.5, printed. Asserted where the README concludes: the work (steps + retries) at 0.5
+/// is at least 1.5 times the least of the others on each case.
+#[test]
+#[ignore = "the README's cfl table"]
+fn cfl_sweep() {
+    let s = Scratch::new("cfl-sweep");
+    for name in ["ritter-dam-break", "granular-stop", "granular-incline"] {
+        let case = talus(s.path(), &["case", name]);
+        assert_eq!(case.code, 0, "{}", case.stderr);
+        let mut work = Vec::new();
+        for cfl in [0.45, 0.47, 0.48, 0.49, 0.5] {
+            let text = edit(&case.stdout, "cfl = 0.45", &format!("cfl = {cfl}"));
+            std::fs::write(s.file("s.toml"), &text).unwrap();
+            let run = talus(
+                s.path(),
+                &["run", "s.toml", "--out", "out", "--quiet", "--threads", "1"],
+            );
+            assert_eq!(run.code, 0, "{}", run.stderr);
+            let summary = summary_of(&s);
+            let (steps, retries) = (
+                summary["steps"].as_u64().unwrap(),
+                summary["step_retries"].as_u64().unwrap(),
+            );
+            println!("{name}, cfl {cfl}: {steps} + {retries}");
+            work.push(steps + retries);
+        }
+        let least = work[..4].iter().copied().min().unwrap();
+        assert!(work[4] as f64 >= 1.5 * least as f64, "{name}: {work:?}");
+    }
+}

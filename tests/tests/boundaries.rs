@@ -133,6 +133,16 @@ fn converge(
     })
 }
 
+/// One run of a control on 100 cells, its errors printed under `name`.
+fn control(name: &str, scene: &Scene, q0: f64, exact: impl Fn(f64) -> f64) -> Errors {
+    let e = errors(&steady(scene), q0, exact, None, 0.0);
+    println!(
+        "{name}, 100 cells: largest |q - q0|/q0 {:.2e}, L1 error of h {:.2e} m",
+        e.q, e.h_l1
+    );
+    e
+}
+
 fn order(coarse: f64, fine: f64) -> f64 {
     (coarse / fine).log2()
 }
@@ -164,29 +174,19 @@ fn a_subcritical_flow_between_a_discharge_and_a_level_is_bernoulli_s() {
     );
     // The inflow hydrograph of the same discharge at the initial depth: the discharge enters.
     let inflow = format!("{{ inflow = [[0.0, {q0}, 2.0]] }}");
-    let e = errors(
-        &steady(&scene(100, 2.0, &inflow, level, "minmod", 300.0)),
+    let e = control(
+        "subcritical, inflow and level",
+        &scene(100, 2.0, &inflow, level, "minmod", 300.0),
         q0,
         exact,
-        None,
-        0.0,
-    );
-    println!(
-        "subcritical, inflow and level, 100 cells: |q - q0|/q0 {:.2e}, L1 of h {:.2e} m",
-        e.q, e.h_l1
     );
     assert!(e.q < 6e-3 && e.h_l1 < 1e-3);
     // An open outlet keeps what the transient left.
-    let e = errors(
-        &steady(&scene(100, 2.0, &discharge, "\"open\"", "minmod", 300.0)),
+    let e = control(
+        "subcritical, discharge and open",
+        &scene(100, 2.0, &discharge, "\"open\"", "minmod", 300.0),
         q0,
         exact,
-        None,
-        0.0,
-    );
-    println!(
-        "subcritical, discharge and open, 100 cells: L1 of h {:.2e} m",
-        e.h_l1
     );
     assert!(e.h_l1 > 0.5, "an open outlet does not impose the level");
 }
@@ -214,16 +214,11 @@ fn a_transcritical_flow_to_free_outflow_passes_critical_at_the_crest() {
         a.h_l1,
         b.h_l1
     );
-    let e = errors(
-        &steady(&scene(100, 0.66, &discharge, "\"open\"", "minmod", 100.0)),
+    let e = control(
+        "transcritical, discharge and open",
+        &scene(100, 0.66, &discharge, "\"open\"", "minmod", 100.0),
         q0,
         exact,
-        None,
-        0.0,
-    );
-    println!(
-        "transcritical, discharge and open, 100 cells: L1 of h {:.2e} m",
-        e.h_l1
     );
     assert!(e.h_l1 > 0.3, "an open outlet keeps the flow drowned");
 }
@@ -295,4 +290,74 @@ fn a_jump_with_van_leer_settles_to_its_discharge() {
         jump_position(&cells)
     );
     assert!(away < 5e-3, "{away}");
+}
+
+/// The README's table of limiters over the bump on finer grids than the tests above use: the
+/// transcritical flow's L∞ and L1 errors of h on 200, 400 and 800 cells, and the jump's discharge
+/// away from it and in the 0.5 m behind it on 500 and 1000 cells. Printed, and asserted only
+/// where the README draws a conclusion: minmod's sonic-point glitch (its L∞ converging at under
+/// order 1 while the generalised minmod's converges at order 2). About 25 minutes.
+#[test]
+#[ignore = "about 25 minutes: the README's limiter table"]
+fn limiters() {
+    let q = 1.53;
+    let head = 1.5 * (q * q / G).cbrt() + BUMP_HEIGHT;
+    let exact = |x: f64| bernoulli_depth(q, G, head - bed(x), x < BUMP_X).unwrap();
+    let discharge = format!("{{ discharge = [[0.0, {q}]] }}");
+    let mut linf = std::collections::HashMap::new();
+    for recon in ["minmod", "generalized-minmod", "van-leer", "superbee"] {
+        for n in [200, 400, 800] {
+            let cells = steady(&scene(n, 0.66, &discharge, "\"critical\"", recon, 100.0));
+            let dx = LENGTH / n as f64;
+            let (mut worst, mut at, mut l1) = (0.0_f64, 0.0, 0.0);
+            for (i, c) in cells.iter().enumerate() {
+                let x = (i as f64 + 0.5) * dx;
+                let e = (c.h - exact(x)).abs();
+                if e > worst {
+                    (worst, at) = (e, x);
+                }
+                l1 += e * dx / LENGTH;
+            }
+            println!(
+                "transcritical, {recon}, {n} cells: L∞ {worst:.2e} m at x = {at:.2} m, L1 {l1:.2e} m"
+            );
+            linf.insert((recon, n), worst);
+        }
+    }
+    let (q0, h_out) = (0.18, 0.33);
+    let xs = bump_jump(q0, G, bed, (BUMP_X, BUMP_HEIGHT), (LENGTH, 0.0, h_out)).unwrap();
+    let (inflow, level) = (
+        format!("{{ discharge = [[0.0, {q0}]] }}"),
+        format!("{{ level = [[0.0, {h_out}]] }}"),
+    );
+    for recon in ["minmod", "generalized-minmod", "van-leer", "superbee"] {
+        for n in [500, 1000] {
+            let cells = steady(&scene(n, h_out, &inflow, &level, recon, 300.0));
+            let dx = LENGTH / n as f64;
+            let (mut lo, mut hi, mut away) = (f64::MAX, f64::MIN, 0.0_f64);
+            for (i, c) in cells.iter().enumerate() {
+                let x = (i as f64 + 0.5) * dx;
+                if x > xs && x < xs + 0.5 {
+                    (lo, hi) = (lo.min(c.hu), hi.max(c.hu));
+                }
+                if (x - xs).abs() > 1.0 {
+                    away = away.max((c.hu - q0).abs() / q0);
+                }
+            }
+            println!(
+                "jump, {recon}, {n} cells: q {lo:.4}..{hi:.4} m^2/s in the 0.5 m behind it, |q - q0|/q0 {away:.2e} more than 1 m from it"
+            );
+        }
+    }
+    let rate = |r: &str| (linf[&(r, 200)] / linf[&(r, 800)]).log2() / 2.0;
+    assert!(
+        rate("minmod") < 1.0,
+        "minmod's glitch: order {}",
+        rate("minmod")
+    );
+    assert!(
+        rate("generalized-minmod") > 1.8,
+        "order {}",
+        rate("generalized-minmod")
+    );
 }

@@ -276,7 +276,6 @@ fn a_station_made_in_place_is_the_station_made_by_value() {
 #[test]
 #[ignore = "needs the QEMU run's output (scripts/check sets TALUS_EMBASSY_OUTPUT)"]
 fn the_embassy_station_is_the_host_station_bit_for_bit() {
-    use talus_kernel::station::Forecast;
     let path = std::env::var("TALUS_EMBASSY_OUTPUT").expect("TALUS_EMBASSY_OUTPUT");
     let text = std::fs::read_to_string(path).unwrap();
     let words = |l: &str| l.split_whitespace().map(str::to_string).collect::<Vec<_>>();
@@ -292,17 +291,7 @@ fn the_embassy_station_is_the_host_station_bit_for_bit() {
         .map(words)
         .filter(|w| w.first().map(String::as_str) == Some("reading"))
         .collect();
-    let exported = torrent_100::forecast().unwrap();
-    let forecast = Forecast::new(exported.horizon(), budget, exported.inflow()).unwrap();
-    let mut st = torrent_100::SiteStation::new(
-        &torrent_100::channel().unwrap(),
-        torrent_100::model().unwrap(),
-        torrent_100::gauge().unwrap(),
-        forecast,
-        torrent_100::thresholds().unwrap(),
-        torrent_100::DENSITY,
-    )
-    .unwrap();
+    let mut st = budgeted(budget);
     let hex = |v: f32| format!("0x{:08x}", v.to_bits());
     assert_eq!(
         got.len(),
@@ -350,18 +339,7 @@ fn the_embassy_station_is_the_host_station_bit_for_bit() {
 /// partial routing, that reading and every one after it were `too-long`.
 #[test]
 fn a_station_catches_up_after_an_interval_longer_than_its_budget() {
-    use talus_kernel::station::Forecast;
-    let exported = torrent_100::forecast().unwrap();
-    let forecast = Forecast::new(exported.horizon(), 300, exported.inflow()).unwrap();
-    let mut st = torrent_100::SiteStation::new(
-        &torrent_100::channel().unwrap(),
-        torrent_100::model().unwrap(),
-        torrent_100::gauge().unwrap(),
-        forecast,
-        torrent_100::thresholds().unwrap(),
-        torrent_100::DENSITY,
-    )
-    .unwrap();
+    let mut st = budgeted(300);
     let flags: Vec<&str> = torrent_100::READINGS
         .iter()
         .map(|r| st.route(*r).unwrap().flag.name())
@@ -389,4 +367,22 @@ fn a_station_catches_up_after_an_interval_longer_than_its_budget() {
         p.time,
         torrent_100::READINGS[torrent_100::READINGS.len() - 1].t
     );
+}
+
+/// The firmware's `torrent_100` station with the forecast's step budget `max_steps` (shared by
+/// the routing between readings) in place of the exported one.
+fn budgeted(max_steps: u32) -> torrent_100::SiteStation {
+    let exported = torrent_100::forecast().unwrap();
+    let forecast =
+        talus_kernel::station::Forecast::new(exported.horizon(), max_steps, exported.inflow())
+            .unwrap();
+    torrent_100::SiteStation::new(
+        &torrent_100::channel().unwrap(),
+        torrent_100::model().unwrap(),
+        torrent_100::gauge().unwrap(),
+        forecast,
+        torrent_100::thresholds().unwrap(),
+        torrent_100::DENSITY,
+    )
+    .unwrap()
 }

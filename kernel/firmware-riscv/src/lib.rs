@@ -9,6 +9,8 @@
 //! for both targets) measures what an ODE step and a cell update cost in each scalar.
 #![no_std]
 
+#[path = "../../firmware/src/hump.rs"]
+pub mod hump;
 #[path = "../../firmware/src/protocol.rs"]
 pub mod protocol;
 

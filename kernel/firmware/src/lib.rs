@@ -9,6 +9,7 @@
 //! [`station_demo`] is the small monitoring station the link-time panic check runs.
 #![no_std]
 
+pub mod hump;
 pub mod protocol;
 pub mod station_demo;
 

@@ -79,31 +79,23 @@ pub struct Hydrograph<T> {
 impl<T: Real> Hydrograph<T> {
     /// From (t, q, h) points with increasing t, q ≥ 0 and h ≥ 0; at most [`HYDROGRAPH_POINTS`].
     pub fn new(points: &[[T; 3]]) -> Result<Self, Error> {
-        if points.is_empty() || points.len() > HYDROGRAPH_POINTS {
-            return Err(Error::Storage {
-                what: "hydrograph points",
-                needed: points.len().clamp(1, HYDROGRAPH_POINTS),
-                provided: points.len(),
-            });
-        }
-        let mut v: Vec<[T; 3], HYDROGRAPH_POINTS> = Vec::new();
-        let mut last: Option<T> = None;
-        for &[t, q, h] in points {
-            check_time("hydrograph_t", t, last)?;
-            limits::DISCHARGE.check("hydrograph_q", q)?;
-            limits::DEPTH.check("hydrograph_h", h)?;
-            if q > T::ZERO && !(h > T::ZERO) {
-                return Err(Error::invalid(
-                    "hydrograph_h",
-                    h.to_f64(),
-                    "h > 0 where q > 0 (a discharge needs a depth)",
-                ));
-            }
-            // Capacity is checked above.
-            let _ = v.push([t, q, h]);
-            last = Some(t);
-        }
-        Ok(Hydrograph { points: v })
+        let points = table(
+            points,
+            ("hydrograph points", "hydrograph_t"),
+            |&[_, q, h]| {
+                limits::DISCHARGE.check("hydrograph_q", q)?;
+                limits::DEPTH.check("hydrograph_h", h)?;
+                if q > T::ZERO && !(h > T::ZERO) {
+                    return Err(Error::invalid(
+                        "hydrograph_h",
+                        h.to_f64(),
+                        "h > 0 where q > 0 (a discharge needs a depth)",
+                    ));
+                }
+                Ok(())
+            },
+        )?;
+        Ok(Hydrograph { points })
     }
 
     /// A constant inflow of discharge `q` (m²/s) and depth `h` (m).
@@ -146,15 +138,36 @@ fn interpolate<T: Real, const C: usize>(pts: &[[T; C]], t: T) -> [T; C] {
     *last
 }
 
-/// Checks that the times of a table increase and lie in [`limits::TIME`].
-fn check_time<T: Real>(name: &'static str, t: T, last: Option<T>) -> Result<T, Error> {
-    limits::TIME.check(name, t)?;
-    if let Some(prev) = last
-        && !(t > prev)
-    {
-        return Err(Error::invalid(name, t.to_f64(), "increasing times"));
+/// The points of a time table, checked: 1 to [`HYDROGRAPH_POINTS`] of them (`names.0` in the
+/// error), times increasing and in [`limits::TIME`] (named `names.1`), each point by `check`.
+fn table<T: Real, const C: usize>(
+    points: &[[T; C]],
+    names: (&'static str, &'static str),
+    check: impl Fn(&[T; C]) -> Result<(), Error>,
+) -> Result<Vec<[T; C], HYDROGRAPH_POINTS>, Error> {
+    if points.is_empty() || points.len() > HYDROGRAPH_POINTS {
+        return Err(Error::Storage {
+            what: names.0,
+            needed: points.len().clamp(1, HYDROGRAPH_POINTS),
+            provided: points.len(),
+        });
     }
-    Ok(t)
+    let mut v = Vec::new();
+    let mut last: Option<T> = None;
+    for p in points {
+        let t = p[0];
+        limits::TIME.check(names.1, t)?;
+        if let Some(prev) = last
+            && !(t > prev)
+        {
+            return Err(Error::invalid(names.1, t.to_f64(), "increasing times"));
+        }
+        check(p)?;
+        // Capacity is checked above.
+        let _ = v.push(*p);
+        last = Some(t);
+    }
+    Ok(v)
 }
 
 /// A value given in time, v(t), at up to [`HYDROGRAPH_POINTS`] points, linearly interpolated
@@ -173,22 +186,10 @@ impl<T: Real> Series<T> {
         names: (&'static str, &'static str),
         range: &limits::Range,
     ) -> Result<Self, Error> {
-        if points.is_empty() || points.len() > HYDROGRAPH_POINTS {
-            return Err(Error::Storage {
-                what: names.1,
-                needed: points.len().clamp(1, HYDROGRAPH_POINTS),
-                provided: points.len(),
-            });
-        }
-        let mut v: Vec<[T; 2], HYDROGRAPH_POINTS> = Vec::new();
-        let mut last = None;
-        for &[t, x] in points {
-            last = Some(check_time(names.0, t, last)?);
-            range.check(names.1, x)?;
-            // Capacity is checked above.
-            let _ = v.push([t, x]);
-        }
-        Ok(Series { points: v })
+        let points = table(points, (names.1, names.0), |&[_, x]| {
+            range.check(names.1, x).map(|_| ())
+        })?;
+        Ok(Series { points })
     }
 
     /// A discharge per unit width q(t) (m²/s, in [`limits::DISCHARGE`]) at (t, q) points.
@@ -394,32 +395,7 @@ impl<T: Real> Boundaries<T> {
             Edge::West | Edge::South => T::ONE,
             Edge::East | Edge::North => -T::ONE,
         };
-        // The edge cell's inward normal velocity and celerity (zero where it is dry).
-        let flow = |c: &LineCell<T>| {
-            if c.h > hd {
-                (inward * c.qn / c.h, (gk * c.h).sqrt())
-            } else {
-                (T::ZERO, T::ZERO)
-            }
-        };
-        // Outflow only, as a copy of the edge cell.
-        let open = |c: LineCell<T>, z: T| LineCell {
-            qn: inward * (inward * c.qn).min(T::ZERO),
-            z,
-            ..c
-        };
-        // A ghost of depth h moving inwards at u, keeping the edge cell's tangential velocity
-        // where it flows out.
-        let state = |c: &LineCell<T>, h: T, u: T, z: T| LineCell {
-            h,
-            qn: inward * h * u,
-            qt: if u < T::ZERO && c.h > hd {
-                h * c.qt / c.h
-            } else {
-                T::ZERO
-            },
-            z,
-        };
+        let f = Frame { inward, gk, hd };
         let two = T::from_u32(2);
         match self.on(edge) {
             Bc::Wall => {
@@ -433,16 +409,16 @@ impl<T: Real> Boundaries<T> {
             }
             Bc::Open => {
                 let (c, z_out) = outside();
-                open(c, z_out)
+                f.open(c, z_out)
             }
             Bc::Critical => {
                 let (c, z_out) = outside();
-                let (u, a) = flow(&c);
+                let (u, a) = f.flow(&c);
                 if !(c.h > hd) || u <= -a {
-                    return open(c, z_out);
+                    return f.open(c, z_out);
                 }
                 let a = (two * a - u) / T::from_u32(3);
-                state(&c, a * a / gk, -a, z_out)
+                f.state(&c, a * a / gk, -a, z_out)
             }
             Bc::Inflow(hg) => {
                 let (c, z_out) = outside();
@@ -451,44 +427,91 @@ impl<T: Real> Boundaries<T> {
                 let h = if supercritical || !(c.h > hd) {
                     h
                 } else {
-                    let (u, a) = flow(&c);
-                    discharge_depth(q, u - two * a, gk)
+                    f.discharge_depth(&c, q)
                 };
-                LineCell {
-                    h,
-                    qn: inward * q,
-                    qt: T::ZERO,
-                    z: z_out,
-                }
+                f.inflow(h, q, z_out)
             }
             Bc::Discharge(series) => {
                 let (c, z_out) = outside();
                 let q = series.at(t);
-                let (u, a) = flow(&c);
-                LineCell {
-                    h: discharge_depth(q, u - two * a, gk),
-                    qn: inward * q,
-                    qt: T::ZERO,
-                    z: z_out,
-                }
+                f.inflow(f.discharge_depth(&c, q), q, z_out)
             }
-            Bc::Level(series) => self.level_ghost(series.at(t), outside(), (inward, gk, hd)),
-            Bc::Wave(wave) => self.level_ghost(wave.at(t), outside(), (inward, gk, hd)),
+            Bc::Level(series) => f.level(series.at(t), outside()),
+            Bc::Wave(wave) => f.level(wave.at(t), outside()),
+        }
+    }
+}
+
+/// An edge as its characteristic ghosts see it: the sign of the inward normal, g K and the
+/// dry depth (module documentation).
+#[derive(Clone, Copy)]
+struct Frame<T> {
+    inward: T,
+    gk: T,
+    hd: T,
+}
+
+impl<T: Real> Frame<T> {
+    /// The edge cell's inward normal velocity and celerity (zero where it is dry).
+    #[inline]
+    fn flow(&self, c: &LineCell<T>) -> (T, T) {
+        if c.h > self.hd {
+            (self.inward * c.qn / c.h, (self.gk * c.h).sqrt())
+        } else {
+            (T::ZERO, T::ZERO)
         }
     }
 
-    /// The ghost of the surface level `eta` (m) beyond the edge cell and bed `(c, z_out)`
-    /// (module documentation), `inward` the sign of the inward normal.
+    /// Outflow only, as a copy of the edge cell on the ghost's bed `z`.
     #[inline]
-    fn level_ghost(
-        &self,
-        eta: T,
-        (c, z_out): (LineCell<T>, T),
-        (inward, gk, hd): (T, T, T),
-    ) -> LineCell<T> {
-        let two = T::from_u32(2);
+    fn open(&self, c: LineCell<T>, z: T) -> LineCell<T> {
+        LineCell {
+            qn: self.inward * (self.inward * c.qn).min(T::ZERO),
+            z,
+            ..c
+        }
+    }
+
+    /// A ghost of depth `h` moving inwards at `u`, keeping the edge cell's tangential velocity
+    /// where it flows out.
+    #[inline]
+    fn state(&self, c: &LineCell<T>, h: T, u: T, z: T) -> LineCell<T> {
+        LineCell {
+            h,
+            qn: self.inward * h * u,
+            qt: if u < T::ZERO && c.h > self.hd {
+                h * c.qt / c.h
+            } else {
+                T::ZERO
+            },
+            z,
+        }
+    }
+
+    /// A ghost of depth `h` bringing the discharge `q` in, with no momentum along the edge.
+    #[inline]
+    fn inflow(&self, h: T, q: T, z: T) -> LineCell<T> {
+        LineCell {
+            h,
+            qn: self.inward * q,
+            qt: T::ZERO,
+            z,
+        }
+    }
+
+    /// The depth of a discharge `q` into the domain past the edge cell `c` ([`discharge_depth`]
+    /// of its outgoing invariant).
+    #[inline]
+    fn discharge_depth(&self, c: &LineCell<T>, q: T) -> T {
+        let (u, a) = self.flow(c);
+        discharge_depth(q, u - T::from_u32(2) * a, self.gk)
+    }
+
+    /// The ghost of the surface level `eta` (m) beyond the edge cell and bed `(c, z_out)`.
+    #[inline]
+    fn level(&self, eta: T, (c, z_out): (LineCell<T>, T)) -> LineCell<T> {
         let h = (eta - z_out).max(T::ZERO);
-        if !(c.h > hd) || !(h > T::ZERO) {
+        if !(c.h > self.hd) || !(h > T::ZERO) {
             // The lake at rest beyond a dry edge cell (or no water beyond the edge).
             return LineCell {
                 h,
@@ -497,18 +520,13 @@ impl<T: Real> Boundaries<T> {
                 z: z_out,
             };
         }
-        let (u, a) = (inward * c.qn / c.h, (gk * c.h).sqrt());
+        let (u, a) = self.flow(&c);
         if u <= -a {
             // Supercritical outflow: as through an open edge.
-            return LineCell { z: z_out, ..c };
+            return self.open(c, z_out);
         }
-        let u = u - two * a + two * (gk * h).sqrt();
-        LineCell {
-            h,
-            qn: inward * h * u,
-            qt: if u < T::ZERO { h * c.qt / c.h } else { T::ZERO },
-            z: z_out,
-        }
+        let two = T::from_u32(2);
+        self.state(&c, h, u - two * a + two * (self.gk * h).sqrt(), z_out)
     }
 }
 

@@ -426,7 +426,8 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(
     rc: &Rc,
     (gk, hd): (T, T),
 ) -> FaceRule {
-    let margin = !cells.iter().all(|c| c.h > hd) || (Rc::ORDER2 && jump(cells, gk, hd));
+    let dry = !cells.iter().all(|c| c.h > hd);
+    let margin = dry || (Rc::ORDER2 && jump(cells, gk, hd));
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
     let shore = Rc::SHORE_DIFFERS && {
         let (lo, hi) = cells
@@ -434,7 +435,8 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(
             .fold((T::MAX, T::ZERO), |(lo, hi), c| (lo.min(c.h), hi.max(c.h)));
         lo < T::from_f64(SHORE_RATIO) * hi
     };
-    if !margin {
+    // Only a face with a dry cell can give a wet side its own η (below).
+    if !dry {
         return FaceRule {
             margin,
             eta_first: (false, false),

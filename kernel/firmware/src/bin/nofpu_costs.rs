@@ -11,7 +11,7 @@
 //! * `ops-SCALAR-OP` per operation: + × ÷ √ on operands the optimiser cannot see, and the loop
 //!   alone (`copy`), which each of the others includes;
 //! * `hump-SCALAR-rk4-solve` per right-hand-side evaluation: the Sivakumaran et al. (1983) hump
-//!   of `qemu_demo` solved by shooting with RK4 of step [`RK4_STEP`] (as `tests/tests/fixed.rs`
+//!   of `qemu_demo` solved by shooting with RK4 of step [`RK4_STEP`](talus_firmware::hump::RK4_STEP) (as `tests/tests/fixed.rs`
 //!   solves it in fixed point), on [-0.5, 0.5] m at 21 points;
 //! * `hump-SCALAR-rk4-shot` per RK4 step: one shot from the converged upstream depth (as
 //!   `qemu_demo`'s `hump-*-rk4-shot`);
@@ -35,11 +35,10 @@
 #[cfg(target_arch = "riscv32")]
 extern crate talus_firmware_riscv as talus_firmware;
 
+use talus_firmware::hump::{self, POINTS, RK4_STEP, X_START};
 use talus_firmware::{
     Bits, Line, Regions, exit, free_ram, paint_stack, report_stack, stack_high_water,
 };
-use talus_kernel::bed::{GaussianHump, SIVAKUMARAN_AMPLITUDE, SIVAKUMARAN_SIGMA};
-use talus_kernel::flow::{G, SIVAKUMARAN_Q, SteadyFlow};
 use talus_kernel::fv::{
     Bc, Boundaries, Cell, Config, ConstantK, Dispersion, EarthPressureLaw, FirstOrder, FrictionLaw,
     Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
@@ -47,7 +46,7 @@ use talus_kernel::fv::{
 };
 use talus_kernel::ode::Rk4;
 use talus_kernel::scalar::Fx32;
-use talus_kernel::steady::{HumpPoint, HumpProblem, Shooting};
+use talus_kernel::steady::{HumpPoint, Shooting};
 use talus_kernel::{Error, Real};
 
 #[rustfmt::skip]
@@ -60,12 +59,6 @@ mod water;
 #[path = "../scenes/fw_voellmy.rs"]
 mod voellmy;
 
-/// The hump's domain (m) and output points, as `talus hump --x-start -0.5 --x-end 0.5 --points 21`.
-const X_START: f64 = -0.5;
-const X_END: f64 = 0.5;
-const POINTS: usize = 21;
-/// The RK4 step of the solve and of the cost shot (m).
-const RK4_STEP: f64 = 1e-3;
 
 /// Fixed-step runs of the scenes: steps, and Δt (s) of each, below its CFL limit (the dam break:
 /// c = (g h)^½ ≈ 4.4 m/s at h = 2 m, Δx = 0.1 m, CFL 0.45 allows about 5e-3 s; the avalanche,
@@ -93,22 +86,12 @@ fn to<U: Real>(x: f32) -> U {
 fn hump<T: Real + Bits>(regions: &mut Regions) -> Option<T> {
     let f = T::from_f64;
     let line = |key: &str| Line::new("hump").text(T::NAME).text(key);
-    let problem = SteadyFlow::new(f(SIVAKUMARAN_Q), f(G), T::ONE, f(3.0)).and_then(|flow| {
-        let bed = GaussianHump::new(f(SIVAKUMARAN_AMPLITUDE), f(SIVAKUMARAN_SIGMA))?;
-        HumpProblem::new(flow, bed, f(X_START), f(X_END))
-    });
+    let problem = hump::problem::<T>();
     let Ok(problem) = problem else {
         line("error").end();
         return None;
     };
-    let mut xs = [T::ZERO; POINTS];
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = f(if i + 1 == POINTS {
-            X_END
-        } else {
-            X_START + (X_END - X_START) * i as f64 / (POINTS - 1) as f64
-        });
-    }
+    let xs = hump::abscissae::<T>();
     let mut out = [HumpPoint::<T>::default(); POINTS];
     let method = Rk4::new(f(RK4_STEP));
     regions.close();

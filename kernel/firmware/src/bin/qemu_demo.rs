@@ -14,24 +14,17 @@
 #![no_std]
 #![no_main]
 
+use talus_firmware::hump::{self, POINTS, RK4_STEP, X_END, X_START};
 use talus_firmware::{Bits, Line, Regions, exit, paint_stack, report_stack};
 use talus_kernel::Real;
-use talus_kernel::bed::{GaussianHump, SIVAKUMARAN_AMPLITUDE, SIVAKUMARAN_SIGMA};
-use talus_kernel::flow::{G, SIVAKUMARAN_Q, SteadyFlow};
 use talus_kernel::ode::{DormandPrince, Rk4};
-use talus_kernel::steady::{HumpPoint, HumpProblem, Shooting};
+use talus_kernel::steady::{HumpPoint, Shooting};
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the demo steps it with Δt of its own
 #[path = "../scenes/fw_water_dam.rs"]
 mod scene;
 
-/// The hump's domain (m) and output points, as `talus hump --x-start -0.5 --x-end 0.5 --points 21`.
-const X_START: f64 = -0.5;
-const X_END: f64 = 0.5;
-const POINTS: usize = 21;
-/// The RK4 step of the cost shot (m).
-const RK4_STEP: f64 = 1e-3;
 
 /// Fixed-step run of the 2-D scene: steps and Δt (s), below the CFL limit of the dam break
 /// (c = (g h)^½ ≈ 4.4 m/s at h = 2 m, Δx = 0.1 m: CFL 0.45 allows about 5e-3 s).
@@ -43,23 +36,12 @@ const DT: f32 = 2.5e-3;
 fn hump<T: Real + Bits>(rtol: f64, regions: &mut Regions) -> bool {
     let f = T::from_f64;
     let line = |key: &str| Line::new("hump").text(T::NAME).text(key);
-    let problem = SteadyFlow::new(f(SIVAKUMARAN_Q), f(G), T::ONE, f(3.0)).and_then(|flow| {
-        let bed = GaussianHump::new(f(SIVAKUMARAN_AMPLITUDE), f(SIVAKUMARAN_SIGMA))?;
-        HumpProblem::new(flow, bed, f(X_START), f(X_END))
-    });
+    let problem = hump::problem::<T>();
     let Ok(problem) = problem else {
         line("error").end();
         return false;
     };
-    // The abscissae as the host's `steady::linspace` makes them: in f64, then rounded to T.
-    let mut xs = [T::ZERO; POINTS];
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = f(if i + 1 == POINTS {
-            X_END
-        } else {
-            X_START + (X_END - X_START) * i as f64 / (POINTS - 1) as f64
-        });
-    }
+    let xs = hump::abscissae::<T>();
     line("inputs")
         .f64(X_START)
         .f64(X_END)
