@@ -48,6 +48,37 @@ FINE = '[set]\n"grid.nx" = 1000\n"grid.dx" = 0.02\n"grid.dy" = 0.05\n'
 RESERVOIR_X = 2.0  # (m): the rarefaction's head is at 10 - sqrt(g h0) t >= 6.9 m at t = 1 s
 
 
+# A sweep on a real DEM: a 300 m crop of the avaKot GeoTIFF (EPSG:31287) at 20 m cells, the
+# release depth over a list.
+KOT_DEPTHS = [0.5, 1.0, 2.0, 3.0]
+KOT_BASE = """name = "kot-tif"
+[terrain]
+kind = "dem"
+path = "{dem}"
+bbox = [177700.0, 376500.0, 178000.0, 376800.0]
+cellsize = 20.0
+nodata = "wall"
+[material]
+kind = "voellmy"
+mu = 0.25
+xi = 1500.0
+[[release]]
+shape = "box"
+x_min = 177764.3
+x_max = 177906.8
+y_min = 376563.9
+y_max = 376716.4
+depth = {depth}
+[boundaries]
+west = "open"
+east = "open"
+south = "open"
+north = "open"
+[run]
+t_end = 5.0
+"""
+
+
 def asc(path):
     """An ESRI ASCII grid's values, north row first, NaN for NODATA."""
     with open(path) as f:
@@ -162,6 +193,51 @@ class Sweep(unittest.TestCase):
         serial = os.path.join(self.dir, "serial")
         talus.sweep(plan, serial, client="local-serial")
         self.assertEqual(same_files(serial, out), [])
+
+    def test_maps_on_a_geotiff_dem_open_in_gdal_as_the_members_counted_one_by_one(self):
+        """GDAL (rasterio) opens the probability and quantile maps of a sweep on the avaKot
+        GeoTIFF with the DEM's CRS and the grid of a run of the base scene, and each cell's
+        probability and quantile equal NumPy's count and quantile over the members' own peak
+        maps, each member run alone through talus.run."""
+        import rasterio
+
+        dem = os.path.join(ROOT, "host", "data", "avaframe_avaKot_dem", "avaKot.tif")
+        base = KOT_BASE.format(dem=dem, depth=1.0)
+        with open(os.path.join(self.dir, "kot.toml"), "w") as f:
+            f.write(base)
+        plan = os.path.join(self.dir, "kot-plan.toml")
+        with open(plan, "w") as f:
+            f.write(
+                'base = "kot.toml"\n[[vary]]\nkey = "release.0.depth"\n'
+                "values = %r\n[maps]\ndepth = [0.5, 1.5]\nquantiles = [0.25, 0.5]\n"
+                % KOT_DEPTHS
+            )
+        out = os.path.join(self.dir, "kot")
+        r = talus.sweep(plan, out, client="local-serial")
+        self.assertEqual((r["members"], r["failed"]), (len(KOT_DEPTHS), 0))
+        peaks = np.array(
+            [talus.run(KOT_BASE.format(dem=dem, depth=d), base=self.dir).peak_depth for d in KOT_DEPTHS]
+        )
+        one = talus.run(base, base=self.dir)
+        with rasterio.open(dem) as d:
+            crs = d.crs
+        wet = ~np.isnan(peaks[0])
+        for t in (0.5, 1.5):
+            with rasterio.open(os.path.join(out, "p_depth_gt_%s.tif" % t)) as m:
+                self.assertEqual(m.crs, crs)
+                self.assertEqual(m.transform.to_gdal(), one.transform)
+                p = m.read(1, masked=True)
+            self.assertTrue(np.array_equal(np.ma.getmaskarray(p), ~wet))
+            np.testing.assert_array_equal(p.data[wet], (peaks > t).mean(axis=0)[wet])
+            self.assertGreater(p.max(), 0.0)
+            self.assertTrue(os.path.getsize(os.path.join(out, "p_depth_gt_%s.png" % t)) > 0)
+        for q in (0.25, 0.5):
+            with rasterio.open(os.path.join(out, "q_depth_%s.tif" % q)) as m:
+                self.assertEqual(m.crs, crs)
+                got = m.read(1, masked=True)
+            np.testing.assert_allclose(
+                got.data[wet], np.quantile(peaks, q, axis=0)[wet], rtol=0, atol=1e-12
+            )
 
     def test_a_bad_plan_raises_input_error_naming_the_key(self):
         path = os.path.join(self.dir, "bad.toml")
