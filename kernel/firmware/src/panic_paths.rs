@@ -73,28 +73,28 @@ pub fn exercise<T: Real>(base: usize) {
         black_box(T::from_f64(3.0)),
     );
     let bed = GaussianHump::new(black_box(T::from_f64(0.2)), T::from_f64(0.24));
-    if let (Ok(flow), Ok(bed)) = (flow, bed) {
-        if let Ok(p) = HumpProblem::new(
+    if let (Ok(flow), Ok(bed)) = (flow, bed)
+        && let Ok(p) = HumpProblem::new(
             flow,
             bed,
             T::from_f64(-1.085),
             black_box(T::from_f64(1.085)),
-        ) {
-            let xs = [T::from_f64(-1.085), T::ZERO, T::from_f64(0.5)];
-            let mut out = [HumpPoint::default(); 3];
-            let m = DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-7));
-            let r = p.solve_boussinesq(&m, &Shooting::default(), &xs, &mut out);
-            sink(base + 5, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
-            let r = p.solve_boussinesq(
-                &Rk4::new(T::from_f64(0.005)),
-                &Shooting::default(),
-                &xs,
-                &mut out,
-            );
-            sink(base + 6, r.map_or(-1.0, |s| s.crest.pb.to_f64()));
-            let r = p.solve_saint_venant(&xs, &mut out);
-            sink(base + 7, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
-        }
+        )
+    {
+        let xs = [T::from_f64(-1.085), T::ZERO, T::from_f64(0.5)];
+        let mut out = [HumpPoint::default(); 3];
+        let m = DormandPrince::new(black_box(T::from_f64(1e-5)), T::from_f64(1e-7));
+        let r = p.solve_boussinesq(&m, &Shooting::default(), &xs, &mut out);
+        sink(base + 5, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
+        let r = p.solve_boussinesq(
+            &Rk4::new(T::from_f64(0.005)),
+            &Shooting::default(),
+            &xs,
+            &mut out,
+        );
+        sink(base + 6, r.map_or(-1.0, |s| s.crest.pb.to_f64()));
+        let r = p.solve_saint_venant(&xs, &mut out);
+        sink(base + 7, r.map_or(-1.0, |s| s.upstream_depth.to_f64()));
     }
 }
 

@@ -9,6 +9,9 @@
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the binary uses what a step needs
+// The exported angles are the scene's own values in radians (30 degrees is 0.5235988 in f32),
+// not approximations of a constant.
+#[allow(clippy::approx_constant)]
 #[path = "../scenes/fw_granular_nh.rs"]
 mod scene;
 
