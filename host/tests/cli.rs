@@ -7,79 +7,28 @@
 //! Every test works in its own directory under the system's temporary directory (process id and
 //! test name), removed when the test ends.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 use talus_kernel::flow::G;
 
-/// The outcome of one run of `talus`.
-struct Run {
-    code: i32,
-    stdout: Vec<u8>,
-    stderr: String,
-}
+mod common;
+use common::{Run, Scratch, talus};
 
-impl Run {
-    fn out(&self) -> String {
-        String::from_utf8(self.stdout.clone()).expect("stdout is UTF-8")
-    }
-}
-
-/// Runs `talus` with `args` in the directory `dir`.
-fn talus(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("talus runs");
-    Run {
-        code: out.status.code().unwrap_or(-1),
-        stdout: out.stdout,
-        stderr: String::from_utf8(out.stderr).expect("stderr is UTF-8"),
-    }
-}
-
-/// A directory of its own for one test, removed when dropped (also when the test fails).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("talus-cli-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-
-    /// Every entry below the directory (relative paths, sorted), hidden ones included.
-    fn listing(&self) -> Vec<String> {
-        fn walk(base: &Path, dir: &Path, out: &mut Vec<String>) {
-            for entry in std::fs::read_dir(dir).expect("read the test directory") {
-                let path = entry.expect("directory entry").path();
-                let rel = path.strip_prefix(base).expect("below the base");
-                out.push(rel.to_string_lossy().into_owned());
-                if path.is_dir() {
-                    walk(base, &path, out);
-                }
+/// Every entry below the test's directory (relative paths, sorted), hidden ones included.
+fn tree(dir: &Scratch) -> Vec<String> {
+    fn walk(base: &Path, dir: &Path, out: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).expect("read the test directory") {
+            let path = entry.expect("directory entry").path();
+            let rel = path.strip_prefix(base).expect("below the base");
+            out.push(rel.to_string_lossy().into_owned());
+            if path.is_dir() {
+                walk(base, &path, out);
             }
         }
-        let mut out = Vec::new();
-        walk(&self.0, &self.0, &mut out);
-        out.sort();
-        out
     }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+    let mut out = Vec::new();
+    walk(dir.path(), dir.path(), &mut out);
+    out.sort();
+    out
 }
 
 /// A CSV table: header line and numeric rows.
@@ -177,7 +126,7 @@ fn solitary_profile_starts_at_the_crest_and_is_eq_67() {
     let dir = Scratch::new("solitary");
     let run = talus(dir.path(), &PAPER_SOLITARY);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let (header, rows) = csv(&run.out());
+    let (header, rows) = csv(&run.stdout);
     assert_eq!(header, "chi,y");
     assert_eq!(rows.len(), 201, "the default is 201 points");
     // The crest: χ = 0 and y = F0²/K = 2.25 (the initial state: exact to round-off, 1e-15).
@@ -217,9 +166,12 @@ fn solitary_profile_starts_at_the_crest_and_is_eq_67() {
     let to_file = talus(dir.path(), &args);
     assert_eq!(to_file.code, 0, "{}", to_file.stderr);
     assert!(to_file.stdout.is_empty());
-    assert_eq!(std::fs::read(&file).expect("the output file"), run.stdout);
     assert_eq!(
-        dir.listing(),
+        std::fs::read(&file).expect("the output file"),
+        run.stdout.as_bytes()
+    );
+    assert_eq!(
+        tree(&dir),
         vec!["wave.csv".to_string()],
         "temporary files left"
     );
@@ -233,7 +185,7 @@ fn overfall_profile_is_eq_71() {
         &["overfall", "--k", "1", "--alpha", "3", "--bc=-3.5,0.958"],
     );
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let (header, rows) = csv(&run.out());
+    let (header, rows) = csv(&run.stdout);
     assert_eq!(header, "s,y");
     // The boundary point (the initial state: exact to round-off, 1e-15).
     assert_eq!(rows[0][0], -3.5);
@@ -326,7 +278,7 @@ fn hump_boussinesq_columns_and_summary() {
     let dir = Scratch::new("hump");
     let run = talus(dir.path(), &["hump", "--summary", "s.json"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let rows = hump_rows(&run.out());
+    let rows = hump_rows(&run.stdout);
     let (h0, hc_depth, pb_crest) = summary_numbers(&dir.file("s.json"));
     // The summary is the profile's: the depth at x_start and at the crest, the bed pressure
     // there (the same integration; 1e-9 m covers any difference in output interpolation).
@@ -359,7 +311,7 @@ fn hump_saint_venant_is_hydrostatic_and_critical_at_the_crest() {
         &["hump", "--model", "saint-venant", "--summary", "s.json"],
     );
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let rows = hump_rows(&run.out());
+    let rows = hump_rows(&run.stdout);
     assert_eq!(rows.len(), 401, "the default 401 points");
     for r in &rows {
         assert_eq!(
@@ -421,9 +373,9 @@ fn bad_values_exit_2_with_one_line_naming_the_flag_the_value_and_the_range() {
     assert_bad_value(d, &with("--froude", "abc"), "--froude", "abc", false);
     assert_bad_value(d, &sol(&["--bogus", "1"]), "--bogus", "--bogus", false);
     assert!(
-        dir.listing().is_empty(),
+        tree(&dir).is_empty(),
         "a failed command wrote {:?}",
-        dir.listing()
+        tree(&dir)
     );
 }
 
@@ -537,7 +489,7 @@ fn no_solution_exits_3_with_one_line_saying_why() {
         numbers(&line).iter().any(|v| (v - end).abs() < 1e-5),
         "{line:?} does not say the profile ends at {end:.6}"
     );
-    assert!(dir.listing().is_empty());
+    assert!(tree(&dir).is_empty());
 }
 
 #[test]
@@ -561,7 +513,7 @@ fn failed_commands_leave_files_alone() {
     ];
     std::fs::write(dir.file("old.csv"), b"precious\n").expect("write");
     std::fs::write(dir.file("old.json"), b"{\"precious\": 1}\n").expect("write");
-    let before = dir.listing();
+    let before = tree(&dir);
     for (args, code) in failing {
         let hump = args[0] == "hump";
         for (out, summary) in [("new.csv", "new.json"), ("old.csv", "old.json")] {
@@ -573,7 +525,7 @@ fn failed_commands_leave_files_alone() {
             let run = talus(d, &a);
             assert_eq!(run.code, code, "{a:?}: {}", run.stderr);
             one_line(&run);
-            assert_eq!(dir.listing(), before, "{a:?} changed the directory");
+            assert_eq!(tree(&dir), before, "{a:?} changed the directory");
             assert_eq!(
                 std::fs::read(dir.file("old.csv")).expect("old"),
                 b"precious\n"
@@ -608,13 +560,10 @@ fn hump_writes_its_csv_and_summary_together() {
     assert!(run.stdout.is_empty());
     assert_eq!(
         std::fs::read(dir.file("h.csv")).expect("csv"),
-        reference.stdout
+        reference.stdout.as_bytes()
     );
     summary_numbers(&dir.file("s.json"));
-    assert_eq!(
-        dir.listing(),
-        vec!["h.csv".to_string(), "s.json".to_string()]
-    );
+    assert_eq!(tree(&dir), vec!["h.csv".to_string(), "s.json".to_string()]);
 }
 
 /// `hump` with --out and --summary where one of them cannot be written: the command fails
@@ -640,15 +589,15 @@ fn hump_writes_neither(test: &str, out: &str, summary: &str, make_dirs: &[&str])
     one_line(&run);
     let mut expected: Vec<String> = make_dirs.iter().map(|s| s.to_string()).collect();
     expected.sort();
-    assert_eq!(dir.listing(), expected, "{args:?} wrote a file");
+    assert_eq!(tree(&dir), expected, "{args:?} wrote a file");
 
     for (p, old) in [(out, "old csv\n"), (summary, "old json\n")] {
         let _ = std::fs::write(dir.file(p), old);
     }
-    let before = dir.listing();
+    let before = tree(&dir);
     let run = talus(dir.path(), &args);
     assert_eq!(run.code, 1, "{args:?}: {}", run.stderr);
-    assert_eq!(dir.listing(), before, "{args:?} left a temporary");
+    assert_eq!(tree(&dir), before, "{args:?} left a temporary");
     for (p, old) in [(out, "old csv\n"), (summary, "old json\n")] {
         if let Ok(text) = std::fs::read_to_string(dir.file(p)) {
             assert_eq!(text, old, "{p} was overwritten although {args:?} failed");
@@ -683,11 +632,11 @@ fn help_exits_0() {
     let dir = Scratch::new("help");
     let run = talus(dir.path(), &["--help"]);
     assert_eq!(run.code, 0);
-    let text = run.out();
+    let text = run.stdout;
     for command in ["solitary", "overfall", "hump"] {
         assert!(text.contains(command), "--help does not list {command}");
     }
     let run = talus(dir.path(), &["solitary", "--help"]);
     assert_eq!(run.code, 0);
-    assert!(run.out().contains("--froude"));
+    assert!(run.stdout.contains("--froude"));
 }

@@ -6,62 +6,11 @@
 //! Every test works in its own directory under the system's temporary directory (process id and
 //! test name), removed when the test ends.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-/// The outcome of one run of `talus`.
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-/// Runs `talus` with `args` in `dir`, with the environment variables `env`.
-fn talus_env(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_talus"));
-    c.args(args)
-        .current_dir(dir)
-        .env_remove("TALUS_MEMORY_LIMIT");
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    let out = c.output().expect("talus runs");
-    Run {
-        code: out.status.code().unwrap_or(-1),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
-fn talus(dir: &Path, args: &[&str]) -> Run {
-    talus_env(dir, args, &[])
-}
-
-/// A directory of its own for one test, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("talus-hard-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-
-    fn write(&self, name: &str, text: &str) {
-        std::fs::write(self.file(name), text).expect("write");
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::{Run, Scratch, talus, talus_env};
 
 /// The one line of a refusal: status 2, one line on stderr, no panic, no control character,
 /// every piece of `needles` in it, and no output directory made.

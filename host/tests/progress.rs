@@ -6,36 +6,14 @@
 //! test name), removed when the test ends.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-/// A directory of its own for one test, removed when dropped (also when the test fails).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir =
-            std::env::temp_dir().join(format!("talus-progress-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::Scratch;
 
 /// Runs `talus` with `args` in `dir`: exit status and stderr.
 fn talus(dir: &Path, args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("talus runs");
-    let stderr = String::from_utf8(out.stderr).expect("stderr is UTF-8");
-    (out.status.code().unwrap_or(-1), stderr)
+    let run = common::talus(dir, args);
+    (run.code, run.stderr)
 }
 
 /// The example station of `tests/data/station`.

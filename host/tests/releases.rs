@@ -11,28 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use talus_host::scene::{Built, Release, Scene, Terrain};
 
-/// A directory of its own for one test, removed when dropped (also when the test fails).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir =
-            std::env::temp_dir().join(format!("talus-releases-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-
-    fn join(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::Scratch;
 
 /// The shipped scenes' directory.
 fn scenes() -> PathBuf {
@@ -144,8 +124,8 @@ fn a_shapefile_and_a_geojson_of_one_polygon_with_a_hole_fill_the_same_exact_cell
     let s = Scratch::new("same-cells");
     let outer = rectangle(5.0, 3.0, 25.0, 13.0);
     let hole = rectangle(10.0, 6.0, 15.0, 9.0);
-    write_geojson(&s.join("a.geojson"), &outer, std::slice::from_ref(&hole));
-    write_shapefile(&s.join("a.shp"), &[(outer.clone(), vec![hole.clone()])]);
+    write_geojson(&s.file("a.geojson"), &outer, std::slice::from_ref(&hole));
+    write_shapefile(&s.file("a.shp"), &[(outer.clone(), vec![hole.clone()])]);
     let expected: Vec<(usize, usize)> = (3..13)
         .flat_map(|j| (5..25).map(move |i| (i, j)))
         .filter(|&(i, j)| !((10..15).contains(&i) && (6..9).contains(&j)))
@@ -154,7 +134,7 @@ fn a_shapefile_and_a_geojson_of_one_polygon_with_a_hole_fill_the_same_exact_cell
     let mut sc = analytic(40, 30, 1.0, 1.0, "kind = \"flat\"");
     let mut placed = Vec::new();
     for file in ["a.geojson", "a.shp"] {
-        sc.releases = vec![polygon(&s.join(file), "depth = 2.0\n")];
+        sc.releases = vec![polygon(&s.file(file), "depth = 2.0\n")];
         let b = build(&sc, &s.0);
         assert_eq!(wet(&b), expected, "{file}");
         assert!(b.grid.cells().iter().all(|c| c.h == 0.0 || c.h == 2.0));
@@ -174,9 +154,9 @@ fn two_polygon_releases_a_geojson_and_a_shapefile_each_report_their_volume() {
     // 0..4: 16 cells) and [30, 38] × [15, 21] (rows 10..14: 16 cells) at depth 0.5 m: 0.5 × 32 ×
     // 3 m² = 48 m³.
     let s = Scratch::new("two");
-    write_geojson(&s.join("a.geojson"), &rectangle(4.0, 3.0, 20.0, 12.0), &[]);
+    write_geojson(&s.file("a.geojson"), &rectangle(4.0, 3.0, 20.0, 12.0), &[]);
     write_shapefile(
-        &s.join("b.shp"),
+        &s.file("b.shp"),
         &[
             (rectangle(30.0, 0.0, 38.0, 6.0), vec![]),
             (rectangle(30.0, 15.0, 38.0, 21.0), vec![]),
@@ -184,8 +164,8 @@ fn two_polygon_releases_a_geojson_and_a_shapefile_each_report_their_volume() {
     );
     let mut sc = analytic(25, 16, 2.0, 1.5, "kind = \"flat\"");
     sc.releases = vec![
-        polygon(&s.join("a.geojson"), "volume = 100.0\n"),
-        polygon(&s.join("b.shp"), "depth = 0.5\n"),
+        polygon(&s.file("a.geojson"), "volume = 100.0\n"),
+        polygon(&s.file("b.shp"), "depth = 0.5\n"),
     ];
     let b = build(&sc, &s.0);
     let [va, vb] = b.release_volumes[..] else {
@@ -205,7 +185,7 @@ fn two_polygon_releases_a_geojson_and_a_shapefile_each_report_their_volume() {
 
     // And through `talus run`: summary.json's mass_initial is the volume placed, and
     // release_volumes lists each.
-    let scene = s.join("two.toml");
+    let scene = s.file("two.toml");
     std::fs::write(&scene, sc.to_toml()).expect("write the scene");
     let out = Command::new(env!("CARGO_BIN_EXE_talus"))
         .args(["run", "two.toml", "--out", "out", "--quiet"])
@@ -217,7 +197,7 @@ fn two_polygon_releases_a_geojson_and_a_shapefile_each_report_their_volume() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = std::fs::read_to_string(s.join("out/summary.json")).expect("summary.json");
+    let text = std::fs::read_to_string(s.file("out/summary.json")).expect("summary.json");
     let summary: serde_json::Value = serde_json::from_str(&text).expect("summary.json is JSON");
     let initial = summary["mass_initial"].as_f64().expect("mass_initial");
     assert!((initial - 148.0).abs() < 1e-12 * 148.0, "{initial}");
@@ -283,7 +263,7 @@ fn a_polygon_by_volume_with_slope_normal_thickness_places_it_on_a_plane() {
     // depth d / cos 30° = 100 / 144 m.
     let s = Scratch::new("plane-volume");
     write_shapefile(
-        &s.join("a.shp"),
+        &s.file("a.shp"),
         &[(rectangle(4.0, 3.0, 20.0, 12.0), vec![])],
     );
     let mut sc = analytic(
@@ -294,7 +274,7 @@ fn a_polygon_by_volume_with_slope_normal_thickness_places_it_on_a_plane() {
         "kind = \"plane\"\nelevation = 500.0\nslope_x_deg = 30.0",
     );
     sc.releases = vec![polygon(
-        &s.join("a.shp"),
+        &s.file("a.shp"),
         "volume = 100.0\nthickness = \"slope-normal\"\n",
     )];
     let b = build(&sc, &s.0);
@@ -305,7 +285,7 @@ fn a_polygon_by_volume_with_slope_normal_thickness_places_it_on_a_plane() {
     }
     // By depth: 1 m normal to the bed is 1 / cos 30° m of vertical depth on each of the 48.
     sc.releases = vec![polygon(
-        &s.join("a.shp"),
+        &s.file("a.shp"),
         "depth = 1.0\nthickness = \"slope-normal\"\n",
     )];
     let b = build(&sc, &s.0);
@@ -339,7 +319,7 @@ fn next_to_a_wall_the_slope_is_taken_one_sided_from_the_fluid_cells() {
         "ncols {nx}\nnrows {ny}\nxllcorner 0\nyllcorner 0\ncellsize {c}\nNODATA_value -9999\n{}\n",
         rows.join("\n")
     );
-    std::fs::write(s.join("plane.asc"), text).expect("write the DEM");
+    std::fs::write(s.file("plane.asc"), text).expect("write the DEM");
     let mut sc = analytic(
         1,
         1,
@@ -578,21 +558,21 @@ fn a_bad_polygon_file_is_one_error_naming_the_file_and_the_key() {
         );
     };
     // Missing .shx, then missing .dbf.
-    let shp = s.join("a.shp");
+    let shp = s.file("a.shp");
     write_shapefile(&shp, &[(rectangle(2.0, 2.0, 6.0, 6.0), vec![])]);
     sc.releases = vec![polygon(&shp, "depth = 1.0\n")];
     assert_eq!(wet(&build(&sc, &s.0)).len(), 16, "the whole shapefile");
-    std::fs::rename(s.join("a.shx"), s.join("a.shx.away")).expect("move the index away");
+    std::fs::rename(s.file("a.shx"), s.file("a.shx.away")).expect("move the index away");
     check(&mut sc, &shp, "a.shx is missing");
-    std::fs::rename(s.join("a.shx.away"), s.join("a.shx")).expect("put the index back");
-    std::fs::remove_file(s.join("a.dbf")).expect("remove the table");
+    std::fs::rename(s.file("a.shx.away"), s.file("a.shx")).expect("put the index back");
+    std::fs::remove_file(s.file("a.dbf")).expect("remove the table");
     check(&mut sc, &shp, "a.dbf is missing");
     // An empty shapefile.
-    let empty = s.join("empty.shp");
+    let empty = s.file("empty.shp");
     write_shapefile(&empty, &[]);
     check(&mut sc, &empty, "no polygon in it");
     // A shapefile of lines.
-    let lines = s.join("lines.shp");
+    let lines = s.file("lines.shp");
     {
         use shapefile::dbase::{FieldName, FieldValue, Record, TableWriterBuilder};
         let name = FieldName::try_from("name").expect("a field name");
@@ -609,18 +589,18 @@ fn a_bad_polygon_file_is_one_error_naming_the_file_and_the_key() {
     }
     check(&mut sc, &lines, "Polyline");
     // A polygon off the grid (the grid spans x 0..20, y 0..10).
-    let off = s.join("off.geojson");
+    let off = s.file("off.geojson");
     write_geojson(&off, &rectangle(30.0, 2.0, 40.0, 6.0), &[]);
     check(&mut sc, &off, "no fluid cell");
     // One that lies between cell centres: [2.6, 3.4] × [2.6, 3.4] holds none.
-    let thin = s.join("thin.shp");
+    let thin = s.file("thin.shp");
     write_shapefile(&thin, &[(rectangle(2.6, 2.6, 3.4, 3.4), vec![])]);
     check(&mut sc, &thin, "no fluid cell");
     // No such file.
-    check(&mut sc, &s.join("none.shp"), "no such file");
-    check(&mut sc, &s.join("none.geojson"), "no such file");
+    check(&mut sc, &s.file("none.shp"), "no such file");
+    check(&mut sc, &s.file("none.geojson"), "no such file");
     // A file of another kind.
-    let other = s.join("a.kml");
+    let other = s.file("a.kml");
     std::fs::write(&other, "<kml/>").expect("write the file");
     check(&mut sc, &other, ".geojson");
 }

@@ -9,43 +9,14 @@
 //! Every test works in its own directory under the system's temporary directory (process id and
 //! test name), removed when the test ends.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use talus_host::scene::{Pressure, Scene};
 use talus_host::simulate::checkpoint::{Checkpoint, FILE, Origin};
 use talus_host::simulate::{Options, RunResult, RunState, simulate_from};
 
-/// A directory of its own for one test, removed when dropped (also when the test fails).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("talus-resume-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-
-    /// The names in `sub` (sorted), hidden ones included.
-    fn listing(&self, sub: &str) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(self.0.join(sub))
-            .expect("read the directory")
-            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::{Scratch, talus};
 
 const ONE_THREAD: Options = Options {
     threads: Some(1),
@@ -460,24 +431,6 @@ fn a_checkpoint_of_other_inputs_is_refused() {
         .check_origin(&Origin::read(&s.file("s.toml")).expect("read").0, "ck")
         .expect_err("another text");
     assert!(e.message.contains("another scene"), "{}", e.message);
-}
-
-/// The outcome of one run of `talus`.
-struct Run {
-    code: i32,
-    stderr: String,
-}
-
-fn talus(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("talus runs");
-    Run {
-        code: out.status.code().unwrap_or(-1),
-        stderr: String::from_utf8(out.stderr).expect("stderr is UTF-8"),
-    }
 }
 
 /// Every file of an output directory, summary.json without its wall time and thread count.

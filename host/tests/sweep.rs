@@ -10,56 +10,12 @@
 //! the test ends.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 use talus_host::io::geotiff;
 use talus_host::io::raster::Raster;
 
-/// The outcome of one run of `talus`.
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn talus(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_talus"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("talus runs");
-    Run {
-        code: out.status.code().unwrap_or(-1),
-        stdout: String::from_utf8(out.stdout).expect("stdout is UTF-8"),
-        stderr: String::from_utf8(out.stderr).expect("stderr is UTF-8"),
-    }
-}
-
-/// A directory of its own for one test, removed when dropped (also when the test fails).
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(test: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("talus-sweep-{}-{test}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create the test directory");
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    fn write(&self, name: &str, text: &str) {
-        std::fs::write(self.0.join(name), text).expect("write");
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+mod common;
+use common::{Scratch, talus};
 
 /// The Ritter scene of `talus case ritter-dam-break` as base.toml: 1 m of water over
 /// x in [0, 10] m of a 20 m channel of 400 cells, for 1 s.
