@@ -695,6 +695,70 @@ fn the_demo_station_warns_of_a_surge() {
     assert!(demo_station().prediction().is_none());
 }
 
+/// The equations do not depend on the time of day: a station whose clock reads a year of uptime
+/// (3.0e7 s, where f32 resolves 2 s) routes the same readings, shifted, exactly as one whose clock
+/// starts at 0: the same flags, depths and warning levels, bit for bit, and arrival and peak
+/// times shifted by the offset (to the 2 s the clock resolves there). Readings every 10 s are
+/// exact in f32 at both offsets.
+#[test]
+fn a_station_after_a_year_of_uptime_routes_as_one_started_now() {
+    let offset = 3.0e7_f32;
+    assert_eq!(offset as f64, 3.0e7);
+    let surge = |t0: f32| {
+        (0..=12).map(move |k| {
+            let t = 10.0 * k as f32;
+            let h = 2.5 * (t / 60.0).powi(4) * (4.0 * (1.0 - t / 60.0)).exp();
+            Reading {
+                t: t0 + t,
+                depth: h,
+                velocity: Some(1.2 * (9.81 * h).sqrt()),
+            }
+        })
+    };
+    let (mut now, mut later) = (demo_station(), demo_station());
+    for (a, b) in surge(0.0).zip(surge(offset)) {
+        assert_eq!(b.t - offset, a.t, "the readings' times are exact");
+        let (ua, ub) = (now.push(a).unwrap(), later.push(b).unwrap());
+        println!(
+            "t = {:>5} s: {:?} / {:?}, {:?} / {:?}",
+            a.t,
+            ua.flag,
+            ub.flag,
+            ua.prediction.map(|p| (p.level, p.peak_depth)),
+            ub.prediction.map(|p| (p.level, p.peak_depth)),
+        );
+        assert_eq!(ua.flag, ub.flag, "t = {} s", a.t);
+        let (pa, pb) = (ua.prediction.unwrap(), ub.prediction.unwrap());
+        assert_eq!(pa.level, pb.level, "t = {} s", a.t);
+        assert_eq!(
+            pa.peak_depth.to_bits(),
+            pb.peak_depth.to_bits(),
+            "t = {} s",
+            a.t
+        );
+        assert_eq!(
+            pa.peak_bed_pressure.to_bits(),
+            pb.peak_bed_pressure.to_bits()
+        );
+        assert_eq!(
+            (pa.steps, pa.covered),
+            (pb.steps, pb.covered),
+            "t = {} s",
+            a.t
+        );
+        assert!((pb.peak_time - offset - pa.peak_time).abs() <= 2.0);
+        assert_eq!(pa.arrival.is_some(), pb.arrival.is_some());
+        if let (Some(x), Some(y)) = (pa.arrival, pb.arrival) {
+            assert!((y - offset - x).abs() <= 2.0, "arrival {x} s against {y} s");
+        }
+    }
+    assert_eq!(
+        now.grid().cells(),
+        later.grid().cells(),
+        "the channels' states"
+    );
+}
+
 /// A clean surge at the gauge of `small_station`: h(t) = h_p (t/t_p)^m exp(m (1 − t/t_p)) with
 /// h_p = 2.5 m, t_p = 60 s, m = 4, every 2 s from 0 to 300 s, with the surface velocity
 /// u_s = 1.2 (g h)^½.

@@ -76,14 +76,17 @@ impl<T: Real> Forecast<T> {
     /// `max_depth` (m): `now` held, or for [`InflowForecast::Trend`] the least-squares line
     /// h(t) of the readings in the window, followed from `now` until it reaches 0 or
     /// `max_depth` or the horizon ends, at the velocity of `now`. Held if the trend is not
-    /// defined (fewer than two readings in the window).
+    /// defined (fewer than two readings in the window). The hydrograph's times are seconds
+    /// after `origin` (the forecast's start, on the readings' clock).
     pub(super) fn inflow_from<'a>(
         &self,
         now: &Accepted<T>,
         history: impl Iterator<Item = &'a Accepted<T>>,
         max_depth: T,
+        origin: T,
     ) -> Result<Hydrograph<T>, Error> {
-        let hold = Hydrograph::new(&[[now.t, now.q, now.depth]]);
+        let t_now = now.t - origin;
+        let hold = Hydrograph::new(&[[t_now, now.q, now.depth]]);
         let InflowForecast::Trend { window } = self.inflow else {
             return hold;
         };
@@ -119,7 +122,7 @@ impl<T: Real> Forecast<T> {
         } else {
             T::ZERO
         };
-        Hydrograph::new(&[[now.t, now.q, now.depth], [now.t + span, q_end, h_end]]).or(hold)
+        Hydrograph::new(&[[t_now, now.q, now.depth], [t_now + span, q_end, h_end]]).or(hold)
     }
 }
 

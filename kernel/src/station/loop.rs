@@ -6,7 +6,7 @@ use super::forecast::{Forecast, Prediction, Thresholds};
 use super::gauge::{Accepted, Gauge, Reading, ReadingFlag};
 use crate::fv::{
     Bc, Boundaries, Cell, Config, Dispersion, FixedScratch, Grid, Hydrograph, Model, NhStore,
-    StepReport, Storage,
+    StepReport, Stop, Storage,
 };
 use crate::{Error, Real};
 use core::borrow::BorrowMut;
@@ -108,14 +108,18 @@ where
     }
 }
 
-/// The target's record over a run of steps, with the time the run reached and its steps.
+/// The target's record over a run of steps (arrival and peak times on the readings' clock),
+/// with how far the run got and its steps.
 #[derive(Debug, Clone, Copy)]
 struct Watch<T> {
     arrival: Option<T>,
     peak: T,
     peak_time: T,
     peak_pb: T,
-    reached: T,
+    /// How far the run got (s after its start).
+    covered: T,
+    /// Whether it got to the end of its span.
+    complete: bool,
     steps: u32,
 }
 
@@ -401,14 +405,16 @@ where
             if gap {
                 flag = ReadingFlag::Gap { dt: dt.to_f64() };
             }
+            // The channel is routed on a clock that starts at `from` (module documentation).
+            let from = self.routed.unwrap_or(prev.t).max(prev.t);
+            let (t_prev, t_now) = (prev.t - from, now.t - from);
             let hg = if gap {
-                Hydrograph::new(&[[prev.t, prev.q, prev.depth]])?
+                Hydrograph::new(&[[t_prev, prev.q, prev.depth]])?
             } else {
-                Hydrograph::new(&[[prev.t, prev.q, prev.depth], [now.t, now.q, now.depth]])?
+                Hydrograph::new(&[[t_prev, prev.q, prev.depth], [t_now, now.q, now.depth]])?
             };
             self.restore_work();
-            let from = self.routed.unwrap_or(prev.t).max(prev.t);
-            let watch = self.run(Self::boundaries(hg), (from, now.t))?;
+            let watch = self.run(Self::boundaries(hg), from, t_now)?;
             // Arrival in the nowcast: the first crossing, forgotten once the target is below the
             // arrival depth again (the surge has passed).
             if arrived.is_none() {
@@ -416,12 +422,12 @@ where
             }
             let s = self.store.borrow_mut();
             core::mem::swap(&mut s.grid, &mut s.work);
-            if watch.reached < now.t {
+            if !watch.complete {
                 // The first too-long reading may be a clock that jumped ahead: nothing changes.
                 // The second in a row means the readings go on after a long outage: the part
                 // routed is kept, and the next reading routes on from there.
                 if self.too_long {
-                    self.routed = Some(watch.reached);
+                    self.routed = Some(from + watch.covered);
                     self.arrived = arrived;
                 } else {
                     let s = self.store.borrow_mut();
@@ -447,26 +453,30 @@ where
         Ok(Ok((flag, now)))
     }
 
-    /// Steps the working copy from t0 (its state's time) to t1 with the boundaries `bcs` (at
-    /// most the forecast's step budget) and watches the target cell: the first time its depth
-    /// reaches the arrival depth, its peak depth and the peak basal pressure ρ (g h + p_nh)
-    /// (eq. 32 at the bed), with the time reached and the steps taken.
-    fn run(&mut self, bcs: Boundaries<C::T>, (t0, t1): (C::T, C::T)) -> Result<Watch<C::T>, Error> {
+    /// Steps the working copy over `span` (s) from the readings' time `t0` with the boundaries
+    /// `bcs` (at most the forecast's step budget) and watches the target cell: the first time
+    /// its depth reaches the arrival depth, its peak depth and the peak basal pressure
+    /// ρ (g h + p_nh) (eq. 32 at the bed), with how far it got and the steps taken. The grid's
+    /// clock runs from 0 at `t0` (the hydrograph of `bcs` is on that clock), so that the step
+    /// sees the same times at any time of day: a station's readings are seconds of uptime,
+    /// and in f32 a clock of a year (3e7 s) resolves only 2 s, too coarse for a step to move it.
+    fn run(&mut self, bcs: Boundaries<C::T>, t0: C::T, span: C::T) -> Result<Watch<C::T>, Error> {
         let mut watch = Watch {
             arrival: None,
             peak: C::T::ZERO,
             peak_time: t0,
             peak_pb: C::T::ZERO,
-            reached: t0,
+            covered: C::T::ZERO,
+            complete: false,
             steps: 0,
         };
         let model = self.model.clone().with_boundaries(bcs);
-        self.store.borrow_mut().work.set_time(t0)?;
+        self.store.borrow_mut().work.set_time(C::T::ZERO)?;
         let (target, arrival_depth, density) =
             (self.target, self.thresholds.arrival_depth(), self.density);
         let watching = |g: &ChannelGrid<C, NX>, _: &StepReport<C::T>| {
             let c = target_cell(g, target);
-            let t = Storage::time(g);
+            let t = t0 + Storage::time(g);
             if c.h > watch.peak {
                 watch.peak = c.h;
                 watch.peak_time = t;
@@ -478,8 +488,9 @@ where
             ControlFlow::Continue(())
         };
         let steps = u64::from(self.forecast.max_steps());
-        let done = model.advance_to(&mut self.store.borrow_mut().work, t1, steps, watching)?;
-        watch.reached = done.t;
+        let done = model.advance_to(&mut self.store.borrow_mut().work, span, steps, watching)?;
+        watch.covered = done.t;
+        watch.complete = done.stop == Stop::Reached;
         watch.steps = done.steps as u32;
         Ok(watch)
     }
@@ -487,14 +498,13 @@ where
     /// The forecast from the latest reading `now` (already in the history), on the working
     /// copy.
     fn forecast_from(&mut self, now: &Accepted<C::T>) -> Result<Prediction<C::T>, Error> {
-        let hg = self
-            .forecast
-            .inflow_from(now, self.history(), self.gauge.max_depth())?;
-        self.restore_work();
         // From the channel's state: the reading's time, or later after a too-long interval.
         let now_t = self.routed.unwrap_or(now.t).max(now.t);
-        let end = now_t + self.forecast.horizon();
-        let watch = self.run(Self::boundaries(hg), (now_t, end))?;
+        let hg = self
+            .forecast
+            .inflow_from(now, self.history(), self.gauge.max_depth(), now_t)?;
+        self.restore_work();
+        let watch = self.run(Self::boundaries(hg), now_t, self.forecast.horizon())?;
         // The state now counts too (peak and arrival).
         let grid = &self.store().grid;
         let c = target_cell(grid, self.target);
@@ -513,7 +523,7 @@ where
             peak_depth: peak,
             peak_time,
             peak_bed_pressure: peak_pb,
-            covered: watch.reached - now_t,
+            covered: watch.covered,
             steps: watch.steps,
             level: self.thresholds.level(peak, lead),
         })

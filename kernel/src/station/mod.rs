@@ -36,6 +36,14 @@
 //! which every later reading would make longer (with a budget of 300 steps the example's 70 s
 //! outage locked the station out for good).
 //!
+//! The readings' times are the station's clock (s), typically seconds of uptime. The channel is
+//! routed on a clock of its own that starts at the latest reading (the inflow hydrograph's
+//! times are seconds after it), so a step sees the same times at any time of day: in f32 a
+//! clock of a year (3e7 s) resolves only 2 s, which a step of a tenth of a second could not move,
+//! and the routing would stall. Only the readings' own times carry the clock's resolution, and
+//! so do the arrival and peak times of a [`Prediction`] (the forecast itself is the same as
+//! at any other time).
+//!
 //! # Inflow
 //!
 //! The gauge is the upstream end of the channel, an inflow boundary ([`crate::fv::Bc::Inflow`])

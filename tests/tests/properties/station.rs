@@ -512,14 +512,19 @@ fn station_case<T: Real>(s: &Spec) -> R {
             }
             Some(a) => {
                 prop_assert!(p.peak_depth >= arrival_depth, "{p:?}");
-                prop_assert_eq!(
-                    a <= now,
-                    h_now >= arrival_depth,
+                // The forecast runs on a clock of its own from now; its arrival is reported on
+                // the readings' clock, now + the time into the forecast, which rounds to now
+                // where that clock is coarser than the time (1e12 s in f32 resolves 65536 s).
+                // Allowed only where the clock resolves no better than 1/8 s.
+                let coarse = now.to_f64().abs() * eps >= 0.125;
+                prop_assert!(
+                    (a <= now) == (h_now >= arrival_depth)
+                        || (a == now && coarse && h_now < arrival_depth),
                     "{:?}, depth now {:?}",
                     p,
                     h_now
                 );
-                if a > now {
+                if a > now || h_now < arrival_depth {
                     prop_assert!(within(a), "{p:?}: arrival after the forecast's end");
                 } else {
                     // The first crossing in the nowcast that began the stretch: after the
