@@ -9,3 +9,4 @@ pub mod maps;
 pub mod output;
 pub mod plot;
 pub mod raster;
+pub mod raster_file;

@@ -1,6 +1,6 @@
-//! Rasters: the DEMs and release rasters Talus reads and the maps it writes, as ESRI ASCII grids
-//! (`.asc`, here) or GeoTIFFs (`.tif`, [`super::geotiff`]), with the coordinate system of the
-//! input ([`Crs`]) so that QGIS opens them on the input's coordinates.
+//! Rasters: the DEMs and release rasters Talus reads and the maps it writes, their crops and
+//! resampling, and the ESRI ASCII grid (`.asc`); GeoTIFFs are [`super::geotiff`], and
+//! [`super::raster_file`] picks the format of a file and carries the input's coordinate system.
 //!
 //! The ESRI ASCII format is six header lines (`ncols`, `nrows`, `xllcorner` or `xllcenter`,
 //! `yllcorner` or `yllcenter`, `cellsize` or `dx` and `dy` as GDAL writes non-square cells,
@@ -8,11 +8,9 @@
 //! Talus's grids count rows from the south (j = 0 at the lower edge); the conversion is here and
 //! in [`super::geotiff`], nowhere else.
 
-use super::geotiff::{self, GeoKeys};
 use super::input::{self, escape};
 use crate::failure::Failure;
 use std::fmt::Write as _;
-use std::path::Path;
 
 /// Georeferencing of a grid: lower-left corner and cell sizes (m), in the CRS of the input.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -25,41 +23,6 @@ pub struct Georef {
     pub cellsize: f64,
     /// Cell size along y (m): `cellsize` for square cells.
     pub dy: f64,
-}
-
-/// The coordinate system of a terrain, carried to every output raster; its kind also chooses
-/// the format the rasters are written in ([`raster_files`]).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Crs {
-    /// WKT, from a `.prj` (an ESRI ASCII DEM's): the outputs are `.asc`, each with this `.prj`.
-    Wkt(String),
-    /// The GeoKeys of a GeoTIFF DEM (possibly none): the outputs are `.tif` with these keys.
-    GeoKeys(GeoKeys),
-}
-
-/// The file(s) that hold the raster `r` named `stem`, as (name, bytes): with a GeoTIFF's
-/// [`Crs::GeoKeys`] `stem.tif` carrying them; else `stem.asc`, followed by `stem.prj` with the
-/// WKT where there is one.
-pub fn raster_files(
-    stem: &str,
-    r: &Raster,
-    crs: Option<&Crs>,
-) -> Result<Vec<(String, Vec<u8>)>, Failure> {
-    Ok(match crs {
-        Some(Crs::GeoKeys(keys)) => vec![(format!("{stem}.tif"), geotiff::encode(r, keys)?)],
-        Some(Crs::Wkt(wkt)) => vec![
-            (format!("{stem}.asc"), r.to_asc().into_bytes()),
-            (format!("{stem}.prj"), wkt.clone().into_bytes()),
-        ],
-        None => vec![(format!("{stem}.asc"), r.to_asc().into_bytes())],
-    })
-}
-
-/// Whether `path` names a GeoTIFF (`.tif` or `.tiff`, any case).
-pub fn is_geotiff(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("tif") || e.eq_ignore_ascii_case("tiff"))
 }
 
 /// A raster with rows counted from the south: `data[j * ncols + i]`, NaN where there is no data.
@@ -195,15 +158,6 @@ impl Raster {
             },
             data,
         })
-    }
-
-    /// Reads a raster file: a GeoTIFF ([`is_geotiff`]: `.tif`, `.tiff`), else ESRI ASCII.
-    pub fn read(path: &Path) -> Result<Raster, Failure> {
-        if is_geotiff(path) {
-            return Ok(geotiff::read(path)?.0);
-        }
-        let text = input::read_text(path, "raster", input::MAX_DATA_BYTES)?;
-        Raster::parse(&text, &path.display().to_string())
     }
 
     /// The part of the raster with columns `i0..i1` and rows `j0..j1` (south-first indices).

@@ -31,7 +31,8 @@
 use crate::failure::Failure;
 use crate::io::maps::{self, DepthMap};
 use crate::io::output::{Table, write_all_atomic};
-use crate::io::raster::{Raster, raster_files};
+use crate::io::raster::Raster;
+use crate::io::raster_file::raster_files;
 use crate::scene::{Built, Scene};
 use crate::simulate::runout::{Runout, areas_above, runout};
 use crate::simulate::{RunResult, Snapshot, velocities};

@@ -58,7 +58,7 @@
 //! | `sweep.json` | the plan's text, the SHA-256 of the base scene and of every input file of the members, the talus version, the member count, the failures |
 //!
 //! The rasters are written as `talus run` writes its peak rasters
-//! ([`crate::io::raster::raster_files`]): GeoTIFF with the DEM's GeoKeys on a GeoTIFF DEM,
+//! ([`crate::io::raster_file::raster_files`]): GeoTIFF with the DEM's GeoKeys on a GeoTIFF DEM,
 //! else ESRI ASCII with the DEM's `.prj`; wall cells are NODATA. Every member must keep the base
 //! scene's grid (a member whose grid differs fails). All files are written as one set
 //! ([`crate::io::output::write_all_atomic`]) with `sweep.json` last.
