@@ -26,7 +26,7 @@ use talus_host::scene::cases;
 use talus_host::scene::{Material, Scene};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Water,
+    Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, StepReport, Water,
 };
 use talus_tests::fv::{
     Cells, HostSim, Sim, assert_kernel_matches_host, cell_average, kernel_grid, kernel_sim,
@@ -1432,4 +1432,128 @@ fn kernel_f32_fixed_k_cylinder_against_host_f64() {
 fn kernel_f64_granular_cylinder_is_bit_identical_to_the_host() {
     let steps = assert_kernel_matches_host::<40, 40>(&small_cylinder(), 1.0);
     eprintln!("cylinder 40x40 kernel f64 vs host: {steps} steps bit-identical");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. A line: one row between walls
+
+/// `name`'s case on `ny` rows (the release and the bed do not depend on y: every 1-D case), its
+/// probes dropped (they stand in the first row, which every `ny` has).
+fn rows_of(name: &str, ny: usize) -> HostSim {
+    let mut sc = scene(name);
+    assert_eq!(sc.grid.ny, 1, "{name} is a line");
+    sc.grid.ny = ny;
+    sc.probes.clear();
+    HostSim::from_scene(&sc).unwrap()
+}
+
+/// How many cells of `b` (`rows` rows) differ from the line `a` in some row, and the largest
+/// differences of depth (m) and momentum (m²/s).
+fn line_differences(a: &[Cell<f64>], b: &[Cell<f64>], rows: usize) -> (usize, f64, f64) {
+    let nx = a.len();
+    let (mut n, mut dh, mut dq) = (0, 0.0f64, 0.0f64);
+    for j in 0..rows {
+        for (p, q) in a.iter().zip(&b[j * nx..(j + 1) * nx]) {
+            n += usize::from(p != q);
+            dh = dh.max((p.h - q.h).abs());
+            dq = dq.max((p.hu - q.hu).abs()).max((p.hv - q.hv).abs());
+        }
+    }
+    (n, dh, dq)
+}
+
+/// A grid one cell wide between walls (ny = 1) is stepped as a line: no y faces and no y wave
+/// speed (`talus_kernel::fv::step`). With the same fixed Δt (below both CFL limits) its step is
+/// the 2-D step's on the same grid (`Model::with_line(false)`) to the bit, for every 1-D case:
+/// water (HLLC, van Leer, open edges), a granular mass (K active/passive, Coulomb friction,
+/// minmod, walls), Voellmy friction with entrainment, the Boussinesq correction. On one row the
+/// two walls' y faces are mirror images that cancel; what they added was the y wave speed.
+///
+/// On three rows of the same water flows (y-uniform, v = 0) the 2-D step gives every row the
+/// line's state to the bit too. A mass held by friction is not compared there: a dry film cell
+/// at rest gets the pressure of its neighbour through a wall face but not through a static face
+/// between two resting cells (`talus_kernel::fv::ops`, static faces), so the rows next to the
+/// walls take a y momentum of 1e-22 m²/s, which the Coulomb threshold and the K switch of a
+/// stopping mass amplify (measured: 2e-3 m after 300 steps of granular-stop).
+#[test]
+fn a_line_steps_as_the_2d_step() {
+    for (name, dt, steps) in [
+        ("ritter-dam-break", 1e-3, 300),
+        ("granular-stop", 2e-3, 300),
+        ("entrainment-slide", 2e-3, 300),
+        ("solitary-water", 4e-3, 200),
+    ] {
+        let mut line = rows_of(name, 1);
+        let mut plane = rows_of(name, 1);
+        plane.model = plane.model.clone().with_line(false);
+        let dts = vec![dt; steps];
+        let r1 = run_with_steps(&mut line, 0.0, &dts).unwrap();
+        let r2 = run_with_steps(&mut plane, 0.0, &dts).unwrap();
+        let a = line.state();
+        let moving = a.iter().filter(|c| c.hu != 0.0).count();
+        let (n, dh, dq) = line_differences(&a, &plane.state(), 1);
+        let courant = |r: &[StepReport<f64>]| r.iter().map(|r| r.courant).fold(0.0, f64::max);
+        eprintln!(
+            "{name}: {steps} steps of {dt} s, {moving} of {} cells moving: {n} cells of the 2-D \
+             step differ (|dh| {dh:e} m, |dq| {dq:e} m²/s); largest Courant number {:.3} (line), \
+             {:.3} (2-D)",
+            a.len(),
+            courant(&r1),
+            courant(&r2),
+        );
+        assert!(moving > 10, "{name}: {moving} cells moving");
+        assert_eq!(n, 0, "{name}");
+        assert!(
+            r1.iter()
+                .zip(&r2)
+                .all(|(x, y)| x.retries == 0 && y.retries == 0)
+        );
+        assert!(r1.iter().zip(&r2).all(|(x, y)| x.outflow == y.outflow));
+        if name == "ritter-dam-break" || name == "solitary-water" {
+            let mut wide = rows_of(name, 3);
+            run_with_steps(&mut wide, 0.0, &dts).unwrap();
+            let (n, dh, dq) = line_differences(&a, &wide.state(), 3);
+            eprintln!("{name} on 3 rows: {n} cells differ (|dh| {dh:e} m, |dq| {dq:e} m²/s)");
+            assert_eq!(n, 0, "{name} on 3 rows");
+        }
+    }
+}
+
+/// A line's time step counts no y wave speed: Ritter's dam break (the case: 400 cells, its own
+/// CFL steps to t = 1 s) takes 255 steps as a line and 394 as the 2-D step on the same row
+/// (`Model::with_line(false)`), whose wall faces carry the celerity (g h)^½ into
+/// Δt = cfl / (s_x/Δx + s_y/Δy): s_x is at most the front's 2c0 and s_y c0, a ratio of at least
+/// 3/2 (it would be 2 where the flow is still). The line's largest Courant number, s_x Δt/Δx at
+/// either stage, is at least the case's cfl = 0.45 and below the 0.5 that makes a step retry.
+/// Both runs converge to Ritter's solution (`ritter_dam_break_l1_error_falls_at_the_expected_order`
+/// runs the line).
+#[test]
+fn a_line_takes_no_y_wave_speed_into_its_time_step() {
+    let sc = scene("ritter-dam-break");
+    let steps = |line: bool| {
+        let mut sim = rows_of("ritter-dam-break", 1);
+        sim.model = sim.model.clone().with_line(line);
+        run_to(
+            &mut sim,
+            0.0,
+            sc.run.t_end,
+            sc.run.dt_max,
+            MAX_STEPS,
+            |_, _, _| {},
+        )
+        .unwrap()
+    };
+    let (line, plane) = (steps(true), steps(false));
+    eprintln!(
+        "ritter to t = {} s: {} steps as a line (largest Courant number {:.4}), {} as the 2-D \
+         step ({:.4}): ratio {:.3}",
+        sc.run.t_end,
+        line.steps,
+        line.max_courant,
+        plane.steps,
+        plane.max_courant,
+        plane.steps as f64 / line.steps as f64
+    );
+    assert!(plane.steps as f64 >= 1.5 * line.steps as f64);
+    assert!((0.45..0.5).contains(&line.max_courant));
 }

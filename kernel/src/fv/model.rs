@@ -146,6 +146,7 @@ pub struct Model<C: Config> {
     pub(crate) bcs: Boundaries<C::T>,
     pub(crate) dt_max: C::T,
     pub(crate) active: bool,
+    pub(crate) line: bool,
 }
 
 impl<C: Config> Model<C> {
@@ -164,6 +165,7 @@ impl<C: Config> Model<C> {
             bcs,
             dt_max: C::T::MAX,
             active: true,
+            line: true,
         }
     }
 
@@ -183,6 +185,19 @@ impl<C: Config> Model<C> {
     /// Whether a step works only on its active region ([`Self::with_active_region`]).
     pub fn active_region(&self) -> bool {
         self.active
+    }
+
+    /// The same stepping a grid one cell wide between walls south and north as a line (`true`,
+    /// the default: x faces only, and no y wave speed in Δt, [`super::step`]) or as any other
+    /// grid (`false`: y faces against the two walls). With the same Δt the states are the same
+    /// to the bit; the 2-D step is the reference the line is tested against.
+    pub fn with_line(self, line: bool) -> Self {
+        Model { line, ..self }
+    }
+
+    /// Whether a grid one cell wide between walls is stepped as a line ([`Self::with_line`]).
+    pub fn line(&self) -> bool {
+        self.line
     }
 
     /// The same with the boundaries `bcs` (a station's inflow changes with every reading).
@@ -250,6 +265,7 @@ impl<C: Config> Clone for Model<C> {
             bcs: self.bcs.clone(),
             dt_max: self.dt_max,
             active: self.active,
+            line: self.line,
         }
     }
 }
@@ -262,6 +278,7 @@ impl<C: Config> PartialEq for Model<C> {
             && self.bcs == o.bcs
             && self.dt_max == o.dt_max
             && self.active == o.active
+            && self.line == o.line
     }
 }
 
@@ -274,6 +291,7 @@ impl<C: Config> Debug for Model<C> {
             .field("bcs", &self.bcs)
             .field("dt_max", &self.dt_max)
             .field("active", &self.active)
+            .field("line", &self.line)
             .finish()
     }
 }

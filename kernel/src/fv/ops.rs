@@ -619,15 +619,18 @@ fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
     -g * (h_w + h_e) / T::from_u32(2) * (z_e - z_w) / delta
 }
 
-/// The rate of change dU/dt of cell (i, j) from the fluxes through its faces (west, east, south,
-/// north) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S; 0 in a solid cell.
+/// The rate of change dU/dt of cell (i, j) from the fluxes through its faces (west, east, and
+/// `y` = (south, north)) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S; 0 in a solid cell.
+/// Without `y` (a line, [`super::step`]) the rate is the x sweep's alone: no y flux, no y bed
+/// source.
 #[inline]
 pub(crate) fn cell_rate<C: Config>(
     m: &Model<C>,
     st: &StateRef<'_, C::T>,
     t: C::T,
     (i, j): (usize, usize),
-    [west, east, south, north]: [&FaceFlux<C::T>; 4],
+    [west, east]: [&FaceFlux<C::T>; 2],
+    y: Option<[&FaceFlux<C::T>; 2]>,
 ) -> [C::T; 3] {
     let zero = C::T::ZERO;
     if st.solid_at(i, j) {
@@ -638,15 +641,25 @@ pub(crate) fn cell_rate<C: Config>(
     let (dx, dy) = st.spacing;
     let (ii, jj) = (i as isize, j as isize);
     let edges = m.edges();
-    let cx = |q: isize| line_cell(st, edges, (Axis::X, j), ii, q, t);
-    let cy = |q: isize| line_cell(st, edges, (Axis::Y, i), jj, q, t);
+    let gh = (g, edges.gk, m.phys.h_dry());
     let mut rx = [zero; 3];
-    let mut ry = [zero; 3];
     for k in 0..3 {
         if let (Some(r), Some(&e), Some(&w)) = (rx.get_mut(k), east.left.get(k), west.right.get(k))
         {
             *r = -(e - w) / dx;
         }
+    }
+    if rc.order() > 1 {
+        let cx = |q: isize| line_cell(st, edges, (Axis::X, j), ii, q, t);
+        let x = [cx(ii - 2), cx(ii - 1), cx(ii), cx(ii + 1), cx(ii + 2)];
+        rx[1] += bed_source_along(x.each_ref(), rc, gh, dx);
+    }
+    let gx = to_grid(rx, Axis::X);
+    let Some([south, north]) = y else {
+        return gx;
+    };
+    let mut ry = [zero; 3];
+    for k in 0..3 {
         if let (Some(r), Some(&n), Some(&s)) =
             (ry.get_mut(k), north.left.get(k), south.right.get(k))
         {
@@ -654,14 +667,11 @@ pub(crate) fn cell_rate<C: Config>(
         }
     }
     if rc.order() > 1 {
-        let gh = (g, edges.gk, m.phys.h_dry());
-        let x = [cx(ii - 2), cx(ii - 1), cx(ii), cx(ii + 1), cx(ii + 2)];
+        let cy = |q: isize| line_cell(st, edges, (Axis::Y, i), jj, q, t);
         let y = [cy(jj - 2), cy(jj - 1), cy(jj), cy(jj + 1), cy(jj + 2)];
-        let (x, y) = (x.each_ref(), y.each_ref());
-        rx[1] += bed_source_along(x, rc, gh, dx);
-        ry[1] += bed_source_along(y, rc, gh, dy);
+        ry[1] += bed_source_along(y.each_ref(), rc, gh, dy);
     }
-    let (gx, gy) = (to_grid(rx, Axis::X), to_grid(ry, Axis::Y));
+    let gy = to_grid(ry, Axis::Y);
     [gx[0] + gy[0], gx[1] + gy[1], gx[2] + gy[2]]
 }
 

@@ -4,7 +4,7 @@
 //! # One step ([`Model::step`])
 //!
 //! From the state U⁰ at time t, with Δt = cfl / (s_x/Δx + s_y/Δy) from the first stage's largest
-//! face wave speeds, capped at the step's and the model's largest Δt:
+//! face wave speeds (s_y = 0 on a line, below), capped at the step's and the model's largest Δt:
 //!
 //! ```text
 //! U¹    = U⁰ + Δt R(U⁰)                  first stage; a cell at rest also rubbed (ops::first_stage)
@@ -27,6 +27,20 @@
 //! row: every x face is computed once, every y face once per strip (a strip computes the south
 //! faces of its first row, which the strip below also computes as its north faces), and the
 //! values do not depend on the strips: kernel and host agree to the last bit.
+//!
+//! # A line
+//!
+//! A grid one cell wide (ny = 1) with walls south and north is a 1-D channel, and is stepped as a
+//! line: the rates pass computes its x faces only, each cell's rate is the x sweep's
+//! −(F_e − F_w)/Δx + S_x, and Δt = cfl Δx / s_x. The 2-D step would add two wall faces per
+//! cell whose states are mirror images of each other: for a flow without y momentum (v = 0, the
+//! only state a 1-D case has) their fluxes cancel and the y bed source is zero, so the state is
+//! the 2-D step's to the bit for the same Δt (tested on every 1-D case against
+//! [`Model::with_line`]`(false)`); but their wave speed, the celerity (g h)^½, entered
+//! Δt = cfl / (s_x/Δx + s_y/Δy), and a line took up to twice the steps it needs. The line
+//! carries a y momentum along x as its tangential momentum (the 2-D step would reflect it
+//! between the walls). The dispersive part needs nothing of its own: on one row its two
+//! components decouple ([`super::nh`]).
 //!
 //! # The active region
 //!
@@ -410,6 +424,16 @@ impl<C: Config> Model<C> {
         }
     }
 
+    /// Whether a grid of `ny` rows is a line: one row between walls south and north, stepped
+    /// in x alone (module documentation).
+    #[inline]
+    pub(crate) fn is_line(&self, ny: usize) -> bool {
+        self.line
+            && ny == 1
+            && matches!(self.bcs.south, Bc::Wall)
+            && matches!(self.bcs.north, Bc::Wall)
+    }
+
     /// The dispersive part's momentum rate of the state `st` added to `rate`.
     fn add_dispersion<X: Executor>(
         &self,
@@ -431,7 +455,7 @@ impl<C: Config> Model<C> {
     }
 
     /// The rate dU/dt of every cell of `st` into `rate` (added to it with `accumulate`: Heun's
-    /// second stage); returns the largest x- and y-face wave speeds. `faces` is one row of
+    /// second stage); returns the largest x- and y-face wave speeds (no y faces on a line: 0). `faces` is one row of
     /// face fluxes: the south faces of the row being done, rolled north (module documentation).
     /// Only the cells in `spans` (the active region) get a rate; a south face is computed
     /// afresh where the row below did not compute it as its north face.
@@ -448,6 +472,7 @@ impl<C: Config> Model<C> {
     ) -> (C::T, C::T) {
         let nx = st.nx;
         let zero = C::T::ZERO;
+        let line = self.is_line(st.ny);
         let strip = |first: usize,
                      data: Spanned<'_, Rows<'_, [C::T; 3]>>,
                      south: &mut [FaceFlux<C::T>]| {
@@ -470,20 +495,30 @@ impl<C: Config> Model<C> {
                     continue;
                 };
                 below = [lo, hi];
+                let mut west = x_face(self, st, t, lo, j);
+                sx = sx.max(west.speed);
+                if line {
+                    for (i, r) in (lo..).zip(row.iter_mut()) {
+                        let east = x_face(self, st, t, i + 1, j);
+                        sx = sx.max(east.speed);
+                        let cr = cell_rate(self, st, t, (i, j), [&west, &east], None);
+                        *r = if accumulate { sum(r, &cr) } else { cr };
+                        west = east;
+                    }
+                    continue;
+                }
                 for (i, s) in (lo..).zip(south.iter_mut()) {
                     if !(done[0] <= i && i < done[1]) {
                         *s = y_face(self, st, t, i, j);
                         sy = sy.max(s.speed);
                     }
                 }
-                let mut west = x_face(self, st, t, lo, j);
-                sx = sx.max(west.speed);
                 for (i, (r, s)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
                     let east = x_face(self, st, t, i + 1, j);
                     let north = y_face(self, st, t, i, j + 1);
                     sx = sx.max(east.speed);
                     sy = sy.max(north.speed);
-                    let cr = cell_rate(self, st, t, (i, j), [&west, &east, s, &north]);
+                    let cr = cell_rate(self, st, t, (i, j), [&west, &east], Some([s, &north]));
                     *r = if accumulate { sum(r, &cr) } else { cr };
                     west = east;
                     *s = north;
