@@ -334,12 +334,12 @@ fn the_embassy_station_is_the_host_station_bit_for_bit() {
 
 /// A budget too small to route an interval in one reading does not lock the station out: the
 /// reading is skipped (`too-long`), the channel keeps the part it was routed, and the next
-/// readings route on from there until the station has caught up. With a budget of 300 steps the
+/// readings route on from there until the station has caught up. With a budget of 200 steps the
 /// example's 70 s outage before t = 470 s cannot be routed at once; before the channel kept its
 /// partial routing, that reading and every one after it were `too-long`.
 #[test]
 fn a_station_catches_up_after_an_interval_longer_than_its_budget() {
-    let mut st = budgeted(300);
+    let mut st = budgeted(200);
     let flags: Vec<&str> = torrent_100::READINGS
         .iter()
         .map(|r| st.route(*r).unwrap().flag.name())
@@ -386,3 +386,4 @@ fn budgeted(max_steps: u32) -> torrent_100::SiteStation {
     )
     .unwrap()
 }
+

@@ -33,8 +33,8 @@
 //! keeps the state it was routed to, at the time it reached, the readings before that time are
 //! skipped as behind it, and the next one routes on from there. So the channel catches up, a
 //! budget's worth per reading, instead of starting the same interval again at every reading,
-//! which every later reading would make longer (with a budget of 300 steps the example's 70 s
-//! outage locked the station out for good).
+//! which every later reading would make longer (with a budget of 200 steps the example's 70 s
+//! outage would lock the station out for good).
 //!
 //! # Inflow
 //!

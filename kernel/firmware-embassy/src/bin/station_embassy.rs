@@ -43,7 +43,7 @@ mod torrent;
 /// level once it is there, not to see the pile-up that a 10-minute forecast sees coming. A
 /// forecast costs about 4.8e8 instructions instead of 4.1e9 (2.9 s at 168 MHz instead of 24 s),
 /// the whole example 1.1e10 (about 30 s under QEMU). The routing's longest interval, the 70 s
-/// outage before t = 470 s, needs more than 300 steps: with fewer, that reading is `too-long`
+/// outage before t = 470 s, needs more than 250 steps: with fewer, that reading is `too-long`
 /// and, every later interval being longer still, so is each reading after it.
 pub const BUDGET: u32 = 400;
 
