@@ -386,4 +386,3 @@ fn budgeted(max_steps: u32) -> torrent_100::SiteStation {
     )
     .unwrap()
 }
-

@@ -19,9 +19,7 @@ pub use nh::{HostNhScratch, NhCarried};
 
 use serde::{Deserialize, Serialize};
 
-use talus_kernel::fv::{
-    Arrays, Cell, FaceFlux, GridMut, NhMut, NhRef, NhStore, Storage, check_cell,
-};
+use talus_kernel::fv::{Arrays, Cell, Face, GridMut, NhMut, NhRef, NhStore, Storage, check_cell};
 use talus_kernel::{Error, Real, limits};
 
 /// A grid of `nx` × `ny` cells of size `dx` × `dy` (m) with its bed, state, time, the step's
@@ -39,7 +37,7 @@ pub struct HostGrid<T> {
     zb: Vec<T>,
     start: Vec<Cell<T>>,
     rate: Vec<[T; 3]>,
-    faces: Vec<FaceFlux<T>>,
+    faces: Vec<Face<T>>,
     spans: Vec<[usize; 2]>,
     solid: Vec<bool>,
     erodible: Vec<T>,
@@ -81,7 +79,7 @@ impl<T: Real> HostGrid<T> {
             zb,
             start: vec![Cell::default(); n],
             rate: vec![[T::ZERO; 3]; n],
-            faces: vec![FaceFlux::default(); nx],
+            faces: vec![Face::default(); nx],
             spans: vec![[0; 2]; ny],
             solid: Vec::new(),
             erodible: Vec::new(),

@@ -5,7 +5,7 @@ use super::entrain::ErodibleStore;
 use super::exec::Serial;
 use super::model::Storage;
 use super::nh::{NhMut, NhRef, NhStore};
-use super::riemann::FaceFlux;
+use super::ops::Face;
 use super::view::{Arrays, GridMut};
 use crate::{Error, Real, limits};
 
@@ -16,16 +16,16 @@ use crate::{Error, Real, limits};
 ///
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
-/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 28 NX bytes and 2 NY + a few words: the
+/// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 44 NX bytes and 2 NY + a few words: the
 /// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
-/// face fluxes and the active region's span of each row ([`super::step`]).
+/// faces ([`super::Face`]) and the active region's span of each row ([`super::step`]).
 #[derive(Debug, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     cells: [[Cell<T>; NX]; NY],
     zb: [[T; NX]; NY],
     start: [[Cell<T>; NX]; NY],
     rate: [[[T; 3]; NX]; NY],
-    faces: [FaceFlux<T>; NX],
+    faces: [Face<T>; NX],
     spans: [[usize; 2]; NY],
     solid: [[bool; NX]; NY],
     any_solid: bool,
@@ -103,7 +103,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             zb: [[T::ZERO; NX]; NY],
             start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
-            faces: [FaceFlux::ZERO; NX],
+            faces: [Face::ZERO; NX],
             spans: [[0; 2]; NY],
             solid: [[false; NX]; NY],
             any_solid: false,
@@ -132,7 +132,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
         for row in self.rate.iter_mut() {
             row.fill([T::ZERO; 3]);
         }
-        self.faces.fill(FaceFlux::default());
+        self.faces.fill(Face::default());
         self.spans.fill([0; 2]);
         for row in self.solid.iter_mut() {
             row.fill(false);

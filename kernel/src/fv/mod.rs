@@ -89,7 +89,7 @@ pub use nh::{
     Boussinesq, Dispersion, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef, NhScratch, NhStore,
     Stage,
 };
-pub use ops::{COURANT_LIMIT, MAX_RETRIES};
+pub use ops::{COURANT_LIMIT, Face, MAX_RETRIES};
 pub use physics::Physics;
 pub use reconstruct::{
     FirstOrder, GeneralizedMinmod, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer,

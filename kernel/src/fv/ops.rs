@@ -53,11 +53,20 @@
 //!   lost mass while its speed grew by 12 m/s² to 2500 m/s. With its own η the wet side drains
 //!   at h* = min(η − z*, h), as a first-order scheme would. A lake's shore is not affected: its
 //!   dry neighbours lie above the surface;
-//! * the bed source of a cell takes a five-cell line because its face
-//!   values depend on the rules of both of its faces.
+//! * the bed source of a cell takes its face values from its two faces, each made by that
+//!   face's rule: the values the face's flux was made from (below).
 //!
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
 //! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
+//!
+//! # Each face once
+//!
+//! A face's rule (the margin, the jump, the shoreline and the own-η tests of four cells) and its
+//! reconstructed values are made once per stage, by the flux ([`Face`]): the value of a cell at
+//! one of its faces depends on that face's rule alone, so the bed source of the cell, from its
+//! own values at its two faces, reads them from the two faces: no rule and no face value is
+//! built twice in a stage. Each value is the same operations on the same cells as a
+//! reconstruction of the cell's own five-cell line, so the results are the same to the bit.
 //!
 //! # Solid cells
 //!
@@ -313,7 +322,7 @@ fn line_face<C: Config>(
     (axis, line): (Axis, usize),
     f: usize,
     is_static: bool,
-) -> FaceFlux<C::T> {
+) -> Face<C::T> {
     let k = f as isize;
     let n = st.len(axis) as isize;
     let (sl, sr) = if st.solid.is_empty() {
@@ -325,7 +334,7 @@ fn line_face<C: Config>(
         (false, false) => (k - 1, k),
         (true, false) if k < n => (k, k),
         (false, true) if k > 0 => (k - 1, k - 1),
-        _ => return FaceFlux::ZERO,
+        _ => return Face::ZERO,
     };
     let (lower, upper) = match axis {
         Axis::X => (Edge::West, Edge::East),
@@ -359,6 +368,29 @@ pub(crate) enum Wall {
     Left,
     /// The right (upper) side is the wall.
     Right,
+}
+
+/// A face of the step's rates pass: its flux, and the depth and surface (h, η) (m) that each side
+/// reconstructs there, from which the cell on that side takes its bed source
+/// (`bed_source_along`). Made once per face and stage (module documentation); the step keeps
+/// the south faces of a row in the storage's face row ([`super::view::Arrays::faces`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Face<T> {
+    /// The flux.
+    pub flux: FaceFlux<T>,
+    /// (h, η) of the low-index side at the face (m).
+    pub left: [T; 2],
+    /// (h, η) of the high-index side at the face (m).
+    pub right: [T; 2],
+}
+
+impl<T: Real> Face<T> {
+    /// No flux, no depth.
+    pub const ZERO: Self = Face {
+        flux: FaceFlux::ZERO,
+        left: [T::ZERO; 2],
+        right: [T::ZERO; 2],
+    };
 }
 
 /// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
@@ -493,14 +525,15 @@ fn jump<T: Real>(cells: [&LineCell<T>; 4], gk: T, hd: T) -> bool {
         .any(|w| matches!(w, [1, x] if *x != 1) || matches!(w, [x, -1] if *x != -1))
 }
 
-/// The face flux from the stencil of the four cells around the face, in the line frame.
+/// The face flux from the stencil of the four cells around the face, in the line frame, with
+/// the two sides' reconstructed depth and surface there.
 #[inline]
 pub(crate) fn face_flux<C: Config>(
     m: &Model<C>,
     s: &[LineCell<C::T>; 4],
     is_static: bool,
     wall: Wall,
-) -> FaceFlux<C::T> {
+) -> Face<C::T> {
     let [c0, c1, c2, c3] = s;
     let phys = &m.phys;
     let hd = phys.h_dry();
@@ -528,7 +561,7 @@ pub(crate) fn face_flux<C: Config>(
         (Some(l), Some(r)) => (l, r),
         (Some(l), None) => (l, mirror(l)),
         (None, Some(r)) => (mirror(r), r),
-        (None, None) => return FaceFlux::ZERO,
+        (None, None) => return Face::ZERO,
     };
     let (z_l, z_r) = (eta_l - h_l, eta_r - h_r);
     let z_star = z_l.max(z_r).min(eta_l.min(eta_r));
@@ -566,10 +599,14 @@ pub(crate) fn face_flux<C: Config>(
             [f0, m, f2]
         }
     };
-    FaceFlux {
-        left: side(c1, f1 + half_g * (h_l + hl_s) * (z_star - z_l)),
-        right: side(c2, f1 + half_g * (h_r + hr_s) * (z_star - z_r)),
-        speed,
+    Face {
+        flux: FaceFlux {
+            left: side(c1, f1 + half_g * (h_l + hl_s) * (z_star - z_l)),
+            right: side(c2, f1 + half_g * (h_r + hr_s) * (z_star - z_r)),
+            speed,
+        },
+        left: [h_l, eta_l],
+        right: [h_r, eta_r],
     }
 }
 
@@ -581,7 +618,7 @@ pub(crate) fn x_face<C: Config>(
     t: C::T,
     f: usize,
     j: usize,
-) -> FaceFlux<C::T> {
+) -> Face<C::T> {
     let is_static = f > 0 && f < st.nx && st.at_rest(f - 1, j) && st.at_rest(f, j);
     line_face(m, st, t, (Axis::X, j), f, is_static)
 }
@@ -594,65 +631,50 @@ pub(crate) fn y_face<C: Config>(
     t: C::T,
     i: usize,
     f: usize,
-) -> FaceFlux<C::T> {
+) -> Face<C::T> {
     let is_static = f > 0 && f < st.ny && st.at_rest(i, f - 1) && st.at_rest(i, f);
     line_face(m, st, t, (Axis::Y, i), f, is_static)
 }
 
 /// The centred bed-slope source of a cell along one line, −g (h_w + h_e)/2 (z_e − z_w)/Δ, from its
-/// own reconstructed face values (zero at first order), as the normal-momentum rate; `line` is
-/// the cell with two neighbours on each side.
+/// own reconstructed face values (h, η) at its west face `w` and its east face `e` (zero at first
+/// order, where they are the cell's own), as the normal-momentum rate.
 #[inline]
-fn bed_source_along<T: Real, Rc: Reconstruction<T>>(
-    line: [&LineCell<T>; 5],
-    rc: &Rc,
-    (g, gk, hd): (T, T, T),
-    delta: T,
-) -> T {
-    let [a2, a, b, c, c2] = line;
-    let rules = (
-        face_rule([a2, a, b, c], rc, (gk, hd)),
-        face_rule([a, b, c, c2], rc, (gk, hd)),
-    );
-    let [(h_w, h_e), (eta_w, eta_e), _, _] = faces([a, b, c], rc, hd, rules);
+fn bed_source_along<T: Real>([h_w, eta_w]: [T; 2], [h_e, eta_e]: [T; 2], g: T, delta: T) -> T {
     let (z_w, z_e) = (eta_w - h_w, eta_e - h_e);
     -g * (h_w + h_e) / T::from_u32(2) * (z_e - z_w) / delta
 }
 
-/// The rate of change dU/dt of cell (i, j) from the fluxes through its faces (west, east, and
-/// `y` = (south, north)) and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S; 0 in a solid cell.
-/// Without `y` (a line, [`super::step`]) the rate is the x sweep's alone: no y flux, no y bed
-/// source.
+/// The rate of change dU/dt of cell (i, j) from its faces (west, east, and `y` = (south, north))
+/// and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S, S the bed source of the cell's own face
+/// values, which its faces carry (each face reconstructed once, module documentation); 0 in a
+/// solid cell. Without `y` (a line, [`super::step`]) the rate is the x sweep's alone: no y flux,
+/// no y bed source.
 #[inline]
 pub(crate) fn cell_rate<C: Config>(
     m: &Model<C>,
     st: &StateRef<'_, C::T>,
-    t: C::T,
     (i, j): (usize, usize),
-    [west, east]: [&FaceFlux<C::T>; 2],
-    y: Option<[&FaceFlux<C::T>; 2]>,
+    [west, east]: [&Face<C::T>; 2],
+    y: Option<[&Face<C::T>; 2]>,
 ) -> [C::T; 3] {
     let zero = C::T::ZERO;
     if st.solid_at(i, j) {
         return [zero; 3];
     }
     let g = m.phys.g();
-    let rc = m.scheme.recon();
+    let second = m.scheme.recon().order() > 1;
     let (dx, dy) = st.spacing;
-    let (ii, jj) = (i as isize, j as isize);
-    let edges = m.edges();
-    let gh = (g, edges.gk, m.phys.h_dry());
     let mut rx = [zero; 3];
     for k in 0..3 {
-        if let (Some(r), Some(&e), Some(&w)) = (rx.get_mut(k), east.left.get(k), west.right.get(k))
+        if let (Some(r), Some(&e), Some(&w)) =
+            (rx.get_mut(k), east.flux.left.get(k), west.flux.right.get(k))
         {
             *r = -(e - w) / dx;
         }
     }
-    if rc.order() > 1 {
-        let cx = |q: isize| line_cell(st, edges, (Axis::X, j), ii, q, t);
-        let x = [cx(ii - 2), cx(ii - 1), cx(ii), cx(ii + 1), cx(ii + 2)];
-        rx[1] += bed_source_along(x.each_ref(), rc, gh, dx);
+    if second {
+        rx[1] += bed_source_along(west.right, east.left, g, dx);
     }
     let gx = to_grid(rx, Axis::X);
     let Some([south, north]) = y else {
@@ -660,16 +682,16 @@ pub(crate) fn cell_rate<C: Config>(
     };
     let mut ry = [zero; 3];
     for k in 0..3 {
-        if let (Some(r), Some(&n), Some(&s)) =
-            (ry.get_mut(k), north.left.get(k), south.right.get(k))
-        {
+        if let (Some(r), Some(&n), Some(&s)) = (
+            ry.get_mut(k),
+            north.flux.left.get(k),
+            south.flux.right.get(k),
+        ) {
             *r = -(n - s) / dy;
         }
     }
-    if rc.order() > 1 {
-        let cy = |q: isize| line_cell(st, edges, (Axis::Y, i), jj, q, t);
-        let y = [cy(jj - 2), cy(jj - 1), cy(jj), cy(jj + 1), cy(jj + 2)];
-        ry[1] += bed_source_along(y.each_ref(), rc, gh, dy);
+    if second {
+        ry[1] += bed_source_along(south.right, north.left, g, dy);
     }
     let gy = to_grid(ry, Axis::Y);
     [gx[0] + gy[0], gx[1] + gy[1], gx[2] + gy[2]]

@@ -26,7 +26,9 @@
 //! rows at once (the host) or all rows in order (the kernel). The rates pass rolls along each
 //! row: every x face is computed once, every y face once per strip (a strip computes the south
 //! faces of its first row, which the strip below also computes as its north faces), and the
-//! values do not depend on the strips: kernel and host agree to the last bit.
+//! values do not depend on the strips: kernel and host agree to the last bit. A face is
+//! reconstructed once per stage, its rule and face values with it: the flux and the bed source
+//! of the cells on both sides read them ([`super::ops::Face`]).
 //!
 //! # A line
 //!
@@ -77,10 +79,9 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
-    sum, time_step, x_face, y_face,
+    COURANT_LIMIT, Face, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap,
+    rub, sum, time_step, x_face, y_face,
 };
-use super::riemann::FaceFlux;
 use super::view::{Arrays, GridMut, StateRef};
 use crate::{Error, NoSolution, Real, limits};
 use core::ops::ControlFlow;
@@ -347,10 +348,10 @@ impl<C: Config> Model<C> {
         if open(&b.west) || open(&b.east) {
             for (j, span) in spans.iter().enumerate().take(ny) {
                 if open(&b.east) && inside(Some(span), nx - 1) {
-                    q += dy * x_face(self, st, t, nx, j).left[0];
+                    q += dy * x_face(self, st, t, nx, j).flux.left[0];
                 }
                 if open(&b.west) && inside(Some(span), 0) {
-                    q -= dy * x_face(self, st, t, 0, j).right[0];
+                    q -= dy * x_face(self, st, t, 0, j).flux.right[0];
                 }
             }
         }
@@ -358,10 +359,10 @@ impl<C: Config> Model<C> {
             let (first, last) = (spans.first(), spans.get(ny.saturating_sub(1)));
             for i in 0..nx {
                 if open(&b.north) && inside(last, i) {
-                    q += dx * y_face(self, st, t, i, ny).left[0];
+                    q += dx * y_face(self, st, t, i, ny).flux.left[0];
                 }
                 if open(&b.south) && inside(first, i) {
-                    q -= dx * y_face(self, st, t, i, 0).right[0];
+                    q -= dx * y_face(self, st, t, i, 0).flux.right[0];
                 }
             }
         }
@@ -455,16 +456,17 @@ impl<C: Config> Model<C> {
     }
 
     /// The rate dU/dt of every cell of `st` into `rate` (added to it with `accumulate`: Heun's
-    /// second stage); returns the largest x- and y-face wave speeds (no y faces on a line: 0). `faces` is one row of
-    /// face fluxes: the south faces of the row being done, rolled north (module documentation).
-    /// Only the cells in `spans` (the active region) get a rate; a south face is computed
-    /// afresh where the row below did not compute it as its north face.
+    /// second stage); returns the largest x- and y-face wave speeds (no y faces on a line: 0).
+    /// `faces` is one row of faces, their fluxes and face values: the south faces of the row
+    /// being done, rolled north (module documentation); the west face of a cell is its west
+    /// neighbour's east face. Only the cells in `spans` (the active region) get a rate; a south
+    /// face is computed afresh where the row below did not compute it as its north face.
     #[allow(clippy::too_many_arguments)]
     fn rates<X: Executor>(
         &self,
         st: &StateRef<'_, C::T>,
         rate: &mut [[C::T; 3]],
-        faces: &mut [FaceFlux<C::T>],
+        faces: &mut [Face<C::T>],
         spans: &[[usize; 2]],
         exec: X,
         t: C::T,
@@ -475,7 +477,7 @@ impl<C: Config> Model<C> {
         let line = self.is_line(st.ny);
         let strip = |first: usize,
                      data: Spanned<'_, Rows<'_, [C::T; 3]>>,
-                     south: &mut [FaceFlux<C::T>]| {
+                     south: &mut [Face<C::T>]| {
             let (rows, spans) = data.into_parts();
             let (mut sx, mut sy) = (zero, zero);
             let south = south.get_mut(..nx).unwrap_or_default();
@@ -496,12 +498,12 @@ impl<C: Config> Model<C> {
                 };
                 below = [lo, hi];
                 let mut west = x_face(self, st, t, lo, j);
-                sx = sx.max(west.speed);
+                sx = sx.max(west.flux.speed);
                 if line {
                     for (i, r) in (lo..).zip(row.iter_mut()) {
                         let east = x_face(self, st, t, i + 1, j);
-                        sx = sx.max(east.speed);
-                        let cr = cell_rate(self, st, t, (i, j), [&west, &east], None);
+                        sx = sx.max(east.flux.speed);
+                        let cr = cell_rate(self, st, (i, j), [&west, &east], None);
                         *r = if accumulate { sum(r, &cr) } else { cr };
                         west = east;
                     }
@@ -510,15 +512,15 @@ impl<C: Config> Model<C> {
                 for (i, s) in (lo..).zip(south.iter_mut()) {
                     if !(done[0] <= i && i < done[1]) {
                         *s = y_face(self, st, t, i, j);
-                        sy = sy.max(s.speed);
+                        sy = sy.max(s.flux.speed);
                     }
                 }
                 for (i, (r, s)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
                     let east = x_face(self, st, t, i + 1, j);
                     let north = y_face(self, st, t, i, j + 1);
-                    sx = sx.max(east.speed);
-                    sy = sy.max(north.speed);
-                    let cr = cell_rate(self, st, t, (i, j), [&west, &east], Some([s, &north]));
+                    sx = sx.max(east.flux.speed);
+                    sy = sy.max(north.flux.speed);
+                    let cr = cell_rate(self, st, (i, j), [&west, &east], Some([s, &north]));
                     *r = if accumulate { sum(r, &cr) } else { cr };
                     west = east;
                     *s = north;

@@ -7,7 +7,7 @@
 //! from the south, x fastest.
 
 use super::cell::{Axis, Cell, LineCell};
-use super::riemann::FaceFlux;
+use super::ops::Face;
 use crate::{Error, Real};
 
 /// A grid's state as the passes of a step read it: size, spacing, cells, bed, and the state at
@@ -118,8 +118,8 @@ pub struct Arrays<'a, T> {
     pub start: &'a mut [Cell<T>],
     /// Work: the rate of the state.
     pub rate: &'a mut [[T; 3]],
-    /// Work: one row of face fluxes.
-    pub faces: &'a mut [FaceFlux<T>],
+    /// Work: one row of faces (their fluxes and face values, [`Face`]).
+    pub faces: &'a mut [Face<T>],
     /// The erodible depth of each cell (m, [`super::entrain`]); empty where the storage has no
     /// erodible layer.
     pub erodible: &'a mut [T],
