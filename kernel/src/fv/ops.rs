@@ -393,51 +393,50 @@ impl<T: Real> Face<T> {
     };
 }
 
-/// The reconstructed values of cell `b` at its west and east faces: (h, η, u, v) each as
-/// (west, east), by the rules of the two faces ([`face_rule`]): h, u and v are the cell's own
-/// values at a margin face, and η is reconstructed (η = z_b in a dry cell) unless the rule gives
-/// `b` its own η there.
+/// The reconstructed values (h, η, u, v) of cell `b` at one of its faces, its `east` one (b is
+/// the face's left cell) or its west one, by that face's rule ([`face_rule`]): h, u and v are
+/// the cell's own values at a margin face, and η is reconstructed (η = z_b in a dry cell) unless
+/// the rule gives `b` its own η there. `u` holds the normal velocities of a, b, c.
 #[inline]
-fn faces<T: Real, Rc: Reconstruction<T>>(
+fn face_values<T: Real, Rc: Reconstruction<T>>(
     [a, b, c]: [&LineCell<T>; 3],
+    [ua, ub, uc]: [T; 3],
     rc: &Rc,
     hd: T,
-    (west, east): (FaceRule, FaceRule),
-) -> [(T, T); 4] {
-    let (first_w, first_e) = (west.margin, east.margin);
-    let u = |x: &LineCell<T>| velocity(x.qn, x.h, hd);
+    (rule, east): (FaceRule, bool),
+) -> (T, T, T, T) {
     let v = |x: &LineCell<T>| velocity(x.qt, x.h, hd);
-    // Each face value by its own face's rule: the shoreline's reconstruction where it is one.
+    // The shoreline's reconstruction where the face is one.
     let recon = |a: T, b: T, c: T| {
-        let (w, e) = rc.faces(a, b, c);
-        if Rc::SHORE_DIFFERS && (west.shore || east.shore) {
-            let (ws, es) = rc.faces_at_shore(a, b, c);
-            (
-                if west.shore { ws } else { w },
-                if east.shore { es } else { e },
-            )
+        let (w, e) = if Rc::SHORE_DIFFERS && rule.shore {
+            rc.faces_at_shore(a, b, c)
         } else {
-            (w, e)
-        }
+            rc.faces(a, b, c)
+        };
+        if east { e } else { w }
     };
     let eta_b = b.h + b.z;
-    let (eta_w, eta_e) = recon(a.h + a.z, eta_b, c.h + c.z);
     // b is the right cell of its west face and the left cell of its east face.
-    let eta = (
-        if west.eta_first.1 { eta_b } else { eta_w },
-        if east.eta_first.0 { eta_b } else { eta_e },
-    );
-    let (ub, vb) = (u(b), v(b));
-    if first_w && first_e {
-        return [(b.h, b.h), eta, (ub, ub), (vb, vb)];
+    let own = if east {
+        rule.eta_first.0
+    } else {
+        rule.eta_first.1
+    };
+    let eta = if own {
+        eta_b
+    } else {
+        recon(a.h + a.z, eta_b, c.h + c.z)
+    };
+    let vb = v(b);
+    if rule.margin {
+        return (b.h, eta, ub, vb);
     }
-    let pick = |(w, e): (T, T), x: T| (if first_w { x } else { w }, if first_e { x } else { e });
-    [
-        pick(recon(a.h, b.h, c.h), b.h),
+    (
+        recon(a.h, b.h, c.h),
         eta,
-        pick(recon(u(a), ub, u(c)), ub),
-        pick(recon(v(a), vb, v(c)), vb),
-    ]
+        recon(ua, ub, uc),
+        recon(v(a), vb, v(c)),
+    )
 }
 
 /// How the face between the middle two of four consecutive cells is reconstructed: whether it
@@ -541,17 +540,10 @@ pub(crate) fn face_flux<C: Config>(
     let v = |c: &LineCell<C::T>| velocity(c.qt, c.h, hd);
     let (u0, u1, u2, u3) = (u(c0), u(c1), u(c2), u(c3));
     let rc = m.scheme.recon();
-    // The east face of c1 and the west face of c2. Only the rule of this face matters for the
-    // values at it; the other face of each cell gets the same rule, unused.
+    // The east face of c1 and the west face of c2, by this face's rule.
     let rule = face_rule([c0, c1, c2, c3], rc, (m.edges().gk, hd));
-    let left = || {
-        let [(_, h), (_, eta), (_, u), (_, v)] = faces([c0, c1, c2], rc, hd, (rule, rule));
-        (h, eta, u, v)
-    };
-    let right = || {
-        let [(h, _), (eta, _), (u, _), (v, _)] = faces([c1, c2, c3], rc, hd, (rule, rule));
-        (h, eta, u, v)
-    };
+    let left = || face_values([c0, c1, c2], [u0, u1, u2], rc, hd, (rule, true));
+    let right = || face_values([c1, c2, c3], [u1, u2, u3], rc, hd, (rule, false));
     // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
     let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
     // Each side's values made once (one copy of each in the code).
