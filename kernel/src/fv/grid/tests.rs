@@ -471,7 +471,8 @@ fn reset_in_place_is_new_and_leaves_the_grid_alone_on_bad_input() {
 
 /// A channel whose ends are solid cells is the channel between edge walls, bit for bit: a dam
 /// break of N cells between walls against the same N cells with two solid cells at each end
-/// (and open edges beyond them), along x and along y.
+/// (and open edges beyond them), along x (as a line, and as the 2-D step on the same row) and
+/// along y.
 #[test]
 fn solid_cells_are_walls_bit_for_bit() {
     const N: usize = 40;
@@ -480,41 +481,53 @@ fn solid_cells_are_walls_bit_for_bit() {
     let depth = |k: usize| if k < N / 3 { 1.0 } else { 0.1 };
     let phys = Physics::new(G, Water, Frictionless, 1e-9).unwrap();
     let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
-    // Along x.
-    let mut zb = [[0.0; N]; 1];
-    for (k, z) in zb[0].iter_mut().enumerate() {
-        *z = bed(k);
-    }
-    let mut walls_x = Grid::<f64, N, 1>::new(0.1, 0.1, zb).unwrap();
-    let mut zb = [[0.0; M]; 1];
-    for (k, z) in zb[0].iter_mut().enumerate().skip(2).take(N) {
-        *z = bed(k - 2);
-    }
-    let mut solid_x = Grid::<f64, M, 1>::new(0.1, 0.1, zb).unwrap();
-    for k in [0, 1, M - 2, M - 1] {
-        solid_x.set_solid(k, 0, true).unwrap();
-    }
-    for k in 0..N {
-        walls_x.set(k, 0, Cell::at_rest(depth(k))).unwrap();
-        solid_x.set(k + 2, 0, Cell::at_rest(depth(k))).unwrap();
-    }
-    assert!(solid_x.set(0, 0, Cell::at_rest(1.0)).is_err());
     let mw = Model::of(scheme, phys, Hydrostatic, walls());
+    // Along x: open beyond the solid ends, walls south and north (a line).
+    let along_x = |line: bool| {
+        let mut zb = [[0.0; N]; 1];
+        for (k, z) in zb[0].iter_mut().enumerate() {
+            *z = bed(k);
+        }
+        let mut walls_x = Grid::<f64, N, 1>::new(0.1, 0.1, zb).unwrap();
+        let mut zb = [[0.0; M]; 1];
+        for (k, z) in zb[0].iter_mut().enumerate().skip(2).take(N) {
+            *z = bed(k - 2);
+        }
+        let mut solid_x = Grid::<f64, M, 1>::new(0.1, 0.1, zb).unwrap();
+        for k in [0, 1, M - 2, M - 1] {
+            solid_x.set_solid(k, 0, true).unwrap();
+        }
+        for k in 0..N {
+            walls_x.set(k, 0, Cell::at_rest(depth(k))).unwrap();
+            solid_x.set(k + 2, 0, Cell::at_rest(depth(k))).unwrap();
+        }
+        assert!(solid_x.set(0, 0, Cell::at_rest(1.0)).is_err());
+        let open_ends = Boundaries {
+            west: Bc::Open,
+            east: Bc::Open,
+            ..walls()
+        };
+        let mw = mw.clone().with_line(line);
+        let ms = Model::of(scheme, phys, Hydrostatic, open_ends).with_line(line);
+        for n in 0..60 {
+            let (a, b) = (
+                mw.step(&mut walls_x, 0.05).unwrap(),
+                ms.step(&mut solid_x, 0.05).unwrap(),
+            );
+            assert_eq!(a, b, "line {line}, step {n}");
+            assert_eq!(
+                &walls_x.cells()[0][..],
+                &solid_x.cells()[0][2..M - 2],
+                "line {line}, step {n}"
+            );
+        }
+        assert!(solid_x.cells()[0][..2].iter().all(|c| *c == Cell::DRY));
+        assert_eq!(walls_x.volume(), solid_x.volume());
+        walls_x
+    };
+    along_x(true);
+    let walls_x = along_x(false);
     let ms = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Open));
-    for n in 0..60 {
-        let (a, b) = (
-            mw.step(&mut walls_x, 0.05).unwrap(),
-            ms.step(&mut solid_x, 0.05).unwrap(),
-        );
-        assert_eq!(a, b, "step {n}");
-        assert_eq!(
-            &walls_x.cells()[0][..],
-            &solid_x.cells()[0][2..M - 2],
-            "step {n}"
-        );
-    }
-    assert!(solid_x.cells()[0][..2].iter().all(|c| *c == Cell::DRY));
-    assert_eq!(walls_x.volume(), solid_x.volume());
     // Along y.
     let mut zb = [[0.0; 1]; N];
     for (k, z) in zb.iter_mut().enumerate() {
@@ -547,7 +560,7 @@ fn solid_cells_are_walls_bit_for_bit() {
             );
         }
     }
-    // The channel along y is the channel along x with the momenta exchanged.
+    // The channel along y is the channel along x (the 2-D step) with the momenta exchanged.
     for k in 0..N {
         let (x, y) = (walls_x.cells()[0][k], walls_y.cells()[k][0]);
         assert_eq!((x.h, x.hu, x.hv), (y.h, y.hv, y.hu));
