@@ -237,8 +237,8 @@ fn ritter_run(recon: AnyRecon, nx: usize) -> RitterRun {
     sc.numerics.reconstruction = recon;
     sc.grid.nx = nx;
     sc.grid.dx = 20.0 / nx as f64;
-    // dy = dx, so that the grid (and its 1-D time step) is the case's at every resolution; the
-    // probes (not used here) would fall outside the thinner grids.
+    // dy = dx, so that the grid is the case's at every resolution (a line: dy does not enter
+    // its time step); the probes (not used here) would fall outside the thinner grids.
     sc.probes.clear();
     let (dx, t) = (sc.grid.dx, sc.run.t_end);
     let h0 = 1.0;
@@ -318,7 +318,7 @@ fn ritter_of(recon: AnyRecon) -> Vec<&'static RitterRun> {
 
 /// An independent first-order scheme for the same problem, written here from the textbook: HLL
 /// with Davis' wave speeds and the exact dry-front speeds u ± 2c, forward Euler, transmissive
-/// ends, Courant number 0.3 (about the case's 1-D Courant number). It shares no code with the
+/// ends, Courant number 0.3 (the case steps at 0.45, a line). It shares no code with the
 /// solver; it tells what order a first-order scheme reaches on this problem at these grids.
 fn reference_first_order_l1(nx: usize) -> f64 {
     let flux = |(hl, ql): (f64, f64), (hr, qr): (f64, f64)| -> [f64; 2] {
