@@ -210,6 +210,10 @@ pub const ELEVATION: Range = closed(-1e6, 1e6, "-1e6 <= z_b <= 1e6 m");
 pub const TIME: Range = closed(-1e12, 1e12, "a finite time, |t| <= 1e12 s");
 /// Line sweeps of one nonhydrostatic solve (–).
 pub const NH_SWEEPS: Range = closed(1.0, 64.0, "1 <= nh_sweeps <= 64");
+/// Surface slope |∂η/∂n| above which a front may be breaking (–, m/m; 1000: never).
+pub const BREAK_SLOPE: Range = open_closed(0.0, 1e3, "0 < nh_break_slope <= 1000 (1000: never)");
+/// Bore Froude number above which a steep front breaks (–; 1000: never).
+pub const BREAK_FROUDE: Range = closed(1.0, 1e3, "1 <= nh_break_froude <= 1000 (1000: never)");
 /// Density of the flowing material (kg/m³), which turns stresses per unit density into Pa.
 pub const DENSITY: Range = closed(1.0, 1e5, "1 <= density <= 1e5 kg/m^3");
 /// Output points of a steady profile (–).

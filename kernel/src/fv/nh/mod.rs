@@ -65,6 +65,9 @@
 //!   Froude number |u|/(g h)^½ exceeds the switch-off Froude number (a breaking front: the
 //!   depth-averaged dispersive theory does not hold across a bore, and its correction there only
 //!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
+//! * Wave breaking: D = 0 where the front is breaking by the criterion of [`breaking`] (a
+//!   steep, compressive surface and a bore stronger than F_b = 1.3 within two depths; on by
+//!   default), so that the front is the finite-volume step's shock.
 //! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
 //!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
@@ -123,9 +126,11 @@ use crate::{Error, NoSolution, Real, limits};
 use core::fmt::Debug;
 use lines::{ghost_signs, relative_residual};
 
+pub mod breaking;
 pub mod lines;
 pub mod store;
 
+pub use breaking::{Breaking, DEFAULT_BREAK_FROUDE, DEFAULT_BREAK_SLOPE};
 pub use lines::LineRow;
 pub use store::{NhArrays, NhMut, NhRef, NhScratch, NhStore};
 
@@ -263,18 +268,20 @@ pub struct Boussinesq<T> {
     alpha: T,
     h_off: T,
     froude_off: T,
+    breaking: Breaking<T>,
     sweeps: u32,
 }
 
 impl<T: Real> Boussinesq<T> {
     /// α in [`limits::ALPHA`] (3: the paper's theory; 4: Denlinger & Iverson), switched off at dry
-    /// margins only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 3.8e-3 with 4,
+    /// margins and breaking fronts (the default [`Breaking`]) only, 4 sweeps (a cold 2-D solve at Δx = h/4 reaches a residual of 3.8e-3 with 4,
     /// 7.7e-8 with 16: the `line_sweeps_converge_in_2d` test).
     pub fn new(alpha: T) -> Result<Self, Error> {
         Ok(Boussinesq {
             alpha: limits::ALPHA.check("alpha", alpha)?,
             h_off: T::ZERO,
             froude_off: T::from_f64(limits::FROUDE.hi),
+            breaking: Breaking::default(),
             sweeps: 4,
         })
     }
@@ -288,6 +295,20 @@ impl<T: Real> Boussinesq<T> {
             froude_off: limits::FROUDE.check("nh_off_froude", froude)?,
             ..self
         })
+    }
+
+    /// The same, switched off where a front is breaking by the criterion [`Breaking::new`] of
+    /// the initiation slope `slope` (–) and the bore Froude number `froude` (–).
+    pub fn with_breaking(self, slope: T, froude: T) -> Result<Self, Error> {
+        Ok(Boussinesq {
+            breaking: Breaking::new(slope, froude)?,
+            ..self
+        })
+    }
+
+    /// The breaking criterion.
+    pub fn breaking(&self) -> Breaking<T> {
+        self.breaking
     }
 
     /// The same with `sweeps` line sweeps per solve, in [`limits::NH_SWEEPS`] (at most
@@ -710,7 +731,29 @@ impl<T: Real> Boussinesq<T> {
             || (se > T::ZERO && i + b >= nx)
             || (ss > T::ZERO && j < b)
             || (sn > T::ZERO && j + b >= ny);
-        let on = deep && froude_ok && !near_open;
+        // The breaking criterion along x and y (`breaking`), over wet cells deeper than h_on.
+        let wet = |p: usize, q: usize, x: bool| {
+            let c = cell(p, q);
+            let u = if x { c.hu } else { c.hv };
+            (c.h > h_on).then(|| (c.h + bed(p, q), c.h, velocity(u, c.h, hd)))
+        };
+        let (rx, ry) = (Breaking::reach(h, dx), Breaking::reach(h, dy));
+        let along_x = |k: usize| {
+            (i + k)
+                .checked_sub(rx)
+                .filter(|&p| p < nx)
+                .and_then(|p| wet(p, j, true))
+        };
+        let along_y = |k: usize| {
+            (j + k)
+                .checked_sub(ry)
+                .filter(|&q| q < ny)
+                .and_then(|q| wet(i, q, false))
+        };
+        let breaking = froude_ok
+            && !near_open
+            && (self.breaking.breaks(rx, along_x, dx) || self.breaking.breaks(ry, along_y, dy));
+        let on = deep && froude_ok && !near_open && !breaking;
         // The hyperbolic part's own acceleration where the correction is on (module
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
         // over a thin depth are not an acceleration of the flow.
