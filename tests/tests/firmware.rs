@@ -163,6 +163,11 @@ fn the_exported_granular_scene_is_its_scene() {
             (n.nh_off_depth as f32, n.nh_off_froude as f32)
         )
     );
+    let b = nh.breaking();
+    assert_eq!(
+        (b.slope(), b.froude()),
+        (n.nh_break_slope as f32, n.nh_break_froude as f32)
+    );
 }
 
 #[test]

@@ -20,8 +20,8 @@
 
 use std::path::PathBuf;
 use talus_host::report::lab::{
-    self, BEACH_COT, BREAKING_FROUDE, Beach, BeachCase, DINGEMANS_DX, DINGEMANS_GAUGES,
-    DINGEMANS_PERIOD, Dingemans, RUNUP_DEPTHS, RUNUP_WET,
+    self, BEACH_COT, Beach, BeachCase, DINGEMANS_DX, DINGEMANS_GAUGES, DINGEMANS_PERIOD, Dingemans,
+    RUNUP_DEPTHS, RUNUP_WET,
 };
 
 fn data(path: &str) -> String {
@@ -170,17 +170,30 @@ fn synolakis_non_breaking_solitary_wave() {
     assert!((b.run.runup / b.lab_runup.0 - 1.0).abs() < 0.15);
 }
 
-/// Synolakis's breaking case, H/d = 0.3, the correction switched off above F = 0.6
-/// (`lab::BREAKING_FROUDE`): the profiles at T = 15-30 within 0.2, 0.35 (the plunging front at
-/// T = 20), 0.15 and 0.1 H, and the run-up within 25 % of the lab's (0.543 from the 10
-/// measurements at H/d = 0.3 ± 0.04).
+/// Synolakis's breaking case, H/d = 0.3, broken by the default breaking criterion alone (no
+/// Froude switch-off): the profiles at T = 15-30 within 0.2, 0.25 (the plunging front at
+/// T = 20), 0.1 and 0.1 H, and the run-up within 10 % of the lab's (0.543 from the 10
+/// measurements at H/d = 0.3 ± 0.04). Measured: 0.125, 0.161, 0.061, 0.055 and R/d 0.561
+/// (+3.2 %); without the criterion 0.131, 0.221, 0.057, 0.053 and 0.571 (+5.0 %), with the
+/// Froude switch-off at 0.6 that the case used before 0.131, 0.244, 0.096, 0.065 and 0.608.
 #[test]
 fn synolakis_breaking_solitary_wave() {
     let b = beach(lab::beach_cases(true)[1].clone());
-    assert_eq!(b.case.froude_off, Some(BREAKING_FROUDE));
-    let tol = [0.2, 0.35, 0.15, 0.1];
+    assert_eq!(b.case.froude_off, None);
+    let tol = [0.2, 0.25, 0.1, 0.1];
     for ((t, e), tol) in b.case.times.iter().zip(&b.errors).zip(tol) {
         assert!(*e < tol, "T = {t}: {e}");
     }
-    assert!((b.run.runup / b.lab_runup.0 - 1.0).abs() < 0.25);
+    assert!((b.run.runup / b.lab_runup.0 - 1.0).abs() < 0.1);
+}
+
+/// The README's frictionless H/d = 0.3 run (`--ignored`, 40 s): the breaking criterion does not
+/// stop the frictionless uprush's thin tongue (R/d 1.006 with and without it, against 0.543).
+#[test]
+#[ignore = "a measurement for the README: the frictionless H/d = 0.3 beach"]
+fn synolakis_breaking_without_friction() {
+    let mut case = lab::beach_cases(true)[1].clone();
+    case.chezy = None;
+    let b = beach(case);
+    assert!(b.run.runup > 1.5 * b.lab_runup.0);
 }

@@ -339,11 +339,14 @@ pub(crate) fn model_parts(
         (
             "Boussinesq<T>",
             format!(
-                "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?",
+                "Boussinesq::new({})?.with_sweeps({})?.with_switch_off({}, {})?\
+                 .with_breaking({}, {})?",
                 l("numerics.alpha", n.alpha),
                 n.nh_sweeps,
                 l("numerics.nh_off_depth", n.nh_off_depth),
-                l("numerics.nh_off_froude", n.nh_off_froude)
+                l("numerics.nh_off_froude", n.nh_off_froude),
+                l("numerics.nh_break_slope", n.nh_break_slope),
+                l("numerics.nh_break_froude", n.nh_break_froude)
             ),
         )
     } else {

@@ -13,8 +13,9 @@
 //!   wave η = H sech²(γ (x − X1)), γ = (3H/(4d))^½, u = −(g/d)^½ η, centred at X1 = X0 + L,
 //!   L = arccosh(20^½)/γ (η = H/20 at the toe); profiles η/d against x/d at T = t (g/d)^½, and
 //!   the run-up R/d (the highest wet bed above the still level), at H/d = 0.0185 (not breaking)
-//!   and 0.3 (breaking: the correction is switched off where the Froude number exceeds
-//!   [`BREAKING_FROUDE`]); a turbulent bed friction of Chézy's C = 50 m^½/s
+//!   and 0.3 (breaking: the default breaking criterion of the Boussinesq step,
+//!   `talus_kernel::fv::nh::breaking`, makes the breaking front hydrostatic); a turbulent bed
+//!   friction of Chézy's C = 50 m^½/s
 //!   ([`BEACH_CHEZY`]) on the beach.
 //!
 //! The data files are the repository's copies in `tests/data/` (embedded at compile time); the
@@ -81,13 +82,6 @@ pub fn dingemans_bed(x: f64) -> f64 {
 
 /// The 1:19.85 beach of Synolakis's case.
 pub const BEACH_COT: f64 = 19.85;
-/// The Froude number above which the correction is switched off for the breaking case
-/// (H/d = 0.3): 0.6 is the breaking index H/h = 0.8 of the wave-height criterion of Tonelli &
-/// Petti (2009) as a Froude number: a long wave of height η on depth h carries
-/// u = (g h)^½ η/h, so F = u/(g (h + η))^½ = 0.8/1.8^½ = 0.60 at η/h = 0.8. The solitary wave of
-/// H/d = 0.3 starts at F = 0.26 at its crest, so the switch acts only on the steepened front
-/// near the shore.
-pub const BREAKING_FROUDE: f64 = 0.6;
 /// The depth above which a cell counts as wet for the run-up (m, with d = 1 m).
 pub const RUNUP_WET: f64 = 1e-3;
 
@@ -727,7 +721,7 @@ pub fn beach_cases(boussinesq: bool) -> [BeachCase; 2] {
             t_end: 45.0,
             extent: (-20.0, 45.0),
             dx: 0.05,
-            froude_off: Some(BREAKING_FROUDE),
+            froude_off: None,
             boussinesq,
             chezy: Some(BEACH_CHEZY),
         },
@@ -1013,9 +1007,9 @@ pub fn render_markdown(lab: &Lab) -> String {
          a profile: the RMS of η_model − η_data over its data points, over H. Run-up: the \
          highest bed under a cell deeper than {RUNUP_WET} m over the run, above the still \
          level, over d; the lab's run-up at H/d is the least-squares line through the \
-         measurements within a band of H/d about it. At H/d = 0.3 the wave breaks; the \
-         correction is switched off where the Froude number exceeds {BREAKING_FROUDE} (the \
-         breaking index H/h = 0.8 of Tonelli & Petti 2009 as a Froude number).\n",
+         measurements within a band of H/d about it. At H/d = 0.3 the wave breaks: the \
+         Boussinesq step's default breaking criterion (a steep, compressive front of a bore \
+         stronger than F_b = 1.3) makes the front hydrostatic.\n",
         BEACH_CHEZY.sqrt()
     );
     let _ = writeln!(

@@ -638,6 +638,8 @@ y = 0.25
             ("nh_sweeps = 65", "nh_sweeps"),
             ("nh_off_depth = -1.0", "nh_off_depth"),
             ("nh_off_froude = 0.0", "nh_off_froude"),
+            ("nh_break_slope = 0.0", "nh_break_slope"),
+            ("nh_break_froude = 0.5", "nh_break_froude"),
         ] {
             let e = with(&format!("pressure = \"boussinesq\"\n{keys}"))
                 .err()

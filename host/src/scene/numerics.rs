@@ -3,6 +3,7 @@
 
 use crate::fv::any::{AnyDispersion, AnyRecon, AnyRiemann};
 use serde::{Deserialize, Serialize};
+use talus_kernel::fv::nh::{DEFAULT_BREAK_FROUDE, DEFAULT_BREAK_SLOPE};
 use talus_kernel::fv::{Boussinesq, Scheme};
 use talus_kernel::{Error, Real, limits};
 
@@ -46,6 +47,20 @@ pub struct Numerics {
     /// never (1000).
     #[serde(default = "default_nh_off_froude")]
     pub nh_off_froude: f64,
+    /// Wave breaking (on by default; [`talus_kernel::fv::nh::breaking`]): a front is made
+    /// hydrostatic, a shock, where the surface slope |∂η/∂n| between two neighbouring cells
+    /// exceeds this while the flow is compressed across it, and the bore within two depths is
+    /// stronger than `nh_break_froude`. Default 0.3, between the lead wave of an undular bore at
+    /// Favre's limit (0.22) and at bore Froude 1.35 (0.44); 1000: never.
+    #[serde(default = "default_nh_break_slope")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::BREAK_SLOPE.valid))]
+    pub nh_break_slope: f64,
+    /// ... and where that bore's Froude number F_b, from its depth ratio r = h₂/h₁ by
+    /// Rankine-Hugoniot, F_b² = r (r + 1)/2, exceeds this: weaker bores are undular (Tissier et
+    /// al. 2012: 1.3, the default); 1000: never.
+    #[serde(default = "default_nh_break_froude")]
+    #[schemars(extend("x-valid" = talus_kernel::limits::BREAK_FROUDE.valid))]
+    pub nh_break_froude: f64,
 }
 
 /// The vertical stress of a scene.
@@ -70,6 +85,12 @@ fn default_nh_sweeps() -> u32 {
 fn default_nh_off_froude() -> f64 {
     limits::FROUDE.hi
 }
+fn default_nh_break_slope() -> f64 {
+    DEFAULT_BREAK_SLOPE
+}
+fn default_nh_break_froude() -> f64 {
+    DEFAULT_BREAK_FROUDE
+}
 
 fn default_cfl() -> f64 {
     0.45
@@ -90,6 +111,8 @@ impl Default for Numerics {
             nh_sweeps: default_nh_sweeps(),
             nh_off_depth: 0.0,
             nh_off_froude: default_nh_off_froude(),
+            nh_break_slope: default_nh_break_slope(),
+            nh_break_froude: default_nh_break_froude(),
         }
     }
 }
@@ -109,6 +132,10 @@ impl Numerics {
             .with_switch_off(
                 T::from_f64(self.nh_off_depth),
                 T::from_f64(self.nh_off_froude),
+            )?
+            .with_breaking(
+                T::from_f64(self.nh_break_slope),
+                T::from_f64(self.nh_break_froude),
             )?;
         Ok(match self.pressure {
             Pressure::Hydrostatic => AnyDispersion::Hydrostatic,

@@ -137,7 +137,10 @@ pub fn exercise_fv<T: Real>(base: usize) {
         // The nonhydrostatic step, α and the sweep budget unknown to the optimiser.
         let nh = Boussinesq::new(black_box(T::from_f64(3.0)))
             .and_then(|b| b.with_sweeps(black_box(4)))
-            .and_then(|b| b.with_switch_off(black_box(T::from_f64(1e-3)), T::from_f64(2.0)));
+            .and_then(|b| b.with_switch_off(black_box(T::from_f64(1e-3)), T::from_f64(2.0)))
+            .and_then(|b| {
+                b.with_breaking(black_box(T::from_f64(0.3)), black_box(T::from_f64(1.3)))
+            });
         if let Ok(nh) = nh {
             let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4>>::blank();
             let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);

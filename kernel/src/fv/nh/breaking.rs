@@ -115,9 +115,15 @@ impl<T: Real> Breaking<T> {
     /// [`BREAK_REACH_MAX`].
     pub fn reach(h: T, dn: T) -> usize {
         let cells = (T::from_u32(BREAK_REACH_DEPTHS) * h / dn).to_f64();
-        // `as` saturates (NaN to 0); the bounds make the window bounded whatever the state.
+        // Rounded up without `ceil` (no libm on the device); `as` saturates (NaN is not below
+        // the bound: the largest window).
         let cells = if cells < BREAK_REACH_MAX as f64 {
-            cells.ceil() as usize
+            let whole = cells as usize;
+            if (whole as f64) < cells {
+                whole + 1
+            } else {
+                whole
+            }
         } else {
             BREAK_REACH_MAX
         };

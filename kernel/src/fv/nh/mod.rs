@@ -739,13 +739,13 @@ impl<T: Real> Boussinesq<T> {
         };
         let (rx, ry) = (Breaking::reach(h, dx), Breaking::reach(h, dy));
         let along_x = |k: usize| {
-            (i + k)
+            i.saturating_add(k)
                 .checked_sub(rx)
                 .filter(|&p| p < nx)
                 .and_then(|p| wet(p, j, true))
         };
         let along_y = |k: usize| {
-            (j + k)
+            j.saturating_add(k)
                 .checked_sub(ry)
                 .filter(|&q| q < ny)
                 .and_then(|q| wet(i, q, false))
