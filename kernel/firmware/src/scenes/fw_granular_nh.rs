@@ -66,7 +66,7 @@ pub fn model() -> Result<Model<Scene>, Error> {
         south: Bc::Wall,
         north: Bc::Wall,
     };
-    Model::new(scheme, physics, Boussinesq::new(3.0)?.with_sweeps(4)?.with_switch_off(0.0, 1000.0)?, boundaries).with_dt_max(DT_MAX)
+    Model::new(scheme, physics, Boussinesq::new(3.0)?.with_sweeps(4)?.with_switch_off(0.0, 1000.0)?.with_breaking(0.3, 1.3)?, boundaries).with_dt_max(DT_MAX)
 }
 
 /// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid
