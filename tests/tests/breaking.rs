@@ -6,8 +6,9 @@
 //! speed w relative to the stream, the Rankine-Hugoniot relations give the conjugate depth
 //! h₂/h₁ = r = (√(1 + 8 F²) − 1)/2 (Bélanger) behind it, at rest, and the stream's speed
 //! U = w (1 − 1/r). Favre (1935) found bores undular below r ≈ 1.28 (F ≈ 1.21) and their first
-//! wave breaking above it (the sharply defined bore strength 0.281 of Bjørnestad et al. 2021,
-//! Water Waves 3, from Favre's flume). So at F = 1.2 the step must keep a train of undulations
+//! wave breaking above it (the sharply defined bore strength (h₂ − h₁)/h₁ = 0.281 from Favre's
+//! flume, as Bjørnestad et al., "Wave breaking in undular bores with shear flows", Water Waves,
+//! 2021, doi:10.1007/s42286-020-00046-6, quote it). So at F = 1.2 the step must keep a train of undulations
 //! whose crests rise above h₂ (the lead wave of an undular bore tends to the solitary wave of
 //! height 2 (h₂ − h₁) above h₁, Gurevich & Pitaevskii's solution of KdV: the crest lies between
 //! h₂ and h₁ + 2 (h₂ − h₁)), and at F = 1.35 it must break: behind the front the depth is h₂,

@@ -127,7 +127,8 @@ impl<T: Real> Breaking<T> {
         } else {
             BREAK_REACH_MAX
         };
-        cells.max(BREAK_REACH_MIN).min(BREAK_REACH_MAX)
+        // At most BREAK_REACH_MAX already: below it, rounded up.
+        cells.max(BREAK_REACH_MIN)
     }
 
     /// Whether the front along one line through a cell is breaking: `sample(k)`, k in
