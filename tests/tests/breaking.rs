@@ -38,10 +38,10 @@ fn conjugate(f: f64) -> f64 {
     ((1.0 + 8.0 * f * f).sqrt() - 1.0) / 2.0
 }
 
-/// A run's depths at `T_END` (one per cell from the wall) and the largest number of cells the
-/// breaking criterion made hydrostatic at any step, for the bore of Froude number `froude`,
+/// A run's depths at `T_END` (one per cell from the wall), the largest number of cells the
+/// breaking criterion made hydrostatic at any step and the number at the last step, for the bore of Froude number `froude`,
 /// with the default breaking criterion (`breaking`) or without it.
-fn bore(froude: f64, breaking: bool) -> (Vec<f64>, usize) {
+fn bore(froude: f64, breaking: bool) -> (Vec<f64>, usize, usize) {
     let c1 = (G * H1).sqrt();
     let w = froude * c1;
     let u = w * (1.0 - 1.0 / conjugate(froude));
@@ -74,11 +74,11 @@ fn bore(froude: f64, breaking: bool) -> (Vec<f64>, usize) {
                 AnyDispersion::Boussinesq(nh),
                 Boundaries::all(Bc::Wall),
             );
-            let mut most_off = 0;
+            let (mut most_off, mut last_off) = (0, 0);
             let watch = |g: &Grid<f64, NX, 1, NhScratch<f64, NX, 1>>, _: &_| {
                 // The wall's cells are wet and on; the only cells switched off are breaking.
-                let off = (0..NX).filter(|&k| !g.nh().is_on(k)).count();
-                most_off = most_off.max(off);
+                last_off = (0..NX).filter(|&k| !g.nh().is_on(k)).count();
+                most_off = most_off.max(last_off);
                 ControlFlow::Continue(())
             };
             let done = model
@@ -86,7 +86,7 @@ fn bore(froude: f64, breaking: bool) -> (Vec<f64>, usize) {
                 .unwrap();
             assert_eq!(done.stop, Stop::Reached, "step budget");
             let h = grid.cells()[0].iter().map(|c| c.h).collect();
-            (h, most_off)
+            (h, most_off, last_off)
         })
         .unwrap()
         .join()
@@ -122,6 +122,11 @@ fn profile(h: &[f64], h2: f64) -> Profile {
     }
 }
 
+/// Measured: at F = 1.35 a shock at 57.35 m (Rankine-Hugoniot 57.39 m), |h − h₂| ≤ 4.3 mm behind
+/// it (0.9 % of the jump), its highest point h₂ + 1 % of the jump; at F = 1.2 an undular bore of
+/// 14 crests above h₂, the first at h₂ + 0.80 (h₂ − h₁), the criterion firing only while the bore
+/// forms at the wall (at most 60 cells). Without the criterion both are undular, and the start
+/// at the wall, a jump under the correction, leaves spikes of up to 3 m and a near-dry cell there.
 #[test]
 fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
     let c1 = (G * H1).sqrt();
@@ -130,9 +135,9 @@ fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
         let r = conjugate(froude);
         let h2 = r * H1;
         let u = froude * c1 * (1.0 - 1.0 / r);
-        let (h, off) = bore(froude, true);
+        let (h, off, last) = bore(froude, true);
         let p = profile(&h, h2);
-        let (h_ref, _) = bore(froude, false);
+        let (h_ref, _, _) = bore(froude, false);
         let q = profile(&h_ref, h2);
         if let Ok(dir) = std::env::var("BORE_DUMP") {
             let text: String = h
@@ -148,7 +153,7 @@ fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
         println!(
             "F = {froude}: h2/h1 = {r:.4}, U = {u:.4} m/s; breaking on: front {:.2} m (RH {front:.2}), \
              crest {:.4} m ({:.3} of h2 - h1 above h2), {} crests above h2, max |h - h2| behind \
-             {:.4} m, at most {off} cells breaking; off: front {:.2} m, crest {:.4} m, {} crests, \
+             {:.4} m, at most {off} cells breaking, {last} at the end; off: front {:.2} m, crest {:.4} m, {} crests, \
              max |h - h2| {:.4} m",
             p.front,
             p.crest,
@@ -160,9 +165,9 @@ fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
             q.crests,
             q.flat_dev,
         );
-        checks.push((froude, h2, front, p, q, off));
+        checks.push((froude, h2, front, p, q, last));
     }
-    for (froude, h2, front, p, q, off) in checks {
+    for (froude, h2, front, p, q, last) in checks {
         let jump = h2 - H1;
         // Without the criterion both bores are undular: crests above h2.
         assert!(
@@ -175,12 +180,15 @@ fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
             assert!((p.front - front).abs() < 0.01 * front);
             assert!(p.flat_dev < 0.02 * jump);
             assert!(p.crest < h2 + 0.05 * jump);
-            assert!(off > 0);
+            // Still breaking at the end: the shock's neighbourhood, a few depths wide.
+            assert!(last > 0 && (last as f64) * DX < 10.0 * h2, "{last} cells");
         } else {
             // Undular: the crest between h2 + 30 % of the jump and the lead solitary wave's
             // h1 + 2 (h2 - h1), a train of at least 5 crests above h2.
             assert!(p.crest > h2 + 0.3 * jump && p.crest < H1 + 2.0 * jump);
             assert!(p.crests >= 5);
+            // The start's breaking has ended: the bore is weaker than F_b = 1.3.
+            assert_eq!(last, 0);
         }
     }
 }

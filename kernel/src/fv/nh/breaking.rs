@@ -27,7 +27,8 @@
 //!   ```
 //!
 //!   exceeds `froude` (the termination of Tissier et al. 2012: a bore weaker than F_b ≈ 1.3 is
-//!   undular and stops breaking).
+//!   undular and stops breaking; Chanson 2010, J. Hydraul. Eng. 136(11), finds the undulations'
+//!   amplitude and steepness largest at F ≈ 1.3-1.4, where the first crest starts to break).
 //!
 //! The window is the cell's neighbourhood: every cell within the reach of a steep pair of
 //! a strong enough jump is hydrostatic. The criterion reads the stage's state only (no memory
