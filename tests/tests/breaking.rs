@@ -192,3 +192,24 @@ fn a_weak_bore_stays_undular_and_a_strong_one_breaks() {
         }
     }
 }
+
+/// Where the step's bores start to break (`--ignored`, 2 min): the bores of F = 1.25-1.40 with
+/// the default criterion, whether they are still breaking at the end, their highest crest and
+/// crests above h₂. The README's threshold.
+#[test]
+#[ignore = "a measurement for the README: the threshold of the default criterion"]
+fn the_threshold_of_breaking() {
+    for froude in [1.25, 1.28, 1.3, 1.32, 1.35, 1.4] {
+        let h2 = conjugate(froude) * H1;
+        let (h, most, last) = bore(froude, true);
+        let p = profile(&h, h2);
+        println!(
+            "F = {froude}: {last} cells breaking at the end (at most {most}), crest h2 + {:.3} \
+             (h2 - h1), {} crests above h2, max |h - h2| behind {:.4} m",
+            (p.crest - h2) / (h2 - H1),
+            p.crests,
+            p.flat_dev
+        );
+        assert!(p.crest > h2 || last > 0);
+    }
+}
