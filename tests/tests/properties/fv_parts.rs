@@ -69,6 +69,13 @@ fn constructors_case<T: Real>(v: [f64; 6], sweeps: u32) -> R {
             (!valid(limits::FROUDE, v[5]), "nh_off_froude"),
         ],
     )?;
+    one(
+        b.with_breaking(c(v[2]), c(v[5])).map(|_| ()),
+        &[
+            (!valid(limits::BREAK_SLOPE, v[2]), "nh_break_slope"),
+            (!valid(limits::BREAK_FROUDE, v[5]), "nh_break_froude"),
+        ],
+    )?;
     let phys = Physics::new(c(9.81), Water, Frictionless, c(1e-6)).unwrap();
     let scheme = Scheme::new(Hll, FirstOrder, c(0.45)).unwrap();
     let model = Model::of(scheme, phys, b, Boundaries::all(Bc::Wall));
