@@ -494,7 +494,7 @@ fn oblique_standing_wave_in_2d() {
 #[test]
 fn dam_breaks_stay_bounded_with_the_correction() {
     // Onto a dry bed (the front is switched off: dry cells and their neighbours are hydrostatic)
-    // and onto a wet bed of half the depth (an undular bore): the run ends, the volume is kept
+    // and onto a wet bed of half the depth (a bore near the breaking limit F_b = 1.3): the run ends, the volume is kept
     // (the correction only changes momenta), the speed stays below Ritter's front speed 2 c0.
     let c0 = (G * H0).sqrt();
     for h_right in [0.0, 0.5 * H0] {
