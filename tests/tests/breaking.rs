@@ -22,6 +22,7 @@
 
 use std::ops::ControlFlow;
 use talus_host::fv::any::AnyDispersion;
+use talus_host::fv::{HostGrid, Rayon};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, Cell, Frictionless, Grid, Hllc, Minmod, Model, Muscl, NhScratch,
@@ -212,4 +213,91 @@ fn the_threshold_of_breaking() {
         );
         assert!(p.crest > h2 || last > 0);
     }
+}
+
+/// The F = 1.35 bore in 2-D, travelling along y (a stream flowing south onto the south wall, 4
+/// columns, Δy = h₁/10, 8 s; the y-lines' criterion and the sweeps' cross terms): the kernel's
+/// grid and the host's, its passes in strips on all cores, agree to the bit, and the bore breaks
+/// (its front at the Rankine-Hugoniot position within 2 %, behind it the depth h₂ within 5 % of
+/// the jump; measured: 22.95 m against 22.95 m, 2.2 %).
+#[test]
+fn the_broken_bore_in_2d_is_the_same_on_kernel_and_host() {
+    const NY: usize = 600;
+    const NXC: usize = 4;
+    let froude = 1.35;
+    let r = conjugate(froude);
+    let u = froude * (G * H1).sqrt() * (1.0 - 1.0 / r);
+    let stream = Cell {
+        h: H1,
+        hu: 0.0,
+        hv: -H1 * u,
+    };
+    let model = Model::of(
+        Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap(),
+        Physics::new(G, Water, Frictionless, 1e-4).unwrap(),
+        AnyDispersion::Boussinesq(Boussinesq::new(3.0).unwrap()),
+        Boundaries::all(Bc::Wall),
+    );
+    let t_end = 8.0;
+    let m = model.clone();
+    let (kernel, broke) = std::thread::Builder::new()
+        .stack_size(512 << 20)
+        .spawn(move || {
+            let mut g: Box<Grid<f64, NXC, NY, NhScratch<f64, NXC, NY>>> = Box::new(Grid::blank());
+            g.reset(DX, DX, &[[0.0; NXC]; NY]).unwrap();
+            for j in 0..NY {
+                for i in 0..NXC {
+                    g.set(i, j, stream).unwrap();
+                }
+            }
+            let mut broke = 0;
+            let watch = |g: &Grid<f64, NXC, NY, NhScratch<f64, NXC, NY>>, _: &_| {
+                broke = broke.max((0..NXC * NY).filter(|&k| !g.nh().is_on(k)).count());
+                ControlFlow::Continue(())
+            };
+            assert_eq!(
+                m.advance_to(&mut *g, t_end, 100_000, watch).unwrap().stop,
+                Stop::Reached
+            );
+            (g.cells().as_flattened().to_vec(), broke)
+        })
+        .unwrap()
+        .join()
+        .unwrap();
+    let mut host = HostGrid::new(NXC, NY, DX, DX, vec![0.0; NXC * NY])
+        .unwrap()
+        .with_dispersion()
+        .with_exec(Rayon::with_grain(16));
+    for j in 0..NY {
+        for i in 0..NXC {
+            host.set(i, j, stream).unwrap();
+        }
+    }
+    let done = model
+        .advance_to(&mut host, t_end, 100_000, |_: &HostGrid<f64>, _: &_| {
+            ControlFlow::Continue(())
+        })
+        .unwrap();
+    assert_eq!(done.stop, Stop::Reached);
+    let bits = |c: &[Cell<f64>]| -> Vec<[u64; 3]> {
+        c.iter()
+            .map(|c| [c.h.to_bits(), c.hu.to_bits(), c.hv.to_bits()])
+            .collect()
+    };
+    let h: Vec<f64> = (0..NY).map(|j| kernel[j * NXC].h).collect();
+    let p = profile(&h, r * H1);
+    println!(
+        "2-D F = 1.35 along y: front {:.2} m, max |h - h2| behind {:.4} m, highest {:.4} m, at \
+         most {broke} cells breaking",
+        p.front, p.flat_dev, p.crest
+    );
+    assert!(
+        bits(&kernel) == bits(host.cells()),
+        "kernel and host differ"
+    );
+    assert!(broke > 0);
+    // 8 s after the start at the wall: its transient not yet far behind the front.
+    let front = (froude * (G * H1).sqrt() - u) * t_end;
+    assert!((p.front - front).abs() < 0.02 * front);
+    assert!(p.flat_dev < 0.05 * (r - 1.0) * H1);
 }
