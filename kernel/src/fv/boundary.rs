@@ -66,6 +66,15 @@ use super::cell::LineCell;
 use crate::{Error, Real, limits};
 use heapless::Vec;
 
+/// What the ghosts of a step need: the boundary conditions, g K of their characteristics
+/// (m/s²) and the dry depth (m).
+#[derive(Clone, Copy)]
+pub(crate) struct Edges<'a, T> {
+    pub(crate) bcs: &'a Boundaries<T>,
+    pub(crate) gk: T,
+    pub(crate) hd: T,
+}
+
 /// Largest number of points of a [`Hydrograph`].
 pub const HYDROGRAPH_POINTS: usize = 32;
 

@@ -5,7 +5,7 @@ use super::entrain::ErodibleStore;
 use super::exec::Serial;
 use super::model::Storage;
 use super::nh::{NhMut, NhRef, NhStore};
-use super::ops::Face;
+use super::riemann::Face;
 use super::view::{Arrays, GridMut};
 use crate::{Error, Real, limits};
 

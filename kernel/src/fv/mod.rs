@@ -90,11 +90,11 @@ pub use nh::{
     Boussinesq, Dispersion, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef, NhScratch, NhStore,
     Stage,
 };
-pub use ops::{COURANT_LIMIT, Face, MAX_RETRIES};
+pub use ops::{COURANT_LIMIT, MAX_RETRIES};
 pub use physics::Physics;
 pub use reconstruct::{
     FirstOrder, GeneralizedMinmod, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer,
 };
-pub use riemann::{FaceFlux, Hll, Hllc, Riemann, Side};
+pub use riemann::{Face, FaceFlux, Hll, Hllc, Riemann, Side};
 pub use step::{Advance, StepReport, Stop, unobserved};
 pub use view::{Arrays, GridMut, StateRef};

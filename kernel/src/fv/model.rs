@@ -223,8 +223,8 @@ impl<C: Config> Model<C> {
     }
     /// The boundaries with what their ghosts need from the physics.
     #[inline]
-    pub(crate) fn edges(&self) -> super::ops::Edges<'_, C::T> {
-        super::ops::Edges {
+    pub(crate) fn edges(&self) -> super::boundary::Edges<'_, C::T> {
+        super::boundary::Edges {
             bcs: &self.bcs,
             gk: self.phys.g() * self.phys.earth().k_neutral(),
             hd: self.phys.h_dry(),

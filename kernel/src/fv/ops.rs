@@ -5,7 +5,7 @@
 //! the rate of change from its four faces and its bed (`cell_rate`), an Euler stage
 //! (`advance`, `first_stage`), the Heun sum of two rates (`sum`), friction (`rub`) and the
 //! stage-2 Courant check that makes a step retry (`courant_number`, `retry_cap`). The grid is
-//! read through a [`StateRef`]; cells beyond the edges are the ghosts of [`Boundaries`].
+//! read through a [`StateRef`]; cells beyond the edges are the ghosts of [`Boundaries`](super::Boundaries).
 //!
 //! # The face flux with subcell hydrostatic reconstruction
 //!
@@ -72,7 +72,7 @@
 //!
 //! A grid may mark cells solid (a DEM's NODATA, a building, a check dam): a wall inside the
 //! grid, which holds no mass. A solid cell's rate is 0, and the face between a fluid and a solid
-//! cell is a reflecting wall, made exactly as the edge walls of [`Boundaries`] are: a stencil
+//! cell is a reflecting wall, made exactly as the edge walls of [`Boundaries`](super::Boundaries) are: a stencil
 //! that reaches across a solid cell sees, from there on, the mirror image of the cells on its
 //! own side (depth and tangential momentum the mirrored cell's, normal momentum reversed) on the
 //! bed continued from its side (z_edge + k (z_edge − z_inner) in layer k), so that the wall
@@ -102,25 +102,16 @@
 //! resting on a slope gentler than φ_bed stays exactly at rest, edges included; a mass released
 //! from rest starts to move its mass one step after its momentum.
 
-use super::boundary::{Bc, Boundaries, Edge};
+use super::boundary::{Bc, Edge, Edges};
 use super::cell::{Axis, Cell, LineCell, to_grid, velocity};
 use super::earth::EarthPressureLaw;
 use super::friction::{Basal, FrictionLaw};
 use super::model::{Config, Model};
 use super::physics::Physics;
 use super::reconstruct::{Reconstruction, SHORE_RATIO};
-use super::riemann::{FaceFlux, Riemann, Side};
+use super::riemann::{Face, FaceFlux, Riemann, Side};
 use super::view::StateRef;
 use crate::Real;
-
-/// What the ghosts of a step need: the boundary conditions, g K of their characteristics
-/// (m/s², [`super::boundary`]) and the dry depth (m).
-#[derive(Clone, Copy)]
-pub(crate) struct Edges<'a, T> {
-    pub(crate) bcs: &'a Boundaries<T>,
-    pub(crate) gk: T,
-    pub(crate) hd: T,
-}
 
 /// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame,
 /// as the cell `anchor` of the same line sees it (see solid cells in the module documentation):
@@ -368,29 +359,6 @@ pub(crate) enum Wall {
     Left,
     /// The right (upper) side is the wall.
     Right,
-}
-
-/// A face of the step's rates pass: its flux, and the depth and surface (h, η) (m) that each side
-/// reconstructs there, from which the cell on that side takes its bed source
-/// (`bed_source_along`). Made once per face and stage (module documentation); the step keeps
-/// the south faces of a row in the storage's face row ([`super::view::Arrays::faces`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Face<T> {
-    /// The flux.
-    pub flux: FaceFlux<T>,
-    /// (h, η) of the low-index side at the face (m).
-    pub left: [T; 2],
-    /// (h, η) of the high-index side at the face (m).
-    pub right: [T; 2],
-}
-
-impl<T: Real> Face<T> {
-    /// No flux, no depth.
-    pub const ZERO: Self = Face {
-        flux: FaceFlux::ZERO,
-        left: [T::ZERO; 2],
-        right: [T::ZERO; 2],
-    };
 }
 
 /// The reconstructed values (h, η, u, v) of cell `b` at one of its faces, its `east` one (b is

@@ -28,7 +28,7 @@
 //! faces of its first row, which the strip below also computes as its north faces), and the
 //! values do not depend on the strips: kernel and host agree to the last bit. A face is
 //! reconstructed once per stage, its rule and face values with it: the flux and the bed source
-//! of the cells on both sides read them ([`super::ops::Face`]).
+//! of the cells on both sides read them ([`super::Face`]).
 //!
 //! # A line
 //!
@@ -79,9 +79,10 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, Face, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap,
-    rub, sum, time_step, x_face, y_face,
+    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
+    sum, time_step, x_face, y_face,
 };
+use super::riemann::Face;
 use super::view::{Arrays, GridMut, StateRef};
 use crate::{Error, NoSolution, Real, limits};
 use core::ops::ControlFlow;

@@ -7,7 +7,7 @@
 //! from the south, x fastest.
 
 use super::cell::{Axis, Cell, LineCell};
-use super::ops::Face;
+use super::riemann::Face;
 use crate::{Error, Real};
 
 /// A grid's state as the passes of a step read it: size, spacing, cells, bed, and the state at

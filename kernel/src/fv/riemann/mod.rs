@@ -81,6 +81,29 @@ impl<T: Real> FaceFlux<T> {
     };
 }
 
+/// A face of the step's rates pass: its flux, and the depth and surface (h, η) (m) that each side
+/// reconstructs there, from which the cell on that side takes its bed source
+/// (`super::ops`). Made once per face and stage (`super::ops`); the step keeps
+/// the south faces of a row in the storage's face row ([`crate::fv::Arrays::faces`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Face<T> {
+    /// The flux.
+    pub flux: FaceFlux<T>,
+    /// (h, η) of the low-index side at the face (m).
+    pub left: [T; 2],
+    /// (h, η) of the high-index side at the face (m).
+    pub right: [T; 2],
+}
+
+impl<T: Real> Face<T> {
+    /// No flux, no depth.
+    pub const ZERO: Self = Face {
+        flux: FaceFlux::ZERO,
+        left: [T::ZERO; 2],
+        right: [T::ZERO; 2],
+    };
+}
+
 /// An approximate Riemann solver.
 pub trait Riemann<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
