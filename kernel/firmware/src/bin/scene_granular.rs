@@ -9,9 +9,7 @@
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the binary uses what a step needs
-// The exported angles are the scene's own values in radians (30 degrees is 0.5235988 in f32),
-// not approximations of a constant.
-#[allow(clippy::approx_constant)]
+#[allow(clippy::approx_constant)] // its radians are the scene's angles (0.5235988 is 30°), not π/6
 #[path = "../scenes/fw_granular_nh.rs"]
 mod scene;
 
