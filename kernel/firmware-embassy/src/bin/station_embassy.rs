@@ -37,14 +37,14 @@ use defmt_semihosting as _;
 mod torrent;
 
 /// The forecast's step budget, shared with the routing between two readings. A step of this
-/// channel is about 0.2 s of flow during the surge (the thin front limits it), so 400 steps
-/// look 80 to 120 s ahead (`covered`) instead of the exported 10 minutes (3106 steps at the
+/// channel is about 0.25 s of flow during the surge (the thin front limits it), so 400 steps
+/// look about 100 s ahead (`covered`) instead of the exported 10 minutes (2498 steps at the
 /// surge): enough to see the flow arrive at the road from the 60 s reading and to give the
 /// level once it is there, not to see the pile-up that a 10-minute forecast sees coming. A
-/// forecast costs about 4.8e8 instructions instead of 4.1e9 (2.9 s at 168 MHz instead of 24 s),
-/// the whole example 1.1e10 (about 30 s under QEMU). The routing's longest interval, the 70 s
-/// outage before t = 470 s, needs more than 250 steps: with fewer, that reading is `too-long`
-/// and, every later interval being longer still, so is each reading after it.
+/// forecast costs about 1e8 instructions instead of 6.9e8 (0.6 s at 168 MHz instead of 4.1 s),
+/// the whole example 2.2e9. The routing's longest interval, the 70 s outage before t = 470 s,
+/// takes about 255 steps, within the budget (a shorter budget makes the station catch up over
+/// the readings after it: the station module's documentation).
 pub const BUDGET: u32 = 400;
 
 /// Forecast from every this many readings (the others are routed only, and the prediction of
