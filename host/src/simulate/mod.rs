@@ -494,22 +494,31 @@ fn step_loop(
             } else {
                 st.dt_min = st.dt_min.min(report.dt);
             }
+            // The peaks of the cells the step worked on (its active region): every other cell
+            // kept the state it had after the step before, whose peaks are taken (and a
+            // dispersive step works on every cell).
             let nh = g.nh();
+            let nx = g.size().0.max(1);
             st.max_depth
-                .par_iter_mut()
-                .zip(st.peak_speed.par_iter_mut())
-                .zip(st.peak_basal.par_iter_mut())
-                .zip(st.arrival.par_iter_mut())
-                .zip(g.cells().par_iter())
+                .par_chunks_mut(nx)
+                .zip(st.peak_speed.par_chunks_mut(nx))
+                .zip(st.peak_basal.par_chunks_mut(nx))
+                .zip(st.arrival.par_chunks_mut(nx))
+                .zip(g.cells().par_chunks(nx))
+                .zip(g.active_spans().par_iter())
                 .enumerate()
-                .for_each(|(k, ((((m, s), b), a), c))| {
-                    if c.h > *m {
-                        *m = c.h;
-                    }
-                    *s = s.max(flowing_speed(c, flow_depth, hd));
-                    *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, k)));
-                    if a.is_nan() && c.h > flow_depth {
-                        *a = t;
+                .for_each(|(j, (((((m, s), b), a), c), &[lo, hi]))| {
+                    let hi = hi.min(nx);
+                    for i in lo.min(hi)..hi {
+                        let (m, s, b, a, c) = (&mut m[i], &mut s[i], &mut b[i], &mut a[i], &c[i]);
+                        if c.h > *m {
+                            *m = c.h;
+                        }
+                        *s = s.max(flowing_speed(c, flow_depth, hd));
+                        *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, j * nx + i)));
+                        if a.is_nan() && c.h > flow_depth {
+                            *a = t;
+                        }
                     }
                 });
             let (steps, dt) = (st.steps, report.dt);
