@@ -136,7 +136,42 @@ impl<T: Real> Breaking<T> {
     /// 0..=2 `reach`, is the surface elevation η (m), the depth h (m) and the velocity along
     /// the line u_n (m/s) of the line's cell k − `reach` away from the cell, `None` beyond the
     /// grid or where the cell is dry; `dn` (m) is the spacing along the line.
-    pub fn breaks(&self, reach: usize, sample: impl Fn(usize) -> Option<(T, T, T)>, dn: T) -> bool {
+    ///
+    /// `surface(k)` is the η of `sample(k)` alone (the same `None`s): the window is first
+    /// scanned for a pair of wet neighbours whose rise exceeds the slope, reading only the
+    /// surface, and the velocities and the jump's Froude number are read only where there is
+    /// one, which is rare; the answer is that of the whole scan.
+    pub fn breaks(
+        &self,
+        reach: usize,
+        surface: impl Fn(usize) -> Option<T>,
+        sample: impl Fn(usize) -> Option<(T, T, T)>,
+        dn: T,
+    ) -> bool {
+        let rise = self.slope * dn;
+        let n = 2 * reach.min(BREAK_REACH_MAX);
+        let mut prev: Option<T> = None;
+        let mut candidate = false;
+        for k in 0..=n {
+            let eta = surface(k);
+            if let (Some(a), Some(b)) = (prev, eta)
+                && (b - a).abs() > rise
+            {
+                candidate = true;
+                break;
+            }
+            prev = eta;
+        }
+        candidate && self.breaks_scanned(reach, sample, dn)
+    }
+
+    /// [`Self::breaks`] by the whole scan of the window.
+    fn breaks_scanned(
+        &self,
+        reach: usize,
+        sample: impl Fn(usize) -> Option<(T, T, T)>,
+        dn: T,
+    ) -> bool {
         let mut prev: Option<(T, T)> = None;
         let mut steep = false;
         let mut lo: Option<(T, T)> = None;
@@ -174,6 +209,48 @@ mod tests {
 
     const R: usize = BREAK_REACH_MIN;
 
+    /// [`Breaking::breaks`] with the surface read from the samples.
+    fn via(
+        b: &Breaking<f64>,
+        r: usize,
+        sample: impl Fn(usize) -> Option<(f64, f64, f64)>,
+        dn: f64,
+    ) -> bool {
+        b.breaks(r, |k| sample(k).map(|s| s.0), &sample, dn)
+    }
+
+    /// The surface-first scan answers as the whole scan of the window, on windows of random
+    /// depths, velocities and dry cells (a fixed linear congruential sequence).
+    #[test]
+    fn the_surface_first_scan_is_the_whole_scan() {
+        let b = Breaking::<f64>::default();
+        let mut x: u64 = 12345;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut agree, mut broke) = (0, 0);
+        for _ in 0..20_000 {
+            let scale = 0.05 + next();
+            let window: [Option<(f64, f64, f64)>; 2 * R + 1] = core::array::from_fn(|_| {
+                let h = 1.0 + scale * next();
+                (next() > 0.05).then(|| (h, h, 2.0 * next() - 1.0))
+            });
+            let sample = |k: usize| window.get(k).copied().flatten();
+            let lazy = via(&b, R, sample, 0.1);
+            assert_eq!(lazy, b.breaks_scanned(R, sample, 0.1), "{window:?}");
+            agree += 1;
+            broke += usize::from(lazy);
+        }
+        // Both answers occur.
+        assert!(
+            broke > 100 && broke < agree - 100,
+            "{broke} of {agree} break"
+        );
+    }
+
     /// A line of depths `h` (flat bed at 0) around the cell, `None` where `h` is 0, the water
     /// at rest where it is deepest and flowing towards the deep side at (h_max − h) m/s
     /// elsewhere: compressed, a bore moving towards the shallow side.
@@ -198,11 +275,11 @@ mod tests {
         let b = Breaking::<f64>::default();
         // Bélanger: F_b = 1.3 at r = (√(1 + 8·1.69) − 1)/2 = 1.3909.
         let r_c = ((1.0 + 8.0 * 1.69_f64).sqrt() - 1.0) / 2.0;
-        assert!(b.breaks(R, line(jump(r_c + 1e-3, 3)), 0.1));
-        assert!(!b.breaks(R, line(jump(r_c - 1e-3, 3)), 0.1));
+        assert!(via(&b, R, line(jump(r_c + 1e-3, 3)), 0.1));
+        assert!(!via(&b, R, line(jump(r_c - 1e-3, 3)), 0.1));
         // Anywhere in the window: the neighbourhood of the jump is hydrostatic.
         for at in 0..2 * R {
-            assert!(b.breaks(R, line(jump(1.5, at)), 0.1), "jump at {at}");
+            assert!(via(&b, R, line(jump(1.5, at)), 0.1), "jump at {at}");
         }
     }
 
@@ -211,18 +288,18 @@ mod tests {
         let b = Breaking::<f64>::default();
         // A rise of 0.5 m over the window, 0.0625 m per cell of 0.25 m: slope 0.25 < 0.3.
         let ramp: [f64; 2 * R + 1] = core::array::from_fn(|k| 1.5 - 0.0625 * k.min(8) as f64);
-        assert!(!b.breaks(R, line(ramp), 0.25));
+        assert!(!via(&b, R, line(ramp), 0.25));
         // The same at 0.2 m cells: slope 0.3125 > 0.3.
-        assert!(b.breaks(R, line(ramp), 0.2));
+        assert!(via(&b, R, line(ramp), 0.2));
         // A dry cell between two depths is no slope.
         let mut gap = jump(1.5, 3);
         gap[4] = 0.0;
-        assert!(!b.breaks(R, line(gap), 0.1));
+        assert!(!via(&b, R, line(gap), 0.1));
         // Outside the grid everywhere.
-        assert!(!b.breaks(R, |_| None::<(f64, f64, f64)>, 0.1));
+        assert!(!via(&b, R, |_| None::<(f64, f64, f64)>, 0.1));
         // The same jump expanding (the velocity rising across it): a drawdown, no bore.
         let jump = line(jump(1.5, 3));
-        assert!(!b.breaks(R, |k| jump(k).map(|(e, h, u)| (e, h, -u)), 0.1));
+        assert!(!via(&b, R, |k| jump(k).map(|(e, h, u)| (e, h, -u)), 0.1));
     }
 
     #[test]

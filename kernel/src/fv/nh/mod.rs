@@ -737,22 +737,21 @@ impl<T: Real> Boussinesq<T> {
             let u = if x { c.hu } else { c.hv };
             (c.h > h_on).then(|| (c.h + bed(p, q), c.h, velocity(u, c.h, hd)))
         };
+        let surface = |p: usize, q: usize| {
+            let c = cell(p, q);
+            (c.h > h_on).then(|| c.h + bed(p, q))
+        };
         let (rx, ry) = (Breaking::reach(h, dx), Breaking::reach(h, dy));
-        let along_x = |k: usize| {
-            i.saturating_add(k)
-                .checked_sub(rx)
-                .filter(|&p| p < nx)
-                .and_then(|p| wet(p, j, true))
-        };
-        let along_y = |k: usize| {
-            j.saturating_add(k)
-                .checked_sub(ry)
-                .filter(|&q| q < ny)
-                .and_then(|q| wet(i, q, false))
-        };
+        let at_x = |k: usize| i.saturating_add(k).checked_sub(rx).filter(|&p| p < nx);
+        let at_y = |k: usize| j.saturating_add(k).checked_sub(ry).filter(|&q| q < ny);
+        let along_x = |k: usize| at_x(k).and_then(|p| wet(p, j, true));
+        let along_y = |k: usize| at_y(k).and_then(|q| wet(i, q, false));
+        let eta_x = |k: usize| at_x(k).and_then(|p| surface(p, j));
+        let eta_y = |k: usize| at_y(k).and_then(|q| surface(i, q));
         let breaking = froude_ok
             && !near_open
-            && (self.breaking.breaks(rx, along_x, dx) || self.breaking.breaks(ry, along_y, dy));
+            && (self.breaking.breaks(rx, eta_x, along_x, dx)
+                || self.breaking.breaks(ry, eta_y, along_y, dy));
         let on = deep && froude_ok && !near_open && !breaking;
         // The hyperbolic part's own acceleration where the correction is on (module
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
