@@ -43,8 +43,9 @@ speed = [1.0]
 pressure = [1.0]
 quantiles = [0.5, 0.9]
 """
-# A finer grid (1000 cells of 2 cm, 0.4 s a member) so that a worker can be killed mid-sweep.
-FINE = '[set]\n"grid.nx" = 1000\n"grid.dx" = 0.02\n"grid.dy" = 0.05\n'
+# A finer grid (2000 cells of 1 cm, about 0.5 s a member on one core) so that a worker can be
+# killed mid-sweep.
+FINE = '[set]\n"grid.nx" = 2000\n"grid.dx" = 0.01\n"grid.dy" = 0.05\n'
 RESERVOIR_X = 2.0  # (m): the rarefaction's head is at 10 - sqrt(g h0) t >= 6.9 m at t = 1 s
 
 
@@ -169,7 +170,7 @@ class Sweep(unittest.TestCase):
                 started = time.time()
                 while not done.is_set() and time.time() - started < 60:
                     busy = [a for a, keys in client.processing().items() if keys and a in pids]
-                    if time.time() - started > 1.0 and busy:
+                    if time.time() - started > 0.5 and busy:
                         os.kill(pids[busy[0]], signal.SIGKILL)
                         killed.append((busy[0], time.time()))
                         return
