@@ -500,6 +500,9 @@ impl<C: Config> Model<C> {
                 below = [lo, hi];
                 let mut west = x_face(self, st, t, lo, j);
                 sx = sx.max(west.flux.speed);
+                // A line has no y faces (module documentation): a loop of its own, since the
+                // shared loop with its y faces optional costs a line 1.7 % more instructions
+                // (`scripts/measure-speed`, Saint-Venant 1-D).
                 if line {
                     for (i, r) in (lo..).zip(row.iter_mut()) {
                         let east = x_face(self, st, t, i + 1, j);

@@ -6,7 +6,7 @@ use super::forecast::{Forecast, Prediction, Thresholds};
 use super::gauge::{Accepted, Gauge, Reading, ReadingFlag};
 use crate::fv::{
     Bc, Boundaries, Cell, Config, Dispersion, FixedScratch, Grid, Hydrograph, Model, NhStore,
-    StepReport, Stop, Storage,
+    StepReport, Storage,
 };
 use crate::{Error, Real};
 use core::borrow::BorrowMut;
@@ -116,10 +116,8 @@ struct Watch<T> {
     peak: T,
     peak_time: T,
     peak_pb: T,
-    /// How far the run got (s after its start).
+    /// How far the run got (s after its start): its whole span unless the budget ran out.
     covered: T,
-    /// Whether it got to the end of its span.
-    complete: bool,
     steps: u32,
 }
 
@@ -422,7 +420,7 @@ where
             }
             let s = self.store.borrow_mut();
             core::mem::swap(&mut s.grid, &mut s.work);
-            if !watch.complete {
+            if watch.covered < t_now {
                 // The first too-long reading may be a clock that jumped ahead: nothing changes.
                 // The second in a row means the readings go on after a long outage: the part
                 // routed is kept, and the next reading routes on from there.
@@ -467,7 +465,6 @@ where
             peak_time: t0,
             peak_pb: C::T::ZERO,
             covered: C::T::ZERO,
-            complete: false,
             steps: 0,
         };
         let model = self.model.clone().with_boundaries(bcs);
@@ -490,7 +487,6 @@ where
         let steps = u64::from(self.forecast.max_steps());
         let done = model.advance_to(&mut self.store.borrow_mut().work, span, steps, watching)?;
         watch.covered = done.t;
-        watch.complete = done.stop == Stop::Reached;
         watch.steps = done.steps as u32;
         Ok(watch)
     }

@@ -732,14 +732,14 @@ impl<T: Real> Boussinesq<T> {
             || (ss > T::ZERO && j < b)
             || (sn > T::ZERO && j + b >= ny);
         // The breaking criterion along x and y (`breaking`), over wet cells deeper than h_on.
-        let wet = |p: usize, q: usize, x: bool| {
-            let c = cell(p, q);
-            let u = if x { c.hu } else { c.hv };
-            (c.h > h_on).then(|| (c.h + bed(p, q), c.h, velocity(u, c.h, hd)))
-        };
         let surface = |p: usize, q: usize| {
             let c = cell(p, q);
             (c.h > h_on).then(|| c.h + bed(p, q))
+        };
+        let wet = |p: usize, q: usize, x: bool| {
+            let c = cell(p, q);
+            let u = if x { c.hu } else { c.hv };
+            surface(p, q).map(|eta| (eta, c.h, velocity(u, c.h, hd)))
         };
         let (rx, ry) = (Breaking::reach(h, dx), Breaking::reach(h, dy));
         let at_x = |k: usize| i.saturating_add(k).checked_sub(rx).filter(|&p| p < nx);
