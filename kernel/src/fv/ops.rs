@@ -59,7 +59,7 @@
 //! The earth pressure coefficient of each side comes from the cell's own deformation along the
 //! face normal, K(u(i+1) − u(i−1), |u|²) (eq. 39), so K_x and K_y switch independently.
 //!
-//! # Each face once
+//! # Each face once, each cell once
 //!
 //! A face's rule (the margin, the jump, the shoreline and the own-η tests of four cells) and its
 //! reconstructed values are made once per stage, by the flux ([`Face`]): the value of a cell at
@@ -67,6 +67,17 @@
 //! own values at its two faces, reads them from the two faces: no rule and no face value is
 //! built twice in a stage. Each value is the same operations on the same cells as a
 //! reconstruction of the cell's own five-cell line, so the results are the same to the bit.
+//!
+//! What the faces read of a cell is made once too, in the face's [`Stencil`] of four cells: its
+//! velocities, surface, wetness and flow regime ([`Near`]), and, for the middle two, their earth
+//! pressure coefficient and their reconstructed values at both faces ([`Own`]: one limiter per
+//! quantity serves the cell's west and east face). A row's x faces roll one stencil along the
+//! row ([`XFaces`]): each cell is fetched and prepared once per stage for all its x faces
+//! (`scripts/measure-speed`: the 1-D Saint-Venant case 2,677 → 2,001 instructions per
+//! cell-step). A y face builds its stencil from its four cells (a column's stencil kept from row
+//! to row would cost its size in every column of a firmware grid). Where a stencil holds a
+//! solid cell the face is made by the wall's rule below ([`line_face`]); elsewhere a cell is the
+//! line's own or an edge's ghost, whoever asks.
 //!
 //! # Solid cells
 //!
@@ -116,25 +127,8 @@ use crate::Real;
 /// Cell `k` (possibly a ghost, −2 ≤ k < n + 2) of line `line` along `axis`, in the line frame,
 /// as the cell `anchor` of the same line sees it (see solid cells in the module documentation):
 /// beyond a solid cell between them it is the mirror image across that wall, and beyond the
-/// grid's edge the edge's ghost.
-#[inline]
-pub(crate) fn line_cell<T: Real>(
-    st: &StateRef<'_, T>,
-    edges: Edges<'_, T>,
-    line: (Axis, usize),
-    anchor: isize,
-    k: isize,
-    t: T,
-) -> LineCell<T> {
-    if st.solid.is_empty() {
-        edge_cell(st, edges, line, k, t)
-    } else {
-        walled_cell(st, edges, line, anchor, k, t)
-    }
-}
-
-/// [`line_cell`] on a grid with solid cells: kept out of line, so that a grid without them
-/// pays one test per cell for the possibility.
+/// grid's edge the edge's ghost. Used only for a stencil that holds a solid cell, and kept out of
+/// line.
 #[inline(never)]
 fn walled_cell<T: Real>(
     st: &StateRef<'_, T>,
@@ -340,13 +334,174 @@ fn line_face<C: Config>(
         Wall::None
     };
     let edges = m.edges();
-    let c = |a: isize, q: isize| line_cell(st, edges, (axis, line), a, q, t);
-    face_flux(
-        m,
-        &[c(al, k - 2), c(al, k - 1), c(ar, k), c(ar, k + 1)],
-        is_static,
-        wall,
-    )
+    // Without a solid cell in the stencil every cell is the line's own or an edge's ghost.
+    let walled = !st.solid.is_empty()
+        && (sl || sr || st.is_solid(axis, line, k - 2) || st.is_solid(axis, line, k + 1));
+    let c = |a: isize, q: isize| {
+        if walled {
+            walled_cell(st, edges, (axis, line), a, q, t)
+        } else {
+            edge_cell(st, edges, (axis, line), q, t)
+        }
+    };
+    let mut s = Stencil::new(m, [c(al, k - 2), c(al, k - 1), c(ar, k), c(ar, k + 1)]);
+    face_flux(m, &mut s, is_static, wall)
+}
+
+/// A cell of a face's stencil with what the faces read of it, made once: its normal and
+/// tangential velocities, its surface η = h + z_b, whether it is wet, and its flow regime
+/// (+1 supercritical along +n, −1 along −n, 0 subcritical or at rest; [`jump`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Near<T> {
+    c: LineCell<T>,
+    u: T,
+    v: T,
+    eta: T,
+    wet: bool,
+    regime: i8,
+}
+
+impl<T: Real> Near<T> {
+    #[inline]
+    fn new(c: LineCell<T>, (gk, hd): (T, T)) -> Self {
+        let wet = c.h > hd;
+        let regime = if wet && c.qn * c.qn > gk * c.h * c.h * c.h {
+            if c.qn > T::ZERO { 1 } else { -1 }
+        } else {
+            0
+        };
+        Near {
+            c,
+            u: velocity(c.qn, c.h, hd),
+            v: velocity(c.qt, c.h, hd),
+            eta: c.h + c.z,
+            wet,
+            regime,
+        }
+    }
+}
+
+/// What a cell between two neighbours reconstructs at its two faces (west, east), by the
+/// reconstruction away from a shoreline: its earth pressure coefficient K(u(i+1) − u(i−1), |u|²)
+/// (eq. 39) and its surface η, made when the cell gets both neighbours, and its h, u, v, made the
+/// first time a face that is not a margin asks for them.
+#[derive(Debug, Clone, Copy)]
+struct Own<T> {
+    k: T,
+    eta: (T, T),
+    huv: Option<[(T, T); 3]>,
+}
+
+impl<T: Real> Own<T> {
+    #[inline]
+    fn new<C: Config<T = T>>(m: &Model<C>, [a, b, c]: [&Near<T>; 3]) -> Self {
+        Own {
+            k: m.phys.earth().k(c.u - a.u, b.u * b.u + b.v * b.v),
+            eta: m.scheme.recon().faces(a.eta, b.eta, c.eta),
+            huv: None,
+        }
+    }
+}
+
+/// The four cells around a face (f − 2 … f + 1 of a line) and what the middle two reconstruct
+/// ([`Near`], [`Own`]): a face builds it from its cells ([`line_face`]), and a row's x faces
+/// roll one along the row ([`XFaces`]), so that each cell is fetched, and each of its values is
+/// made, once per stage.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Stencil<T> {
+    cells: [Near<T>; 4],
+    own: [Own<T>; 2],
+}
+
+impl<T: Real> Stencil<T> {
+    #[inline]
+    fn new<C: Config<T = T>>(m: &Model<C>, cells: [LineCell<T>; 4]) -> Self {
+        let waves = (m.edges().gk, m.phys.h_dry());
+        let [n0, n1, n2, n3] = cells.map(|c| Near::new(c, waves));
+        Stencil {
+            own: [Own::new(m, [&n0, &n1, &n2]), Own::new(m, [&n1, &n2, &n3])],
+            cells: [n0, n1, n2, n3],
+        }
+    }
+
+    /// The stencil of the next face: the cells shifted down by one and `next` after them.
+    #[inline]
+    fn push<C: Config<T = T>>(&mut self, m: &Model<C>, next: LineCell<T>) {
+        let [_, n1, n2, n3] = self.cells;
+        let n4 = Near::new(next, (m.edges().gk, m.phys.h_dry()));
+        self.own = [self.own[1], Own::new(m, [&n2, &n3, &n4])];
+        self.cells = [n1, n2, n3, n4];
+    }
+}
+
+/// The x faces of row `j` in order along it, from face `f` on: the stencil rolls one cell per
+/// face, so that each cell is fetched and prepared once ([`Stencil`]). A face whose stencil
+/// holds a solid cell is made by [`line_face`], which reflects the cells across the wall.
+pub(crate) struct XFaces<'a, 's, C: Config> {
+    m: &'a Model<C>,
+    st: &'a StateRef<'s, C::T>,
+    t: C::T,
+    j: usize,
+    f: usize,
+    stencil: Stencil<C::T>,
+    solid: [bool; 4],
+}
+
+impl<'a, 's, C: Config> XFaces<'a, 's, C> {
+    /// The faces of row `j` from face `f` (0 ≤ f ≤ nx) on, at time `t`.
+    #[inline]
+    pub(crate) fn new(
+        m: &'a Model<C>,
+        st: &'a StateRef<'s, C::T>,
+        t: C::T,
+        f: usize,
+        j: usize,
+    ) -> Self {
+        let edges = m.edges();
+        let k = f as isize;
+        let cell = |q: isize| edge_cell(st, edges, (Axis::X, j), q, t);
+        let solid = |q: isize| st.is_solid(Axis::X, j, q);
+        XFaces {
+            m,
+            st,
+            t,
+            j,
+            f,
+            stencil: Stencil::new(m, [cell(k - 2), cell(k - 1), cell(k), cell(k + 1)]),
+            solid: [solid(k - 2), solid(k - 1), solid(k), solid(k + 1)],
+        }
+    }
+
+    /// The flux through the current face, [`x_face`]'s to the bit.
+    #[inline]
+    pub(crate) fn face(&mut self) -> Face<C::T> {
+        let (st, f, j) = (self.st, self.f, self.j);
+        let is_static = f > 0 && f < st.nx && st.at_rest(f - 1, j) && st.at_rest(f, j);
+        if self.solid.iter().any(|&s| s) {
+            return line_face(self.m, st, self.t, (Axis::X, j), f, is_static);
+        }
+        let (west, east) = (Edge::West, Edge::East);
+        let is_wall = |e: Edge| matches!(self.m.bcs.on(e), Bc::Wall);
+        let wall = if f == 0 && is_wall(west) {
+            Wall::Left
+        } else if f == st.nx && is_wall(east) {
+            Wall::Right
+        } else {
+            Wall::None
+        };
+        face_flux(self.m, &mut self.stencil, is_static, wall)
+    }
+
+    /// On to the next face.
+    #[inline]
+    pub(crate) fn advance(&mut self) {
+        self.f += 1;
+        let q = self.f as isize + 1;
+        let next = edge_cell(self.st, self.m.edges(), (Axis::X, self.j), q, self.t);
+        self.stencil.push(self.m, next);
+        let [_, s1, s2, s3] = self.solid;
+        self.solid = [s1, s2, s3, self.st.is_solid(Axis::X, self.j, q)];
+    }
 }
 
 /// Which side of a face is a wall (an edge wall or a solid cell), whose face values are the
@@ -361,50 +516,66 @@ pub(crate) enum Wall {
     Right,
 }
 
-/// The reconstructed values (h, η, u, v) of cell `b` at one of its faces, its `east` one (b is
-/// the face's left cell) or its west one, by that face's rule ([`face_rule`]): h, u and v are
-/// the cell's own values at a margin face, and η is reconstructed (η = z_b in a dry cell) unless
-/// the rule gives `b` its own η there. `u` holds the normal velocities of a, b, c.
+/// The reconstructed values (h, η, u, v) of the stencil's cell `slot` (1: the face's left cell,
+/// at its east face; 2: the right cell, at its west face) by the face's rule ([`face_rule`]): h,
+/// u and v are the cell's own values at a margin face, and η is reconstructed (η = z_b in a dry
+/// cell) unless the rule gives the cell its own η there. Away from a shoreline the values are
+/// the cell's [`Own`] ones, made once for both its faces.
 #[inline]
 fn face_values<T: Real, Rc: Reconstruction<T>>(
-    [a, b, c]: [&LineCell<T>; 3],
-    [ua, ub, uc]: [T; 3],
+    s: &mut Stencil<T>,
     rc: &Rc,
-    hd: T,
-    (rule, east): (FaceRule, bool),
+    rule: FaceRule,
+    slot: usize,
 ) -> (T, T, T, T) {
-    let v = |x: &LineCell<T>| velocity(x.qt, x.h, hd);
-    // The shoreline's reconstruction where the face is one.
-    let recon = |a: T, b: T, c: T| {
-        let (w, e) = if Rc::SHORE_DIFFERS && rule.shore {
-            rc.faces_at_shore(a, b, c)
-        } else {
-            rc.faces(a, b, c)
-        };
-        if east { e } else { w }
+    let east = slot == 1;
+    let pick = |(w, e): (T, T)| if east { e } else { w };
+    let (Some(&a), Some(&b), Some(&c)) = (
+        s.cells.get(slot.wrapping_sub(1)),
+        s.cells.get(slot),
+        s.cells.get(slot + 1),
+    ) else {
+        return (T::ZERO, T::ZERO, T::ZERO, T::ZERO);
     };
-    let eta_b = b.h + b.z;
     // b is the right cell of its west face and the left cell of its east face.
     let own = if east {
         rule.eta_first.0
     } else {
         rule.eta_first.1
     };
-    let eta = if own {
-        eta_b
-    } else {
-        recon(a.h + a.z, eta_b, c.h + c.z)
-    };
-    let vb = v(b);
-    if rule.margin {
-        return (b.h, eta, ub, vb);
+    if Rc::SHORE_DIFFERS && rule.shore {
+        // The shoreline's reconstruction, for this face alone.
+        let recon = |a: T, b: T, c: T| pick(rc.faces_at_shore(a, b, c));
+        let eta = if own {
+            b.eta
+        } else {
+            recon(a.eta, b.eta, c.eta)
+        };
+        if rule.margin {
+            return (b.c.h, eta, b.u, b.v);
+        }
+        return (
+            recon(a.c.h, b.c.h, c.c.h),
+            eta,
+            recon(a.u, b.u, c.u),
+            recon(a.v, b.v, c.v),
+        );
     }
-    (
-        recon(a.h, b.h, c.h),
-        eta,
-        recon(ua, ub, uc),
-        recon(v(a), vb, v(c)),
-    )
+    let Some(o) = s.own.get_mut(slot.wrapping_sub(1)) else {
+        return (T::ZERO, T::ZERO, T::ZERO, T::ZERO);
+    };
+    let eta = if own { b.eta } else { pick(o.eta) };
+    if rule.margin {
+        return (b.c.h, eta, b.u, b.v);
+    }
+    let [h, u, v] = *o.huv.get_or_insert_with(|| {
+        [
+            rc.faces(a.c.h, b.c.h, c.c.h),
+            rc.faces(a.u, b.u, c.u),
+            rc.faces(a.v, b.v, c.v),
+        ]
+    });
+    (pick(h), eta, pick(u), pick(v))
 }
 
 /// How the face between the middle two of four consecutive cells is reconstructed: whether it
@@ -420,18 +591,14 @@ struct FaceRule {
 }
 
 #[inline]
-fn face_rule<T: Real, Rc: Reconstruction<T>>(
-    cells: [&LineCell<T>; 4],
-    rc: &Rc,
-    (gk, hd): (T, T),
-) -> FaceRule {
-    let dry = !cells.iter().all(|c| c.h > hd);
-    let margin = dry || (Rc::ORDER2 && jump(cells, gk, hd));
+fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: &[Near<T>; 4], rc: &Rc) -> FaceRule {
+    let dry = !cells.iter().all(|c| c.wet);
+    let margin = dry || (Rc::ORDER2 && jump(cells));
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
     let shore = Rc::SHORE_DIFFERS && {
-        let (lo, hi) = cells
-            .iter()
-            .fold((T::MAX, T::ZERO), |(lo, hi), c| (lo.min(c.h), hi.max(c.h)));
+        let (lo, hi) = cells.iter().fold((T::MAX, T::ZERO), |(lo, hi), c| {
+            (lo.min(c.c.h), hi.max(c.c.h))
+        });
         lo < T::from_f64(SHORE_RATIO) * hi
     };
     // Only a face with a dry cell can give a wet side its own η (below).
@@ -443,7 +610,6 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(
         };
     }
     let [c0, c1, c2, c3] = cells;
-    let eta = |c: &LineCell<T>| c.h + c.z;
     let recon = |a: T, b: T, c: T| {
         if shore {
             rc.faces_at_shore(a, b, c)
@@ -451,13 +617,13 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(
             rc.faces(a, b, c)
         }
     };
-    let (_, eta_l) = recon(eta(c0), eta(c1), eta(c2));
-    let (eta_r, _) = recon(eta(c1), eta(c2), eta(c3));
-    let (wet_l, wet_r) = (c1.h > hd, c2.h > hd);
+    let (_, eta_l) = recon(c0.eta, c1.eta, c2.eta);
+    let (eta_r, _) = recon(c1.eta, c2.eta, c3.eta);
+    let (wet_l, wet_r) = (c1.wet, c2.wet);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.
-    let first_l = wet_l && !wet_r && eta_r > eta_l - c1.h && eta(c1) > eta_r;
-    let first_r = wet_r && !wet_l && eta_l > eta_r - c2.h && eta(c2) > eta_l;
+    let first_l = wet_l && !wet_r && eta_r > eta_l - c1.c.h && c1.eta > eta_r;
+    let first_r = wet_r && !wet_l && eta_l > eta_r - c2.c.h && c2.eta > eta_l;
     FaceRule {
         margin,
         eta_first: (first_l, first_r),
@@ -472,22 +638,8 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(
 /// margin does: a second-order reconstruction across a standing jump makes the cells behind it
 /// carry an oscillating, non-uniform discharge (`tests/tests/boundaries.rs`).
 #[inline]
-fn jump<T: Real>(cells: [&LineCell<T>; 4], gk: T, hd: T) -> bool {
-    // +1: supercritical along +n, −1: along −n, 0: subcritical (u² < g K h) or at rest.
-    let regime = |c: &LineCell<T>| {
-        let (q2, c2) = (c.qn * c.qn, gk * c.h * c.h * c.h);
-        if c.h > hd && q2 > c2 {
-            if c.qn > T::ZERO { 1 } else { -1 }
-        } else {
-            0
-        }
-    };
-    let r = [
-        regime(cells[0]),
-        regime(cells[1]),
-        regime(cells[2]),
-        regime(cells[3]),
-    ];
+fn jump<T: Real>(cells: &[Near<T>; 4]) -> bool {
+    let r = cells.map(|c| c.regime);
     r.windows(2)
         .any(|w| matches!(w, [1, x] if *x != 1) || matches!(w, [x, -1] if *x != -1))
 }
@@ -497,26 +649,20 @@ fn jump<T: Real>(cells: [&LineCell<T>; 4], gk: T, hd: T) -> bool {
 #[inline]
 pub(crate) fn face_flux<C: Config>(
     m: &Model<C>,
-    s: &[LineCell<C::T>; 4],
+    s: &mut Stencil<C::T>,
     is_static: bool,
     wall: Wall,
 ) -> Face<C::T> {
-    let [c0, c1, c2, c3] = s;
     let phys = &m.phys;
     let hd = phys.h_dry();
-    let u = |c: &LineCell<C::T>| velocity(c.qn, c.h, hd);
-    let v = |c: &LineCell<C::T>| velocity(c.qt, c.h, hd);
-    let (u0, u1, u2, u3) = (u(c0), u(c1), u(c2), u(c3));
     let rc = m.scheme.recon();
     // The east face of c1 and the west face of c2, by this face's rule.
-    let rule = face_rule([c0, c1, c2, c3], rc, (m.edges().gk, hd));
-    let left = || face_values([c0, c1, c2], [u0, u1, u2], rc, hd, (rule, true));
-    let right = || face_values([c1, c2, c3], [u1, u2, u3], rc, hd, (rule, false));
+    let rule = face_rule(&s.cells, rc);
     // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
     let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
     // Each side's values made once (one copy of each in the code).
-    let l = (wall != Wall::Left).then(left);
-    let r = (wall != Wall::Right).then(right);
+    let l = (wall != Wall::Left).then(|| face_values(s, rc, rule, 1));
+    let r = (wall != Wall::Right).then(|| face_values(s, rc, rule, 2));
     let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match (l, r) {
         (Some(l), Some(r)) => (l, r),
         (Some(l), None) => (l, mirror(l)),
@@ -528,18 +674,18 @@ pub(crate) fn face_flux<C: Config>(
     let zero = C::T::ZERO;
     let hl_s = (eta_l - z_star).min(h_l).max(zero);
     let hr_s = (eta_r - z_star).min(h_r).max(zero);
-    let earth = phys.earth();
+    let [_, c1, c2, _] = &s.cells;
     let left = Side {
         h: hl_s,
         u: u_l,
         v: v_l,
-        k: earth.k(u2 - u0, u1 * u1 + v(c1) * v(c1)),
+        k: s.own[0].k,
     };
     let right = Side {
         h: hr_s,
         u: u_r,
         v: v_r,
-        k: earth.k(u3 - u1, u2 * u2 + v(c2) * v(c2)),
+        k: s.own[1].k,
     };
     let g = phys.g();
     let (f, speed) = m.scheme.riemann().flux(&left, &right, g);
@@ -552,8 +698,8 @@ pub(crate) fn face_flux<C: Config>(
         f0
     };
     let held = is_static && !phys.friction().none();
-    let side = |c: &LineCell<C::T>, m: C::T| {
-        if held && c.h < hd {
+    let side = |c: &Near<C::T>, m: C::T| {
+        if held && c.c.h < hd {
             [zero; 3]
         } else {
             [f0, m, f2]

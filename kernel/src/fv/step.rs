@@ -79,8 +79,8 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
-    sum, time_step, x_face, y_face,
+    COURANT_LIMIT, MAX_RETRIES, XFaces, advance, cell_rate, courant_number, first_stage, retry_cap,
+    rub, sum, time_step, x_face, y_face,
 };
 use super::riemann::Face;
 use super::view::{Arrays, GridMut, StateRef};
@@ -498,14 +498,17 @@ impl<C: Config> Model<C> {
                     continue;
                 };
                 below = [lo, hi];
-                let mut west = x_face(self, st, t, lo, j);
+                // The row's x faces, each cell fetched and prepared once (`XFaces`).
+                let mut xs = XFaces::new(self, st, t, lo, j);
+                let mut west = xs.face();
                 sx = sx.max(west.flux.speed);
                 // A line has no y faces (module documentation): a loop of its own, since the
                 // shared loop with its y faces optional costs a line 1.7 % more instructions
                 // (`scripts/measure-speed`, Saint-Venant 1-D).
                 if line {
                     for (i, r) in (lo..).zip(row.iter_mut()) {
-                        let east = x_face(self, st, t, i + 1, j);
+                        xs.advance();
+                        let east = xs.face();
                         sx = sx.max(east.flux.speed);
                         let cr = cell_rate(self, st, (i, j), [&west, &east], None);
                         *r = if accumulate { sum(r, &cr) } else { cr };
@@ -520,7 +523,8 @@ impl<C: Config> Model<C> {
                     }
                 }
                 for (i, (r, s)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
-                    let east = x_face(self, st, t, i + 1, j);
+                    xs.advance();
+                    let east = xs.face();
                     let north = y_face(self, st, t, i, j + 1);
                     sx = sx.max(east.flux.speed);
                     sy = sy.max(north.flux.speed);
