@@ -111,6 +111,16 @@ impl<T: Real> Reconstruction<T> for AnyRecon {
             AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces(a, b, c),
         }
     }
+    #[inline]
+    fn faces_of<const N: usize>(&self, a: [T; N], b: [T; N], c: [T; N]) -> [(T, T); N] {
+        match self {
+            AnyRecon::FirstOrder => FirstOrder.faces_of(a, b, c),
+            AnyRecon::Minmod => Muscl(Minmod).faces_of(a, b, c),
+            AnyRecon::VanLeer => Muscl(VanLeer).faces_of(a, b, c),
+            AnyRecon::Superbee => Muscl(Superbee).faces_of(a, b, c),
+            AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces_of(a, b, c),
+        }
+    }
     const SHORE_DIFFERS: bool = true;
     #[inline]
     fn faces_at_shore(&self, a: T, b: T, c: T) -> (T, T) {

@@ -349,42 +349,31 @@ fn line_face<C: Config>(
 }
 
 /// A cell of a face's stencil with what the faces read of it, made once: its normal and
-/// tangential velocities, its surface η = h + z_b, whether it is wet, and its flow regime
-/// (+1 supercritical along +n, −1 along −n, 0 subcritical or at rest; [`jump`]).
+/// tangential velocities and its surface η = h + z_b.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Near<T> {
     c: LineCell<T>,
     u: T,
     v: T,
     eta: T,
-    wet: bool,
-    regime: i8,
 }
 
 impl<T: Real> Near<T> {
     #[inline]
-    fn new(c: LineCell<T>, (gk, hd): (T, T)) -> Self {
-        let wet = c.h > hd;
-        let regime = if wet && c.qn * c.qn > gk * c.h * c.h * c.h {
-            if c.qn > T::ZERO { 1 } else { -1 }
-        } else {
-            0
-        };
+    fn new(c: LineCell<T>, hd: T) -> Self {
         Near {
             c,
             u: velocity(c.qn, c.h, hd),
             v: velocity(c.qt, c.h, hd),
             eta: c.h + c.z,
-            wet,
-            regime,
         }
     }
 }
 
 /// What a cell between two neighbours reconstructs at its two faces (west, east), by the
 /// reconstruction away from a shoreline: its earth pressure coefficient K(u(i+1) − u(i−1), |u|²)
-/// (eq. 39) and its surface η, made when the cell gets both neighbours, and its h, u, v, made the
-/// first time a face that is not a margin asks for them.
+/// (eq. 39), its surface η and, where it and both neighbours are wet (the only cells a face that
+/// is not a margin asks), its h, u and v, made when the cell gets both neighbours.
 #[derive(Debug, Clone, Copy)]
 struct Own<T> {
     k: T,
@@ -394,11 +383,26 @@ struct Own<T> {
 
 impl<T: Real> Own<T> {
     #[inline]
-    fn new<C: Config<T = T>>(m: &Model<C>, [a, b, c]: [&Near<T>; 3]) -> Self {
-        Own {
-            k: m.phys.earth().k(c.u - a.u, b.u * b.u + b.v * b.v),
-            eta: m.scheme.recon().faces(a.eta, b.eta, c.eta),
-            huv: None,
+    fn new<C: Config<T = T>>(m: &Model<C>, [a, b, c]: [&Near<T>; 3], wet: bool) -> Self {
+        let k = m.phys.earth().k(c.u - a.u, b.u * b.u + b.v * b.v);
+        let rc = m.scheme.recon();
+        if wet {
+            let [eta, h, u, v] = rc.faces_of(
+                [a.eta, a.c.h, a.u, a.v],
+                [b.eta, b.c.h, b.u, b.v],
+                [c.eta, c.c.h, c.u, c.v],
+            );
+            Own {
+                k,
+                eta,
+                huv: Some([h, u, v]),
+            }
+        } else {
+            Own {
+                k,
+                eta: rc.faces(a.eta, b.eta, c.eta),
+                huv: None,
+            }
         }
     }
 }
@@ -406,32 +410,83 @@ impl<T: Real> Own<T> {
 /// The four cells around a face (f − 2 … f + 1 of a line) and what the middle two reconstruct
 /// ([`Near`], [`Own`]): a face builds it from its cells ([`line_face`]), and a row's x faces
 /// roll one along the row ([`XFaces`]), so that each cell is fetched, and each of its values is
-/// made, once per stage.
+/// made, once per stage. The cells are a ring (cell k at `(base + k) % 4`, the middle two's
+/// [`Own`] at `(base + k − 1) % 2`), so that rolling moves nothing; the cells' wetness and flow
+/// regimes are bit masks (bit k for cell k), which the face's rule reads at once.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Stencil<T> {
-    cells: [Near<T>; 4],
+    ring: [Near<T>; 4],
     own: [Own<T>; 2],
+    base: usize,
+    /// Bit k: cell k is wet (h > h_dry).
+    wet: u8,
+    /// Bit k: cell k is supercritical along +n (u² > g K h, u > 0), and along −n ([`jump`]).
+    up: u8,
+    down: u8,
 }
 
 impl<T: Real> Stencil<T> {
     #[inline]
     fn new<C: Config<T = T>>(m: &Model<C>, cells: [LineCell<T>; 4]) -> Self {
-        let waves = (m.edges().gk, m.phys.h_dry());
-        let [n0, n1, n2, n3] = cells.map(|c| Near::new(c, waves));
-        Stencil {
-            own: [Own::new(m, [&n0, &n1, &n2]), Own::new(m, [&n1, &n2, &n3])],
-            cells: [n0, n1, n2, n3],
+        let hd = m.phys.h_dry();
+        let gk = m.edges().gk;
+        let mut bits = [0u8; 3];
+        for (k, c) in cells.iter().enumerate() {
+            for (b, on) in bits.iter_mut().zip(regime(c, (gk, hd))) {
+                *b |= u8::from(on) << k;
+            }
         }
+        let ring = cells.map(|c| Near::new(c, hd));
+        let [n0, n1, n2, n3] = &ring;
+        let [wet, up, down] = bits;
+        Stencil {
+            own: [
+                Own::new(m, [n0, n1, n2], wet & 0b0111 == 0b0111),
+                Own::new(m, [n1, n2, n3], wet & 0b1110 == 0b1110),
+            ],
+            ring,
+            base: 0,
+            wet,
+            up,
+            down,
+        }
+    }
+
+    /// Cell k (0 ≤ k < 4) of the stencil.
+    #[inline]
+    fn cell(&self, k: usize) -> &Near<T> {
+        &self.ring[(self.base + k) & 3]
+    }
+
+    /// The [`Own`] values of the middle cell `slot` (1 or 2).
+    #[inline]
+    fn own(&mut self, slot: usize) -> &mut Own<T> {
+        &mut self.own[(self.base + slot + 1) & 1]
     }
 
     /// The stencil of the next face: the cells shifted down by one and `next` after them.
     #[inline]
     fn push<C: Config<T = T>>(&mut self, m: &Model<C>, next: LineCell<T>) {
-        let [_, n1, n2, n3] = self.cells;
-        let n4 = Near::new(next, (m.edges().gk, m.phys.h_dry()));
-        self.own = [self.own[1], Own::new(m, [&n2, &n3, &n4])];
-        self.cells = [n1, n2, n3, n4];
+        let hd = m.phys.h_dry();
+        let [wet, up, down] = regime(&next, (m.edges().gk, hd));
+        self.wet = (self.wet >> 1) | (u8::from(wet) << 3);
+        self.up = (self.up >> 1) | (u8::from(up) << 3);
+        self.down = (self.down >> 1) | (u8::from(down) << 3);
+        // The oldest cell's place takes the new one.
+        self.ring[self.base & 3] = Near::new(next, hd);
+        self.base = self.base.wrapping_add(1);
+        let wet = self.wet & 0b1110 == 0b1110;
+        let own = Own::new(m, [self.cell(1), self.cell(2), self.cell(3)], wet);
+        *self.own(2) = own;
     }
+}
+
+/// Whether cell `c` is wet (h > h_dry), supercritical along +n and along −n (q² > g K h³).
+#[inline]
+fn regime<T: Real>(c: &LineCell<T>, (gk, hd): (T, T)) -> [bool; 3] {
+    let wet = c.h > hd;
+    let fast = wet && c.qn * c.qn > gk * c.h * c.h * c.h;
+    [wet, fast && c.qn > T::ZERO, fast && !(c.qn > T::ZERO)]
 }
 
 /// The x faces of row `j` in order along it, from face `f` on: the stencil rolls one cell per
@@ -444,7 +499,9 @@ pub(crate) struct XFaces<'a, 's, C: Config> {
     j: usize,
     f: usize,
     stencil: Stencil<C::T>,
-    solid: [bool; 4],
+    /// Bit k: cell k of the stencil is solid; and at rest at the step's start (a ghost: not).
+    solid: u8,
+    rest: u8,
 }
 
 impl<'a, 's, C: Config> XFaces<'a, 's, C> {
@@ -460,7 +517,12 @@ impl<'a, 's, C: Config> XFaces<'a, 's, C> {
         let edges = m.edges();
         let k = f as isize;
         let cell = |q: isize| edge_cell(st, edges, (Axis::X, j), q, t);
-        let solid = |q: isize| st.is_solid(Axis::X, j, q);
+        let (mut solid, mut rest) = (0u8, 0u8);
+        for (b, q) in (k - 2..k + 2).enumerate() {
+            let (s, r) = Self::flags(st, q, j);
+            solid |= u8::from(s) << b;
+            rest |= u8::from(r) << b;
+        }
         XFaces {
             m,
             st,
@@ -468,23 +530,34 @@ impl<'a, 's, C: Config> XFaces<'a, 's, C> {
             j,
             f,
             stencil: Stencil::new(m, [cell(k - 2), cell(k - 1), cell(k), cell(k + 1)]),
-            solid: [solid(k - 2), solid(k - 1), solid(k), solid(k + 1)],
+            solid,
+            rest,
         }
+    }
+
+    /// Whether cell q of row j is solid, and whether it is a cell of the grid at rest when the
+    /// step began.
+    #[inline]
+    fn flags(st: &StateRef<'_, C::T>, q: isize, j: usize) -> (bool, bool) {
+        let inside = q >= 0 && (q as usize) < st.nx;
+        (
+            st.is_solid(Axis::X, j, q),
+            inside && st.at_rest(q as usize, j),
+        )
     }
 
     /// The flux through the current face, [`x_face`]'s to the bit.
     #[inline]
     pub(crate) fn face(&mut self) -> Face<C::T> {
         let (st, f, j) = (self.st, self.f, self.j);
-        let is_static = f > 0 && f < st.nx && st.at_rest(f - 1, j) && st.at_rest(f, j);
-        if self.solid.iter().any(|&s| s) {
+        let is_static = self.rest & 0b0110 == 0b0110;
+        if self.solid != 0 {
             return line_face(self.m, st, self.t, (Axis::X, j), f, is_static);
         }
-        let (west, east) = (Edge::West, Edge::East);
         let is_wall = |e: Edge| matches!(self.m.bcs.on(e), Bc::Wall);
-        let wall = if f == 0 && is_wall(west) {
+        let wall = if f == 0 && is_wall(Edge::West) {
             Wall::Left
-        } else if f == st.nx && is_wall(east) {
+        } else if f == st.nx && is_wall(Edge::East) {
             Wall::Right
         } else {
             Wall::None
@@ -499,8 +572,9 @@ impl<'a, 's, C: Config> XFaces<'a, 's, C> {
         let q = self.f as isize + 1;
         let next = edge_cell(self.st, self.m.edges(), (Axis::X, self.j), q, self.t);
         self.stencil.push(self.m, next);
-        let [_, s1, s2, s3] = self.solid;
-        self.solid = [s1, s2, s3, self.st.is_solid(Axis::X, self.j, q)];
+        let (s, r) = Self::flags(self.st, q, self.j);
+        self.solid = (self.solid >> 1) | (u8::from(s) << 3);
+        self.rest = (self.rest >> 1) | (u8::from(r) << 3);
     }
 }
 
@@ -522,23 +596,16 @@ pub(crate) enum Wall {
 /// cell) unless the rule gives the cell its own η there. Away from a shoreline the values are
 /// the cell's [`Own`] ones, made once for both its faces.
 #[inline]
-fn face_values<T: Real, Rc: Reconstruction<T>>(
+fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
     s: &mut Stencil<T>,
     rc: &Rc,
     rule: FaceRule,
-    slot: usize,
 ) -> (T, T, T, T) {
-    let east = slot == 1;
-    let pick = |(w, e): (T, T)| if east { e } else { w };
-    let (Some(&a), Some(&b), Some(&c)) = (
-        s.cells.get(slot.wrapping_sub(1)),
-        s.cells.get(slot),
-        s.cells.get(slot + 1),
-    ) else {
-        return (T::ZERO, T::ZERO, T::ZERO, T::ZERO);
-    };
-    // b is the right cell of its west face and the left cell of its east face.
-    let own = if east {
+    let pick = |(w, e): (T, T)| if EAST { e } else { w };
+    // b is the left cell of its east face (slot 1) and the right cell of its west face (slot 2).
+    let slot = if EAST { 1 } else { 2 };
+    let (a, b, c) = (*s.cell(slot - 1), *s.cell(slot), *s.cell(slot + 1));
+    let own = if EAST {
         rule.eta_first.0
     } else {
         rule.eta_first.1
@@ -561,13 +628,12 @@ fn face_values<T: Real, Rc: Reconstruction<T>>(
             recon(a.v, b.v, c.v),
         );
     }
-    let Some(o) = s.own.get_mut(slot.wrapping_sub(1)) else {
-        return (T::ZERO, T::ZERO, T::ZERO, T::ZERO);
-    };
+    let o = s.own(slot);
     let eta = if own { b.eta } else { pick(o.eta) };
     if rule.margin {
         return (b.c.h, eta, b.u, b.v);
     }
+    // Not a margin: the four cells are wet, and the values were made with the cell's own.
     let [h, u, v] = *o.huv.get_or_insert_with(|| {
         [
             rc.faces(a.c.h, b.c.h, c.c.h),
@@ -591,14 +657,17 @@ struct FaceRule {
 }
 
 #[inline]
-fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: &[Near<T>; 4], rc: &Rc) -> FaceRule {
-    let dry = !cells.iter().all(|c| c.wet);
-    let margin = dry || (Rc::ORDER2 && jump(cells));
+fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRule {
+    let dry = s.wet != 0b1111;
+    let margin = dry || (Rc::ORDER2 && jump(s.up, s.down));
+    let [c0, c1, c2, c3] = [s.cell(0), s.cell(1), s.cell(2), s.cell(3)];
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
     let shore = Rc::SHORE_DIFFERS && {
-        let (lo, hi) = cells.iter().fold((T::MAX, T::ZERO), |(lo, hi), c| {
-            (lo.min(c.c.h), hi.max(c.c.h))
-        });
+        let (lo, hi) = [c0, c1, c2, c3]
+            .iter()
+            .fold((T::MAX, T::ZERO), |(lo, hi), c| {
+                (lo.min(c.c.h), hi.max(c.c.h))
+            });
         lo < T::from_f64(SHORE_RATIO) * hi
     };
     // Only a face with a dry cell can give a wet side its own η (below).
@@ -609,7 +678,6 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: &[Near<T>; 4], rc: &Rc) -> F
             shore,
         };
     }
-    let [c0, c1, c2, c3] = cells;
     let recon = |a: T, b: T, c: T| {
         if shore {
             rc.faces_at_shore(a, b, c)
@@ -619,7 +687,7 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: &[Near<T>; 4], rc: &Rc) -> F
     };
     let (_, eta_l) = recon(c0.eta, c1.eta, c2.eta);
     let (eta_r, _) = recon(c1.eta, c2.eta, c3.eta);
-    let (wet_l, wet_r) = (c1.wet, c2.wet);
+    let (wet_l, wet_r) = (s.wet & 0b0010 != 0, s.wet & 0b0100 != 0);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.
     let first_l = wet_l && !wet_r && eta_r > eta_l - c1.c.h && c1.eta > eta_r;
@@ -638,10 +706,11 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(cells: &[Near<T>; 4], rc: &Rc) -> F
 /// margin does: a second-order reconstruction across a standing jump makes the cells behind it
 /// carry an oscillating, non-uniform discharge (`tests/tests/boundaries.rs`).
 #[inline]
-fn jump<T: Real>(cells: &[Near<T>; 4]) -> bool {
-    let r = cells.map(|c| c.regime);
-    r.windows(2)
-        .any(|w| matches!(w, [1, x] if *x != 1) || matches!(w, [x, -1] if *x != -1))
+fn jump(up: u8, down: u8) -> bool {
+    // Neighbours k, k + 1 (k = 0, 1, 2): k supercritical along +n and k + 1 not, or k + 1
+    // supercritical along −n and k not.
+    let pairs = (up & !(up >> 1)) | (!down & (down >> 1));
+    pairs & 0b0111 != 0
 }
 
 /// The face flux from the stencil of the four cells around the face, in the line frame, with
@@ -657,12 +726,12 @@ pub(crate) fn face_flux<C: Config>(
     let hd = phys.h_dry();
     let rc = m.scheme.recon();
     // The east face of c1 and the west face of c2, by this face's rule.
-    let rule = face_rule(&s.cells, rc);
+    let rule = face_rule(s, rc);
     // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
     let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
     // Each side's values made once (one copy of each in the code).
-    let l = (wall != Wall::Left).then(|| face_values(s, rc, rule, 1));
-    let r = (wall != Wall::Right).then(|| face_values(s, rc, rule, 2));
+    let l = (wall != Wall::Left).then(|| face_values::<_, _, true>(s, rc, rule));
+    let r = (wall != Wall::Right).then(|| face_values::<_, _, false>(s, rc, rule));
     let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match (l, r) {
         (Some(l), Some(r)) => (l, r),
         (Some(l), None) => (l, mirror(l)),
@@ -674,19 +743,19 @@ pub(crate) fn face_flux<C: Config>(
     let zero = C::T::ZERO;
     let hl_s = (eta_l - z_star).min(h_l).max(zero);
     let hr_s = (eta_r - z_star).min(h_r).max(zero);
-    let [_, c1, c2, _] = &s.cells;
     let left = Side {
         h: hl_s,
         u: u_l,
         v: v_l,
-        k: s.own[0].k,
+        k: s.own(1).k,
     };
     let right = Side {
         h: hr_s,
         u: u_r,
         v: v_r,
-        k: s.own[1].k,
+        k: s.own(2).k,
     };
+    let (c1, c2) = (s.cell(1).c.h, s.cell(2).c.h);
     let g = phys.g();
     let (f, speed) = m.scheme.riemann().flux(&left, &right, g);
     let half_g = g / C::T::from_u32(2);
@@ -698,8 +767,8 @@ pub(crate) fn face_flux<C: Config>(
         f0
     };
     let held = is_static && !phys.friction().none();
-    let side = |c: &Near<C::T>, m: C::T| {
-        if held && c.c.h < hd {
+    let side = |h: C::T, m: C::T| {
+        if held && h < hd {
             [zero; 3]
         } else {
             [f0, m, f2]

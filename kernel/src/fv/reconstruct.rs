@@ -127,6 +127,17 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn order(&self) -> u32;
     /// The values of cell `b` at its left and right faces, from its neighbours `a` and `c`.
     fn faces(&self, a: T, b: T, c: T) -> (T, T);
+    /// [`Self::faces`] of `N` quantities of one cell at once (what a cell's stencil makes of its
+    /// surface, depth and velocities): one dispatch where the reconstruction is chosen at run
+    /// time.
+    #[inline]
+    fn faces_of<const N: usize>(&self, a: [T; N], b: [T; N], c: [T; N]) -> [(T, T); N] {
+        let mut out = [(T::ZERO, T::ZERO); N];
+        for (o, ((a, b), c)) in out.iter_mut().zip(a.iter().zip(b.iter()).zip(c.iter())) {
+            *o = self.faces(*a, *b, *c);
+        }
+        out
+    }
     /// Whether [`Self::faces_at_shore`] differs from [`Self::faces`].
     const SHORE_DIFFERS: bool = false;
     /// Whether the reconstruction may be second order (its face values not the averages).
