@@ -123,6 +123,14 @@ impl<T: Real> Reconstruction<T> for AnyRecon {
     }
     const SHORE_DIFFERS: bool = true;
     #[inline]
+    fn shore_differs(&self) -> bool {
+        matches!(self, AnyRecon::Superbee)
+    }
+    #[inline]
+    fn order2(&self) -> bool {
+        !matches!(self, AnyRecon::FirstOrder)
+    }
+    #[inline]
     fn faces_at_shore(&self, a: T, b: T, c: T) -> (T, T) {
         match self {
             AnyRecon::FirstOrder => FirstOrder.faces_at_shore(a, b, c),

@@ -659,10 +659,10 @@ struct FaceRule {
 #[inline]
 fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRule {
     let dry = s.wet != 0b1111;
-    let margin = dry || (Rc::ORDER2 && jump(s.up, s.down));
+    let margin = dry || (Rc::ORDER2 && rc.order2() && jump(s.up, s.down));
     let [c0, c1, c2, c3] = [s.cell(0), s.cell(1), s.cell(2), s.cell(3)];
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
-    let shore = Rc::SHORE_DIFFERS && {
+    let shore = Rc::SHORE_DIFFERS && rc.shore_differs() && {
         let (lo, hi) = [c0, c1, c2, c3]
             .iter()
             .fold((T::MAX, T::ZERO), |(lo, hi), c| {

@@ -142,6 +142,18 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     const SHORE_DIFFERS: bool = false;
     /// Whether the reconstruction may be second order (its face values not the averages).
     const ORDER2: bool = true;
+    /// [`Self::SHORE_DIFFERS`] of this value: a reconstruction chosen at run time knows what
+    /// its type cannot (only superbee is replaced at a shoreline), and a face skips the
+    /// shoreline test where it changes nothing.
+    #[inline]
+    fn shore_differs(&self) -> bool {
+        Self::SHORE_DIFFERS
+    }
+    /// [`Self::ORDER2`] of this value.
+    #[inline]
+    fn order2(&self) -> bool {
+        Self::ORDER2
+    }
     /// The same at a face of a shoreline (a face whose stencil holds a cell less than
     /// [`SHORE_RATIO`] as deep as its deepest, `super::ops`): a limiter that steepens thin films
     /// is replaced there.
