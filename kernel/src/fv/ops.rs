@@ -604,14 +604,15 @@ fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
     let pick = |(w, e): (T, T)| if EAST { e } else { w };
     // b is the left cell of its east face (slot 1) and the right cell of its west face (slot 2).
     let slot = if EAST { 1 } else { 2 };
-    let (a, b, c) = (*s.cell(slot - 1), *s.cell(slot), *s.cell(slot + 1));
     let own = if EAST {
         rule.eta_first.0
     } else {
         rule.eta_first.1
     };
+    let b = *s.cell(slot);
     if Rc::SHORE_DIFFERS && rule.shore {
         // The shoreline's reconstruction, for this face alone.
+        let (a, c) = (*s.cell(slot - 1), *s.cell(slot + 1));
         let recon = |a: T, b: T, c: T| pick(rc.faces_at_shore(a, b, c));
         let eta = if own {
             b.eta
@@ -628,13 +629,14 @@ fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
             recon(a.v, b.v, c.v),
         );
     }
-    let o = s.own(slot);
+    let o = *s.own(slot);
     let eta = if own { b.eta } else { pick(o.eta) };
     if rule.margin {
         return (b.c.h, eta, b.u, b.v);
     }
-    // Not a margin: the four cells are wet, and the values were made with the cell's own.
-    let [h, u, v] = *o.huv.get_or_insert_with(|| {
+    // Not a margin: the four cells are wet, and the cell's own values hold h, u and v.
+    let [h, u, v] = o.huv.unwrap_or_else(|| {
+        let (a, c) = (s.cell(slot - 1), s.cell(slot + 1));
         [
             rc.faces(a.c.h, b.c.h, c.c.h),
             rc.faces(a.u, b.u, c.u),
