@@ -112,13 +112,13 @@ impl<T: Real> Reconstruction<T> for AnyRecon {
         }
     }
     #[inline]
-    fn faces_of<const N: usize>(&self, a: [T; N], b: [T; N], c: [T; N]) -> [(T, T); N] {
+    fn faces4(&self, a: [T; 4], b: [T; 4], c: [T; 4]) -> [(T, T); 4] {
         match self {
-            AnyRecon::FirstOrder => FirstOrder.faces_of(a, b, c),
-            AnyRecon::Minmod => Muscl(Minmod).faces_of(a, b, c),
-            AnyRecon::VanLeer => Muscl(VanLeer).faces_of(a, b, c),
-            AnyRecon::Superbee => Muscl(Superbee).faces_of(a, b, c),
-            AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces_of(a, b, c),
+            AnyRecon::FirstOrder => FirstOrder.faces4(a, b, c),
+            AnyRecon::Minmod => Muscl(Minmod).faces4(a, b, c),
+            AnyRecon::VanLeer => Muscl(VanLeer).faces4(a, b, c),
+            AnyRecon::Superbee => Muscl(Superbee).faces4(a, b, c),
+            AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod).faces4(a, b, c),
         }
     }
     const SHORE_DIFFERS: bool = true;

@@ -359,7 +359,7 @@ pub(crate) struct Near<T> {
 }
 
 impl<T: Real> Near<T> {
-    #[inline]
+    #[inline(always)]
     fn new(c: LineCell<T>, hd: T) -> Self {
         Near {
             c,
@@ -382,12 +382,12 @@ struct Own<T> {
 }
 
 impl<T: Real> Own<T> {
-    #[inline]
+    #[inline(always)]
     fn new<C: Config<T = T>>(m: &Model<C>, [a, b, c]: [&Near<T>; 3], wet: bool) -> Self {
         let k = m.phys.earth().k(c.u - a.u, b.u * b.u + b.v * b.v);
         let rc = m.scheme.recon();
         if wet {
-            let [eta, h, u, v] = rc.faces_of(
+            let [eta, h, u, v] = rc.faces4(
                 [a.eta, a.c.h, a.u, a.v],
                 [b.eta, b.c.h, b.u, b.v],
                 [c.eta, c.c.h, c.u, c.v],
@@ -410,14 +410,12 @@ impl<T: Real> Own<T> {
 /// The four cells around a face (f − 2 … f + 1 of a line) and what the middle two reconstruct
 /// ([`Near`], [`Own`]): a face builds it from its cells ([`line_face`]), and a row's x faces
 /// roll one along the row ([`XFaces`]), so that each cell is fetched, and each of its values is
-/// made, once per stage. The cells are a ring (cell k at `(base + k) % 4`, the middle two's
-/// [`Own`] at `(base + k − 1) % 2`), so that rolling moves nothing; the cells' wetness and flow
-/// regimes are bit masks (bit k for cell k), which the face's rule reads at once.
+/// made, once per stage. The cells' wetness and flow regimes are bit masks (bit k for cell k),
+/// which the face's rule reads at once.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Stencil<T> {
-    ring: [Near<T>; 4],
+    cells: [Near<T>; 4],
     own: [Own<T>; 2],
-    base: usize,
     /// Bit k: cell k is wet (h > h_dry).
     wet: u8,
     /// Bit k: cell k is supercritical along +n (u² > g K h, u > 0), and along −n ([`jump`]).
@@ -426,26 +424,36 @@ pub(crate) struct Stencil<T> {
 }
 
 impl<T: Real> Stencil<T> {
-    #[inline]
+    #[inline(always)]
     fn new<C: Config<T = T>>(m: &Model<C>, cells: [LineCell<T>; 4]) -> Self {
         let hd = m.phys.h_dry();
         let gk = m.edges().gk;
-        let mut bits = [0u8; 3];
-        for (k, c) in cells.iter().enumerate() {
-            for (b, on) in bits.iter_mut().zip(regime(c, (gk, hd))) {
-                *b |= u8::from(on) << k;
-            }
-        }
-        let ring = cells.map(|c| Near::new(c, hd));
-        let [n0, n1, n2, n3] = &ring;
+        let [c0, c1, c2, c3] = cells;
+        // Written out: a loop over the cells and the three masks stays a loop at opt-level s.
+        let bits =
+            |[w, u, d]: [bool; 3], k: u8| [u8::from(w) << k, u8::from(u) << k, u8::from(d) << k];
+        let [b0, b1, b2, b3] = [
+            bits(regime(&c0, (gk, hd)), 0),
+            bits(regime(&c1, (gk, hd)), 1),
+            bits(regime(&c2, (gk, hd)), 2),
+            bits(regime(&c3, (gk, hd)), 3),
+        ];
+        let mask = |m: usize| b0[m] | b1[m] | b2[m] | b3[m];
+        let bits = [mask(0), mask(1), mask(2)];
+        let cells = [
+            Near::new(c0, hd),
+            Near::new(c1, hd),
+            Near::new(c2, hd),
+            Near::new(c3, hd),
+        ];
+        let [n0, n1, n2, n3] = &cells;
         let [wet, up, down] = bits;
         Stencil {
             own: [
                 Own::new(m, [n0, n1, n2], wet & 0b0111 == 0b0111),
                 Own::new(m, [n1, n2, n3], wet & 0b1110 == 0b1110),
             ],
-            ring,
-            base: 0,
+            cells,
             wet,
             up,
             down,
@@ -453,36 +461,35 @@ impl<T: Real> Stencil<T> {
     }
 
     /// Cell k (0 ≤ k < 4) of the stencil.
-    #[inline]
+    #[inline(always)]
     fn cell(&self, k: usize) -> &Near<T> {
-        &self.ring[(self.base + k) & 3]
+        &self.cells[k & 3]
     }
 
     /// The [`Own`] values of the middle cell `slot` (1 or 2).
-    #[inline]
+    #[inline(always)]
     fn own(&mut self, slot: usize) -> &mut Own<T> {
-        &mut self.own[(self.base + slot + 1) & 1]
+        &mut self.own[(slot + 1) & 1]
     }
 
     /// The stencil of the next face: the cells shifted down by one and `next` after them.
-    #[inline]
+    #[inline(always)]
     fn push<C: Config<T = T>>(&mut self, m: &Model<C>, next: LineCell<T>) {
         let hd = m.phys.h_dry();
         let [wet, up, down] = regime(&next, (m.edges().gk, hd));
         self.wet = (self.wet >> 1) | (u8::from(wet) << 3);
         self.up = (self.up >> 1) | (u8::from(up) << 3);
         self.down = (self.down >> 1) | (u8::from(down) << 3);
-        // The oldest cell's place takes the new one.
-        self.ring[self.base & 3] = Near::new(next, hd);
-        self.base = self.base.wrapping_add(1);
+        let [_, n1, n2, n3] = self.cells;
+        let n4 = Near::new(next, hd);
         let wet = self.wet & 0b1110 == 0b1110;
-        let own = Own::new(m, [self.cell(1), self.cell(2), self.cell(3)], wet);
-        *self.own(2) = own;
+        self.own = [self.own[1], Own::new(m, [&n2, &n3, &n4], wet)];
+        self.cells = [n1, n2, n3, n4];
     }
 }
 
 /// Whether cell `c` is wet (h > h_dry), supercritical along +n and along −n (q² > g K h³).
-#[inline]
+#[inline(always)]
 fn regime<T: Real>(c: &LineCell<T>, (gk, hd): (T, T)) -> [bool; 3] {
     let wet = c.h > hd;
     let fast = wet && c.qn * c.qn > gk * c.h * c.h * c.h;
@@ -595,7 +602,7 @@ pub(crate) enum Wall {
 /// u and v are the cell's own values at a margin face, and η is reconstructed (η = z_b in a dry
 /// cell) unless the rule gives the cell its own η there. Away from a shoreline the values are
 /// the cell's [`Own`] ones, made once for both its faces.
-#[inline]
+#[inline(always)]
 fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
     s: &mut Stencil<T>,
     rc: &Rc,
@@ -658,7 +665,7 @@ struct FaceRule {
     shore: bool,
 }
 
-#[inline]
+#[inline(always)]
 fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRule {
     let dry = s.wet != 0b1111;
     let margin = dry || (Rc::ORDER2 && rc.order2() && jump(s.up, s.down));
@@ -707,7 +714,7 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRul
 /// the flow; c² = g K h). The faces of such a stencil take h, u and v at first order, as a
 /// margin does: a second-order reconstruction across a standing jump makes the cells behind it
 /// carry an oscillating, non-uniform discharge (`tests/tests/boundaries.rs`).
-#[inline]
+#[inline(always)]
 fn jump(up: u8, down: u8) -> bool {
     // Neighbours k, k + 1 (k = 0, 1, 2): k supercritical along +n and k + 1 not, or k + 1
     // supercritical along −n and k not.
@@ -717,7 +724,7 @@ fn jump(up: u8, down: u8) -> bool {
 
 /// The face flux from the stencil of the four cells around the face, in the line frame, with
 /// the two sides' reconstructed depth and surface there.
-#[inline]
+#[inline(always)]
 pub(crate) fn face_flux<C: Config>(
     m: &Model<C>,
     s: &mut Stencil<C::T>,

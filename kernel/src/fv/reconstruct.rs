@@ -127,16 +127,18 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn order(&self) -> u32;
     /// The values of cell `b` at its left and right faces, from its neighbours `a` and `c`.
     fn faces(&self, a: T, b: T, c: T) -> (T, T);
-    /// [`Self::faces`] of `N` quantities of one cell at once (what a cell's stencil makes of its
-    /// surface, depth and velocities): one dispatch where the reconstruction is chosen at run
-    /// time.
-    #[inline]
-    fn faces_of<const N: usize>(&self, a: [T; N], b: [T; N], c: [T; N]) -> [(T, T); N] {
-        let mut out = [(T::ZERO, T::ZERO); N];
-        for (o, ((a, b), c)) in out.iter_mut().zip(a.iter().zip(b.iter()).zip(c.iter())) {
-            *o = self.faces(*a, *b, *c);
-        }
-        out
+    /// [`Self::faces`] of four quantities of one cell at once (what a cell's stencil makes of
+    /// its surface, depth and velocities): one dispatch where the reconstruction is chosen at
+    /// run time.
+    #[inline(always)]
+    fn faces4(&self, a: [T; 4], b: [T; 4], c: [T; 4]) -> [(T, T); 4] {
+        let ([a0, a1, a2, a3], [b0, b1, b2, b3], [c0, c1, c2, c3]) = (a, b, c);
+        [
+            self.faces(a0, b0, c0),
+            self.faces(a1, b1, c1),
+            self.faces(a2, b2, c2),
+            self.faces(a3, b3, c3),
+        ]
     }
     /// Whether [`Self::faces_at_shore`] differs from [`Self::faces`].
     const SHORE_DIFFERS: bool = false;

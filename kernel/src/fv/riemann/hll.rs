@@ -23,7 +23,7 @@ impl<T: Real> Riemann<T> for Hll {
         "hll"
     }
 
-    #[inline]
+    #[inline(always)]
     fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {
         let (cl, cr) = (l.celerity(g), r.celerity(g));
         let Some((sl, sr)) = wave_speeds(l, r, cl, cr) else {
