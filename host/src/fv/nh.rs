@@ -8,8 +8,9 @@ use talus_kernel::{Error, Real};
 /// What the correction carries from one solve to the next: the warm start D = (D_x, D_y)
 /// (m/s², x row-major, y column-major), the bed pressure p_nh/ρ (m²/s²) the next step's
 /// friction and a run's peaks read, and the residuals (latest, largest since the reset). The
-/// fields, the lines' rows, the stage rates and the line buffers are written by every solve
-/// before it reads them, so they are not carried. All empty for a hydrostatic run.
+/// fields, the lines' rows, the stage rates, the breaking criterion's distances and the line
+/// buffers are written by every solve before it reads them, so they are not carried. All empty
+/// for a hydrostatic run.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct NhCarried {
     /// D_x (m/s²), row-major.
@@ -23,7 +24,7 @@ pub struct NhCarried {
 }
 
 /// The correction's storage for an `nx` × `ny` grid (the kernel's `NhScratch` on the heap):
-/// about 34 words per cell; empty (no cells) for a hydrostatic run.
+/// about 34 words and 2 bytes per cell; empty (no cells) for a hydrostatic run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HostNhScratch<T> {
     fields: Vec<NhField<T>>,
@@ -33,6 +34,7 @@ pub struct HostNhScratch<T> {
     ay: Vec<T>,
     pnh: Vec<T>,
     hyper: Vec<[T; 3]>,
+    steep: Vec<[u8; 2]>,
     line_x: Vec<[T; 3]>,
     line_y: Vec<[T; 3]>,
     residual: [T; 2],
@@ -50,6 +52,7 @@ impl<T: Real> HostNhScratch<T> {
             ay: vec![T::ZERO; n],
             pnh: vec![T::ZERO; n],
             hyper: vec![[T::ZERO; 3]; n],
+            steep: vec![[0; 2]; n],
             line_x: vec![[T::ZERO; 3]; nx],
             line_y: vec![[T::ZERO; 3]; ny],
             residual: [T::ZERO; 2],
@@ -104,6 +107,7 @@ impl<T: Real> NhStore<T> for HostNhScratch<T> {
         ay: Vec::new(),
         pnh: Vec::new(),
         hyper: Vec::new(),
+        steep: Vec::new(),
         line_x: Vec::new(),
         line_y: Vec::new(),
         residual: [T::ZERO; 2],
@@ -121,6 +125,7 @@ impl<T: Real> NhStore<T> for HostNhScratch<T> {
             ay: &mut self.ay,
             pnh: &mut self.pnh,
             hyper: &mut self.hyper,
+            steep: &mut self.steep,
             line_x: &mut self.line_x,
             line_y: &mut self.line_y,
             residual: &mut self.residual,

@@ -41,6 +41,17 @@
 //! Favre's (1935) limit of undular bores r = 1.28 (F_b = 1.21), 0.44 at F_b = 1.35. The
 //! default slope 0.3 lies between: a front that steepens beyond an undular bore's breaks.
 //!
+//! # The cost
+//!
+//! The window is up to 2 [`BREAK_REACH_MAX`] + 1 cells along each line (41 at Δn = h/10), and
+//! scanning it at every cell made the criterion cost as much as the rest of the Boussinesq step
+//! on grids much finer than the depth. The initiation's steep pairs are therefore found once
+//! per solve, by [`Breaking::steep_distances`]: for every cell its distance along x and along y
+//! to the nearest steep pair (two sweeps per line, O(1) per cell), so that whether its window
+//! holds one is a comparison with the reach, O(1) instead of O(window). Only where it does, which
+//! is rare (near fronts), is the window scanned whole, velocities and depths with it
+//! ([`Breaking::breaks`]); the answer is the whole scan's at every cell.
+//!
 //! # Known limits
 //!
 //! * The slope of a numerical shock is about (η_hi − η_lo)/(2 Δn): on grids coarser than about
@@ -66,6 +77,10 @@ pub const BREAK_REACH_MIN: usize = 4;
 /// The most cells of the window's half-width (what bounds the criterion's cost on grids much
 /// finer than the depth).
 pub const BREAK_REACH_MAX: usize = 32;
+
+/// The distance of a cell from a steep pair where none is within [`BREAK_REACH_MAX`] cells
+/// ([`Breaking::steep_distances`]).
+pub const STEEP_FAR: u8 = u8::MAX;
 
 /// The default initiation slope |∂η/∂n| (–): above the largest slope of the lead wave of an
 /// undular bore at Favre's limit (0.22; module documentation), below that at F_b = 1.35 (0.44).
@@ -132,37 +147,123 @@ impl<T: Real> Breaking<T> {
         cells.max(BREAK_REACH_MIN)
     }
 
-    /// Whether the front along one line through a cell is breaking: `sample(k)`, k in
-    /// 0..=2 `reach`, is the surface elevation η (m), the depth h (m) and the velocity along
-    /// the line u_n (m/s) of the line's cell k − `reach` away from the cell, `None` beyond the
-    /// grid or where the cell is dry; `dn` (m) is the spacing along the line.
+    /// Whether the front along one line through cell `c` of a line of `len` cells is breaking:
+    /// `h` (m) is the cell's depth, which sets its window ([`Self::reach`]), `dn` (m) the spacing
+    /// along the line, `sample(p)` the surface elevation η (m), the depth h (m) and the velocity
+    /// along the line u_n (m/s) of the line's cell p, `None` where it is dry.
     ///
-    /// `surface(k)` is the η of `sample(k)` alone (the same `None`s): the window is first
-    /// scanned for a pair of wet neighbours whose rise exceeds the slope, reading only the
-    /// surface, and the velocities and the jump's Froude number are read only where there is
-    /// one, which is rare; the answer is that of the whole scan.
+    /// `steep` is the cell's distance along the line to its nearest steep pair, from
+    /// [`Self::steep_distances`]: the window holds a pair of wet neighbours whose rise exceeds
+    /// the slope only where it is at most the reach, and only there are the velocities and the
+    /// jump's Froude number read (rarely: [the cost](self#the-cost)); the answer is that of the
+    /// whole scan of the window.
     pub fn breaks(
         &self,
-        reach: usize,
-        surface: impl Fn(usize) -> Option<T>,
-        sample: impl Fn(usize) -> Option<(T, T, T)>,
+        (c, len): (usize, usize),
+        h: T,
         dn: T,
+        steep: u8,
+        sample: impl Fn(usize) -> Option<(T, T, T)>,
     ) -> bool {
-        let rise = self.slope * dn;
-        let n = 2 * reach.min(BREAK_REACH_MAX);
-        let mut prev: Option<T> = None;
-        let mut candidate = false;
-        for k in 0..=n {
-            let eta = surface(k);
-            if let (Some(a), Some(b)) = (prev, eta)
-                && (b - a).abs() > rise
-            {
-                candidate = true;
-                break;
-            }
-            prev = eta;
+        // No reach is above BREAK_REACH_MAX: most cells, far from every steep pair, need none.
+        if usize::from(steep) > BREAK_REACH_MAX {
+            return false;
         }
-        candidate && self.breaks_scanned(reach, sample, dn)
+        let reach = Self::reach(h, dn);
+        if usize::from(steep) > reach {
+            return false;
+        }
+        let window = |k: usize| {
+            c.saturating_add(k)
+                .checked_sub(reach)
+                .filter(|&p| p < len)
+                .and_then(&sample)
+        };
+        self.breaks_scanned(reach, window, dn)
+    }
+
+    /// Whether the surface between two neighbouring cells of a line, η = `a` then `b` (m,
+    /// `None` where a cell is dry or beyond the grid), rises or falls by more than `rise` =
+    /// `slope` Δn (m): a steep pair of the initiation test.
+    #[inline(always)]
+    fn is_steep(rise: T, a: Option<T>, b: Option<T>) -> bool {
+        match (a, b) {
+            (Some(a), Some(b)) => (b - a).abs() > rise,
+            _ => false,
+        }
+    }
+
+    /// The distance field of the steep pairs of an `nx` × `ny` grid of spacing (`dx`, `dy`)
+    /// (m) into `out` (row-major, [d_x, d_y] per cell): `surface(i, j)` is the surface η (m) of
+    /// cell (i, j), `None` where it is dry. A pair of neighbours p, p + 1 along a line is steep
+    /// where both are wet and |η_{p+1} − η_p| > `slope` Δn; a cell c is c − p from such a pair
+    /// with p < c and p + 1 − c from one with p ≥ c, so that the window [c − r, c + r] holds the
+    /// pair where that distance is at most r. d_x and d_y are a cell's distance to the nearest
+    /// steep pair of its row and of its column, saturated at [`STEEP_FAR`] (more than
+    /// [`BREAK_REACH_MAX`]: none within any window).
+    ///
+    /// One sweep forward and one back along every line, O(1) per cell, so that [`Self::breaks`]
+    /// tests its window in O(1) instead of scanning it ([the cost](self#the-cost)). Cells of
+    /// `out` beyond `nx` × `ny` are left as they are; a cell `out` does not hold has no value
+    /// (its reader takes 0, which makes [`Self::breaks`] scan its window: the same answer).
+    pub fn steep_distances(
+        &self,
+        (nx, ny): (usize, usize),
+        (dx, dy): (T, T),
+        surface: impl Fn(usize, usize) -> Option<T>,
+        out: &mut [[u8; 2]],
+    ) {
+        let (rise_x, rise_y) = (self.slope * dx, self.slope * dy);
+        let n = nx.max(1);
+        let cells = out.len().min(nx.saturating_mul(ny));
+        let out = out.get_mut(..cells).unwrap_or_default();
+        // Forward: f(c) = 1 where the pair (c − 1, c) is steep, else f(c − 1) + 1 (from the row
+        // before for y); along x then back within the row, b(c) = 1 where (c, c + 1) is steep
+        // (f(c + 1) = 1), else b(c + 1) + 1, and d = min(f, b).
+        let mut above: Option<&mut [[u8; 2]]> = None;
+        for (j, row) in out.chunks_mut(n).enumerate() {
+            let mut west = None;
+            let mut fx = STEEP_FAR;
+            for (i, c) in row.iter_mut().enumerate() {
+                let eta = surface(i, j);
+                fx = if Self::is_steep(rise_x, west, eta) {
+                    1
+                } else {
+                    fx.saturating_add(1)
+                };
+                let fy = match above.as_deref().and_then(|a| a.get(i)) {
+                    Some(_) if Self::is_steep(rise_y, surface(i, j.saturating_sub(1)), eta) => 1,
+                    Some(up) => up[1].saturating_add(1),
+                    None => STEEP_FAR,
+                };
+                *c = [fx, fy];
+                west = eta;
+            }
+            let (mut bx, mut f_east) = (STEEP_FAR, STEEP_FAR);
+            for c in row.iter_mut().rev() {
+                bx = if f_east == 1 { 1 } else { bx.saturating_add(1) };
+                f_east = c[0];
+                c[0] = c[0].min(bx);
+            }
+            above = Some(row);
+        }
+        // Back along y, over rows: d(c) = min(f(c), 1 where (c, c + 1) is steep, else
+        // d(c + 1) + 1), the same as min(f, b) (where (c, c + 1) is not steep f(c + 1) = f(c) + 1
+        // exceeds f(c)).
+        let mut below: Option<&mut [[u8; 2]]> = None;
+        for (j, row) in out.chunks_mut(n).enumerate().rev() {
+            if let Some(next) = below.as_deref() {
+                for (i, (c, d)) in row.iter_mut().zip(next).enumerate() {
+                    let by = if Self::is_steep(rise_y, surface(i, j), surface(i, j + 1)) {
+                        1
+                    } else {
+                        d[1].saturating_add(1)
+                    };
+                    c[1] = c[1].min(by);
+                }
+            }
+            below = Some(row);
+        }
     }
 
     /// [`Self::breaks`] by the whole scan of the window.
@@ -183,7 +284,7 @@ impl<T: Real> Breaking<T> {
                 continue;
             };
             if let Some((eta_p, u_p)) = prev {
-                steep |= (eta - eta_p).abs() > rise && u_p > u;
+                steep |= Self::is_steep(rise, Some(eta_p), Some(eta)) && u_p > u;
             }
             prev = Some((eta, u));
             lo = match lo {
@@ -209,28 +310,40 @@ mod tests {
 
     const R: usize = BREAK_REACH_MIN;
 
-    /// [`Breaking::breaks`] with the surface read from the samples.
+    /// [`Breaking::breaks`] at the middle cell of a line of 2 `r` + 1 cells of spacing `dn`
+    /// (the cell's depth r Δn/2 makes its window the whole line), its distance to a steep pair
+    /// from [`Breaking::steep_distances`] over the line, the surface read from the samples.
     fn via(
         b: &Breaking<f64>,
         r: usize,
         sample: impl Fn(usize) -> Option<(f64, f64, f64)>,
         dn: f64,
     ) -> bool {
-        b.breaks(r, |k| sample(k).map(|s| s.0), &sample, dn)
+        let h = r as f64 * dn / 2.0;
+        assert_eq!(Breaking::reach(h, dn), r);
+        let mut d = [[0u8; 2]; 2 * BREAK_REACH_MAX + 1];
+        let surface = |i: usize, _| sample(i).map(|s| s.0);
+        b.steep_distances((2 * r + 1, 1), (dn, 1.0), surface, &mut d);
+        b.breaks((r, 2 * r + 1), h, dn, d[r][0], &sample)
     }
 
-    /// The surface-first scan answers as the whole scan of the window, on windows of random
-    /// depths, velocities and dry cells (a fixed linear congruential sequence).
-    #[test]
-    fn the_surface_first_scan_is_the_whole_scan() {
-        let b = Breaking::<f64>::default();
-        let mut x: u64 = 12345;
-        let mut next = || {
+    /// A fixed linear congruential sequence of numbers in [0, 1).
+    fn lcg(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
             x = x
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    /// The window tested by its distance to a steep pair answers as the whole scan of the
+    /// window, on windows of random depths, velocities and dry cells.
+    #[test]
+    fn the_distance_test_is_the_whole_scan() {
+        let b = Breaking::<f64>::default();
+        let mut next = lcg(12345);
         let (mut agree, mut broke) = (0, 0);
         for _ in 0..20_000 {
             let scale = 0.05 + next();
@@ -249,6 +362,110 @@ mod tests {
             broke > 100 && broke < agree - 100,
             "{broke} of {agree} break"
         );
+    }
+
+    /// Whether the window of half-width `r` around cell `c` of a line of `len` cells holds a
+    /// pair of wet neighbours whose surfaces differ by more than `rise`: the scan of the window
+    /// that [`Breaking::steep_distances`] replaces, `line(p)` the surface of cell p (`None`:
+    /// dry).
+    fn window_scan(
+        rise: f64,
+        r: usize,
+        c: usize,
+        len: usize,
+        line: impl Fn(usize) -> Option<f64>,
+    ) -> bool {
+        let mut prev: Option<f64> = None;
+        for k in 0..=2 * r {
+            let eta = (c + k).checked_sub(r).filter(|&p| p < len).and_then(&line);
+            if let (Some(a), Some(b)) = (prev, eta)
+                && (b - a).abs() > rise
+            {
+                return true;
+            }
+            prev = eta;
+        }
+        false
+    }
+
+    /// On random grids (sizes 1-70 × 1-40, wet and dry cells, steep pairs from rare to
+    /// frequent, spacings and depths that make windows of 4 to 32 cells) a cell's distance to
+    /// the nearest steep pair is at most its reach exactly where the scan of its window finds
+    /// one, along x and along y, at every cell, the grid's edges included.
+    #[test]
+    fn the_distance_field_is_the_window_scan() {
+        const NX: usize = 70;
+        const NY: usize = 40;
+        let b = Breaking::<f64>::default();
+        let mut next = lcg(20260101);
+        let mut eta = [None::<f64>; NX * NY];
+        let mut depth = [0.0f64; NX * NY];
+        let mut d = [[0u8; 2]; NX * NY];
+        let (mut found, mut missed, mut reaches) = (0usize, 0usize, [false; BREAK_REACH_MAX + 1]);
+        for trial in 0..150 {
+            // Every size from a single cell up; then random ones.
+            let (nx, ny) = if trial < 8 {
+                (
+                    [1, 2, 1, 3, 70, 1, 5, 2][trial],
+                    [1, 1, 2, 3, 1, 40, 1, 7][trial],
+                )
+            } else {
+                (
+                    1 + (next() * NX as f64) as usize,
+                    1 + (next() * NY as f64) as usize,
+                )
+            };
+            let (dx, dy) = (0.02 + 0.3 * next(), 0.02 + 0.3 * next());
+            let (rise_x, rise_y) = (b.slope() * dx, b.slope() * dy);
+            let jumps = 0.002 + 0.1 * next() * next();
+            let dry = 0.2 * next();
+            for k in 0..nx * ny {
+                // Depths for windows of 2 h/Δn ≈ 3 to 36 cells.
+                depth[k] = (1.5 + 16.5 * next()) * dx.min(dy);
+                // Neighbours differ by less than either rise but where a cell jumps.
+                let level = 1.0 + 0.9 * rise_x.min(rise_y) * next();
+                let jump = if next() < jumps {
+                    2.0 * next() - 1.0
+                } else {
+                    0.0
+                };
+                eta[k] = (next() >= dry).then_some(level + jump);
+            }
+            let surface = |i: usize, j: usize| eta.get(j * nx + i).copied().flatten();
+            b.steep_distances((nx, ny), (dx, dy), surface, &mut d);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let k = j * nx + i;
+                    let (rx, ry) = (Breaking::reach(depth[k], dx), Breaking::reach(depth[k], dy));
+                    reaches[rx] = true;
+                    reaches[ry] = true;
+                    // The cell's own windows and one of a random reach.
+                    let r = (next() * (BREAK_REACH_MAX + 1) as f64) as usize;
+                    for (axis, r) in [(0, rx), (1, ry), (0, r), (1, r)] {
+                        let scan = if axis == 0 {
+                            window_scan(rise_x, r, i, nx, |p| surface(p, j))
+                        } else {
+                            window_scan(rise_y, r, j, ny, |q| surface(i, q))
+                        };
+                        let near = usize::from(d[k][axis]) <= r;
+                        assert_eq!(
+                            near, scan,
+                            "trial {trial}, {nx} x {ny}, cell ({i}, {j}), axis {axis}, reach {r}, \
+                             distance {}",
+                            d[k][axis]
+                        );
+                        found += usize::from(scan);
+                        missed += usize::from(!scan);
+                    }
+                }
+            }
+        }
+        // Both answers occur, and every reach of the criterion.
+        assert!(
+            found > 10_000 && missed > 10_000,
+            "{found} found, {missed} not"
+        );
+        assert!(reaches[BREAK_REACH_MIN..].iter().all(|&r| r), "{reaches:?}");
     }
 
     /// A line of depths `h` (flat bed at 0) around the cell, `None` where `h` is 0, the water

@@ -480,10 +480,16 @@ impl<T: Real> Boussinesq<T> {
         let (size, spacing, phys, bcs) = ((nx, ny), st.spacing(), stage.phys, stage.bcs);
         let a = &mut nh.a;
         let rates: &[[T; 3]] = if with_rates { a.hyper } else { &[] };
+        // The breaking criterion's steep pairs, once per solve for every cell, serially (a few
+        // operations per cell: the cost in `breaking`'s documentation).
+        let h_on = self.h_off.max(phys.h_dry());
+        let eta = |i: usize, j: usize| surface(st, h_on, i, j);
+        self.breaking.steep_distances(size, spacing, eta, a.steep);
+        let steep = &*a.steep;
         let pass1 = |first: usize, strip: Rows<'_, NhField<T>>, _: &mut [()]| {
             for (dj, row) in strip.into_slice().chunks_mut(nx.max(1)).enumerate() {
                 for (i, f) in row.iter_mut().enumerate() {
-                    *f = self.field(st, rates, phys, bcs, (i, first + dj));
+                    *f = self.field(st, rates, steep, phys, bcs, (i, first + dj));
                 }
             }
         };
@@ -647,11 +653,13 @@ impl<T: Real> Boussinesq<T> {
     /// `rate` holds the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per
     /// cell, or is empty. Given, the hydrostatic acceleration a_h of the right-hand side is the
     /// hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; empty, the centred
-    /// −g (K ∇h + ∇z_b).
+    /// −g (K ∇h + ∇z_b). `steep` holds every cell's distances to the nearest steep pair of the
+    /// breaking criterion ([`Breaking::steep_distances`] of the state, row-major).
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
         s: &StateRef<'_, T>,
         rate: &[[T; 3]],
+        steep: &[[u8; 2]],
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         (i, j): (usize, usize),
@@ -731,27 +739,22 @@ impl<T: Real> Boussinesq<T> {
             || (se > T::ZERO && i + b >= nx)
             || (ss > T::ZERO && j < b)
             || (sn > T::ZERO && j + b >= ny);
-        // The breaking criterion along x and y (`breaking`), over wet cells deeper than h_on.
-        let surface = |p: usize, q: usize| {
-            let c = cell(p, q);
-            (c.h > h_on).then(|| c.h + bed(p, q))
-        };
+        // The breaking criterion along x and y (`breaking`), over wet cells deeper than h_on;
+        // a cell without distances (none kept) is scanned.
         let wet = |p: usize, q: usize, x: bool| {
             let c = cell(p, q);
             let u = if x { c.hu } else { c.hv };
-            surface(p, q).map(|eta| (eta, c.h, velocity(u, c.h, hd)))
+            surface(s, h_on, p, q).map(|eta| (eta, c.h, velocity(u, c.h, hd)))
         };
-        let (rx, ry) = (Breaking::reach(h, dx), Breaking::reach(h, dy));
-        let at_x = |k: usize| i.saturating_add(k).checked_sub(rx).filter(|&p| p < nx);
-        let at_y = |k: usize| j.saturating_add(k).checked_sub(ry).filter(|&q| q < ny);
-        let along_x = |k: usize| at_x(k).and_then(|p| wet(p, j, true));
-        let along_y = |k: usize| at_y(k).and_then(|q| wet(i, q, false));
-        let eta_x = |k: usize| at_x(k).and_then(|p| surface(p, j));
-        let eta_y = |k: usize| at_y(k).and_then(|q| surface(i, q));
+        let [steep_x, steep_y] = inside(i, j)
+            .and_then(|k| steep.get(k))
+            .copied()
+            .unwrap_or_default();
+        let brk = &self.breaking;
         let breaking = froude_ok
             && !near_open
-            && (self.breaking.breaks(rx, eta_x, along_x, dx)
-                || self.breaking.breaks(ry, eta_y, along_y, dy));
+            && (brk.breaks((i, nx), h, dx, steep_x, |p| wet(p, j, true))
+                || brk.breaks((j, ny), h, dy, steep_y, |q| wet(i, q, false)));
         let on = deep && froude_ok && !near_open && !breaking;
         // The hyperbolic part's own acceleration where the correction is on (module
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
@@ -775,6 +778,16 @@ impl<T: Real> Boussinesq<T> {
             on,
         }
     }
+}
+
+/// The surface η = h + z_b (m) of cell (i, j) of the state where it is wet, deeper than `h_on`
+/// (m); `None` where it is not, or beyond the grid: what the breaking criterion reads
+/// ([`breaking`]), in its distance field and in its scan alike.
+#[inline(always)]
+fn surface<T: Real>(s: &StateRef<'_, T>, h_on: T, i: usize, j: usize) -> Option<T> {
+    let k = (i < s.nx && j < s.ny).then_some(j * s.nx + i)?;
+    let h = s.cells.get(k)?.h;
+    (h > h_on).then(|| h + s.zb.get(k).copied().unwrap_or_default())
 }
 
 #[cfg(test)]

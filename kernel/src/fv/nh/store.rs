@@ -4,7 +4,8 @@
 //! Per cell the solve keeps its fields ([`NhField`]), one factored row of each line's system
 //! ([`LineRow`], x rows row-major, y rows column-major), the two components of the acceleration
 //! (a_x row-major, a_y column-major: a during a solve, the correction D after it), the
-//! nonhydrostatic bed pressure and the stage rates; per line a work buffer. The host's grid
+//! nonhydrostatic bed pressure, the stage rates and the distances of the breaking criterion's
+//! steep pairs; per line a work buffer. The host's grid
 //! owns the same arrays as `Vec`s and lends them as the same view.
 
 use super::NhField;
@@ -29,6 +30,9 @@ pub struct NhArrays<'a, T> {
     pub pnh: &'a mut [T],
     /// The hyperbolic rates of the state being solved for, then the first stage's whole rate.
     pub hyper: &'a mut [[T; 3]],
+    /// Each cell's distance (cells) along x and y to the nearest steep pair of the breaking
+    /// criterion, row-major ([`super::Breaking::steep_distances`]).
+    pub steep: &'a mut [[u8; 2]],
     /// Work of an x line.
     pub line_x: &'a mut [[T; 3]],
     /// Work of a y line.
@@ -60,6 +64,7 @@ impl<'a, T: Real> NhMut<'a, T> {
                 ay: &mut [],
                 pnh: &mut [],
                 hyper: &mut [],
+                steep: &mut [],
                 line_x: &mut [],
                 line_y: &mut [],
                 residual: &mut [],
@@ -82,6 +87,7 @@ impl<'a, T: Real> NhMut<'a, T> {
         ]
         .iter()
         .all(|&l| l == n)
+            && a.steep.len() == n
             && a.line_x.len() >= nx
             && a.line_y.len() >= ny
             && a.residual.len() == 2
@@ -204,6 +210,7 @@ pub trait NhStore<T: Real> {
         for x in [a.hyper, a.line_x, a.line_y] {
             x.fill([T::ZERO; 3]);
         }
+        a.steep.fill([0; 2]);
     }
 }
 
@@ -223,8 +230,9 @@ impl<T: Real> NhStore<T> for () {
     }
 }
 
-/// The kernel's storage of the correction for NX × NY cells: about 34 NX NY words (f64: 272
-/// bytes per cell; the lines' rows are 18 of them, what makes the sweeps read nothing else).
+/// The kernel's storage of the correction for NX × NY cells: about 34 NX NY words and 2 NX NY
+/// bytes (f64: 274 bytes per cell, f32: 138; the lines' rows are 18 of the words, what makes
+/// the sweeps read nothing else).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
@@ -236,6 +244,7 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     line_x: [[T; 3]; NX],
     line_y: [[T; 3]; NY],
     hyper: [[[T; 3]; NX]; NY],
+    steep: [[[u8; 2]; NX]; NY],
     residual: [T; 2],
 }
 
@@ -263,6 +272,7 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
         line_x: [[T::ZERO; 3]; NX],
         line_y: [[T::ZERO; 3]; NY],
         hyper: [[[T::ZERO; 3]; NX]; NY],
+        steep: [[[0; 2]; NX]; NY],
         residual: [T::ZERO; 2],
     };
     fn view(&mut self) -> NhMut<'_, T> {
@@ -274,6 +284,7 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
             ay: self.ay.as_flattened_mut(),
             pnh: self.pnh.as_flattened_mut(),
             hyper: self.hyper.as_flattened_mut(),
+            steep: self.steep.as_flattened_mut(),
             line_x: &mut self.line_x,
             line_y: &mut self.line_y,
             residual: &mut self.residual,
