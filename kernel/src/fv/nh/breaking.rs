@@ -204,8 +204,9 @@ impl<T: Real> Breaking<T> {
     ///
     /// One sweep forward and one back along every line, O(1) per cell, so that [`Self::breaks`]
     /// tests its window in O(1) instead of scanning it ([the cost](self#the-cost)). Cells of
-    /// `out` beyond `nx` × `ny` are left as they are; a cell `out` does not hold has no value
-    /// (its reader takes 0, which makes [`Self::breaks`] scan its window: the same answer).
+    /// `out` beyond `nx` × `ny` are left as they are; where `out` holds fewer cells, all are 0,
+    /// which makes [`Self::breaks`] scan every window (the same answer; its reader takes 0 for
+    /// a cell it does not hold too).
     pub fn steep_distances(
         &self,
         (nx, ny): (usize, usize),
@@ -215,8 +216,10 @@ impl<T: Real> Breaking<T> {
     ) {
         let (rise_x, rise_y) = (self.slope * dx, self.slope * dy);
         let n = nx.max(1);
-        let cells = out.len().min(nx.saturating_mul(ny));
-        let out = out.get_mut(..cells).unwrap_or_default();
+        let Some(out) = out.get_mut(..nx.saturating_mul(ny)) else {
+            out.fill([0; 2]);
+            return;
+        };
         // Forward: f(c) = 1 where the pair (c − 1, c) is steep, else f(c − 1) + 1 (from the row
         // before for y); along x then back within the row, b(c) = 1 where (c, c + 1) is steep
         // (f(c + 1) = 1), else b(c + 1) + 1, and d = min(f, b).
@@ -466,6 +469,10 @@ mod tests {
             "{found} found, {missed} not"
         );
         assert!(reaches[BREAK_REACH_MIN..].iter().all(|&r| r), "{reaches:?}");
+        // Storage short of the grid: every window is scanned.
+        let mut short = [[7u8; 2]; 5];
+        b.steep_distances((3, 2), (0.1, 0.1), |_, _| Some(1.0), &mut short);
+        assert_eq!(short, [[0; 2]; 5]);
     }
 
     /// A line of depths `h` (flat bed at 0) around the cell, `None` where `h` is 0, the water

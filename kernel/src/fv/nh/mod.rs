@@ -67,7 +67,10 @@
 //!   feeds grid-scale oscillations). The defaults switch off at dry margins only.
 //! * Wave breaking: D = 0 where the front is breaking by the criterion of [`breaking`] (a
 //!   steep, compressive surface and a bore stronger than F_b = 1.3 within two depths; on by
-//!   default), so that the front is the finite-volume step's shock.
+//!   default), so that the front is the finite-volume step's shock. Its steep pairs are found
+//!   once per solve, before pass 1, as every cell's distance to the nearest one along x and y
+//!   ([`Breaking::steep_distances`], kept in [`NhArrays::steep`]), which makes the test of a
+//!   cell's window O(1) ([`breaking`]'s cost).
 //! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
 //!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
