@@ -19,7 +19,9 @@ pub use nh::{HostNhScratch, NhCarried};
 
 use serde::{Deserialize, Serialize};
 
-use talus_kernel::fv::{Arrays, Cell, Face, GridMut, NhMut, NhRef, NhStore, Storage, check_cell};
+use talus_kernel::fv::{
+    Arrays, Cell, Column, Face, GridMut, NhMut, NhRef, NhStore, Storage, check_cell,
+};
 use talus_kernel::{Error, Real, limits};
 
 /// A grid of `nx` × `ny` cells of size `dx` × `dy` (m) with its bed, state, time, the step's
@@ -38,6 +40,7 @@ pub struct HostGrid<T> {
     start: Vec<Cell<T>>,
     rate: Vec<[T; 3]>,
     faces: Vec<Face<T>>,
+    columns: Vec<Column<T>>,
     spans: Vec<[usize; 2]>,
     solid: Vec<bool>,
     erodible: Vec<T>,
@@ -80,6 +83,7 @@ impl<T: Real> HostGrid<T> {
             start: vec![Cell::default(); n],
             rate: vec![[T::ZERO; 3]; n],
             faces: vec![Face::default(); nx],
+            columns: vec![Column::default(); nx],
             spans: vec![[0; 2]; ny],
             solid: Vec::new(),
             erodible: Vec::new(),
@@ -349,6 +353,7 @@ impl<T: Real> Storage<T> for HostGrid<T> {
             start: &mut self.start,
             rate: &mut self.rate,
             faces: &mut self.faces,
+            columns: &mut self.columns,
             erodible: &mut self.erodible,
             spans: &mut self.spans,
         };

@@ -313,6 +313,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             start: self.start.as_flattened_mut(),
             rate: self.rate.as_flattened_mut(),
             faces: &mut self.faces,
+            columns: &mut [],
             erodible: self.erodible.depths_mut(),
             spans: &mut self.spans,
         };

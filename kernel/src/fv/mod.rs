@@ -75,6 +75,7 @@ pub mod ops;
 pub mod physics;
 pub mod reconstruct;
 pub mod riemann;
+pub mod stencil;
 pub mod step;
 pub mod view;
 
@@ -96,5 +97,6 @@ pub use reconstruct::{
     FirstOrder, GeneralizedMinmod, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer,
 };
 pub use riemann::{Face, FaceFlux, Hll, Hllc, Riemann, Side};
+pub use stencil::Column;
 pub use step::{Advance, StepReport, Stop, unobserved};
 pub use view::{Arrays, GridMut, StateRef};

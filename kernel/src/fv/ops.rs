@@ -69,15 +69,23 @@
 //! reconstruction of the cell's own five-cell line, so the results are the same to the bit.
 //!
 //! What the faces read of a cell is made once too, in the face's [`Stencil`] of four cells: its
-//! velocities, surface, wetness and flow regime ([`Near`]), and, for the middle two, their earth
-//! pressure coefficient and their reconstructed values at both faces ([`Own`]: one limiter per
-//! quantity serves the cell's west and east face). A row's x faces roll one stencil along the
-//! row ([`XFaces`]): each cell is fetched and prepared once per stage for all its x faces
-//! (`scripts/measure-speed`: the 1-D Saint-Venant case 2,677 → 2,001 instructions per
-//! cell-step). A y face builds its stencil from its four cells (a column's stencil kept from row
-//! to row would cost its size in every column of a firmware grid). Where a stencil holds a
-//! solid cell the face is made by the wall's rule below ([`line_face`]); elsewhere a cell is the
-//! line's own or an edge's ghost, whoever asks.
+//! velocities and surface ([`Near`]), its wetness and flow regime (bit masks), and, for the
+//! middle two, their earth pressure coefficient and their reconstructed values at both faces
+//! ([`Own`]: one limiter per quantity serves the cell's west and east face). The faces of a line
+//! roll one stencil along it ([`Roll`]): each cell is fetched and prepared once per stage for
+//! its x faces, and, where the storage lends a column cache ([`super::Column`], the host's
+//! grids), once for its y faces, the column's roll kept from one row to the next. Without the
+//! cache (the kernel's fixed-size grids: a roll per column would cost its size in every column
+//! of RAM) a y face builds its stencil from its four cells, to the same bits. Measured with
+//! `scripts/measure-speed` (instructions per cell-step): the 1-D Saint-Venant case 2,677 →
+//! 1,698 (the row's roll), `avakot-release.toml` 283 → 159 per grid cell-step (the column
+//! cache: 196 without). Where a stencil holds a solid cell the face is made by the wall's rule
+//! below ([`line_face`]); elsewhere a cell is the line's own or an edge's ghost, whoever asks.
+//!
+//! The stencil's parts are inlined always and written out (no loop over the four cells, no
+//! array `map`): at the firmware's opt-level s a loop stays a loop and a struct moved by value
+//! is a `memcpy` call, and the stencil then cost the M4F's water scene 5,701 instructions per
+//! cell update against the 3,120 of the face built from its cells (`scripts/measure-firmware`).
 //!
 //! # Solid cells
 //!
@@ -121,6 +129,7 @@ use super::model::{Config, Model};
 use super::physics::Physics;
 use super::reconstruct::{Reconstruction, SHORE_RATIO};
 use super::riemann::{Face, FaceFlux, Riemann, Side};
+use super::stencil::{Near, Own, Roll, Stencil};
 use super::view::StateRef;
 use crate::Real;
 
@@ -348,16 +357,6 @@ fn line_face<C: Config>(
     face_flux(m, &mut s, is_static, wall)
 }
 
-/// A cell of a face's stencil with what the faces read of it, made once: its normal and
-/// tangential velocities and its surface η = h + z_b.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Near<T> {
-    c: LineCell<T>,
-    u: T,
-    v: T,
-    eta: T,
-}
-
 impl<T: Real> Near<T> {
     #[inline(always)]
     fn new(c: LineCell<T>, hd: T) -> Self {
@@ -368,17 +367,6 @@ impl<T: Real> Near<T> {
             eta: c.h + c.z,
         }
     }
-}
-
-/// What a cell between two neighbours reconstructs at its two faces (west, east), by the
-/// reconstruction away from a shoreline: its earth pressure coefficient K(u(i+1) − u(i−1), |u|²)
-/// (eq. 39), its surface η and, where it and both neighbours are wet (the only cells a face that
-/// is not a margin asks), its h, u and v, made when the cell gets both neighbours.
-#[derive(Debug, Clone, Copy)]
-struct Own<T> {
-    k: T,
-    eta: (T, T),
-    huv: Option<[(T, T); 3]>,
 }
 
 impl<T: Real> Own<T> {
@@ -405,22 +393,6 @@ impl<T: Real> Own<T> {
             }
         }
     }
-}
-
-/// The four cells around a face (f − 2 … f + 1 of a line) and what the middle two reconstruct
-/// ([`Near`], [`Own`]): a face builds it from its cells ([`line_face`]), and a row's x faces
-/// roll one along the row ([`XFaces`]), so that each cell is fetched, and each of its values is
-/// made, once per stage. The cells' wetness and flow regimes are bit masks (bit k for cell k),
-/// which the face's rule reads at once.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Stencil<T> {
-    cells: [Near<T>; 4],
-    own: [Own<T>; 2],
-    /// Bit k: cell k is wet (h > h_dry).
-    wet: u8,
-    /// Bit k: cell k is supercritical along +n (u² > g K h, u > 0), and along −n ([`jump`]).
-    up: u8,
-    down: u8,
 }
 
 impl<T: Real> Stencil<T> {
@@ -496,45 +468,29 @@ fn regime<T: Real>(c: &LineCell<T>, (gk, hd): (T, T)) -> [bool; 3] {
     [wet, fast && c.qn > T::ZERO, fast && !(c.qn > T::ZERO)]
 }
 
-/// The x faces of row `j` in order along it, from face `f` on: the stencil rolls one cell per
-/// face, so that each cell is fetched and prepared once ([`Stencil`]). A face whose stencil
-/// holds a solid cell is made by [`line_face`], which reflects the cells across the wall.
-pub(crate) struct XFaces<'a, 's, C: Config> {
-    m: &'a Model<C>,
-    st: &'a StateRef<'s, C::T>,
-    t: C::T,
-    j: usize,
-    f: usize,
-    stencil: Stencil<C::T>,
-    /// Bit k: cell k of the stencil is solid; and at rest at the step's start (a ghost: not).
-    solid: u8,
-    rest: u8,
-}
+impl<T: Real, const Y: bool> Roll<T, Y> {
+    /// The line's axis.
+    const AXIS: Axis = if Y { Axis::Y } else { Axis::X };
 
-impl<'a, 's, C: Config> XFaces<'a, 's, C> {
-    /// The faces of row `j` from face `f` (0 ≤ f ≤ nx) on, at time `t`.
+    /// The faces of line `line` along `axis` from face `f` (0 ≤ f ≤ n) on, at time `t`.
     #[inline]
-    pub(crate) fn new(
-        m: &'a Model<C>,
-        st: &'a StateRef<'s, C::T>,
-        t: C::T,
+    pub(crate) fn new<C: Config<T = T>>(
+        (m, st, t): (&Model<C>, &StateRef<'_, T>, T),
+        line: usize,
         f: usize,
-        j: usize,
     ) -> Self {
+        let axis = Self::AXIS;
         let edges = m.edges();
         let k = f as isize;
-        let cell = |q: isize| edge_cell(st, edges, (Axis::X, j), q, t);
+        let cell = |q: isize| edge_cell(st, edges, (axis, line), q, t);
         let (mut solid, mut rest) = (0u8, 0u8);
         for (b, q) in (k - 2..k + 2).enumerate() {
-            let (s, r) = Self::flags(st, q, j);
+            let (s, r) = Self::flags(st, (axis, line), q);
             solid |= u8::from(s) << b;
             rest |= u8::from(r) << b;
         }
-        XFaces {
-            m,
-            st,
-            t,
-            j,
+        Roll {
+            line,
             f,
             stencil: Stencil::new(m, [cell(k - 2), cell(k - 1), cell(k), cell(k + 1)]),
             solid,
@@ -542,44 +498,58 @@ impl<'a, 's, C: Config> XFaces<'a, 's, C> {
         }
     }
 
-    /// Whether cell q of row j is solid, and whether it is a cell of the grid at rest when the
-    /// step began.
+    /// Whether cell q of the line is solid, and whether it is a cell of the grid at rest when
+    /// the step began.
     #[inline]
-    fn flags(st: &StateRef<'_, C::T>, q: isize, j: usize) -> (bool, bool) {
-        let inside = q >= 0 && (q as usize) < st.nx;
-        (
-            st.is_solid(Axis::X, j, q),
-            inside && st.at_rest(q as usize, j),
-        )
+    fn flags(st: &StateRef<'_, T>, (axis, line): (Axis, usize), q: isize) -> (bool, bool) {
+        let inside = q >= 0 && (q as usize) < st.len(axis);
+        let rest = inside && {
+            let (i, j) = match axis {
+                Axis::X => (q as usize, line),
+                Axis::Y => (line, q as usize),
+            };
+            st.at_rest(i, j)
+        };
+        (st.is_solid(axis, line, q), rest)
     }
 
-    /// The flux through the current face, [`x_face`]'s to the bit.
+    /// The flux through the current face, [`x_face`]'s or [`y_face`]'s to the bit.
     #[inline]
-    pub(crate) fn face(&mut self) -> Face<C::T> {
-        let (st, f, j) = (self.st, self.f, self.j);
+    pub(crate) fn face<C: Config<T = T>>(
+        &mut self,
+        (m, st, t): (&Model<C>, &StateRef<'_, T>, T),
+    ) -> Face<T> {
+        let (axis, line, f) = (Self::AXIS, self.line, self.f);
         let is_static = self.rest & 0b0110 == 0b0110;
         if self.solid != 0 {
-            return line_face(self.m, st, self.t, (Axis::X, j), f, is_static);
+            return line_face(m, st, t, (axis, line), f, is_static);
         }
-        let is_wall = |e: Edge| matches!(self.m.bcs.on(e), Bc::Wall);
-        let wall = if f == 0 && is_wall(Edge::West) {
+        let (lower, upper) = match axis {
+            Axis::X => (Edge::West, Edge::East),
+            Axis::Y => (Edge::South, Edge::North),
+        };
+        let is_wall = |e: Edge| matches!(m.bcs.on(e), Bc::Wall);
+        let wall = if f == 0 && is_wall(lower) {
             Wall::Left
-        } else if f == st.nx && is_wall(Edge::East) {
+        } else if f == st.len(axis) && is_wall(upper) {
             Wall::Right
         } else {
             Wall::None
         };
-        face_flux(self.m, &mut self.stencil, is_static, wall)
+        face_flux(m, &mut self.stencil, is_static, wall)
     }
 
     /// On to the next face.
     #[inline]
-    pub(crate) fn advance(&mut self) {
+    pub(crate) fn advance<C: Config<T = T>>(
+        &mut self,
+        (m, st, t): (&Model<C>, &StateRef<'_, T>, T),
+    ) {
         self.f += 1;
         let q = self.f as isize + 1;
-        let next = edge_cell(self.st, self.m.edges(), (Axis::X, self.j), q, self.t);
-        self.stencil.push(self.m, next);
-        let (s, r) = Self::flags(self.st, q, self.j);
+        let next = edge_cell(st, m.edges(), (Self::AXIS, self.line), q, t);
+        self.stencil.push(m, next);
+        let (s, r) = Self::flags(st, (Self::AXIS, self.line), q);
         self.solid = (self.solid >> 1) | (u8::from(s) << 3);
         self.rest = (self.rest >> 1) | (u8::from(r) << 3);
     }

@@ -28,7 +28,12 @@
 //! faces of its first row, which the strip below also computes as its north faces), and the
 //! values do not depend on the strips: kernel and host agree to the last bit. A face is
 //! reconstructed once per stage, its rule and face values with it: the flux and the bed source
-//! of the cells on both sides read them ([`super::Face`]).
+//! of the cells on both sides read them ([`super::Face`]). The x faces of a row roll one stencil
+//! along it, and where the storage lends a column cache and the executor takes it
+//! ([`super::Column`], [`Executor::COLUMN_CACHE`]: the host's) each column's y faces roll from
+//! row to row, so that each cell is prepared once per stage for each axis (`super::ops`, each
+//! face once, each cell once); a column's roll is trusted only where the row below in the same
+//! strip computed its north face, and made afresh elsewhere.
 //!
 //! # A line
 //!
@@ -79,10 +84,11 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, MAX_RETRIES, XFaces, advance, cell_rate, courant_number, first_stage, retry_cap,
-    rub, sum, time_step, x_face, y_face,
+    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
+    sum, time_step, x_face, y_face,
 };
 use super::riemann::Face;
+use super::stencil::{Column, ColumnWork, Roll};
 use super::view::{Arrays, GridMut, StateRef};
 use crate::{Error, NoSolution, Real, limits};
 use core::ops::ControlFlow;
@@ -282,7 +288,7 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds = self.rates(&st, a.rate, a.faces, a.spans, exec, t, false);
+            let speeds = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t, false);
             let q0 = self.edge_outflow(&st, a.spans, t);
             self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
             let dt = time_step(cfl, speeds, spacing, dt_cap);
@@ -296,7 +302,7 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds2 = self.rates(&st, a.rate, a.faces, a.spans, exec, t + dt, true);
+            let speeds2 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t + dt, true);
             let q1 = self.edge_outflow(&st, a.spans, t + dt);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
                 copy(a.cells, a.start);
@@ -460,88 +466,124 @@ impl<C: Config> Model<C> {
     /// second stage); returns the largest x- and y-face wave speeds (no y faces on a line: 0).
     /// `faces` is one row of faces, their fluxes and face values: the south faces of the row
     /// being done, rolled north (module documentation); the west face of a cell is its west
-    /// neighbour's east face. Only the cells in `spans` (the active region) get a rate; a south
-    /// face is computed afresh where the row below did not compute it as its north face.
+    /// neighbour's east face. `columns`, where the storage lends one, takes the face row's place
+    /// with each column's y roll ([`Column`]). Only the cells in `spans` (the active region) get
+    /// a rate; a south face is computed afresh where the row below did not compute it as its
+    /// north face.
     #[allow(clippy::too_many_arguments)]
     fn rates<X: Executor>(
         &self,
         st: &StateRef<'_, C::T>,
         rate: &mut [[C::T; 3]],
         faces: &mut [Face<C::T>],
+        columns: &mut [Column<C::T>],
         spans: &[[usize; 2]],
         exec: X,
         t: C::T,
         accumulate: bool,
     ) -> (C::T, C::T) {
         let nx = st.nx;
+        let data = Spanned::new(Rows::new(rate, nx), spans);
+        let join = |a: (C::T, C::T), b: (C::T, C::T)| (a.0.max(b.0), a.1.max(b.1));
+        if X::COLUMN_CACHE && !self.is_line(st.ny) && columns.len() >= nx {
+            let strip = |first, data, work: &mut [Column<C::T>]| {
+                self.rates_strip(st, (t, accumulate), first, data, work)
+            };
+            exec.run(data, columns, &strip, &join)
+        } else {
+            let strip = |first, data, work: &mut [Face<C::T>]| {
+                self.rates_strip(st, (t, accumulate), first, data, work)
+            };
+            exec.run(data, faces, &strip, &join)
+        }
+    }
+
+    /// [`Self::rates`] of one strip of rows, whose first row is `first`, with the work row
+    /// `south` (module documentation).
+    fn rates_strip<W: ColumnWork<C::T>>(
+        &self,
+        st: &StateRef<'_, C::T>,
+        (t, accumulate): (C::T, bool),
+        first: usize,
+        data: Spanned<'_, Rows<'_, [C::T; 3]>>,
+        south: &mut [W],
+    ) -> (C::T, C::T) {
+        let nx = st.nx;
         let zero = C::T::ZERO;
         let line = self.is_line(st.ny);
-        let strip = |first: usize,
-                     data: Spanned<'_, Rows<'_, [C::T; 3]>>,
-                     south: &mut [Face<C::T>]| {
-            let (rows, spans) = data.into_parts();
-            let (mut sx, mut sy) = (zero, zero);
-            let south = south.get_mut(..nx).unwrap_or_default();
-            // The span of the row below in this strip: its north faces are this row's south.
-            let mut below = [0usize, 0];
-            let rows = rows.into_slice();
-            for (dj, &[lo, hi]) in spans.iter().enumerate() {
-                let j = first + dj;
-                let done = below;
-                below = [0, 0];
-                if lo >= hi {
-                    continue;
-                }
-                let k0 = dj.saturating_mul(nx);
-                let cells = k0.saturating_add(lo)..k0.saturating_add(hi);
-                let (Some(row), Some(south)) = (rows.get_mut(cells), south.get_mut(lo..hi)) else {
-                    continue;
-                };
-                below = [lo, hi];
-                // The row's x faces, each cell fetched and prepared once (`XFaces`).
-                let mut xs = XFaces::new(self, st, t, lo, j);
-                let mut west = xs.face();
-                sx = sx.max(west.flux.speed);
-                // A line has no y faces (module documentation): a loop of its own, since the
-                // shared loop with its y faces optional costs a line 1.7 % more instructions
-                // (`scripts/measure-speed`, Saint-Venant 1-D).
-                if line {
-                    for (i, r) in (lo..).zip(row.iter_mut()) {
-                        xs.advance();
-                        let east = xs.face();
-                        sx = sx.max(east.flux.speed);
-                        let cr = cell_rate(self, st, (i, j), [&west, &east], None);
-                        *r = if accumulate { sum(r, &cr) } else { cr };
-                        west = east;
-                    }
-                    continue;
-                }
-                for (i, s) in (lo..).zip(south.iter_mut()) {
-                    if !(done[0] <= i && i < done[1]) {
-                        *s = y_face(self, st, t, i, j);
-                        sy = sy.max(s.flux.speed);
-                    }
-                }
-                for (i, (r, s)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
-                    xs.advance();
-                    let east = xs.face();
-                    let north = y_face(self, st, t, i, j + 1);
+        let ctx = (self, st, t);
+        let (rows, spans) = data.into_parts();
+        let (mut sx, mut sy) = (zero, zero);
+        let south = south.get_mut(..nx).unwrap_or_default();
+        // The span of the row below in this strip: its north faces are this row's south.
+        let mut below = [0usize, 0];
+        let rows = rows.into_slice();
+        for (dj, &[lo, hi]) in spans.iter().enumerate() {
+            let j = first + dj;
+            let done = below;
+            below = [0, 0];
+            if lo >= hi {
+                continue;
+            }
+            let k0 = dj.saturating_mul(nx);
+            let cells = k0.saturating_add(lo)..k0.saturating_add(hi);
+            let (Some(row), Some(south)) = (rows.get_mut(cells), south.get_mut(lo..hi)) else {
+                continue;
+            };
+            below = [lo, hi];
+            // The row's x faces, each cell fetched and prepared once (`Roll`).
+            let mut xs = Roll::<_, false>::new(ctx, j, lo);
+            let mut west = xs.face(ctx);
+            sx = sx.max(west.flux.speed);
+            // A line has no y faces (module documentation): a loop of its own, since the
+            // shared loop with its y faces optional costs a line 1.7 % more instructions
+            // (`scripts/measure-speed`, Saint-Venant 1-D).
+            if line {
+                for (i, r) in (lo..).zip(row.iter_mut()) {
+                    xs.advance(ctx);
+                    let east = xs.face(ctx);
                     sx = sx.max(east.flux.speed);
-                    sy = sy.max(north.flux.speed);
-                    let cr = cell_rate(self, st, (i, j), [&west, &east], Some([s, &north]));
+                    let cr = cell_rate(self, st, (i, j), [&west, &east], None);
                     *r = if accumulate { sum(r, &cr) } else { cr };
                     west = east;
-                    *s = north;
+                }
+                continue;
+            }
+            for (i, w) in (lo..).zip(south.iter_mut()) {
+                if !(done[0] <= i && i < done[1]) {
+                    // Afresh: a column's roll starts at this row's south face.
+                    let s = match w.roll() {
+                        Some(roll) => {
+                            *roll = Roll::new(ctx, i, j);
+                            roll.face(ctx)
+                        }
+                        None => y_face(self, st, t, i, j),
+                    };
+                    sy = sy.max(s.flux.speed);
+                    *w.south() = s;
                 }
             }
-            (sx, sy)
-        };
-        exec.run(
-            Spanned::new(Rows::new(rate, nx), spans),
-            faces,
-            &strip,
-            &|a: (C::T, C::T), b: (C::T, C::T)| (a.0.max(b.0), a.1.max(b.1)),
-        )
+            for (i, (r, w)) in (lo..).zip(row.iter_mut().zip(south.iter_mut())) {
+                xs.advance(ctx);
+                let east = xs.face(ctx);
+                // The column's roll stands at this row's south face.
+                let north = match w.roll() {
+                    Some(roll) => {
+                        roll.advance(ctx);
+                        roll.face(ctx)
+                    }
+                    None => y_face(self, st, t, i, j + 1),
+                };
+                sx = sx.max(east.flux.speed);
+                sy = sy.max(north.flux.speed);
+                let s = *w.south();
+                let cr = cell_rate(self, st, (i, j), [&west, &east], Some([&s, &north]));
+                *r = if accumulate { sum(r, &cr) } else { cr };
+                west = east;
+                *w.south() = north;
+            }
+        }
+        (sx, sy)
     }
 
     /// The first stage U¹ = U⁰ + Δt R(U⁰) of the start state and the rate of `a` into its

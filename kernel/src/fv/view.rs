@@ -8,6 +8,7 @@
 
 use super::cell::{Axis, Cell, LineCell};
 use super::riemann::Face;
+use super::stencil::Column;
 use crate::{Error, Real};
 
 /// A grid's state as the passes of a step read it: size, spacing, cells, bed, and the state at
@@ -102,7 +103,7 @@ impl<'a, T: Real> StateRef<'a, T> {
 }
 
 /// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`),
-/// `spans` (`ny`),
+/// `columns` (at least `nx`, or empty), `spans` (`ny`),
 /// `solid` (`nx * ny`, or empty where no cell is solid) and `erodible` (`nx * ny`, or empty).
 #[derive(Debug)]
 pub struct Arrays<'a, T> {
@@ -120,6 +121,10 @@ pub struct Arrays<'a, T> {
     pub rate: &'a mut [[T; 3]],
     /// Work: one row of faces (their fluxes and face values, [`Face`]).
     pub faces: &'a mut [Face<T>],
+    /// Work: the column cache of the rates pass ([`Column`]: a row of faces and each column's y
+    /// roll), or empty: a storage with one (at least `nx` long) has each cell fetched and
+    /// prepared once for its y faces, one without has them made one by one, to the same bits.
+    pub columns: &'a mut [Column<T>],
     /// The erodible depth of each cell (m, [`super::entrain`]); empty where the storage has no
     /// erodible layer.
     pub erodible: &'a mut [T],
@@ -179,6 +184,13 @@ impl<'a, T: Real> GridMut<'a, T> {
                     provided,
                 });
             }
+        }
+        if !arrays.columns.is_empty() && arrays.columns.len() < nx {
+            return Err(Error::Storage {
+                what: "column cache",
+                needed: nx,
+                provided: arrays.columns.len(),
+            });
         }
         if arrays.faces.len() < nx {
             return Err(Error::Storage {

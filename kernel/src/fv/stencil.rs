@@ -1,0 +1,145 @@
+//! What the faces of a line read of its cells, made once per cell and stage: the data of the
+//! rolling stencil ([`Stencil`], [`Roll`]) and of the host's column cache ([`Column`]). The
+//! formulas that fill them are [`super::ops`]'s; this module holds the types alone, so that the
+//! storage views ([`super::view`]) can lend a column cache without depending on the step's
+//! formulas.
+
+use super::cell::LineCell;
+use super::riemann::Face;
+use crate::Real;
+
+/// A cell of a face's stencil with what the faces read of it, made once: its normal and
+/// tangential velocities and its surface η = h + z_b.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Near<T> {
+    pub(crate) c: LineCell<T>,
+    pub(crate) u: T,
+    pub(crate) v: T,
+    pub(crate) eta: T,
+}
+
+/// What a cell between two neighbours reconstructs at its two faces (west, east), by the
+/// reconstruction away from a shoreline: its earth pressure coefficient K(u(i+1) − u(i−1), |u|²)
+/// (eq. 39), its surface η and, where it and both neighbours are wet (the only cells a face that
+/// is not a margin asks), its h, u and v, made when the cell gets both neighbours.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Own<T> {
+    pub(crate) k: T,
+    pub(crate) eta: (T, T),
+    pub(crate) huv: Option<[(T, T); 3]>,
+}
+
+/// The four cells around a face (f − 2 … f + 1 of a line) and what the middle two reconstruct
+/// ([`Near`], [`Own`]): a face builds it from its cells (`ops::line_face`), and a row's x faces
+/// roll one along the line ([`Roll`]), so that each cell is fetched, and each of its values is
+/// made, once per stage. The cells' wetness and flow regimes are bit masks (bit k for cell k),
+/// which the face's rule reads at once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stencil<T> {
+    pub(crate) cells: [Near<T>; 4],
+    pub(crate) own: [Own<T>; 2],
+    /// Bit k: cell k is wet (h > h_dry).
+    pub(crate) wet: u8,
+    /// Bit k: cell k is supercritical along +n (u² > g K h, u > 0), and along −n (`ops::jump`).
+    pub(crate) up: u8,
+    pub(crate) down: u8,
+}
+
+/// The faces of one line in order along it (the x faces of a row, or the y faces of a column),
+/// from face `f` on (`Y`: along y, the axis known to the compiler): the stencil rolls one cell per face, so that each cell is fetched and
+/// prepared once ([`Stencil`]). A face whose stencil holds a solid cell is made by
+/// `ops::line_face`, which reflects the cells across the wall. It holds no reference to the state,
+/// so that a column's roll can be kept from one row to the next (the host's column cache,
+/// [`super::step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Roll<T, const Y: bool> {
+    pub(crate) line: usize,
+    pub(crate) f: usize,
+    pub(crate) stencil: Stencil<T>,
+    /// Bit k: cell k of the stencil is solid; and at rest at the step's start (a ghost: not).
+    pub(crate) solid: u8,
+    pub(crate) rest: u8,
+}
+
+/// One column of the rates pass's work row: the south face of the row being done, and, in the
+/// host's column cache, the column's y [`Roll`], kept from one row to the next so that each cell
+/// of the column is fetched and prepared once for its y faces ([`super::step`]). A storage that
+/// lends no column cache (the kernel's fixed-size grid: a roll per column costs its size in
+/// every column of a firmware grid) has its y faces made one by one, to the same bits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Column<T> {
+    /// The south face of the row being done.
+    pub(crate) south: Face<T>,
+    /// The column's y faces from the north face of the row below on.
+    pub(crate) roll: Roll<T, true>,
+}
+
+impl<T: Real, const Y: bool> Default for Roll<T, Y> {
+    fn default() -> Self {
+        let c = LineCell::default();
+        let near = Near {
+            c,
+            u: T::ZERO,
+            v: T::ZERO,
+            eta: T::ZERO,
+        };
+        let own = Own {
+            k: T::ZERO,
+            eta: (T::ZERO, T::ZERO),
+            huv: None,
+        };
+        Roll {
+            line: 0,
+            f: 0,
+            stencil: Stencil {
+                cells: [near; 4],
+                own: [own; 2],
+                wet: 0,
+                up: 0,
+                down: 0,
+            },
+            solid: 0,
+            rest: 0,
+        }
+    }
+}
+
+impl<T: Real> Default for Column<T> {
+    fn default() -> Self {
+        Column {
+            south: Face::ZERO,
+            roll: Roll::default(),
+        }
+    }
+}
+
+/// A column of the rates pass's work row: a [`Face`] alone (its y faces made one by one), or a
+/// [`Column`] with its y roll.
+pub trait ColumnWork<T>: Copy + Default + Send {
+    /// The south face of the row being done.
+    fn south(&mut self) -> &mut Face<T>;
+    /// The column's y roll, if the work keeps one.
+    fn roll(&mut self) -> Option<&mut Roll<T, true>>;
+}
+
+impl<T: Real> ColumnWork<T> for Face<T> {
+    #[inline]
+    fn south(&mut self) -> &mut Face<T> {
+        self
+    }
+    #[inline]
+    fn roll(&mut self) -> Option<&mut Roll<T, true>> {
+        None
+    }
+}
+
+impl<T: Real> ColumnWork<T> for Column<T> {
+    #[inline]
+    fn south(&mut self) -> &mut Face<T> {
+        &mut self.south
+    }
+    #[inline]
+    fn roll(&mut self) -> Option<&mut Roll<T, true>> {
+        Some(&mut self.roll)
+    }
+}
