@@ -87,6 +87,89 @@ fn host_and_kernel_agree_to_the_last_bit() {
     assert!(kc.iter().any(|c| c.hu != 0.0), "nothing moved");
 }
 
+/// The host's grid makes its y faces with the column cache (each column's stencil rolled from
+/// row to row, its roll made afresh at a strip's first row and beside a shorter span), the
+/// kernel's one by one; with solid cells in the way (the faces beside them made by the wall's
+/// rule), an active region that grows row by row, and strips down to single rows.
+#[test]
+fn the_column_cache_makes_the_kernels_y_faces_to_the_last_bit() {
+    const NX: usize = 14;
+    const NY: usize = 11;
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            let (x, y) = (i as f64, j as f64);
+            *z = 0.08 * y + 0.01 * (x * 0.9).sin() + 0.02 * (x * y * 0.3).cos();
+        }
+    }
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 20.0 * d).unwrap();
+    let fric = Coulomb::new((20.0 * d).tan()).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Wall,
+        east: Bc::Wall,
+        south: Bc::Open,
+        north: Bc::Wall,
+    };
+    let mut k = Grid::<f64, NX, NY>::new(0.1, 0.1, zb).unwrap();
+    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
+    let mut hosts = [
+        HostGrid::new(NX, NY, 0.1, 0.1, flat.clone()).unwrap(),
+        HostGrid::new(NX, NY, 0.1, 0.1, flat)
+            .unwrap()
+            .with_exec(Rayon::with_grain(1)),
+    ];
+    // A wall across the slope with a gap, a pillar, and a mass above them.
+    let solid = [
+        (3, 5),
+        (4, 5),
+        (5, 5),
+        (8, 5),
+        (9, 5),
+        (10, 5),
+        (6, 2),
+        (11, 8),
+    ];
+    for &(i, j) in &solid {
+        k.set_solid(i, j, true).unwrap();
+        for h in &mut hosts {
+            h.set_solid(i, j, true).unwrap();
+        }
+    }
+    for j in 7..10 {
+        for i in 3..9 {
+            let c = Cell::at_rest(0.05 + 0.01 * (i + j) as f64);
+            k.set(i, j, c).unwrap();
+            for h in &mut hosts {
+                h.set(i, j, c).unwrap();
+            }
+        }
+    }
+    let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let km = Model::of(
+        ks,
+        Physics::new(9.81, earth, fric, 1e-6).unwrap(),
+        Hydrostatic,
+        bcs.clone(),
+    );
+    let hm = host_model(earth, fric, 1e-6, AnyDispersion::Hydrostatic, &bcs);
+    for _ in 0..60 {
+        let a = km.step(&mut k, 0.01).unwrap();
+        for h in &mut hosts {
+            assert_eq!(a, hm.step(h, 0.01).unwrap());
+        }
+    }
+    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
+    for h in &hosts {
+        assert_eq!(kc, h.cells());
+    }
+    // The mass reached the wall's row and flowed through the gap.
+    assert!(
+        kc[5 * NX + 6].h > 0.0 && kc[4 * NX + 6].h > 0.0,
+        "no flow through the gap"
+    );
+}
+
 #[test]
 fn host_and_kernel_dispersive_steps_agree_to_the_last_bit() {
     // A granular mound slumping over a bump, the Boussinesq correction with 2 sweeps and

@@ -278,7 +278,10 @@ impl<C: Config> Model<C> {
             retries: 0,
         };
         for attempt in 0..=MAX_RETRIES {
-            copy(a.cells, a.start);
+            // A retry starts again from U⁰; the first attempt has it already (copied above).
+            if attempt > 0 {
+                copy(a.cells, a.start);
+            }
             let st = StateRef {
                 nx,
                 ny,
