@@ -80,7 +80,7 @@
 //! `scripts/measure-speed` (instructions per cell-step): the 1-D Saint-Venant case 2,677 →
 //! 1,698 (the row's roll), `avakot-release.toml` 283 → 159 per grid cell-step (the column
 //! cache: 196 without). Where a stencil holds a solid cell the face is made by the wall's rule
-//! below ([`line_face`]); elsewhere a cell is the line's own or an edge's ghost, whoever asks.
+//! below (`line_face`); elsewhere a cell is the line's own or an edge's ghost, whoever asks.
 //!
 //! The stencil's parts are inlined always and written out (no loop over the four cells, no
 //! array `map`): at the firmware's opt-level s a loop stays a loop and a struct moved by value
