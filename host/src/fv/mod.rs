@@ -84,7 +84,7 @@ impl<T: Real> HostGrid<T> {
             rate: vec![[T::ZERO; 3]; n],
             faces: vec![Face::default(); nx],
             columns: vec![Column::default(); nx],
-            spans: vec![[0; 2]; ny],
+            spans: vec![[0, nx]; ny],
             solid: Vec::new(),
             erodible: Vec::new(),
             nh: HostNhScratch::none(),
@@ -147,6 +147,15 @@ impl<T: Real> HostGrid<T> {
         self.nh.reset_residual();
     }
 
+    /// Row j changed other than by a step: the next step reads it whole
+    /// (`talus_kernel::fv::Arrays::spans`).
+    fn touch(&mut self, j: usize) {
+        let nx = self.nx;
+        if let Some(span) = self.spans.get_mut(j) {
+            *span = [0, nx];
+        }
+    }
+
     /// Sets cell (i, j), with the checks of the kernel's grid ([`check_cell`]); a solid cell
     /// takes no mass.
     pub fn set(&mut self, i: usize, j: usize, c: Cell<T>) -> Result<(), Error> {
@@ -162,6 +171,7 @@ impl<T: Real> HostGrid<T> {
         if let Some(slot) = self.cells.get_mut(k) {
             *slot = c;
         }
+        self.touch(j);
         Ok(())
     }
 
@@ -178,6 +188,7 @@ impl<T: Real> HostGrid<T> {
         if let (Some(s), Some(c)) = (self.solid.get_mut(k), self.cells.get_mut(k)) {
             (*s, *c) = (solid, Cell::DRY);
         }
+        self.touch(j);
         if let (true, Some(e)) = (solid, self.erodible.get_mut(k)) {
             *e = T::ZERO;
         }
@@ -328,6 +339,8 @@ impl HostGrid<f64> {
         }
         self.nh.restore(&c.nh)?;
         (self.t, self.cells) = (t, cells);
+        let nx = self.nx;
+        self.spans.fill([0, nx]);
         self.erodible.clone_from(&c.erodible);
         Ok(())
     }

@@ -104,7 +104,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
             faces: [Face::ZERO; NX],
-            spans: [[0; 2]; NY],
+            spans: [[0, NX]; NY],
             solid: [[false; NX]; NY],
             any_solid: false,
             dx: T::ONE,
@@ -133,7 +133,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             row.fill([T::ZERO; 3]);
         }
         self.faces.fill(Face::default());
-        self.spans.fill([0; 2]);
+        self.spans.fill([0, NX]);
         for row in self.solid.iter_mut() {
             row.fill(false);
         }
@@ -185,6 +185,10 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             ));
         }
         *slot = c;
+        // The next step reads the whole row (`Arrays::spans`).
+        if let Some(span) = self.spans.get_mut(j) {
+            *span = [0, NX];
+        }
         Ok(())
     }
 
@@ -209,6 +213,9 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             ));
         };
         (*s, *c) = (solid, Cell::DRY);
+        if let Some(span) = self.spans.get_mut(j) {
+            *span = [0, NX];
+        }
         if let (true, Some(e)) = (solid, self.erodible.depths_mut().get_mut(j * NX + i)) {
             *e = T::ZERO;
         }

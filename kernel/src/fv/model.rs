@@ -133,7 +133,10 @@ pub trait Storage<T: Real> {
     fn exec(&self) -> Self::Exec {
         Self::Exec::default()
     }
-    /// The grid's arrays and the dispersive part's scratch (empty where the storage has none).
+    /// The grid's arrays and the dispersive part's scratch (empty where the storage has none),
+    /// lent to a step. The step keeps its active region in them from one step to the next
+    /// ([`super::Arrays::spans`]): a storage that changes its cells other than by a step sets
+    /// the rows it changed whole.
     fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error>;
 }
 

@@ -66,7 +66,11 @@
 //! [`HALO`] cells of a cell that holds something in rows j − 2 … j + 2 (one interval per row,
 //! the hull of what is there: never fewer cells), kept in the storage's `spans` (two words per
 //! row, computed once per step from the start state; solid cells inside a span are done as
-//! before, at the cost of a test). The rates, both stages, friction, the wave-speed maxima of
+//! before, at the cost of a test). The spans are kept from one step to the next: outside the
+//! spans a step leaves no cell holds anything and none changed, so the next step copies its
+//! start state and looks for what holds something only inside them (a storage sets a row
+//! whole where its cells change other than by a step, [`super::Arrays::spans`]): a large grid
+//! with a small flow pays for the flow, not for the grid. The rates, both stages, friction, the wave-speed maxima of
 //! the time step and the edge outflow visit only the spans; the rows' strips are cut by the
 //! cells in the spans ([`super::exec::Spanned`]), so an executor balances the work and a row
 //! without active cells costs nothing. The faces and cells left out are exactly ones whose
@@ -264,8 +268,7 @@ impl<C: Config> Model<C> {
             });
         }
         let a = &mut g.a;
-        copy(a.start, a.cells);
-        self.find_active_region(a.start, nx, a.spans);
+        self.find_active_region(a.cells, a.start, nx, a.spans);
         let cap = dt_max.min(self.dt_max);
         let cfl = self.scheme.cfl();
         let mut dt_cap = cap;
@@ -379,14 +382,22 @@ impl<C: Config> Model<C> {
         q
     }
 
-    /// The step's active region of the start state `start` into `spans`, one [lo, hi) per row
-    /// (module documentation); every row whole where the model steps every cell or its
-    /// dispersive part is not local.
-    fn find_active_region(&self, start: &[Cell<C::T>], nx: usize, spans: &mut [[usize; 2]]) {
-        if !self.active || !self.disp.local() {
-            spans.fill([0, nx]);
-            return;
-        }
+    /// The step's start state `start` from `cells`, and its active region into `spans`, one
+    /// [lo, hi) per row (module documentation); every row whole where the model steps every
+    /// cell or its dispersive part is not local.
+    ///
+    /// Both read only the spans the previous step left in `spans` (every row whole after any
+    /// change to the grid from outside a step, [`Storage`]): outside them no cell held
+    /// anything when that step began and none was changed by it, so no cell holds anything
+    /// there now and `start` is `cells` already (module documentation, the active region).
+    fn find_active_region(
+        &self,
+        cells: &[Cell<C::T>],
+        start: &mut [Cell<C::T>],
+        nx: usize,
+        spans: &mut [[usize; 2]],
+    ) {
+        let whole = !self.active || !self.disp.local();
         let ny = spans.len();
         let b = &self.bcs;
         let inflow = |bc: &Bc<C::T>| bc.feeds();
@@ -396,10 +407,25 @@ impl<C: Config> Model<C> {
         let holds = |c: &Cell<C::T>| c.h != zero || c.hu != zero || c.hv != zero;
         let empty = [nx, 0];
         for (j, span) in spans.iter_mut().enumerate() {
+            // What the previous step left: the only cells that may hold something, and that
+            // may differ from `start`.
+            let [p0, p1] = *span;
+            let (p0, p1) = (p0.min(nx), p1.min(nx));
             let k0 = j.saturating_mul(nx);
-            let row = start.get(k0..k0.saturating_add(nx)).unwrap_or_default();
+            let (a, z) = (k0.saturating_add(p0), k0.saturating_add(p0.max(p1)));
+            let row = cells.get(a..z).unwrap_or_default();
+            if let Some(dst) = start.get_mut(a..z) {
+                copy(dst, row);
+            }
+            if whole {
+                *span = [0, nx];
+                continue;
+            }
             let (mut lo, mut hi) = match row.iter().position(holds) {
-                Some(lo) => (lo, row.iter().rposition(holds).map_or(nx, |h| h + 1)),
+                Some(lo) => (
+                    p0 + lo,
+                    row.iter().rposition(holds).map_or(nx, |h| p0 + h + 1),
+                ),
                 None => (nx, 0),
             };
             if west {
@@ -416,6 +442,9 @@ impl<C: Config> Model<C> {
             } else {
                 empty
             };
+        }
+        if whole {
+            return;
         }
         // The hull over rows j − HALO … j + HALO, in place: `below` keeps the rows' own spans
         // of the HALO rows below j, which are overwritten by then.

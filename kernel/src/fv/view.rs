@@ -128,8 +128,11 @@ pub struct Arrays<'a, T> {
     /// The erodible depth of each cell (m, [`super::entrain`]); empty where the storage has no
     /// erodible layer.
     pub erodible: &'a mut [T],
-    /// Work: the step's active region, the columns [lo, hi) of each row (`ny` of them,
-    /// [`super::step`]).
+    /// The step's active region, the columns [lo, hi) of each row (`ny` of them,
+    /// [`super::step`]), kept from one step to the next: outside a row's span no cell holds
+    /// anything and `start` is `cells`, so that the next step reads only the spans. A storage
+    /// sets a row whole ([0, nx]) where it changes the row's cells other than by a step (and
+    /// every row when it is made).
     pub spans: &'a mut [[usize; 2]],
 }
 
