@@ -137,3 +137,60 @@ fn shipped_dems_are_bit_identical_to_the_full_step() {
         );
     }
 }
+
+/// The active region is kept from one step to the next (a step reads only the spans the last
+/// one left): a cell set from outside a step, far from the flow and after the region has
+/// shrunk around it, must be found by the next step, as the full step finds it. Each grid steps
+/// a while, then gets a new mass in a row and a column no span covers, and steps on in
+/// lockstep with the full step.
+#[test]
+fn a_cell_set_between_steps_outside_the_region_is_stepped() {
+    let scene = cases::scene("cylinder-collapse").expect("a case parses");
+    let built = scene.build(Path::new(".")).expect("a case builds");
+    let model: Model<AnyConfig<f64>> = built.model;
+    let full_model = model.clone().with_active_region(false);
+    let mut active: HostGrid<f64> = built.grid;
+    let mut full = active.clone();
+    let (nx, ny) = active.size();
+    for _ in 0..5 {
+        model.step(&mut active, scene.run.dt_max).expect("a step");
+        full_model
+            .step(&mut full, scene.run.dt_max)
+            .expect("a step");
+    }
+    // A corner cell that no span reaches.
+    let spans = active.active_spans().to_vec();
+    let (i, j) = (1, 1);
+    assert!(
+        spans.get(j).is_some_and(|s| !(s[0] <= i && i < s[1])),
+        "the corner is in the region: {:?}",
+        spans.get(j)
+    );
+    assert_eq!(cell_bits(active.cells()), cell_bits(full.cells()));
+    let c = Cell {
+        h: 0.3,
+        hu: 0.1,
+        hv: -0.05,
+    };
+    active.set(i, j, c).expect("a cell");
+    full.set(i, j, c).expect("a cell");
+    for step in 0..10 {
+        let ra = model.step(&mut active, scene.run.dt_max).expect("a step");
+        let rf = full_model
+            .step(&mut full, scene.run.dt_max)
+            .expect("a step");
+        assert_eq!(report_bits(&ra), report_bits(&rf), "step {step}");
+        assert_eq!(
+            cell_bits(active.cells()),
+            cell_bits(full.cells()),
+            "step {step}"
+        );
+    }
+    // The new mass moved.
+    let k = j * nx + i;
+    assert_ne!(
+        active.cells()[k],
+        c,
+        "the set cell did not move ({nx} x {ny})"
+    );
+}
