@@ -5,8 +5,8 @@
 use super::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use super::*;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Coulomb, Entraining, Granular, Grid, Hllc, Hydrostatic, Minmod,
-    Model, Muscl, NhScratch, Physics, Scheme,
+    Bc, Boundaries, Boussinesq, Config, Coulomb, Entraining, Granular, Grid, Hllc, Hydrostatic,
+    Minmod, Model, Muscl, NhScratch, Physics, Scheme,
 };
 
 /// The host's models of the tests: HLLC, MUSCL-minmod, granular earth pressure, Coulomb.
@@ -26,6 +26,63 @@ fn host_model(
     )
     .unwrap();
     Model::new(scheme, phys, disp, bcs.clone())
+}
+
+/// The kernel's grid over `zb` (cells 0.1 m) and two host grids over the same bed, one on
+/// rayon's pool as the run has it and one cut into strips down to single rows; `prepare` makes
+/// each of them the same scene (cells, walls).
+fn kernel_and_hosts<const NX: usize, const NY: usize>(
+    zb: [[f64; NX]; NY],
+    prepare: impl Fn(&mut dyn FnMut(usize, usize, Option<Cell<f64>>)),
+) -> (Grid<f64, NX, NY>, [HostGrid<f64>; 2]) {
+    let mut k = Grid::<f64, NX, NY>::new(0.1, 0.1, zb).unwrap();
+    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
+    let mut hosts = [
+        HostGrid::new(NX, NY, 0.1, 0.1, flat.clone()).unwrap(),
+        HostGrid::new(NX, NY, 0.1, 0.1, flat)
+            .unwrap()
+            .with_exec(Rayon::with_grain(1)),
+    ];
+    // `None`: a solid cell.
+    prepare(&mut |i, j, c| match c {
+        Some(c) => {
+            k.set(i, j, c).unwrap();
+            for h in &mut hosts {
+                h.set(i, j, c).unwrap();
+            }
+        }
+        None => {
+            k.set_solid(i, j, true).unwrap();
+            for h in &mut hosts {
+                h.set_solid(i, j, true).unwrap();
+            }
+        }
+    });
+    (k, hosts)
+}
+
+/// `steps` steps of at most `dt` (s) of the kernel's grid by the kernel's model and of each host
+/// grid by the host's: the same report after every step and the same cells at the end, which
+/// it returns.
+fn lockstep<C: Config<T = f64>, const NX: usize, const NY: usize>(
+    (km, k): (&Model<C>, &mut Grid<f64, NX, NY>),
+    (hm, hosts): (&Model<AnyConfig<f64>>, &mut [HostGrid<f64>]),
+    steps: usize,
+    dt: f64,
+) -> Vec<Cell<f64>> {
+    for _ in 0..steps {
+        let a = km.step(k, dt).unwrap();
+        for h in hosts.iter_mut() {
+            assert_eq!(a, hm.step(h, dt).unwrap());
+        }
+    }
+    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
+    for h in hosts.iter() {
+        assert_eq!(kc, h.cells());
+        assert_eq!(k.volume(), h.volume());
+        assert_eq!(k.time(), h.time());
+    }
+    kc
 }
 
 #[test]
@@ -48,22 +105,13 @@ fn host_and_kernel_agree_to_the_last_bit() {
         south: Bc::Wall,
         north: Bc::Open,
     };
-    let mut k = Grid::<f64, NX, NY>::new(0.1, 0.1, zb).unwrap();
-    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
-    let mut hosts = [
-        HostGrid::new(NX, NY, 0.1, 0.1, flat.clone()).unwrap(),
-        HostGrid::new(NX, NY, 0.1, 0.1, flat)
-            .unwrap()
-            .with_exec(Rayon::with_grain(1)),
-    ];
-    for j in 2..6 {
-        for i in 1..5 {
-            k.set(i, j, Cell::at_rest(0.2)).unwrap();
-            for h in &mut hosts {
-                h.set(i, j, Cell::at_rest(0.2)).unwrap();
+    let (mut k, mut hosts) = kernel_and_hosts(zb, |set| {
+        for j in 2..6 {
+            for i in 1..5 {
+                set(i, j, Some(Cell::at_rest(0.2)));
             }
         }
-    }
+    });
     let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
     let km = Model::of(
         ks,
@@ -72,18 +120,7 @@ fn host_and_kernel_agree_to_the_last_bit() {
         bcs.clone(),
     );
     let hm = host_model(earth, fric, 1e-10, AnyDispersion::Hydrostatic, &bcs);
-    for _ in 0..40 {
-        let a = km.step(&mut k, 0.02).unwrap();
-        for h in &mut hosts {
-            assert_eq!(a, hm.step(h, 0.02).unwrap());
-        }
-    }
-    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
-    for h in &hosts {
-        assert_eq!(kc, h.cells());
-        assert_eq!(k.volume(), h.volume());
-        assert_eq!(k.time(), h.time());
-    }
+    let kc = lockstep((&km, &mut k), (&hm, &mut hosts), 40, 0.02);
     assert!(kc.iter().any(|c| c.hu != 0.0), "nothing moved");
 }
 
@@ -111,40 +148,26 @@ fn the_column_cache_makes_the_kernels_y_faces_to_the_last_bit() {
         south: Bc::Open,
         north: Bc::Wall,
     };
-    let mut k = Grid::<f64, NX, NY>::new(0.1, 0.1, zb).unwrap();
-    let flat: Vec<f64> = zb.iter().flatten().copied().collect();
-    let mut hosts = [
-        HostGrid::new(NX, NY, 0.1, 0.1, flat.clone()).unwrap(),
-        HostGrid::new(NX, NY, 0.1, 0.1, flat)
-            .unwrap()
-            .with_exec(Rayon::with_grain(1)),
-    ];
     // A wall across the slope with a gap, a pillar, and a mass above them.
-    let solid = [
-        (3, 5),
-        (4, 5),
-        (5, 5),
-        (8, 5),
-        (9, 5),
-        (10, 5),
-        (6, 2),
-        (11, 8),
-    ];
-    for &(i, j) in &solid {
-        k.set_solid(i, j, true).unwrap();
-        for h in &mut hosts {
-            h.set_solid(i, j, true).unwrap();
+    let (mut k, mut hosts) = kernel_and_hosts(zb, |set| {
+        for (i, j) in [
+            (3, 5),
+            (4, 5),
+            (5, 5),
+            (8, 5),
+            (9, 5),
+            (10, 5),
+            (6, 2),
+            (11, 8),
+        ] {
+            set(i, j, None);
         }
-    }
-    for j in 7..10 {
-        for i in 3..9 {
-            let c = Cell::at_rest(0.05 + 0.01 * (i + j) as f64);
-            k.set(i, j, c).unwrap();
-            for h in &mut hosts {
-                h.set(i, j, c).unwrap();
+        for j in 7..10 {
+            for i in 3..9 {
+                set(i, j, Some(Cell::at_rest(0.05 + 0.01 * (i + j) as f64)));
             }
         }
-    }
+    });
     let ks = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
     let km = Model::of(
         ks,
@@ -153,16 +176,7 @@ fn the_column_cache_makes_the_kernels_y_faces_to_the_last_bit() {
         bcs.clone(),
     );
     let hm = host_model(earth, fric, 1e-6, AnyDispersion::Hydrostatic, &bcs);
-    for _ in 0..60 {
-        let a = km.step(&mut k, 0.01).unwrap();
-        for h in &mut hosts {
-            assert_eq!(a, hm.step(h, 0.01).unwrap());
-        }
-    }
-    let kc: Vec<Cell<f64>> = k.cells().iter().flatten().copied().collect();
-    for h in &hosts {
-        assert_eq!(kc, h.cells());
-    }
+    let kc = lockstep((&km, &mut k), (&hm, &mut hosts), 60, 0.01);
     // The mass reached the wall's row and flowed through the gap.
     assert!(
         kc[5 * NX + 6].h > 0.0 && kc[4 * NX + 6].h > 0.0,
