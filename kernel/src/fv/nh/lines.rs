@@ -32,29 +32,61 @@ pub(crate) struct NhSystem<'a, T> {
 }
 
 /// One cell's row of its line's system for a_n (n the line's direction), made once per solve
-/// (`Boussinesq::factor`) so that a sweep reads the rows and the transverse component only:
-/// the tridiagonal part, factored (the sub-diagonal, Thomas' c′ and the pivot's inverse), the
-/// right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched off), and the
-/// coefficients of the terms in the transverse component a_t (0 where switched off):
+/// (`Boussinesq::factor`) so that a sweep reads the rows, the fields and the transverse
+/// component only: the tridiagonal part, factored (the sub-diagonal, Thomas' c′ and the pivot's
+/// inverse), and the right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched
+/// off). The terms in the transverse component a_t,
 ///
 /// ```text
 /// rest = q (−(2/α) (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
 /// ```
 ///
-/// with q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b, and each cell's
-/// own h³ and s = h² ∂_t z_b, which its neighbours' rows read. Public only as a unit of
-/// storage (the host's grid holds a `Vec` of them); its content is the solver's.
+/// with q = K/(4Δn), dc = −(h²/2) ∂_n z_b, fc = h ∂_n z_b ∂_t z_b (0 where switched off) and
+/// each cell's own h³ and s = h² ∂_t z_b, are made from the fields at each sweep (`Coef`): a few
+/// products per cell, where keeping them cost 20 bytes per cell and axis in f32. Public only as
+/// a unit of storage (the host's grid holds a `Vec` of them); its content is the solver's.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LineRow<T> {
     lower: T,
     cp: T,
     inv: T,
     rhs: T,
+}
+
+/// The coefficients of a cell's terms in the transverse component ([`LineRow`]), from its field:
+/// n the line's component, t the other, `inv_2dn` = 1/(2Δn).
+#[derive(Debug, Clone, Copy)]
+struct Coef<T> {
     h3: T,
     s: T,
     q: T,
     dc: T,
     fc: T,
+}
+
+impl<T: Real> Coef<T> {
+    #[inline]
+    fn of(c: &NhField<T>, (n, t): (usize, usize), inv_2dn: T) -> Self {
+        let half = T::from_f64(0.5);
+        let (k, gn) = (pick(c.k, n), pick(c.gb, n));
+        let h2 = c.h * c.h;
+        let [q, dc, fc] = if c.on {
+            [
+                k * half * inv_2dn,
+                -h2 * half * gn,
+                c.h * gn * pick(c.gb, t),
+            ]
+        } else {
+            [T::ZERO; 3]
+        };
+        Coef {
+            h3: h2 * c.h,
+            s: h2 * pick(c.gb, t),
+            q,
+            dc,
+            fc,
+        }
+    }
 }
 
 impl<T: Real> LineRow<T> {
@@ -64,11 +96,6 @@ impl<T: Real> LineRow<T> {
         cp: T::ZERO,
         inv: T::ZERO,
         rhs: T::ZERO,
-        h3: T::ZERO,
-        s: T::ZERO,
-        q: T::ZERO,
-        dc: T::ZERO,
-        fc: T::ZERO,
     };
 }
 
@@ -270,25 +297,50 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         Some(())
     }
 
-    /// The terms of the transverse component in the row of position `p` (see [`LineRow`]), from
-    /// the line's rows and a_t and ∂_t a_t in `buf[..][1..3]` (the neighbours clamped at the
-    /// line's ends, where they are the cell itself).
+    /// The coefficients ([`Coef`]) of position `p`.
     #[inline]
-    fn rest(&self, rows: &[LineRow<T>], buf: &[[T; 3]], p: usize) -> Option<T> {
-        let (rw, bw) = (rows.get(p.wrapping_sub(1)), buf.get(p.wrapping_sub(1)));
-        let (rc, bc) = (rows.get(p)?, buf.get(p)?);
-        let (re, be) = (rows.get(p + 1), buf.get(p + 1));
-        let (rw, bw, re, be) = (
-            rw.unwrap_or(rc),
-            bw.unwrap_or(bc),
-            re.unwrap_or(rc),
-            be.unwrap_or(bc),
-        );
-        let h3 = re.h3 * be[2] - rw.h3 * bw[2];
+    fn coef(&self, p: usize) -> Option<Coef<T>> {
+        let nt = (comp(self.axis), comp(other(self.axis)));
+        let inv_2dn = pick(self.sys.inv_2d, comp(self.axis));
+        Some(Coef::of(self.field(p)?, nt, inv_2dn))
+    }
+
+    /// The coefficients of positions −1, 0, 1 (clamped at the line's ends: the cell itself), to
+    /// be rolled along the line by [`Self::roll`]: each cell's made once per sweep.
+    #[inline]
+    fn coefs(&self) -> Option<[Coef<T>; 3]> {
+        let c = self.coef(0)?;
+        let e = if 1 < self.len { self.coef(1)? } else { c };
+        Some([c, c, e])
+    }
+
+    /// `cs`, the coefficients of positions q − 2, q − 1, q, rolled to q − 1, q, q + 1.
+    #[inline]
+    fn roll(&self, cs: &mut [Coef<T>; 3], q: usize) -> Option<()> {
+        let [_, c, e] = *cs;
+        let next = if q + 1 < self.len {
+            self.coef(q + 1)?
+        } else {
+            e
+        };
+        *cs = [c, e, next];
+        Some(())
+    }
+
+    /// The terms of the transverse component in the row of position `p` (see [`LineRow`]), from
+    /// the coefficients of positions p − 1, p, p + 1 (`cs`, [`Self::coefs`]) and a_t and ∂_t a_t
+    /// in `buf[..][1..3]` (the neighbours clamped at the line's ends, where they are the cell
+    /// itself).
+    #[inline]
+    fn rest(&self, [cw, cc, ce]: &[Coef<T>; 3], buf: &[[T; 3]], p: usize) -> Option<T> {
+        let bc = buf.get(p)?;
+        let (bw, be) = (buf.get(p.wrapping_sub(1)), buf.get(p + 1));
+        let (bw, be) = (bw.unwrap_or(bc), be.unwrap_or(bc));
+        let h3 = ce.h3 * be[2] - cw.h3 * bw[2];
         Some(
-            rc.q * (self.minus_2_alpha * h3 + (re.s * be[1] - rw.s * bw[1]))
-                + rc.dc * bc[2]
-                + rc.fc * bc[1],
+            cc.q * (self.minus_2_alpha * h3 + (ce.s * be[1] - cw.s * bw[1]))
+                + cc.dc * bc[2]
+                + cc.fc * bc[1],
         )
     }
 }
@@ -366,26 +418,14 @@ impl<T: Real> Boussinesq<T> {
         rows: &mut [LineRow<T>],
         d: &mut [T],
     ) -> Option<T> {
-        let (n, t) = (comp(axis), comp(other(axis)));
+        let n = comp(axis);
         let v = LineView::new(sys, axis, l);
         let inv_2dn = pick(sys.inv_2d, n);
-        let half = T::from_f64(0.5);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
         for (p, (row, an)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
             let s = v.stencil(p)?;
             let c = s.c;
             let ah = pick(c.ah, n);
-            let (k, gn) = (pick(c.k, n), pick(c.gb, n));
-            let h2 = c.h * c.h;
-            let coef = if c.on {
-                [
-                    k * half * inv_2dn,
-                    -h2 * half * gn,
-                    c.h * gn * pick(c.gb, t),
-                ]
-            } else {
-                [T::ZERO; 3]
-            };
             let (lower, diag, upper, rhs) = if c.on {
                 let (lo, di, up) = sys.tri(axis, &s);
                 let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
@@ -404,17 +444,11 @@ impl<T: Real> Boussinesq<T> {
             }
             let inv = T::ONE / den;
             cp = upper * inv;
-            let [q, dc, fc] = coef;
             *row = LineRow {
                 lower,
                 cp,
                 inv,
                 rhs,
-                h3: h2 * c.h,
-                s: h2 * pick(c.gb, t),
-                q,
-                dc,
-                fc,
             };
         }
         Some(most)
@@ -444,14 +478,16 @@ impl<T: Real> Boussinesq<T> {
         let buf = buf.get_mut(..v.len)?;
         v.across(buf)?;
         let mut dp = T::ZERO;
+        let mut cs = v.coefs()?;
         for (p, row) in rows.iter().enumerate() {
-            let rest = v.rest(rows, buf, p)?;
+            let rest = v.rest(&cs, buf, p)?;
             if let Some(k) = keep.as_deref_mut() {
                 *k.get_mut(p)? = rest;
             }
             let b = row.rhs - rest;
             dp = (b - row.lower * dp) * row.inv;
             buf.get_mut(p)?[0] = dp;
+            v.roll(&mut cs, p + 1)?;
         }
         let mut next = T::ZERO;
         for ((row, b), x) in rows.iter().zip(buf.iter()).zip(d.iter_mut()).rev() {
@@ -486,16 +522,18 @@ impl<T: Real> Boussinesq<T> {
         let v = LineView::new(sys, Axis::X, j);
         let start = j.checked_mul(v.len)?;
         let line = start..start.checked_add(v.len)?;
-        let own = sys.d.first()?.get(line.clone())?;
-        let rows = sys.rows.first()?.get(line)?;
+        let own = sys.d.first()?.get(line)?;
         let buf = buf.get_mut(..v.len)?;
         v.across(buf)?;
         let mut most = T::ZERO;
+        let mut cs = v.coefs()?;
         for (p, (&ax, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
             let s = v.stencil(p)?;
             let c = s.c;
+            let coefs = cs;
+            v.roll(&mut cs, p + 1)?;
             let val = if c.on {
-                let r = v.rest(rows, buf, p)? - *out;
+                let r = v.rest(&coefs, buf, p)? - *out;
                 if !r.is_finite() {
                     return None;
                 }

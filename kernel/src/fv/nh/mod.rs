@@ -75,8 +75,10 @@
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
 //!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
 //!   solves every row for a_x with a_y lagged, a y-sweep every column for a_y with the new a_x
-//!   (`Boussinesq::sweep`: the terms of the transverse component, one forward and one back
-//!   substitution); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
+//!   (`Boussinesq::sweep`: the terms of the transverse component, their coefficients made from
+//!   the fields as the sweep rolls along the line, one forward and one back substitution; kept
+//!   in the rows they cost 40 bytes per cell in f32, made they cost the soliton's step 5 % more
+//!   instructions, `scripts/measure-speed`); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
 //!   [`MAX_SWEEPS`]), warm-started from the previous solve. On a single row or column (NX = 1
 //!   or NY = 1) every cross term has a derivative across the line, 0 there, the two components
 //!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]).
