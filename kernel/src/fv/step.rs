@@ -406,6 +406,13 @@ impl<C: Config> Model<C> {
         let zero = C::T::ZERO;
         let holds = |c: &Cell<C::T>| c.h != zero || c.hu != zero || c.hv != zero;
         let empty = [nx, 0];
+        // Where every row was whole, one copy of the grid: at the firmware's opt-level s a copy
+        // per row is a `memmove` call per row, 60 instructions per cell update more on the M4F's
+        // water scene (`scripts/measure-firmware`).
+        let all = spans.iter().all(|s| *s == [0, nx]);
+        if all {
+            copy(start, cells);
+        }
         for (j, span) in spans.iter_mut().enumerate() {
             // What the previous step left: the only cells that may hold something, and that
             // may differ from `start`.
@@ -414,7 +421,7 @@ impl<C: Config> Model<C> {
             let k0 = j.saturating_mul(nx);
             let (a, z) = (k0.saturating_add(p0), k0.saturating_add(p0.max(p1)));
             let row = cells.get(a..z).unwrap_or_default();
-            if let Some(dst) = start.get_mut(a..z) {
+            if let (false, Some(dst)) = (all, start.get_mut(a..z)) {
                 copy(dst, row);
             }
             if whole {
