@@ -330,18 +330,7 @@ fn line_face<C: Config>(
         (false, true) if k > 0 => (k - 1, k - 1),
         _ => return Face::ZERO,
     };
-    let (lower, upper) = match axis {
-        Axis::X => (Edge::West, Edge::East),
-        Axis::Y => (Edge::South, Edge::North),
-    };
-    let is_wall = |e: Edge| matches!(m.bcs.on(e), Bc::Wall);
-    let wall = if sl || (k == 0 && is_wall(lower)) {
-        Wall::Left
-    } else if sr || (k == n && is_wall(upper)) {
-        Wall::Right
-    } else {
-        Wall::None
-    };
+    let wall = wall_at(m, (axis, f, st.len(axis)), (sl, sr));
     let edges = m.edges();
     // Without a solid cell in the stencil every cell is the line's own or an edge's ghost.
     let walled = !st.solid.is_empty()
@@ -524,18 +513,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         if self.solid != 0 {
             return line_face(m, st, t, (axis, line), f, is_static);
         }
-        let (lower, upper) = match axis {
-            Axis::X => (Edge::West, Edge::East),
-            Axis::Y => (Edge::South, Edge::North),
-        };
-        let is_wall = |e: Edge| matches!(m.bcs.on(e), Bc::Wall);
-        let wall = if f == 0 && is_wall(lower) {
-            Wall::Left
-        } else if f == st.len(axis) && is_wall(upper) {
-            Wall::Right
-        } else {
-            Wall::None
-        };
+        let wall = wall_at(m, (axis, f, st.len(axis)), (false, false));
         face_flux(m, &mut self.stencil, is_static, wall)
     }
 
@@ -552,6 +530,28 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         let (s, r) = Self::flags(st, (Self::AXIS, self.line), q);
         self.solid = (self.solid >> 1) | (u8::from(s) << 3);
         self.rest = (self.rest >> 1) | (u8::from(r) << 3);
+    }
+}
+
+/// Which side of face `f` of a line of `n` cells along `axis` is a wall: a solid cell on its
+/// left or right (`solid`), or the line's first or last face on a wall edge.
+#[inline(always)]
+fn wall_at<C: Config>(
+    m: &Model<C>,
+    (axis, f, n): (Axis, usize, usize),
+    (sl, sr): (bool, bool),
+) -> Wall {
+    let (lower, upper) = match axis {
+        Axis::X => (Edge::West, Edge::East),
+        Axis::Y => (Edge::South, Edge::North),
+    };
+    let is_wall = |e: Edge| matches!(m.bcs.on(e), Bc::Wall);
+    if sl || (f == 0 && is_wall(lower)) {
+        Wall::Left
+    } else if sr || (f == n && is_wall(upper)) {
+        Wall::Right
+    } else {
+        Wall::None
     }
 }
 
@@ -611,16 +611,12 @@ fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
     if rule.margin {
         return (b.c.h, eta, b.u, b.v);
     }
-    // Not a margin: the four cells are wet, and the cell's own values hold h, u and v.
-    let [h, u, v] = o.huv.unwrap_or_else(|| {
-        let (a, c) = (s.cell(slot - 1), s.cell(slot + 1));
-        [
-            rc.faces(a.c.h, b.c.h, c.c.h),
-            rc.faces(a.u, b.u, c.u),
-            rc.faces(a.v, b.v, c.v),
-        ]
-    });
-    (pick(h), eta, pick(u), pick(v))
+    // Not a margin: the four cells are wet, so the cell's own values hold h, u and v (`Own`
+    // makes them wherever the cell and both neighbours are wet).
+    match o.huv {
+        Some([h, u, v]) => (pick(h), eta, pick(u), pick(v)),
+        None => (b.c.h, eta, b.u, b.v),
+    }
 }
 
 /// How the face between the middle two of four consecutive cells is reconstructed: whether it
@@ -657,15 +653,16 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRul
             shore,
         };
     }
-    let recon = |a: T, b: T, c: T| {
-        if shore {
-            rc.faces_at_shore(a, b, c)
-        } else {
-            rc.faces(a, b, c)
-        }
+    // The middle cells' surfaces at the face: their own, made once for both their faces, or
+    // the shoreline's.
+    let (eta_l, eta_r) = if shore {
+        (
+            rc.faces_at_shore(c0.eta, c1.eta, c2.eta).1,
+            rc.faces_at_shore(c1.eta, c2.eta, c3.eta).0,
+        )
+    } else {
+        (s.own[0].eta.1, s.own[1].eta.0)
     };
-    let (_, eta_l) = recon(c0.eta, c1.eta, c2.eta);
-    let (eta_r, _) = recon(c1.eta, c2.eta, c3.eta);
     let (wet_l, wet_r) = (s.wet & 0b0010 != 0, s.wet & 0b0100 != 0);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.

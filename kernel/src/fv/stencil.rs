@@ -45,9 +45,9 @@ pub struct Stencil<T> {
     pub(crate) down: u8,
 }
 
-/// The faces of one line in order along it (the x faces of a row, or the y faces of a column),
-/// from face `f` on (`Y`: along y, the axis known to the compiler): the stencil rolls one cell per face, so that each cell is fetched and
-/// prepared once ([`Stencil`]). A face whose stencil holds a solid cell is made by
+/// The faces of one line in order along it (the x faces of a row, or the y faces of a column,
+/// `Y`: the axis known to the compiler), from face `f` on: the stencil rolls one cell per face,
+/// so that each cell is fetched and prepared once ([`Stencil`]). A face whose stencil holds a solid cell is made by
 /// `ops::line_face`, which reflects the cells across the wall. It holds no reference to the state,
 /// so that a column's roll can be kept from one row to the next (the host's column cache,
 /// [`super::step`]).
@@ -56,8 +56,9 @@ pub struct Roll<T, const Y: bool> {
     pub(crate) line: usize,
     pub(crate) f: usize,
     pub(crate) stencil: Stencil<T>,
-    /// Bit k: cell k of the stencil is solid; and at rest at the step's start (a ghost: not).
+    /// Bit k: cell k of the stencil is solid.
     pub(crate) solid: u8,
+    /// Bit k: cell k of the stencil was at rest when the step began (a ghost: not).
     pub(crate) rest: u8,
 }
 
