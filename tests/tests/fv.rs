@@ -1519,14 +1519,17 @@ fn a_line_steps_as_the_2d_step() {
     }
 }
 
-/// A line's time step counts no y wave speed: Ritter's dam break (the case: 400 cells, its own
-/// CFL steps to t = 1 s) takes 255 steps as a line and 394 as the 2-D step on the same row
-/// (`Model::with_line(false)`), whose wall faces carry the celerity (g h)^½ into
-/// Δt = cfl / (s_x/Δx + s_y/Δy): s_x is at most the front's 2c0 and s_y c0, a ratio of at least
-/// 3/2 (it would be 2 where the flow is still). The line's largest Courant number, s_x Δt/Δx at
-/// either stage, is at least the case's cfl = 0.45 and below the 0.5 that makes a step retry.
-/// Both runs converge to Ritter's solution (`ritter_dam_break_l1_error_falls_at_the_expected_order`
-/// runs the line).
+/// A line's time step counts no y wave speed: Ritter's dam break (the case: 400 cells of
+/// Δx = 5 cm, its own CFL steps to t = 1 s) as a line and as the 2-D step on the same row
+/// (`Model::with_line(false)`). The 2-D step's wall faces carry the celerity into each cell's
+/// rate: a cell of the still reservoir (which the rarefaction does not empty by t = 1 s) has
+/// the rate c0/Δx + c0/Δy = 2 c0/Δx (c0 = (g h0)^½), so each of its steps is at most
+/// cfl Δx/(2 c0) and it takes at least t · 2 c0/(cfl Δx) = 278.4 steps. The line's rate is its
+/// largest x-face speed, at most Ritter's front speed 2 c0 (the Riemann invariant u + 2c), and
+/// it takes fewer (measured 255 against 285). The line's largest Courant number, at either stage,
+/// is at least the case's cfl = 0.45 and below the 0.5 that makes a step retry. Both runs
+/// converge to Ritter's solution (`ritter_dam_break_l1_error_falls_at_the_expected_order` runs
+/// the line).
 #[test]
 fn a_line_takes_no_y_wave_speed_into_its_time_step() {
     let sc = scene("ritter-dam-break");
@@ -1554,6 +1557,9 @@ fn a_line_takes_no_y_wave_speed_into_its_time_step() {
         plane.max_courant,
         plane.steps as f64 / line.steps as f64
     );
-    assert!(plane.steps as f64 >= 1.5 * line.steps as f64);
+    let c0 = (9.81f64 * 1.0).sqrt(); // the case's g and h0
+    let least = sc.run.t_end * 2.0 * c0 / (sc.numerics.cfl * sc.grid.dx);
+    assert!(plane.steps as f64 >= least, "{} < {least}", plane.steps);
+    assert!((line.steps as f64) < least, "{} >= {least}", line.steps);
     assert!((0.45..0.5).contains(&line.max_courant));
 }

@@ -27,9 +27,10 @@
 //! * Dry cells (h ≤ h_dry) keep their mass and carry no velocity, so no spurious velocity appears
 //!   in a nearly dry cell; fronts advance over a dry bed at the Riemann solvers' dry-front speeds.
 //! * Time: SSP-RK2 (Heun) in sum form, U¹ = U⁰ + Δt L(U⁰), Uⁿ⁺¹ = U⁰ + Δt (L(U⁰) + L(U¹))/2,
-//!   with Δt = cfl / (s_x/Δx + s_y/Δy) from the largest face wave speeds of the first stage
-//!   (s_y = 0 on a grid one cell wide between walls, stepped as a line: [`step`]),
-//!   cfl ≤ ½. Bed friction is its own operator over Δt after the second stage (Lie splitting):
+//!   with Δt = cfl / max_cells (max(s_w, s_e)/Δx + max(s_s, s_n)/Δy) from the wave speeds of
+//!   each cell's own faces in the first stage (no y faces on a grid one cell wide between
+//!   walls, stepped as a line: [`step`]), cfl ≤ ½: the local form of the positivity condition,
+//!   which bounds what leaves a cell by the speeds of its faces. Bed friction is its own operator over Δt after the second stage (Lie splitting):
 //!   the Coulomb threshold then stops a mass exactly, holds it exactly and never reverses it. A
 //!   cell at rest when the step begins is also rubbed after the first stage, so whether a resting
 //!   mass starts does not depend on Δt, and a mass on a slope gentler than φ_bed never starts.

@@ -916,11 +916,11 @@ pub(crate) fn rub<T: Real, E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
     Cell { h: c.h, hu, hv }
 }
 
-/// The time step Δt = cfl / (s_x/Δx + s_y/Δy) for the largest face wave speeds s_x, s_y, capped
-/// at `dt_max`.
+/// The time step Δt = cfl / r for the largest rate r (1/s) of a cell's own faces,
+/// r = max_cells (max(s_w, s_e)/Δx + max(s_s, s_n)/Δy) with the face wave speeds s (m/s),
+/// capped at `dt_max`.
 #[inline]
-pub(crate) fn time_step<T: Real>(cfl: T, (sx, sy): (T, T), (dx, dy): (T, T), dt_max: T) -> T {
-    let rate = sx / dx + sy / dy;
+pub(crate) fn time_step<T: Real>(cfl: T, rate: T, dt_max: T) -> T {
     if rate > T::ZERO {
         (cfl / rate).min(dt_max)
     } else {
@@ -936,11 +936,6 @@ pub const COURANT_LIMIT: f64 = 0.5;
 /// The most times one step is redone. Each retry scales Δt by cfl / (second-stage Courant
 /// number), so three retries cover speeds growing tenfold within a step.
 pub const MAX_RETRIES: u32 = 3;
-
-/// Δt (s_x/Δx + s_y/Δy).
-pub(crate) fn courant_number<T: Real>(dt: T, speeds: (T, T), spacing: (T, T)) -> T {
-    dt * (speeds.0 / spacing.0 + speeds.1 / spacing.1)
-}
 
 /// The capped Δt for a retry when the second stage's Courant number exceeds `limit`, else
 /// `None`.

@@ -3,8 +3,9 @@
 //!
 //! # One step ([`Model::step`])
 //!
-//! From the state U⁰ at time t, with Δt = cfl / (s_x/Δx + s_y/Δy) from the first stage's largest
-//! face wave speeds (s_y = 0 on a line, below), capped at the step's and the model's largest Δt:
+//! From the state U⁰ at time t, with Δt = cfl / r from the first stage's largest rate of a cell's
+//! own faces, r = max_cells (max(s_w, s_e)/Δx + max(s_s, s_n)/Δy) for the face wave speeds s (no
+//! y faces on a line, below), capped at the step's and the model's largest Δt:
 //!
 //! ```text
 //! U¹    = U⁰ + Δt R(U⁰)                  first stage; a cell at rest also rubbed (ops::first_stage)
@@ -16,7 +17,7 @@
 //! pressure g h + p_nh of the step's last solve; the volume through the open and inflow edges
 //! is Δt/2 (Q⁰ + Q¹) from the same edge fluxes (`StepReport::outflow`). A law that entrains ([`super::entrain`]) then
 //! adds the eroded depth to each moving cell, from the storage's erodible layer. If the second stage's Courant number exceeds
-//! [`COURANT_LIMIT`] the step is redone from U⁰ with Δt scaled to the second stage's speeds, at
+//! [`COURANT_LIMIT`] (the second stage's Δt r) the step is redone from U⁰ with Δt scaled to the second stage's speeds, at
 //! most [`MAX_RETRIES`] times. On an error (a non-finite state, a failed dispersive solve) the
 //! state is left as it was before the step.
 //!
@@ -39,12 +40,12 @@
 //!
 //! A grid one cell wide (ny = 1) with walls south and north is a 1-D channel, and is stepped as a
 //! line: the rates pass computes its x faces only, each cell's rate is the x sweep's
-//! −(F_e − F_w)/Δx + S_x, and Δt = cfl Δx / s_x. The 2-D step would add two wall faces per
-//! cell whose states are mirror images of each other: for a flow without y momentum (v = 0, the
-//! only state a 1-D case has) their fluxes cancel and the y bed source is zero, so the state is
-//! the 2-D step's to the bit for the same Δt (tested on every 1-D case against
-//! [`Model::with_line`]`(false)`); but their wave speed, the celerity (g h)^½, entered
-//! Δt = cfl / (s_x/Δx + s_y/Δy), and a line took up to twice the steps it needs. The line
+//! −(F_e − F_w)/Δx + S_x, and Δt = cfl / max_cells (max(s_w, s_e)/Δx). The 2-D step would add
+//! two wall faces per cell whose states are mirror images of each other: for a flow without y
+//! momentum (v = 0, the only state a 1-D case has) their fluxes cancel and the y bed source is
+//! zero, so the state is the 2-D step's to the bit for the same Δt (tested on every 1-D case
+//! against [`Model::with_line`]`(false)`); but their wave speed, the celerity (g h)^½, enters
+//! each cell's rate as (g h)^½/Δy, and a line took up to twice the steps it needs. The line
 //! carries a y momentum along x as its tangential momentum (the 2-D step would reflect it
 //! between the walls). The dispersive part needs nothing of its own: on one row its two
 //! components decouple ([`super::nh`]).
@@ -88,8 +89,8 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, courant_number, first_stage, retry_cap, rub,
-    sum, time_step, x_face, y_face,
+    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, first_stage, retry_cap, rub, sum, time_step,
+    x_face, y_face,
 };
 use super::riemann::Face;
 use super::stencil::{Column, ColumnWork, Roll};
@@ -110,7 +111,8 @@ pub struct StepReport<T> {
     /// The cap on Δt the step had: the least of the model's largest Δt, the caller's and, in
     /// [`Model::advance_to`], the time left (s). Δt = cap where the CFL condition allows more.
     pub cap: T,
-    /// The larger Courant number Δt (s_x/Δx + s_y/Δy) of the two stages.
+    /// The larger Courant number of the two stages: Δt times the largest rate of a cell's own
+    /// faces, max(s_w, s_e)/Δx + max(s_s, s_n)/Δy (module documentation).
     pub courant: T,
     /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
     pub clamped: u32,
@@ -294,10 +296,10 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t, false);
+            let r0 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t, false);
             let q0 = self.edge_outflow(&st, a.spans, t);
             self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
-            let dt = time_step(cfl, speeds, spacing, dt_cap);
+            let dt = time_step(cfl, r0, dt_cap);
             let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
             let st = StateRef {
                 nx,
@@ -308,17 +310,17 @@ impl<C: Config> Model<C> {
                 start: a.start,
                 solid: a.solid,
             };
-            let speeds2 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t + dt, true);
+            let r1 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t + dt, true);
             let q1 = self.edge_outflow(&st, a.spans, t + dt);
             if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
                 copy(a.cells, a.start);
                 return Err(e);
             }
-            let courant2 = courant_number(dt, speeds2, spacing);
+            let courant2 = dt * r1;
             report = StepReport {
                 dt,
                 cap,
-                courant: courant_number(dt, speeds, spacing).max(courant2),
+                courant: (dt * r0).max(courant2),
                 clamped,
                 outflow: C::T::from_f64(0.5) * dt * (q0 + q1),
                 retries: attempt,
@@ -502,7 +504,9 @@ impl<C: Config> Model<C> {
     }
 
     /// The rate dU/dt of every cell of `st` into `rate` (added to it with `accumulate`: Heun's
-    /// second stage); returns the largest x- and y-face wave speeds (no y faces on a line: 0).
+    /// second stage); returns the largest rate of a cell's own faces (1/s),
+    /// max(s_w, s_e)/Δx + max(s_s, s_n)/Δy over the cells in `spans` (a line: the x term only),
+    /// whose inverse times cfl is the time step.
     /// `faces` is one row of faces, their fluxes and face values: the south faces of the row
     /// being done, rolled north (module documentation); the west face of a cell is its west
     /// neighbour's east face. `columns`, where the storage lends one, takes the face row's place
@@ -520,10 +524,10 @@ impl<C: Config> Model<C> {
         exec: X,
         t: C::T,
         accumulate: bool,
-    ) -> (C::T, C::T) {
+    ) -> C::T {
         let nx = st.nx;
         let data = Spanned::new(Rows::new(rate, nx), spans);
-        let join = |a: (C::T, C::T), b: (C::T, C::T)| (a.0.max(b.0), a.1.max(b.1));
+        let join = |a: C::T, b: C::T| a.max(b);
         if X::COLUMN_CACHE && !self.is_line(st.ny) && columns.len() >= nx {
             let strip = |first, data, work: &mut [Column<C::T>]| {
                 self.rates_strip(st, (t, accumulate), first, data, work)
@@ -546,13 +550,14 @@ impl<C: Config> Model<C> {
         first: usize,
         data: Spanned<'_, Rows<'_, [C::T; 3]>>,
         south: &mut [W],
-    ) -> (C::T, C::T) {
+    ) -> C::T {
         let nx = st.nx;
-        let zero = C::T::ZERO;
         let line = self.is_line(st.ny);
         let ctx = (self, st, t);
         let (rows, spans) = data.into_parts();
-        let (mut sx, mut sy) = (zero, zero);
+        let (idx, idy) = (C::T::ONE / st.spacing.0, C::T::ONE / st.spacing.1);
+        // The largest rate of a cell's own faces, max(s_w, s_e)/Δx + max(s_s, s_n)/Δy (1/s).
+        let mut most = C::T::ZERO;
         let south = south.get_mut(..nx).unwrap_or_default();
         // The span of the row below in this strip: its north faces are this row's south.
         let mut below = [0usize, 0];
@@ -573,7 +578,6 @@ impl<C: Config> Model<C> {
             // The row's x faces, each cell fetched and prepared once (`Roll`).
             let mut xs = Roll::<_, false>::new(ctx, j, lo);
             let mut west = xs.face(ctx);
-            sx = sx.max(west.flux.speed);
             // A line has no y faces (module documentation): a loop of its own, since the
             // shared loop with its y faces optional costs a line 1.7 % more instructions
             // (`scripts/measure-speed`, Saint-Venant 1-D).
@@ -581,7 +585,7 @@ impl<C: Config> Model<C> {
                 for (i, r) in (lo..).zip(row.iter_mut()) {
                     xs.advance(ctx);
                     let east = xs.face(ctx);
-                    sx = sx.max(east.flux.speed);
+                    most = most.max(west.flux.speed.max(east.flux.speed) * idx);
                     let cr = cell_rate(self, st, (i, j), [&west, &east], None);
                     *r = if accumulate { sum(r, &cr) } else { cr };
                     west = east;
@@ -598,7 +602,6 @@ impl<C: Config> Model<C> {
                         }
                         None => y_face(self, st, t, i, j),
                     };
-                    sy = sy.max(s.flux.speed);
                     *w.south() = s;
                 }
             }
@@ -613,16 +616,16 @@ impl<C: Config> Model<C> {
                     }
                     None => y_face(self, st, t, i, j + 1),
                 };
-                sx = sx.max(east.flux.speed);
-                sy = sy.max(north.flux.speed);
                 let s = *w.south();
+                let x = west.flux.speed.max(east.flux.speed) * idx;
+                most = most.max(x + s.flux.speed.max(north.flux.speed) * idy);
                 let cr = cell_rate(self, st, (i, j), [&west, &east], Some([&s, &north]));
                 *r = if accumulate { sum(r, &cr) } else { cr };
                 west = east;
                 *w.south() = north;
             }
         }
-        (sx, sy)
+        most
     }
 
     /// The first stage U¹ = U⁰ + Δt R(U⁰) of the start state and the rate of `a` into its
