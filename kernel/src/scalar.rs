@@ -14,7 +14,10 @@
 //!
 //! The float implementations call `libm` explicitly rather than the inherent `f64` methods, so a
 //! host test and a Cortex-M firmware run the same instructions for the same formula (the results are
-//! bit-identical wherever the target's basic float operations are IEEE 754).
+//! bit-identical wherever the target's basic float operations are IEEE 754). One exception, of
+//! the instructions and not of the bits: on Arm hard-float targets an `f32`'s square root is the
+//! kernel's own correctly rounded one (`sqrt`), the same bits as `libm::sqrtf` (which has no
+//! hardware path there) in about half its instructions.
 
 use core::fmt::Debug;
 use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -25,6 +28,7 @@ mod fixed_point;
 pub use fixed_point::{Fx16, Fx32};
 #[cfg(feature = "micromath")]
 mod micro;
+mod sqrt;
 #[cfg(feature = "micromath")]
 pub use micro::Mf32;
 
@@ -203,7 +207,10 @@ macro_rules! impl_real_float {
 }
 
 impl_real_float!(f64, "f64", libm::sqrt, libm::fabs, libm::exp, libm::cos);
+#[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
 impl_real_float!(f32, "f32", libm::sqrtf, libm::fabsf, libm::expf, libm::cosf);
+#[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+impl_real_float!(f32, "f32", sqrt::sqrtf, libm::fabsf, libm::expf, libm::cosf);
 
 #[cfg(test)]
 mod tests {
