@@ -149,6 +149,7 @@ impl<'a, T: Real> NhSystem<'a, T> {
     }
     /// The tridiagonal part (lower, diag, upper) of L's component along `axis` (n): the terms in
     /// the normal component F_n, the boundary ghosts folded into `diag`.
+    #[inline]
     fn tri(&self, axis: Axis, s: &Stencil<'_, T>) -> (T, T, T) {
         let n = comp(axis);
         let inv_2dn = pick(self.inv_2d, n);
