@@ -24,7 +24,7 @@ pub struct NhCarried {
 }
 
 /// The correction's storage for an `nx` × `ny` grid (the kernel's `NhScratch` on the heap):
-/// about 34 words and 2 bytes per cell; empty (no cells) for a hydrostatic run.
+/// 86 bytes per cell in f32, 170 in f64; empty (no cells) for a hydrostatic run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HostNhScratch<T> {
     fields: Vec<NhField<T>>,
@@ -33,7 +33,6 @@ pub struct HostNhScratch<T> {
     ax: Vec<T>,
     ay: Vec<T>,
     pnh: Vec<T>,
-    hyper: Vec<[T; 3]>,
     steep: Vec<[u8; 2]>,
     line_x: Vec<[T; 3]>,
     line_y: Vec<[T; 3]>,
@@ -51,7 +50,6 @@ impl<T: Real> HostNhScratch<T> {
             ax: vec![T::ZERO; n],
             ay: vec![T::ZERO; n],
             pnh: vec![T::ZERO; n],
-            hyper: vec![[T::ZERO; 3]; n],
             steep: vec![[0; 2]; n],
             line_x: vec![[T::ZERO; 3]; nx],
             line_y: vec![[T::ZERO; 3]; ny],
@@ -106,7 +104,6 @@ impl<T: Real> NhStore<T> for HostNhScratch<T> {
         ax: Vec::new(),
         ay: Vec::new(),
         pnh: Vec::new(),
-        hyper: Vec::new(),
         steep: Vec::new(),
         line_x: Vec::new(),
         line_y: Vec::new(),
@@ -124,7 +121,6 @@ impl<T: Real> NhStore<T> for HostNhScratch<T> {
             ax: &mut self.ax,
             ay: &mut self.ay,
             pnh: &mut self.pnh,
-            hyper: &mut self.hyper,
             steep: &mut self.steep,
             line_x: &mut self.line_x,
             line_y: &mut self.line_y,

@@ -90,6 +90,27 @@ impl<T: Real> Coef<T> {
 }
 
 impl<T: Real> LineRow<T> {
+    /// The row's storage keeping a cell's stage rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) between the
+    /// solves of a step: from a first stage's solve to the second's first pass
+    /// ([`Boussinesq`]'s `add_rate`) the x rows hold no system (each solve factors its own
+    /// after its first pass and reads it no more after its last), so the rates need no array
+    /// of their own (12 B per cell in f32).
+    #[inline]
+    pub(crate) fn keeping([lower, cp, inv]: [T; 3]) -> Self {
+        LineRow {
+            lower,
+            cp,
+            inv,
+            rhs: T::ZERO,
+        }
+    }
+
+    /// The rates [`Self::keeping`] kept.
+    #[inline]
+    pub(crate) fn kept(&self) -> [T; 3] {
+        [self.lower, self.cp, self.inv]
+    }
+
     /// A zeroed row.
     pub const ZERO: Self = LineRow {
         lower: T::ZERO,

@@ -417,23 +417,25 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
         exec: X,
     ) -> Result<(), Error> {
         // The hyperbolic rate of this stage's state: `rate` itself in the first stage, `rate`
-        // less the first stage's whole rate (kept from then) in the second.
+        // less the first stage's whole rate (kept from then) in the second; kept in the x rows'
+        // storage, which no solve needs until its factoring ([`LineRow::kept`]).
         let (nx, second) = (stage.state.nx, stage.second);
         let src = &*rate;
-        let keep = |first: usize, strip: Rows<'_, [T; 3]>, _: &mut [()]| {
-            let hyper = strip.into_slice();
-            for (h, r) in hyper
+        let keep = |first: usize, strip: Rows<'_, LineRow<T>>, _: &mut [()]| {
+            let kept = strip.into_slice();
+            for (h, r) in kept
                 .iter_mut()
                 .zip(src.get(first * nx..).unwrap_or_default())
             {
-                *h = if second {
-                    [r[0] - h[0], r[1] - h[1], r[2] - h[2]]
+                let k = h.kept();
+                *h = LineRow::keeping(if second {
+                    [r[0] - k[0], r[1] - k[1], r[2] - k[2]]
                 } else {
                     *r
-                };
+                });
             }
         };
-        exec.run(Rows::new(nh.a.hyper, nx), &mut [], &keep, &|(), ()| ());
+        exec.run(Rows::new(nh.a.rows_x, nx), &mut [], &keep, &|(), ()| ());
         self.solve_in(stage, true, nh, exec)?;
         self.corrections(nx, nh, Some(rate), exec);
         Ok(())
@@ -484,7 +486,7 @@ impl<T: Real> Boussinesq<T> {
         let (nx, ny) = st.size();
         let (size, spacing, phys, bcs) = ((nx, ny), st.spacing(), stage.phys, stage.bcs);
         let a = &mut nh.a;
-        let rates: &[[T; 3]] = if with_rates { a.hyper } else { &[] };
+        let rates: &[LineRow<T>] = if with_rates { a.rows_x } else { &[] };
         // The breaking criterion's steep pairs, once per solve for every cell, serially (a few
         // operations per cell: the cost in `breaking`'s documentation).
         let h_on = self.h_off.max(phys.h_dry());
@@ -589,7 +591,7 @@ impl<T: Real> Boussinesq<T> {
 
     /// After a solve: the solved acceleration a into the correction D = a − a_h (pass 5) and,
     /// given the step's `rate`, its momentum rate h·D added to it and the whole rate kept in
-    /// `hyper`.
+    /// the x rows' storage ([`LineRow::kept`]).
     fn corrections<X: Executor>(
         &self,
         nx: usize,
@@ -614,7 +616,7 @@ impl<T: Real> Boussinesq<T> {
         match rate {
             Some(rate) => {
                 let rows = |first: usize,
-                            (d, h, r): (Rows<'_, T>, Rows<'_, [T; 3]>, Rows<'_, [T; 3]>),
+                            (d, h, r): (Rows<'_, T>, Rows<'_, LineRow<T>>, Rows<'_, [T; 3]>),
                             _: &mut [()]| {
                     let (d, h, r) = (d.into_slice(), h.into_slice(), r.into_slice());
                     let n = nx.max(1);
@@ -625,14 +627,14 @@ impl<T: Real> Boussinesq<T> {
                             let f = field(i, j);
                             Self::to_correction(&f, Axis::X, x);
                             f.add_rate([*x, dy(i, j)], r);
-                            *h = *r;
+                            *h = LineRow::keeping(*r);
                         }
                     }
                 };
                 exec.run(
                     (
                         Rows::new(a.ax, nx),
-                        Rows::new(a.hyper, nx),
+                        Rows::new(a.rows_x, nx),
                         Rows::new(rate, nx),
                     ),
                     &mut [],
@@ -655,15 +657,15 @@ impl<T: Real> Boussinesq<T> {
 
     /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h, P_Q, p_Q and the switch.
     ///
-    /// `rate` holds the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per
-    /// cell, or is empty. Given, the hydrostatic acceleration a_h of the right-hand side is the
+    /// `rate` keeps the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per
+    /// cell ([`LineRow::kept`]), or is empty. Given, the hydrostatic acceleration a_h of the right-hand side is the
     /// hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; empty, the centred
     /// −g (K ∇h + ∇z_b). `steep` holds every cell's distances to the nearest steep pair of the
     /// breaking criterion ([`Breaking::steep_distances`] of the state, row-major).
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
         s: &StateRef<'_, T>,
-        rate: &[[T; 3]],
+        rate: &[LineRow<T>],
         steep: &[[u8; 2]],
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
@@ -764,7 +766,7 @@ impl<T: Real> Boussinesq<T> {
         // The hyperbolic part's own acceleration where the correction is on (module
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
         // over a thin depth are not an acceleration of the flow.
-        let ah = match inside(i, j).and_then(|k| rate.get(k)) {
+        let ah = match inside(i, j).and_then(|k| rate.get(k)).map(LineRow::kept) {
             Some(r) if on && speed2 <= T::from_u32(RATES_FROUDE_MAX.pow(2)) * g * h => [
                 (r[1] - u * r[0]) / h + u * ux + v * uy,
                 (r[2] - v * r[0]) / h + u * vx + v * vy,

@@ -4,8 +4,9 @@
 //! Per cell the solve keeps its fields ([`NhField`]), one factored row of each line's system
 //! ([`LineRow`], x rows row-major, y rows column-major), the two components of the acceleration
 //! (a_x row-major, a_y column-major: a during a solve, the correction D after it), the
-//! nonhydrostatic bed pressure, the stage rates and the distances of the breaking criterion's
-//! steep pairs; per line a work buffer. The host's grid
+//! nonhydrostatic bed pressure and the distances of the breaking criterion's steep pairs; per
+//! line a work buffer. The stage rates a step carries from its first stage's solve to the
+//! second's are kept in the x rows, which hold no system between the solves. The host's grid
 //! owns the same arrays as `Vec`s and lends them as the same view.
 
 use super::NhField;
@@ -18,7 +19,9 @@ use crate::Real;
 pub struct NhArrays<'a, T> {
     /// The fields of pass 1, row-major.
     pub fields: &'a mut [NhField<T>],
-    /// The x lines' rows, row-major.
+    /// The x lines' rows, row-major; between the solves of a step, the stage rates (the
+    /// hyperbolic rates of the state being solved for, then the first stage's whole rate),
+    /// which the rows' storage holds while no system is in it.
     pub rows_x: &'a mut [LineRow<T>],
     /// The y lines' rows, column-major.
     pub rows_y: &'a mut [LineRow<T>],
@@ -28,8 +31,6 @@ pub struct NhArrays<'a, T> {
     pub ay: &'a mut [T],
     /// The nonhydrostatic bed pressure p_nh/ρ (m²/s²), row-major.
     pub pnh: &'a mut [T],
-    /// The hyperbolic rates of the state being solved for, then the first stage's whole rate.
-    pub hyper: &'a mut [[T; 3]],
     /// Each cell's distance (cells) along x and y to the nearest steep pair of the breaking
     /// criterion, row-major ([`super::Breaking::steep_distances`]).
     pub steep: &'a mut [[u8; 2]],
@@ -63,7 +64,6 @@ impl<'a, T: Real> NhMut<'a, T> {
                 ax: &mut [],
                 ay: &mut [],
                 pnh: &mut [],
-                hyper: &mut [],
                 steep: &mut [],
                 line_x: &mut [],
                 line_y: &mut [],
@@ -83,7 +83,6 @@ impl<'a, T: Real> NhMut<'a, T> {
             a.ax.len(),
             a.ay.len(),
             a.pnh.len(),
-            a.hyper.len(),
         ]
         .iter()
         .all(|&l| l == n)
@@ -207,7 +206,7 @@ pub trait NhStore<T: Real> {
         for x in [a.ax, a.ay, a.pnh, a.residual] {
             x.fill(T::ZERO);
         }
-        for x in [a.hyper, a.line_x, a.line_y] {
+        for x in [a.line_x, a.line_y] {
             x.fill([T::ZERO; 3]);
         }
         a.steep.fill([0; 2]);
@@ -230,9 +229,9 @@ impl<T: Real> NhStore<T> for () {
     }
 }
 
-/// The kernel's storage of the correction for NX × NY cells: about 34 NX NY words and 2 NX NY
-/// bytes (f64: 274 bytes per cell, f32: 138; the lines' rows are 18 of the words, what makes
-/// the sweeps read nothing else).
+/// The kernel's storage of the correction for NX × NY cells: f32 86 bytes per cell, f64 170
+/// (the fields 40/80, the two lines' rows 32/64, a_x, a_y and p_nh 12/24, the steep pairs'
+/// distances 2), and a work buffer of three numbers per cell of a line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
@@ -243,7 +242,6 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     pnh: [[T; NX]; NY],
     line_x: [[T; 3]; NX],
     line_y: [[T; 3]; NY],
-    hyper: [[[T; 3]; NX]; NY],
     steep: [[[u8; 2]; NX]; NY],
     residual: [T; 2],
 }
@@ -271,7 +269,6 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
         pnh: [[T::ZERO; NX]; NY],
         line_x: [[T::ZERO; 3]; NX],
         line_y: [[T::ZERO; 3]; NY],
-        hyper: [[[T::ZERO; 3]; NX]; NY],
         steep: [[[0; 2]; NX]; NY],
         residual: [T::ZERO; 2],
     };
@@ -283,7 +280,6 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
             ax: self.ax.as_flattened_mut(),
             ay: self.ay.as_flattened_mut(),
             pnh: self.pnh.as_flattened_mut(),
-            hyper: self.hyper.as_flattened_mut(),
             steep: self.steep.as_flattened_mut(),
             line_x: &mut self.line_x,
             line_y: &mut self.line_y,
