@@ -9,8 +9,8 @@
 //! of both exponent parities against `libm`), in about 40 instructions inlined (the water scene
 //! 3,300 → 3,000 instructions per cell update, `scripts/measure-firmware`).
 
-/// √x correctly rounded, for x ≥ 2⁻¹²⁵ and below 2¹²⁷; `libm::sqrtf` elsewhere (zero,
-/// subnormals, the extremes, negative numbers, infinities and NaN).
+/// √x correctly rounded, for x ≥ 2⁻¹²⁵ and below 2¹²⁷, and +0; `libm::sqrtf` elsewhere
+/// (−0, subnormals, the extremes, negative numbers, infinities and NaN).
 ///
 /// With x = m 2^(e − 23), m ∈ [2²³, 2²⁴), write x = N 2^(2k − 46) with N = m 2^s, s ∈ {23, 24}
 /// making e − 23 − s even: √x = √N 2^(k − 23) with √N ∈ [2²³, 2²⁴) and k = ⌊e/2⌋, so the
@@ -35,7 +35,8 @@ pub(crate) fn sqrtf(x: f32) -> f32 {
     const ONE: u32 = 0x0080_0000;
     let b = x.to_bits();
     if b.wrapping_sub(LOW) >= HIGH - LOW {
-        return libm::sqrtf(x);
+        // +0 is common (the celerity of a dry cell) and its own root.
+        return if b == 0 { x } else { libm::sqrtf(x) };
     }
     let e = (b >> 23) as i32 - 127;
     let m = (b & (ONE - 1)) | ONE;
