@@ -1145,12 +1145,14 @@ fn cylinder_fixed_k() -> &'static CylinderRun {
 ///
 /// * Mirror symmetry about x = 4.5 m and y = 4.5 m: exact in exact arithmetic; in floating point
 ///   the mirrored cell's sums are formed in another order (its west face is the other's east
-///   face), so each step may differ by ulps (measured ≤ 3.3e-16 m with K = 1, for h ≤ 1 m). A
+///   face), so each step may differ by ulps (measured ≤ 2.2e-16 m with K = 1, for h ≤ 1 m). A
 ///   stable scheme keeps such differences at rounding level: bound 1e-12 m, ~5000 ulps of h0,
-///   which fails only if something amplifies rounding.
+///   which fails only if something amplifies rounding. The active/passive switch does, a
+///   little: K jumps where a cell's velocity difference changes sign, so an ulp between mirror
+///   cells at a switching point becomes a difference of K (measured 8.4e-13 m at t = 0.5 s).
 /// * Symmetry about the diagonal: the y sweep is the x sweep's code on the transposed state and
-///   the two are added as gx + gy (commutative in IEEE arithmetic), dt from s_x/Δx + s_y/Δy
-///   likewise: transposition is exact, so the bound is 0.
+///   the two are added as gx + gy (commutative in IEEE arithmetic), dt from each cell's
+///   max(s_w, s_e)/Δx + max(s_s, s_n)/Δy likewise: transposition is exact, so the bound is 0.
 /// * Radial symmetry: the Cartesian fluxes carry the profile at slightly different speeds along
 ///   the axes and the diagonals, an anisotropy of O(Δx). Cells at the same distance from the
 ///   centre but at different angles (the exact ties of `radius_classes`) must differ by less than

@@ -270,8 +270,9 @@ pub fn render_markdown(rows: &[KhRow], plot: Option<&str>) -> String {
          per unit width, Σ |h − h_R| Δx Δy / W, against Ritter's closed form; bound {L1_BOUND} h0 Δx \
          (the stability matrix's). Time: median of {REPEATS} runs of each, interleaved. Difference: \
          the largest |Δh|, |Δhu|, |Δhv| of the host's final state against the kernel's over every \
-         timed run. Each row of the channel is the 1-D problem: the errors equal the 1-D table's \
-         (hllc van-leer f64).\n",
+         timed run. Each row of the channel is the 1-D problem, stepped with the 2-D time step \
+         (the walls' celerity enters each cell's rate), so the errors are near the 1-D table's \
+         (hllc van-leer f64, a line with its own time step) but not equal to them.\n",
         LENGTH / ASPECT as f64
     );
     let _ = writeln!(
