@@ -33,6 +33,24 @@ fn report_bits(r: &StepReport<f64>) -> [u64; 6] {
     ]
 }
 
+/// The correction D, the nonhydrostatic bed pressure and the switch of every cell (empty
+/// without a dispersive part).
+fn nh_bits(g: &HostGrid<f64>) -> Vec<[u64; 4]> {
+    let (nx, ny) = g.size();
+    let nh = g.nh();
+    (0..nx * ny)
+        .map(|k| {
+            let [dx, dy] = nh.correction(nx, k % nx, k / nx);
+            [
+                dx.to_bits(),
+                dy.to_bits(),
+                nh.bed_pressure_nh(k).to_bits(),
+                u64::from(nh.is_on(k)),
+            ]
+        })
+        .collect()
+}
+
 /// Steps `built` `steps` times with and without the active region; returns the cell-steps the
 /// active region worked on and the cell-steps of the grid.
 fn lockstep(name: &str, built: Built, steps: usize, dt_max: f64) -> (usize, usize) {
@@ -73,6 +91,11 @@ fn lockstep(name: &str, built: Built, steps: usize, dt_max: f64) -> (usize, usiz
                 full.cells()[k]
             );
         }
+        assert_eq!(
+            nh_bits(&active),
+            nh_bits(&full),
+            "{name} step {step}: the correction (D, p_nh, the switch)"
+        );
         let ea: Vec<u64> = active.erodible().iter().map(|e| e.to_bits()).collect();
         let ef: Vec<u64> = full.erodible().iter().map(|e| e.to_bits()).collect();
         assert_eq!(ea, ef, "{name} step {step}: erodible depths");
@@ -136,6 +159,25 @@ fn shipped_dems_are_bit_identical_to_the_full_step() {
             "{name}: the active region held {worked} of {total} cell-steps"
         );
     }
+}
+
+/// The Boussinesq part on the active region: its lines are solved on the rows' spans (a cell
+/// outside them and its neighbours are dry, so switched off), which must give the solve over
+/// every cell to the bit, the correction and the bed pressure included. The firmware's
+/// granular scene (a mass on a 35° slope, 32 × 16 cells) and the granular cylinder collapse
+/// with the Boussinesq part (120 × 120 cells, 0.6 % of them wet at the start), 30 steps each.
+#[test]
+fn the_dispersive_part_on_the_region_is_bit_identical_to_the_full_solve() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../kernel/firmware/scenes");
+    let scene = Scene::read(&dir.join("fw-granular-nh.toml")).expect("the firmware scene");
+    let built = scene.build(&dir).expect("it builds");
+    let (worked, total) = lockstep("fw-granular-nh", built, 30, scene.run.dt_max);
+    assert!(worked < total, "{worked} of {total} cell-steps");
+    let mut scene = cases::scene("cylinder-collapse").expect("a case parses");
+    scene.numerics.pressure = talus_host::scene::Pressure::Boussinesq;
+    let built = scene.build(Path::new(".")).expect("it builds");
+    let (worked, total) = lockstep("cylinder-collapse, Boussinesq", built, 30, scene.run.dt_max);
+    assert!(2 * worked < total, "{worked} of {total} cell-steps");
 }
 
 /// The active region is kept from one step to the next (a step reads only the spans the last

@@ -78,8 +78,9 @@
 //! flux, speed and update are zero, and every sum the step takes skips only zero terms, so the
 //! result is the full step's to the bit (tested on every case, the shipped DEMs and random
 //! patches against [`Model::with_active_region`]`(false)`, which steps every cell; a halo of
-//! one cell fails those tests). A dispersive part that solves over the whole grid
-//! ([`Dispersion::local`] false: the Boussinesq part's elliptic solve) makes every row whole.
+//! one cell fails those tests). A dispersive part that needs every cell
+//! ([`Dispersion::local`] false) makes every row whole; the Boussinesq part solves its lines on
+//! the spans ([`super::nh`]: a cell outside them and its neighbours are dry, so switched off).
 
 use super::boundary::Bc;
 use super::cell::Cell;
@@ -245,6 +246,7 @@ impl<C: Config> Model<C> {
             bcs: &self.bcs,
             t: *g.a.t,
             second: false,
+            spans: &[],
         };
         self.disp.solve(&stage, &mut nh, exec)
     }
@@ -298,7 +300,7 @@ impl<C: Config> Model<C> {
             };
             let r0 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t, false);
             let q0 = self.edge_outflow(&st, a.spans, t);
-            self.add_dispersion(&st, t, false, nh, a.rate, exec)?;
+            self.add_dispersion(&st, t, false, (nh, a.spans), a.rate, exec)?;
             let dt = time_step(cfl, r0, dt_cap);
             let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
             let st = StateRef {
@@ -312,7 +314,7 @@ impl<C: Config> Model<C> {
             };
             let r1 = self.rates(&st, a.rate, a.faces, a.columns, a.spans, exec, t + dt, true);
             let q1 = self.edge_outflow(&st, a.spans, t + dt);
-            if let Err(e) = self.add_dispersion(&st, t + dt, true, nh, a.rate, exec) {
+            if let Err(e) = self.add_dispersion(&st, t + dt, true, (nh, a.spans), a.rate, exec) {
                 copy(a.cells, a.start);
                 return Err(e);
             }
@@ -489,7 +491,7 @@ impl<C: Config> Model<C> {
         st: &StateRef<'_, C::T>,
         t: C::T,
         second: bool,
-        nh: &mut NhMut<'_, C::T>,
+        (nh, spans): (&mut NhMut<'_, C::T>, &[[usize; 2]]),
         rate: &mut [[C::T; 3]],
         exec: X,
     ) -> Result<(), Error> {
@@ -499,6 +501,7 @@ impl<C: Config> Model<C> {
             bcs: &self.bcs,
             t,
             second,
+            spans,
         };
         self.disp.add_rate(&stage, nh, rate, exec)
     }

@@ -20,6 +20,9 @@ use crate::fv::cell::Axis;
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NhSystem<'a, T> {
     fields: &'a [NhField<T>],
+    /// The rows' spans [lo, hi) the solve works on (the step's active region), or empty: every
+    /// cell. A cell outside them is dry and so are its neighbours: switched off, D = 0.
+    spans: &'a [[usize; 2]],
     rows: [&'a [LineRow<T>]; 2],
     d: [&'a [T]; 2],
     nx: usize,
@@ -90,6 +93,27 @@ impl<T: Real> Coef<T> {
 }
 
 impl<T: Real> LineRow<T> {
+    /// The row of a switched-off cell: a = a_h exactly, `rhs` (no elimination: a switched-off
+    /// cell's row is its own, and the sweeps neither subtract nor multiply there, so that a
+    /// line solved on a span gives the bits of the whole line: the cells at a span's ends are
+    /// dry, so switched off). Marked by `inv` = 0, which no switched-on row has (the inverse of
+    /// a finite pivot).
+    #[inline]
+    pub(crate) fn off(rhs: T) -> Self {
+        LineRow {
+            lower: T::ZERO,
+            cp: T::ZERO,
+            inv: T::ZERO,
+            rhs,
+        }
+    }
+
+    /// Whether this is a switched-off cell's row ([`Self::off`]).
+    #[inline]
+    pub(crate) fn is_off(&self) -> bool {
+        self.inv == T::ZERO
+    }
+
     /// The row's storage keeping a cell's stage rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) between the
     /// solves of a step: from a first stage's solve to the second's first pass
     /// ([`Boussinesq`]'s `add_rate`) the x rows hold no system (each solve factors its own
@@ -150,6 +174,35 @@ pub(crate) fn ghost_signs<T: Real>(bcs: &Boundaries<T>) -> [T; 4] {
 }
 
 impl<'a, T: Real> NhSystem<'a, T> {
+    /// Whether cell (i, j) is in its row's span (every cell is where there are no spans).
+    #[inline]
+    pub(crate) fn inside(&self, i: usize, j: usize) -> bool {
+        in_span(self.spans, i, j)
+    }
+
+    /// The positions [lo, hi) of line `l` along `axis` that hold its cells in their rows'
+    /// spans: an x line's span; for a y line, from the first row whose span holds it to the
+    /// last (a cell between them outside its row's span is tested one by one).
+    #[inline]
+    fn range(&self, axis: Axis, l: usize) -> (usize, usize) {
+        let len = self.len(axis);
+        if self.spans.is_empty() {
+            return (0, len);
+        }
+        match axis {
+            Axis::X => match self.spans.get(l) {
+                Some(&[lo, hi]) => (lo.min(len), hi.min(len).max(lo.min(len))),
+                None => (0, len),
+            },
+            Axis::Y => {
+                let inside = |j: &usize| in_span(self.spans, l, *j);
+                let lo = (0..len).find(inside).unwrap_or(len);
+                let hi = (0..len).rfind(inside).map_or(lo, |j| j + 1);
+                (lo, hi)
+            }
+        }
+    }
+
     /// Cells along `axis`.
     #[inline]
     fn len(&self, axis: Axis) -> usize {
@@ -261,6 +314,15 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         self.field_on(self.l, p)
     }
 
+    /// Whether position `p` of the line is in its row's span ([`NhSystem::inside`]).
+    #[inline]
+    fn inside(&self, p: usize) -> bool {
+        match self.axis {
+            Axis::X => self.sys.inside(p, self.l),
+            Axis::Y => self.sys.inside(self.l, p),
+        }
+    }
+
     /// The stencil of position `p` (its neighbours clamped at the line's ends).
     #[inline]
     fn stencil(&self, p: usize) -> Option<Stencil<'a, T>> {
@@ -297,7 +359,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
 
     /// The transverse component of a at every position of the line and its derivative across,
     /// into `buf[p][1..3]` (0 where a_t is not given).
-    fn across(&self, buf: &mut [[T; 3]]) -> Option<()> {
+    fn across(&self, buf: &mut [[T; 3]], (lo, hi): (usize, usize)) -> Option<()> {
         let d = self
             .sys
             .d
@@ -305,7 +367,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
             .copied()
             .unwrap_or(&[]);
         let (l, across) = (self.l, self.across);
-        for (p, b) in buf.get_mut(..self.len)?.iter_mut().enumerate() {
+        for (p, b) in (lo..).zip(buf.get_mut(lo..hi)?.iter_mut()) {
             // a_t is line-major for its own axis: position p of this line is line p there.
             let base = p * across + l;
             let own = d.get(base).copied().unwrap_or_default();
@@ -327,13 +389,21 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         Some(Coef::of(self.field(p)?, nt, inv_2dn))
     }
 
-    /// The coefficients of positions −1, 0, 1 (clamped at the line's ends: the cell itself), to
-    /// be rolled along the line by [`Self::roll`]: each cell's made once per sweep.
+    /// The coefficients of positions p − 1, p, p + 1 (clamped at the line's ends: the cell
+    /// itself), to be rolled along the line by [`Self::roll`]: each cell's made once per sweep.
     #[inline]
-    fn coefs(&self) -> Option<[Coef<T>; 3]> {
-        let c = self.coef(0)?;
-        let e = if 1 < self.len { self.coef(1)? } else { c };
-        Some([c, c, e])
+    fn coefs_at(&self, p: usize) -> Option<[Coef<T>; 3]> {
+        let c = self.coef(p)?;
+        let w = match p.checked_sub(1) {
+            Some(q) => self.coef(q)?,
+            None => c,
+        };
+        let e = if p + 1 < self.len {
+            self.coef(p + 1)?
+        } else {
+            c
+        };
+        Some([w, c, e])
     }
 
     /// `cs`, the coefficients of positions q − 2, q − 1, q, rolled to q − 1, q, q + 1.
@@ -366,6 +436,12 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         )
     }
 }
+/// Whether cell (i, j) is in row j's span of `spans` (every cell is where `spans` has no row j).
+#[inline]
+pub(crate) fn in_span(spans: &[[usize; 2]], i: usize, j: usize) -> bool {
+    spans.get(j).is_none_or(|s| s[0] <= i && i < s[1])
+}
+
 #[inline]
 pub(crate) fn comp(axis: Axis) -> usize {
     match axis {
@@ -401,9 +477,11 @@ pub(crate) fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
 impl<T: Real> Boussinesq<T> {
     /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
     /// the x and y rows and a_x and a_y.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn system<'a>(
         &self,
         fields: &'a [NhField<T>],
+        spans: &'a [[usize; 2]],
         rows: [&'a [LineRow<T>]; 2],
         d: [&'a [T]; 2],
         (nx, ny): (usize, usize),
@@ -412,6 +490,7 @@ impl<T: Real> Boussinesq<T> {
     ) -> NhSystem<'a, T> {
         NhSystem {
             fields,
+            spans,
             rows,
             d,
             nx,
@@ -444,22 +523,34 @@ impl<T: Real> Boussinesq<T> {
         let v = LineView::new(sys, axis, l);
         let inv_2dn = pick(sys.inv_2d, n);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
-        for (p, (row, an)) in rows.get_mut(..v.len)?.iter_mut().zip(d).enumerate() {
+        let (lo, hi) = sys.range(axis, l);
+        let (rows, d) = (rows.get_mut(..v.len)?, d.get_mut(..v.len)?);
+        for (p, (row, an)) in rows.iter_mut().zip(d.iter_mut()).enumerate() {
+            if p < lo || p >= hi || !v.inside(p) {
+                // Outside the spans: D = 0, and no row (the sweeps skip the cell).
+                *an = T::ZERO;
+                cp = T::ZERO;
+                continue;
+            }
             let s = v.stencil(p)?;
             let c = s.c;
             let ah = pick(c.ah, n);
-            let (lower, diag, upper, rhs) = if c.on {
-                let (lo, di, up) = sys.tri(axis, &s);
-                let sq = -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn
-                    - s.c.pq[1] * pick(s.c.gb, n);
-                let rhs = s.c.h * ah + sq;
-                most = most.max(rhs.abs());
-                *an = ah + *an;
-                (lo, di, up, rhs)
-            } else {
+            if !c.on {
+                // Switched off: a = a_h exactly (`LineRow::off`).
+                if !ah.is_finite() {
+                    return None;
+                }
                 *an = ah;
-                (T::ZERO, T::ONE, T::ZERO, ah)
-            };
+                cp = T::ZERO;
+                *row = LineRow::off(ah);
+                continue;
+            }
+            let (lower, diag, upper) = sys.tri(axis, &s);
+            let sq =
+                -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn - s.c.pq[1] * pick(s.c.gb, n);
+            let rhs = s.c.h * ah + sq;
+            most = most.max(rhs.abs());
+            *an = ah + *an;
             let den = diag - lower * cp;
             if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
                 return None;
@@ -498,22 +589,44 @@ impl<T: Real> Boussinesq<T> {
             .get(comp(axis))?
             .get(start..start.checked_add(v.len)?)?;
         let buf = buf.get_mut(..v.len)?;
-        v.across(buf)?;
+        let (lo, hi) = sys.range(axis, l);
+        if lo >= hi {
+            return Some(());
+        }
+        v.across(buf, (lo, hi))?;
         let mut dp = T::ZERO;
-        let mut cs = v.coefs()?;
-        for (p, row) in rows.iter().enumerate() {
-            let rest = v.rest(&cs, buf, p)?;
+        let mut cs = v.coefs_at(lo)?;
+        for (p, row) in (lo..).zip(rows.get(lo..hi)?) {
+            // Outside the spans and switched off, the row is the cell's own (`LineRow::off`).
+            let rest = if !v.inside(p) {
+                dp = T::ZERO;
+                T::ZERO
+            } else if row.is_off() {
+                dp = row.rhs;
+                T::ZERO
+            } else {
+                let rest = v.rest(&cs, buf, p)?;
+                dp = (row.rhs - rest - row.lower * dp) * row.inv;
+                rest
+            };
             if let Some(k) = keep.as_deref_mut() {
                 *k.get_mut(p)? = rest;
             }
-            let b = row.rhs - rest;
-            dp = (b - row.lower * dp) * row.inv;
             buf.get_mut(p)?[0] = dp;
             v.roll(&mut cs, p + 1)?;
         }
         let mut next = T::ZERO;
-        for ((row, b), x) in rows.iter().zip(buf.iter()).zip(d.iter_mut()).rev() {
-            let v = b[0] - row.cp * next;
+        let line = rows.iter().zip(buf.iter()).zip(d.iter_mut()).enumerate();
+        for (p, ((row, b), x)) in line.take(hi).skip(lo).rev() {
+            if !v.inside(p) {
+                next = T::ZERO;
+                continue;
+            }
+            let v = if row.is_off() {
+                b[0]
+            } else {
+                b[0] - row.cp * next
+            };
             if !v.is_finite() {
                 return None;
             }
@@ -546,10 +659,22 @@ impl<T: Real> Boussinesq<T> {
         let line = start..start.checked_add(v.len)?;
         let own = sys.d.first()?.get(line)?;
         let buf = buf.get_mut(..v.len)?;
-        v.across(buf)?;
+        let (lo, hi) = sys.range(Axis::X, j);
+        let pnh = pnh.get_mut(..v.len)?;
+        // Outside the span: switched off, p_nh = 0.
+        for (p, out) in pnh.iter_mut().enumerate() {
+            if p < lo || p >= hi {
+                *out = T::ZERO;
+            }
+        }
         let mut most = T::ZERO;
-        let mut cs = v.coefs()?;
-        for (p, (&ax, out)) in own.iter().zip(pnh.iter_mut()).enumerate() {
+        if lo >= hi {
+            return Some(most);
+        }
+        v.across(buf, (lo, hi))?;
+        let mut cs = v.coefs_at(lo)?;
+        let span = own.iter().zip(pnh.iter_mut()).enumerate();
+        for (p, (&ax, out)) in span.take(hi).skip(lo) {
             let s = v.stencil(p)?;
             let c = s.c;
             let coefs = cs;

@@ -91,6 +91,18 @@
 //!   equations written out independently).
 //! * Storage: a_x (then D_x) and the x rows are row-major, a_y (D_y) and the y rows
 //!   column-major, so that each line's own data are contiguous (see [`store`]).
+//! * The active region ([`super::step`]): the solve works on the step's spans only ([`Stage`]'s
+//!   `spans`). A cell outside them holds nothing and its neighbours are dry (the spans reach
+//!   [`super::step::HALO`] cells beyond anything that holds something), so it and they are switched
+//!   off, and a switched-on cell reads only its four neighbours: outside the spans D = 0 and
+//!   p_nh = 0, the fields are switched off, and a line is solved from the first of its cells in
+//!   a span to the last. A switched-off cell's row is its own, a = a_h with no elimination
+//!   through it (`LineRow::off`), so a line cut at a span's (dry) ends gives the whole line's
+//!   bits: `the_dispersive_part_on_the_region_is_bit_identical_to_the_full_solve`
+//!   (tests/tests/active.rs, the correction and the bed pressure compared too). The M4F's
+//!   granular scene 9,279 → 6,021 instructions per cell update; the soliton, wet everywhere,
+//!   5,338 → 5,951 per cell-step (the lines' loops with their range and off tests,
+//!   `scripts/measure-speed`).
 //!
 //! # Bed pressure and friction
 //!
@@ -171,6 +183,9 @@ pub struct Stage<'a, T, E, F> {
     pub t: T,
     /// Whether this is the second stage of the step.
     pub second: bool,
+    /// The rows' spans [lo, hi) of the step's active region ([`super::step`]), or empty: every
+    /// cell. A local part ([`Dispersion::local`]) works only there.
+    pub spans: &'a [[usize; 2]],
 }
 
 /// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
@@ -206,9 +221,9 @@ pub trait Dispersion<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T;
 
     /// Whether the part adds nothing where the state and its neighbours are dry, so that the
-    /// step may skip dry cells (its active region, [`super::step`]): true for [`Hydrostatic`];
-    /// a solve over the whole grid (the Boussinesq part's elliptic one) keeps the whole grid
-    /// active.
+    /// step may skip dry cells (its active region, [`super::step`]): true for [`Hydrostatic`]
+    /// and [`Boussinesq`] (module documentation: its lines are solved on the region's spans);
+    /// a part that needs every cell says false, and keeps the whole grid active.
     fn local(&self) -> bool {
         false
     }
@@ -457,6 +472,11 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
     fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T {
         nh.bed_pressure_nh(k)
     }
+
+    #[inline]
+    fn local(&self) -> bool {
+        true
+    }
 }
 
 impl<T: Real> Boussinesq<T> {
@@ -493,17 +513,25 @@ impl<T: Real> Boussinesq<T> {
         let eta = |i: usize, j: usize| surface(st, h_on, i, j);
         self.breaking.steep_distances(size, spacing, eta, a.steep);
         let steep = &*a.steep;
+        // Every row whole (a wet grid, or the region off): no spans, no test per cell.
+        let whole = stage.spans.iter().all(|s| s[0] == 0 && s[1] >= nx);
+        let spans = if whole { &[] } else { stage.spans };
         let pass1 = |first: usize, strip: Rows<'_, NhField<T>>, _: &mut [()]| {
             for (dj, row) in strip.into_slice().chunks_mut(nx.max(1)).enumerate() {
+                let j = first + dj;
                 for (i, f) in row.iter_mut().enumerate() {
-                    *f = self.field(st, rates, steep, phys, bcs, (i, first + dj));
+                    *f = if lines::in_span(spans, i, j) {
+                        self.field(st, rates, steep, phys, bcs, (i, j))
+                    } else {
+                        NhField::ZERO
+                    };
                 }
             }
         };
         exec.run(Rows::new(a.fields, nx), &mut [], &pass1, &|(), ()| ());
         let fields = &*a.fields;
         let most = |x: Option<T>, y: Option<T>| Some(x?.max(y?));
-        let sys = self.system(fields, [&[], &[]], [&[], &[]], size, spacing, bcs);
+        let sys = self.system(fields, spans, [&[], &[]], [&[], &[]], size, spacing, bcs);
         let factor = |axis: Axis, len: usize| {
             move |first: usize, (r, d): (Rows<'_, LineRow<T>>, Rows<'_, T>), _: &mut [()]| {
                 let (r, d) = (r.into_slice(), d.into_slice());
@@ -534,7 +562,7 @@ impl<T: Real> Boussinesq<T> {
         let rows = [&*a.rows_x, &*a.rows_y];
         let sweeps = self.sweeps_for(size);
         for sweep in 1..=sweeps {
-            let sys = self.system(fields, rows, [&[], a.ay], size, spacing, bcs);
+            let sys = self.system(fields, spans, rows, [&[], a.ay], size, spacing, bcs);
             let last = sweep == sweeps;
             let x_pass = |first: usize, (d, k): (Rows<'_, T>, Rows<'_, T>), buf: &mut [[T; 3]]| {
                 let (d, k) = (d.into_slice(), k.into_slice());
@@ -555,7 +583,7 @@ impl<T: Real> Boussinesq<T> {
                 &|x: Option<()>, y: Option<()>| x.and(y),
             )
             .ok_or_else(fail)?;
-            let sys = self.system(fields, rows, [a.ax, &[]], size, spacing, bcs);
+            let sys = self.system(fields, spans, rows, [a.ax, &[]], size, spacing, bcs);
             let y_pass = |first: usize, d: Rows<'_, T>, buf: &mut [[T; 3]]| {
                 for (l, d) in d.into_slice().chunks_mut(ny.max(1)).enumerate() {
                     self.sweep(&sys, Axis::Y, first + l, buf, d, None)?;
@@ -570,7 +598,7 @@ impl<T: Real> Boussinesq<T> {
             )
             .ok_or_else(fail)?;
         }
-        let sys = self.system(fields, rows, [a.ax, a.ay], size, spacing, bcs);
+        let sys = self.system(fields, spans, rows, [a.ax, a.ay], size, spacing, bcs);
         let finish = |first: usize, p: Rows<'_, T>, buf: &mut [[T; 3]]| {
             let mut m = T::ZERO;
             for (l, p) in p.into_slice().chunks_mut(nx.max(1)).enumerate() {
