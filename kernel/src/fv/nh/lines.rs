@@ -367,7 +367,8 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
             .copied()
             .unwrap_or(&[]);
         let (l, across) = (self.l, self.across);
-        for (p, b) in (lo..).zip(buf.get_mut(lo..hi)?.iter_mut()) {
+        for p in lo..hi {
+            let b = buf.get_mut(p)?;
             // a_t is line-major for its own axis: position p of this line is line p there.
             let base = p * across + l;
             let own = d.get(base).copied().unwrap_or_default();
@@ -524,9 +525,15 @@ impl<T: Real> Boussinesq<T> {
         let inv_2dn = pick(sys.inv_2d, n);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
         let (lo, hi) = sys.range(axis, l);
-        let (rows, d) = (rows.get_mut(..v.len)?, d.get_mut(..v.len)?);
-        for (p, (row, an)) in rows.iter_mut().zip(d.iter_mut()).enumerate() {
-            if p < lo || p >= hi || !v.inside(p) {
+        let d = d.get_mut(..v.len)?;
+        // Outside the spans: D = 0, and no row (the sweeps skip the cell).
+        d.get_mut(..lo)?.fill(T::ZERO);
+        d.get_mut(hi..)?.fill(T::ZERO);
+        for p in lo..hi {
+            let (Some(row), Some(an)) = (rows.get_mut(p), d.get_mut(p)) else {
+                return None;
+            };
+            if !v.inside(p) {
                 // Outside the spans: D = 0, and no row (the sweeps skip the cell).
                 *an = T::ZERO;
                 cp = T::ZERO;
@@ -596,7 +603,8 @@ impl<T: Real> Boussinesq<T> {
         v.across(buf, (lo, hi))?;
         let mut dp = T::ZERO;
         let mut cs = v.coefs_at(lo)?;
-        for (p, row) in (lo..).zip(rows.get(lo..hi)?) {
+        for p in lo..hi {
+            let row = rows.get(p)?;
             // Outside the spans and switched off, the row is the cell's own (`LineRow::off`).
             let rest = if !v.inside(p) {
                 dp = T::ZERO;
@@ -616,8 +624,10 @@ impl<T: Real> Boussinesq<T> {
             v.roll(&mut cs, p + 1)?;
         }
         let mut next = T::ZERO;
-        let line = rows.iter().zip(buf.iter()).zip(d.iter_mut()).enumerate();
-        for (p, ((row, b), x)) in line.take(hi).skip(lo).rev() {
+        for p in (lo..hi).rev() {
+            let (Some(row), Some(b), Some(x)) = (rows.get(p), buf.get(p), d.get_mut(p)) else {
+                return None;
+            };
             if !v.inside(p) {
                 next = T::ZERO;
                 continue;
@@ -662,19 +672,18 @@ impl<T: Real> Boussinesq<T> {
         let (lo, hi) = sys.range(Axis::X, j);
         let pnh = pnh.get_mut(..v.len)?;
         // Outside the span: switched off, p_nh = 0.
-        for (p, out) in pnh.iter_mut().enumerate() {
-            if p < lo || p >= hi {
-                *out = T::ZERO;
-            }
-        }
+        pnh.get_mut(..lo)?.fill(T::ZERO);
+        pnh.get_mut(hi..)?.fill(T::ZERO);
         let mut most = T::ZERO;
         if lo >= hi {
             return Some(most);
         }
         v.across(buf, (lo, hi))?;
         let mut cs = v.coefs_at(lo)?;
-        let span = own.iter().zip(pnh.iter_mut()).enumerate();
-        for (p, (&ax, out)) in span.take(hi).skip(lo) {
+        for p in lo..hi {
+            let (Some(&ax), Some(out)) = (own.get(p), pnh.get_mut(p)) else {
+                return None;
+            };
             let s = v.stencil(p)?;
             let c = s.c;
             let coefs = cs;
