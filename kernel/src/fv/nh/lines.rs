@@ -97,7 +97,8 @@ impl<T: Real> LineRow<T> {
     /// cell's row is its own, and the sweeps neither subtract nor multiply there, so that a
     /// line solved on a span gives the bits of the whole line: the cells at a span's ends are
     /// dry, so switched off). Marked by `inv` = 0, which no switched-on row has (the inverse of
-    /// a finite pivot).
+    /// a finite pivot; in fixed point too, where a pivot within the type's range has an inverse
+    /// above its resolution).
     #[inline]
     pub(crate) fn off(rhs: T) -> Self {
         LineRow {
@@ -357,8 +358,8 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
         (hi - lo) * pick(self.sys.inv_2d, comp(self.axis))
     }
 
-    /// The transverse component of a at every position of the line and its derivative across,
-    /// into `buf[p][1..3]` (0 where a_t is not given).
+    /// The transverse component of a at positions [lo, hi) of the line and its derivative
+    /// across, into `buf[p][1..3]` (0 where a_t is not given).
     fn across(&self, buf: &mut [[T; 3]], (lo, hi): (usize, usize)) -> Option<()> {
         let d = self
             .sys
