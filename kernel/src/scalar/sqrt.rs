@@ -1,13 +1,13 @@
 //! The square root of an `f32` for Arm hard-float targets (the Cortex-M4F), correctly rounded.
 //!
 //! `libm::sqrtf` has hardware paths for x86 (SSE) and AArch64 only; on the M4F it is a software
-//! routine of integer steps, 76 instructions per call (QEMU count, the first-order water scene,
-//! where it was a fifth of every cell update). Stable Rust reaches the FPU's `vsqrt` only through
+//! routine of integer steps (a fifth of the first-order water scene's count in a per-function
+//! QEMU profile). Stable Rust reaches the FPU's `vsqrt` only through
 //! `unsafe` inline assembly, which the kernel forbids. [`sqrtf`] takes the FPU's multiplications
 //! for an estimate within one unit in the last place and one exact integer product to round it:
 //! the same bits as `libm::sqrtf` (both are the IEEE 754 square root; tested over every mantissa
-//! of both exponent parities against `libm`), in about 40 instructions inlined (the water scene
-//! 3,300 → 3,000 instructions per cell update, `scripts/measure-firmware`).
+//! of both exponent parities against `libm`), in about half the instructions (the water scene
+//! 3,300 → 2,996 instructions per cell update, `scripts/measure-firmware`).
 
 /// √x correctly rounded, for x ≥ 2⁻¹²⁵ and below 2¹²⁷, and +0; `libm::sqrtf` elsewhere
 /// (−0, subnormals, the extremes, negative numbers, infinities and NaN).

@@ -191,10 +191,7 @@ impl<'a, T: Real> NhSystem<'a, T> {
             return (0, len);
         }
         match axis {
-            Axis::X => match self.spans.get(l) {
-                Some(&[lo, hi]) => (lo.min(len), hi.min(len).max(lo.min(len))),
-                None => (0, len),
-            },
+            Axis::X => row_span(self.spans, l, len),
             Axis::Y => {
                 let inside = |j: &usize| in_span(self.spans, l, *j);
                 let lo = (0..len).find(inside).unwrap_or(len);
@@ -444,6 +441,16 @@ pub(crate) fn in_span(spans: &[[usize; 2]], i: usize, j: usize) -> bool {
     spans.get(j).is_none_or(|s| s[0] <= i && i < s[1])
 }
 
+/// Row j's span [lo, hi) of `spans` within a row of `nx` cells (the whole row where `spans` has
+/// no row j).
+#[inline]
+pub(crate) fn row_span(spans: &[[usize; 2]], j: usize, nx: usize) -> (usize, usize) {
+    match spans.get(j) {
+        Some(&[lo, hi]) => (lo.min(nx), hi.min(nx).max(lo.min(nx))),
+        None => (0, nx),
+    }
+}
+
 #[inline]
 pub(crate) fn comp(axis: Axis) -> usize {
     match axis {
@@ -535,7 +542,7 @@ impl<T: Real> Boussinesq<T> {
                 return None;
             };
             if !v.inside(p) {
-                // Outside the spans: D = 0, and no row (the sweeps skip the cell).
+                // A y line's cell outside its row's span.
                 *an = T::ZERO;
                 cp = T::ZERO;
                 continue;

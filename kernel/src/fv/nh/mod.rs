@@ -435,23 +435,25 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
         // storage, which no solve needs until its factoring ([`LineRow::kept`]).
         let (nx, second) = (stage.state.nx, stage.second);
         let src = &*rate;
+        let spans = stage.spans;
         let keep = |first: usize, strip: Rows<'_, LineRow<T>>, _: &mut [()]| {
-            let kept = strip.into_slice();
-            for (h, r) in kept
-                .iter_mut()
-                .zip(src.get(first * nx..).unwrap_or_default())
-            {
-                let k = h.kept();
-                *h = LineRow::keeping(if second {
-                    [r[0] - k[0], r[1] - k[1], r[2] - k[2]]
-                } else {
-                    *r
-                });
+            let rows = strip.into_slice().chunks_mut(nx.max(1));
+            for (j, row) in (first..).zip(rows) {
+                let (lo, hi) = lines::row_span(spans, j, nx);
+                let src = src.get(j * nx..).unwrap_or_default();
+                for (h, r) in row.iter_mut().zip(src).take(hi).skip(lo) {
+                    let k = h.kept();
+                    *h = LineRow::keeping(if second {
+                        [r[0] - k[0], r[1] - k[1], r[2] - k[2]]
+                    } else {
+                        *r
+                    });
+                }
             }
         };
         exec.run(Rows::new(nh.a.rows_x, nx), &mut [], &keep, &|(), ()| ());
         self.solve_in(stage, true, nh, exec)?;
-        self.corrections(nx, nh, Some(rate), exec);
+        self.corrections((nx, spans), nh, Some(rate), exec);
         Ok(())
     }
 
@@ -463,7 +465,7 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
     ) -> Result<T, Error> {
         self.check_storage(nh, stage.state.nx, stage.state.ny)?;
         let rel = self.solve_in(stage, false, nh, exec)?;
-        self.corrections(stage.state.nx, nh, None, exec);
+        self.corrections((stage.state.nx, stage.spans), nh, None, exec);
         Ok(rel)
     }
 
@@ -616,12 +618,13 @@ impl<T: Real> Boussinesq<T> {
         Ok(rel)
     }
 
-    /// After a solve: the solved acceleration a into the correction D = a − a_h (pass 5) and,
+    /// After a solve: the solved acceleration a into the correction D = a − a_h (pass 5, in the
+    /// spans: outside them D is 0 already) and,
     /// given the step's `rate`, its momentum rate h·D added to it and the whole rate kept in
     /// the x rows' storage ([`LineRow::kept`]).
     fn corrections<X: Executor>(
         &self,
-        nx: usize,
+        (nx, spans): (usize, &[[usize; 2]]),
         nh: &mut NhMut<'_, T>,
         rate: Option<&mut [[T; 3]]>,
         exec: X,
@@ -632,8 +635,11 @@ impl<T: Real> Boussinesq<T> {
         let field = |i: usize, j: usize| fields.get(j * nx + i).copied().unwrap_or_default();
         let cols = |first: usize, d: Rows<'_, T>, _: &mut [()]| {
             for (l, col) in d.into_slice().chunks_mut(ny.max(1)).enumerate() {
+                let i = first + l;
                 for (j, y) in col.iter_mut().enumerate() {
-                    Self::to_correction(&field(first + l, j), Axis::Y, y);
+                    if lines::in_span(spans, i, j) {
+                        Self::to_correction(&field(i, j), Axis::Y, y);
+                    }
                 }
             }
         };
@@ -648,9 +654,10 @@ impl<T: Real> Boussinesq<T> {
                     let (d, h, r) = (d.into_slice(), h.into_slice(), r.into_slice());
                     let n = nx.max(1);
                     let lines = d.chunks_mut(n).zip(h.chunks_mut(n)).zip(r.chunks_mut(n));
-                    for (l, ((d, h), r)) in lines.enumerate() {
-                        let j = first + l;
-                        for (i, ((x, h), r)) in d.iter_mut().zip(h).zip(r).enumerate() {
+                    for (j, ((d, h), r)) in (first..).zip(lines) {
+                        let (lo, hi) = lines::row_span(spans, j, nx);
+                        let cells = d.iter_mut().zip(h).zip(r).enumerate();
+                        for (i, ((x, h), r)) in cells.take(hi).skip(lo) {
                             let f = field(i, j);
                             Self::to_correction(&f, Axis::X, x);
                             f.add_rate([*x, dy(i, j)], r);
@@ -671,9 +678,10 @@ impl<T: Real> Boussinesq<T> {
             }
             None => {
                 let rows = |first: usize, d: Rows<'_, T>, _: &mut [()]| {
-                    for (l, d) in d.into_slice().chunks_mut(nx.max(1)).enumerate() {
-                        for (i, x) in d.iter_mut().enumerate() {
-                            Self::to_correction(&field(i, first + l), Axis::X, x);
+                    for (j, d) in (first..).zip(d.into_slice().chunks_mut(nx.max(1))) {
+                        let (lo, hi) = lines::row_span(spans, j, nx);
+                        for (i, x) in d.iter_mut().enumerate().take(hi).skip(lo) {
+                            Self::to_correction(&field(i, j), Axis::X, x);
                         }
                     }
                 };
