@@ -100,7 +100,7 @@
 //!   through it (`LineRow::off`), so a line cut at a span's (dry) ends gives the whole line's
 //!   bits: `the_dispersive_part_on_the_region_is_bit_identical_to_the_full_solve`
 //!   (tests/tests/active.rs, the correction and the bed pressure compared too). The M4F's
-//!   granular scene 9,279 → 5,679 instructions per cell update; the soliton, wet everywhere,
+//!   granular scene 9,279 → 5,682 instructions per cell update; the soliton, wet everywhere,
 //!   5,338 → 5,682 per cell-step (the lines' range and switch tests, `scripts/measure-speed`).
 //!
 //! # Bed pressure and friction
