@@ -49,8 +49,7 @@ impl Plan {
             grid += size_of::<NhField<f64>>() as u64
                 + 2 * size_of::<LineRow<f64>>() as u64
                 + 3 * f
-                + 3 * f
-                + size_of::<[u8; 2]>() as u64;
+                + 3 * f;
         }
         // Peak depth, speed, basal pressure, arrival.
         let peaks = 4 * f;

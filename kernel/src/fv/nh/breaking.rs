@@ -82,6 +82,27 @@ pub const BREAK_REACH_MAX: usize = 32;
 /// ([`Breaking::steep_distances`]).
 pub const STEEP_FAR: u8 = u8::MAX;
 
+/// Where a cell keeps its distances [d_x, d_y] to the nearest steep pairs
+/// ([`Breaking::steep_distances`]): a pair of bytes of its own, or the spare bytes of the
+/// correction's per-cell fields ([`super::NhField`]), which the solve reads them from.
+pub trait SteepSlot {
+    /// The distances.
+    fn steep(&self) -> [u8; 2];
+    /// The distances, to set.
+    fn steep_mut(&mut self) -> &mut [u8; 2];
+}
+
+impl SteepSlot for [u8; 2] {
+    #[inline]
+    fn steep(&self) -> [u8; 2] {
+        *self
+    }
+    #[inline]
+    fn steep_mut(&mut self) -> &mut [u8; 2] {
+        self
+    }
+}
+
 /// The default initiation slope |∂η/∂n| (–): above the largest slope of the lead wave of an
 /// undular bore at Favre's limit (0.22; module documentation), below that at F_b = 1.35 (0.44).
 pub const DEFAULT_BREAK_SLOPE: f64 = 0.3;
@@ -207,23 +228,25 @@ impl<T: Real> Breaking<T> {
     /// `out` beyond `nx` × `ny` are left as they are; where `out` holds fewer cells, all are 0,
     /// which makes [`Self::breaks`] scan every window (the same answer; its reader takes 0 for
     /// a cell it does not hold too).
-    pub fn steep_distances(
+    pub fn steep_distances<S: SteepSlot>(
         &self,
         (nx, ny): (usize, usize),
         (dx, dy): (T, T),
         surface: impl Fn(usize, usize) -> Option<T>,
-        out: &mut [[u8; 2]],
+        out: &mut [S],
     ) {
         let (rise_x, rise_y) = (self.slope * dx, self.slope * dy);
         let n = nx.max(1);
         let Some(out) = out.get_mut(..nx.saturating_mul(ny)) else {
-            out.fill([0; 2]);
+            for c in out.iter_mut() {
+                *c.steep_mut() = [0; 2];
+            }
             return;
         };
         // Forward: f(c) = 1 where the pair (c − 1, c) is steep, else f(c − 1) + 1 (from the row
         // before for y); along x then back within the row, b(c) = 1 where (c, c + 1) is steep
         // (f(c + 1) = 1), else b(c + 1) + 1, and d = min(f, b).
-        let mut above: Option<&mut [[u8; 2]]> = None;
+        let mut above: Option<&mut [S]> = None;
         for (j, row) in out.chunks_mut(n).enumerate() {
             let mut west = None;
             let mut fx = STEEP_FAR;
@@ -236,15 +259,16 @@ impl<T: Real> Breaking<T> {
                 };
                 let fy = match above.as_deref().and_then(|a| a.get(i)) {
                     Some(_) if Self::is_steep(rise_y, surface(i, j.saturating_sub(1)), eta) => 1,
-                    Some(up) => up[1].saturating_add(1),
+                    Some(up) => up.steep()[1].saturating_add(1),
                     None => STEEP_FAR,
                 };
-                *c = [fx, fy];
+                *c.steep_mut() = [fx, fy];
                 west = eta;
             }
             let (mut bx, mut f_east) = (STEEP_FAR, STEEP_FAR);
             for c in row.iter_mut().rev() {
                 bx = if f_east == 1 { 1 } else { bx.saturating_add(1) };
+                let c = c.steep_mut();
                 f_east = c[0];
                 c[0] = c[0].min(bx);
             }
@@ -253,15 +277,16 @@ impl<T: Real> Breaking<T> {
         // Back along y, over rows: d(c) = min(f(c), 1 where (c, c + 1) is steep, else
         // d(c + 1) + 1), the same as min(f, b) (where (c, c + 1) is not steep f(c + 1) = f(c) + 1
         // exceeds f(c)).
-        let mut below: Option<&mut [[u8; 2]]> = None;
+        let mut below: Option<&mut [S]> = None;
         for (j, row) in out.chunks_mut(n).enumerate().rev() {
             if let Some(next) = below.as_deref() {
                 for (i, (c, d)) in row.iter_mut().zip(next).enumerate() {
                     let by = if Self::is_steep(rise_y, surface(i, j), surface(i, j + 1)) {
                         1
                     } else {
-                        d[1].saturating_add(1)
+                        d.steep()[1].saturating_add(1)
                     };
+                    let c = c.steep_mut();
                     c[1] = c[1].min(by);
                 }
             }

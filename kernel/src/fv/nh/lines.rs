@@ -15,15 +15,19 @@ use crate::fv::cell::Axis;
 /// The linear system L(a) = rhs on flat storage, as one pass of the solve reads it. The fields
 /// of pass 1 are row-major (cell (i, j) at j nx + i); each axis' own arrays, its factored rows
 /// ([`LineRow`]) and its component of a, are line-major: x row-major, y column-major (cell
-/// (i, j) at i ny + j), so that a line's own data are contiguous. Made by
-/// [`Boussinesq::system`]; an array a pass does not read may be left empty (`&[]`, read as 0).
+/// (i, j) at i ny + j), so that a line's own data are contiguous; a pass that writes a line's
+/// rows is given them with the line. Made by [`Boussinesq::system`]; an array a pass does not
+/// read may be left empty (`&[]`, read as 0).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct NhSystem<'a, T> {
     fields: &'a [NhField<T>],
     /// The rows' spans [lo, hi) the solve works on (the step's active region), or empty: every
     /// cell. A cell outside them is dry and so are its neighbours: switched off, D = 0.
     spans: &'a [[usize; 2]],
-    rows: [&'a [LineRow<T>]; 2],
+    /// Where the factoring reads P_Q and p_Q (row-major): the x rows holding P_Q
+    /// ([`LineRow::holding`]; empty for the x lines' own factoring, which reads each line's
+    /// own rows) and the bed pressure's storage holding p_Q.
+    quad: (&'a [LineRow<T>], &'a [T]),
     d: [&'a [T]; 2],
     nx: usize,
     ny: usize,
@@ -136,6 +140,21 @@ impl<T: Real> LineRow<T> {
         [self.lower, self.cp, self.inv]
     }
 
+    /// The row's right-hand side holding `v` while the row holds no system: a cell's P_Q from
+    /// pass 1 to the factoring (besides the stage rates, [`Self::keeping`]), and after the last
+    /// x-sweep the terms of a_y that sweep saw, for the residual (`Boussinesq::finish`): no
+    /// array of their own (4 B per cell each in f32).
+    #[inline]
+    pub(crate) fn holding(self, v: T) -> Self {
+        LineRow { rhs: v, ..self }
+    }
+
+    /// The value [`Self::holding`] holds.
+    #[inline]
+    pub(crate) fn held(&self) -> T {
+        self.rhs
+    }
+
     /// A zeroed row.
     pub const ZERO: Self = LineRow {
         lower: T::ZERO,
@@ -203,7 +222,7 @@ impl<'a, T: Real> NhSystem<'a, T> {
 
     /// Cells along `axis`.
     #[inline]
-    fn len(&self, axis: Axis) -> usize {
+    pub(crate) fn len(&self, axis: Axis) -> usize {
         match axis {
             Axis::X => self.nx,
             Axis::Y => self.ny,
@@ -485,13 +504,13 @@ pub(crate) fn relative_residual<T: Real>(res: T, rhs_max: T) -> Option<T> {
 
 impl<T: Real> Boussinesq<T> {
     /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
-    /// the x and y rows and a_x and a_y.
+    /// where the factoring reads P_Q and p_Q, and a_x and a_y.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn system<'a>(
         &self,
         fields: &'a [NhField<T>],
         spans: &'a [[usize; 2]],
-        rows: [&'a [LineRow<T>]; 2],
+        quad: (&'a [LineRow<T>], &'a [T]),
         d: [&'a [T]; 2],
         (nx, ny): (usize, usize),
         spacing: (T, T),
@@ -500,7 +519,7 @@ impl<T: Real> Boussinesq<T> {
         NhSystem {
             fields,
             spans,
-            rows,
+            quad,
             d,
             nx,
             ny,
@@ -533,11 +552,35 @@ impl<T: Real> Boussinesq<T> {
         let inv_2dn = pick(sys.inv_2d, n);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
         let (lo, hi) = sys.range(axis, l);
+        // A cell's P_Q and p_Q (`LineRow::holding`): an x line's P_Q in its own rows, read
+        // ahead of the row written (and the cell behind it carried), a y line's in the x rows.
+        let cell = |p: usize| match axis {
+            Axis::X => l.checked_mul(sys.nx).and_then(|k| k.checked_add(p)),
+            Axis::Y => p.checked_mul(sys.nx).and_then(|k| k.checked_add(l)),
+        };
+        let p_q = |p: usize| cell(p).and_then(|k| sys.quad.1.get(k)).copied();
+        let big_pq = |rows: &[LineRow<T>], p: usize| match axis {
+            Axis::X => rows.get(p).map(LineRow::held),
+            Axis::Y => cell(p).and_then(|k| sys.quad.0.get(k)).map(LineRow::held),
+        };
+        let mut pq_c = big_pq(rows, lo).unwrap_or_default();
+        let mut pq_w = match lo.checked_sub(1) {
+            Some(q) => big_pq(rows, q).unwrap_or_default(),
+            None => pq_c,
+        };
         let d = d.get_mut(..v.len)?;
         // Outside the spans: D = 0, and no row (the sweeps skip the cell).
         d.get_mut(..lo)?.fill(T::ZERO);
         d.get_mut(hi..)?.fill(T::ZERO);
         for p in lo..hi {
+            // This cell's P_Q and its neighbours' (the cell itself beyond the line's ends).
+            let pq_e = if p + 1 < v.len {
+                big_pq(rows, p + 1)?
+            } else {
+                pq_c
+            };
+            let (pw, pe) = (pq_w, pq_e);
+            (pq_w, pq_c) = (pq_c, pq_e);
             let (Some(row), Some(an)) = (rows.get_mut(p), d.get_mut(p)) else {
                 return None;
             };
@@ -561,8 +604,7 @@ impl<T: Real> Boussinesq<T> {
                 continue;
             }
             let (lower, diag, upper) = sys.tri(axis, &s);
-            let sq =
-                -pick(s.c.k, n) * (s.e.pq[0] - s.w.pq[0]) * inv_2dn - s.c.pq[1] * pick(s.c.gb, n);
+            let sq = -pick(s.c.k, n) * (pe - pw) * inv_2dn - p_q(p)? * pick(s.c.gb, n);
             let rhs = s.c.h * ah + sq;
             most = most.max(rhs.abs());
             *an = ah + *an;
@@ -582,27 +624,23 @@ impl<T: Real> Boussinesq<T> {
         Some(most)
     }
 
-    /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored rows
+    /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored `rows`
     /// (`Self::factor`) for a_n with the transverse component lagged, into `d` (the line's
-    /// a_n, line-major), and keeps the terms of a_t in each row (the rest, 0 where switched
-    /// off) in `keep` if given (what `Self::finish` needs from the last x-sweep). Reads the
-    /// axis' rows and a_t only; `buf` (at least the line's length) is work space.
-    /// `None` on a non-finite D_n or storage too short.
+    /// a_n, line-major); with `keep` (the last x-sweep), the terms of a_t in each row (the
+    /// rest, 0 where switched off) are kept in the row's right-hand side, which the sweep has
+    /// read (`LineRow::holding`: what `Self::finish` needs). Reads the rows and a_t only;
+    /// `buf` (at least the line's length) is work space. `None` on a non-finite D_n or storage
+    /// too short.
     pub(crate) fn sweep(
         &self,
         sys: &NhSystem<'_, T>,
-        axis: Axis,
-        l: usize,
+        (axis, l): (Axis, usize),
         buf: &mut [[T; 3]],
-        d: &mut [T],
-        mut keep: Option<&mut [T]>,
+        (d, rows): (&mut [T], &mut [LineRow<T>]),
+        keep: bool,
     ) -> Option<()> {
         let v = LineView::new(sys, axis, l);
-        let start = l.checked_mul(v.len)?;
-        let rows = sys
-            .rows
-            .get(comp(axis))?
-            .get(start..start.checked_add(v.len)?)?;
+        let rows = rows.get_mut(..v.len)?;
         let buf = buf.get_mut(..v.len)?;
         let (lo, hi) = sys.range(axis, l);
         if lo >= hi {
@@ -612,7 +650,7 @@ impl<T: Real> Boussinesq<T> {
         let mut dp = T::ZERO;
         let mut cs = v.coefs_at(lo)?;
         for p in lo..hi {
-            let row = rows.get(p)?;
+            let row = rows.get_mut(p)?;
             // Outside the spans and switched off, the row is the cell's own (`LineRow::off`).
             let rest = if !v.inside(p) {
                 dp = T::ZERO;
@@ -625,8 +663,8 @@ impl<T: Real> Boussinesq<T> {
                 dp = (row.rhs - rest - row.lower * dp) * row.inv;
                 rest
             };
-            if let Some(k) = keep.as_deref_mut() {
-                *k.get_mut(p)? = rest;
+            if keep {
+                *row = row.holding(rest);
             }
             buf.get_mut(p)?[0] = dp;
             v.roll(&mut cs, p + 1)?;
@@ -659,8 +697,8 @@ impl<T: Real> Boussinesq<T> {
     /// documentation): p_Q − (h²/2) ∇·a + h a·∇z_b, the divergence centred as in L, 0 where
     /// switched off (the cell is hydrostatic), into `pnh` (the row's).
     ///
-    /// On entry `pnh` holds the terms of a_y in each x row as the last x-sweep saw them
-    /// (`Self::sweep`'s `keep`). That sweep solved the x rows exactly with those terms, and the
+    /// On entry `pnh` holds p_Q and the x `rows` the terms of a_y in each row as the last
+    /// x-sweep saw them (`Self::sweep`'s `keep`, `LineRow::held`). That sweep solved the x rows exactly with those terms, and the
     /// y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
     /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
     /// application of L. Reads everything; `buf` (at least the row's length) is work space.
@@ -670,7 +708,7 @@ impl<T: Real> Boussinesq<T> {
         sys: &NhSystem<'_, T>,
         j: usize,
         buf: &mut [[T; 3]],
-        pnh: &mut [T],
+        (pnh, rows): (&mut [T], &[LineRow<T>]),
     ) -> Option<T> {
         let v = LineView::new(sys, Axis::X, j);
         let start = j.checked_mul(v.len)?;
@@ -689,7 +727,8 @@ impl<T: Real> Boussinesq<T> {
         v.across(buf, (lo, hi))?;
         let mut cs = v.coefs_at(lo)?;
         for p in lo..hi {
-            let (Some(&ax), Some(out)) = (own.get(p), pnh.get_mut(p)) else {
+            let (Some(&ax), Some(out), Some(row)) = (own.get(p), pnh.get_mut(p), rows.get(p))
+            else {
                 return None;
             };
             let s = v.stencil(p)?;
@@ -697,7 +736,7 @@ impl<T: Real> Boussinesq<T> {
             let coefs = cs;
             v.roll(&mut cs, p + 1)?;
             let val = if c.on {
-                let r = v.rest(&coefs, buf, p)? - *out;
+                let r = v.rest(&coefs, buf, p)? - row.held();
                 if !r.is_finite() {
                     return None;
                 }
@@ -711,7 +750,7 @@ impl<T: Real> Boussinesq<T> {
                 );
                 let b = buf.get(p)?;
                 let a = [ax, b[1]];
-                c.pq[1] - c.h * c.h * T::from_f64(0.5) * (div_x + b[2])
+                *out - c.h * c.h * T::from_f64(0.5) * (div_x + b[2])
                     + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
             } else {
                 T::ZERO

@@ -140,13 +140,13 @@ use super::physics::Physics;
 use super::view::StateRef;
 use crate::{Error, NoSolution, Real, limits};
 use core::fmt::Debug;
-use lines::{ghost_signs, relative_residual};
+use lines::{NhSystem, ghost_signs, relative_residual};
 
 pub mod breaking;
 pub mod lines;
 pub mod store;
 
-pub use breaking::{Breaking, DEFAULT_BREAK_FROUDE, DEFAULT_BREAK_SLOPE};
+pub use breaking::{Breaking, DEFAULT_BREAK_FROUDE, DEFAULT_BREAK_SLOPE, SteepSlot};
 pub use lines::LineRow;
 pub use store::{NhArrays, NhMut, NhRef, NhScratch, NhStore};
 
@@ -373,10 +373,11 @@ pub struct NhField<T> {
     gb: [T; 2],
     /// (K_x, K_y).
     k: [T; 2],
-    /// (P_Q, p_Q): the parts of P and p_nh quadratic in u.
-    pq: [T; 2],
     /// Whether D is solved for here (else D = 0).
     on: bool,
+    /// The cell's distances to the nearest steep pairs of the breaking criterion, in bytes the
+    /// alignment leaves spare ([`SteepSlot`]): set before pass 1, which reads them.
+    steep: [u8; 2],
 }
 
 impl<T: Real> NhField<T> {
@@ -386,8 +387,8 @@ impl<T: Real> NhField<T> {
         h: T::ZERO,
         gb: [T::ZERO; 2],
         k: [T::ZERO; 2],
-        pq: [T::ZERO; 2],
         on: false,
+        steep: [0; 2],
     };
 
     /// Whether D is solved for in this cell (else the cell is hydrostatic, D = 0).
@@ -507,108 +508,147 @@ impl<T: Real> Boussinesq<T> {
         let (nx, ny) = st.size();
         let (size, spacing, phys, bcs) = ((nx, ny), st.spacing(), stage.phys, stage.bcs);
         let a = &mut nh.a;
-        let rates: &[LineRow<T>] = if with_rates { a.rows_x } else { &[] };
         // The breaking criterion's steep pairs, once per solve for every cell, serially (a few
-        // operations per cell: the cost in `breaking`'s documentation).
+        // operations per cell: the cost in `breaking`'s documentation), into the fields' spare
+        // bytes, where pass 1 reads each cell's own.
         let h_on = self.h_off.max(phys.h_dry());
         let eta = |i: usize, j: usize| surface(st, h_on, i, j);
-        self.breaking.steep_distances(size, spacing, eta, a.steep);
-        let steep = &*a.steep;
+        self.breaking.steep_distances(size, spacing, eta, a.fields);
         // Every row whole (a wet grid, or the region off): no spans, no test per cell.
         let whole = stage.spans.iter().all(|s| s[0] == 0 && s[1] >= nx);
         let spans = if whole { &[] } else { stage.spans };
-        let pass1 = |first: usize, strip: Rows<'_, NhField<T>>, _: &mut [()]| {
-            for (dj, row) in strip.into_slice().chunks_mut(nx.max(1)).enumerate() {
-                let j = first + dj;
-                for (i, f) in row.iter_mut().enumerate() {
-                    *f = if lines::in_span(spans, i, j) {
-                        self.field(st, rates, steep, phys, bcs, (i, j))
+        // Pass 1: the fields; P_Q into the x rows' right-hand side (their other parts hold the
+        // stage rates pass 1 reads, and no system until the factoring) and p_Q into the bed
+        // pressure's storage, each cell's own (`LineRow::holding`).
+        type Pass1<'r, T> = (Rows<'r, NhField<T>>, Rows<'r, LineRow<T>>, Rows<'r, T>);
+        let pass1 = |first: usize, (f, r, p): Pass1<'_, T>, _: &mut [()]| {
+            let (f, r, p) = (f.into_slice(), r.into_slice(), p.into_slice());
+            let n = nx.max(1);
+            let rows = f.chunks_mut(n).zip(r.chunks_mut(n)).zip(p.chunks_mut(n));
+            for (j, ((f, r), p)) in (first..).zip(rows) {
+                for (i, ((f, r), p)) in f.iter_mut().zip(r.iter_mut()).zip(p).enumerate() {
+                    let ([pq, pnh], field) = if lines::in_span(spans, i, j) {
+                        let rate = with_rates.then(|| r.kept());
+                        let (field, pq) = self.field(st, (rate, f.steep()), phys, bcs, (i, j));
+                        (pq, field)
                     } else {
-                        NhField::ZERO
+                        ([T::ZERO; 2], NhField::ZERO)
                     };
+                    *f = field;
+                    *r = r.holding(pq);
+                    *p = pnh;
                 }
             }
         };
-        exec.run(Rows::new(a.fields, nx), &mut [], &pass1, &|(), ()| ());
+        exec.run(
+            (
+                Rows::new(a.fields, nx),
+                Rows::new(a.rows_x, nx),
+                Rows::new(a.pnh, nx),
+            ),
+            &mut [],
+            &pass1,
+            &|(), ()| (),
+        );
         let fields = &*a.fields;
         let most = |x: Option<T>, y: Option<T>| Some(x?.max(y?));
-        let sys = self.system(fields, spans, [&[], &[]], [&[], &[]], size, spacing, bcs);
-        let factor = |axis: Axis, len: usize| {
-            move |first: usize, (r, d): (Rows<'_, LineRow<T>>, Rows<'_, T>), _: &mut [()]| {
-                let (r, d) = (r.into_slice(), d.into_slice());
-                let mut m = T::ZERO;
-                for (l, (r, d)) in r
-                    .chunks_mut(len.max(1))
-                    .zip(d.chunks_mut(len.max(1)))
-                    .enumerate()
-                {
-                    m = m.max(self.factor(&sys, axis, first + l, r, d)?);
-                }
-                Some(m)
+        type Factored<'r, T> = (Rows<'r, LineRow<T>>, Rows<'r, T>);
+        let factor = |sys: &NhSystem<'_, T>, axis: Axis, first: usize, (r, d): Factored<'_, T>| {
+            let len = sys.len(axis).max(1);
+            let (r, d) = (r.into_slice(), d.into_slice());
+            let mut m = T::ZERO;
+            for (l, (r, d)) in r.chunks_mut(len).zip(d.chunks_mut(len)).enumerate() {
+                m = m.max(self.factor(sys, axis, first + l, r, d)?);
             }
+            Some(m)
         };
-        let mx = exec.run(
-            (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
-            &mut [],
-            &factor(Axis::X, nx),
-            &most,
-        );
+        // The y lines first: they read P_Q from the x rows, which the x lines' factoring then
+        // overwrites (each its own line's, as it goes).
+        let quad = (&*a.rows_x, &*a.pnh);
+        let sys = self.system(fields, spans, quad, [&[], &[]], size, spacing, bcs);
         let my = exec.run(
             (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
             &mut [],
-            &factor(Axis::Y, ny),
+            &|first, rd, _: &mut [()]| factor(&sys, Axis::Y, first, rd),
+            &most,
+        );
+        let sys = self.system(
+            fields,
+            spans,
+            (&[], &*a.pnh),
+            [&[], &[]],
+            size,
+            spacing,
+            bcs,
+        );
+        let mx = exec.run(
+            (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
+            &mut [],
+            &|first, rd, _: &mut [()]| factor(&sys, Axis::X, first, rd),
             &most,
         );
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
-        let rows = [&*a.rows_x, &*a.rows_y];
         let sweeps = self.sweeps_for(size);
         for sweep in 1..=sweeps {
-            let sys = self.system(fields, spans, rows, [&[], a.ay], size, spacing, bcs);
+            let sys = self.system(fields, spans, (&[], &[]), [&[], a.ay], size, spacing, bcs);
             let last = sweep == sweeps;
-            let x_pass = |first: usize, (d, k): (Rows<'_, T>, Rows<'_, T>), buf: &mut [[T; 3]]| {
-                let (d, k) = (d.into_slice(), k.into_slice());
-                for (l, (d, k)) in d
-                    .chunks_mut(nx.max(1))
-                    .zip(k.chunks_mut(nx.max(1)))
-                    .enumerate()
-                {
-                    let keep = last.then_some(k);
-                    self.sweep(&sys, Axis::X, first + l, buf, d, keep)?;
-                }
-                Some(())
-            };
+            let x_pass =
+                |first: usize, (d, r): (Rows<'_, T>, Rows<'_, LineRow<T>>), buf: &mut [[T; 3]]| {
+                    let (d, r) = (d.into_slice(), r.into_slice());
+                    for (l, (d, r)) in d
+                        .chunks_mut(nx.max(1))
+                        .zip(r.chunks_mut(nx.max(1)))
+                        .enumerate()
+                    {
+                        self.sweep(&sys, (Axis::X, first + l), buf, (d, r), last)?;
+                    }
+                    Some(())
+                };
             exec.run(
-                (Rows::new(a.ax, nx), Rows::new(a.pnh, nx)),
+                (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx)),
                 a.line_x,
                 &x_pass,
                 &|x: Option<()>, y: Option<()>| x.and(y),
             )
             .ok_or_else(fail)?;
-            let sys = self.system(fields, spans, rows, [a.ax, &[]], size, spacing, bcs);
-            let y_pass = |first: usize, d: Rows<'_, T>, buf: &mut [[T; 3]]| {
-                for (l, d) in d.into_slice().chunks_mut(ny.max(1)).enumerate() {
-                    self.sweep(&sys, Axis::Y, first + l, buf, d, None)?;
-                }
-                Some(())
-            };
+            let sys = self.system(fields, spans, (&[], &[]), [a.ax, &[]], size, spacing, bcs);
+            let y_pass =
+                |first: usize, (d, r): (Rows<'_, T>, Rows<'_, LineRow<T>>), buf: &mut [[T; 3]]| {
+                    let (d, r) = (d.into_slice(), r.into_slice());
+                    for (l, (d, r)) in d
+                        .chunks_mut(ny.max(1))
+                        .zip(r.chunks_mut(ny.max(1)))
+                        .enumerate()
+                    {
+                        self.sweep(&sys, (Axis::Y, first + l), buf, (d, r), false)?;
+                    }
+                    Some(())
+                };
             exec.run(
-                Rows::new(a.ay, ny),
+                (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny)),
                 a.line_y,
                 &y_pass,
                 &|x: Option<()>, y: Option<()>| x.and(y),
             )
             .ok_or_else(fail)?;
         }
-        let sys = self.system(fields, spans, rows, [a.ax, a.ay], size, spacing, bcs);
-        let finish = |first: usize, p: Rows<'_, T>, buf: &mut [[T; 3]]| {
-            let mut m = T::ZERO;
-            for (l, p) in p.into_slice().chunks_mut(nx.max(1)).enumerate() {
-                m = m.max(self.finish(&sys, first + l, buf, p)?);
-            }
-            Some(m)
-        };
+        let sys = self.system(fields, spans, (&[], &[]), [a.ax, a.ay], size, spacing, bcs);
+        let finish =
+            |first: usize, (p, r): (Rows<'_, T>, Rows<'_, LineRow<T>>), buf: &mut [[T; 3]]| {
+                let (p, r) = (p.into_slice(), r.into_slice());
+                let mut m = T::ZERO;
+                for (l, (p, r)) in p.chunks_mut(nx.max(1)).zip(r.chunks(nx.max(1))).enumerate() {
+                    m = m.max(self.finish(&sys, first + l, buf, (p, r))?);
+                }
+                Some(m)
+            };
         let res = exec
-            .run(Rows::new(a.pnh, nx), a.line_x, &finish, &most)
+            .run(
+                (Rows::new(a.pnh, nx), Rows::new(a.rows_x, nx)),
+                a.line_x,
+                &finish,
+                &most,
+            )
             .ok_or_else(fail)?;
         let rel = relative_residual(res, rhs_max).ok_or_else(fail)?;
         if let [last, worst] = a.residual {
@@ -690,22 +730,23 @@ impl<T: Real> Boussinesq<T> {
         }
     }
 
-    /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h, P_Q, p_Q and the switch.
+    /// Pass 1 at cell (i, j): depth, bed gradient, K, a_h and the switch, and (P_Q, p_Q), the
+    /// parts of P and p_nh quadratic in u, which the factoring and the bed pressure read once
+    /// each (kept in the x rows' and the bed pressure's storage until then, `Self::solve_in`).
     ///
-    /// `rate` keeps the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the state, per
-    /// cell ([`LineRow::kept`]), or is empty. Given, the hydrostatic acceleration a_h of the right-hand side is the
-    /// hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; empty, the centred
-    /// −g (K ∇h + ∇z_b). `steep` holds every cell's distances to the nearest steep pair of the
-    /// breaking criterion ([`Breaking::steep_distances`] of the state, row-major).
+    /// `rate` is the hyperbolic part's rates (∂h/∂t, ∂(hu)/∂t, ∂(hv)/∂t) of the cell
+    /// ([`LineRow::kept`]), if kept. Given, the hydrostatic acceleration a_h of the right-hand
+    /// side is the hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; not, the centred
+    /// −g (K ∇h + ∇z_b). `steep` is the cell's distances to the nearest steep pair of the
+    /// breaking criterion ([`Breaking::steep_distances`] of the state).
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
         s: &StateRef<'_, T>,
-        rate: &[LineRow<T>],
-        steep: &[[u8; 2]],
+        (rate, steep): (Option<[T; 3]>, [u8; 2]),
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         (i, j): (usize, usize),
-    ) -> NhField<T> {
+    ) -> (NhField<T>, [T; 2]) {
         let [sw, se, ss, sn] = ghost_signs(bcs);
         let (nx, ny) = s.size();
         let (dx, dy) = s.spacing();
@@ -788,10 +829,7 @@ impl<T: Real> Boussinesq<T> {
             let u = if x { c.hu } else { c.hv };
             surface(s, h_on, p, q).map(|eta| (eta, c.h, velocity(u, c.h, hd)))
         };
-        let [steep_x, steep_y] = inside(i, j)
-            .and_then(|k| steep.get(k))
-            .copied()
-            .unwrap_or_default();
+        let [steep_x, steep_y] = steep;
         let brk = &self.breaking;
         let breaking = froude_ok
             && !near_open
@@ -801,7 +839,7 @@ impl<T: Real> Boussinesq<T> {
         // The hyperbolic part's own acceleration where the correction is on (module
         // documentation); the centred form elsewhere, at dry margins above all, where the rates
         // over a thin depth are not an acceleration of the flow.
-        let ah = match inside(i, j).and_then(|k| rate.get(k)).map(LineRow::kept) {
+        let ah = match rate {
             Some(r) if on && speed2 <= T::from_u32(RATES_FROUDE_MAX.pow(2)) * g * h => [
                 (r[1] - u * r[0]) / h + u * ux + v * uy,
                 (r[2] - v * r[0]) / h + u * vx + v * vy,
@@ -811,14 +849,15 @@ impl<T: Real> Boussinesq<T> {
                 -g * (k[1] * (hn - hs) / (two * dy) + gb[1]),
             ],
         };
-        NhField {
+        let f = NhField {
             ah,
             h,
             gb,
             k,
-            pq,
             on,
-        }
+            steep,
+        };
+        (f, pq)
     }
 }
 
@@ -830,6 +869,17 @@ fn surface<T: Real>(s: &StateRef<'_, T>, h_on: T, i: usize, j: usize) -> Option<
     let k = (i < s.nx && j < s.ny).then_some(j * s.nx + i)?;
     let h = s.cells.get(k)?.h;
     (h > h_on).then(|| h + s.zb.get(k).copied().unwrap_or_default())
+}
+
+impl<T> SteepSlot for NhField<T> {
+    #[inline]
+    fn steep(&self) -> [u8; 2] {
+        self.steep
+    }
+    #[inline]
+    fn steep_mut(&mut self) -> &mut [u8; 2] {
+        &mut self.steep
+    }
 }
 
 #[cfg(test)]

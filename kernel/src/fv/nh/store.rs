@@ -29,11 +29,9 @@ pub struct NhArrays<'a, T> {
     pub ax: &'a mut [T],
     /// a_y during a solve, D_y after it (m/s²), column-major.
     pub ay: &'a mut [T],
-    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s²), row-major.
+    /// The nonhydrostatic bed pressure p_nh/ρ (m²/s²), row-major (during a solve, from pass 1
+    /// to the bed pressure's, p_Q).
     pub pnh: &'a mut [T],
-    /// Each cell's distance (cells) along x and y to the nearest steep pair of the breaking
-    /// criterion, row-major ([`super::Breaking::steep_distances`]).
-    pub steep: &'a mut [[u8; 2]],
     /// Work of an x line.
     pub line_x: &'a mut [[T; 3]],
     /// Work of a y line.
@@ -64,7 +62,6 @@ impl<'a, T: Real> NhMut<'a, T> {
                 ax: &mut [],
                 ay: &mut [],
                 pnh: &mut [],
-                steep: &mut [],
                 line_x: &mut [],
                 line_y: &mut [],
                 residual: &mut [],
@@ -86,7 +83,6 @@ impl<'a, T: Real> NhMut<'a, T> {
         ]
         .iter()
         .all(|&l| l == n)
-            && a.steep.len() == n
             && a.line_x.len() >= nx
             && a.line_y.len() >= ny
             && a.residual.len() == 2
@@ -209,7 +205,6 @@ pub trait NhStore<T: Real> {
         for x in [a.line_x, a.line_y] {
             x.fill([T::ZERO; 3]);
         }
-        a.steep.fill([0; 2]);
     }
 }
 
@@ -242,7 +237,6 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     pnh: [[T; NX]; NY],
     line_x: [[T; 3]; NX],
     line_y: [[T; 3]; NY],
-    steep: [[[u8; 2]; NX]; NY],
     residual: [T; 2],
 }
 
@@ -269,7 +263,6 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
         pnh: [[T::ZERO; NX]; NY],
         line_x: [[T::ZERO; 3]; NX],
         line_y: [[T::ZERO; 3]; NY],
-        steep: [[[0; 2]; NX]; NY],
         residual: [T::ZERO; 2],
     };
     fn view(&mut self) -> NhMut<'_, T> {
@@ -280,7 +273,6 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
             ax: self.ax.as_flattened_mut(),
             ay: self.ay.as_flattened_mut(),
             pnh: self.pnh.as_flattened_mut(),
-            steep: self.steep.as_flattened_mut(),
             line_x: &mut self.line_x,
             line_y: &mut self.line_y,
             residual: &mut self.residual,

@@ -165,7 +165,26 @@ fn the_solved_acceleration_satisfies_the_model_equations() {
             let h3 = |i: usize, j: usize| h(i, j).powi(3);
             let (g, v, hc) = (gb(i, j), a(i, j), h(i, j));
             let f = field(i, j);
-            let pq = |i: usize, j: usize| field(i, j).pq;
+            // P_Q and p_Q, the parts of P and p_nh quadratic in u (module documentation).
+            let pq = |i: usize, j: usize| {
+                let u = |i: usize, j: usize| [cells[j][i].hu / h(i, j), cells[j][i].hv / h(i, j)];
+                let [uc, vc] = u(i, j);
+                let ddx = |k: usize| (u(i + 1, j)[k] - u(i - 1, j)[k]) / (2.0 * d);
+                let ddy = |k: usize| (u(i, j + 1)[k] - u(i, j - 1)[k]) / (2.0 * d);
+                let (ux, vx, uy, vy) = (ddx(0), ddx(1), ddy(0), ddy(1));
+                let z = |i: usize, j: usize| zb[j][i];
+                let bxx = (z(i + 1, j) - 2.0 * z(i, j) + z(i - 1, j)) / (d * d);
+                let byy = (z(i, j + 1) - 2.0 * z(i, j) + z(i, j - 1)) / (d * d);
+                let bxy = (z(i + 1, j + 1) - z(i + 1, j - 1) - z(i - 1, j + 1) + z(i - 1, j - 1))
+                    / (4.0 * d * d);
+                let q1 = (ux + vy).powi(2) + ux * ux + 2.0 * uy * vx + vy * vy;
+                let q2 = uc * uc * bxx + 2.0 * uc * vc * bxy + vc * vc * byy;
+                let hc = h(i, j);
+                [
+                    hc.powi(3) * q1 / alpha + hc * hc * q2 / 2.0,
+                    hc * hc * q1 / 2.0 + hc * q2,
+                ]
+            };
             let compact_x = ((h3(i + 1, j) + h3(i, j)) / 2.0 * (a(i + 1, j)[0] - v[0])
                 - (h3(i, j) + h3(i - 1, j)) / 2.0 * (v[0] - a(i - 1, j)[0]))
                 / (d * d)
@@ -184,9 +203,9 @@ fn the_solved_acceleration_satisfies_the_model_equations() {
                 - hc * hc / 2.0 * g[1] * div
                 + hc * g[1] * gdot;
             let rx =
-                hc * f.ah[0] - (pq(i + 1, j)[0] - pq(i - 1, j)[0]) / (2.0 * d) - f.pq[1] * g[0];
+                hc * f.ah[0] - (pq(i + 1, j)[0] - pq(i - 1, j)[0]) / (2.0 * d) - pq(i, j)[1] * g[0];
             let ry =
-                hc * f.ah[1] - (pq(i, j + 1)[0] - pq(i, j - 1)[0]) / (2.0 * d) - f.pq[1] * g[1];
+                hc * f.ah[1] - (pq(i, j + 1)[0] - pq(i, j - 1)[0]) / (2.0 * d) - pq(i, j)[1] * g[1];
             worst = worst.max((lx - rx).abs()).max((ly - ry).abs());
             scale = scale.max(rx.abs()).max(ry.abs());
         }
