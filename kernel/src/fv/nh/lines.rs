@@ -72,7 +72,7 @@ struct Coef<T> {
 }
 
 impl<T: Real> Coef<T> {
-    #[inline]
+    #[inline(always)]
     fn of(c: &NhField<T>, (n, t): (usize, usize), inv_2dn: T) -> Self {
         let half = T::from_f64(0.5);
         let (k, gn) = (pick(c.k, n), pick(c.gb, n));
@@ -400,7 +400,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     }
 
     /// The coefficients ([`Coef`]) of position `p`.
-    #[inline]
+    #[inline(always)]
     fn coef(&self, p: usize) -> Option<Coef<T>> {
         let nt = (comp(self.axis), comp(other(self.axis)));
         let inv_2dn = pick(self.sys.inv_2d, comp(self.axis));
@@ -425,7 +425,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     }
 
     /// `cs`, the coefficients of positions q − 2, q − 1, q, rolled to q − 1, q, q + 1.
-    #[inline]
+    #[inline(always)]
     fn roll(&self, cs: &mut [Coef<T>; 3], q: usize) -> Option<()> {
         let [_, c, e] = *cs;
         let next = if q + 1 < self.len {
@@ -441,7 +441,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     /// the coefficients of positions p − 1, p, p + 1 (`cs`, [`Self::coefs`]) and a_t and ∂_t a_t
     /// in `buf[..][1..3]` (the neighbours clamped at the line's ends, where they are the cell
     /// itself).
-    #[inline]
+    #[inline(always)]
     fn rest(&self, [cw, cc, ce]: &[Coef<T>; 3], buf: &[[T; 3]], p: usize) -> Option<T> {
         let bc = buf.get(p)?;
         let (bw, be) = (buf.get(p.wrapping_sub(1)), buf.get(p + 1));
@@ -554,14 +554,21 @@ impl<T: Real> Boussinesq<T> {
         let (lo, hi) = sys.range(axis, l);
         // A cell's P_Q and p_Q (`LineRow::holding`): an x line's P_Q in its own rows, read
         // ahead of the row written (and the cell behind it carried), a y line's in the x rows.
-        let cell = |p: usize| match axis {
-            Axis::X => l.checked_mul(sys.nx).and_then(|k| k.checked_add(p)),
-            Axis::Y => p.checked_mul(sys.nx).and_then(|k| k.checked_add(l)),
+        // Cell p of the line is base + p·stride in the row-major arrays.
+        let (base, stride) = match axis {
+            Axis::X => (l.checked_mul(sys.nx)?, 1),
+            Axis::Y => (l, sys.nx),
         };
-        let p_q = |p: usize| cell(p).and_then(|k| sys.quad.1.get(k)).copied();
-        let big_pq = |rows: &[LineRow<T>], p: usize| match axis {
-            Axis::X => rows.get(p).map(LineRow::held),
-            Axis::Y => cell(p).and_then(|k| sys.quad.0.get(k)).map(LineRow::held),
+        let p_q = |p: usize| {
+            let k = base.wrapping_add(p.wrapping_mul(stride));
+            sys.quad.1.get(k).copied().unwrap_or_default()
+        };
+        let big_pq = |rows: &[LineRow<T>], p: usize| {
+            let row = match axis {
+                Axis::X => rows.get(p),
+                Axis::Y => sys.quad.0.get(base.wrapping_add(p.wrapping_mul(stride))),
+            };
+            row.map(LineRow::held)
         };
         let mut pq_c = big_pq(rows, lo).unwrap_or_default();
         let mut pq_w = match lo.checked_sub(1) {
@@ -575,7 +582,7 @@ impl<T: Real> Boussinesq<T> {
         for p in lo..hi {
             // This cell's P_Q and its neighbours' (the cell itself beyond the line's ends).
             let pq_e = if p + 1 < v.len {
-                big_pq(rows, p + 1)?
+                big_pq(rows, p + 1).unwrap_or_default()
             } else {
                 pq_c
             };
@@ -604,7 +611,7 @@ impl<T: Real> Boussinesq<T> {
                 continue;
             }
             let (lower, diag, upper) = sys.tri(axis, &s);
-            let sq = -pick(s.c.k, n) * (pe - pw) * inv_2dn - p_q(p)? * pick(s.c.gb, n);
+            let sq = -pick(s.c.k, n) * (pe - pw) * inv_2dn - p_q(p) * pick(s.c.gb, n);
             let rhs = s.c.h * ah + sq;
             most = most.max(rhs.abs());
             *an = ah + *an;
@@ -717,6 +724,7 @@ impl<T: Real> Boussinesq<T> {
         let buf = buf.get_mut(..v.len)?;
         let (lo, hi) = sys.range(Axis::X, j);
         let pnh = pnh.get_mut(..v.len)?;
+        let rows = rows.get(..v.len)?;
         // Outside the span: switched off, p_nh = 0.
         pnh.get_mut(..lo)?.fill(T::ZERO);
         pnh.get_mut(hi..)?.fill(T::ZERO);

@@ -69,7 +69,7 @@
 //!   steep, compressive surface and a bore stronger than F_b = 1.3 within two depths; on by
 //!   default), so that the front is the finite-volume step's shock. Its steep pairs are found
 //!   once per solve, before pass 1, as every cell's distance to the nearest one along x and y
-//!   ([`Breaking::steep_distances`], kept in [`NhArrays::steep`]), which makes the test of a
+//!   ([`Breaking::steep_distances`], kept in the fields' spare bytes), which makes the test of a
 //!   cell's window O(1) ([`breaking`]'s cost).
 //! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
@@ -738,7 +738,9 @@ impl<T: Real> Boussinesq<T> {
     /// ([`LineRow::kept`]), if kept. Given, the hydrostatic acceleration a_h of the right-hand
     /// side is the hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; not, the centred
     /// −g (K ∇h + ∇z_b). `steep` is the cell's distances to the nearest steep pair of the
-    /// breaking criterion ([`Breaking::steep_distances`] of the state).
+    /// breaking criterion ([`Breaking::steep_distances`] of the state). Inlined into pass 1,
+    /// its one caller (out of line it cost the soliton's step 2 % more instructions).
+    #[inline(always)]
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
         s: &StateRef<'_, T>,

@@ -1,13 +1,16 @@
 //! The storage of the correction: the view the solve works on ([`NhMut`]), the view its
 //! results are read through ([`NhRef`]), and the kernel's fixed-size storage ([`NhScratch`]).
 //!
-//! Per cell the solve keeps its fields ([`NhField`]), one factored row of each line's system
-//! ([`LineRow`], x rows row-major, y rows column-major), the two components of the acceleration
-//! (a_x row-major, a_y column-major: a during a solve, the correction D after it), the
-//! nonhydrostatic bed pressure and the distances of the breaking criterion's steep pairs; per
-//! line a work buffer. The stage rates a step carries from its first stage's solve to the
-//! second's are kept in the x rows, which hold no system between the solves. The host's grid
-//! owns the same arrays as `Vec`s and lends them as the same view.
+//! Per cell the solve keeps its fields ([`NhField`], the breaking criterion's steep-pair
+//! distances in their spare bytes), one factored row of each line's system ([`LineRow`], x rows
+//! row-major, y rows column-major), the two components of the acceleration (a_x row-major, a_y
+//! column-major: a during a solve, the correction D after it) and the nonhydrostatic bed
+//! pressure; per line a work buffer. What a solve needs only between two of its passes lives
+//! in storage that holds nothing else then: the stage rates a step carries from its first
+//! stage's solve to the second's, and P_Q from pass 1 to the factoring, in the x rows (no
+//! system in them then); p_Q from pass 1 to the bed pressure in the bed pressure's storage; the
+//! last x-sweep's terms of a_y, which the residual reads, in the x rows' right-hand side, read
+//! by then. The host's grid owns the same arrays as `Vec`s and lends them as the same view.
 
 use super::NhField;
 use super::lines::LineRow;
@@ -224,9 +227,9 @@ impl<T: Real> NhStore<T> for () {
     }
 }
 
-/// The kernel's storage of the correction for NX × NY cells: f32 86 bytes per cell, f64 170
-/// (the fields 40/80, the two lines' rows 32/64, a_x, a_y and p_nh 12/24, the steep pairs'
-/// distances 2), and a work buffer of three numbers per cell of a line.
+/// The kernel's storage of the correction for NX × NY cells: f32 76 bytes per cell, f64 152
+/// (the fields 32/64, the two lines' rows 32/64, a_x, a_y and p_nh 12/24), and a work buffer
+/// of three numbers per cell of a line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize> {
     fields: [[NhField<T>; NX]; NY],
