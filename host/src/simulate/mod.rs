@@ -287,6 +287,21 @@ pub fn flow_depth(initial_max_depth: f64, h_dry: f64) -> f64 {
     0.01_f64.min(0.01 * initial_max_depth).max(h_dry)
 }
 
+/// The peak `peak` (m/s) raised to the cell's [`flowing_speed`] where that is higher. Where
+/// |u|² is below peak² by more than its rounding can explain (a relative 1e-9) the speed's
+/// square root is not taken: |u| < peak then, and the peak is the same to the bit (most cells,
+/// most steps).
+#[inline]
+fn peak_speed(peak: f64, c: &Cell<f64>, flow_depth: f64, h_dry: f64) -> f64 {
+    if c.h > flow_depth {
+        let (u, v) = (velocity(c.hu, c.h, h_dry), velocity(c.hv, c.h, h_dry));
+        if u * u + v * v <= peak * peak * (1.0 - 1e-9) {
+            return peak;
+        }
+    }
+    peak.max(flowing_speed(c, flow_depth, h_dry))
+}
+
 /// The speed (m/s) of a cell deeper than `flow_depth`, else 0.
 fn flowing_speed(c: &Cell<f64>, flow_depth: f64, h_dry: f64) -> f64 {
     if c.h > flow_depth {
@@ -514,7 +529,7 @@ fn step_loop(
                         if c.h > *m {
                             *m = c.h;
                         }
-                        *s = s.max(flowing_speed(c, flow_depth, hd));
+                        *s = peak_speed(*s, c, flow_depth, hd);
                         *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, j * nx + i)));
                         if a.is_nan() && c.h > flow_depth {
                             *a = t;
