@@ -1,16 +1,60 @@
 //! Run-time choices of the scheme and the physics, as enums implementing the kernel's traits.
 
+use core::ops::ControlFlow;
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
-    Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Entraining, Executor,
-    FirstOrder, FrictionLaw, GeneralizedMinmod, Granular, Hll, Hllc, Hydrostatic, Minmod, MuI,
-    Muscl, NhMut, NhRef, Parts, Reconstruction, Riemann, Side, Stage, Superbee, VanLeer, Voellmy,
-    Water,
+    Advance, Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Entraining,
+    Executor, FirstOrder, FrictionLaw, GeneralizedMinmod, Granular, Hll, Hllc, Hydrostatic, Minmod,
+    Model, MuI, Muscl, NhMut, NhRef, Parts, Reconstruction, Riemann, Side, Stage, StepReport,
+    Storage, Superbee, VanLeer, Voellmy, Water,
 };
 use talus_kernel::{Error, Real};
 
 /// The config of a scene chosen at run time, in the scalar `T`: every part an enum.
 pub type AnyConfig<T> = Parts<T, AnyRiemann, AnyRecon, AnyEarth<T>, AnyBasal<T>, AnyDispersion<T>>;
+
+/// [`Model::advance_to`] of a model of run-time choices with its Riemann solver and
+/// reconstruction made types ([`Model::with_scheme`]): the step is compiled for the scene's
+/// pair, so that no face asks an enum which solver and which limiter it runs (that dispatch
+/// cost the 1-D Saint-Venant step 7.5 % of its instructions, `scripts/measure-speed`). The
+/// same operations as through the enums, to the bit. The earth pressure, friction and
+/// dispersive parts stay enums: each is asked once per cell, not per face and quantity.
+pub fn advance_to<T, G, S>(
+    model: &Model<AnyConfig<T>>,
+    grid: &mut G,
+    t_end: T,
+    budget: u64,
+    on_step: S,
+) -> Result<Advance<T>, Error>
+where
+    T: Real,
+    G: Storage<T>,
+    S: FnMut(&G, &StepReport<T>) -> ControlFlow<()>,
+{
+    let scheme = model.scheme();
+    let m = model.clone();
+    macro_rules! typed {
+        ($flux:expr, $($recon:pat => $r:expr),+) => {
+            match scheme.recon() {
+                $($recon => m.with_scheme($flux, $r).advance_to(grid, t_end, budget, on_step),)+
+            }
+        };
+    }
+    macro_rules! by_recon {
+        ($flux:expr) => {
+            typed!($flux,
+                AnyRecon::FirstOrder => FirstOrder,
+                AnyRecon::Minmod => Muscl(Minmod),
+                AnyRecon::VanLeer => Muscl(VanLeer),
+                AnyRecon::Superbee => Muscl(Superbee),
+                AnyRecon::GeneralizedMinmod => Muscl(GeneralizedMinmod))
+        };
+    }
+    match scheme.riemann() {
+        AnyRiemann::Hll => by_recon!(Hll),
+        AnyRiemann::Hllc => by_recon!(Hllc),
+    }
+}
 
 /// Which approximate Riemann solver.
 #[derive(

@@ -4,6 +4,7 @@
 
 use super::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRecon, AnyRiemann};
 use super::*;
+use core::ops::ControlFlow;
 use talus_kernel::fv::{
     Bc, Boundaries, Boussinesq, Config, Coulomb, Entraining, Granular, Grid, Hllc, Hydrostatic,
     Minmod, Model, Muscl, NhScratch, Physics, Scheme,
@@ -300,4 +301,62 @@ fn a_dispersive_model_needs_the_storage() {
     assert_eq!(g, before);
     let mut g = g.with_dispersion();
     assert!(m.step(&mut g, 0.01).is_ok());
+}
+
+/// `any::advance_to` runs the step compiled for the scene's solver and reconstruction; the
+/// model of enums, asked at every face, is the reference: for each of the ten pairs the same
+/// steps, clock and cells to the last bit.
+#[test]
+fn the_typed_step_of_each_solver_and_reconstruction_is_the_enums_step_to_the_bit() {
+    const NX: usize = 12;
+    const NY: usize = 8;
+    let zb: Vec<f64> = (0..NX * NY)
+        .map(|k| 0.3 - 0.05 * (k % NX) as f64 + 0.01 * (k / NX) as f64)
+        .collect();
+    let d = core::f64::consts::PI / 180.0;
+    let earth = Granular::from_angles(35.0 * d, 25.0 * d).unwrap();
+    let fric = Coulomb::new((25.0 * d).tan()).unwrap();
+    let bcs = Boundaries {
+        west: Bc::Wall,
+        east: Bc::Open,
+        south: Bc::Wall,
+        north: Bc::Open,
+    };
+    let recons = [
+        AnyRecon::FirstOrder,
+        AnyRecon::Minmod,
+        AnyRecon::VanLeer,
+        AnyRecon::Superbee,
+        AnyRecon::GeneralizedMinmod,
+    ];
+    for flux in [AnyRiemann::Hll, AnyRiemann::Hllc] {
+        for recon in recons {
+            let base = host_model(earth, fric, 1e-10, AnyDispersion::Hydrostatic, &bcs);
+            let m = Model::new(
+                Scheme::new(flux, recon, 0.45).unwrap(),
+                *base.physics(),
+                *base.dispersion(),
+                bcs.clone(),
+            );
+            let grid = || {
+                let mut g = HostGrid::new(NX, NY, 0.1, 0.1, zb.clone()).unwrap();
+                for j in 2..6 {
+                    for i in 1..5 {
+                        g.set(i, j, Cell::at_rest(0.2 + 0.01 * (i * j) as f64))
+                            .unwrap();
+                    }
+                }
+                g
+            };
+            let (mut a, mut b) = (grid(), grid());
+            let ra = m.advance_to(&mut a, 0.5, 10_000, |_, _| ControlFlow::Continue(()));
+            let rb =
+                super::any::advance_to(&m, &mut b, 0.5, 10_000, |_, _| ControlFlow::Continue(()));
+            let (ra, rb) = (ra.unwrap(), rb.unwrap());
+            assert_eq!((ra.steps, ra.t), (rb.steps, rb.t), "{flux:?} {recon:?}");
+            assert!(ra.steps > 10, "{flux:?} {recon:?}: {} steps", ra.steps);
+            assert_eq!(a.cells(), b.cells(), "{flux:?} {recon:?}");
+            assert!(a.cells().iter().any(|c| c.hu != 0.0), "nothing moved");
+        }
+    }
 }

@@ -546,10 +546,13 @@ fn step_loop(
             }
             ControlFlow::Continue(())
         };
-        let done = match built
-            .model
-            .advance_to(&mut built.grid, target, budget, on_step)
-        {
+        let done = match crate::fv::any::advance_to(
+            &built.model,
+            &mut built.grid,
+            target,
+            budget,
+            on_step,
+        ) {
             Ok(d) => d,
             Err(e) => {
                 // The step left the grid as it was before it: the last good state.

@@ -248,6 +248,30 @@ where
     F: FrictionLaw<T>,
     D: Dispersion<T>,
 {
+    /// The same model with the Riemann solver `riemann` and the reconstruction `recon` in
+    /// place of the scheme's: where a host chose them at run time (enums), the step is then
+    /// compiled for the pair it chose, the same operations as through the enums' dispatch, to
+    /// the bit.
+    pub fn with_scheme<R2: Riemann<T>, Rc2: Reconstruction<T>>(
+        self,
+        riemann: R2,
+        recon: Rc2,
+    ) -> Model<Parts<T, R2, Rc2, E, F, D>> {
+        Model {
+            scheme: Scheme {
+                riemann,
+                recon,
+                cfl: self.scheme.cfl,
+            },
+            phys: self.phys,
+            disp: self.disp,
+            bcs: self.bcs,
+            dt_max: self.dt_max,
+            active: self.active,
+            line: self.line,
+        }
+    }
+
     /// [`Self::new`] with the config [`Parts`] of the parts' own types (no type to name).
     pub fn of(
         scheme: Scheme<T, R, Rc>,
