@@ -350,7 +350,7 @@ impl<T: Real> Near<T> {
     #[inline(always)]
     fn new(c: LineCell<T>, hd: T) -> Self {
         Near {
-            c,
+            h: c.h,
             u: velocity(c.qn, c.h, hd),
             v: velocity(c.qt, c.h, hd),
             eta: c.h + c.z,
@@ -365,9 +365,9 @@ impl<T: Real> Own<T> {
         let rc = m.scheme.recon();
         if wet {
             let [eta, h, u, v] = rc.faces4(
-                [a.eta, a.c.h, a.u, a.v],
-                [b.eta, b.c.h, b.u, b.v],
-                [c.eta, c.c.h, c.u, c.v],
+                [a.eta, a.h, a.u, a.v],
+                [b.eta, b.h, b.u, b.v],
+                [c.eta, c.h, c.u, c.v],
             );
             Own {
                 k,
@@ -597,10 +597,10 @@ fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
             recon(a.eta, b.eta, c.eta)
         };
         if rule.margin {
-            return (b.c.h, eta, b.u, b.v);
+            return (b.h, eta, b.u, b.v);
         }
         return (
-            recon(a.c.h, b.c.h, c.c.h),
+            recon(a.h, b.h, c.h),
             eta,
             recon(a.u, b.u, c.u),
             recon(a.v, b.v, c.v),
@@ -609,13 +609,13 @@ fn face_values<T: Real, Rc: Reconstruction<T>, const EAST: bool>(
     let o = *s.own(slot);
     let eta = if own { b.eta } else { pick(o.eta) };
     if rule.margin {
-        return (b.c.h, eta, b.u, b.v);
+        return (b.h, eta, b.u, b.v);
     }
     // Not a margin: the four cells are wet, so the cell's own values hold h, u and v (`Own`
     // makes them wherever the cell and both neighbours are wet).
     match o.huv {
         Some([h, u, v]) => (pick(h), eta, pick(u), pick(v)),
-        None => (b.c.h, eta, b.u, b.v),
+        None => (b.h, eta, b.u, b.v),
     }
 }
 
@@ -640,9 +640,7 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRul
     let shore = Rc::SHORE_DIFFERS && rc.shore_differs() && {
         let (lo, hi) = [c0, c1, c2, c3]
             .iter()
-            .fold((T::MAX, T::ZERO), |(lo, hi), c| {
-                (lo.min(c.c.h), hi.max(c.c.h))
-            });
+            .fold((T::MAX, T::ZERO), |(lo, hi), c| (lo.min(c.h), hi.max(c.h)));
         lo < T::from_f64(SHORE_RATIO) * hi
     };
     // Only a face with a dry cell can give a wet side its own η (below).
@@ -666,8 +664,8 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRul
     let (wet_l, wet_r) = (s.wet & 0b0010 != 0, s.wet & 0b0100 != 0);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.
-    let first_l = wet_l && !wet_r && eta_r > eta_l - c1.c.h && c1.eta > eta_r;
-    let first_r = wet_r && !wet_l && eta_l > eta_r - c2.c.h && c2.eta > eta_l;
+    let first_l = wet_l && !wet_r && eta_r > eta_l - c1.h && c1.eta > eta_r;
+    let first_r = wet_r && !wet_l && eta_l > eta_r - c2.h && c2.eta > eta_l;
     FaceRule {
         margin,
         eta_first: (first_l, first_r),
@@ -731,7 +729,7 @@ pub(crate) fn face_flux<C: Config>(
         v: v_r,
         k: s.own(2).k,
     };
-    let (c1, c2) = (s.cell(1).c.h, s.cell(2).c.h);
+    let (c1, c2) = (s.cell(1).h, s.cell(2).h);
     let g = phys.g();
     let (f, speed) = m.scheme.riemann().flux(&left, &right, g);
     let half_g = g / C::T::from_u32(2);

@@ -4,15 +4,15 @@
 //! storage views ([`super::view`]) can lend a column cache without depending on the step's
 //! formulas.
 
-use super::cell::LineCell;
 use super::riemann::Face;
 use crate::Real;
 
-/// A cell of a face's stencil with what the faces read of it, made once: its normal and
-/// tangential velocities and its surface η = h + z_b.
+/// A cell of a face's stencil with what the faces read of it, made once: its depth, its normal
+/// and tangential velocities and its surface η = h + z_b (a stencil rolls these four along a
+/// line, not the cell's momenta and bed, which nothing reads after them).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Near<T> {
-    pub(crate) c: LineCell<T>,
+    pub(crate) h: T,
     pub(crate) u: T,
     pub(crate) v: T,
     pub(crate) eta: T,
@@ -77,9 +77,8 @@ pub struct Column<T> {
 
 impl<T: Real, const Y: bool> Default for Roll<T, Y> {
     fn default() -> Self {
-        let c = LineCell::default();
         let near = Near {
-            c,
+            h: T::ZERO,
             u: T::ZERO,
             v: T::ZERO,
             eta: T::ZERO,
