@@ -27,7 +27,7 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use talus_host::fv::HostGrid;
-use talus_host::fv::any::AnyConfig;
+use talus_host::fv::any::{self, AnyConfig};
 use talus_host::scene::{Scene, cases};
 use talus_kernel::fv::{Model, unobserved};
 
@@ -75,7 +75,7 @@ fn goal(id: &'static str, scene: Scene, base: &Path, spin_up: f64, threads: usiz
         .num_threads(threads)
         .build()
         .expect("a pool");
-    pool.install(|| model.advance_to(&mut start, spin_up, 1_000_000, unobserved))
+    pool.install(|| any::advance_to(&model, &mut start, spin_up, 1_000_000, unobserved))
         .expect("the spin-up");
     Goal {
         id,
@@ -86,10 +86,12 @@ fn goal(id: &'static str, scene: Scene, base: &Path, spin_up: f64, threads: usiz
     }
 }
 
+/// [`STEPS`] steps as `talus run` takes them: the step compiled for the scene's solver and
+/// reconstruction (`talus_host::fv::any::advance_to`), each at most the CFL's.
 fn steps(m: &Model<AnyConfig<f64>>, g: &mut HostGrid<f64>) {
-    for _ in 0..STEPS {
-        black_box(m.step(g, 1.0).expect("a step"));
-    }
+    let t_end = g.time() + 1e3;
+    let done = any::advance_to(m, g, t_end, STEPS as u64, unobserved).expect("the steps");
+    assert_eq!(black_box(done).steps, STEPS as u64);
 }
 
 fn main() {
