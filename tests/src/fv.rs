@@ -15,7 +15,7 @@ use talus_host::fv::HostGrid;
 use talus_host::fv::any::AnyConfig;
 use talus_host::scene::{Built, Scene};
 use talus_kernel::fv::{
-    Cell, Config, ErodibleStore, Grid, Model, NhStore, StepReport, Stop, Storage,
+    Cell, ColumnStore, Config, ErodibleStore, Grid, Model, NhStore, StepReport, Stop, Storage,
 };
 use talus_kernel::{Error, Real};
 
@@ -85,8 +85,14 @@ impl<T: Real> Cells for HostGrid<T> {
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>> Cells
-    for Grid<T, NX, NY, S, B>
+impl<
+    T: Real,
+    const NX: usize,
+    const NY: usize,
+    S: NhStore<T>,
+    B: ErodibleStore<T>,
+    W: ColumnStore<T>,
+> Cells for Grid<T, NX, NY, S, B, W>
 {
     type T = T;
     fn size(&self) -> (usize, usize) {

@@ -446,6 +446,13 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     if *boussinesq {
         uses.push("NhScratch");
     }
+    // A grid more than one row wide keeps its column cache: each column's y faces rolled from
+    // row to row (about 220 B per column in f32, for a quarter to a half of the y faces'
+    // instructions); a single row has no y faces to roll.
+    let columns = built.grid.size().1 > 1;
+    if columns {
+        uses.push("Columns");
+    }
     let b = &scene.boundaries;
     if [&b.west, &b.east, &b.south, &b.north]
         .iter()
@@ -512,17 +519,17 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w, "pub type Scratch = {scratch_ty};");
     let _ = writeln!(
         w,
-        "/// The scene's grid: state, bed, the step's work arrays and the dispersive part's \
-         storage."
+        "/// The scene's grid: state, bed, the step's work arrays{} and the dispersive part's \
+         storage.",
+        if columns { ", its column cache" } else { "" }
     );
-    if *entrains {
-        let _ = writeln!(
-            w,
-            "pub type SceneGrid = Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>>;"
-        );
-    } else {
-        let _ = writeln!(w, "pub type SceneGrid = Grid<T, NX, NY, Scratch>;");
-    }
+    let grid_ty = match (*entrains, columns) {
+        (true, true) => "Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>, Columns<T, NX>>",
+        (true, false) => "Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>>",
+        (false, true) => "Grid<T, NX, NY, Scratch, (), Columns<T, NX>>",
+        (false, false) => "Grid<T, NX, NY, Scratch>",
+    };
+    let _ = writeln!(w, "pub type SceneGrid = {grid_ty};");
     let _ = writeln!(w);
     let _ = writeln!(w, "/// The scene's choice of every part of the model.");
     let _ = writeln!(w, "pub struct Scene;");

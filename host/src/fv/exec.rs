@@ -38,8 +38,6 @@ impl Default for Rayon {
 }
 
 impl Executor for Rayon {
-    const COLUMN_CACHE: bool = true;
-
     fn run<D, W, R, P, J>(self, data: D, work: &mut [W], pass: &P, join: &J) -> R
     where
         D: Lines,

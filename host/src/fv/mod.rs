@@ -19,9 +19,7 @@ pub use nh::{HostNhScratch, NhCarried};
 
 use serde::{Deserialize, Serialize};
 
-use talus_kernel::fv::{
-    Arrays, Cell, Column, Face, GridMut, NhMut, NhRef, NhStore, Storage, check_cell,
-};
+use talus_kernel::fv::{Arrays, Cell, Column, GridMut, NhMut, NhRef, NhStore, Storage, check_cell};
 use talus_kernel::{Error, Real, limits};
 
 /// A grid of `nx` × `ny` cells of size `dx` × `dy` (m) with its bed, state, time, the step's
@@ -39,7 +37,6 @@ pub struct HostGrid<T> {
     zb: Vec<T>,
     start: Vec<Cell<T>>,
     rate: Vec<[T; 3]>,
-    faces: Vec<Face<T>>,
     columns: Vec<Column<T>>,
     spans: Vec<[usize; 2]>,
     solid: Vec<bool>,
@@ -82,7 +79,6 @@ impl<T: Real> HostGrid<T> {
             zb,
             start: vec![Cell::default(); n],
             rate: vec![[T::ZERO; 3]; n],
-            faces: vec![Face::default(); nx],
             columns: vec![Column::default(); nx],
             spans: vec![[0, nx]; ny],
             solid: Vec::new(),
@@ -365,7 +361,9 @@ impl<T: Real> Storage<T> for HostGrid<T> {
             solid: &self.solid,
             start: &mut self.start,
             rate: &mut self.rate,
-            faces: &mut self.faces,
+            // The column cache takes the face row's place (the rates pass's work), and a line
+            // has no y faces to keep.
+            faces: &mut [],
             columns: &mut self.columns,
             erodible: &mut self.erodible,
             spans: &mut self.spans,

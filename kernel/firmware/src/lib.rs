@@ -15,7 +15,9 @@ pub mod station_demo;
 
 pub use protocol::*;
 
-use talus_kernel::fv::{Config, ErodibleStore, Grid, Model, NhStore, Stop, unobserved};
+use talus_kernel::fv::{
+    ColumnStore, Config, ErodibleStore, Grid, Model, NhStore, Stop, unobserved,
+};
 
 /// What [`protocol`] needs of the Cortex-M4F: semihosting output and exit, the main stack
 /// pointer.
@@ -53,9 +55,9 @@ mod hostio {
 /// that storage alone), `scene_stack_at_step_bytes N` (the stack in use where the steps begin:
 /// the callers' frames) and the region of the steps, counted per cell update. `true` if every step succeeded and, with walls all round, the volume stayed within
 /// its rounding bound (steps + cells) ε V0 of the start.
-pub fn run_scene<C, S, B, const NX: usize, const NY: usize>(
+pub fn run_scene<C, S, B, W, const NX: usize, const NY: usize>(
     name: &str,
-    grid: &mut Grid<f32, NX, NY, S, B>,
+    grid: &mut Grid<f32, NX, NY, S, B, W>,
     model: &Model<C>,
     t_end: f32,
     steps: usize,
@@ -64,19 +66,20 @@ where
     C: Config<T = f32>,
     S: NhStore<f32>,
     B: ErodibleStore<f32>,
+    W: ColumnStore<f32>,
 {
     Line::new("scene").text(name).end();
     // The stack in use when stepping starts: the callers' frames.
     let entry = stack_in_use();
     // The flow's volume and what is left to erode: their sum is what the walls keep.
-    let total = |g: &Grid<f32, NX, NY, S, B>| {
+    let total = |g: &Grid<f32, NX, NY, S, B, W>| {
         let (dx, dy) = g.spacing();
         g.volume() + g.erodible().iter().fold(0.0, |a, &e| a + e) * dx * dy
     };
     let v0 = total(grid);
     let mut retries = 0u64;
     let mut regions = Regions::new();
-    let count = |_: &Grid<f32, NX, NY, S, B>, r: &talus_kernel::fv::StepReport<f32>| {
+    let count = |_: &Grid<f32, NX, NY, S, B, W>, r: &talus_kernel::fv::StepReport<f32>| {
         retries += u64::from(r.retries);
         unobserved(&(), r)
     };
@@ -96,7 +99,7 @@ where
         .end();
     Line::new("scene_volume").f32(v0).f32(v1).end();
     Line::new("scene_bytes")
-        .uint(core::mem::size_of::<Grid<f32, NX, NY, S, B>>() as u64)
+        .uint(core::mem::size_of::<Grid<f32, NX, NY, S, B, W>>() as u64)
         .uint(core::mem::size_of::<S>() as u64)
         .end();
     Line::new("scene_stack_at_step_bytes")

@@ -152,11 +152,6 @@ impl<D: Lines> Lines for Spanned<'_, D> {
 /// their results with `join`. `join` must be associative and commutative (a maximum, a sum of
 /// integers, a logical and) so that the result does not depend on the strips.
 pub trait Executor: Copy + Default + Send + Sync {
-    /// Whether the step uses a storage's column cache ([`super::Column`]) where it lends one.
-    /// [`Serial`], the device's executor, says no, so that a firmware build carries one way of
-    /// making the y faces (its grids lend no cache: a column's roll would cost its size in
-    /// every column of RAM, and the second way its code in flash).
-    const COLUMN_CACHE: bool = false;
     /// Runs `pass` over the strips of `data` (see the trait's documentation).
     fn run<D, W, R, P, J>(self, data: D, work: &mut [W], pass: &P, join: &J) -> R
     where

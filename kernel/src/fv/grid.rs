@@ -6,6 +6,7 @@ use super::exec::Serial;
 use super::model::Storage;
 use super::nh::{NhMut, NhRef, NhStore};
 use super::riemann::Face;
+use super::stencil::{Column, ColumnStore};
 use super::view::{Arrays, GridMut};
 use crate::{Error, Real, limits};
 
@@ -18,9 +19,11 @@ use crate::{Error, Real, limits};
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
 /// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 44 NX bytes and 2 NY + a few words: the
 /// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
-/// faces ([`super::Face`]) and the active region's span of each row ([`super::step`]).
+/// faces ([`super::Face`]) and the active region's span of each row ([`super::step`]), and,
+/// with `W` = [`Columns`](super::Columns), the column cache (about 220 NX bytes in f32: each column's y faces
+/// rolled from row to row as a row's x faces are, [`ColumnStore`]).
 #[derive(Debug, PartialEq)]
-pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
+pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = (), W = ()> {
     cells: [[Cell<T>; NX]; NY],
     zb: [[T; NX]; NY],
     start: [[Cell<T>; NX]; NY],
@@ -34,13 +37,14 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = ()> {
     t: T,
     nh: S,
     erodible: B,
+    columns: W,
 }
 
 /// `clone_from` copies field by field into the grid it is given, so that a firmware's working
 /// copy (the station's, every reading) is made in place: the derived one built the whole grid
 /// as a temporary on the stack first.
-impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone> Clone
-    for Grid<T, NX, NY, S, B>
+impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone, W: Clone> Clone
+    for Grid<T, NX, NY, S, B, W>
 {
     fn clone(&self) -> Self {
         Grid {
@@ -57,6 +61,7 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone> Clone
             t: self.t,
             nh: self.nh.clone(),
             erodible: self.erodible.clone(),
+            columns: self.columns.clone(),
         }
     }
 
@@ -74,11 +79,18 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone> Clone
         self.t = src.t;
         self.nh.clone_from(&src.nh);
         self.erodible.clone_from(&src.erodible);
+        self.columns.clone_from(&src.columns);
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>>
-    Grid<T, NX, NY, S, B>
+impl<
+    T: Real,
+    const NX: usize,
+    const NY: usize,
+    S: NhStore<T>,
+    B: ErodibleStore<T>,
+    W: ColumnStore<T>,
+> Grid<T, NX, NY, S, B, W>
 {
     const SIZE_OK: () = assert!(NX > 0 && NY > 0, "a grid has at least one cell");
 
@@ -112,6 +124,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             t: T::ZERO,
             nh: S::BLANK,
             erodible: B::BLANK,
+            columns: W::BLANK,
         }
     }
 
@@ -133,6 +146,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             row.fill([T::ZERO; 3]);
         }
         self.faces.fill(Face::default());
+        self.columns.columns().fill(Column::ZERO);
         self.spans.fill([0, NX]);
         for row in self.solid.iter_mut() {
             row.fill(false);
@@ -298,8 +312,14 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<T>> Storage<T>
-    for Grid<T, NX, NY, S, B>
+impl<
+    T: Real,
+    const NX: usize,
+    const NY: usize,
+    S: NhStore<T>,
+    B: ErodibleStore<T>,
+    W: ColumnStore<T>,
+> Storage<T> for Grid<T, NX, NY, S, B, W>
 {
     type Exec = Serial;
 
@@ -320,7 +340,7 @@ impl<T: Real, const NX: usize, const NY: usize, S: NhStore<T>, B: ErodibleStore<
             start: self.start.as_flattened_mut(),
             rate: self.rate.as_flattened_mut(),
             faces: &mut self.faces,
-            columns: &mut [],
+            columns: self.columns.columns(),
             erodible: self.erodible.depths_mut(),
             spans: &mut self.spans,
         };

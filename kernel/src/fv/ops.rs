@@ -73,13 +73,15 @@
 //! middle two, their earth pressure coefficient and their reconstructed values at both faces
 //! ([`Own`]: one limiter per quantity serves the cell's west and east face). The faces of a line
 //! roll one stencil along it ([`Roll`]): each cell is fetched and prepared once per stage for
-//! its x faces, and, where the storage lends a column cache ([`super::Column`], the host's
-//! grids), once for its y faces, the column's roll kept from one row to the next. Without the
-//! cache (the kernel's fixed-size grids: a roll per column would cost its size in every column
-//! of RAM) a y face builds its stencil from its four cells, to the same bits. Measured with
-//! `scripts/measure-speed` (instructions per cell-step): the 1-D Saint-Venant case 2,677 →
-//! 1,698 (the row's roll), `avakot-release.toml` 283 → 159 per grid cell-step (the column
-//! cache: 196 without). Where a stencil holds a solid cell the face is made by the wall's rule
+//! its x faces, and, where the storage lends a column cache ([`super::Column`]: the host's
+//! grids, the kernel's with [`super::Columns`]), once for its y faces, the column's roll kept
+//! from one row to the next. Without the cache (a kernel grid that spares its RAM, about 220 B
+//! per column in f32) a y face builds its stencil from its four cells, to the same bits.
+//! Measured with `scripts/measure-speed` (instructions per cell-step): the 1-D Saint-Venant
+//! case 2,677 → 1,698 (the row's roll), `avakot-release.toml` 283 → 159 per grid cell-step (the
+//! column cache: 196 without); with `scripts/measure-firmware` (per cell update, M4F), the
+//! cache took the Voellmy scene 1,756 → 1,506, the granular Boussinesq one 5,713 → 5,421 and
+//! the first-order water one 2,973 → 2,951. Where a stencil holds a solid cell the face is made by the wall's rule
 //! below (`line_face`); elsewhere a cell is the line's own or an edge's ghost, whoever asks.
 //!
 //! The stencil's parts are inlined always and written out (no loop over the four cells, no

@@ -62,11 +62,11 @@ pub struct Roll<T, const Y: bool> {
     pub(crate) rest: u8,
 }
 
-/// One column of the rates pass's work row: the south face of the row being done, and, in the
-/// host's column cache, the column's y [`Roll`], kept from one row to the next so that each cell
-/// of the column is fetched and prepared once for its y faces ([`super::step`]). A storage that
-/// lends no column cache (the kernel's fixed-size grid: a roll per column costs its size in
-/// every column of a firmware grid) has its y faces made one by one, to the same bits.
+/// One column of the rates pass's work row: the south face of the row being done, and, in a
+/// column cache ([`ColumnStore`]), the column's y [`Roll`], kept from one row to the next so
+/// that each cell of the column is fetched and prepared once for its y faces
+/// ([`super::step`]). A storage that lends no column cache has its y faces made one by one, to
+/// the same bits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Column<T> {
     /// The south face of the row being done.
@@ -75,8 +75,9 @@ pub struct Column<T> {
     pub(crate) roll: Roll<T, true>,
 }
 
-impl<T: Real, const Y: bool> Default for Roll<T, Y> {
-    fn default() -> Self {
+impl<T: Real, const Y: bool> Roll<T, Y> {
+    /// A zeroed roll, as a constant (a firmware grid's column cache is made at compile time).
+    pub(crate) const ZERO: Self = {
         let near = Near {
             h: T::ZERO,
             u: T::ZERO,
@@ -101,15 +102,56 @@ impl<T: Real, const Y: bool> Default for Roll<T, Y> {
             solid: 0,
             rest: 0,
         }
+    };
+}
+
+impl<T: Real, const Y: bool> Default for Roll<T, Y> {
+    fn default() -> Self {
+        Self::ZERO
     }
+}
+
+impl<T: Real> Column<T> {
+    /// A zeroed column, as a constant.
+    pub const ZERO: Self = Column {
+        south: Face::ZERO,
+        roll: Roll::ZERO,
+    };
 }
 
 impl<T: Real> Default for Column<T> {
     fn default() -> Self {
-        Column {
-            south: Face::ZERO,
-            roll: Roll::default(),
-        }
+        Self::ZERO
+    }
+}
+
+/// Where a grid keeps its column cache ([`Column`], one per column): `()` keeps none (its y
+/// faces are made one by one, from their four cells), [`Columns`] one per column of a grid
+/// `NX` cells wide. A storage type of the kernel's [`super::Grid`], chosen at compile time: the
+/// cache costs `size_of::<Column<T>>()` per column of RAM (220 B in f32) and spares a 2-D scene
+/// a quarter to a half of its y faces' instructions (`scripts/measure-firmware`).
+pub trait ColumnStore<T: Real> {
+    /// An empty cache, as a constant (a firmware's grid is made at compile time).
+    const BLANK: Self;
+    /// The cache, one [`Column`] per column (empty: none).
+    fn columns(&mut self) -> &mut [Column<T>];
+}
+
+impl<T: Real> ColumnStore<T> for () {
+    const BLANK: Self = ();
+    fn columns(&mut self) -> &mut [Column<T>] {
+        &mut []
+    }
+}
+
+/// The column cache of a grid `NX` cells wide ([`ColumnStore`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Columns<T, const NX: usize>([Column<T>; NX]);
+
+impl<T: Real, const NX: usize> ColumnStore<T> for Columns<T, NX> {
+    const BLANK: Self = Columns([Column::ZERO; NX]);
+    fn columns(&mut self) -> &mut [Column<T>] {
+        &mut self.0
     }
 }
 

@@ -30,9 +30,8 @@
 //! values do not depend on the strips: kernel and host agree to the last bit. A face is
 //! reconstructed once per stage, its rule and face values with it: the flux and the bed source
 //! of the cells on both sides read them ([`super::Face`]). The x faces of a row roll one stencil
-//! along it, and where the storage lends a column cache and the executor takes it
-//! ([`super::Column`], [`Executor::COLUMN_CACHE`]: the host's) each column's y faces roll from
-//! row to row, so that each cell is prepared once per stage for each axis (`super::ops`, each
+//! along it, and where the storage lends a column cache ([`super::Column`]: the host's grids,
+//! the kernel's with [`super::Columns`]) each column's y faces roll from row to row, so that each cell is prepared once per stage for each axis (`super::ops`, each
 //! face once, each cell once); a column's roll is trusted only where the row below in the same
 //! strip computed its north face, and made afresh elsewhere.
 //!
@@ -531,7 +530,7 @@ impl<C: Config> Model<C> {
         let nx = st.nx;
         let data = Spanned::new(Rows::new(rate, nx), spans);
         let join = |a: C::T, b: C::T| a.max(b);
-        if X::COLUMN_CACHE && !self.is_line(st.ny) && columns.len() >= nx {
+        if !self.is_line(st.ny) && columns.len() >= nx {
             let strip = |first, data, work: &mut [Column<C::T>]| {
                 self.rates_strip(st, (t, accumulate), first, data, work)
             };
@@ -574,7 +573,7 @@ impl<C: Config> Model<C> {
             }
             let k0 = dj.saturating_mul(nx);
             let cells = k0.saturating_add(lo)..k0.saturating_add(hi);
-            let (Some(row), Some(south)) = (rows.get_mut(cells), south.get_mut(lo..hi)) else {
+            let Some(row) = rows.get_mut(cells) else {
                 continue;
             };
             below = [lo, hi];
@@ -595,6 +594,10 @@ impl<C: Config> Model<C> {
                 }
                 continue;
             }
+            // The work row's columns of the span (a line needs none).
+            let Some(south) = south.get_mut(lo..hi) else {
+                continue;
+            };
             for (i, w) in (lo..).zip(south.iter_mut()) {
                 if !(done[0] <= i && i < done[1]) {
                     // Afresh: a column's roll starts at this row's south face.

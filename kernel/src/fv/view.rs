@@ -102,8 +102,8 @@ impl<'a, T: Real> StateRef<'a, T> {
     }
 }
 
-/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`),
-/// `columns` (at least `nx`, or empty), `spans` (`ny`),
+/// The arrays a storage lends to a step, each `nx * ny` long but `faces` (at least `nx`, or
+/// empty beside a column cache), `columns` (at least `nx`, or empty), `spans` (`ny`),
 /// `solid` (`nx * ny`, or empty where no cell is solid) and `erodible` (`nx * ny`, or empty).
 #[derive(Debug)]
 pub struct Arrays<'a, T> {
@@ -119,7 +119,8 @@ pub struct Arrays<'a, T> {
     pub start: &'a mut [Cell<T>],
     /// Work: the rate of the state.
     pub rate: &'a mut [[T; 3]],
-    /// Work: one row of faces (their fluxes and face values, [`Face`]).
+    /// Work: one row of faces (their fluxes and face values, [`Face`]) where the storage lends
+    /// no column cache (empty beside one: the cache holds the row, and a line has no y faces).
     pub faces: &'a mut [Face<T>],
     /// Work: the column cache of the rates pass ([`Column`]: a row of faces and each column's y
     /// roll), or empty: a storage with one (at least `nx` long) has each cell fetched and
@@ -195,7 +196,7 @@ impl<'a, T: Real> GridMut<'a, T> {
                 provided: arrays.columns.len(),
             });
         }
-        if arrays.faces.len() < nx {
+        if arrays.columns.is_empty() && arrays.faces.len() < nx {
             return Err(Error::Storage {
                 what: "face row",
                 needed: nx,

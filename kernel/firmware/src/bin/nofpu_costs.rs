@@ -40,14 +40,18 @@ use talus_firmware::{
     Bits, Line, Regions, exit, free_ram, paint_stack, report_stack, stack_high_water,
 };
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Config, ConstantK, Dispersion, EarthPressureLaw, FirstOrder, FrictionLaw,
-    Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
+    Bc, Boundaries, Cell, Columns, Config, ConstantK, Dispersion, EarthPressureLaw, FirstOrder,
+    FrictionLaw, Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
     Reconstruction, Riemann, Scheme, Voellmy, Water,
 };
 use talus_kernel::ode::Rk4;
 use talus_kernel::scalar::Fx32;
 use talus_kernel::steady::{HumpPoint, Shooting};
 use talus_kernel::{Error, Real};
+
+/// The two scenes' grid (`SceneGrid`: no dispersive or erodible storage, a column cache) in
+/// any scalar.
+type SceneGridIn<U, const NX: usize, const NY: usize> = Grid<U, NX, NY, (), (), Columns<U, NX>>;
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the steps here use its grid and model
@@ -310,8 +314,8 @@ where
 
 /// Makes `dst` the grid `src` (f32) in the scalar `U`: spacing, bed, solid cells, state, time.
 fn grid_in<U: Real, const NX: usize, const NY: usize>(
-    src: &Grid<f32, NX, NY>,
-    dst: &mut Grid<U, NX, NY>,
+    src: &SceneGridIn<f32, NX, NY>,
+    dst: &mut SceneGridIn<U, NX, NY>,
 ) -> Result<(), Error> {
     let (dx, dy) = src.spacing();
     let mut zb = [[U::ZERO; NX]; NY];
@@ -342,7 +346,7 @@ fn grid_in<U: Real, const NX: usize, const NY: usize>(
 /// `NAME-SCALAR-step`; `Some(v0, v1)` (the volumes before and after, m³) if every step took Δt.
 fn steps<C: Config, const NX: usize, const NY: usize>(
     name: &str,
-    grid: &mut Grid<C::T, NX, NY>,
+    grid: &mut SceneGridIn<C::T, NX, NY>,
     model: &Model<C>,
     dt: f64,
     regions: &mut Regions,
@@ -382,8 +386,8 @@ fn volume_kept<T: Real + Bits>(name: &str, (v0, v1): (T, T), bound: f64) -> bool
 
 /// The largest |h − h_f32| over the cells (m).
 fn largest_difference<U: Real, const NX: usize, const NY: usize>(
-    a: &Grid<U, NX, NY>,
-    b: &Grid<f32, NX, NY>,
+    a: &SceneGridIn<U, NX, NY>,
+    b: &SceneGridIn<f32, NX, NY>,
 ) -> f64 {
     let mut worst = 0.0_f64;
     for (ra, rb) in a.cells().iter().zip(b.cells()) {
@@ -400,10 +404,10 @@ fn largest_difference<U: Real, const NX: usize, const NY: usize>(
 /// depths agree with f32's within [`AGREE`].
 fn scene_in<U, C, const NX: usize, const NY: usize>(
     name: &str,
-    init: fn(&mut Grid<f32, NX, NY>) -> Result<(), Error>,
+    init: fn(&mut SceneGridIn<f32, NX, NY>) -> Result<(), Error>,
     model: &Model<C>,
     dt: f64,
-    (narrow, wide): (&mut Grid<f32, NX, NY>, &mut Grid<U, NX, NY>),
+    (narrow, wide): (&mut SceneGridIn<f32, NX, NY>, &mut SceneGridIn<U, NX, NY>),
     regions: &mut Regions,
 ) -> bool
 where
@@ -454,7 +458,10 @@ where
 /// divided by Δx and Δy (two roundings each, scaled by Δt/2 ≪ 1) and whose product rounds once:
 /// well under 4 ε per cell update. The volume Σ h Δx Δy rounds twice more, so the bound is
 /// 4 · steps · cells · ε Δx Δy + ε.
-fn volume_bound<T: Real, const NX: usize, const NY: usize>(grid: &Grid<T, NX, NY>, v0: T) -> f64 {
+fn volume_bound<T: Real, const NX: usize, const NY: usize>(
+    grid: &SceneGridIn<T, NX, NY>,
+    v0: T,
+) -> f64 {
     let cells = (NX * NY) as f64;
     let eps = T::EPSILON.to_f64();
     if T::NAME == Fx32::NAME {
@@ -468,10 +475,10 @@ fn volume_bound<T: Real, const NX: usize, const NY: usize>(grid: &Grid<T, NX, NY
 /// The f32 run of a scene: the module's grid and model, [`STEPS`] steps measured.
 fn scene_f32<C: Config<T = f32>, const NX: usize, const NY: usize>(
     name: &str,
-    init: fn(&mut Grid<f32, NX, NY>) -> Result<(), Error>,
+    init: fn(&mut SceneGridIn<f32, NX, NY>) -> Result<(), Error>,
     model: &Model<C>,
     dt: f64,
-    grid: &mut Grid<f32, NX, NY>,
+    grid: &mut SceneGridIn<f32, NX, NY>,
     regions: &mut Regions,
 ) -> bool {
     if init(grid).is_err() {
@@ -491,8 +498,8 @@ fn scene_f32<C: Config<T = f32>, const NX: usize, const NY: usize>(
 /// the two scenes share (both are 32 × 16 cells with no dispersive or erodible storage: their
 /// `SceneGrid` is one type). About 22 KB + 2 × 44 KB of the 128 KiB of RAM.
 static mut NARROW: water::SceneGrid = water::SceneGrid::blank();
-static mut FIXED: Grid<Fx32, { water::NX }, { water::NY }> = Grid::blank();
-static mut DOUBLE: Grid<f64, { water::NX }, { water::NY }> = Grid::blank();
+static mut FIXED: SceneGridIn<Fx32, { water::NX }, { water::NY }> = Grid::blank();
+static mut DOUBLE: SceneGridIn<f64, { water::NX }, { water::NY }> = Grid::blank();
 
 #[cfg_attr(target_arch = "arm", cortex_m_rt::entry)]
 #[cfg_attr(target_arch = "riscv32", riscv_rt::entry)]

@@ -5,7 +5,7 @@
 //! physics are types, so a build compiles only the kernel's parts this scene uses.
 
 use talus_kernel::Error;
-use talus_kernel::fv::{Bc, Boundaries, Cell, Config, ConstantK, Entraining, Erodible, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Voellmy};
+use talus_kernel::fv::{Bc, Boundaries, Cell, Columns, Config, ConstantK, Entraining, Erodible, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Voellmy};
 
 /// The scalar of the tables and of the arithmetic.
 pub type T = f32;
@@ -40,8 +40,8 @@ pub type Friction = Entraining<Voellmy<T>, T>;
 pub type Disp = Hydrostatic;
 /// The storage of the dispersive part.
 pub type Scratch = ();
-/// The scene's grid: state, bed, the step's work arrays and the dispersive part's storage.
-pub type SceneGrid = Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>>;
+/// The scene's grid: state, bed, the step's work arrays, its column cache and the dispersive part's storage.
+pub type SceneGrid = Grid<T, NX, NY, Scratch, Erodible<T, NX, NY>, Columns<T, NX>>;
 
 /// The scene's choice of every part of the model.
 pub struct Scene;

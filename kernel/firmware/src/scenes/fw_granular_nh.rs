@@ -5,7 +5,7 @@
 //! physics are types, so a build compiles only the kernel's parts this scene uses.
 
 use talus_kernel::Error;
-use talus_kernel::fv::{Bc, Boundaries, Boussinesq, Cell, Config, Coulomb, Granular, Grid, Hllc, Minmod, Model, Muscl, NhScratch, Physics, Scheme};
+use talus_kernel::fv::{Bc, Boundaries, Boussinesq, Cell, Columns, Config, Coulomb, Granular, Grid, Hllc, Minmod, Model, Muscl, NhScratch, Physics, Scheme};
 
 /// The scalar of the tables and of the arithmetic.
 pub type T = f32;
@@ -40,8 +40,8 @@ pub type Friction = Coulomb<T>;
 pub type Disp = Boussinesq<T>;
 /// The storage of the dispersive part.
 pub type Scratch = NhScratch<T, NX, NY>;
-/// The scene's grid: state, bed, the step's work arrays and the dispersive part's storage.
-pub type SceneGrid = Grid<T, NX, NY, Scratch>;
+/// The scene's grid: state, bed, the step's work arrays, its column cache and the dispersive part's storage.
+pub type SceneGrid = Grid<T, NX, NY, Scratch, (), Columns<T, NX>>;
 
 /// The scene's choice of every part of the model.
 pub struct Scene;
