@@ -453,6 +453,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     if columns {
         uses.push("Columns");
     }
+    uses.push("ColumnStore");
     let b = &scene.boundaries;
     if [&b.west, &b.east, &b.south, &b.north]
         .iter()
@@ -567,11 +568,18 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
         w,
         "/// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the \
          grid\n/// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0 (and the \
-         erodible\n/// depths [`E`] where the scene entrains)."
+         erodible\n/// depths [`E`] where the scene entrains), with any column cache ([`SceneGrid`]'s, or \
+         none)."
     );
+    let erodible_ty = if *entrains {
+        "Erodible<T, NX, NY>"
+    } else {
+        "()"
+    };
     let _ = writeln!(
         w,
-        "pub fn init(grid: &mut SceneGrid) -> Result<(), Error> {{\n    \
+        "pub fn init<W: ColumnStore<T>>(\n    grid: &mut Grid<T, NX, NY, Scratch, {erodible_ty}, W>,\n) \
+         -> Result<(), Error> {{\n    \
          grid.reset(DX, DY, &ZB)?;\n    \
          for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {{\n        \
          for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {{\n            \

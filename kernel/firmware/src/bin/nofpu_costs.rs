@@ -40,8 +40,8 @@ use talus_firmware::{
     Bits, Line, Regions, exit, free_ram, paint_stack, report_stack, stack_high_water,
 };
 use talus_kernel::fv::{
-    Bc, Boundaries, Cell, Columns, Config, ConstantK, Dispersion, EarthPressureLaw, FirstOrder,
-    FrictionLaw, Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
+    Bc, Boundaries, Cell, Config, ConstantK, Dispersion, EarthPressureLaw, FirstOrder, FrictionLaw,
+    Frictionless, Grid, Hll, Hllc, Hydrostatic, Minmod, Model, Muscl, Parts, Physics,
     Reconstruction, Riemann, Scheme, Voellmy, Water,
 };
 use talus_kernel::ode::Rk4;
@@ -49,9 +49,11 @@ use talus_kernel::scalar::Fx32;
 use talus_kernel::steady::{HumpPoint, Shooting};
 use talus_kernel::{Error, Real};
 
-/// The two scenes' grid (`SceneGrid`: no dispersive or erodible storage, a column cache) in
-/// any scalar.
-type SceneGridIn<U, const NX: usize, const NY: usize> = Grid<U, NX, NY, (), (), Columns<U, NX>>;
+/// The two scenes' grid in any scalar: no dispersive or erodible storage, and none of the
+/// column cache their `SceneGrid` keeps (the caches of the f64 and fixed-point grids, 14 KB
+/// each, do not fit beside them in the RISC-V board's RAM; the counts of every scalar are of the
+/// same step, y faces made one by one).
+type SceneGridIn<U, const NX: usize, const NY: usize> = Grid<U, NX, NY>;
 
 #[rustfmt::skip]
 #[allow(dead_code)] // the module is the whole scene; the steps here use its grid and model
@@ -495,9 +497,9 @@ fn scene_f32<C: Config<T = f32>, const NX: usize, const NY: usize>(
 
 /// The grids of the runs, made at compile time in `.bss` (no copy of them on the stack; a blank
 /// grid built at run time would be one): the f32 grid and one grid in each other scalar, which
-/// the two scenes share (both are 32 × 16 cells with no dispersive or erodible storage: their
-/// `SceneGrid` is one type). About 22 KB + 2 × 44 KB of the 128 KiB of RAM.
-static mut NARROW: water::SceneGrid = water::SceneGrid::blank();
+/// the two scenes share (both are 32 × 16 cells with no dispersive or erodible storage,
+/// [`SceneGridIn`]). About 22 KB + 2 × 44 KB of the 128 KiB of RAM.
+static mut NARROW: SceneGridIn<f32, { water::NX }, { water::NY }> = Grid::blank();
 static mut FIXED: SceneGridIn<Fx32, { water::NX }, { water::NY }> = Grid::blank();
 static mut DOUBLE: SceneGridIn<f64, { water::NX }, { water::NY }> = Grid::blank();
 

@@ -5,7 +5,7 @@
 //! physics are types, so a build compiles only the kernel's parts this scene uses.
 
 use talus_kernel::Error;
-use talus_kernel::fv::{Bc, Boundaries, Cell, Columns, Config, FirstOrder, Frictionless, Grid, Hll, Hydrostatic, Model, Physics, Scheme, Water};
+use talus_kernel::fv::{Bc, Boundaries, Cell, ColumnStore, Columns, Config, FirstOrder, Frictionless, Grid, Hll, Hydrostatic, Model, Physics, Scheme, Water};
 
 /// The scalar of the tables and of the arithmetic.
 pub type T = f32;
@@ -71,8 +71,10 @@ pub fn model() -> Result<Model<Scene>, Error> {
 
 /// Makes `grid` in place (no copy of it on the stack; start from [`Grid::blank`]) the grid
 /// over the bed [`ZB`] with the initial state [`H`], [`HU`], [`HV`] at t = 0 (and the erodible
-/// depths [`E`] where the scene entrains).
-pub fn init(grid: &mut SceneGrid) -> Result<(), Error> {
+/// depths [`E`] where the scene entrains), with any column cache ([`SceneGrid`]'s, or none).
+pub fn init<W: ColumnStore<T>>(
+    grid: &mut Grid<T, NX, NY, Scratch, (), W>,
+) -> Result<(), Error> {
     grid.reset(DX, DY, &ZB)?;
     for (j, ((h, hu), hv)) in H.iter().zip(HU.iter()).zip(HV.iter()).enumerate() {
         for (i, ((&h, &hu), &hv)) in h.iter().zip(hu).zip(hv).enumerate() {
