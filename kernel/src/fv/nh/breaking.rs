@@ -60,6 +60,7 @@
 //! * Without memory the criterion does not follow a roller behind the front (Kazolea et al.'s
 //!   marked region); behind the window the correction is on.
 
+use super::lines::pick;
 use crate::{Error, Real, limits};
 
 /// The half-width of the window in depths of its cell: 2 h. The correction couples a cell to
@@ -215,9 +216,11 @@ impl<T: Real> Breaking<T> {
     }
 
     /// The distance field of the steep pairs of an `nx` × `ny` grid of spacing (`dx`, `dy`)
-    /// (m) into `out` (row-major, [d_x, d_y] per cell): `surface(i, j)` is the surface η (m) of
-    /// cell (i, j), `None` where it is dry. A pair of neighbours p, p + 1 along a line is steep
-    /// where both are wet and |η_{p+1} − η_p| > `slope` Δn; a cell c is c − p from such a pair
+    /// (m) into `out` (row-major, [d_x, d_y] per cell): `surface(i, j)` is the surface η (m) and
+    /// the velocity (u, v) (m/s) of cell (i, j), `None` where it is dry. A pair of neighbours p,
+    /// p + 1 along a line counts where both are wet, |η_{p+1} − η_p| > `slope` Δn and the flow
+    /// converges, u_n,p > u_n,p+1 (the pairs the scan of [`Self::breaks`] counts: on a slope
+    /// every pair is steep, and only these decide); a cell c is c − p from such a pair
     /// with p < c and p + 1 − c from one with p ≥ c, so that the window [c − r, c + r] holds the
     /// pair where that distance is at most r. d_x and d_y are a cell's distance to the nearest
     /// steep pair of its row and of its column, saturated at [`STEEP_FAR`] (more than
@@ -232,9 +235,15 @@ impl<T: Real> Breaking<T> {
         &self,
         (nx, ny): (usize, usize),
         (dx, dy): (T, T),
-        surface: impl Fn(usize, usize) -> Option<T>,
+        surface: impl Fn(usize, usize) -> Option<(T, [T; 2])>,
         out: &mut [S],
     ) {
+        // A steep pair the scan can count: steep and compressive along the line (component n
+        // of the velocity).
+        let pair = |rise: T, a: Option<(T, [T; 2])>, b: Option<(T, [T; 2])>, n: usize| {
+            Self::is_steep(rise, a.map(|a| a.0), b.map(|b| b.0))
+                && matches!((a, b), (Some((_, ua)), Some((_, ub))) if pick(ua, n) > pick(ub, n))
+        };
         let (rise_x, rise_y) = (self.slope * dx, self.slope * dy);
         let n = nx.max(1);
         let Some(out) = out.get_mut(..nx.saturating_mul(ny)) else {
@@ -252,13 +261,13 @@ impl<T: Real> Breaking<T> {
             let mut fx = STEEP_FAR;
             for (i, c) in row.iter_mut().enumerate() {
                 let eta = surface(i, j);
-                fx = if Self::is_steep(rise_x, west, eta) {
+                fx = if pair(rise_x, west, eta, 0) {
                     1
                 } else {
                     fx.saturating_add(1)
                 };
                 let fy = match above.as_deref().and_then(|a| a.get(i)) {
-                    Some(_) if Self::is_steep(rise_y, surface(i, j.saturating_sub(1)), eta) => 1,
+                    Some(_) if pair(rise_y, surface(i, j.saturating_sub(1)), eta, 1) => 1,
                     Some(up) => up.steep()[1].saturating_add(1),
                     None => STEEP_FAR,
                 };
@@ -281,7 +290,7 @@ impl<T: Real> Breaking<T> {
         for (j, row) in out.chunks_mut(n).enumerate().rev() {
             if let Some(next) = below.as_deref() {
                 for (i, (c, d)) in row.iter_mut().zip(next).enumerate() {
-                    let by = if Self::is_steep(rise_y, surface(i, j), surface(i, j + 1)) {
+                    let by = if pair(rise_y, surface(i, j), surface(i, j + 1), 1) {
                         1
                     } else {
                         d.steep()[1].saturating_add(1)
@@ -350,7 +359,7 @@ mod tests {
         let h = r as f64 * dn / 2.0;
         assert_eq!(Breaking::reach(h, dn), r);
         let mut d = [[0u8; 2]; 2 * BREAK_REACH_MAX + 1];
-        let surface = |i: usize, _| sample(i).map(|s| s.0);
+        let surface = |i: usize, _| sample(i).map(|s| (s.0, [s.2, 0.0]));
         b.steep_distances((2 * r + 1, 1), (dn, 1.0), surface, &mut d);
         b.breaks((r, 2 * r + 1), h, dn, d[r][0], &sample)
     }
@@ -393,25 +402,26 @@ mod tests {
     }
 
     /// Whether the window of half-width `r` around cell `c` of a line of `len` cells holds a
-    /// pair of wet neighbours whose surfaces differ by more than `rise`: the scan of the window
-    /// that [`Breaking::steep_distances`] replaces, `line(p)` the surface of cell p (`None`:
-    /// dry).
+    /// pair of wet neighbours whose surfaces differ by more than `rise` and whose flow along
+    /// the line converges: the scan of the window that [`Breaking::steep_distances`] replaces,
+    /// `line(p)` the surface and the velocity along the line of cell p (`None`: dry).
     fn window_scan(
         rise: f64,
         r: usize,
         c: usize,
         len: usize,
-        line: impl Fn(usize) -> Option<f64>,
+        line: impl Fn(usize) -> Option<(f64, f64)>,
     ) -> bool {
-        let mut prev: Option<f64> = None;
+        let mut prev: Option<(f64, f64)> = None;
         for k in 0..=2 * r {
-            let eta = (c + k).checked_sub(r).filter(|&p| p < len).and_then(&line);
-            if let (Some(a), Some(b)) = (prev, eta)
+            let here = (c + k).checked_sub(r).filter(|&p| p < len).and_then(&line);
+            if let (Some((a, ua)), Some((b, ub))) = (prev, here)
                 && (b - a).abs() > rise
+                && ua > ub
             {
                 return true;
             }
-            prev = eta;
+            prev = here;
         }
         false
     }
@@ -427,6 +437,7 @@ mod tests {
         let b = Breaking::<f64>::default();
         let mut next = lcg(20260101);
         let mut eta = [None::<f64>; NX * NY];
+        let mut vel = [[0.0f64; 2]; NX * NY];
         let mut depth = [0.0f64; NX * NY];
         let mut d = [[0u8; 2]; NX * NY];
         let (mut found, mut missed, mut reaches) = (0usize, 0usize, [false; BREAK_REACH_MAX + 1]);
@@ -458,8 +469,13 @@ mod tests {
                     0.0
                 };
                 eta[k] = (next() >= dry).then_some(level + jump);
+                vel[k] = [2.0 * next() - 1.0, 2.0 * next() - 1.0];
             }
-            let surface = |i: usize, j: usize| eta.get(j * nx + i).copied().flatten();
+            let cell = |i: usize, j: usize| {
+                let k = j * nx + i;
+                eta.get(k).copied().flatten().map(|e| (e, vel[k]))
+            };
+            let surface = |i: usize, j: usize| cell(i, j);
             b.steep_distances((nx, ny), (dx, dy), surface, &mut d);
             for j in 0..ny {
                 for i in 0..nx {
@@ -471,9 +487,9 @@ mod tests {
                     let r = (next() * (BREAK_REACH_MAX + 1) as f64) as usize;
                     for (axis, r) in [(0, rx), (1, ry), (0, r), (1, r)] {
                         let scan = if axis == 0 {
-                            window_scan(rise_x, r, i, nx, |p| surface(p, j))
+                            window_scan(rise_x, r, i, nx, |p| cell(p, j).map(|(e, v)| (e, v[0])))
                         } else {
-                            window_scan(rise_y, r, j, ny, |q| surface(i, q))
+                            window_scan(rise_y, r, j, ny, |q| cell(i, q).map(|(e, v)| (e, v[1])))
                         };
                         let near = usize::from(d[k][axis]) <= r;
                         assert_eq!(
@@ -496,7 +512,7 @@ mod tests {
         assert!(reaches[BREAK_REACH_MIN..].iter().all(|&r| r), "{reaches:?}");
         // Storage short of the grid: every window is scanned.
         let mut short = [[7u8; 2]; 5];
-        b.steep_distances((3, 2), (0.1, 0.1), |_, _| Some(1.0), &mut short);
+        b.steep_distances((3, 2), (0.1, 0.1), |_, _| Some((1.0, [0.0; 2])), &mut short);
         assert_eq!(short, [[0; 2]; 5]);
     }
 

@@ -512,7 +512,11 @@ impl<T: Real> Boussinesq<T> {
         // operations per cell: the cost in `breaking`'s documentation), into the fields' spare
         // bytes, where pass 1 reads each cell's own.
         let h_on = self.h_off.max(phys.h_dry());
-        let eta = |i: usize, j: usize| surface(st, h_on, i, j);
+        let hd = phys.h_dry();
+        let eta = |i: usize, j: usize| {
+            let vel = |c: &Cell<T>| [velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd)];
+            wet_cell(st, h_on, i, j).map(|(e, c)| (e, vel(c)))
+        };
         self.breaking.steep_distances(size, spacing, eta, a.fields);
         // Every row whole (a wet grid, or the region off): no spans, no test per cell.
         let whole = stage.spans.iter().all(|s| s[0] == 0 && s[1] >= nx);
@@ -827,9 +831,9 @@ impl<T: Real> Boussinesq<T> {
         // The breaking criterion along x and y (`breaking`), over wet cells deeper than h_on;
         // a cell without distances (none kept) is scanned.
         let wet = |p: usize, q: usize, x: bool| {
-            let c = cell(p, q);
+            let (eta, c) = wet_cell(s, h_on, p, q)?;
             let u = if x { c.hu } else { c.hv };
-            surface(s, h_on, p, q).map(|eta| (eta, c.h, velocity(u, c.h, hd)))
+            Some((eta, c.h, velocity(u, c.h, hd)))
         };
         let [steep_x, steep_y] = steep;
         let brk = &self.breaking;
@@ -865,12 +869,18 @@ impl<T: Real> Boussinesq<T> {
 
 /// The surface η = h + z_b (m) of cell (i, j) of the state where it is wet, deeper than `h_on`
 /// (m); `None` where it is not, or beyond the grid: what the breaking criterion reads
-/// ([`breaking`]), in its distance field and in its scan alike.
+/// ([`breaking`]), in its distance field and in its scan alike, with the cell it is of
+/// (fetched once: the scan reads its depth and velocity too).
 #[inline(always)]
-fn surface<T: Real>(s: &StateRef<'_, T>, h_on: T, i: usize, j: usize) -> Option<T> {
+fn wet_cell<'s, T: Real>(
+    s: &StateRef<'s, T>,
+    h_on: T,
+    i: usize,
+    j: usize,
+) -> Option<(T, &'s Cell<T>)> {
     let k = (i < s.nx && j < s.ny).then_some(j * s.nx + i)?;
-    let h = s.cells.get(k)?.h;
-    (h > h_on).then(|| h + s.zb.get(k).copied().unwrap_or_default())
+    let c = s.cells.get(k)?;
+    (c.h > h_on).then(|| (c.h + s.zb.get(k).copied().unwrap_or_default(), c))
 }
 
 impl<T> SteepSlot for NhField<T> {
