@@ -86,26 +86,39 @@ fn lockstep<C: Config<T = f64>, const NX: usize, const NY: usize>(
     kc
 }
 
-#[test]
-fn host_and_kernel_agree_to_the_last_bit() {
-    // The same granular slump on a tilted bed.
-    const NX: usize = 12;
-    const NY: usize = 8;
-    let mut zb = [[0.0; NX]; NY];
-    for (j, row) in zb.iter_mut().enumerate() {
-        for (i, z) in row.iter_mut().enumerate() {
-            *z = 0.3 - 0.05 * i as f64 + 0.01 * j as f64;
-        }
-    }
+/// A bed elevation (m) by cell (i, j).
+type Bed = fn(usize, usize) -> f64;
+
+/// The granular slump of the tests on a tilted bed: the bed of 0.1 m cell (i, j), earth
+/// pressure (φ = 35°, δ = 25°), Coulomb friction (tan 25°), walls west and south.
+fn tilted_slump() -> (Bed, Granular<f64>, Coulomb<f64>, Boundaries<f64>) {
     let d = core::f64::consts::PI / 180.0;
-    let earth = Granular::from_angles(35.0 * d, 25.0 * d).unwrap();
-    let fric = Coulomb::new((25.0 * d).tan()).unwrap();
     let bcs = Boundaries {
         west: Bc::Wall,
         east: Bc::Open,
         south: Bc::Wall,
         north: Bc::Open,
     };
+    (
+        |i, j| 0.3 - 0.05 * i as f64 + 0.01 * j as f64,
+        Granular::from_angles(35.0 * d, 25.0 * d).unwrap(),
+        Coulomb::new((25.0 * d).tan()).unwrap(),
+        bcs,
+    )
+}
+
+#[test]
+fn host_and_kernel_agree_to_the_last_bit() {
+    // The same granular slump on a tilted bed.
+    const NX: usize = 12;
+    const NY: usize = 8;
+    let (bed, earth, fric, bcs) = tilted_slump();
+    let mut zb = [[0.0; NX]; NY];
+    for (j, row) in zb.iter_mut().enumerate() {
+        for (i, z) in row.iter_mut().enumerate() {
+            *z = bed(i, j);
+        }
+    }
     let (mut k, mut hosts) = kernel_and_hosts(zb, |set| {
         for j in 2..6 {
             for i in 1..5 {
@@ -310,18 +323,8 @@ fn a_dispersive_model_needs_the_storage() {
 fn the_typed_step_of_each_solver_and_reconstruction_is_the_enums_step_to_the_bit() {
     const NX: usize = 12;
     const NY: usize = 8;
-    let zb: Vec<f64> = (0..NX * NY)
-        .map(|k| 0.3 - 0.05 * (k % NX) as f64 + 0.01 * (k / NX) as f64)
-        .collect();
-    let d = core::f64::consts::PI / 180.0;
-    let earth = Granular::from_angles(35.0 * d, 25.0 * d).unwrap();
-    let fric = Coulomb::new((25.0 * d).tan()).unwrap();
-    let bcs = Boundaries {
-        west: Bc::Wall,
-        east: Bc::Open,
-        south: Bc::Wall,
-        north: Bc::Open,
-    };
+    let (bed, earth, fric, bcs) = tilted_slump();
+    let zb: Vec<f64> = (0..NX * NY).map(|k| bed(k % NX, k / NX)).collect();
     let recons = [
         AnyRecon::FirstOrder,
         AnyRecon::Minmod,
