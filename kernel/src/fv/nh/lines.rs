@@ -202,7 +202,8 @@ impl<'a, T: Real> NhSystem<'a, T> {
 
     /// The positions [lo, hi) of line `l` along `axis` that hold its cells in their rows'
     /// spans: an x line's span; for a y line, from the first row whose span holds it to the
-    /// last (a cell between them outside its row's span is tested one by one).
+    /// last (a cell between them outside its row's span is tested by the factoring, which gives
+    /// it a switched-off row with a = 0, so that the sweeps test no span).
     #[inline]
     fn range(&self, axis: Axis, l: usize) -> (usize, usize) {
         let len = self.len(axis);
@@ -592,9 +593,11 @@ impl<T: Real> Boussinesq<T> {
                 return None;
             };
             if !v.inside(p) {
-                // A y line's cell outside its row's span.
+                // A y line's cell outside its row's span: D = 0, a switched-off row of its own
+                // (a = 0 there, so that the sweeps need no test of the span).
                 *an = T::ZERO;
                 cp = T::ZERO;
+                *row = LineRow::off(T::ZERO);
                 continue;
             }
             let s = v.stencil(p)?;
@@ -659,10 +662,7 @@ impl<T: Real> Boussinesq<T> {
         for p in lo..hi {
             let row = rows.get_mut(p)?;
             // Outside the spans and switched off, the row is the cell's own (`LineRow::off`).
-            let rest = if !v.inside(p) {
-                dp = T::ZERO;
-                T::ZERO
-            } else if row.is_off() {
+            let rest = if row.is_off() {
                 dp = row.rhs;
                 T::ZERO
             } else {
@@ -681,10 +681,6 @@ impl<T: Real> Boussinesq<T> {
             let (Some(row), Some(b), Some(x)) = (rows.get(p), buf.get(p), d.get_mut(p)) else {
                 return None;
             };
-            if !v.inside(p) {
-                next = T::ZERO;
-                continue;
-            }
             let v = if row.is_off() {
                 b[0]
             } else {
