@@ -102,6 +102,9 @@
 //!   (tests/tests/active.rs, the correction and the bed pressure compared too). The M4F's
 //!   granular scene 9,279 → 5,682 instructions per cell update; the soliton, wet everywhere,
 //!   5,338 → 5,682 per cell-step (the lines' range and switch tests, `scripts/measure-speed`).
+//!   A y line's cell between its first and last in a span but outside its row's span gets a
+//!   switched-off row with a = 0 from the factoring, so that the sweeps test no span (the M4F
+//!   scene 5,250 → 4,953, the soliton 5,750 → 5,683).
 //!
 //! # Bed pressure and friction
 //!
