@@ -20,8 +20,8 @@ use crate::{Error, Real, limits};
 /// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 44 NX bytes and 2 NY + a few words: the
 /// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
 /// faces ([`super::Face`]) and the active region's span of each row ([`super::step`]), and,
-/// with `W` = [`Columns`](super::Columns), the column cache (about 220 NX bytes in f32: each column's y faces
-/// rolled from row to row as a row's x faces are, [`ColumnStore`]).
+/// with `W` = [`Columns`](super::Columns), the column cache (about 220 NX bytes in f32: each
+/// column's y faces rolled from row to row as a row's x faces are, [`ColumnStore`]).
 #[derive(Debug, PartialEq)]
 pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = (), W = ()> {
     cells: [[Cell<T>; NX]; NY],

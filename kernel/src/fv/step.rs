@@ -31,7 +31,8 @@
 //! reconstructed once per stage, its rule and face values with it: the flux and the bed source
 //! of the cells on both sides read them ([`super::Face`]). The x faces of a row roll one stencil
 //! along it, and where the storage lends a column cache ([`super::Column`]: the host's grids,
-//! the kernel's with [`super::Columns`]) each column's y faces roll from row to row, so that each cell is prepared once per stage for each axis (`super::ops`, each
+//! the kernel's with [`super::Columns`]) each column's y faces roll from row to row, so that
+//! each cell is prepared once per stage for each axis (`super::ops`, each
 //! face once, each cell once); a column's roll is trusted only where the row below in the same
 //! strip computed its north face, and made afresh elsewhere.
 //!

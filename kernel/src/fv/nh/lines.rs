@@ -439,7 +439,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     }
 
     /// The terms of the transverse component in the row of position `p` (see [`LineRow`]), from
-    /// the coefficients of positions p − 1, p, p + 1 (`cs`, [`Self::coefs`]) and a_t and ∂_t a_t
+    /// the coefficients of positions p − 1, p, p + 1 (`cs`, [`Self::coefs_at`]) and a_t and ∂_t a_t
     /// in `buf[..][1..3]` (the neighbours clamped at the line's ends, where they are the cell
     /// itself).
     #[inline(always)]
@@ -701,8 +701,8 @@ impl<T: Real> Boussinesq<T> {
     /// switched off (the cell is hydrostatic), into `pnh` (the row's).
     ///
     /// On entry `pnh` holds p_Q and the x `rows` the terms of a_y in each row as the last
-    /// x-sweep saw them (`Self::sweep`'s `keep`, `LineRow::held`). That sweep solved the x rows exactly with those terms, and the
-    /// y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
+    /// x-sweep saw them (`Self::sweep`'s `keep`, `LineRow::held`). That sweep solved the x rows
+    /// exactly with those terms, and the y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
     /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
     /// application of L. Reads everything; `buf` (at least the row's length) is work space.
     /// `None` on a non-finite result or storage too short.

@@ -596,48 +596,35 @@ impl<T: Real> Boussinesq<T> {
         );
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
         let sweeps = self.sweeps_for(size);
-        for sweep in 1..=sweeps {
+        // One sweep of every line along an axis, the strip's lines by the executor.
+        type Swept<'r, T> = (Rows<'r, T>, Rows<'r, LineRow<T>>);
+        let sweep = |sys: &NhSystem<'_, T>,
+                     (axis, keep): (Axis, bool),
+                     first,
+                     (d, r): Swept<'_, T>,
+                     buf: &mut [[T; 3]]| {
+            let len = sys.len(axis).max(1);
+            let (d, r) = (d.into_slice(), r.into_slice());
+            for (l, (d, r)) in d.chunks_mut(len).zip(r.chunks_mut(len)).enumerate() {
+                self.sweep(sys, (axis, first + l), buf, (d, r), keep)?;
+            }
+            Some(())
+        };
+        let both = |x: Option<()>, y: Option<()>| x.and(y);
+        for s in 1..=sweeps {
             let sys = self.system(fields, spans, (&[], &[]), [&[], a.ay], size, spacing, bcs);
-            let last = sweep == sweeps;
+            let last = s == sweeps;
+            let x_lines = (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx));
             let x_pass =
-                |first: usize, (d, r): (Rows<'_, T>, Rows<'_, LineRow<T>>), buf: &mut [[T; 3]]| {
-                    let (d, r) = (d.into_slice(), r.into_slice());
-                    for (l, (d, r)) in d
-                        .chunks_mut(nx.max(1))
-                        .zip(r.chunks_mut(nx.max(1)))
-                        .enumerate()
-                    {
-                        self.sweep(&sys, (Axis::X, first + l), buf, (d, r), last)?;
-                    }
-                    Some(())
-                };
-            exec.run(
-                (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx)),
-                a.line_x,
-                &x_pass,
-                &|x: Option<()>, y: Option<()>| x.and(y),
-            )
-            .ok_or_else(fail)?;
+                |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::X, last), first, dr, buf);
+            exec.run(x_lines, a.line_x, &x_pass, &both)
+                .ok_or_else(fail)?;
             let sys = self.system(fields, spans, (&[], &[]), [a.ax, &[]], size, spacing, bcs);
+            let y_lines = (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny));
             let y_pass =
-                |first: usize, (d, r): (Rows<'_, T>, Rows<'_, LineRow<T>>), buf: &mut [[T; 3]]| {
-                    let (d, r) = (d.into_slice(), r.into_slice());
-                    for (l, (d, r)) in d
-                        .chunks_mut(ny.max(1))
-                        .zip(r.chunks_mut(ny.max(1)))
-                        .enumerate()
-                    {
-                        self.sweep(&sys, (Axis::Y, first + l), buf, (d, r), false)?;
-                    }
-                    Some(())
-                };
-            exec.run(
-                (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny)),
-                a.line_y,
-                &y_pass,
-                &|x: Option<()>, y: Option<()>| x.and(y),
-            )
-            .ok_or_else(fail)?;
+                |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::Y, false), first, dr, buf);
+            exec.run(y_lines, a.line_y, &y_pass, &both)
+                .ok_or_else(fail)?;
         }
         let sys = self.system(fields, spans, (&[], &[]), [a.ax, a.ay], size, spacing, bcs);
         let finish =
@@ -746,7 +733,7 @@ impl<T: Real> Boussinesq<T> {
     /// side is the hyperbolic part's own, (∂(hu)/∂t − u ∂h/∂t)/h + (u·∇)u; not, the centred
     /// −g (K ∇h + ∇z_b). `steep` is the cell's distances to the nearest steep pair of the
     /// breaking criterion ([`Breaking::steep_distances`] of the state). Inlined into pass 1,
-    /// its one caller (out of line it cost the soliton's step 2 % more instructions).
+    /// its one caller: out of line, its fields come back through memory.
     #[inline(always)]
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
         &self,
