@@ -6,7 +6,7 @@ use super::exec::Serial;
 use super::model::Storage;
 use super::nh::{NhMut, NhRef, NhStore};
 use super::riemann::Face;
-use super::stencil::{Column, ColumnStore};
+use super::stencil::{Column, ColumnStore, FaceRow};
 use super::view::{Arrays, GridMut};
 use crate::{Error, Real, limits};
 
@@ -18,17 +18,17 @@ use crate::{Error, Real, limits};
 /// Cell (i, j) has its centre at ((i + ½) dx, (j + ½) dy). A cell may be solid
 /// ([`Self::set_solid`]): a wall inside the grid (see solid cells in [`super::ops`]).
 /// `size_of::<Grid<f32, NX, NY>>()` is 41 NX NY + 44 NX bytes and 2 NY + a few words: the
-/// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, one row of
-/// faces ([`super::Face`]) and the active region's span of each row ([`super::step`]), and,
-/// with `W` = [`Columns`](super::Columns), the column cache (about 220 NX bytes in f32: each
-/// column's y faces rolled from row to row as a row's x faces are, [`ColumnStore`]).
+/// state, a copy of it for the two-stage step, the rate, the bed, the solid mask, the rates
+/// pass's work row `W` (a row of faces, [`FaceRow`]) and the active region's span of each row
+/// ([`super::step`]); with `W` = [`Columns`](super::Columns) the work row is the column cache
+/// (about 220 NX bytes in f32 instead of 44 NX: each column's y faces rolled from row to row as
+/// a row's x faces are, [`ColumnStore`]).
 #[derive(Debug, PartialEq)]
-pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = (), W = ()> {
+pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = (), W = FaceRow<T, NX>> {
     cells: [[Cell<T>; NX]; NY],
     zb: [[T; NX]; NY],
     start: [[Cell<T>; NX]; NY],
     rate: [[[T; 3]; NX]; NY],
-    faces: [Face<T>; NX],
     spans: [[usize; 2]; NY],
     solid: [[bool; NX]; NY],
     any_solid: bool,
@@ -37,7 +37,7 @@ pub struct Grid<T, const NX: usize, const NY: usize, S = (), B = (), W = ()> {
     t: T,
     nh: S,
     erodible: B,
-    columns: W,
+    work: W,
 }
 
 /// `clone_from` copies field by field into the grid it is given, so that a firmware's working
@@ -52,7 +52,6 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone, W: Clone> Cl
             zb: self.zb,
             start: self.start,
             rate: self.rate,
-            faces: self.faces,
             spans: self.spans,
             solid: self.solid,
             any_solid: self.any_solid,
@@ -61,7 +60,7 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone, W: Clone> Cl
             t: self.t,
             nh: self.nh.clone(),
             erodible: self.erodible.clone(),
-            columns: self.columns.clone(),
+            work: self.work.clone(),
         }
     }
 
@@ -70,7 +69,6 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone, W: Clone> Cl
         self.zb = src.zb;
         self.start = src.start;
         self.rate = src.rate;
-        self.faces = src.faces;
         self.spans = src.spans;
         self.solid = src.solid;
         self.any_solid = src.any_solid;
@@ -79,7 +77,7 @@ impl<T: Copy, const NX: usize, const NY: usize, S: Clone, B: Clone, W: Clone> Cl
         self.t = src.t;
         self.nh.clone_from(&src.nh);
         self.erodible.clone_from(&src.erodible);
-        self.columns.clone_from(&src.columns);
+        self.work.clone_from(&src.work);
     }
 }
 
@@ -115,7 +113,6 @@ impl<
             zb: [[T::ZERO; NX]; NY],
             start: [[Cell::DRY; NX]; NY],
             rate: [[[T::ZERO; 3]; NX]; NY],
-            faces: [Face::ZERO; NX],
             spans: [[0, NX]; NY],
             solid: [[false; NX]; NY],
             any_solid: false,
@@ -124,7 +121,7 @@ impl<
             t: T::ZERO,
             nh: S::BLANK,
             erodible: B::BLANK,
-            columns: W::BLANK,
+            work: W::BLANK,
         }
     }
 
@@ -145,8 +142,9 @@ impl<
         for row in self.rate.iter_mut() {
             row.fill([T::ZERO; 3]);
         }
-        self.faces.fill(Face::default());
-        self.columns.columns().fill(Column::ZERO);
+        let (faces, columns) = self.work.work();
+        faces.fill(Face::ZERO);
+        columns.fill(Column::ZERO);
         self.spans.fill([0, NX]);
         for row in self.solid.iter_mut() {
             row.fill(false);
@@ -328,6 +326,7 @@ impl<
     }
 
     fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error> {
+        let (faces, columns) = self.work.work();
         let arrays = Arrays {
             t: &mut self.t,
             cells: self.cells.as_flattened_mut(),
@@ -339,8 +338,8 @@ impl<
             },
             start: self.start.as_flattened_mut(),
             rate: self.rate.as_flattened_mut(),
-            faces: &mut self.faces,
-            columns: self.columns.columns(),
+            faces,
+            columns,
             erodible: self.erodible.depths_mut(),
             spans: &mut self.spans,
         };

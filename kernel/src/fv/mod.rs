@@ -98,6 +98,6 @@ pub use reconstruct::{
     FirstOrder, GeneralizedMinmod, Limiter, Minmod, Muscl, Reconstruction, Superbee, VanLeer,
 };
 pub use riemann::{Face, FaceFlux, Hll, Hllc, Riemann, Side};
-pub use stencil::{Column, ColumnStore, Columns};
+pub use stencil::{Column, ColumnStore, Columns, FaceRow};
 pub use step::{Advance, StepReport, Stop, unobserved};
 pub use view::{Arrays, GridMut, StateRef};

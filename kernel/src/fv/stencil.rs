@@ -125,22 +125,27 @@ impl<T: Real> Default for Column<T> {
     }
 }
 
-/// Where a grid keeps its column cache ([`Column`], one per column): `()` keeps none (its y
-/// faces are made one by one, from their four cells), [`Columns`] one per column of a grid
-/// `NX` cells wide. A storage type of the kernel's [`super::Grid`], chosen at compile time: the
-/// cache costs `size_of::<Column<T>>()` per column of RAM (220 B in f32) and spares a 2-D scene
-/// a quarter to a half of its y faces' instructions (`scripts/measure-firmware`).
+/// Where a grid keeps the rates pass's work row: a row of faces ([`FaceRow`], the default: its
+/// y faces are made one by one, from their four cells) or its column cache ([`Columns`]: a
+/// [`Column`] per column, each holding its face of the row). A storage type of the kernel's
+/// [`super::Grid`], chosen at compile time: the cache costs `size_of::<Column<T>>()` per column
+/// of RAM (220 B in f32, against the face row's 44 B) and spares a 2-D scene a quarter to a
+/// half of its y faces' instructions (`scripts/measure-firmware`).
 pub trait ColumnStore<T: Real> {
-    /// An empty cache, as a constant (a firmware's grid is made at compile time).
+    /// The empty row, as a constant (a firmware's grid is made at compile time).
     const BLANK: Self;
-    /// The cache, one [`Column`] per column (empty: none).
-    fn columns(&mut self) -> &mut [Column<T>];
+    /// The row of faces and the column cache, one of them empty.
+    fn work(&mut self) -> (&mut [Face<T>], &mut [Column<T>]);
 }
 
-impl<T: Real> ColumnStore<T> for () {
-    const BLANK: Self = ();
-    fn columns(&mut self) -> &mut [Column<T>] {
-        &mut []
+/// The work row of a grid `NX` cells wide without a column cache ([`ColumnStore`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceRow<T, const NX: usize>([Face<T>; NX]);
+
+impl<T: Real, const NX: usize> ColumnStore<T> for FaceRow<T, NX> {
+    const BLANK: Self = FaceRow([Face::ZERO; NX]);
+    fn work(&mut self) -> (&mut [Face<T>], &mut [Column<T>]) {
+        (&mut self.0, &mut [])
     }
 }
 
@@ -150,8 +155,8 @@ pub struct Columns<T, const NX: usize>([Column<T>; NX]);
 
 impl<T: Real, const NX: usize> ColumnStore<T> for Columns<T, NX> {
     const BLANK: Self = Columns([Column::ZERO; NX]);
-    fn columns(&mut self) -> &mut [Column<T>] {
-        &mut self.0
+    fn work(&mut self) -> (&mut [Face<T>], &mut [Column<T>]) {
+        (&mut [], &mut self.0)
     }
 }
 
