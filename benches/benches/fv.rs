@@ -59,8 +59,8 @@ use talus_host::fv::any::{AnyConfig, AnyDispersion, AnyEarth, AnyFriction, AnyRe
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
     Bc, Boundaries, Cell, Config, Coulomb, EarthPressureLaw, Entraining, FirstOrder, FrictionLaw,
-    Frictionless, Granular, Grid, GridMut, Hllc, Hydrostatic, Minmod, Model, Muscl, NhMut, Physics,
-    Scheme, Serial, Storage, Water, unobserved,
+    Frictionless, Granular, Grid, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, Serial,
+    Storage, Views, Water, unobserved,
 };
 use talus_kernel::{Error, Real};
 
@@ -191,10 +191,11 @@ struct KernelGrid<T: Real>(Box<Grid<T, SMALL, SMALL>>);
 
 impl<T: Real> Storage<T> for KernelGrid<T> {
     type Exec = Serial;
+    type K = ();
     fn time(&self) -> T {
         self.0.time()
     }
-    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error> {
+    fn views(&mut self) -> Result<Views<'_, T, ()>, Error> {
         self.0.views()
     }
 }

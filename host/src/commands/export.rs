@@ -206,6 +206,17 @@ pub(crate) struct ModelParts {
 }
 
 impl ModelParts {
+    /// The dispersive part's storage: the earth pressure coefficients per cell only for the
+    /// granular switch, whose K follows the flow (8 B per cell in f32); a law with one K keeps
+    /// none.
+    pub(crate) fn scratch_ty(&self) -> &'static str {
+        match (self.boussinesq, self.earth.starts_with("Granular")) {
+            (false, _) => "()",
+            (true, true) => "NhScratch<T, NX, NY>",
+            (true, false) => "NhScratch<T, NX, NY, ()>",
+        }
+    }
+
     /// The names of the kernel's `fv` items the parts use.
     pub(crate) fn uses(&self) -> Vec<&str> {
         let mut words: Vec<&str> = Vec::new();
@@ -512,12 +523,7 @@ pub fn render(scene: &Scene, base: &Path, scalar: ScalarKind) -> Result<String, 
     let _ = writeln!(w);
     parts.write_types(w);
     let _ = writeln!(w, "/// The storage of the dispersive part.");
-    let scratch_ty = if *boussinesq {
-        "NhScratch<T, NX, NY>"
-    } else {
-        "()"
-    };
-    let _ = writeln!(w, "pub type Scratch = {scratch_ty};");
+    let _ = writeln!(w, "pub type Scratch = {};", parts.scratch_ty());
     let _ = writeln!(
         w,
         "/// The scene's grid: state, bed, the step's work arrays{} and the dispersive part's \

@@ -3,10 +3,10 @@
 use core::ops::ControlFlow;
 use serde::{Deserialize, Serialize};
 use talus_kernel::fv::{
-    Advance, Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, Entraining,
-    Executor, FirstOrder, FrictionLaw, GeneralizedMinmod, Granular, Hll, Hllc, Hydrostatic, Minmod,
-    Model, MuI, Muscl, NhMut, NhRef, Parts, Reconstruction, Riemann, Side, Stage, StepReport,
-    Storage, Superbee, VanLeer, Voellmy, Water,
+    Advance, Basal, Boussinesq, ConstantK, Coulomb, Dispersion, EarthPressureLaw, EarthSlot,
+    Entraining, Executor, FirstOrder, FrictionLaw, GeneralizedMinmod, Granular, Hll, Hllc,
+    Hydrostatic, Minmod, Model, MuI, Muscl, NhMut, NhRef, Parts, Reconstruction, Riemann, Side,
+    Stage, StepReport, Storage, Superbee, VanLeer, Voellmy, Water,
 };
 use talus_kernel::{Error, Real};
 
@@ -220,6 +220,14 @@ impl<T: Real> EarthPressureLaw<T> for AnyEarth<T> {
             AnyEarth::Granular(g) => g.k_neutral(),
         }
     }
+    #[inline]
+    fn uniform(&self) -> Option<T> {
+        match self {
+            AnyEarth::Water => EarthPressureLaw::<T>::uniform(&Water),
+            AnyEarth::Constant(c) => c.uniform(),
+            AnyEarth::Granular(g) => g.uniform(),
+        }
+    }
 }
 
 /// The friction law with the scene's entrainment (E_s = 0 where it has none).
@@ -264,16 +272,21 @@ pub enum AnyDispersion<T> {
 }
 
 impl<T: Real> Dispersion<T> for AnyDispersion<T> {
-    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error> {
+    fn check_storage<E: EarthPressureLaw<T>, K: EarthSlot<T>>(
+        &self,
+        nh: &NhMut<'_, T, K>,
+        size: (usize, usize),
+        earth: &E,
+    ) -> Result<(), Error> {
         match self {
-            AnyDispersion::Hydrostatic => Hydrostatic.check_storage(nh, nx, ny),
-            AnyDispersion::Boussinesq(b) => b.check_storage(nh, nx, ny),
+            AnyDispersion::Hydrostatic => Hydrostatic.check_storage(nh, size, earth),
+            AnyDispersion::Boussinesq(b) => b.check_storage(nh, size, earth),
         }
     }
-    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         rate: &mut [[T; 3]],
         exec: X,
     ) -> Result<(), Error> {
@@ -282,10 +295,10 @@ impl<T: Real> Dispersion<T> for AnyDispersion<T> {
             AnyDispersion::Boussinesq(b) => b.add_rate(stage, nh, rate, exec),
         }
     }
-    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         exec: X,
     ) -> Result<T, Error> {
         match self {
@@ -294,7 +307,7 @@ impl<T: Real> Dispersion<T> for AnyDispersion<T> {
         }
     }
     #[inline]
-    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T {
+    fn bed_pressure_nh<K: EarthSlot<T>>(&self, nh: &NhRef<'_, T, K>, k: usize) -> T {
         match self {
             AnyDispersion::Hydrostatic => Dispersion::<T>::bed_pressure_nh(&Hydrostatic, nh, k),
             AnyDispersion::Boussinesq(b) => b.bed_pressure_nh(nh, k),

@@ -19,7 +19,7 @@ pub use nh::{HostNhScratch, NhCarried};
 
 use serde::{Deserialize, Serialize};
 
-use talus_kernel::fv::{Arrays, Cell, Column, GridMut, NhMut, NhRef, NhStore, Storage, check_cell};
+use talus_kernel::fv::{Arrays, Cell, Column, GridMut, NhRef, NhStore, Storage, Views, check_cell};
 use talus_kernel::{Error, Real, limits};
 
 /// A grid of `nx` × `ny` cells of size `dx` × `dy` (m) with its bed, state, time, the step's
@@ -344,6 +344,7 @@ impl HostGrid<f64> {
 
 impl<T: Real> Storage<T> for HostGrid<T> {
     type Exec = Rayon;
+    type K = [T; 2];
 
     fn time(&self) -> T {
         self.t
@@ -353,7 +354,7 @@ impl<T: Real> Storage<T> for HostGrid<T> {
         self.exec
     }
 
-    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error> {
+    fn views(&mut self) -> Result<Views<'_, T, [T; 2]>, Error> {
         let arrays = Arrays {
             t: &mut self.t,
             cells: &mut self.cells,

@@ -95,6 +95,7 @@ impl HostNhScratch<f64> {
 }
 
 impl<T: Real> NhStore<T> for HostNhScratch<T> {
+    type K = [T; 2];
     const BLANK: Self = HostNhScratch {
         fields: Vec::new(),
         rows_x: Vec::new(),

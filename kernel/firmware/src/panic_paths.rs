@@ -98,6 +98,26 @@ pub fn exercise<T: Real>(base: usize) {
     }
 }
 
+/// The nonhydrostatic step under the granular switch, whose K is kept per cell (in the floating
+/// point builds only: the fixed-point one does not fit the part's flash with it).
+pub fn exercise_nh_granular<T: Real>(base: usize) {
+    let zb = [[black_box(T::from_f64(0.1)); 8]; 4];
+    let d = T::from_f64(core::f64::consts::PI / 180.0);
+    let phys = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)
+        .and_then(|e| Ok((e, Coulomb::new(black_box(T::from_f64(0.5)))?)))
+        .and_then(|(e, c)| Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6)));
+    let scheme = Scheme::new(Hllc, Muscl(VanLeer), black_box(T::from_f64(0.45)));
+    let nh = Boussinesq::new(black_box(T::from_f64(3.0)));
+    if let (Ok(p), Ok(s), Ok(nh)) = (phys, scheme, nh) {
+        let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4>>::blank();
+        let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
+        let _ = gn.set(black_box(3), 2, Cell::at_rest(black_box(T::from_f64(0.4))));
+        let r = Model::of(s, p, nh, Boundaries::all(Bc::Wall)).step(&mut gn, T::from_f64(0.01));
+        sink(base, r.map_or(-1.0, |_| gn.nh().residual().to_f64()));
+    }
+}
+
+/// Every finite-volume entry point (water and granular, hydrostatic and nonhydrostatic).
 pub fn exercise_fv<T: Real>(base: usize) {
     let mut zb = [[T::ZERO; 8]; 4];
     zb[1][3] = black_box(T::from_f64(0.2));
@@ -142,7 +162,8 @@ pub fn exercise_fv<T: Real>(base: usize) {
                 b.with_breaking(black_box(T::from_f64(0.3)), black_box(T::from_f64(1.3)))
             });
         if let Ok(nh) = nh {
-            let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4>>::blank();
+            // Water's one K: no K per cell.
+            let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4, ()>>::blank();
             let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
             let _ = gn.set(black_box(3), 2, Cell::at_rest(black_box(T::from_f64(0.4))));
             let m = Model::of(s1, w, nh, bcs.clone());

@@ -17,6 +17,13 @@ pub trait EarthPressureLaw<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// K of a flowing mass without deformation along the direction (Δu = 0, |u| far above
     /// any at-rest speed): the K of the characteristics at a boundary ([`super::boundary`]).
     fn k_neutral(&self) -> T;
+    /// K where it is the same in every cell and state (water, a constant K), so that a
+    /// dispersive step needs no storage of K per cell ([`super::nh`]); `None` where it follows
+    /// the flow.
+    #[inline]
+    fn uniform(&self) -> Option<T> {
+        None
+    }
 }
 
 /// Water: isotropic stress, K = 1.
@@ -33,6 +40,10 @@ impl<T: Real> EarthPressureLaw<T> for Water {
     }
     fn k_neutral(&self) -> T {
         T::ONE
+    }
+    #[inline]
+    fn uniform(&self) -> Option<T> {
+        Some(T::ONE)
     }
 }
 
@@ -57,6 +68,10 @@ impl<T: Real> EarthPressureLaw<T> for ConstantK<T> {
     }
     fn k_neutral(&self) -> T {
         self.0
+    }
+    #[inline]
+    fn uniform(&self) -> Option<T> {
+        Some(self.0)
     }
 }
 

@@ -3,8 +3,8 @@
 use super::cell::Cell;
 use super::entrain::ErodibleStore;
 use super::exec::Serial;
-use super::model::Storage;
-use super::nh::{NhMut, NhRef, NhStore};
+use super::model::{Storage, Views};
+use super::nh::{NhRef, NhStore};
 use super::riemann::Face;
 use super::stencil::{Column, ColumnStore, FaceRow};
 use super::view::{Arrays, GridMut};
@@ -300,7 +300,7 @@ impl<
     }
 
     /// The dispersive part's results from the latest solve.
-    pub fn nh(&self) -> NhRef<'_, T> {
+    pub fn nh(&self) -> NhRef<'_, T, S::K> {
         self.nh.read()
     }
 
@@ -320,12 +320,13 @@ impl<
 > Storage<T> for Grid<T, NX, NY, S, B, W>
 {
     type Exec = Serial;
+    type K = S::K;
 
     fn time(&self) -> T {
         self.t
     }
 
-    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error> {
+    fn views(&mut self) -> Result<Views<'_, T, S::K>, Error> {
         let (faces, columns) = self.work.work();
         let arrays = Arrays {
             t: &mut self.t,

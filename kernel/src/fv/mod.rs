@@ -87,10 +87,10 @@ pub use entrain::{Entraining, Erodible, ErodibleStore};
 pub use exec::{Executor, Lines, Rows, Serial, Spanned};
 pub use friction::{Basal, Coulomb, FrictionLaw, Frictionless, MuI, Voellmy};
 pub use grid::{Grid, check_cell};
-pub use model::{Config, Model, Parts, Scheme, Storage};
+pub use model::{Config, Model, Parts, Scheme, Storage, Views};
 pub use nh::{
-    Boussinesq, Dispersion, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef, NhScratch, NhStore,
-    Stage,
+    Boussinesq, Dispersion, EarthSlot, FixedScratch, Hydrostatic, NhArrays, NhMut, NhRef,
+    NhScratch, NhStore, Stage,
 };
 pub use ops::{COURANT_LIMIT, MAX_RETRIES};
 pub use physics::Physics;

@@ -14,7 +14,7 @@ use super::boundary::Boundaries;
 use super::earth::EarthPressureLaw;
 use super::exec::Executor;
 use super::friction::FrictionLaw;
-use super::nh::{Dispersion, NhMut};
+use super::nh::{Dispersion, EarthSlot, NhMut};
 use super::physics::Physics;
 use super::reconstruct::Reconstruction;
 use super::riemann::Riemann;
@@ -127,6 +127,9 @@ impl<T: Real, R: Riemann<T>, Rc: Reconstruction<T>> Scheme<T, R, Rc> {
 pub trait Storage<T: Real> {
     /// The executor of the passes ([`super::Serial`] in the kernel).
     type Exec: Executor;
+    /// Where the dispersive part's fields keep the earth pressure coefficients
+    /// ([`super::EarthSlot`]).
+    type K: EarthSlot<T>;
     /// The time of the state (s).
     fn time(&self) -> T;
     /// The executor this storage's passes run on.
@@ -137,8 +140,12 @@ pub trait Storage<T: Real> {
     /// lent to a step. The step keeps its active region in them from one step to the next
     /// ([`super::Arrays::spans`]): a storage that changes its cells other than by a step sets
     /// the rows it changed whole.
-    fn views(&mut self) -> Result<(GridMut<'_, T>, NhMut<'_, T>), Error>;
+    fn views(&mut self) -> Result<Views<'_, T, Self::K>, Error>;
 }
+
+/// A storage's arrays as it lends them to a step ([`Storage::views`]): the grid's, and the
+/// dispersive part's with its fields' earth pressure slot `K`.
+pub type Views<'a, T, K> = (GridMut<'a, T>, NhMut<'a, T, K>);
 
 /// The validated context of a step: scheme, physics, dispersive part, boundaries and the largest
 /// time step.

@@ -88,7 +88,7 @@ use super::entrain::erode;
 use super::exec::{Executor, Rows, Spanned};
 use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
-use super::nh::{Dispersion, NhMut, NhRef, Stage};
+use super::nh::{Dispersion, EarthSlot, NhMut, NhRef, Stage};
 use super::ops::{
     COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, first_stage, retry_cap, rub, sum, time_step,
     x_face, y_face,
@@ -252,17 +252,17 @@ impl<C: Config> Model<C> {
     }
 
     /// The step on the views; leaves the time to the caller.
-    fn step_view<X: Executor>(
+    fn step_view<X: Executor, K: EarthSlot<C::T>>(
         &self,
         g: &mut GridMut<'_, C::T>,
-        nh: &mut NhMut<'_, C::T>,
+        nh: &mut NhMut<'_, C::T, K>,
         exec: X,
         dt_max: C::T,
     ) -> Result<StepReport<C::T>, Error> {
         let t = *g.a.t;
         limits::TIME.check("t", t)?;
         let (nx, ny, spacing) = (g.nx, g.ny, g.spacing);
-        self.disp.check_storage(nh, nx, ny)?;
+        self.disp.check_storage(nh, (nx, ny), self.phys.earth())?;
         let e_s = self.phys.friction().growth();
         if e_s > C::T::ZERO && g.a.erodible.len() != g.a.cells.len() {
             return Err(Error::Storage {
@@ -486,12 +486,12 @@ impl<C: Config> Model<C> {
     }
 
     /// The dispersive part's momentum rate of the state `st` added to `rate`.
-    fn add_dispersion<X: Executor>(
+    fn add_dispersion<X: Executor, K: EarthSlot<C::T>>(
         &self,
         st: &StateRef<'_, C::T>,
         t: C::T,
         second: bool,
-        (nh, spans): (&mut NhMut<'_, C::T>, &[[usize; 2]]),
+        (nh, spans): (&mut NhMut<'_, C::T, K>, &[[usize; 2]]),
         rate: &mut [[C::T; 3]],
         exec: X,
     ) -> Result<(), Error> {
@@ -637,10 +637,10 @@ impl<C: Config> Model<C> {
 
     /// The first stage U¹ = U⁰ + Δt R(U⁰) of the start state and the rate of `a` into its
     /// cells (`first_stage`); returns the cells clamped.
-    fn first_stage<X: Executor>(
+    fn first_stage<X: Executor, K: EarthSlot<C::T>>(
         &self,
         a: &mut Arrays<'_, C::T>,
-        nh: NhRef<'_, C::T>,
+        nh: NhRef<'_, C::T, K>,
         nx: usize,
         dt: C::T,
         exec: X,
@@ -668,10 +668,10 @@ impl<C: Config> Model<C> {
 
     /// The second stage U⁰ + Δt (R(U⁰) + R(U¹))/2 of `a` and friction into its cells; returns
     /// the cells clamped and whether every cell is finite.
-    fn last_stage<X: Executor>(
+    fn last_stage<X: Executor, K: EarthSlot<C::T>>(
         &self,
         a: &mut Arrays<'_, C::T>,
-        nh: NhRef<'_, C::T>,
+        nh: NhRef<'_, C::T, K>,
         nx: usize,
         dt: C::T,
         exec: X,

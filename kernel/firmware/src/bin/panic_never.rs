@@ -12,7 +12,7 @@
 #[path = "../panic_paths.rs"]
 mod panic_paths;
 use core::hint::black_box;
-use panic_paths::{exercise, exercise_fv, sink};
+use panic_paths::{exercise, exercise_fv, exercise_nh_granular, sink};
 use talus_firmware::station_demo;
 
 #[cortex_m_rt::entry]
@@ -21,6 +21,7 @@ fn main() -> ! {
     exercise::<f64>(8);
     exercise_fv::<f32>(4);
     exercise_fv::<f64>(12);
+    exercise_nh_granular::<f32>(30);
     let readings: [[f32; 3]; 4] = black_box([
         [0.0, 0.2, 1.0],
         [10.0, 0.5, f32::NAN],

@@ -7,7 +7,7 @@
 //! `Boussinesq::finish` (pass 4: residual and bed pressure), `Boussinesq::to_correction`
 //! (pass 5). Pass 1, the fields, and the order of the passes are [`super`]'s.
 
-use super::{Boussinesq, NhField};
+use super::{Boussinesq, EarthSlot, NhField};
 use crate::Real;
 use crate::fv::boundary::{Bc, Boundaries, Edge};
 use crate::fv::cell::Axis;
@@ -19,8 +19,10 @@ use crate::fv::cell::Axis;
 /// rows is given them with the line. Made by [`Boussinesq::system`]; an array a pass does not
 /// read may be left empty (`&[]`, read as 0).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct NhSystem<'a, T> {
-    fields: &'a [NhField<T>],
+pub(crate) struct NhSystem<'a, T, K> {
+    fields: &'a [NhField<T, K>],
+    /// The law's K where the fields keep none ([`EarthSlot`]).
+    k_uniform: T,
     /// The rows' spans [lo, hi) the solve works on (the step's active region), or empty: every
     /// cell. A cell outside them is dry and so are its neighbours: switched off, D = 0.
     spans: &'a [[usize; 2]],
@@ -73,9 +75,14 @@ struct Coef<T> {
 
 impl<T: Real> Coef<T> {
     #[inline(always)]
-    fn of(c: &NhField<T>, (n, t): (usize, usize), inv_2dn: T) -> Self {
+    fn of<K: EarthSlot<T>>(
+        c: &NhField<T, K>,
+        k_uniform: T,
+        (n, t): (usize, usize),
+        inv_2dn: T,
+    ) -> Self {
         let half = T::from_f64(0.5);
-        let (k, gn) = (pick(c.k, n), pick(c.gb, n));
+        let (k, gn) = (c.k.along(n, k_uniform), pick(c.gb, n));
         let h2 = c.h * c.h;
         let [q, dc, fc] = if c.on {
             [
@@ -166,10 +173,10 @@ impl<T: Real> LineRow<T> {
 
 /// A cell and its two neighbours along a line (the cell itself beyond an edge), with the ghost
 /// sign of the vector's normal component where a neighbour is a ghost.
-struct Stencil<'a, T> {
-    c: &'a NhField<T>,
-    w: &'a NhField<T>,
-    e: &'a NhField<T>,
+struct Stencil<'a, T, K> {
+    c: &'a NhField<T, K>,
+    w: &'a NhField<T, K>,
+    e: &'a NhField<T, K>,
     gw: Option<T>,
     ge: Option<T>,
 }
@@ -193,7 +200,7 @@ pub(crate) fn ghost_signs<T: Real>(bcs: &Boundaries<T>) -> [T; 4] {
     ]
 }
 
-impl<'a, T: Real> NhSystem<'a, T> {
+impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
     /// Whether cell (i, j) is in its row's span (every cell is where there are no spans).
     #[inline]
     pub(crate) fn inside(&self, i: usize, j: usize) -> bool {
@@ -242,13 +249,13 @@ impl<'a, T: Real> NhSystem<'a, T> {
     /// The tridiagonal part (lower, diag, upper) of L's component along `axis` (n): the terms in
     /// the normal component F_n, the boundary ghosts folded into `diag`.
     #[inline]
-    fn tri(&self, axis: Axis, s: &Stencil<'_, T>) -> (T, T, T) {
+    fn tri(&self, axis: Axis, s: &Stencil<'_, T, K>) -> (T, T, T) {
         let n = comp(axis);
         let inv_2dn = pick(self.inv_2d, n);
         let half = T::from_f64(0.5);
         let (c, w, e) = (s.c, s.w, s.e);
-        let k = pick(c.k, n);
-        let cube = |x: &NhField<T>| x.h * x.h * x.h;
+        let k = c.k.along(n, self.k_uniform);
+        let cube = |x: &NhField<T, K>| x.h * x.h * x.h;
         let (h3c, h3w, h3e) = (cube(c), cube(w), cube(e));
         // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
         let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
@@ -288,8 +295,8 @@ impl<'a, T: Real> NhSystem<'a, T> {
 /// One line of the system as the line passes walk it: row `l` (x) or column `l` (y), its cells
 /// by position p, its neighbour lines, and the ghost signs at its ends and beyond its
 /// neighbours.
-struct LineView<'s, 'a, T> {
-    sys: &'s NhSystem<'a, T>,
+struct LineView<'s, 'a, T, K> {
+    sys: &'s NhSystem<'a, T, K>,
     axis: Axis,
     l: usize,
     len: usize,
@@ -303,8 +310,8 @@ struct LineView<'s, 'a, T> {
     minus_2_alpha: T,
 }
 
-impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
-    fn new(sys: &'s NhSystem<'a, T>, axis: Axis, l: usize) -> Self {
+impl<'s, 'a, T: Real, K: EarthSlot<T>> LineView<'s, 'a, T, K> {
+    fn new(sys: &'s NhSystem<'a, T, K>, axis: Axis, l: usize) -> Self {
         LineView {
             sys,
             axis,
@@ -319,7 +326,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
 
     /// The field of position `p` on line `line` (row-major storage).
     #[inline]
-    fn field_on(&self, line: usize, p: usize) -> Option<&'a NhField<T>> {
+    fn field_on(&self, line: usize, p: usize) -> Option<&'a NhField<T, K>> {
         let k = match self.axis {
             Axis::X => line.checked_mul(self.sys.nx)?.checked_add(p)?,
             Axis::Y => p.checked_mul(self.sys.nx)?.checked_add(line)?,
@@ -328,7 +335,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     }
 
     #[inline]
-    fn field(&self, p: usize) -> Option<&'a NhField<T>> {
+    fn field(&self, p: usize) -> Option<&'a NhField<T, K>> {
         self.field_on(self.l, p)
     }
 
@@ -343,7 +350,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
 
     /// The stencil of position `p` (its neighbours clamped at the line's ends).
     #[inline]
-    fn stencil(&self, p: usize) -> Option<Stencil<'a, T>> {
+    fn stencil(&self, p: usize) -> Option<Stencil<'a, T, K>> {
         let c = self.field(p)?;
         let (w, gw) = match p.checked_sub(1) {
             Some(q) => (self.field(q)?, None),
@@ -405,7 +412,7 @@ impl<'s, 'a, T: Real> LineView<'s, 'a, T> {
     fn coef(&self, p: usize) -> Option<Coef<T>> {
         let nt = (comp(self.axis), comp(other(self.axis)));
         let inv_2dn = pick(self.sys.inv_2d, comp(self.axis));
-        Some(Coef::of(self.field(p)?, nt, inv_2dn))
+        Some(Coef::of(self.field(p)?, self.sys.k_uniform, nt, inv_2dn))
     }
 
     /// The coefficients of positions p − 1, p, p + 1 (clamped at the line's ends: the cell
@@ -507,18 +514,19 @@ impl<T: Real> Boussinesq<T> {
     /// The system over flat storage of `size` = (nx, ny) cells (see [`NhSystem`]): the fields,
     /// where the factoring reads P_Q and p_Q, and a_x and a_y.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn system<'a>(
+    pub(crate) fn system<'a, K: EarthSlot<T>>(
         &self,
-        fields: &'a [NhField<T>],
+        (fields, k_uniform): (&'a [NhField<T, K>], T),
         spans: &'a [[usize; 2]],
         quad: (&'a [LineRow<T>], &'a [T]),
         d: [&'a [T]; 2],
         (nx, ny): (usize, usize),
         spacing: (T, T),
         bcs: &Boundaries<T>,
-    ) -> NhSystem<'a, T> {
+    ) -> NhSystem<'a, T, K> {
         NhSystem {
             fields,
+            k_uniform,
             spans,
             quad,
             d,
@@ -540,9 +548,9 @@ impl<T: Real> Boussinesq<T> {
     /// the previous solve; a_h,n where switched off). Reads the fields only. Returns the largest
     /// |rhs| of the line's switched-on cells; `None` on a zero or non-finite pivot or right-hand
     /// side, or storage too short.
-    pub(crate) fn factor(
+    pub(crate) fn factor<K: EarthSlot<T>>(
         &self,
-        sys: &NhSystem<'_, T>,
+        sys: &NhSystem<'_, T, K>,
         axis: Axis,
         l: usize,
         rows: &mut [LineRow<T>],
@@ -614,7 +622,8 @@ impl<T: Real> Boussinesq<T> {
                 continue;
             }
             let (lower, diag, upper) = sys.tri(axis, &s);
-            let sq = -pick(s.c.k, n) * (pe - pw) * inv_2dn - p_q(p) * pick(s.c.gb, n);
+            let sq =
+                -s.c.k.along(n, sys.k_uniform) * (pe - pw) * inv_2dn - p_q(p) * pick(s.c.gb, n);
             let rhs = s.c.h * ah + sq;
             most = most.max(rhs.abs());
             *an = ah + *an;
@@ -641,9 +650,9 @@ impl<T: Real> Boussinesq<T> {
     /// read (`LineRow::holding`: what `Self::finish` needs). Reads the rows and a_t only;
     /// `buf` (at least the line's length) is work space. `None` on a non-finite D_n or storage
     /// too short.
-    pub(crate) fn sweep(
+    pub(crate) fn sweep<K: EarthSlot<T>>(
         &self,
-        sys: &NhSystem<'_, T>,
+        sys: &NhSystem<'_, T, K>,
         (axis, l): (Axis, usize),
         buf: &mut [[T; 3]],
         (d, rows): (&mut [T], &mut [LineRow<T>]),
@@ -706,9 +715,9 @@ impl<T: Real> Boussinesq<T> {
     /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
     /// application of L. Reads everything; `buf` (at least the row's length) is work space.
     /// `None` on a non-finite result or storage too short.
-    pub(crate) fn finish(
+    pub(crate) fn finish<K: EarthSlot<T>>(
         &self,
-        sys: &NhSystem<'_, T>,
+        sys: &NhSystem<'_, T, K>,
         j: usize,
         buf: &mut [[T; 3]],
         (pnh, rows): (&mut [T], &[LineRow<T>]),
@@ -770,7 +779,7 @@ impl<T: Real> Boussinesq<T> {
     /// Pass 5: turns a cell's solved acceleration component along `axis` (a_x or a_y) into
     /// that of the correction D = a − a_h (0 where switched off, where a = a_h).
     #[inline]
-    pub(crate) fn to_correction(field: &NhField<T>, axis: Axis, a: &mut T) {
+    pub(crate) fn to_correction<K: EarthSlot<T>>(field: &NhField<T, K>, axis: Axis, a: &mut T) {
         *a -= pick(field.ah, comp(axis));
     }
 }

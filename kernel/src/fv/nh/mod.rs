@@ -194,33 +194,40 @@ pub struct Stage<'a, T, E, F> {
 /// [`Boussinesq`] (the correction of the module documentation). Its storage is the grid's
 /// ([`NhMut`]); the step checks it first ([`Self::check_storage`]).
 pub trait Dispersion<T: Real>: Copy + Debug + PartialEq + Send + Sync {
-    /// Whether `nh` is storage for this part on a grid of `nx` × `ny` cells.
-    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error>;
+    /// Whether `nh` is storage for this part on a grid of `size` = (nx, ny) cells under the
+    /// scene's earth pressure law `earth` (a law whose K follows the flow needs it kept per
+    /// cell, [`EarthSlot`]).
+    fn check_storage<E: EarthPressureLaw<T>, K: EarthSlot<T>>(
+        &self,
+        nh: &NhMut<'_, T, K>,
+        size: (usize, usize),
+        earth: &E,
+    ) -> Result<(), Error>;
 
     /// Adds the momentum rate h·D of the stage's state to `rate`, which holds the hyperbolic
     /// part's rate of that state (first stage) or, in the second stage, the first stage's whole
     /// rate plus the hyperbolic part's rate of the stage's state (the step's sum form).
-    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         rate: &mut [[T; 3]],
         exec: X,
     ) -> Result<(), Error>;
 
     /// Solves the correction of the stage's state alone (for outputs: no rates, a_h centred)
     /// into `nh`; returns the relative residual (0 for [`Hydrostatic`]).
-    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         exec: X,
     ) -> Result<T, Error>;
 
     /// The nonhydrostatic bed pressure p_nh/ρ (m²/s², eq. 32 at the bed) of cell `k`
     /// (row-major) from the latest solve in `nh`: what the bed friction adds to g h (see
     /// [`Physics::bed_pressure`]). 0 for [`Hydrostatic`].
-    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T;
+    fn bed_pressure_nh<K: EarthSlot<T>>(&self, nh: &NhRef<'_, T, K>, k: usize) -> T;
 
     /// Whether the part adds nothing where the state and its neighbours are dry, so that the
     /// step may skip dry cells (its active region, [`super::step`]): true for [`Hydrostatic`]
@@ -243,15 +250,20 @@ pub struct Hydrostatic;
 
 impl<T: Real> Dispersion<T> for Hydrostatic {
     #[inline(always)]
-    fn check_storage(&self, _nh: &NhMut<'_, T>, _nx: usize, _ny: usize) -> Result<(), Error> {
+    fn check_storage<E: EarthPressureLaw<T>, K: EarthSlot<T>>(
+        &self,
+        _nh: &NhMut<'_, T, K>,
+        _size: (usize, usize),
+        _earth: &E,
+    ) -> Result<(), Error> {
         Ok(())
     }
 
     #[inline(always)]
-    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         _stage: &Stage<'_, T, E, F>,
-        _nh: &mut NhMut<'_, T>,
+        _nh: &mut NhMut<'_, T, K>,
         _rate: &mut [[T; 3]],
         _exec: X,
     ) -> Result<(), Error> {
@@ -259,17 +271,17 @@ impl<T: Real> Dispersion<T> for Hydrostatic {
     }
 
     #[inline(always)]
-    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         _stage: &Stage<'_, T, E, F>,
-        _nh: &mut NhMut<'_, T>,
+        _nh: &mut NhMut<'_, T, K>,
         _exec: X,
     ) -> Result<T, Error> {
         Ok(T::ZERO)
     }
 
     #[inline(always)]
-    fn bed_pressure_nh(&self, _nh: &NhRef<'_, T>, _k: usize) -> T {
+    fn bed_pressure_nh<K: EarthSlot<T>>(&self, _nh: &NhRef<'_, T, K>, _k: usize) -> T {
         T::ZERO
     }
 
@@ -363,19 +375,63 @@ impl<T: Real> Boussinesq<T> {
     }
 }
 
+/// Where a cell's fields keep its earth pressure coefficients (K_x, K_y) of pass 1, chosen at
+/// compile time with the storage: `[T; 2]` keeps them, for a law whose K follows the flow (the
+/// granular switch, eq. 41); `()` keeps none, for a law with one K everywhere
+/// ([`EarthPressureLaw::uniform`]: water, a constant K), 8 bytes per cell less in f32. Both
+/// give the same bits (the one K is what the law gives every cell).
+pub trait EarthSlot<T>: Copy + Debug + Default + PartialEq + Send + Sync {
+    /// Nothing kept.
+    const ZERO: Self;
+    /// Whether K is kept (else the law's one K is read).
+    const KEEPS: bool;
+    /// The slot holding `k` = (K_x, K_y), if it keeps them.
+    fn keep(k: [T; 2]) -> Self;
+    /// K along component `n` (0: x, 1: y): the kept one, or `uniform`.
+    fn along(&self, n: usize, uniform: T) -> T;
+}
+
+impl<T: Real> EarthSlot<T> for [T; 2] {
+    const ZERO: Self = [T::ZERO; 2];
+    const KEEPS: bool = true;
+    #[inline(always)]
+    fn keep(k: [T; 2]) -> Self {
+        k
+    }
+    #[inline(always)]
+    fn along(&self, n: usize, _uniform: T) -> T {
+        lines::pick(*self, n)
+    }
+}
+
+impl<T: Real> EarthSlot<T> for () {
+    const ZERO: Self = ();
+    const KEEPS: bool = false;
+    #[inline(always)]
+    fn keep(_k: [T; 2]) -> Self {}
+    #[inline(always)]
+    fn along(&self, _n: usize, uniform: T) -> T {
+        uniform
+    }
+}
+
 /// What the correction keeps of one cell besides D, its right-hand side and its bed pressure:
 /// the fields of pass 1 of the solve (`Boussinesq::field`). Public only as a unit of storage
 /// (the host's grid holds a `Vec` of them); its content is the solve's.
+///
+/// `K` keeps the earth pressure coefficients (K_x, K_y) of a law whose K follows the flow
+/// (`[T; 2]`, the default); `()` keeps none, for a law with one K (water, a constant K), which
+/// the solve then reads from the law ([`EarthSlot`]): 24 bytes per cell in f32 instead of 32.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct NhField<T> {
+pub struct NhField<T, K = [T; 2]> {
     /// The hydrostatic acceleration a_h (m/s²).
     ah: [T; 2],
     /// Depth (m).
     h: T,
     /// ∇z_b.
     gb: [T; 2],
-    /// (K_x, K_y).
-    k: [T; 2],
+    /// (K_x, K_y), if kept.
+    k: K,
     /// Whether D is solved for here (else D = 0).
     on: bool,
     /// The cell's distances to the nearest steep pairs of the breaking criterion, in bytes the
@@ -383,13 +439,13 @@ pub struct NhField<T> {
     steep: [u8; 2],
 }
 
-impl<T: Real> NhField<T> {
+impl<T: Real, K: EarthSlot<T>> NhField<T, K> {
     /// Zeroed fields (switched off).
     pub const ZERO: Self = NhField {
         ah: [T::ZERO; 2],
         h: T::ZERO,
         gb: [T::ZERO; 2],
-        k: [T::ZERO; 2],
+        k: K::ZERO,
         on: false,
         steep: [0; 2],
     };
@@ -415,22 +471,35 @@ impl<T: Real, const NX: usize, const NY: usize> FixedScratch<T, NX, NY> for Bous
 }
 
 impl<T: Real> Dispersion<T> for Boussinesq<T> {
-    fn check_storage(&self, nh: &NhMut<'_, T>, nx: usize, ny: usize) -> Result<(), Error> {
-        if nh.fits(nx, ny) {
-            Ok(())
-        } else {
+    fn check_storage<E: EarthPressureLaw<T>, K: EarthSlot<T>>(
+        &self,
+        nh: &NhMut<'_, T, K>,
+        (nx, ny): (usize, usize),
+        earth: &E,
+    ) -> Result<(), Error> {
+        let n = nx.saturating_mul(ny);
+        if !nh.fits(nx, ny) {
             Err(Error::Storage {
                 what: "nonhydrostatic scratch cells",
-                needed: nx.saturating_mul(ny),
+                needed: n,
                 provided: nh.a.fields.len(),
             })
+        } else if !K::KEEPS && earth.uniform().is_none() {
+            Err(Error::Storage {
+                what: "nonhydrostatic scratch earth pressure coefficients (a law whose K follows \
+                       the flow needs them kept per cell: NhScratch's default K = [T; 2])",
+                needed: n,
+                provided: 0,
+            })
+        } else {
+            Ok(())
         }
     }
 
-    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn add_rate<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         rate: &mut [[T; 3]],
         exec: X,
     ) -> Result<(), Error> {
@@ -461,20 +530,20 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
         Ok(())
     }
 
-    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn solve<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         exec: X,
     ) -> Result<T, Error> {
-        self.check_storage(nh, stage.state.nx, stage.state.ny)?;
+        self.check_storage(nh, stage.state.size(), stage.phys.earth())?;
         let rel = self.solve_in(stage, false, nh, exec)?;
         self.corrections((stage.state.nx, stage.spans), nh, None, exec);
         Ok(rel)
     }
 
     #[inline]
-    fn bed_pressure_nh(&self, nh: &NhRef<'_, T>, k: usize) -> T {
+    fn bed_pressure_nh<K: EarthSlot<T>>(&self, nh: &NhRef<'_, T, K>, k: usize) -> T {
         nh.bed_pressure_nh(k)
     }
 
@@ -495,11 +564,11 @@ impl<T: Real> Boussinesq<T> {
     ///
     /// Fails where a line's elimination meets a zero or non-finite pivot (a bed so steep against
     /// the depth that L loses its diagonal dominance) or the state is not finite.
-    fn solve_in<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor>(
+    fn solve_in<E: EarthPressureLaw<T>, F: FrictionLaw<T>, X: Executor, K: EarthSlot<T>>(
         &self,
         stage: &Stage<'_, T, E, F>,
         with_rates: bool,
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         exec: X,
     ) -> Result<T, Error> {
         let fail = || {
@@ -527,8 +596,8 @@ impl<T: Real> Boussinesq<T> {
         // Pass 1: the fields; P_Q into the x rows' right-hand side (their other parts hold the
         // stage rates pass 1 reads, and no system until the factoring) and p_Q into the bed
         // pressure's storage, each cell's own (`LineRow::holding`).
-        type Pass1<'r, T> = (Rows<'r, NhField<T>>, Rows<'r, LineRow<T>>, Rows<'r, T>);
-        let pass1 = |first: usize, (f, r, p): Pass1<'_, T>, _: &mut [()]| {
+        type Pass1<'r, T, K> = (Rows<'r, NhField<T, K>>, Rows<'r, LineRow<T>>, Rows<'r, T>);
+        let pass1 = |first: usize, (f, r, p): Pass1<'_, T, K>, _: &mut [()]| {
             let (f, r, p) = (f.into_slice(), r.into_slice(), p.into_slice());
             let n = nx.max(1);
             let rows = f.chunks_mut(n).zip(r.chunks_mut(n)).zip(p.chunks_mut(n));
@@ -539,7 +608,7 @@ impl<T: Real> Boussinesq<T> {
                         let (field, pq) = self.field(st, (rate, f.steep()), phys, bcs, (i, j));
                         (pq, field)
                     } else {
-                        ([T::ZERO; 2], NhField::ZERO)
+                        ([T::ZERO; 2], NhField::<T, K>::ZERO)
                     };
                     *f = field;
                     *r = r.holding(pq);
@@ -557,18 +626,19 @@ impl<T: Real> Boussinesq<T> {
             &pass1,
             &|(), ()| (),
         );
-        let fields = &*a.fields;
+        let fields = (&*a.fields, phys.earth().uniform().unwrap_or_default());
         let most = |x: Option<T>, y: Option<T>| Some(x?.max(y?));
         type Factored<'r, T> = (Rows<'r, LineRow<T>>, Rows<'r, T>);
-        let factor = |sys: &NhSystem<'_, T>, axis: Axis, first: usize, (r, d): Factored<'_, T>| {
-            let len = sys.len(axis).max(1);
-            let (r, d) = (r.into_slice(), d.into_slice());
-            let mut m = T::ZERO;
-            for (l, (r, d)) in r.chunks_mut(len).zip(d.chunks_mut(len)).enumerate() {
-                m = m.max(self.factor(sys, axis, first + l, r, d)?);
-            }
-            Some(m)
-        };
+        let factor =
+            |sys: &NhSystem<'_, T, K>, axis: Axis, first: usize, (r, d): Factored<'_, T>| {
+                let len = sys.len(axis).max(1);
+                let (r, d) = (r.into_slice(), d.into_slice());
+                let mut m = T::ZERO;
+                for (l, (r, d)) in r.chunks_mut(len).zip(d.chunks_mut(len)).enumerate() {
+                    m = m.max(self.factor(sys, axis, first + l, r, d)?);
+                }
+                Some(m)
+            };
         // The y lines first: they read P_Q from the x rows, which the x lines' factoring then
         // overwrites (each its own line's, as it goes).
         let quad = (&*a.rows_x, &*a.pnh);
@@ -598,7 +668,7 @@ impl<T: Real> Boussinesq<T> {
         let sweeps = self.sweeps_for(size);
         // One sweep of every line along an axis, the strip's lines by the executor.
         type Swept<'r, T> = (Rows<'r, T>, Rows<'r, LineRow<T>>);
-        let sweep = |sys: &NhSystem<'_, T>,
+        let sweep = |sys: &NhSystem<'_, T, K>,
                      (axis, keep): (Axis, bool),
                      first,
                      (d, r): Swept<'_, T>,
@@ -656,10 +726,10 @@ impl<T: Real> Boussinesq<T> {
     /// spans: outside them D is 0 already) and,
     /// given the step's `rate`, its momentum rate h·D added to it and the whole rate kept in
     /// the x rows' storage ([`LineRow::kept`]).
-    fn corrections<X: Executor>(
+    fn corrections<X: Executor, K: EarthSlot<T>>(
         &self,
         (nx, spans): (usize, &[[usize; 2]]),
-        nh: &mut NhMut<'_, T>,
+        nh: &mut NhMut<'_, T, K>,
         rate: Option<&mut [[T; 3]]>,
         exec: X,
     ) {
@@ -735,14 +805,14 @@ impl<T: Real> Boussinesq<T> {
     /// breaking criterion ([`Breaking::steep_distances`] of the state). Inlined into pass 1,
     /// its one caller: out of line, its fields come back through memory.
     #[inline(always)]
-    fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>>(
+    fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>, K: EarthSlot<T>>(
         &self,
         s: &StateRef<'_, T>,
         (rate, steep): (Option<[T; 3]>, [u8; 2]),
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         (i, j): (usize, usize),
-    ) -> (NhField<T>, [T; 2]) {
+    ) -> (NhField<T, K>, [T; 2]) {
         let [sw, se, ss, sn] = ghost_signs(bcs);
         let (nx, ny) = s.size();
         let (dx, dy) = s.spacing();
@@ -849,7 +919,7 @@ impl<T: Real> Boussinesq<T> {
             ah,
             h,
             gb,
-            k,
+            k: K::keep(k),
             on,
             steep,
         };
@@ -873,7 +943,7 @@ fn wet_cell<'s, T: Real>(
     (c.h > h_on).then(|| (c.h + s.zb.get(k).copied().unwrap_or_default(), c))
 }
 
-impl<T> SteepSlot for NhField<T> {
+impl<T, K> SteepSlot for NhField<T, K> {
     #[inline]
     fn steep(&self) -> [u8; 2] {
         self.steep

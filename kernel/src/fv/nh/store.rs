@@ -2,7 +2,8 @@
 //! results are read through ([`NhRef`]), and the kernel's fixed-size storage ([`NhScratch`]).
 //!
 //! Per cell the solve keeps its fields ([`NhField`], the breaking criterion's steep-pair
-//! distances in their spare bytes), one factored row of each line's system ([`LineRow`], x rows
+//! distances in their spare bytes, the earth pressure coefficients where the storage's
+//! [`EarthSlot`] keeps them), one factored row of each line's system ([`LineRow`], x rows
 //! row-major, y rows column-major), the two components of the acceleration (a_x row-major, a_y
 //! column-major: a during a solve, the correction D after it) and the nonhydrostatic bed
 //! pressure; per line a work buffer. What a solve needs only between two of its passes lives
@@ -12,16 +13,17 @@
 //! last x-sweep's terms of a_y, which the residual reads, in the x rows' right-hand side, read
 //! by then. The host's grid owns the same arrays as `Vec`s and lends them as the same view.
 
-use super::NhField;
 use super::lines::LineRow;
+use super::{EarthSlot, NhField};
 use crate::Real;
 
 /// The arrays of the correction as a storage lends them, every per-cell slice `nx * ny` long
 /// (`line_x` at least `nx`, `line_y` at least `ny`, `residual` 2), or all empty (no correction).
 #[derive(Debug)]
-pub struct NhArrays<'a, T> {
-    /// The fields of pass 1, row-major.
-    pub fields: &'a mut [NhField<T>],
+pub struct NhArrays<'a, T, K = [T; 2]> {
+    /// The fields of pass 1, row-major (with the earth pressure coefficients where `K` keeps
+    /// them, [`EarthSlot`]).
+    pub fields: &'a mut [NhField<T, K>],
     /// The x lines' rows, row-major; between the solves of a step, the stage rates (the
     /// hyperbolic rates of the state being solved for, then the first stage's whole rate),
     /// which the rows' storage holds while no system is in it.
@@ -45,13 +47,13 @@ pub struct NhArrays<'a, T> {
 
 /// The correction's storage lent to a solve.
 #[derive(Debug)]
-pub struct NhMut<'a, T> {
-    pub(crate) a: NhArrays<'a, T>,
+pub struct NhMut<'a, T, K = [T; 2]> {
+    pub(crate) a: NhArrays<'a, T, K>,
 }
 
-impl<'a, T: Real> NhMut<'a, T> {
+impl<'a, T: Real, K: EarthSlot<T>> NhMut<'a, T, K> {
     /// The view of `arrays`. Their lengths are checked where a solve uses them.
-    pub fn new(arrays: NhArrays<'a, T>) -> Self {
+    pub fn new(arrays: NhArrays<'a, T, K>) -> Self {
         NhMut { a: arrays }
     }
 
@@ -92,7 +94,7 @@ impl<'a, T: Real> NhMut<'a, T> {
     }
 
     /// The results, read-only.
-    pub fn as_ref(&self) -> NhRef<'_, T> {
+    pub fn as_ref(&self) -> NhRef<'_, T, K> {
         NhRef {
             fields: self.a.fields,
             ax: self.a.ax,
@@ -106,19 +108,19 @@ impl<'a, T: Real> NhMut<'a, T> {
 /// The results of the latest solve, read-only: the correction, the bed pressure, the switch and
 /// the residual. Everything reads as 0 (or off) where the storage has no cell.
 #[derive(Debug, Clone, Copy)]
-pub struct NhRef<'a, T> {
-    fields: &'a [NhField<T>],
+pub struct NhRef<'a, T, K = [T; 2]> {
+    fields: &'a [NhField<T, K>],
     ax: &'a [T],
     ay: &'a [T],
     pnh: &'a [T],
     residual: &'a [T],
 }
 
-impl<'a, T: Real> NhRef<'a, T> {
+impl<'a, T: Real, K: EarthSlot<T>> NhRef<'a, T, K> {
     /// The results in `fields`, `ax`, `ay`, `pnh` and `residual` as [`NhArrays`] describes
     /// them (for a storage's [`NhStore::read`]).
     pub fn of(
-        fields: &'a [NhField<T>],
+        fields: &'a [NhField<T, K>],
         ax: &'a [T],
         ay: &'a [T],
         pnh: &'a [T],
@@ -161,7 +163,7 @@ impl<'a, T: Real> NhRef<'a, T> {
 
     /// The fields of cell `k` (row-major) in the latest solve.
     #[cfg(test)]
-    pub(crate) fn field(&self, k: usize) -> NhField<T> {
+    pub(crate) fn field(&self, k: usize) -> NhField<T, K> {
         self.fields.get(k).copied().unwrap_or_default()
     }
 
@@ -183,13 +185,15 @@ impl<'a, T: Real> NhRef<'a, T> {
 
 /// Storage of the correction that a grid carries: lends it as a view. `()` is no storage.
 pub trait NhStore<T: Real> {
+    /// Where the fields keep the earth pressure coefficients ([`EarthSlot`]).
+    type K: EarthSlot<T>;
     /// Zeroed storage, as a constant: a grid can then be made at compile time (a firmware's
     /// grid in a `static`, without a copy on the stack).
     const BLANK: Self;
     /// The arrays, for a solve.
-    fn view(&mut self) -> NhMut<'_, T>;
+    fn view(&mut self) -> NhMut<'_, T, Self::K>;
     /// The results.
-    fn read(&self) -> NhRef<'_, T>;
+    fn read(&self) -> NhRef<'_, T, Self::K>;
     /// Forgets the largest residual.
     fn reset_residual(&mut self) {
         if let Some(w) = self.view().a.residual.get_mut(1) {
@@ -212,11 +216,12 @@ pub trait NhStore<T: Real> {
 }
 
 impl<T: Real> NhStore<T> for () {
+    type K = ();
     const BLANK: Self = ();
-    fn view(&mut self) -> NhMut<'_, T> {
+    fn view(&mut self) -> NhMut<'_, T, ()> {
         NhMut::none()
     }
-    fn read(&self) -> NhRef<'_, T> {
+    fn read(&self) -> NhRef<'_, T, ()> {
         NhRef {
             fields: &[],
             ax: &[],
@@ -229,10 +234,11 @@ impl<T: Real> NhStore<T> for () {
 
 /// The kernel's storage of the correction for NX × NY cells: f32 76 bytes per cell, f64 152
 /// (the fields 32/64, the two lines' rows 32/64, a_x, a_y and p_nh 12/24), and a work buffer
-/// of three numbers per cell of a line.
+/// of three numbers per cell of a line. With `K` = `()` the fields keep no earth pressure
+/// coefficients ([`EarthSlot`]: a law with one K), 68 bytes per cell in f32, 136 in f64.
 #[derive(Debug, Clone, PartialEq)]
-pub struct NhScratch<T, const NX: usize, const NY: usize> {
-    fields: [[NhField<T>; NX]; NY],
+pub struct NhScratch<T, const NX: usize, const NY: usize, K = [T; 2]> {
+    fields: [[NhField<T, K>; NX]; NY],
     rows_x: [[LineRow<T>; NX]; NY],
     rows_y: [[LineRow<T>; NY]; NX],
     ax: [[T; NX]; NY],
@@ -243,20 +249,25 @@ pub struct NhScratch<T, const NX: usize, const NY: usize> {
     residual: [T; 2],
 }
 
-impl<T: Real, const NX: usize, const NY: usize> Default for NhScratch<T, NX, NY> {
+impl<T: Real, const NX: usize, const NY: usize, K: EarthSlot<T>> Default
+    for NhScratch<T, NX, NY, K>
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize> NhScratch<T, NX, NY> {
+impl<T: Real, const NX: usize, const NY: usize, K: EarthSlot<T>> NhScratch<T, NX, NY, K> {
     /// Zeroed storage.
     pub const fn new() -> Self {
         <Self as NhStore<T>>::BLANK
     }
 }
 
-impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, NY> {
+impl<T: Real, const NX: usize, const NY: usize, K: EarthSlot<T>> NhStore<T>
+    for NhScratch<T, NX, NY, K>
+{
+    type K = K;
     const BLANK: Self = NhScratch {
         fields: [[NhField::ZERO; NX]; NY],
         rows_x: [[LineRow::ZERO; NX]; NY],
@@ -268,7 +279,7 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
         line_y: [[T::ZERO; 3]; NY],
         residual: [T::ZERO; 2],
     };
-    fn view(&mut self) -> NhMut<'_, T> {
+    fn view(&mut self) -> NhMut<'_, T, K> {
         NhMut::new(NhArrays {
             fields: self.fields.as_flattened_mut(),
             rows_x: self.rows_x.as_flattened_mut(),
@@ -281,7 +292,7 @@ impl<T: Real, const NX: usize, const NY: usize> NhStore<T> for NhScratch<T, NX, 
             residual: &mut self.residual,
         })
     }
-    fn read(&self) -> NhRef<'_, T> {
+    fn read(&self) -> NhRef<'_, T, K> {
         NhRef {
             fields: self.fields.as_flattened(),
             ax: self.ax.as_flattened(),

@@ -290,3 +290,89 @@ fn a_lake_at_rest_over_a_bump_stays_at_rest() {
     std::println!("lake at rest after 50 steps: {worst:.1e}");
     assert!(worst < 1e-12, "{worst}");
 }
+
+#[test]
+fn a_law_with_one_k_needs_no_k_per_cell() {
+    use crate::fv::{ConstantK, Granular};
+    // An oblique wave over a bump, ten steps under a constant K = 0.7: the scratch without K per
+    // cell (the law's one K read instead) gives the bits of the scratch with it.
+    const N: usize = OBLIQUE;
+    type With = Grid<f64, N, N, NhScratch<f64, N, N>>;
+    type Without = Grid<f64, N, N, NhScratch<f64, N, N, ()>>;
+    let d = 0.25;
+    let (cells, zb) = oblique_over_a_bump(d);
+    let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+    let nh = Boussinesq::new(3.0).unwrap();
+    let phys = Physics::new(G, ConstantK::new(0.7).unwrap(), Frictionless, 1e-6).unwrap();
+    let m = Model::of(scheme, phys, nh, Boundaries::all(Bc::Wall));
+    let mut with: Box<With> = Box::new(Grid::blank());
+    let mut without: Box<Without> = Box::new(Grid::blank());
+    with.reset(d, d, &zb).unwrap();
+    without.reset(d, d, &zb).unwrap();
+    for (j, row) in cells.iter().enumerate() {
+        for (i, c) in row.iter().enumerate() {
+            with.set(i, j, *c).unwrap();
+            without.set(i, j, *c).unwrap();
+        }
+    }
+    for _ in 0..10 {
+        m.step(&mut *with, 1.0).unwrap();
+        m.step(&mut *without, 1.0).unwrap();
+    }
+    let bits = |c: &Cell<f64>| [c.h, c.hu, c.hv].map(f64::to_bits);
+    let (a, b) = (with.cells().as_flattened(), without.cells().as_flattened());
+    assert!(a.iter().zip(b).all(|(x, y)| bits(x) == bits(y)));
+    let (na, nb) = (with.nh(), without.nh());
+    let mut moved = 0.0_f64;
+    for k in 0..N * N {
+        let (i, j) = (k % N, k / N);
+        let (ca, cb) = (na.correction(N, i, j), nb.correction(N, i, j));
+        assert_eq!(ca.map(f64::to_bits), cb.map(f64::to_bits), "{i} {j}");
+        assert_eq!(
+            na.bed_pressure_nh(k).to_bits(),
+            nb.bed_pressure_nh(k).to_bits()
+        );
+        moved = moved.max(ca[0].abs());
+    }
+    assert!(moved > 1e-3, "{moved}");
+    // The granular switch varies K: without storage for it the step refuses, naming it, and
+    // leaves the grid as it was.
+    let rad = core::f64::consts::PI / 180.0;
+    let granular = Granular::from_angles(35.0 * rad, 20.0 * rad).unwrap();
+    let phys = Physics::new(G, granular, Frictionless, 1e-6).unwrap();
+    let m = Model::of(scheme, phys, nh, Boundaries::all(Bc::Wall));
+    let before = without.cells().as_flattened().to_vec();
+    match m.step(&mut *without, 1.0) {
+        Err(Error::Storage {
+            what,
+            needed,
+            provided,
+        }) => {
+            assert!(what.contains("earth pressure"), "{what}");
+            assert_eq!((needed, provided), (N * N, 0));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        before
+            .iter()
+            .zip(without.cells().as_flattened())
+            .all(|(x, y)| bits(x) == bits(y))
+    );
+    assert!(m.step(&mut *with, 1.0).is_ok());
+}
+
+#[test]
+fn the_fields_without_k_are_a_quarter_smaller() {
+    // The figures of `NhField`'s and `NhScratch`'s documentation, in f32: 32 and 24 bytes per
+    // cell of fields, 76 and 68 of scratch (each line's work buffer aside).
+    use core::mem::size_of;
+    assert_eq!(size_of::<NhField<f32>>(), 32);
+    assert_eq!(size_of::<NhField<f32, ()>>(), 24);
+    let lines = 12 * (32 + 16) + 8;
+    assert_eq!(size_of::<NhScratch<f32, 32, 16>>(), 76 * 32 * 16 + lines);
+    assert_eq!(
+        size_of::<NhScratch<f32, 32, 16, ()>>(),
+        68 * 32 * 16 + lines
+    );
+}
