@@ -1,5 +1,6 @@
 //! `talus export-firmware`: every module it writes compiles against the kernel, in f32 and f64,
-//! and a value the firmware's scalar cannot hold is refused naming its key.
+//! keeping the earth pressure coefficients per cell only for a law that varies them, and a
+//! value the firmware's scalar cannot hold is refused naming its key.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -32,6 +33,8 @@ fn every_exported_module_compiles() {
     std::fs::create_dir_all(&src).expect("temporary crate");
     let mut lib = String::from("#![no_std]\n#![allow(dead_code, clippy::all)]\n");
     let mut modules = 0;
+    // Boussinesq modules with one K and with the granular switch.
+    let mut kinds = [0; 2];
     for arg in &scenes {
         let (scene, base) = load(arg).expect("scene");
         for scalar in [ScalarKind::F32, ScalarKind::F64] {
@@ -41,6 +44,20 @@ fn every_exported_module_compiles() {
                 Err(e) if e.message.contains("4096") && !arg.ends_with(".toml") => continue,
                 Err(e) => panic!("{arg} in {scalar:?}: {}", e.message),
             };
+            // The dispersive part's storage keeps K per cell only for the granular switch.
+            if let Some(line) = text
+                .lines()
+                .find(|l| l.starts_with("pub type Scratch = NhScratch"))
+            {
+                let varies = text.contains("pub type Earth = Granular<T>;");
+                let want = if varies {
+                    "pub type Scratch = NhScratch<T, NX, NY>;"
+                } else {
+                    "pub type Scratch = NhScratch<T, NX, NY, ()>;"
+                };
+                assert_eq!(line, want, "{arg} in {scalar:?}");
+                kinds[usize::from(varies)] += 1;
+            }
             let name = format!("m{modules}");
             std::fs::write(src.join(format!("{name}.rs")), text).expect("module");
             lib += &format!("/// {arg} in {scalar:?}\npub mod {name};\n");
@@ -76,6 +93,7 @@ fn every_exported_module_compiles() {
     println!("{modules} exported modules compile");
     // 4 firmware scenes and at least lake-at-rest, in two scalars.
     assert!(modules >= 10, "{modules}");
+    assert!(kinds[0] >= 2 && kinds[1] >= 2, "{kinds:?}");
 }
 
 #[test]
