@@ -2,7 +2,7 @@
    sized like an STM32F407 (1 MiB flash, 128 KiB of its RAM contiguous) so that what fits here
    fits a typical station controller. A scene's firmware uses a small part of the flash (the
    firmware table of the README); the link-time panic checks, which link every entry point of
-   the kernel, use about 560 KB in f32 and f64, 860 KB for the finite-volume step in fixed
+   the kernel, use about 640 KB in f32 and f64, 860 KB for the finite-volume step in fixed
    point. */
 MEMORY
 {

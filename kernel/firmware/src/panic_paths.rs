@@ -7,9 +7,9 @@ use talus_kernel::Real;
 use talus_kernel::bed::GaussianHump;
 use talus_kernel::flow::SteadyFlow;
 use talus_kernel::fv::{
-    Bc, Boundaries, Boussinesq, Cell, ConstantK, Coulomb, Entraining, Erodible, FirstOrder,
+    Bc, Boundaries, Boussinesq, Cell, Config, ConstantK, Coulomb, Entraining, Erodible, FirstOrder,
     Frictionless, Granular, Grid, Hll, Hllc, Hydrograph, Hydrostatic, Minmod, Model, MuI, Muscl,
-    NhScratch, Physics, Scheme, Superbee, VanLeer, Voellmy, Water, unobserved,
+    NhScratch, NhStore, Physics, Scheme, Superbee, VanLeer, Voellmy, Water, unobserved,
 };
 use talus_kernel::material::{EarthPressure, k_equal_friction};
 use talus_kernel::ode::{DormandPrince, Rk4};
@@ -98,22 +98,44 @@ pub fn exercise<T: Real>(base: usize) {
     }
 }
 
-/// The nonhydrostatic step under the granular switch, whose K is kept per cell (in the floating
-/// point builds only: the fixed-point one does not fit the part's flash with it).
+/// One nonhydrostatic step of model `m` on a grid of 8 × 4 cells over `zb` with the dispersive
+/// storage `S` (a cell of water at rest in it), its residual into `sink(base)`; returns the grid.
+fn nh_step<C: Config, S: NhStore<C::T>>(
+    m: &Model<C>,
+    zb: &[[C::T; 8]; 4],
+    base: usize,
+) -> Grid<C::T, 8, 4, S> {
+    let mut gn = Grid::<C::T, 8, 4, S>::blank();
+    let _ = gn.reset(black_box(C::T::from_f64(0.5)), C::T::from_f64(0.5), zb);
+    let _ = gn.set(
+        black_box(3),
+        2,
+        Cell::at_rest(black_box(C::T::from_f64(0.4))),
+    );
+    let r = m.step(&mut gn, C::T::from_f64(0.01));
+    sink(base, r.map_or(-1.0, |_| gn.nh().residual().to_f64()));
+    gn
+}
+
+/// The granular switch (φ = 35°, δ = 30°) with Coulomb friction, parameters unknown to the
+/// optimiser.
+fn granular<T: Real>() -> Result<Physics<T, Granular<T>, Coulomb<T>>, talus_kernel::Error> {
+    let d = T::from_f64(core::f64::consts::PI / 180.0);
+    let e = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)?;
+    let c = Coulomb::new(black_box(T::from_f64(0.5)))?;
+    Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6))
+}
+
+/// The nonhydrostatic step under the granular switch, whose K is kept per cell: in the f32 and
+/// f64 check only (with it the fixed-point finite-volume check would fill the 1 MiB flash to
+/// within 23 KB).
 pub fn exercise_nh_granular<T: Real>(base: usize) {
     let zb = [[black_box(T::from_f64(0.1)); 8]; 4];
-    let d = T::from_f64(core::f64::consts::PI / 180.0);
-    let phys = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)
-        .and_then(|e| Ok((e, Coulomb::new(black_box(T::from_f64(0.5)))?)))
-        .and_then(|(e, c)| Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6)));
     let scheme = Scheme::new(Hllc, Muscl(VanLeer), black_box(T::from_f64(0.45)));
     let nh = Boussinesq::new(black_box(T::from_f64(3.0)));
-    if let (Ok(p), Ok(s), Ok(nh)) = (phys, scheme, nh) {
-        let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4>>::blank();
-        let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
-        let _ = gn.set(black_box(3), 2, Cell::at_rest(black_box(T::from_f64(0.4))));
-        let r = Model::of(s, p, nh, Boundaries::all(Bc::Wall)).step(&mut gn, T::from_f64(0.01));
-        sink(base, r.map_or(-1.0, |_| gn.nh().residual().to_f64()));
+    if let (Ok(p), Ok(s), Ok(nh)) = (granular::<T>(), scheme, nh) {
+        let m = Model::of(s, p, nh, Boundaries::all(Bc::Wall));
+        nh_step::<_, NhScratch<T, 8, 4>>(&m, &zb, base);
     }
 }
 
@@ -132,11 +154,8 @@ pub fn exercise_fv<T: Real>(base: usize) {
         south: Bc::Wall,
         north: Bc::Wall,
     };
-    let d = T::from_f64(core::f64::consts::PI / 180.0);
     let water = Physics::new(T::from_f64(9.81), Water, Frictionless, T::from_f64(1e-6));
-    let granular = Granular::from_angles(black_box(T::from_f64(35.0)) * d, T::from_f64(30.0) * d)
-        .and_then(|e| Ok((e, Coulomb::new(black_box(T::from_f64(0.5)))?)))
-        .and_then(|(e, c)| Physics::new(T::from_f64(9.81), e, c, T::from_f64(1e-6)));
+    let granular = granular::<T>();
     let cfl = black_box(T::from_f64(0.45));
     if let (Ok(w), Ok(s1), Ok(s2)) = (
         water,
@@ -163,12 +182,8 @@ pub fn exercise_fv<T: Real>(base: usize) {
             });
         if let Ok(nh) = nh {
             // Water's one K: no K per cell.
-            let mut gn = Grid::<T, 8, 4, NhScratch<T, 8, 4, ()>>::blank();
-            let _ = gn.reset(black_box(T::from_f64(0.5)), T::from_f64(0.5), &zb);
-            let _ = gn.set(black_box(3), 2, Cell::at_rest(black_box(T::from_f64(0.4))));
             let m = Model::of(s1, w, nh, bcs.clone());
-            let r = m.step(&mut gn, T::from_f64(0.01));
-            sink(base + 1, r.map_or(-1.0, |_| gn.nh().residual().to_f64()));
+            let mut gn = nh_step::<_, NhScratch<T, 8, 4, ()>>(&m, &zb, base + 1);
             let r = m.solve_dispersion(&mut gn);
             sink(base + 1, r.map_or(-1.0, |r| r.to_f64()));
         }

@@ -22,6 +22,7 @@ fn main() -> ! {
     exercise_fv::<f32>(4);
     exercise_fv::<f64>(12);
     exercise_nh_granular::<f32>(30);
+    exercise_nh_granular::<f64>(31);
     let readings: [[f32; 3]; 4] = black_box([
         [0.0, 0.2, 1.0],
         [10.0, 0.5, f32::NAN],
