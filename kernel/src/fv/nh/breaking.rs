@@ -81,26 +81,28 @@ pub const BREAK_REACH_MAX: usize = 32;
 
 /// The distance of a cell from a steep pair where none is within [`BREAK_REACH_MAX`] cells
 /// ([`Breaking::steep_distances`]).
-pub const STEEP_FAR: u8 = u8::MAX;
+pub const STEEP_FAR: u32 = 255;
 
 /// Where a cell keeps its distances [d_x, d_y] to the nearest steep pairs
-/// ([`Breaking::steep_distances`]): a pair of bytes of its own, or the spare bytes of the
-/// correction's per-cell fields ([`super::NhField`]), which the solve reads them from.
-pub trait SteepSlot {
+/// ([`Breaking::steep_distances`]; whole numbers of cells, exact in every scalar): a pair of
+/// its own, or a y row of the correction's line solver ([`super::LineRow`]), which holds no
+/// system from the end of one solve to the y factoring of the next, so that pass 1 reads them
+/// from there.
+pub trait SteepSlot<T> {
     /// The distances.
-    fn steep(&self) -> [u8; 2];
-    /// The distances, to set.
-    fn steep_mut(&mut self) -> &mut [u8; 2];
+    fn steep(&self) -> [T; 2];
+    /// Sets the distances.
+    fn set_steep(&mut self, d: [T; 2]);
 }
 
-impl SteepSlot for [u8; 2] {
+impl<T: Copy> SteepSlot<T> for [T; 2] {
     #[inline]
-    fn steep(&self) -> [u8; 2] {
+    fn steep(&self) -> [T; 2] {
         *self
     }
     #[inline]
-    fn steep_mut(&mut self) -> &mut [u8; 2] {
-        self
+    fn set_steep(&mut self, d: [T; 2]) {
+        *self = d;
     }
 }
 
@@ -184,15 +186,15 @@ impl<T: Real> Breaking<T> {
         (c, len): (usize, usize),
         h: T,
         dn: T,
-        steep: u8,
+        steep: T,
         sample: impl Fn(usize) -> Option<(T, T, T)>,
     ) -> bool {
         // No reach is above BREAK_REACH_MAX: most cells, far from every steep pair, need none.
-        if usize::from(steep) > BREAK_REACH_MAX {
+        if steep > T::from_u32(BREAK_REACH_MAX as u32) {
             return false;
         }
         let reach = Self::reach(h, dn);
-        if usize::from(steep) > reach {
+        if steep > T::from_u32(reach as u32) {
             return false;
         }
         let window = |k: usize| {
@@ -231,7 +233,7 @@ impl<T: Real> Breaking<T> {
     /// `out` beyond `nx` × `ny` are left as they are; where `out` holds fewer cells, all are 0,
     /// which makes [`Self::breaks`] scan every window (the same answer; its reader takes 0 for
     /// a cell it does not hold too).
-    pub fn steep_distances<S: SteepSlot>(
+    pub fn steep_distances<S: SteepSlot<T>>(
         &self,
         (nx, ny): (usize, usize),
         (dx, dy): (T, T),
@@ -245,10 +247,12 @@ impl<T: Real> Breaking<T> {
                 && matches!((a, b), (Some((_, ua)), Some((_, ub))) if pick(ua, n) > pick(ub, n))
         };
         let (rise_x, rise_y) = (self.slope * dx, self.slope * dy);
+        let (one, far) = (T::ONE, T::from_u32(STEEP_FAR));
+        let further = |d: T| (d + one).min(far);
         let n = nx.max(1);
         let Some(out) = out.get_mut(..nx.saturating_mul(ny)) else {
             for c in out.iter_mut() {
-                *c.steep_mut() = [0; 2];
+                c.set_steep([T::ZERO; 2]);
             }
             return;
         };
@@ -258,28 +262,28 @@ impl<T: Real> Breaking<T> {
         let mut above: Option<&mut [S]> = None;
         for (j, row) in out.chunks_mut(n).enumerate() {
             let mut west = None;
-            let mut fx = STEEP_FAR;
+            let mut fx = far;
             for (i, c) in row.iter_mut().enumerate() {
                 let eta = surface(i, j);
                 fx = if pair(rise_x, west, eta, 0) {
-                    1
+                    one
                 } else {
-                    fx.saturating_add(1)
+                    further(fx)
                 };
                 let fy = match above.as_deref().and_then(|a| a.get(i)) {
-                    Some(_) if pair(rise_y, surface(i, j.saturating_sub(1)), eta, 1) => 1,
-                    Some(up) => up.steep()[1].saturating_add(1),
-                    None => STEEP_FAR,
+                    Some(_) if pair(rise_y, surface(i, j.saturating_sub(1)), eta, 1) => one,
+                    Some(up) => further(up.steep()[1]),
+                    None => far,
                 };
-                *c.steep_mut() = [fx, fy];
+                c.set_steep([fx, fy]);
                 west = eta;
             }
-            let (mut bx, mut f_east) = (STEEP_FAR, STEEP_FAR);
+            let (mut bx, mut f_east) = (far, far);
             for c in row.iter_mut().rev() {
-                bx = if f_east == 1 { 1 } else { bx.saturating_add(1) };
-                let c = c.steep_mut();
-                f_east = c[0];
-                c[0] = c[0].min(bx);
+                bx = if f_east == one { one } else { further(bx) };
+                let [f, fy] = c.steep();
+                f_east = f;
+                c.set_steep([f.min(bx), fy]);
             }
             above = Some(row);
         }
@@ -291,12 +295,12 @@ impl<T: Real> Breaking<T> {
             if let Some(next) = below.as_deref() {
                 for (i, (c, d)) in row.iter_mut().zip(next).enumerate() {
                     let by = if pair(rise_y, surface(i, j), surface(i, j + 1), 1) {
-                        1
+                        one
                     } else {
-                        d.steep()[1].saturating_add(1)
+                        further(d.steep()[1])
                     };
-                    let c = c.steep_mut();
-                    c[1] = c[1].min(by);
+                    let [d_x, f_y] = c.steep();
+                    c.set_steep([d_x, f_y.min(by)]);
                 }
             }
             below = Some(row);
@@ -358,7 +362,7 @@ mod tests {
     ) -> bool {
         let h = r as f64 * dn / 2.0;
         assert_eq!(Breaking::reach(h, dn), r);
-        let mut d = [[0u8; 2]; 2 * BREAK_REACH_MAX + 1];
+        let mut d = [[0.0; 2]; 2 * BREAK_REACH_MAX + 1];
         let surface = |i: usize, _| sample(i).map(|s| (s.0, [s.2, 0.0]));
         b.steep_distances((2 * r + 1, 1), (dn, 1.0), surface, &mut d);
         b.breaks((r, 2 * r + 1), h, dn, d[r][0], &sample)
@@ -439,7 +443,7 @@ mod tests {
         let mut eta = [None::<f64>; NX * NY];
         let mut vel = [[0.0f64; 2]; NX * NY];
         let mut depth = [0.0f64; NX * NY];
-        let mut d = [[0u8; 2]; NX * NY];
+        let mut d = [[0.0; 2]; NX * NY];
         let (mut found, mut missed, mut reaches) = (0usize, 0usize, [false; BREAK_REACH_MAX + 1]);
         for trial in 0..150 {
             // Every size from a single cell up; then random ones.
@@ -491,7 +495,7 @@ mod tests {
                         } else {
                             window_scan(rise_y, r, j, ny, |q| cell(i, q).map(|(e, v)| (e, v[1])))
                         };
-                        let near = usize::from(d[k][axis]) <= r;
+                        let near = d[k][axis] <= r as f64;
                         assert_eq!(
                             near, scan,
                             "trial {trial}, {nx} x {ny}, cell ({i}, {j}), axis {axis}, reach {r}, \
@@ -511,9 +515,9 @@ mod tests {
         );
         assert!(reaches[BREAK_REACH_MIN..].iter().all(|&r| r), "{reaches:?}");
         // Storage short of the grid: every window is scanned.
-        let mut short = [[7u8; 2]; 5];
+        let mut short = [[7.0; 2]; 5];
         b.steep_distances((3, 2), (0.1, 0.1), |_, _| Some((1.0, [0.0; 2])), &mut short);
-        assert_eq!(short, [[0; 2]; 5]);
+        assert_eq!(short, [[0.0; 2]; 5]);
     }
 
     /// A line of depths `h` (flat bed at 0) around the cell, `None` where `h` is 0, the water

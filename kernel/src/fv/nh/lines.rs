@@ -62,6 +62,19 @@ pub struct LineRow<T> {
     rhs: T,
 }
 
+impl<T: Copy> super::SteepSlot<T> for LineRow<T> {
+    /// The distances a y row's storage holds between `Breaking::steep_distances` and pass 1
+    /// (row-major there: the y factoring, after pass 1, writes the rows over them).
+    #[inline]
+    fn steep(&self) -> [T; 2] {
+        [self.lower, self.cp]
+    }
+    #[inline]
+    fn set_steep(&mut self, [x, y]: [T; 2]) {
+        (self.lower, self.cp) = (x, y);
+    }
+}
+
 /// The coefficients of a cell's terms in the transverse component ([`LineRow`]), from its field:
 /// n the line's component, t the other, `inv_2dn` = 1/(2Δn).
 #[derive(Debug, Clone, Copy)]
@@ -83,18 +96,15 @@ impl<T: Real> Coef<T> {
     ) -> Self {
         let half = T::from_f64(0.5);
         let (k, gn) = (c.k.along(n, k_uniform), pick(c.gb, n));
-        let h2 = c.h * c.h;
-        let [q, dc, fc] = if c.on {
-            [
-                k * half * inv_2dn,
-                -h2 * half * gn,
-                c.h * gn * pick(c.gb, t),
-            ]
+        let h = c.depth();
+        let h2 = h * h;
+        let [q, dc, fc] = if c.is_on() {
+            [k * half * inv_2dn, -h2 * half * gn, h * gn * pick(c.gb, t)]
         } else {
             [T::ZERO; 3]
         };
         Coef {
-            h3: h2 * c.h,
+            h3: h2 * h,
             s: h2 * pick(c.gb, t),
             q,
             dc,
@@ -255,24 +265,25 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
         let half = T::from_f64(0.5);
         let (c, w, e) = (s.c, s.w, s.e);
         let k = c.k.along(n, self.k_uniform);
-        let cube = |x: &NhField<T, K>| x.h * x.h * x.h;
-        let (h3c, h3w, h3e) = (cube(c), cube(w), cube(e));
+        let (hc, hw, he) = (c.depth(), w.depth(), e.depth());
+        let cube = |h: T| h * h * h;
+        let (h3c, h3w, h3e) = (cube(hc), cube(hw), cube(he));
         // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
         let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
         let (f3w, f3e) = ((h3c + h3w) * half, (h3c + h3e) * half);
         let gn = pick(c.gb, n);
         // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
-        let mut diag = c.h + c.h * gn * gn;
+        let mut diag = hc + hc * gn * gn;
         // −(K/α) ∂_n(h³ ∂_n D_n), compact; and −(h²/2) ∂_n z_b ∂_n D_n, centred: both act on the
         // vector's normal component, whose wall ghost is reversed.
         diag += kd * (f3w + f3e);
-        let half_h2g = c.h * c.h * gn * half * inv_2dn;
+        let half_h2g = hc * hc * gn * half * inv_2dn;
         let lo_v = -kd * f3w + half_h2g;
         let up_v = -kd * f3e - half_h2g;
         // (K/2) ∂_n(h² ∂_n z_b D_n), centred: a scalar product, mirrored at a ghost.
         let q = k * half * inv_2dn;
-        let lo_s = -q * (w.h * w.h) * pick(w.gb, n);
-        let up_s = q * (e.h * e.h) * pick(e.gb, n);
+        let lo_s = -q * (hw * hw) * pick(w.gb, n);
+        let up_s = q * (he * he) * pick(e.gb, n);
         let (mut lower, mut upper) = (lo_s, up_s);
         match s.gw {
             Some(g) => {
@@ -611,7 +622,7 @@ impl<T: Real> Boussinesq<T> {
             let s = v.stencil(p)?;
             let c = s.c;
             let ah = pick(c.ah, n);
-            if !c.on {
+            if !c.is_on() {
                 // Switched off: a = a_h exactly (`LineRow::off`).
                 if !ah.is_finite() {
                     return None;
@@ -624,7 +635,7 @@ impl<T: Real> Boussinesq<T> {
             let (lower, diag, upper) = sys.tri(axis, &s);
             let sq =
                 -s.c.k.along(n, sys.k_uniform) * (pe - pw) * inv_2dn - p_q(p) * pick(s.c.gb, n);
-            let rhs = s.c.h * ah + sq;
+            let rhs = c.depth() * ah + sq;
             most = most.max(rhs.abs());
             *an = ah + *an;
             let den = diag - lower * cp;
@@ -748,7 +759,7 @@ impl<T: Real> Boussinesq<T> {
             let c = s.c;
             let coefs = cs;
             v.roll(&mut cs, p + 1)?;
-            let val = if c.on {
+            let val = if c.is_on() {
                 let r = v.rest(&coefs, buf, p)? - row.held();
                 if !r.is_finite() {
                     return None;
@@ -763,8 +774,9 @@ impl<T: Real> Boussinesq<T> {
                 );
                 let b = buf.get(p)?;
                 let a = [ax, b[1]];
-                *out - c.h * c.h * T::from_f64(0.5) * (div_x + b[2])
-                    + c.h * (a[0] * c.gb[0] + a[1] * c.gb[1])
+                let h = c.depth();
+                *out - h * h * T::from_f64(0.5) * (div_x + b[2])
+                    + h * (a[0] * c.gb[0] + a[1] * c.gb[1])
             } else {
                 T::ZERO
             };

@@ -69,7 +69,8 @@
 //!   steep, compressive surface and a bore stronger than F_b = 1.3 within two depths; on by
 //!   default), so that the front is the finite-volume step's shock. Its steep pairs are found
 //!   once per solve, before pass 1, as every cell's distance to the nearest one along x and y
-//!   ([`Breaking::steep_distances`], kept in the fields' spare bytes), which makes the test of a
+//!   ([`Breaking::steep_distances`], kept in the y rows, which hold no system until the y
+//!   factoring after pass 1: [`SteepSlot`]), which makes the test of a
 //!   cell's window O(1) ([`breaking`]'s cost).
 //! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
@@ -421,47 +422,52 @@ impl<T: Real> EarthSlot<T> for () {
 ///
 /// `K` keeps the earth pressure coefficients (K_x, K_y) of a law whose K follows the flow
 /// (`[T; 2]`, the default); `()` keeps none, for a law with one K (water, a constant K), which
-/// the solve then reads from the law ([`EarthSlot`]): 24 bytes per cell in f32 instead of 32.
+/// the solve then reads from the law ([`EarthSlot`]): 20 bytes per cell in f32 instead of 28.
+/// The switch is the sign of the kept depth, so no byte of its own rounds the fields up to a
+/// whole number more.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NhField<T, K = [T; 2]> {
     /// The hydrostatic acceleration a_h (m/s²).
     ah: [T; 2],
-    /// Depth (m).
-    h: T,
+    /// Depth h (m) where D is solved for here, −h where it is not (D = 0): a switched-on cell
+    /// is deeper than h_dry > 0, so the sign is the switch, and no byte of its own pads the
+    /// fields by a whole number.
+    h_on: T,
     /// ∇z_b.
     gb: [T; 2],
     /// (K_x, K_y), if kept.
     k: K,
-    /// Whether D is solved for here (else D = 0).
-    on: bool,
-    /// The cell's distances to the nearest steep pairs of the breaking criterion, in bytes the
-    /// alignment leaves spare ([`SteepSlot`]): set before pass 1, which reads them.
-    steep: [u8; 2],
 }
 
 impl<T: Real, K: EarthSlot<T>> NhField<T, K> {
     /// Zeroed fields (switched off).
     pub const ZERO: Self = NhField {
         ah: [T::ZERO; 2],
-        h: T::ZERO,
+        h_on: T::ZERO,
         gb: [T::ZERO; 2],
         k: K::ZERO,
-        on: false,
-        steep: [0; 2],
     };
 
     /// Whether D is solved for in this cell (else the cell is hydrostatic, D = 0).
+    #[inline(always)]
     pub(crate) fn is_on(&self) -> bool {
-        self.on
+        self.h_on > T::ZERO
+    }
+
+    /// The cell's depth h (m).
+    #[inline(always)]
+    pub(crate) fn depth(&self) -> T {
+        self.h_on.abs()
     }
 
     /// Adds the momentum rate h·D of the correction `d` (m/s²) to a cell's `rate` (nothing in a
     /// switched-off cell).
     #[inline]
     pub(crate) fn add_rate(&self, d: [T; 2], rate: &mut [T; 3]) {
-        if self.on {
-            rate[1] += self.h * d[0];
-            rate[2] += self.h * d[1];
+        if self.is_on() {
+            let h = self.h_on;
+            rate[1] += h * d[0];
+            rate[2] += h * d[1];
         }
     }
 }
@@ -581,15 +587,16 @@ impl<T: Real> Boussinesq<T> {
         let (size, spacing, phys, bcs) = ((nx, ny), st.spacing(), stage.phys, stage.bcs);
         let a = &mut nh.a;
         // The breaking criterion's steep pairs, once per solve for every cell, serially (a few
-        // operations per cell: the cost in `breaking`'s documentation), into the fields' spare
-        // bytes, where pass 1 reads each cell's own.
+        // operations per cell: the cost in `breaking`'s documentation), into the y rows'
+        // storage (row-major: no system is in it until the y factoring), where pass 1 reads
+        // each cell's own.
         let h_on = self.h_off.max(phys.h_dry());
         let hd = phys.h_dry();
         let eta = |i: usize, j: usize| {
             let vel = |c: &Cell<T>| [velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd)];
             wet_cell(st, h_on, i, j).map(|(e, c)| (e, vel(c)))
         };
-        self.breaking.steep_distances(size, spacing, eta, a.fields);
+        self.breaking.steep_distances(size, spacing, eta, a.rows_y);
         // Every row whole (a wet grid, or the region off): no spans, no test per cell.
         let whole = stage.spans.iter().all(|s| s[0] == 0 && s[1] >= nx);
         let spans = if whole { &[] } else { stage.spans };
@@ -597,15 +604,18 @@ impl<T: Real> Boussinesq<T> {
         // stage rates pass 1 reads, and no system until the factoring) and p_Q into the bed
         // pressure's storage, each cell's own (`LineRow::holding`).
         type Pass1<'r, T, K> = (Rows<'r, NhField<T, K>>, Rows<'r, LineRow<T>>, Rows<'r, T>);
+        let steep_rows = &*a.rows_y;
         let pass1 = |first: usize, (f, r, p): Pass1<'_, T, K>, _: &mut [()]| {
             let (f, r, p) = (f.into_slice(), r.into_slice(), p.into_slice());
             let n = nx.max(1);
             let rows = f.chunks_mut(n).zip(r.chunks_mut(n)).zip(p.chunks_mut(n));
             for (j, ((f, r), p)) in (first..).zip(rows) {
+                let steep = steep_rows.get(j * n..).unwrap_or_default();
                 for (i, ((f, r), p)) in f.iter_mut().zip(r.iter_mut()).zip(p).enumerate() {
                     let ([pq, pnh], field) = if lines::in_span(spans, i, j) {
                         let rate = with_rates.then(|| r.kept());
-                        let (field, pq) = self.field(st, (rate, f.steep()), phys, bcs, (i, j));
+                        let d = steep.get(i).map_or([T::ZERO; 2], SteepSlot::steep);
+                        let (field, pq) = self.field(st, (rate, d), phys, bcs, (i, j));
                         (pq, field)
                     } else {
                         ([T::ZERO; 2], NhField::<T, K>::ZERO)
@@ -808,7 +818,7 @@ impl<T: Real> Boussinesq<T> {
     fn field<E: EarthPressureLaw<T>, F: FrictionLaw<T>, K: EarthSlot<T>>(
         &self,
         s: &StateRef<'_, T>,
-        (rate, steep): (Option<[T; 3]>, [u8; 2]),
+        (rate, steep): (Option<[T; 3]>, [T; 2]),
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
         (i, j): (usize, usize),
@@ -917,11 +927,9 @@ impl<T: Real> Boussinesq<T> {
         };
         let f = NhField {
             ah,
-            h,
+            h_on: if on { h } else { -h },
             gb,
             k: K::keep(k),
-            on,
-            steep,
         };
         (f, pq)
     }
@@ -941,17 +949,6 @@ fn wet_cell<'s, T: Real>(
     let k = (i < s.nx && j < s.ny).then_some(j * s.nx + i)?;
     let c = s.cells.get(k)?;
     (c.h > h_on).then(|| (c.h + s.zb.get(k).copied().unwrap_or_default(), c))
-}
-
-impl<T, K> SteepSlot for NhField<T, K> {
-    #[inline]
-    fn steep(&self) -> [u8; 2] {
-        self.steep
-    }
-    #[inline]
-    fn steep_mut(&mut self) -> &mut [u8; 2] {
-        &mut self.steep
-    }
 }
 
 #[cfg(test)]

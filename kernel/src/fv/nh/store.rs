@@ -1,15 +1,16 @@
 //! The storage of the correction: the view the solve works on ([`NhMut`]), the view its
 //! results are read through ([`NhRef`]), and the kernel's fixed-size storage ([`NhScratch`]).
 //!
-//! Per cell the solve keeps its fields ([`NhField`], the breaking criterion's steep-pair
-//! distances in their spare bytes, the earth pressure coefficients where the storage's
-//! [`EarthSlot`] keeps them), one factored row of each line's system ([`LineRow`], x rows
+//! Per cell the solve keeps its fields ([`NhField`], with the earth pressure coefficients where
+//! the storage's [`EarthSlot`] keeps them), one factored row of each line's system ([`LineRow`], x rows
 //! row-major, y rows column-major), the two components of the acceleration (a_x row-major, a_y
 //! column-major: a during a solve, the correction D after it) and the nonhydrostatic bed
 //! pressure; per line a work buffer. What a solve needs only between two of its passes lives
 //! in storage that holds nothing else then: the stage rates a step carries from its first
 //! stage's solve to the second's, and P_Q from pass 1 to the factoring, in the x rows (no
-//! system in them then); p_Q from pass 1 to the bed pressure in the bed pressure's storage; the
+//! system in them then); the breaking criterion's steep-pair distances, from before pass 1 to
+//! pass 1, in the y rows (no system in them until the y factoring after pass 1,
+//! [`super::SteepSlot`]); p_Q from pass 1 to the bed pressure in the bed pressure's storage; the
 //! last x-sweep's terms of a_y, which the residual reads, in the x rows' right-hand side, read
 //! by then. The host's grid owns the same arrays as `Vec`s and lends them as the same view.
 
@@ -28,7 +29,9 @@ pub struct NhArrays<'a, T, K = [T; 2]> {
     /// hyperbolic rates of the state being solved for, then the first stage's whole rate),
     /// which the rows' storage holds while no system is in it.
     pub rows_x: &'a mut [LineRow<T>],
-    /// The y lines' rows, column-major.
+    /// The y lines' rows, column-major; from a solve's start to its pass 1, the breaking
+    /// criterion's steep-pair distances (row-major), which the rows' storage holds while no
+    /// system is in it.
     pub rows_y: &'a mut [LineRow<T>],
     /// a_x during a solve, D_x after it (m/s²), row-major.
     pub ax: &'a mut [T],
@@ -232,10 +235,10 @@ impl<T: Real> NhStore<T> for () {
     }
 }
 
-/// The kernel's storage of the correction for NX × NY cells: f32 76 bytes per cell, f64 152
-/// (the fields 32/64, the two lines' rows 32/64, a_x, a_y and p_nh 12/24), and a work buffer
+/// The kernel's storage of the correction for NX × NY cells: f32 72 bytes per cell, f64 144
+/// (the fields 28/56, the two lines' rows 32/64, a_x, a_y and p_nh 12/24), and a work buffer
 /// of three numbers per cell of a line. With `K` = `()` the fields keep no earth pressure
-/// coefficients ([`EarthSlot`]: a law with one K), 68 bytes per cell in f32, 136 in f64.
+/// coefficients ([`EarthSlot`]: a law with one K), 64 bytes per cell in f32, 128 in f64.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize, K = [T; 2]> {
     fields: [[NhField<T, K>; NX]; NY],

@@ -363,16 +363,18 @@ fn a_law_with_one_k_needs_no_k_per_cell() {
 }
 
 #[test]
-fn the_fields_without_k_are_a_quarter_smaller() {
-    // The figures of `NhField`'s and `NhScratch`'s documentation, in f32: 32 and 24 bytes per
-    // cell of fields, 76 and 68 of scratch (each line's work buffer aside).
+fn a_law_with_one_k_keeps_64_bytes_per_cell() {
+    // The figures of `NhField`'s and `NhScratch`'s documentation, in f32: 28 and 20 bytes per
+    // cell of fields (five and seven numbers: no byte of their own, which alignment would round
+    // up to a number), 72 and 64 of scratch (each line's work buffer aside): the speed issue's
+    // 64 B under water or a constant K.
     use core::mem::size_of;
-    assert_eq!(size_of::<NhField<f32>>(), 32);
-    assert_eq!(size_of::<NhField<f32, ()>>(), 24);
+    assert_eq!(size_of::<NhField<f32>>(), 7 * 4);
+    assert_eq!(size_of::<NhField<f32, ()>>(), 5 * 4);
     let lines = 12 * (32 + 16) + 8;
-    assert_eq!(size_of::<NhScratch<f32, 32, 16>>(), 76 * 32 * 16 + lines);
+    assert_eq!(size_of::<NhScratch<f32, 32, 16>>(), 72 * 32 * 16 + lines);
     assert_eq!(
         size_of::<NhScratch<f32, 32, 16, ()>>(),
-        68 * 32 * 16 + lines
+        64 * 32 * 16 + lines
     );
 }
