@@ -319,14 +319,24 @@ struct LineView<'s, 'a, T, K> {
     side: [T; 2],
     /// −2/α.
     minus_2_alpha: T,
+    /// Position p of the line is cell base + p·stride of the row-major fields (wrapping: an
+    /// index beyond them reads as none).
+    base: usize,
+    stride: usize,
 }
 
 impl<'s, 'a, T: Real, K: EarthSlot<T>> LineView<'s, 'a, T, K> {
     fn new(sys: &'s NhSystem<'a, T, K>, axis: Axis, l: usize) -> Self {
+        let (base, stride) = match axis {
+            Axis::X => (l.wrapping_mul(sys.nx), 1),
+            Axis::Y => (l, sys.nx),
+        };
         LineView {
             sys,
             axis,
             l,
+            base,
+            stride,
             len: sys.len(axis),
             across: sys.len(other(axis)),
             end: sys.ghosts(axis),
@@ -335,19 +345,12 @@ impl<'s, 'a, T: Real, K: EarthSlot<T>> LineView<'s, 'a, T, K> {
         }
     }
 
-    /// The field of position `p` on line `line` (row-major storage).
-    #[inline]
-    fn field_on(&self, line: usize, p: usize) -> Option<&'a NhField<T, K>> {
-        let k = match self.axis {
-            Axis::X => line.checked_mul(self.sys.nx)?.checked_add(p)?,
-            Axis::Y => p.checked_mul(self.sys.nx)?.checked_add(line)?,
-        };
-        self.sys.fields.get(k)
-    }
-
+    /// The field of position `p` of the line (row-major storage).
     #[inline]
     fn field(&self, p: usize) -> Option<&'a NhField<T, K>> {
-        self.field_on(self.l, p)
+        self.sys
+            .fields
+            .get(self.base.wrapping_add(p.wrapping_mul(self.stride)))
     }
 
     /// Whether position `p` of the line is in its row's span ([`NhSystem::inside`]).

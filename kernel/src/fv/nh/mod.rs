@@ -611,11 +611,12 @@ impl<T: Real> Boussinesq<T> {
             let rows = f.chunks_mut(n).zip(r.chunks_mut(n)).zip(p.chunks_mut(n));
             for (j, ((f, r), p)) in (first..).zip(rows) {
                 let steep = steep_rows.get(j * n..).unwrap_or_default();
+                let near = rows3(st, j);
                 for (i, ((f, r), p)) in f.iter_mut().zip(r.iter_mut()).zip(p).enumerate() {
                     let ([pq, pnh], field) = if lines::in_span(spans, i, j) {
                         let rate = with_rates.then(|| r.kept());
                         let d = steep.get(i).map_or([T::ZERO; 2], SteepSlot::steep);
-                        let (field, pq) = self.field(st, (rate, d), phys, bcs, (i, j));
+                        let (field, pq) = self.field(st, (rate, d), phys, bcs, (i, j, &near));
                         (pq, field)
                     } else {
                         ([T::ZERO; 2], NhField::<T, K>::ZERO)
@@ -821,7 +822,7 @@ impl<T: Real> Boussinesq<T> {
         (rate, steep): (Option<[T; 3]>, [T; 2]),
         phys: &Physics<T, E, F>,
         bcs: &Boundaries<T>,
-        (i, j): (usize, usize),
+        (i, j, rows): (usize, usize, &Rows3<'_, T>),
     ) -> (NhField<T, K>, [T; 2]) {
         let [sw, se, ss, sn] = ghost_signs(bcs);
         let (nx, ny) = s.size();
@@ -830,56 +831,46 @@ impl<T: Real> Boussinesq<T> {
         let g = phys.g();
         let h_on = self.h_off.max(hd);
         let two = T::from_u32(2);
-        let inside = |i: usize, j: usize| (i < nx && j < ny).then_some(j * nx + i);
-        let cell = |i: usize, j: usize| {
-            inside(i, j)
-                .and_then(|k| s.cells.get(k))
-                .copied()
-                .unwrap_or_default()
-        };
-        let bed = |i: usize, j: usize| {
-            inside(i, j)
-                .and_then(|k| s.zb.get(k))
-                .copied()
-                .unwrap_or_default()
-        };
-        let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
-        let (jm, jp) = (j.saturating_sub(1), (j + 1).min(ny.saturating_sub(1)));
         let (im, ip) = (i.saturating_sub(1), (i + 1).min(nx.saturating_sub(1)));
-        let c = cell(i, j);
+        let at = |r: usize| rows.get(r).map_or((&[][..], &[][..]), |r| *r);
+        let cell = |i: usize, r: usize| at(r).0.get(i).copied().unwrap_or_default();
+        let bed = |i: usize, r: usize| at(r).1.get(i).copied().unwrap_or_default();
+        let (rm, r0, rp) = (0, 1, 2);
+        let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
+        let c = cell(i, r0);
         let (u, v) = vel(c);
         // Neighbour velocities with the walls' ghosts (normal component reversed).
         let (uw, vw) = if i == 0 {
             (sw * u, v)
         } else {
-            vel(cell(im, j))
+            vel(cell(im, r0))
         };
         let (ue, ve) = if i + 1 == nx {
             (se * u, v)
         } else {
-            vel(cell(ip, j))
+            vel(cell(ip, r0))
         };
         let (us, vs) = if j == 0 {
             (u, ss * v)
         } else {
-            vel(cell(i, jm))
+            vel(cell(i, rm))
         };
         let (un, vn) = if j + 1 == ny {
             (u, sn * v)
         } else {
-            vel(cell(i, jp))
+            vel(cell(i, rp))
         };
         let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
         let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
-        let b = bed(i, j);
-        let (bw, be, bs, bn) = (bed(im, j), bed(ip, j), bed(i, jm), bed(i, jp));
+        let b = bed(i, r0);
+        let (bw, be, bs, bn) = (bed(im, r0), bed(ip, r0), bed(i, rm), bed(i, rp));
         let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
         let bxx = (be - two * b + bw) / (dx * dx);
         let byy = (bn - two * b + bs) / (dy * dy);
         let bxy =
-            (bed(ip, jp) - bed(ip, jm) - bed(im, jp) + bed(im, jm)) / (T::from_u32(4) * dx * dy);
+            (bed(ip, rp) - bed(ip, rm) - bed(im, rp) + bed(im, rm)) / (T::from_u32(4) * dx * dy);
         let h = c.h;
-        let (hw, he, hs, hn) = (cell(im, j).h, cell(ip, j).h, cell(i, jm).h, cell(i, jp).h);
+        let (hw, he, hs, hn) = (cell(im, r0).h, cell(ip, r0).h, cell(i, rm).h, cell(i, rp).h);
         let earth = phys.earth();
         let speed2 = u * u + v * v;
         let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
@@ -933,6 +924,34 @@ impl<T: Real> Boussinesq<T> {
         };
         (f, pq)
     }
+}
+
+/// Rows j − 1, j and j + 1 of a state's cells and bed (clamped at the grid's south and north
+/// edges; empty beyond the storage, where a cell reads as 0), which pass 1 reads a cell's
+/// neighbours from.
+type Rows3<'s, T> = [(&'s [Cell<T>], &'s [T]); 3];
+
+/// [`Rows3`] of row `j` of the state `s`: fetched once per row, so that a neighbour is one
+/// bounds test (a cell's index made and tested in the whole grid at each read cost the M4F's
+/// granular scene 131 instructions per cell update).
+#[inline(always)]
+fn rows3<'s, T: Real>(s: &StateRef<'s, T>, j: usize) -> Rows3<'s, T> {
+    let (nx, ny) = s.size();
+    let row = |j: usize| -> (&'s [Cell<T>], &'s [T]) {
+        match (j < ny).then(|| j * nx) {
+            Some(k) => {
+                let cells = s.cells.get(k..).unwrap_or_default();
+                let zb = s.zb.get(k..).unwrap_or_default();
+                (cells.get(..nx).unwrap_or(cells), zb.get(..nx).unwrap_or(zb))
+            }
+            None => (&[], &[]),
+        }
+    };
+    [
+        row(j.saturating_sub(1)),
+        row(j),
+        row((j + 1).min(ny.saturating_sub(1))),
+    ]
 }
 
 /// The surface η = h + z_b (m) of cell (i, j) of the state where it is wet, deeper than `h_on`
