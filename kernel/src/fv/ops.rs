@@ -494,13 +494,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
     #[inline]
     fn flags(st: &StateRef<'_, T>, (axis, line): (Axis, usize), q: isize) -> (bool, bool) {
         let inside = q >= 0 && (q as usize) < st.len(axis);
-        let rest = inside && {
-            let (i, j) = match axis {
-                Axis::X => (q as usize, line),
-                Axis::Y => (line, q as usize),
-            };
-            st.at_rest(i, j)
-        };
+        let rest = inside && st.line_at_rest(axis, line, q as usize);
         (st.is_solid(axis, line, q), rest)
     }
 

@@ -91,14 +91,29 @@ impl<'a, T: Real> StateRef<'a, T> {
     #[inline]
     pub(crate) fn line_cell(&self, axis: Axis, line: usize, m: usize) -> LineCell<T> {
         let m = m.min(self.len(axis).saturating_sub(1));
-        let (i, j) = match axis {
-            Axis::X => (m, line),
-            Axis::Y => (line, m),
-        };
-        let k = self.index(i, j);
-        let cell = k.and_then(|k| self.cells.get(k)).copied();
-        let z = k.and_then(|k| self.zb.get(k)).copied();
+        let k = self.line_index(axis, line, m);
+        let cell = self.cells.get(k).copied();
+        let z = self.zb.get(k).copied();
         LineCell::new(cell.unwrap_or_default(), z.unwrap_or_default(), axis)
+    }
+
+    /// The row-major index of cell `m` (< the line's length) of line `line` (< the lines
+    /// across) along `axis`: the arrays' own bounds tests guard the reads.
+    #[inline(always)]
+    pub(crate) fn line_index(&self, axis: Axis, line: usize, m: usize) -> usize {
+        match axis {
+            Axis::X => line.wrapping_mul(self.nx).wrapping_add(m),
+            Axis::Y => m.wrapping_mul(self.nx).wrapping_add(line),
+        }
+    }
+
+    /// Whether cell `m` (< the line's length) of line `line` along `axis` was at rest when the
+    /// step began ([`Self::at_rest`]).
+    #[inline(always)]
+    pub(crate) fn line_at_rest(&self, axis: Axis, line: usize, m: usize) -> bool {
+        self.start
+            .get(self.line_index(axis, line, m))
+            .is_some_and(|c| c.hu == T::ZERO && c.hv == T::ZERO)
     }
 }
 
