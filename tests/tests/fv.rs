@@ -21,12 +21,14 @@
 
 use std::path::Path;
 use std::sync::OnceLock;
+use talus_host::fv::HostGrid;
 use talus_host::fv::any::{AnyRecon, AnyRiemann};
 use talus_host::scene::cases;
 use talus_host::scene::{Material, Scene};
 use talus_kernel::flow::G;
 use talus_kernel::fv::{
-    Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme, StepReport, Water,
+    Boundaries, Cell, Frictionless, Hllc, Hydrostatic, Minmod, Model, Muscl, Physics, Scheme,
+    StepReport, Water,
 };
 use talus_tests::fv::{
     Cells, HostSim, Sim, assert_kernel_matches_host, cell_average, kernel_grid, kernel_sim,
@@ -1564,4 +1566,111 @@ fn a_line_takes_no_y_wave_speed_into_its_time_step() {
     assert!(plane.steps as f64 >= least, "{} < {least}", plane.steps);
     assert!((line.steps as f64) < least, "{} >= {least}", line.steps);
     assert!((0.45..0.5).contains(&line.max_courant));
+}
+
+/// `row`, a line along x (one row between walls), turned into a line along y: one column of
+/// the same cells (hu and hv exchanged), bed and erodible depths, Δy its Δx and Δx its Δy, each
+/// edge's condition on the edge it turns to (west to south, east to north, and back), the same
+/// model.
+fn column_of(row: &HostSim) -> HostSim {
+    let (n, _) = row.grid.size();
+    let (dx, dy) = row.grid.spacing();
+    let mut grid = HostGrid::new(1, n, dy, dx, row.grid.bed().to_vec())
+        .unwrap()
+        .with_dispersion();
+    if !row.grid.erodible().is_empty() {
+        grid.set_erodible(row.grid.erodible().to_vec()).unwrap();
+    }
+    for (j, c) in row.grid.cells().iter().enumerate() {
+        let turned = Cell {
+            h: c.h,
+            hu: c.hv,
+            hv: c.hu,
+        };
+        grid.set(0, j, turned).unwrap();
+    }
+    let b = row.model.boundaries().clone();
+    let bcs = Boundaries {
+        west: b.south,
+        east: b.north,
+        south: b.west,
+        north: b.east,
+    };
+    Sim {
+        grid,
+        model: row.model.clone().with_boundaries(bcs),
+    }
+}
+
+/// A grid one cell wide along x between walls (nx = 1) is a line along y, as one row is along x:
+/// no x faces and no x wave speed (`talus_kernel::fv::step`). Every 1-D case turned into a
+/// column steps as its row does, to the bit (the state with hu and hv exchanged), both with a
+/// fixed Δt and with its own CFL steps (the same Δt at every step: no x wave speed enters
+/// them); and with the same fixed Δt the column's step is the 2-D step's on the same grid
+/// (`Model::with_line(false)`), whose two x wall faces cancel, while the 2-D step with its own
+/// CFL steps takes more (the celerity through the wall faces).
+#[test]
+fn a_column_steps_as_its_row() {
+    let turn = |c: &Cell<f64>| Cell {
+        h: c.h,
+        hu: c.hv,
+        hv: c.hu,
+    };
+    for (name, dt, steps) in [
+        ("ritter-dam-break", 1e-3, 300),
+        ("granular-stop", 2e-3, 300),
+        ("entrainment-slide", 2e-3, 300),
+        ("solitary-water", 4e-3, 200),
+    ] {
+        let mut row = rows_of(name, 1);
+        let mut column = column_of(&row);
+        let mut plane = column_of(&row);
+        plane.model = plane.model.clone().with_line(false);
+        let dts = vec![dt; steps];
+        let r1 = run_with_steps(&mut row, 0.0, &dts).unwrap();
+        let r2 = run_with_steps(&mut column, 0.0, &dts).unwrap();
+        let r3 = run_with_steps(&mut plane, 0.0, &dts).unwrap();
+        let (a, b, c) = (row.state(), column.state(), plane.state());
+        let moving = a.iter().filter(|c| c.hu != 0.0).count();
+        let turned = a.iter().map(turn).collect::<Vec<_>>();
+        let differ =
+            |x: &[Cell<f64>], y: &[Cell<f64>]| x.iter().zip(y).filter(|(p, q)| p != q).count();
+        eprintln!(
+            "{name}: {steps} steps of {dt} s, {moving} of {} cells moving: the column differs from \
+             the row in {} cells, from the 2-D step in {}",
+            a.len(),
+            differ(&turned, &b),
+            differ(&b, &c),
+        );
+        assert!(moving > 10, "{name}: {moving} cells moving");
+        assert_eq!(differ(&turned, &b), 0, "{name}: column against row");
+        assert_eq!(differ(&b, &c), 0, "{name}: column against the 2-D step");
+        assert!(r1.iter().zip(&r2).all(|(x, y)| x.outflow == y.outflow));
+        assert!(r2.iter().zip(&r3).all(|(x, y)| x.outflow == y.outflow));
+    }
+    // Its own CFL steps: Ritter's dam break to the case's end, as the row takes them.
+    let sc = scene("ritter-dam-break");
+    let run = |sim: &mut HostSim| {
+        run_to(
+            sim,
+            0.0,
+            sc.run.t_end,
+            sc.run.dt_max,
+            MAX_STEPS,
+            |_, _, _| {},
+        )
+        .unwrap()
+    };
+    let mut row = rows_of("ritter-dam-break", 1);
+    let mut column = column_of(&row);
+    let mut plane = column_of(&row);
+    plane.model = plane.model.clone().with_line(false);
+    let (r, c, p) = (run(&mut row), run(&mut column), run(&mut plane));
+    eprintln!(
+        "ritter to t = {} s: {} steps as a row, {} as a column, {} as the 2-D step on the column",
+        sc.run.t_end, r.steps, c.steps, p.steps
+    );
+    assert_eq!(r.dts, c.dts);
+    assert!(row.state().iter().map(turn).eq(column.state()));
+    assert!(p.steps > c.steps);
 }

@@ -198,9 +198,10 @@ impl<C: Config> Model<C> {
     }
 
     /// The same stepping a grid one cell wide between walls south and north as a line (`true`,
-    /// the default: x faces only, and no y wave speed in Δt, [`super::step`]) or as any other
-    /// grid (`false`: y faces against the two walls). With the same Δt the states are the same
-    /// to the bit; the 2-D step is the reference the line is tested against.
+    /// the default: x faces only, and no y wave speed in Δt, [`super::step`]; one column
+    /// between walls west and east likewise along y) or as any other grid (`false`: faces
+    /// against the two walls). With the same Δt the states are the same to the bit; the 2-D
+    /// step is the reference the line is tested against.
     pub fn with_line(self, line: bool) -> Self {
         Model { line, ..self }
     }

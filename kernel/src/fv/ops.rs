@@ -793,8 +793,8 @@ fn bed_source_along<T: Real>([h_w, eta_w]: [T; 2], [h_e, eta_e]: [T; 2], g: T, d
 /// The rate of change dU/dt of cell (i, j) from its faces (west, east, and `y` = (south, north))
 /// and its bed: −(F_e − F_w)/Δx − (G_n − G_s)/Δy + S, S the bed source of the cell's own face
 /// values, which its faces carry (each face reconstructed once, module documentation); 0 in a
-/// solid cell. Without `y` (a line, [`super::step`]) the rate is the x sweep's alone: no y flux,
-/// no y bed source.
+/// solid cell. Without `y` (a line along x, [`super::step`]) the rate is the x sweep's alone: no
+/// y flux, no y bed source.
 #[inline]
 pub(crate) fn cell_rate<C: Config>(
     m: &Model<C>,
@@ -803,43 +803,54 @@ pub(crate) fn cell_rate<C: Config>(
     [west, east]: [&Face<C::T>; 2],
     y: Option<[&Face<C::T>; 2]>,
 ) -> [C::T; 3] {
-    let zero = C::T::ZERO;
     if st.solid_at(i, j) {
-        return [zero; 3];
+        return [C::T::ZERO; 3];
     }
-    let g = m.phys.g();
-    let second = m.scheme.recon().order() > 1;
-    let (dx, dy) = st.spacing;
-    let mut rx = [zero; 3];
-    for k in 0..3 {
-        if let (Some(r), Some(&e), Some(&w)) =
-            (rx.get_mut(k), east.flux.left.get(k), west.flux.right.get(k))
-        {
-            *r = -(e - w) / dx;
-        }
-    }
-    if second {
-        rx[1] += bed_source_along(west.right, east.left, g, dx);
-    }
-    let gx = to_grid(rx, Axis::X);
-    let Some([south, north]) = y else {
+    let gx = sweep_rate(m, st.spacing.0, [west, east], Axis::X);
+    let Some(faces) = y else {
         return gx;
     };
-    let mut ry = [zero; 3];
+    let gy = sweep_rate(m, st.spacing.1, faces, Axis::Y);
+    [gx[0] + gy[0], gx[1] + gy[1], gx[2] + gy[2]]
+}
+
+/// [`cell_rate`] of a line along y (a column between walls west and east, [`super::step`]): the
+/// y sweep's alone, no x flux, no x bed source.
+#[inline]
+pub(crate) fn column_rate<C: Config>(
+    m: &Model<C>,
+    st: &StateRef<'_, C::T>,
+    (i, j): (usize, usize),
+    faces: [&Face<C::T>; 2],
+) -> [C::T; 3] {
+    if st.solid_at(i, j) {
+        return [C::T::ZERO; 3];
+    }
+    sweep_rate(m, st.spacing.1, faces, Axis::Y)
+}
+
+/// One sweep's part of a cell's rate, in (h, hU, hV): −(F_hi − F_lo)/Δ along `axis` from the
+/// cell's lower and upper faces `lo`, `hi`, and the bed source of its own face values they carry
+/// (second order only: at first order they are the cell's own and it is zero).
+#[inline(always)]
+fn sweep_rate<C: Config>(
+    m: &Model<C>,
+    delta: C::T,
+    [lo, hi]: [&Face<C::T>; 2],
+    axis: Axis,
+) -> [C::T; 3] {
+    let mut r = [C::T::ZERO; 3];
     for k in 0..3 {
-        if let (Some(r), Some(&n), Some(&s)) = (
-            ry.get_mut(k),
-            north.flux.left.get(k),
-            south.flux.right.get(k),
-        ) {
-            *r = -(n - s) / dy;
+        if let (Some(r), Some(&h), Some(&l)) =
+            (r.get_mut(k), hi.flux.left.get(k), lo.flux.right.get(k))
+        {
+            *r = -(h - l) / delta;
         }
     }
-    if second {
-        ry[1] += bed_source_along(south.right, north.left, g, dy);
+    if m.scheme.recon().order() > 1 {
+        r[1] += bed_source_along(lo.right, hi.left, m.phys.g(), delta);
     }
-    let gy = to_grid(ry, Axis::Y);
-    [gx[0] + gy[0], gx[1] + gy[1], gx[2] + gy[2]]
+    to_grid(r, axis)
 }
 
 /// One forward-Euler stage, U + Δt·rate: the depth is kept ≥ 0 (the returned flag says whether

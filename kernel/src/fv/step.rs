@@ -50,6 +50,11 @@
 //! between the walls). The dispersive part needs nothing of its own: on one row its two
 //! components decouple ([`super::nh`]).
 //!
+//! A grid one cell wide along x (nx = 1, ny > 1) with walls west and east is the same channel
+//! along y, stepped as a line along y: its y faces only, each made afresh (`column_strip`),
+//! and Δt = cfl / max_cells (max(s_s, s_n)/Δy). Turned by a quarter (hu and hv exchanged, each
+//! edge's condition on the edge it turns to) it is the row's line to the bit, Δt included.
+//!
 //! # The active region
 //!
 //! A cell *holds something* if its depth or its momentum is not zero (a film thinner than the
@@ -90,8 +95,8 @@ use super::friction::FrictionLaw;
 use super::model::{Config, Model, Storage};
 use super::nh::{Dispersion, EarthSlot, NhMut, NhRef, Stage};
 use super::ops::{
-    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, first_stage, retry_cap, rub, sum, time_step,
-    x_face, y_face,
+    COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, column_rate, first_stage, retry_cap, rub, sum,
+    time_step, x_face, y_face,
 };
 use super::riemann::Face;
 use super::stencil::{Column, ColumnWork, Roll};
@@ -475,14 +480,26 @@ impl<C: Config> Model<C> {
         }
     }
 
-    /// Whether a grid of `ny` rows is a line: one row between walls south and north, stepped
-    /// in x alone (module documentation).
+    /// Whether a grid of `ny` rows is a line along x: one row between walls south and north,
+    /// stepped in x alone (module documentation).
     #[inline]
     pub(crate) fn is_line(&self, ny: usize) -> bool {
         self.line
             && ny == 1
             && matches!(self.bcs.south, Bc::Wall)
             && matches!(self.bcs.north, Bc::Wall)
+    }
+
+    /// Whether a grid of `nx` × `ny` cells is a line along y: one column (of more than one
+    /// row: a single cell is a line along x) between walls west and east, stepped in y alone
+    /// (module documentation).
+    #[inline]
+    pub(crate) fn is_column(&self, (nx, ny): (usize, usize)) -> bool {
+        self.line
+            && nx == 1
+            && ny > 1
+            && matches!(self.bcs.west, Bc::Wall)
+            && matches!(self.bcs.east, Bc::Wall)
     }
 
     /// The dispersive part's momentum rate of the state `st` added to `rate`.
@@ -555,6 +572,9 @@ impl<C: Config> Model<C> {
         south: &mut [W],
     ) -> C::T {
         let nx = st.nx;
+        if self.is_column((nx, st.ny)) {
+            return self.column_strip(st, (t, accumulate), first, data);
+        }
         let line = self.is_line(st.ny);
         let ctx = (self, st, t);
         let (rows, spans) = data.into_parts();
@@ -631,6 +651,42 @@ impl<C: Config> Model<C> {
                 west = east;
                 *w.south() = north;
             }
+        }
+        most
+    }
+
+    /// [`Self::rates_strip`] of a line along y (one column between walls, module
+    /// documentation): each row's one cell from its y faces alone, no x faces, no x wave speed.
+    /// Each face is made afresh ([`y_face`]: the roll's to the bit), and the north face of a
+    /// row is the south face of the next in the strip: a roll carried up the column would make
+    /// the step's rolls shared code, which costs the device's 2-D scenes (the M4F water scene 45
+    /// instructions per cell update more), and a column is a short line.
+    #[inline(never)]
+    fn column_strip(
+        &self,
+        st: &StateRef<'_, C::T>,
+        t: (C::T, bool),
+        first: usize,
+        data: Spanned<'_, Rows<'_, [C::T; 3]>>,
+    ) -> C::T {
+        let (t, accumulate) = t;
+        let (rows, spans) = data.into_parts();
+        let idy = C::T::ONE / st.spacing.1;
+        let mut most = C::T::ZERO;
+        // The south face of the row, if the row below in this strip made it as its north.
+        let mut south: Option<Face<C::T>> = None;
+        for (dj, (&[lo, hi], r)) in spans.iter().zip(rows.into_slice().iter_mut()).enumerate() {
+            let j = first + dj;
+            if !(lo == 0 && hi > 0) {
+                south = None;
+                continue;
+            }
+            let s = south.unwrap_or_else(|| y_face(self, st, t, 0, j));
+            let north = y_face(self, st, t, 0, j + 1);
+            most = most.max(s.flux.speed.max(north.flux.speed) * idy);
+            let cr = column_rate(self, st, (0, j), [&s, &north]);
+            *r = if accumulate { sum(r, &cr) } else { cr };
+            south = Some(north);
         }
         most
     }
