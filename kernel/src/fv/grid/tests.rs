@@ -471,8 +471,8 @@ fn reset_in_place_is_new_and_leaves_the_grid_alone_on_bad_input() {
 
 /// A channel whose ends are solid cells is the channel between edge walls, bit for bit: a dam
 /// break of N cells between walls against the same N cells with two solid cells at each end
-/// (and open edges beyond them), along x (as a line, and as the 2-D step on the same row) and
-/// along y.
+/// (and open edges beyond them), along x and along y (each as a line, and as the 2-D step on
+/// the same row or column); the channel along y is the one along x with the momenta exchanged.
 #[test]
 fn solid_cells_are_walls_bit_for_bit() {
     const N: usize = 40;
@@ -525,45 +525,58 @@ fn solid_cells_are_walls_bit_for_bit() {
         assert_eq!(walls_x.volume(), solid_x.volume());
         walls_x
     };
-    along_x(true);
-    let walls_x = along_x(false);
-    let ms = Model::of(scheme, phys, Hydrostatic, Boundaries::all(Bc::Open));
-    // Along y.
-    let mut zb = [[0.0; 1]; N];
-    for (k, z) in zb.iter_mut().enumerate() {
-        z[0] = bed(k);
-    }
-    let mut walls_y = Grid::<f64, 1, N>::new(0.1, 0.1, zb).unwrap();
-    let mut zb = [[0.0; 1]; M];
-    for (k, z) in zb.iter_mut().enumerate().skip(2).take(N) {
-        z[0] = bed(k - 2);
-    }
-    let mut solid_y = Grid::<f64, 1, M>::new(0.1, 0.1, zb).unwrap();
-    for k in [0, 1, M - 2, M - 1] {
-        solid_y.set_solid(0, k, true).unwrap();
-    }
-    for k in 0..N {
-        walls_y.set(0, k, Cell::at_rest(depth(k))).unwrap();
-        solid_y.set(0, k + 2, Cell::at_rest(depth(k))).unwrap();
-    }
-    for n in 0..60 {
-        let (a, b) = (
-            mw.step(&mut walls_y, 0.05).unwrap(),
-            ms.step(&mut solid_y, 0.05).unwrap(),
-        );
-        assert_eq!(a, b, "step {n}");
+    // Along y: open beyond the solid ends, walls west and east (a line).
+    let along_y = |line: bool| {
+        let mut zb = [[0.0; 1]; N];
+        for (k, z) in zb.iter_mut().enumerate() {
+            z[0] = bed(k);
+        }
+        let mut walls_y = Grid::<f64, 1, N>::new(0.1, 0.1, zb).unwrap();
+        let mut zb = [[0.0; 1]; M];
+        for (k, z) in zb.iter_mut().enumerate().skip(2).take(N) {
+            z[0] = bed(k - 2);
+        }
+        let mut solid_y = Grid::<f64, 1, M>::new(0.1, 0.1, zb).unwrap();
+        for k in [0, 1, M - 2, M - 1] {
+            solid_y.set_solid(0, k, true).unwrap();
+        }
         for k in 0..N {
+            walls_y.set(0, k, Cell::at_rest(depth(k))).unwrap();
+            solid_y.set(0, k + 2, Cell::at_rest(depth(k))).unwrap();
+        }
+        let open_ends = Boundaries {
+            south: Bc::Open,
+            north: Bc::Open,
+            ..walls()
+        };
+        let mw = mw.clone().with_line(line);
+        let ms = Model::of(scheme, phys, Hydrostatic, open_ends).with_line(line);
+        for n in 0..60 {
+            let (a, b) = (
+                mw.step(&mut walls_y, 0.05).unwrap(),
+                ms.step(&mut solid_y, 0.05).unwrap(),
+            );
+            assert_eq!(a, b, "line {line}, step {n}");
+            for k in 0..N {
+                assert_eq!(
+                    walls_y.cells()[k][0],
+                    solid_y.cells()[k + 2][0],
+                    "line {line}, step {n}, cell {k}"
+                );
+            }
+        }
+        walls_y
+    };
+    for line in [true, false] {
+        let (walls_x, walls_y) = (along_x(line), along_y(line));
+        for k in 0..N {
+            let (x, y) = (walls_x.cells()[0][k], walls_y.cells()[k][0]);
             assert_eq!(
-                walls_y.cells()[k][0],
-                solid_y.cells()[k + 2][0],
-                "step {n}, cell {k}"
+                (x.h, x.hu, x.hv),
+                (y.h, y.hv, y.hu),
+                "line {line}, cell {k}"
             );
         }
-    }
-    // The channel along y is the channel along x (the 2-D step) with the momenta exchanged.
-    for k in 0..N {
-        let (x, y) = (walls_x.cells()[0][k], walls_y.cells()[k][0]);
-        assert_eq!((x.h, x.hu, x.hv), (y.h, y.hv, y.hu));
     }
 }
 
