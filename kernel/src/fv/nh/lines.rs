@@ -232,7 +232,7 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
             Axis::Y => {
                 let inside = |j: &usize| in_span(self.spans, l, *j);
                 let lo = (0..len).find(inside).unwrap_or(len);
-                let hi = (0..len).rfind(inside).map_or(lo, |j| j + 1);
+                let hi = (lo..len).rfind(inside).map_or(lo, |j| j + 1);
                 (lo, hi)
             }
         }
@@ -378,15 +378,6 @@ impl<'s, 'a, T: Real, K: EarthSlot<T>> LineView<'s, 'a, T, K> {
         Some(Stencil { c, w, e, gw, ge })
     }
 
-    /// ∂_t f_t across the line, centred, from the cell's `own` value and those of the lines
-    /// below and above (`None` beyond an edge: the ghost's is `own` times its sign).
-    #[inline]
-    fn across_div(&self, own: T, lo: Option<T>, hi: Option<T>) -> T {
-        let lo = lo.unwrap_or(self.side[0] * own);
-        let hi = hi.unwrap_or(self.side[1] * own);
-        (hi - lo) * pick(self.sys.inv_2d, comp(other(self.axis)))
-    }
-
     /// ∂_n f_n along the line at position `p`, centred, from the values at p − 1, p, p + 1
     /// (`None` beyond an end: the ghost's is `own` times its sign).
     #[inline]
@@ -406,17 +397,27 @@ impl<'s, 'a, T: Real, K: EarthSlot<T>> LineView<'s, 'a, T, K> {
             .copied()
             .unwrap_or(&[]);
         let (l, across) = (self.l, self.across);
-        for p in lo..hi {
-            let b = buf.get_mut(p)?;
+        // Whether the lines below and above are in the grid (else their ghosts' values).
+        let (below, above) = (l > 0, l + 1 < across);
+        let inv = pick(self.sys.inv_2d, comp(other(self.axis)));
+        let at = |k: usize| d.get(k).copied().unwrap_or_default();
+        let bufs = buf.get_mut(lo..hi)?;
+        for (p, b) in (lo..).zip(bufs) {
             // a_t is line-major for its own axis: position p of this line is line p there.
-            let base = p * across + l;
-            let own = d.get(base).copied().unwrap_or_default();
-            let lo = l
-                .checked_sub(1)
-                .map(|_| d.get(base - 1).copied().unwrap_or_default());
-            let hi = (l + 1 < across).then(|| d.get(base + 1).copied().unwrap_or_default());
+            let base = p.wrapping_mul(across).wrapping_add(l);
+            let own = at(base);
+            let lo = if below {
+                at(base.wrapping_sub(1))
+            } else {
+                self.side[0] * own
+            };
+            let hi = if above {
+                at(base.wrapping_add(1))
+            } else {
+                self.side[1] * own
+            };
             b[1] = own;
-            b[2] = self.across_div(own, lo, hi);
+            b[2] = (hi - lo) * inv;
         }
         Some(())
     }
@@ -508,9 +509,11 @@ pub(crate) fn other(axis: Axis) -> Axis {
     }
 }
 
-#[inline]
-pub(crate) fn pick<T: Copy + Default>(v: [T; 2], k: usize) -> T {
-    v.get(k).copied().unwrap_or_default()
+/// Component `k` (0 or 1: [`comp`]) of `v`; `k` is read modulo 2, which leaves the read
+/// without a bounds test.
+#[inline(always)]
+pub(crate) fn pick<T: Copy>(v: [T; 2], k: usize) -> T {
+    v[k & 1]
 }
 
 /// The relative residual max |L(D) − rhs| / max |rhs| from its two maxima (the absolute one

@@ -965,7 +965,8 @@ fn wet_cell<'s, T: Real>(
     i: usize,
     j: usize,
 ) -> Option<(T, &'s Cell<T>)> {
-    let k = (i < s.nx && j < s.ny).then_some(j * s.nx + i)?;
+    // j beyond the grid is beyond the cells too (they are nx · ny), which `get` tests.
+    let k = (i < s.nx).then_some(j.wrapping_mul(s.nx).wrapping_add(i))?;
     let c = s.cells.get(k)?;
     (c.h > h_on).then(|| (c.h + s.zb.get(k).copied().unwrap_or_default(), c))
 }
