@@ -55,6 +55,7 @@ pub mod runout;
 
 use crate::failure::Failure;
 use crate::fv::HostGrid;
+use crate::fv::any::AnyDispersion;
 use crate::progress::Progress;
 use crate::scene::Built;
 use rayon::prelude::*;
@@ -63,7 +64,7 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 use talus_kernel::fv::Dispersion;
 use talus_kernel::fv::cell::velocity;
-use talus_kernel::fv::{Cell, StepReport, Stop};
+use talus_kernel::fv::{Cell, EarthPressureLaw, FrictionLaw, Physics, StepReport, Stop};
 
 /// Largest accepted `--threads`.
 pub const MAX_THREADS: usize = 1024;
@@ -293,13 +294,32 @@ pub fn flow_depth(initial_max_depth: f64, h_dry: f64) -> f64 {
 /// most steps).
 #[inline]
 fn peak_speed(peak: f64, c: &Cell<f64>, flow_depth: f64, h_dry: f64) -> f64 {
-    if c.h > flow_depth {
-        let (u, v) = (velocity(c.hu, c.h, h_dry), velocity(c.hv, c.h, h_dry));
-        if u * u + v * v <= peak * peak * (1.0 - 1e-9) {
-            return peak;
-        }
+    // |u|² = (hu² + hv²)/h² below peak²: the test without the two divisions.
+    let ph = peak * c.h;
+    if c.h > flow_depth && c.hu * c.hu + c.hv * c.hv <= ph * ph * (1.0 - 1e-9) {
+        return peak;
     }
     peak.max(flowing_speed(c, flow_depth, h_dry))
+}
+
+/// The peak bed pressures (m²/s²) of a hydrostatic run from its peak depths: the bed pressure
+/// is then g h ([`talus_kernel::fv::Physics::bed_pressure`] with p_nh = 0), and max_t fl(g h_t) =
+/// fl(g max_t h_t) since rounding is monotone, so these are the peaks of the bed pressures of
+/// every step, to the bit.
+fn peak_basal_of_depth<E: EarthPressureLaw<f64>, F: FrictionLaw<f64>>(
+    st: &mut RunState,
+    phys: &Physics<f64, E, F>,
+) {
+    for (b, &h) in st.peak_basal.iter_mut().zip(&st.max_depth) {
+        *b = phys.bed_pressure(
+            &Cell {
+                h,
+                hu: 0.0,
+                hv: 0.0,
+            },
+            0.0,
+        );
+    }
 }
 
 /// The speed (m/s) of a cell deeper than `flow_depth`, else 0.
@@ -483,6 +503,10 @@ fn step_loop(
     let hd = phys.h_dry();
     let flow_depth = st.flow_depth;
     let disp = *built.model.dispersion();
+    // Without a nonhydrostatic part the bed pressure is g h, whose peak is g times the peak
+    // depth to the bit (rounding is monotone): made from the peak depths after each leg of
+    // steps (`peak_basal_of_depth`), not at each cell and step.
+    let hydrostatic = matches!(disp, AnyDispersion::Hydrostatic);
     let mut stopped: Option<Failure> = None;
     // Whether a checkpoint of the last good state is to be written when the run stops early.
     let mut checkpoint_at_stop = true;
@@ -524,13 +548,23 @@ fn step_loop(
                 .enumerate()
                 .for_each(|(j, (((((m, s), b), a), c), &[lo, hi]))| {
                     let hi = hi.min(nx);
-                    for i in lo.min(hi)..hi {
-                        let (m, s, b, a, c) = (&mut m[i], &mut s[i], &mut b[i], &mut a[i], &c[i]);
+                    let span = lo.min(hi)..hi;
+                    // The span's cells of each array, zipped: one bounds test per array and row.
+                    let cells = m[span.clone()]
+                        .iter_mut()
+                        .zip(&mut s[span.clone()])
+                        .zip(&mut b[span.clone()])
+                        .zip(&mut a[span.clone()])
+                        .zip(&c[span.clone()]);
+                    for (i, ((((m, s), b), a), c)) in span.zip(cells) {
                         if c.h > *m {
                             *m = c.h;
                         }
                         *s = peak_speed(*s, c, flow_depth, hd);
-                        *b = b.max(phys.bed_pressure(c, disp.bed_pressure_nh(&nh, j * nx + i)));
+                        if !hydrostatic {
+                            let p_nh = disp.bed_pressure_nh(&nh, j * nx + i);
+                            *b = b.max(phys.bed_pressure(c, p_nh));
+                        }
                         if a.is_nan() && c.h > flow_depth {
                             *a = t;
                         }
@@ -546,13 +580,12 @@ fn step_loop(
             }
             ControlFlow::Continue(())
         };
-        let done = match crate::fv::any::advance_to(
-            &built.model,
-            &mut built.grid,
-            target,
-            budget,
-            on_step,
-        ) {
+        let done =
+            crate::fv::any::advance_to(&built.model, &mut built.grid, target, budget, on_step);
+        if hydrostatic {
+            peak_basal_of_depth(&mut st, &phys);
+        }
+        let done = match done {
             Ok(d) => d,
             Err(e) => {
                 // The step left the grid as it was before it: the last good state.

@@ -499,7 +499,14 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
     }
 
     /// The flux through the current face, [`x_face`]'s or [`y_face`]'s to the bit.
-    #[inline]
+    ///
+    /// Inlined into the step's loops on a hosted target, called on bare metal: inlined, this and
+    /// [`Self::advance`] take a Saint-Venant cell-step on x86-64 from 1,375 to 1,315
+    /// instructions, and on the Cortex-M4F the water scene's cell update from 2,911 to 2,823,
+    /// for 9.6 KB more flash and a stack that no longer fits the soft-float `nofpu_costs`
+    /// (README, Speed; `scripts/measure-speed`, `scripts/measure-firmware`).
+    #[cfg_attr(target_os = "none", inline)]
+    #[cfg_attr(not(target_os = "none"), inline(always))]
     pub(crate) fn face<C: Config<T = T>>(
         &mut self,
         (m, st, t): (&Model<C>, &StateRef<'_, T>, T),
@@ -513,8 +520,9 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         face_flux(m, &mut self.stencil, is_static, wall)
     }
 
-    /// On to the next face.
-    #[inline]
+    /// On to the next face; inlined as [`Self::face`] is.
+    #[cfg_attr(target_os = "none", inline)]
+    #[cfg_attr(not(target_os = "none"), inline(always))]
     pub(crate) fn advance<C: Config<T = T>>(
         &mut self,
         (m, st, t): (&Model<C>, &StateRef<'_, T>, T),
