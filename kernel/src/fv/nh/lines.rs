@@ -42,9 +42,11 @@ pub(crate) struct NhSystem<'a, T, K> {
 
 /// One cell's row of its line's system for a_n (n the line's direction), made once per solve
 /// (`Boussinesq::factor`) so that a sweep reads the rows, the fields and the transverse
-/// component only: the tridiagonal part, factored (the sub-diagonal, Thomas' c′ and the pivot's
-/// inverse), and the right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched
-/// off). The terms in the transverse component a_t,
+/// component only: the tridiagonal part, factored (Thomas' c′ and the pivot's inverse), and the
+/// right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched off). The
+/// sub-diagonal is made again from the fields at each sweep ([`NhSystem::lower`], the
+/// factoring's own), as the terms in the transverse component are: 4 B per cell and axis in
+/// f32. The terms in the transverse component a_t,
 ///
 /// ```text
 /// rest = q (−(2/α) (h³_e ∂_t a_t,e − h³_w ∂_t a_t,w) + s_e a_t,e − s_w a_t,w) + dc ∂_t a_t + fc a_t
@@ -56,7 +58,6 @@ pub(crate) struct NhSystem<'a, T, K> {
 /// a unit of storage (the host's grid holds a `Vec` of them); its content is the solver's.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LineRow<T> {
-    lower: T,
     cp: T,
     inv: T,
     rhs: T,
@@ -67,11 +68,11 @@ impl<T: Copy> super::SteepSlot<T> for LineRow<T> {
     /// (row-major there: the y factoring, after pass 1, writes the rows over them).
     #[inline]
     fn steep(&self) -> [T; 2] {
-        [self.lower, self.cp]
+        [self.cp, self.inv]
     }
     #[inline]
     fn set_steep(&mut self, [x, y]: [T; 2]) {
-        (self.lower, self.cp) = (x, y);
+        (self.cp, self.inv) = (x, y);
     }
 }
 
@@ -123,7 +124,6 @@ impl<T: Real> LineRow<T> {
     #[inline]
     pub(crate) fn off(rhs: T) -> Self {
         LineRow {
-            lower: T::ZERO,
             cp: T::ZERO,
             inv: T::ZERO,
             rhs,
@@ -142,25 +142,20 @@ impl<T: Real> LineRow<T> {
     /// after its first pass and reads it no more after its last), so the rates need no array
     /// of their own (12 B per cell in f32).
     #[inline]
-    pub(crate) fn keeping([lower, cp, inv]: [T; 3]) -> Self {
-        LineRow {
-            lower,
-            cp,
-            inv,
-            rhs: T::ZERO,
-        }
+    pub(crate) fn keeping([cp, inv, rhs]: [T; 3]) -> Self {
+        LineRow { cp, inv, rhs }
     }
 
     /// The rates [`Self::keeping`] kept.
     #[inline]
     pub(crate) fn kept(&self) -> [T; 3] {
-        [self.lower, self.cp, self.inv]
+        [self.cp, self.inv, self.rhs]
     }
 
     /// The row's right-hand side holding `v` while the row holds no system: a cell's P_Q from
-    /// pass 1 to the factoring (besides the stage rates, [`Self::keeping`]), and after the last
-    /// x-sweep the terms of a_y that sweep saw, for the residual (`Boussinesq::finish`): no
-    /// array of their own (4 B per cell each in f32).
+    /// pass 1 to the factoring (over the cell's last stage rate, [`Self::keeping`], which pass 1
+    /// has read just before), and after the last x-sweep the terms of a_y that sweep saw, for
+    /// the residual (`Boussinesq::finish`): no array of their own (4 B per cell each in f32).
     #[inline]
     pub(crate) fn holding(self, v: T) -> Self {
         LineRow { rhs: v, ..self }
@@ -174,7 +169,6 @@ impl<T: Real> LineRow<T> {
 
     /// A zeroed row.
     pub const ZERO: Self = LineRow {
-        lower: T::ZERO,
         cp: T::ZERO,
         inv: T::ZERO,
         rhs: T::ZERO,
@@ -256,33 +250,67 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
             Axis::Y => [south, north],
         }
     }
+    /// The parts of L's component along `axis` (n) at cell `c` that its sub-diagonal, its
+    /// diagonal and its super-diagonal share: K/(α Δn²), (h²/2) ∂_n z_b/(2Δn), K/(4Δn), h³.
+    #[inline(always)]
+    fn shared(&self, n: usize, c: &NhField<T, K>) -> [T; 4] {
+        let inv_2dn = pick(self.inv_2d, n);
+        let half = T::from_f64(0.5);
+        let k = c.k.along(n, self.k_uniform);
+        let hc = c.depth();
+        // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
+        let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
+        let half_h2g = hc * hc * pick(c.gb, n) * half * inv_2dn;
+        [kd, half_h2g, k * half * inv_2dn, hc * hc * hc]
+    }
+
+    /// The coupling of cell `c`'s row to its lower neighbour `w` along `axis` (n): the part
+    /// acting on the vector's normal component (−(K/α) ∂_n(h³ ∂_n D_n), compact, and
+    /// −(h²/2) ∂_n z_b ∂_n D_n, centred; reversed at a wall ghost) and the scalar part
+    /// ((K/2) ∂_n(h² ∂_n z_b D_n), centred; mirrored at a ghost); and h³ at the face between
+    /// them, which the diagonal reads too. (The cubes from a sweep's [`Coef`]s instead of made
+    /// here: M4F granular Boussinesq 4,668 -> 4,679 instructions per cell update.)
+    #[inline(always)]
+    fn lower_terms(&self, n: usize, (c, w): (&NhField<T, K>, &NhField<T, K>)) -> [T; 3] {
+        let [kd, half_h2g, q, h3c] = self.shared(n, c);
+        let hw = w.depth();
+        let f3w = (h3c + hw * hw * hw) * T::from_f64(0.5);
+        [-kd * f3w + half_h2g, -q * (hw * hw) * pick(w.gb, n), f3w]
+    }
+
+    /// The sub-diagonal of L's component along `axis` at switched-on cell `c` whose lower
+    /// neighbour is `w`, or 0 where that is a ghost (`None`: folded into the diagonal): what
+    /// [`Self::tri`] gives, to the bit, made again at each sweep instead of kept
+    /// ([`LineRow`]).
+    #[inline(always)]
+    fn lower(&self, axis: Axis, (c, w): (&NhField<T, K>, Option<&NhField<T, K>>)) -> T {
+        match w {
+            Some(w) => {
+                let [lo_v, lo_s, _] = self.lower_terms(comp(axis), (c, w));
+                lo_s + lo_v
+            }
+            None => T::ZERO,
+        }
+    }
+
     /// The tridiagonal part (lower, diag, upper) of L's component along `axis` (n): the terms in
     /// the normal component F_n, the boundary ghosts folded into `diag`.
     #[inline]
     fn tri(&self, axis: Axis, s: &Stencil<'_, T, K>) -> (T, T, T) {
         let n = comp(axis);
-        let inv_2dn = pick(self.inv_2d, n);
         let half = T::from_f64(0.5);
-        let (c, w, e) = (s.c, s.w, s.e);
-        let k = c.k.along(n, self.k_uniform);
-        let (hc, hw, he) = (c.depth(), w.depth(), e.depth());
-        let cube = |h: T| h * h * h;
-        let (h3c, h3w, h3e) = (cube(hc), cube(hw), cube(he));
-        // K/(α Δn²), 1/Δn² = 4 (1/(2Δn))².
-        let kd = k * self.inv_alpha * (T::from_u32(4) * inv_2dn * inv_2dn);
-        let (f3w, f3e) = ((h3c + h3w) * half, (h3c + h3e) * half);
+        let (c, e) = (s.c, s.e);
+        let [kd, half_h2g, q, h3c] = self.shared(n, c);
+        let (hc, he) = (c.depth(), e.depth());
+        let f3e = (h3c + he * he * he) * half;
+        let [lo_v, lo_s, f3w] = self.lower_terms(n, (c, s.w));
         let gn = pick(c.gb, n);
         // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
         let mut diag = hc + hc * gn * gn;
-        // −(K/α) ∂_n(h³ ∂_n D_n), compact; and −(h²/2) ∂_n z_b ∂_n D_n, centred: both act on the
-        // vector's normal component, whose wall ghost is reversed.
+        // The normal parts on both sides (`Self::lower_terms`): the compact second derivative's
+        // diagonal.
         diag += kd * (f3w + f3e);
-        let half_h2g = hc * hc * gn * half * inv_2dn;
-        let lo_v = -kd * f3w + half_h2g;
         let up_v = -kd * f3e - half_h2g;
-        // (K/2) ∂_n(h² ∂_n z_b D_n), centred: a scalar product, mirrored at a ghost.
-        let q = k * half * inv_2dn;
-        let lo_s = -q * (hw * hw) * pick(w.gb, n);
         let up_s = q * (he * he) * pick(e.gb, n);
         let (mut lower, mut upper) = (lo_s, up_s);
         match s.gw {
@@ -650,12 +678,7 @@ impl<T: Real> Boussinesq<T> {
             }
             let inv = T::ONE / den;
             cp = upper * inv;
-            *row = LineRow {
-                lower,
-                cp,
-                inv,
-                rhs,
-            };
+            *row = LineRow { cp, inv, rhs };
         }
         Some(most)
     }
@@ -685,17 +708,25 @@ impl<T: Real> Boussinesq<T> {
         v.across(buf, (lo, hi))?;
         let mut dp = T::ZERO;
         let mut cs = v.coefs_at(lo)?;
+        // The field of the cell below p (none beyond the line's start: a ghost).
+        let mut below = match lo.checked_sub(1) {
+            Some(q) => Some(v.field(q)?),
+            None => None,
+        };
         for p in lo..hi {
             let row = rows.get_mut(p)?;
+            let c = v.field(p)?;
             // Outside the spans and switched off, the row is the cell's own (`LineRow::off`).
             let rest = if row.is_off() {
                 dp = row.rhs;
                 T::ZERO
             } else {
                 let rest = v.rest(&cs, buf, p)?;
-                dp = (row.rhs - rest - row.lower * dp) * row.inv;
+                let lower = sys.lower(axis, (c, below));
+                dp = (row.rhs - rest - lower * dp) * row.inv;
                 rest
             };
+            below = Some(c);
             if keep {
                 *row = row.holding(rest);
             }

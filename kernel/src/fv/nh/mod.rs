@@ -74,7 +74,10 @@
 //!   cell's window O(1) ([`breaking`]'s cost).
 //! * The solve: line sweeps. A line's equations for its own component a_n are tridiagonal and
 //!   depend on the fields only, so each line is factored once per solve (`Boussinesq::factor`:
-//!   the right-hand side and the Thomas elimination, kept as [`LineRow`]s). An x-sweep then
+//!   the right-hand side and the Thomas elimination's c′ and pivot inverses, kept as
+//!   [`LineRow`]s; the sub-diagonal, the forward substitution's one factor that is a few products
+//!   of the fields the sweep reads anyway, is made again there: 8 B per cell in f32 for 4 % more
+//!   instructions on the M4F granular scene, 1.6 % on the soliton). An x-sweep then
 //!   solves every row for a_x with a_y lagged, a y-sweep every column for a_y with the new a_x
 //!   (`Boussinesq::sweep`: the terms of the transverse component, their coefficients made from
 //!   the fields as the sweep rolls along the line, one forward and one back substitution; kept

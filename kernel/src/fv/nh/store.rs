@@ -7,8 +7,8 @@
 //! column-major: a during a solve, the correction D after it) and the nonhydrostatic bed
 //! pressure; per line a work buffer. What a solve needs only between two of its passes lives
 //! in storage that holds nothing else then: the stage rates a step carries from its first
-//! stage's solve to the second's, and P_Q from pass 1 to the factoring, in the x rows (no
-//! system in them then); the breaking criterion's steep-pair distances, from before pass 1 to
+//! stage's solve to the second's, and P_Q from pass 1 to the factoring (over the cell's last
+//! rate, which pass 1 reads just before), in the x rows (no system in them then); the breaking criterion's steep-pair distances, from before pass 1 to
 //! pass 1, in the y rows (no system in them until the y factoring after pass 1,
 //! [`super::SteepSlot`]); p_Q from pass 1 to the bed pressure in the bed pressure's storage; the
 //! last x-sweep's terms of a_y, which the residual reads, in the x rows' right-hand side, read
@@ -235,10 +235,10 @@ impl<T: Real> NhStore<T> for () {
     }
 }
 
-/// The kernel's storage of the correction for NX × NY cells: f32 72 bytes per cell, f64 144
-/// (the fields 28/56, the two lines' rows 32/64, a_x, a_y and p_nh 12/24), and a work buffer
+/// The kernel's storage of the correction for NX × NY cells: f32 64 bytes per cell, f64 128
+/// (the fields 28/56, the two lines' rows 24/48, a_x, a_y and p_nh 12/24), and a work buffer
 /// of three numbers per cell of a line. With `K` = `()` the fields keep no earth pressure
-/// coefficients ([`EarthSlot`]: a law with one K), 64 bytes per cell in f32, 128 in f64.
+/// coefficients ([`EarthSlot`]: a law with one K), 56 bytes per cell in f32, 112 in f64.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NhScratch<T, const NX: usize, const NY: usize, K = [T; 2]> {
     fields: [[NhField<T, K>; NX]; NY],

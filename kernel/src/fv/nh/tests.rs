@@ -363,18 +363,19 @@ fn a_law_with_one_k_needs_no_k_per_cell() {
 }
 
 #[test]
-fn a_law_with_one_k_keeps_64_bytes_per_cell() {
+fn the_scratch_keeps_64_bytes_per_cell_and_56_under_one_k() {
     // The figures of `NhField`'s and `NhScratch`'s documentation, in f32: 28 and 20 bytes per
-    // cell of fields (five and seven numbers: no byte of their own, which alignment would round
-    // up to a number), 72 and 64 of scratch (each line's work buffer aside): the speed issue's
-    // 64 B under water or a constant K.
+    // cell of fields (seven and five numbers: no byte of their own, which alignment would round
+    // up to a number), rows of three numbers (the sub-diagonal made again at each sweep), 64
+    // and 56 of scratch (each line's work buffer aside): the speed issue's 64 B.
     use core::mem::size_of;
     assert_eq!(size_of::<NhField<f32>>(), 7 * 4);
     assert_eq!(size_of::<NhField<f32, ()>>(), 5 * 4);
     let lines = 12 * (32 + 16) + 8;
-    assert_eq!(size_of::<NhScratch<f32, 32, 16>>(), 72 * 32 * 16 + lines);
+    assert_eq!(size_of::<LineRow<f32>>(), 3 * 4);
+    assert_eq!(size_of::<NhScratch<f32, 32, 16>>(), 64 * 32 * 16 + lines);
     assert_eq!(
         size_of::<NhScratch<f32, 32, 16, ()>>(),
-        64 * 32 * 16 + lines
+        56 * 32 * 16 + lines
     );
 }
