@@ -443,11 +443,19 @@ impl<T: Real> Stencil<T> {
         self.wet = (self.wet >> 1) | (u8::from(wet) << 3);
         self.up = (self.up >> 1) | (u8::from(up) << 3);
         self.down = (self.down >> 1) | (u8::from(down) << 3);
-        let [_, n1, n2, n3] = self.cells;
         let n4 = Near::new(next, hd);
         let wet = self.wet & 0b1110 == 0b1110;
-        self.own = [self.own[1], Own::new(m, [&n2, &n3, &n4], wet)];
-        self.cells = [n1, n2, n3, n4];
+        let [_, _, n2, n3] = &self.cells;
+        let own = Own::new(m, [n2, n3, &n4], wet);
+        // Shifted in place, element by element: built as new arrays the shift cost x86-64
+        // Saint-Venant 1-D 24 instructions per cell-step more and the M4F water scene 49 per
+        // cell update (`scripts/measure-speed`, `scripts/measure-firmware`).
+        self.own[0] = self.own[1];
+        self.own[1] = own;
+        self.cells[0] = self.cells[1];
+        self.cells[1] = self.cells[2];
+        self.cells[2] = self.cells[3];
+        self.cells[3] = n4;
     }
 }
 

@@ -44,7 +44,7 @@ pub(crate) struct NhSystem<'a, T, K> {
 /// (`Boussinesq::factor`) so that a sweep reads the rows, the fields and the transverse
 /// component only: the tridiagonal part, factored (Thomas' c′ and the pivot's inverse), and the
 /// right-hand side h a_h + S_Q of the cell's n-component (a_h,n where switched off). The
-/// sub-diagonal is made again from the fields at each sweep ([`NhSystem::lower`], the
+/// sub-diagonal is made again from the fields at each sweep (`NhSystem::lower`, the
 /// factoring's own), as the terms in the transverse component are: 4 B per cell and axis in
 /// f32. The terms in the transverse component a_t,
 ///
