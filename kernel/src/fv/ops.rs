@@ -392,17 +392,12 @@ impl<T: Real> Stencil<T> {
         let hd = m.phys.h_dry();
         let gk = m.edges().gk;
         let [c0, c1, c2, c3] = cells;
-        // Written out: a loop over the cells and the three masks stays a loop at opt-level s.
-        let bits =
-            |[w, u, d]: [bool; 3], k: u8| [u8::from(w) << k, u8::from(u) << k, u8::from(d) << k];
-        let [b0, b1, b2, b3] = [
-            bits(regime(&c0, (gk, hd)), 0),
-            bits(regime(&c1, (gk, hd)), 1),
-            bits(regime(&c2, (gk, hd)), 2),
-            bits(regime(&c3, (gk, hd)), 3),
-        ];
-        let mask = |m: usize| b0[m] | b1[m] | b2[m] | b3[m];
-        let bits = [mask(0), mask(1), mask(2)];
+        // Written out: a loop over the cells stays a loop at opt-level s.
+        let at = |c: &LineCell<T>, k: u32| {
+            let [w, u, d] = regime(c, (gk, hd));
+            bits(w, u, d, k)
+        };
+        let regime = at(&c0, 0) | at(&c1, 1) | at(&c2, 2) | at(&c3, 3);
         let cells = [
             Near::new(c0, hd),
             Near::new(c1, hd),
@@ -410,16 +405,13 @@ impl<T: Real> Stencil<T> {
             Near::new(c3, hd),
         ];
         let [n0, n1, n2, n3] = &cells;
-        let [wet, up, down] = bits;
         Stencil {
             own: [
-                Own::new(m, [n0, n1, n2], wet & 0b0111 == 0b0111),
-                Own::new(m, [n1, n2, n3], wet & 0b1110 == 0b1110),
+                Own::new(m, [n0, n1, n2], regime & 0b0111 == 0b0111),
+                Own::new(m, [n1, n2, n3], regime & 0b1110 == 0b1110),
             ],
             cells,
-            wet,
-            up,
-            down,
+            regime,
         }
     }
 
@@ -440,11 +432,9 @@ impl<T: Real> Stencil<T> {
     fn push<C: Config<T = T>>(&mut self, m: &Model<C>, next: LineCell<T>) {
         let hd = m.phys.h_dry();
         let [wet, up, down] = regime(&next, (m.edges().gk, hd));
-        self.wet = (self.wet >> 1) | (u8::from(wet) << 3);
-        self.up = (self.up >> 1) | (u8::from(up) << 3);
-        self.down = (self.down >> 1) | (u8::from(down) << 3);
+        self.regime = ((self.regime >> 1) & 0x07_0707) | bits(wet, up, down, 3);
         let n4 = Near::new(next, hd);
-        let wet = self.wet & 0b1110 == 0b1110;
+        let wet = self.regime & 0b1110 == 0b1110;
         let [_, _, n2, n3] = &self.cells;
         let own = Own::new(m, [n2, n3, &n4], wet);
         // Shifted in place, element by element: built as new arrays the shift cost x86-64
@@ -457,6 +447,13 @@ impl<T: Real> Stencil<T> {
         self.cells[2] = self.cells[3];
         self.cells[3] = n4;
     }
+}
+
+/// A cell's bits in [`Stencil`]'s `regime` word at position `k`: wet, supercritical along +n
+/// and along −n.
+#[inline(always)]
+fn bits(wet: bool, up: bool, down: bool, k: u32) -> u32 {
+    (u32::from(wet) | (u32::from(up) << 8) | (u32::from(down) << 16)) << k
 }
 
 /// Whether cell `c` is wet (h > h_dry), supercritical along +n and along −n (q² > g K h³).
@@ -645,8 +642,8 @@ struct FaceRule {
 
 #[inline(always)]
 fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRule {
-    let dry = s.wet != 0b1111;
-    let margin = dry || (Rc::ORDER2 && rc.order2() && jump(s.up, s.down));
+    let dry = s.wet() != 0b1111;
+    let margin = dry || (Rc::ORDER2 && rc.order2() && jump(s.up(), s.down()));
     let [c0, c1, c2, c3] = [s.cell(0), s.cell(1), s.cell(2), s.cell(3)];
     // A shoreline: a cell of the stencil less than SHORE_RATIO of the deepest one deep.
     let shore = Rc::SHORE_DIFFERS && rc.shore_differs() && {
@@ -673,7 +670,7 @@ fn face_rule<T: Real, Rc: Reconstruction<T>>(s: &Stencil<T>, rc: &Rc) -> FaceRul
     } else {
         (s.own[0].eta.1, s.own[1].eta.0)
     };
-    let (wet_l, wet_r) = (s.wet & 0b0010 != 0, s.wet & 0b0100 != 0);
+    let (wet_l, wet_r) = (s.wet() & 0b0010 != 0, s.wet() & 0b0100 != 0);
     // The dry side's face value is its face bed. The wet side's reconstructed surface throttles
     // its outflow (h* < h) although its own surface stands above that bed: take its own η.
     let first_l = wet_l && !wet_r && eta_r > eta_l - c1.h && c1.eta > eta_r;

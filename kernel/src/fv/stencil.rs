@@ -38,11 +38,28 @@ pub struct Own<T> {
 pub struct Stencil<T> {
     pub(crate) cells: [Near<T>; 4],
     pub(crate) own: [Own<T>; 2],
-    /// Bit k: cell k is wet (h > h_dry).
-    pub(crate) wet: u8,
-    /// Bit k: cell k is supercritical along +n (u² > g K h, u > 0), and along −n (`ops::jump`).
-    pub(crate) up: u8,
-    pub(crate) down: u8,
+    /// The cells' regimes, three masks in one word so that a push shifts them at once: bit k
+    /// (k < 4) cell k is wet (h > h_dry), bit 8 + k it is supercritical along +n
+    /// (u² > g K h, u > 0), bit 16 + k along −n (`ops::jump`); the bits between are 0.
+    pub(crate) regime: u32,
+}
+
+impl<T> Stencil<T> {
+    /// Bit k: cell k is wet.
+    #[inline(always)]
+    pub(crate) fn wet(&self) -> u8 {
+        (self.regime & 0xF) as u8
+    }
+    /// Bit k: cell k is supercritical along +n.
+    #[inline(always)]
+    pub(crate) fn up(&self) -> u8 {
+        ((self.regime >> 8) & 0xF) as u8
+    }
+    /// Bit k: cell k is supercritical along −n.
+    #[inline(always)]
+    pub(crate) fn down(&self) -> u8 {
+        ((self.regime >> 16) & 0xF) as u8
+    }
 }
 
 /// The faces of one line in order along it (the x faces of a row, or the y faces of a column,
@@ -95,9 +112,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
             stencil: Stencil {
                 cells: [near; 4],
                 own: [own; 2],
-                wet: 0,
-                up: 0,
-                down: 0,
+                regime: 0,
             },
             solid: 0,
             rest: 0,
