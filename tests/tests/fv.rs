@@ -1481,12 +1481,7 @@ fn line_differences(a: &[Cell<f64>], b: &[Cell<f64>], rows: usize) -> (usize, f6
 /// stopping mass amplify (measured: 2e-3 m after 300 steps of granular-stop).
 #[test]
 fn a_line_steps_as_the_2d_step() {
-    for (name, dt, steps) in [
-        ("ritter-dam-break", 1e-3, 300),
-        ("granular-stop", 2e-3, 300),
-        ("entrainment-slide", 2e-3, 300),
-        ("solitary-water", 4e-3, 200),
-    ] {
+    for (name, dt, steps) in LINE_CASES {
         let mut line = rows_of(name, 1);
         let mut plane = rows_of(name, 1);
         plane.model = plane.model.clone().with_line(false);
@@ -1573,6 +1568,11 @@ fn a_line_takes_no_y_wave_speed_into_its_time_step() {
 /// edge's condition on the edge it turns to (west to south, east to north, and back), the same
 /// model.
 fn column_of(row: &HostSim) -> HostSim {
+    column_as(row, true)
+}
+
+/// [`column_of`] stepped as a line along y (`line`) or as the 2-D step on the column.
+fn column_as(row: &HostSim, line: bool) -> HostSim {
     let (n, _) = row.grid.size();
     let (dx, dy) = row.grid.spacing();
     let mut grid = HostGrid::new(1, n, dy, dx, row.grid.bed().to_vec())
@@ -1582,12 +1582,7 @@ fn column_of(row: &HostSim) -> HostSim {
         grid.set_erodible(row.grid.erodible().to_vec()).unwrap();
     }
     for (j, c) in row.grid.cells().iter().enumerate() {
-        let turned = Cell {
-            h: c.h,
-            hu: c.hv,
-            hv: c.hu,
-        };
-        grid.set(0, j, turned).unwrap();
+        grid.set(0, j, turned(c)).unwrap();
     }
     let b = row.model.boundaries().clone();
     let bcs = Boundaries {
@@ -1598,9 +1593,26 @@ fn column_of(row: &HostSim) -> HostSim {
     };
     Sim {
         grid,
-        model: row.model.clone().with_boundaries(bcs),
+        model: row.model.clone().with_boundaries(bcs).with_line(line),
     }
 }
+
+/// A cell turned by a quarter: hu and hv exchanged.
+fn turned(c: &Cell<f64>) -> Cell<f64> {
+    Cell {
+        h: c.h,
+        hu: c.hv,
+        hv: c.hu,
+    }
+}
+
+/// The 1-D cases the line tests step with a fixed Δt: (case, Δt (s), steps).
+const LINE_CASES: [(&str, f64, usize); 4] = [
+    ("ritter-dam-break", 1e-3, 300),
+    ("granular-stop", 2e-3, 300),
+    ("entrainment-slide", 2e-3, 300),
+    ("solitary-water", 4e-3, 200),
+];
 
 /// A grid one cell wide along x between walls (nx = 1) is a line along y, as one row is along x:
 /// no x faces and no x wave speed (`talus_kernel::fv::step`). Every 1-D case turned into a
@@ -1611,39 +1623,28 @@ fn column_of(row: &HostSim) -> HostSim {
 /// CFL steps takes more (the celerity through the wall faces).
 #[test]
 fn a_column_steps_as_its_row() {
-    let turn = |c: &Cell<f64>| Cell {
-        h: c.h,
-        hu: c.hv,
-        hv: c.hu,
-    };
-    for (name, dt, steps) in [
-        ("ritter-dam-break", 1e-3, 300),
-        ("granular-stop", 2e-3, 300),
-        ("entrainment-slide", 2e-3, 300),
-        ("solitary-water", 4e-3, 200),
-    ] {
+    for (name, dt, steps) in LINE_CASES {
         let mut row = rows_of(name, 1);
         let mut column = column_of(&row);
-        let mut plane = column_of(&row);
-        plane.model = plane.model.clone().with_line(false);
+        let mut plane = column_as(&row, false);
         let dts = vec![dt; steps];
         let r1 = run_with_steps(&mut row, 0.0, &dts).unwrap();
         let r2 = run_with_steps(&mut column, 0.0, &dts).unwrap();
         let r3 = run_with_steps(&mut plane, 0.0, &dts).unwrap();
         let (a, b, c) = (row.state(), column.state(), plane.state());
         let moving = a.iter().filter(|c| c.hu != 0.0).count();
-        let turned = a.iter().map(turn).collect::<Vec<_>>();
+        let row_turned = a.iter().map(turned).collect::<Vec<_>>();
         let differ =
             |x: &[Cell<f64>], y: &[Cell<f64>]| x.iter().zip(y).filter(|(p, q)| p != q).count();
         eprintln!(
             "{name}: {steps} steps of {dt} s, {moving} of {} cells moving: the column differs from \
              the row in {} cells, from the 2-D step in {}",
             a.len(),
-            differ(&turned, &b),
+            differ(&row_turned, &b),
             differ(&b, &c),
         );
         assert!(moving > 10, "{name}: {moving} cells moving");
-        assert_eq!(differ(&turned, &b), 0, "{name}: column against row");
+        assert_eq!(differ(&row_turned, &b), 0, "{name}: column against row");
         assert_eq!(differ(&b, &c), 0, "{name}: column against the 2-D step");
         assert!(r1.iter().zip(&r2).all(|(x, y)| x.outflow == y.outflow));
         assert!(r2.iter().zip(&r3).all(|(x, y)| x.outflow == y.outflow));
@@ -1663,14 +1664,13 @@ fn a_column_steps_as_its_row() {
     };
     let mut row = rows_of("ritter-dam-break", 1);
     let mut column = column_of(&row);
-    let mut plane = column_of(&row);
-    plane.model = plane.model.clone().with_line(false);
+    let mut plane = column_as(&row, false);
     let (r, c, p) = (run(&mut row), run(&mut column), run(&mut plane));
     eprintln!(
         "ritter to t = {} s: {} steps as a row, {} as a column, {} as the 2-D step on the column",
         sc.run.t_end, r.steps, c.steps, p.steps
     );
     assert_eq!(r.dts, c.dts);
-    assert!(row.state().iter().map(turn).eq(column.state()));
+    assert!(row.state().iter().map(turned).eq(column.state()));
     assert!(p.steps > c.steps);
 }

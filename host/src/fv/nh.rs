@@ -24,7 +24,7 @@ pub struct NhCarried {
 }
 
 /// The correction's storage for an `nx` × `ny` grid (the kernel's `NhScratch` on the heap):
-/// 72 bytes per cell in f32, 144 in f64; empty (no cells) for a hydrostatic run.
+/// 64 bytes per cell in f32, 128 in f64; empty (no cells) for a hydrostatic run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HostNhScratch<T> {
     fields: Vec<NhField<T>>,

@@ -73,8 +73,15 @@ impl<'a, T: Real> StateRef<'a, T> {
     /// Whether cell (i, j) was at rest (zero momentum; a dry cell always is) when the step began.
     #[inline]
     pub(crate) fn at_rest(&self, i: usize, j: usize) -> bool {
-        self.index(i, j)
-            .and_then(|k| self.start.get(k))
+        self.index(i, j).is_some_and(|k| self.rest_at(k))
+    }
+
+    /// Whether the cell at row-major index `k` was at rest when the step began (none beyond
+    /// the grid).
+    #[inline(always)]
+    fn rest_at(&self, k: usize) -> bool {
+        self.start
+            .get(k)
             .is_some_and(|c| c.hu == T::ZERO && c.hv == T::ZERO)
     }
 
@@ -111,9 +118,7 @@ impl<'a, T: Real> StateRef<'a, T> {
     /// step began ([`Self::at_rest`]).
     #[inline(always)]
     pub(crate) fn line_at_rest(&self, axis: Axis, line: usize, m: usize) -> bool {
-        self.start
-            .get(self.line_index(axis, line, m))
-            .is_some_and(|c| c.hu == T::ZERO && c.hv == T::ZERO)
+        self.rest_at(self.line_index(axis, line, m))
     }
 }
 

@@ -268,11 +268,12 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
     /// acting on the vector's normal component (−(K/α) ∂_n(h³ ∂_n D_n), compact, and
     /// −(h²/2) ∂_n z_b ∂_n D_n, centred; reversed at a wall ghost) and the scalar part
     /// ((K/2) ∂_n(h² ∂_n z_b D_n), centred; mirrored at a ghost); and h³ at the face between
-    /// them, which the diagonal reads too. (The cubes from a sweep's [`Coef`]s instead of made
-    /// here: M4F granular Boussinesq 4,668 -> 4,679 instructions per cell update.)
+    /// them, which the diagonal reads too; `parts` are the cell's [`Self::shared`]. (The cubes
+    /// from a sweep's [`Coef`]s instead of made here: M4F granular Boussinesq 4,668 -> 4,679
+    /// instructions per cell update.)
     #[inline(always)]
-    fn lower_terms(&self, n: usize, (c, w): (&NhField<T, K>, &NhField<T, K>)) -> [T; 3] {
-        let [kd, half_h2g, q, h3c] = self.shared(n, c);
+    fn lower_terms(&self, n: usize, parts: [T; 4], w: &NhField<T, K>) -> [T; 3] {
+        let [kd, half_h2g, q, h3c] = parts;
         let hw = w.depth();
         let f3w = (h3c + hw * hw * hw) * T::from_f64(0.5);
         [-kd * f3w + half_h2g, -q * (hw * hw) * pick(w.gb, n), f3w]
@@ -286,7 +287,8 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
     fn lower(&self, axis: Axis, (c, w): (&NhField<T, K>, Option<&NhField<T, K>>)) -> T {
         match w {
             Some(w) => {
-                let [lo_v, lo_s, _] = self.lower_terms(comp(axis), (c, w));
+                let n = comp(axis);
+                let [lo_v, lo_s, _] = self.lower_terms(n, self.shared(n, c), w);
                 lo_s + lo_v
             }
             None => T::ZERO,
@@ -300,10 +302,11 @@ impl<'a, T: Real, K: EarthSlot<T>> NhSystem<'a, T, K> {
         let n = comp(axis);
         let half = T::from_f64(0.5);
         let (c, e) = (s.c, s.e);
-        let [kd, half_h2g, q, h3c] = self.shared(n, c);
+        let parts = self.shared(n, c);
+        let [kd, half_h2g, q, h3c] = parts;
         let (hc, he) = (c.depth(), e.depth());
         let f3e = (h3c + he * he * he) * half;
-        let [lo_v, lo_s, f3w] = self.lower_terms(n, (c, s.w));
+        let [lo_v, lo_s, f3w] = self.lower_terms(n, parts, s.w);
         let gn = pick(c.gb, n);
         // h D_n and h ∂_n z_b (∇z_b·D) (its D_n part).
         let mut diag = hc + hc * gn * gn;
