@@ -88,10 +88,10 @@ impl<T: Real> Riemann<T> for AnyRiemann {
         }
     }
     #[inline]
-    fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {
+    fn flux_given(&self, l: &Side<T>, r: &Side<T>, g: T, c: [T; 2]) -> ([T; 3], T) {
         match self {
-            AnyRiemann::Hll => Hll.flux(l, r, g),
-            AnyRiemann::Hllc => Hllc.flux(l, r, g),
+            AnyRiemann::Hll => Hll.flux_given(l, r, g, c),
+            AnyRiemann::Hllc => Hllc.flux_given(l, r, g, c),
         }
     }
 }

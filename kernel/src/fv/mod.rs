@@ -30,7 +30,8 @@
 //!   with Δt = cfl / max_cells (max(s_w, s_e)/Δx + max(s_s, s_n)/Δy) from the wave speeds of
 //!   each cell's own faces in the first stage (no y faces on a grid one cell wide between
 //!   walls, stepped as a line: [`step`]), cfl ≤ ½: the local form of the positivity condition,
-//!   which bounds what leaves a cell by the speeds of its faces. Bed friction is its own operator over Δt after the second stage (Lie splitting):
+//!   which bounds what leaves a cell by the speeds of its faces; at first order one Euler
+//!   stage, Uⁿ⁺¹ = U⁰ + Δt L(U⁰) (Godunov's scheme: a second stage buys it no order). Bed friction is its own operator over Δt after the second stage (Lie splitting):
 //!   the Coulomb threshold then stops a mass exactly, holds it exactly and never reverses it. A
 //!   cell at rest when the step begins is also rubbed after the first stage, so whether a resting
 //!   mass starts does not depend on Δt, and a mass on a slope gentler than φ_bed never starts.

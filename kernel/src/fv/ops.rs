@@ -365,6 +365,22 @@ impl<T: Real> Own<T> {
     fn new<C: Config<T = T>>(m: &Model<C>, [a, b, c]: [&Near<T>; 3], wet: bool) -> Self {
         let k = m.phys.earth().k(c.u - a.u, b.u * b.u + b.v * b.v);
         let rc = m.scheme.recon();
+        if !C::Recon::ORDER2 {
+            // First order: the face values are the cell's own, read from the cell, and so,
+            // mostly, is the celerity (`face_flux`).
+            let own = Side {
+                h: b.h,
+                u: b.u,
+                v: b.v,
+                k,
+            };
+            return Own {
+                k,
+                c: own.celerity(m.phys.g()),
+                eta: (b.eta, b.eta),
+                huv: None,
+            };
+        }
         if wet {
             let [eta, h, u, v] = rc.faces4(
                 [a.eta, a.h, a.u, a.v],
@@ -373,12 +389,14 @@ impl<T: Real> Own<T> {
             );
             Own {
                 k,
+                c: T::ZERO,
                 eta,
                 huv: Some([h, u, v]),
             }
         } else {
             Own {
                 k,
+                c: T::ZERO,
                 eta: rc.faces(a.eta, b.eta, c.eta),
                 huv: None,
             }
@@ -397,7 +415,12 @@ impl<T: Real> Stencil<T> {
             let [w, u, d] = regime(c, (gk, hd));
             bits(w, u, d, k)
         };
-        let regime = at(&c0, 0) | at(&c1, 1) | at(&c2, 2) | at(&c3, 3);
+        // First order reads no face rule, hence no regime (`face_flux`).
+        let regime = if C::Recon::ORDER2 {
+            at(&c0, 0) | at(&c1, 1) | at(&c2, 2) | at(&c3, 3)
+        } else {
+            0
+        };
         let cells = [
             Near::new(c0, hd),
             Near::new(c1, hd),
@@ -431,8 +454,10 @@ impl<T: Real> Stencil<T> {
     #[inline(always)]
     fn push<C: Config<T = T>>(&mut self, m: &Model<C>, next: LineCell<T>) {
         let hd = m.phys.h_dry();
-        let [wet, up, down] = regime(&next, (m.edges().gk, hd));
-        self.regime = ((self.regime >> 1) & 0x07_0707) | bits(wet, up, down, 3);
+        if C::Recon::ORDER2 {
+            let [wet, up, down] = regime(&next, (m.edges().gk, hd));
+            self.regime = ((self.regime >> 1) & 0x07_0707) | bits(wet, up, down, 3);
+        }
         let n4 = Near::new(next, hd);
         let wet = self.regime & 0b1110 == 0b1110;
         let [_, _, n2, n3] = &self.cells;
@@ -481,7 +506,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         let cell = |q: isize| edge_cell(st, edges, (axis, line), q, t);
         let (mut solid, mut rest) = (0u8, 0u8);
         for (b, q) in (k - 2..k + 2).enumerate() {
-            let (s, r) = Self::flags(st, (axis, line), q);
+            let (s, r) = Self::flags(m, st, (axis, line), q);
             solid |= u8::from(s) << b;
             rest |= u8::from(r) << b;
         }
@@ -495,11 +520,19 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
     }
 
     /// Whether cell q of the line is solid, and whether it is a cell of the grid at rest when
-    /// the step began.
+    /// the step began (read only where a friction law can hold a mass: static faces, module
+    /// documentation; frictionless, the M4F's water scene 1,035 → 972 instructions per cell
+    /// update, `scripts/measure-firmware`).
     #[inline]
-    fn flags(st: &StateRef<'_, T>, (axis, line): (Axis, usize), q: isize) -> (bool, bool) {
+    fn flags<C: Config<T = T>>(
+        m: &Model<C>,
+        st: &StateRef<'_, T>,
+        (axis, line): (Axis, usize),
+        q: isize,
+    ) -> (bool, bool) {
         let inside = q >= 0 && (q as usize) < st.len(axis);
-        let rest = inside && st.line_at_rest(axis, line, q as usize);
+        let held = !m.phys.friction().none();
+        let rest = held && inside && st.line_at_rest(axis, line, q as usize);
         (st.is_solid(axis, line, q), rest)
     }
 
@@ -536,7 +569,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         let q = self.f as isize + 1;
         let next = edge_cell(st, m.edges(), (Self::AXIS, self.line), q, t);
         self.stencil.push(m, next);
-        let (s, r) = Self::flags(st, (Self::AXIS, self.line), q);
+        let (s, r) = Self::flags(m, st, (Self::AXIS, self.line), q);
         self.solid = (self.solid >> 1) | (u8::from(s) << 3);
         self.rest = (self.rest >> 1) | (u8::from(r) << 3);
     }
@@ -708,13 +741,28 @@ pub(crate) fn face_flux<C: Config>(
     let phys = &m.phys;
     let hd = phys.h_dry();
     let rc = m.scheme.recon();
-    // The east face of c1 and the west face of c2, by this face's rule.
-    let rule = face_rule(s, rc);
     // A wall's side is the mirror image of the fluid side (solid cells, module documentation).
     let mirror = |(h, eta, u, v): (C::T, C::T, C::T, C::T)| (h, eta, -u, v);
-    // Each side's values made once (one copy of each in the code).
-    let l = (wall != Wall::Left).then(|| face_values::<_, _, true>(s, rc, rule));
-    let r = (wall != Wall::Right).then(|| face_values::<_, _, false>(s, rc, rule));
+    // Each side's values made once (one copy of each in the code). At first order every rule
+    // gives the cells' own values (a margin's h, u, v and own η are the reconstruction's then),
+    // so they are read from the cells without one, and a stencil makes no regime masks and no
+    // reconstructed values at first order (`Stencil::new`, `Own::new`): the same bits, and on
+    // the M4F's first-order water scene 2,864 → 2,534 instructions per cell update (two
+    // stages then, `scripts/measure-firmware`).
+    let (l, r) = if C::Recon::ORDER2 {
+        // The east face of c1 and the west face of c2, by this face's rule.
+        let rule = face_rule(s, rc);
+        (
+            (wall != Wall::Left).then(|| face_values::<_, _, true>(s, rc, rule)),
+            (wall != Wall::Right).then(|| face_values::<_, _, false>(s, rc, rule)),
+        )
+    } else {
+        let own = |c: &Near<C::T>| (c.h, c.eta, c.u, c.v);
+        (
+            (wall != Wall::Left).then(|| own(s.cell(1))),
+            (wall != Wall::Right).then(|| own(s.cell(2))),
+        )
+    };
     let ((h_l, eta_l, u_l, v_l), (h_r, eta_r, u_r, v_r)) = match (l, r) {
         (Some(l), Some(r)) => (l, r),
         (Some(l), None) => (l, mirror(l)),
@@ -740,7 +788,21 @@ pub(crate) fn face_flux<C: Config>(
     };
     let (c1, c2) = (s.cell(1).h, s.cell(2).h);
     let g = phys.g();
-    let (f, speed) = m.scheme.riemann().flux(&left, &right, g);
+    // At first order a side whose depth is its cell's has the cell's celerity, made once per
+    // cell (`Own`): the same operations on the same values, one square root per cell and axis
+    // instead of one per side (the M4F's first-order water scene 1,086 → 1,035 instructions per
+    // cell update, `scripts/measure-firmware`). A side with the cell's depth has the cell's K
+    // (`Own::k`), so the celerity's operands are the same; a dry side's celerity is never read
+    // (`super::riemann`'s wave speeds).
+    let c = if C::Recon::ORDER2 {
+        [left.celerity(g), right.celerity(g)]
+    } else {
+        let given = |side: &Side<C::T>, h: C::T, c: C::T| {
+            if side.h == h { c } else { side.celerity(g) }
+        };
+        [given(&left, c1, s.own(1).c), given(&right, c2, s.own(2).c)]
+    };
+    let (f, speed) = m.scheme.riemann().flux_given(&left, &right, g, c);
     let half_g = g / C::T::from_u32(2);
     let [f0, f1, f2] = f;
     // Static faces (module documentation): only with a friction law that can hold a mass.
@@ -852,14 +914,10 @@ fn sweep_rate<C: Config>(
     [lo, hi]: [&Face<C::T>; 2],
     axis: Axis,
 ) -> [C::T; 3] {
-    let mut r = [C::T::ZERO; 3];
-    for k in 0..3 {
-        if let (Some(r), Some(&h), Some(&l)) =
-            (r.get_mut(k), hi.flux.left.get(k), lo.flux.right.get(k))
-        {
-            *r = -(h - l) / delta;
-        }
-    }
+    // Written out, as `super::riemann`'s HLL flux is: a loop stays a loop at opt-level s (the
+    // M4F's first-order water scene 1,146 → 1,086 instructions per cell update).
+    let ([h0, h1, h2], [l0, l1, l2]) = (hi.flux.left, lo.flux.right);
+    let mut r = [-(h0 - l0) / delta, -(h1 - l1) / delta, -(h2 - l2) / delta];
     if m.scheme.recon().order() > 1 {
         r[1] += bed_source_along(lo.right, hi.left, m.phys.g(), delta);
     }

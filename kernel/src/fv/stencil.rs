@@ -25,6 +25,9 @@ pub struct Near<T> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Own<T> {
     pub(crate) k: T,
+    /// At first order, the celerity (K g h)^½ of the cell's own depth, which its faces' sides
+    /// have unless the bed lowers them (`ops::face_flux`); 0 above first order.
+    pub(crate) c: T,
     pub(crate) eta: (T, T),
     pub(crate) huv: Option<[(T, T); 3]>,
 }
@@ -103,6 +106,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         };
         let own = Own {
             k: T::ZERO,
+            c: T::ZERO,
             eta: (T::ZERO, T::ZERO),
             huv: None,
         };

@@ -21,6 +21,19 @@
 //! most [`MAX_RETRIES`] times. On an error (a non-finite state, a failed dispersive solve) the
 //! state is left as it was before the step.
 //!
+//! At first order ([`super::FirstOrder`], or a reconstruction whose `order2()` is false) the
+//! step is one forward-Euler stage, Godunov's scheme, first order in space and time:
+//!
+//! ```text
+//! Uⁿ⁺¹  = rub(U⁰ + Δt R(U⁰))             friction over Δt; Δt from U⁰'s speeds, no retry
+//! ```
+//!
+//! with the outflow Δt Q⁰. A second stage buys a first-order scheme no order, only its time
+//! error, which the spatial error of one cell's width outweighs, at twice the work; the
+//! Courant number Δt r = cfl ≤ [`COURANT_LIMIT`] of the stage's own speeds is the positivity
+//! bound, so nothing needs redoing. Tested against the textbook scheme written out
+//! (`a_first_order_step_is_one_euler_stage_of_godunovs_scheme`).
+//!
 //! # The passes
 //!
 //! Each pass writes whole rows and reads the rest, so the storage's executor may run strips of
@@ -98,6 +111,7 @@ use super::ops::{
     COURANT_LIMIT, MAX_RETRIES, advance, cell_rate, column_rate, first_stage, retry_cap, rub, sum,
     time_step, x_face, y_face,
 };
+use super::reconstruct::Reconstruction;
 use super::riemann::Face;
 use super::stencil::{Column, ColumnWork, Roll};
 use super::view::{Arrays, GridMut, StateRef};
@@ -117,14 +131,16 @@ pub struct StepReport<T> {
     /// The cap on Δt the step had: the least of the model's largest Δt, the caller's and, in
     /// [`Model::advance_to`], the time left (s). Δt = cap where the CFL condition allows more.
     pub cap: T,
-    /// The larger Courant number of the two stages: Δt times the largest rate of a cell's own
-    /// faces, max(s_w, s_e)/Δx + max(s_s, s_n)/Δy (module documentation).
+    /// The larger Courant number of the two stages (of the one stage at first order): Δt
+    /// times the largest rate of a cell's own faces, max(s_w, s_e)/Δx + max(s_s, s_n)/Δy
+    /// (module documentation).
     pub courant: T,
     /// Cells whose depth rounding made negative and that were set to 0 (expected: 0).
     pub clamped: u32,
     /// The net volume that left through the open and inflow edges over the step (m³; negative
     /// where more came in), Δt/2 (Q⁰ + Q¹) from the mass fluxes of the edge faces in each
-    /// stage: the outflow term of the volume balance, 0 with walls all round.
+    /// stage (Δt Q⁰ at first order): the outflow term of the volume balance, 0 with walls all
+    /// round.
     pub outflow: T,
     /// How many times the step was redone with a smaller Δt.
     pub retries: u32,
@@ -278,6 +294,9 @@ impl<C: Config> Model<C> {
         }
         let a = &mut g.a;
         self.find_active_region(a.cells, a.start, nx, a.spans);
+        // Heun's two stages above first order, one Euler stage at first order (module
+        // documentation).
+        let heun = self.scheme.recon().order2();
         let cap = dt_max.min(self.dt_max);
         let cfl = self.scheme.cfl();
         let mut dt_cap = cap;
@@ -307,6 +326,18 @@ impl<C: Config> Model<C> {
             let q0 = self.edge_outflow(&st, a.spans, t);
             self.add_dispersion(&st, t, false, (nh, a.spans), a.rate, exec)?;
             let dt = time_step(cfl, r0, dt_cap);
+            if !heun {
+                // One Euler stage: Δt is its own stage's, nothing to redo.
+                report = StepReport {
+                    dt,
+                    cap,
+                    courant: dt * r0,
+                    clamped: 0,
+                    outflow: dt * q0,
+                    retries: 0,
+                };
+                break;
+            }
             let clamped = self.first_stage(a, nh.as_ref(), nx, dt, exec);
             let st = StateRef {
                 nx,
@@ -337,7 +368,7 @@ impl<C: Config> Model<C> {
                 _ => break,
             }
         }
-        let (clamped, finite) = self.last_stage(a, nh.as_ref(), nx, report.dt, exec);
+        let (clamped, finite) = self.last_stage(a, nh.as_ref(), nx, (report.dt, heun), exec);
         if !finite {
             copy(a.cells, a.start);
             return Err(NoSolution::NonFinite { time: t.to_f64() }.into());
@@ -722,18 +753,20 @@ impl<C: Config> Model<C> {
         exec.run(cells, &mut [], &pass, &|a, b| a + b)
     }
 
-    /// The second stage U⁰ + Δt (R(U⁰) + R(U¹))/2 of `a` and friction into its cells; returns
-    /// the cells clamped and whether every cell is finite.
+    /// The second stage U⁰ + Δt (R(U⁰) + R(U¹))/2 of `a` (`heun`; else the one Euler stage
+    /// U⁰ + Δt R(U⁰)) and friction into its cells; returns the cells clamped and whether every
+    /// cell is finite.
     fn last_stage<X: Executor, K: EarthSlot<C::T>>(
         &self,
         a: &mut Arrays<'_, C::T>,
         nh: NhRef<'_, C::T, K>,
         nx: usize,
-        dt: C::T,
+        (dt, heun): (C::T, bool),
         exec: X,
     ) -> (u32, bool) {
         let (phys, disp) = (&self.phys, &self.disp);
-        let (half, hd) = (C::T::from_f64(0.5), phys.h_dry());
+        let half = if heun { C::T::from_f64(0.5) } else { C::T::ONE };
+        let hd = phys.h_dry();
         let (start, rate) = (&*a.start, &*a.rate);
         let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
             let (mut clamped, mut finite) = (0u32, true);

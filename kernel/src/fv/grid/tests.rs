@@ -688,3 +688,84 @@ fn the_edge_outflow_closes_the_volume_balance_with_inflow_and_outflow() {
     assert!((v0 - net - v1).abs() < 1e-12 * 15.0, "{v0} - {net} vs {v1}");
     assert!(net < 0.0 && -net < 15.0 + 1e-9, "{net}");
 }
+
+/// A first-order step is one forward-Euler stage of Godunov's scheme: on a flat channel between
+/// walls, every cell of a first-order HLL step is U_i − Δt/Δx (F_i+½ − F_i−½), with the fluxes
+/// written here from Toro's formulas (two-rarefaction wave speeds; a wall is the mirror image
+/// of its cell), to round-off. The step's Δt is checked against cfl / max_i max(s_w, s_e)/Δx as
+/// well. Heun's two stages differ from it by O(Δt²): here by 8e-2 m.
+#[test]
+fn a_first_order_step_is_one_euler_stage_of_godunovs_scheme() {
+    const NX: usize = 12;
+    let (dx, cfl) = (0.5, 0.45);
+    let cell = |i: usize| {
+        let x = i as f64;
+        let h = 1.0 + 0.4 * libm::sin(0.7 * x) + if i >= NX / 2 { 0.3 } else { 0.0 };
+        Cell {
+            h,
+            hu: h * (0.8 * libm::cos(0.4 * x) - 0.2),
+            hv: 0.0,
+        }
+    };
+    let mut g = Grid::<f64, NX, 1>::new(dx, dx, [[0.0; NX]; 1]).unwrap();
+    for i in 0..NX {
+        g.set(i, 0, cell(i)).unwrap();
+    }
+    let phys = Physics::new(G, Water, Frictionless, 1e-12).unwrap();
+    let scheme = Scheme::new(Hll, FirstOrder, cfl).unwrap();
+    let m = Model::of(scheme, phys, Hydrostatic, walls());
+    let r = m.step(&mut g, 10.0).unwrap();
+    // The textbook scheme: states (h, q), ghosts mirrored at both walls.
+    let flux = |(hl, ql): (f64, f64), (hr, qr): (f64, f64)| -> ([f64; 2], f64) {
+        let (ul, ur) = (ql / hl, qr / hr);
+        let (cl, cr) = ((G * hl).sqrt(), (G * hr).sqrt());
+        let u_star = (ul + ur) / 2.0 + cl - cr;
+        let c_star = ((cl + cr) / 2.0 + (ul - ur) / 4.0).max(0.0);
+        let sl = (ul - cl).min(u_star - c_star);
+        let sr = (ur + cr).max(u_star + c_star);
+        let fl = [ql, ql * ul + G * hl * hl / 2.0];
+        let fr = [qr, qr * ur + G * hr * hr / 2.0];
+        let f = if sl >= 0.0 {
+            fl
+        } else if sr <= 0.0 {
+            fr
+        } else {
+            let d = sr - sl;
+            [
+                (sr * fl[0] - sl * fr[0] + sl * sr * (hr - hl)) / d,
+                (sr * fl[1] - sl * fr[1] + sl * sr * (qr - ql)) / d,
+            ]
+        };
+        (f, sl.abs().max(sr.abs()))
+    };
+    let state = |k: isize| {
+        let c = cell(k.clamp(0, NX as isize - 1) as usize);
+        let mirrored = k < 0 || k >= NX as isize;
+        (c.h, if mirrored { -c.hu } else { c.hu })
+    };
+    let faces: std::vec::Vec<([f64; 2], f64)> = (0..=NX as isize)
+        .map(|f| flux(state(f - 1), state(f)))
+        .collect();
+    let rate = (0..NX)
+        .map(|i| faces[i].1.max(faces[i + 1].1) / dx)
+        .fold(0.0, f64::max);
+    let dt = cfl / rate;
+    assert!((r.dt - dt).abs() <= 1e-14 * dt, "Δt {} against {dt}", r.dt);
+    let (mut worst, mut change) = (0.0f64, 0.0f64);
+    for (i, got) in g.cells()[0].iter().enumerate() {
+        let (h0, q0) = state(i as isize);
+        let ([f0w, f1w], _) = faces[i];
+        let ([f0e, f1e], _) = faces[i + 1];
+        let h = h0 - r.dt / dx * (f0e - f0w);
+        let q = q0 - r.dt / dx * (f1e - f1w);
+        worst = worst.max((got.h - h).abs()).max((got.hu - q).abs());
+        change = change.max((h - h0).abs());
+        assert_eq!(got.hv, 0.0);
+    }
+    assert!(
+        worst < 1e-14,
+        "first-order step against Godunov-HLL: {worst:e}"
+    );
+    // The test sees a step that moves the state: Heun's second stage would show.
+    assert!(change > 1e-2, "largest change of depth {change:e}");
+}

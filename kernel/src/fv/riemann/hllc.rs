@@ -24,8 +24,8 @@ impl<T: Real> Riemann<T> for Hllc {
     }
 
     #[inline(always)]
-    fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {
-        let (cl, cr) = (l.celerity(g), r.celerity(g));
+    fn flux_given(&self, l: &Side<T>, r: &Side<T>, g: T, c: [T; 2]) -> ([T; 3], T) {
+        let [cl, cr] = c;
         let Some((sl, sr)) = wave_speeds(l, r, cl, cr) else {
             return ([T::ZERO; 3], T::ZERO);
         };

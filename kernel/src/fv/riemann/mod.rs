@@ -109,7 +109,14 @@ pub trait Riemann<T: Real>: Copy + Debug + PartialEq + Send + Sync {
     /// Name for reports.
     fn name(&self) -> &'static str;
     /// The numerical flux through the face between `l` and `r`, and the largest |wave speed|.
-    fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T);
+    #[inline(always)]
+    fn flux(&self, l: &Side<T>, r: &Side<T>, g: T) -> ([T; 3], T) {
+        self.flux_given(l, r, g, [l.celerity(g), r.celerity(g)])
+    }
+    /// [`Self::flux`] with the two sides' celerities `c` given, each the one
+    /// [`Side::celerity`] makes of its side (a first-order face reuses its cells', made once
+    /// per cell: `super::ops`).
+    fn flux_given(&self, l: &Side<T>, r: &Side<T>, g: T, c: [T; 2]) -> ([T; 3], T);
 }
 
 /// Toro's wave-speed estimates (S_L, S_R) for the states `l`, `r` with celerities `cl`, `cr`;
@@ -153,15 +160,13 @@ pub(crate) fn hll_flux<T: Real>(
         return *fr;
     }
     let inv = T::ONE / (sr - sl);
-    let mut out = [T::ZERO; 3];
-    for (k, o) in out.iter_mut().enumerate() {
-        if let (Some(&a), Some(&b), Some(&ua), Some(&ub)) =
-            (fl.get(k), fr.get(k), ul.get(k), ur.get(k))
-        {
-            *o = (sr * a - sl * b + sl * sr * (ub - ua)) * inv;
-        }
-    }
-    out
+    let f = |a: T, b: T, ua: T, ub: T| (sr * a - sl * b + sl * sr * (ub - ua)) * inv;
+    // Written out: at the firmware's opt-level s a loop over the components stays a loop, with
+    // the fluxes and states spilled to the stack for it (the M4F's first-order water scene
+    // 1,276 instructions per cell update against 1,146 written out, `scripts/measure-firmware`).
+    let ([a0, a1, a2], [b0, b1, b2]) = (*fl, *fr);
+    let ([u0, u1, u2], [v0, v1, v2]) = (*ul, *ur);
+    [f(a0, b0, u0, v0), f(a1, b1, u1, v1), f(a2, b2, u2, v2)]
 }
 
 #[cfg(test)]
