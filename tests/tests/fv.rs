@@ -412,10 +412,10 @@ fn reference_first_order_l1(nx: usize) -> f64 {
 ///   the front.
 /// * First order: a monotone first-order scheme on a centred rarefaction that starts from a jump
 ///   has an L1 error ~ C Δx log(L/Δx), so the order observed on coarse grids is below 1 and
-///   creeps up (measured 0.56, 0.60, 0.66 between successive grids, 0.60 fitted). The independent
+///   creeps up (measured 0.64, 0.67, 0.71 between successive grids, 0.67 fitted). The independent
 ///   first-order HLL code above shows the same (0.60, 0.63, 0.68): the solver's fitted order must
-///   agree with it to 0.1 and lie in 0.5-1.0, and its errors with the reference's to 15% (RK2
-///   against Euler and different Courant numbers; measured 1-8%).
+///   agree with it to 0.1 and lie in 0.5-1.0, and its errors with the reference's to 15% (both
+///   forward Euler, at different Courant numbers and wave speeds; measured 0.3-7 %).
 #[test]
 fn ritter_dam_break_l1_error_falls_at_the_expected_order() {
     let first = ritter_of(AnyRecon::FirstOrder);
