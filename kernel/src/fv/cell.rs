@@ -35,6 +35,14 @@ impl<T: Real> Cell<T> {
     pub fn is_finite(&self) -> bool {
         self.h.is_finite() && self.hu.is_finite() && self.hv.is_finite()
     }
+
+    /// 0 if every component is finite, NaN otherwise (±∞ × 0 and NaN × 0 are NaN): summed
+    /// over cells, 0 exactly where every cell is finite, since NaN survives every sum. A pass
+    /// tests its sum once instead of each cell's three components.
+    #[inline(always)]
+    pub(crate) fn nan_unless_finite(&self) -> T {
+        self.h * T::ZERO + self.hu * T::ZERO + self.hv * T::ZERO
+    }
 }
 
 /// Which way a line of cells runs.

@@ -157,6 +157,10 @@ pub struct Model<C: Config> {
     pub(crate) dt_max: C::T,
     pub(crate) active: bool,
     pub(crate) line: bool,
+    /// g K_neutral (m/s²), made once from `phys` ([`Self::edges`]): every stencil cell's
+    /// regime test reads it, and where the earth law is chosen at run time (the host's enums)
+    /// making it at each read was a dispatch per cell.
+    pub(crate) gk: C::T,
 }
 
 impl<C: Config> Model<C> {
@@ -170,6 +174,7 @@ impl<C: Config> Model<C> {
     ) -> Self {
         Model {
             scheme,
+            gk: phys.g() * phys.earth().k_neutral(),
             phys,
             disp,
             bcs,
@@ -237,7 +242,7 @@ impl<C: Config> Model<C> {
     pub(crate) fn edges(&self) -> super::boundary::Edges<'_, C::T> {
         super::boundary::Edges {
             bcs: &self.bcs,
-            gk: self.phys.g() * self.phys.earth().k_neutral(),
+            gk: self.gk,
             hd: self.phys.h_dry(),
         }
     }
@@ -277,6 +282,7 @@ where
             dt_max: self.dt_max,
             active: self.active,
             line: self.line,
+            gk: self.gk,
         }
     }
 
@@ -301,6 +307,7 @@ impl<C: Config> Clone for Model<C> {
             dt_max: self.dt_max,
             active: self.active,
             line: self.line,
+            gk: self.gk,
         }
     }
 }

@@ -208,8 +208,8 @@ fn edge_cell<T: Real>(
     k: isize,
     t: T,
 ) -> LineCell<T> {
-    let n = st.len(axis);
-    if k >= 0 && (k as usize) < n {
+    // One unsigned comparison for 0 ≤ k < n: a negative k is beyond every grid as a usize.
+    if (k as usize) < st.len(axis) {
         return st.line_cell(axis, line, k as usize);
     }
     edge_ghost(st, edges, (axis, line), k, t)
@@ -530,7 +530,7 @@ impl<T: Real, const Y: bool> Roll<T, Y> {
         (axis, line): (Axis, usize),
         q: isize,
     ) -> (bool, bool) {
-        let inside = q >= 0 && (q as usize) < st.len(axis);
+        let inside = (q as usize) < st.len(axis);
         let held = !m.phys.friction().none();
         let rest = held && inside && st.line_at_rest(axis, line, q as usize);
         (st.is_solid(axis, line, q), rest)

@@ -736,13 +736,18 @@ impl<C: Config> Model<C> {
         let (start, rate) = (&*a.start, &*a.rate);
         let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
             let mut clamped = 0u32;
+            // Asked once per strip, as in `last_stage`: without friction the stage is Euler's.
+            let rubs = !phys.friction().none();
             for (k0, cells) in active_cells(first, nx, strip) {
                 let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
                     continue;
                 };
                 for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
-                    let p_nh = disp.bed_pressure_nh(&nh, k0 + k);
-                    let (next, cl) = first_stage(c0, r, dt, phys, p_nh);
+                    let (next, cl) = if rubs {
+                        first_stage(c0, r, dt, phys, disp.bed_pressure_nh(&nh, k0 + k))
+                    } else {
+                        advance(c0, r, dt, phys.h_dry())
+                    };
                     *c = next;
                     clamped += u32::from(cl);
                 }
@@ -770,6 +775,10 @@ impl<C: Config> Model<C> {
         let (start, rate) = (&*a.start, &*a.rate);
         let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
             let (mut clamped, mut finite) = (0u32, true);
+            // 0 while every cell is finite, NaN after the first that is not.
+            let mut nan = C::T::ZERO;
+            // Asked once per strip: a law chosen at run time (the host's enums) is a test.
+            let rubs = !phys.friction().none();
             for (k0, cells) in active_cells(first, nx, strip) {
                 let (Some(c0), Some(r0)) = (start.get(k0..), rate.get(k0..)) else {
                     finite = false;
@@ -778,11 +787,15 @@ impl<C: Config> Model<C> {
                 for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
                     let (next, cl) = advance(c0, r, half * dt, hd);
                     clamped += u32::from(cl);
-                    *c = rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k));
-                    finite &= c.is_finite();
+                    *c = if rubs {
+                        rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k))
+                    } else {
+                        next
+                    };
+                    nan += c.nan_unless_finite();
                 }
             }
-            (clamped, finite)
+            (clamped, finite && nan == C::T::ZERO)
         };
         exec.run(
             Spanned::new(Rows::new(a.cells, nx), a.spans),
