@@ -168,7 +168,8 @@ pub trait Reconstruction<T: Real>: Copy + Debug + PartialEq + Send + Sync {
 /// stencil's deepest cell deep.
 pub const SHORE_RATIO: f64 = 0.1;
 
-/// First order: the face value is the cell average (Godunov).
+/// First order: the face value is the cell average (Godunov). A step of a first-order scheme
+/// is one forward-Euler stage (`super::step`, the module documentation: Godunov's scheme).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FirstOrder;
 
