@@ -770,7 +770,8 @@ impl<C: Config> Model<C> {
         exec: X,
     ) -> (u32, bool) {
         let (phys, disp) = (&self.phys, &self.disp);
-        let half = if heun { C::T::from_f64(0.5) } else { C::T::ONE };
+        // The rate's weight: Heun's sum of two rates counts half, Euler's one rate whole.
+        let weight = if heun { C::T::from_f64(0.5) } else { C::T::ONE };
         let hd = phys.h_dry();
         let (start, rate) = (&*a.start, &*a.rate);
         let pass = |first: usize, strip: Spanned<'_, Rows<'_, Cell<C::T>>>, _: &mut [()]| {
@@ -785,7 +786,7 @@ impl<C: Config> Model<C> {
                     continue;
                 };
                 for (k, (c, (c0, r))) in cells.iter_mut().zip(c0.iter().zip(r0)).enumerate() {
-                    let (next, cl) = advance(c0, r, half * dt, hd);
+                    let (next, cl) = advance(c0, r, weight * dt, hd);
                     clamped += u32::from(cl);
                     *c = if rubs {
                         rub(&next, phys, dt, disp.bed_pressure_nh(&nh, k0 + k))
