@@ -686,6 +686,92 @@ impl<T: Real> Boussinesq<T> {
         Some(most)
     }
 
+    /// Passes 2 and 3 at once where every line along `axis` is one cell long (y lines on a
+    /// grid one row high, ny = 1; x lines on one column, nx = 1): lines `first`,
+    /// `first + 1`, … with one row of `rows` and one entry of `d` each. Such a line's row is
+    /// its diagonal alone (both neighbours are ghosts, folded in), and its terms in the
+    /// transverse component vanish: each is a derivative across the grid's one cell, of a
+    /// ghost that mirrors or reverses the cell (∂_n a_t, ∂_n z_b and with it s, dc, fc are
+    /// 0). So a_n = rhs / diag, rhs the factoring's h a_h + S_Q, and the line is solved where
+    /// it is factored: the same values as [`Self::factor`] and one [`Self::sweep`] (a zero's
+    /// sign aside: the sweep subtracts a zero `rest`), without a line's set-up per cell,
+    /// which cost a grid one row high as much as its x lines' solve (tested against the
+    /// diagonal written out: `a_line_of_one_cell_is_its_diagonal`). The row kept is the
+    /// factoring's, an x line's holding `rest` = 0 ([`LineRow::holding`]: what
+    /// [`Self::finish`] reads).
+    /// Returns the largest |rhs| of the switched-on cells; `None` as [`Self::factor`] or on
+    /// a non-finite a_n.
+    pub(crate) fn single<K: EarthSlot<T>>(
+        &self,
+        sys: &NhSystem<'_, T, K>,
+        (axis, first): (Axis, usize),
+        rows: &mut [LineRow<T>],
+        d: &mut [T],
+    ) -> Option<T> {
+        if sys.len(axis) != 1 {
+            return None;
+        }
+        let n = comp(axis);
+        let inv_2dn = pick(sys.inv_2d, n);
+        let mut v = LineView::new(sys, axis, first);
+        let mut most = T::ZERO;
+        for (l, (row, an)) in (first..).zip(rows.iter_mut().zip(d.iter_mut())) {
+            // Line l's cell: (l, 0) of a row-major grid one row high, (0, l) of one column.
+            (v.l, v.base) = (l, l);
+            let (lo, hi) = sys.range(axis, l);
+            if lo >= hi {
+                // Outside the spans: D = 0 and no row.
+                *an = T::ZERO;
+                continue;
+            }
+            let s = v.stencil(0)?;
+            let c = s.c;
+            let ah = pick(c.ah, n);
+            if !c.is_on() {
+                if !ah.is_finite() {
+                    return None;
+                }
+                *an = ah;
+                *row = LineRow::off(ah);
+                continue;
+            }
+            // P_Q of the cell, its own ghost's on both sides: an x line's in its own row, a
+            // y line's in the x rows (as `Self::factor` reads them).
+            let pq = match axis {
+                Axis::X => row.held(),
+                Axis::Y => sys.quad.0.get(l).map(LineRow::held).unwrap_or_default(),
+            };
+            let p_q = sys.quad.1.get(l).copied().unwrap_or_default();
+            let (lower, diag, upper) = sys.tri(axis, &s);
+            // ∂_n P_Q from the two ghosts: 0, or NaN from a non-finite P_Q (refused below).
+            let (pw, pe) = (pq, pq);
+            let sq = -c.k.along(n, sys.k_uniform) * (pe - pw) * inv_2dn - p_q * pick(c.gb, n);
+            let rhs = c.depth() * ah + sq;
+            most = most.max(rhs.abs());
+            let den = diag - lower * T::ZERO;
+            if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
+                return None;
+            }
+            let inv = T::ONE / den;
+            let a = rhs * inv;
+            if !a.is_finite() {
+                return None;
+            }
+            *an = a;
+            let factored = LineRow {
+                cp: upper * inv,
+                inv,
+                rhs,
+            };
+            // An x line's last sweep keeps the terms of a_y it saw, here 0.
+            *row = match axis {
+                Axis::X => factored.holding(T::ZERO),
+                Axis::Y => factored,
+            };
+        }
+        Some(most)
+    }
+
     /// Pass 3, one sweep of line `l` along `axis`: solves the line's factored `rows`
     /// (`Self::factor`) for a_n with the transverse component lagged, into `d` (the line's
     /// a_n, line-major); with `keep` (the last x-sweep), the terms of a_t in each row (the

@@ -657,10 +657,19 @@ impl<T: Real> Boussinesq<T> {
         // overwrites (each its own line's, as it goes).
         let quad = (&*a.rows_x, &*a.pnh);
         let sys = self.system(fields, spans, quad, [&[], &[]], size, spacing, bcs);
+        // Lines of one cell (a grid one row high or one column wide) are solved as they are
+        // factored, and not swept (`Boussinesq::single`).
+        let single = |sys: &NhSystem<'_, T, K>, axis, first, (r, d): Factored<'_, T>| {
+            self.single(sys, (axis, first), r.into_slice(), d.into_slice())
+        };
+        let (one_x, one_y) = (nx == 1, ny == 1);
         let my = exec.run(
             (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
             &mut [],
-            &|first, rd, _: &mut [()]| factor(&sys, Axis::Y, first, rd),
+            &|first, rd, _: &mut [()]| match one_y {
+                true => single(&sys, Axis::Y, first, rd),
+                false => factor(&sys, Axis::Y, first, rd),
+            },
             &most,
         );
         let sys = self.system(
@@ -675,7 +684,10 @@ impl<T: Real> Boussinesq<T> {
         let mx = exec.run(
             (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
             &mut [],
-            &|first, rd, _: &mut [()]| factor(&sys, Axis::X, first, rd),
+            &|first, rd, _: &mut [()]| match one_x {
+                true => single(&sys, Axis::X, first, rd),
+                false => factor(&sys, Axis::X, first, rd),
+            },
             &most,
         );
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
@@ -701,14 +713,18 @@ impl<T: Real> Boussinesq<T> {
             let x_lines = (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx));
             let x_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::X, last), first, dr, buf);
-            exec.run(x_lines, a.line_x, &x_pass, &both)
-                .ok_or_else(fail)?;
+            if !one_x {
+                exec.run(x_lines, a.line_x, &x_pass, &both)
+                    .ok_or_else(fail)?;
+            }
             let sys = self.system(fields, spans, (&[], &[]), [a.ax, &[]], size, spacing, bcs);
             let y_lines = (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny));
             let y_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::Y, false), first, dr, buf);
-            exec.run(y_lines, a.line_y, &y_pass, &both)
-                .ok_or_else(fail)?;
+            if !one_y {
+                exec.run(y_lines, a.line_y, &y_pass, &both)
+                    .ok_or_else(fail)?;
+            }
         }
         let sys = self.system(fields, spans, (&[], &[]), [a.ax, a.ay], size, spacing, bcs);
         let finish =

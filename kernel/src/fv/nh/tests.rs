@@ -109,6 +109,69 @@ fn x_and_y_lines_agree() {
 }
 
 #[test]
+fn a_line_of_one_cell_is_its_diagonal() {
+    // A grid one row high (16 × 1) and one column wide (1 × 16) between walls, with momentum
+    // across the line: each line across it is one cell, whose equation for a_t is, with the
+    // ghosts' a_t reversed and everything else mirrored, h a_t + (K/α) 4 h³ a_t/Δt² = h a_h,t
+    // (every other term is a derivative across the cell, 0): D_t = a_h,t (1/(1 + 4 K h²/(α
+    // Δt²)) − 1). Written out here from the model equations, against the solve's
+    // (`Boussinesq::single`).
+    const N: usize = 16;
+    let (d, across, alpha) = (0.25, 0.5, 3.0);
+    let mut cx = [[Cell::default(); N]; 1];
+    let mut cy = [[Cell::default(); 1]; N];
+    let (mut zx, mut zy) = ([[0.0; N]; 1], [[0.0; 1]; N]);
+    for k in 0..N {
+        let (h, q, b) = wavy((k as f64 + 0.5) * d);
+        let t = 0.2 * q + 0.05 * k as f64;
+        cx[0][k] = Cell { h, hu: q, hv: t };
+        cy[k][0] = Cell { h, hu: t, hv: q };
+        zx[0][k] = b;
+        zy[k][0] = b;
+    }
+    let bcs = Boundaries::all(Bc::Wall);
+    let nh = Boussinesq::new(alpha).unwrap();
+    // A step, so that a_h is the hyperbolic rates' (u ∂_x v along the row is not 0); the
+    // grid keeps its second stage's solve, whose residual it returns.
+    fn stepped<const NX: usize, const NY: usize>(
+        nh: Boussinesq<f64>,
+        g: &mut NhGrid<NX, NY>,
+        bcs: &Boundaries<f64>,
+    ) -> f64 {
+        let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+        Model::of(scheme, phys(), nh, bcs.clone())
+            .step(g, 1e-3)
+            .unwrap();
+        g.nh().residual()
+    }
+    let (_, mut gx) = solve(nh, &cx, &zx, (d, across), &bcs);
+    let (_, mut gy) = solve(nh, &cy, &zy, (across, d), &bcs);
+    let (rx, ry) = (stepped(nh, &mut gx, &bcs), stepped(nh, &mut gy, &bcs));
+    assert!(rx < 1e-12 && ry < 1e-12, "{rx} {ry}");
+    let (sx, sy) = (gx.nh(), gy.nh());
+    let mut most = 0.0_f64;
+    for k in 0..N {
+        // The transverse component: y of the row, x of the column.
+        let (fx, fy) = (sx.field(k), sy.field(k));
+        assert!(fx.is_on() && fy.is_on());
+        // The solve's a_h and h are its stage's (the fields').
+        for (f, got, h) in [
+            (fx.ah[1], sx.correction(N, k, 0)[1], fx.depth()),
+            (fy.ah[0], sy.correction(1, 0, k)[0], fy.depth()),
+        ] {
+            let want = f * (1.0 / (1.0 + 4.0 * h * h / (alpha * across * across)) - 1.0);
+            assert!(
+                (got - want).abs() <= 1e-13 * want.abs(),
+                "{k}: {got} {want}"
+            );
+            most = most.max(want.abs());
+        }
+    }
+    // The test is not of zeros: the correction across is of the order of a_h across.
+    assert!(most > 1e-2, "{most}");
+}
+
+#[test]
 fn line_sweeps_converge_in_2d() {
     // An oblique wave over a bump: the cross terms couple D_x and D_y.
     let d = 0.25;
