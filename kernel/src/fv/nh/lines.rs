@@ -596,11 +596,18 @@ impl<T: Real> Boussinesq<T> {
     /// the previous solve; a_h,n where switched off). Reads the fields only. Returns the largest
     /// |rhs| of the line's switched-on cells; `None` on a zero or non-finite pivot or right-hand
     /// side, or storage too short.
+    ///
+    /// With `solve` (the lines of a grid one cell wide across them: x lines where ny = 1, y
+    /// lines where nx = 1) the line is solved here too: its terms in the transverse component
+    /// vanish (derivatives across the one cell, as in [`Self::single`]), so one sweep is the
+    /// elimination the factoring has just made, and the forward substitution rides along
+    /// (into `d`) and the back substitution follows: the values of [`Self::sweep`] (a zero's
+    /// sign aside), its set-up, coefficients and sub-diagonal not made again. The rows are
+    /// left as the sweeps would leave them (an x row [`LineRow::holding`] the terms of a_t, 0).
     pub(crate) fn factor<K: EarthSlot<T>>(
         &self,
         sys: &NhSystem<'_, T, K>,
-        axis: Axis,
-        l: usize,
+        (axis, l, solve): (Axis, usize, bool),
         rows: &mut [LineRow<T>],
         d: &mut [T],
     ) -> Option<T> {
@@ -636,6 +643,8 @@ impl<T: Real> Boussinesq<T> {
         // Outside the spans: D = 0, and no row (the sweeps skip the cell).
         d.get_mut(..lo)?.fill(T::ZERO);
         d.get_mut(hi..)?.fill(T::ZERO);
+        // The forward substitution's last value (with `solve`).
+        let mut dp = T::ZERO;
         for p in lo..hi {
             // This cell's P_Q and its neighbours' (the cell itself beyond the line's ends).
             let pq_e = if p + 1 < v.len {
@@ -652,7 +661,7 @@ impl<T: Real> Boussinesq<T> {
                 // A y line's cell outside its row's span: D = 0, a switched-off row of its own
                 // (a = 0 there, so that the sweeps need no test of the span).
                 *an = T::ZERO;
-                cp = T::ZERO;
+                (cp, dp) = (T::ZERO, T::ZERO);
                 *row = LineRow::off(T::ZERO);
                 continue;
             }
@@ -665,7 +674,7 @@ impl<T: Real> Boussinesq<T> {
                     return None;
                 }
                 *an = ah;
-                cp = T::ZERO;
+                (cp, dp) = (T::ZERO, ah);
                 *row = LineRow::off(ah);
                 continue;
             }
@@ -682,6 +691,29 @@ impl<T: Real> Boussinesq<T> {
             let inv = T::ONE / den;
             cp = upper * inv;
             *row = LineRow { cp, inv, rhs };
+            if solve {
+                dp = (rhs - lower * dp) * inv;
+                *an = dp;
+            }
+        }
+        if solve {
+            // The back substitution, and the rows as the last sweep leaves them.
+            let mut next = T::ZERO;
+            for p in (lo..hi).rev() {
+                let (Some(row), Some(x)) = (rows.get_mut(p), d.get_mut(p)) else {
+                    return None;
+                };
+                if !row.is_off() {
+                    *x -= row.cp * next;
+                }
+                if !x.is_finite() {
+                    return None;
+                }
+                next = *x;
+                if matches!(axis, Axis::X) {
+                    *row = row.holding(T::ZERO);
+                }
+            }
         }
         Some(most)
     }

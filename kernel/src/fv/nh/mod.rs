@@ -643,13 +643,18 @@ impl<T: Real> Boussinesq<T> {
         let fields = (&*a.fields, phys.earth().uniform().unwrap_or_default());
         let most = |x: Option<T>, y: Option<T>| Some(x?.max(y?));
         type Factored<'r, T> = (Rows<'r, LineRow<T>>, Rows<'r, T>);
+        // On a grid one cell wide (nx = 1 or ny = 1) the lines along it are solved as they are
+        // factored and the lines across it are single cells (`Boussinesq::factor`'s `solve`,
+        // `Boussinesq::single`): no sweeps.
+        let (one_x, one_y) = (nx == 1, ny == 1);
+        let solve = one_x || one_y;
         let factor =
             |sys: &NhSystem<'_, T, K>, axis: Axis, first: usize, (r, d): Factored<'_, T>| {
                 let len = sys.len(axis).max(1);
                 let (r, d) = (r.into_slice(), d.into_slice());
                 let mut m = T::ZERO;
                 for (l, (r, d)) in r.chunks_mut(len).zip(d.chunks_mut(len)).enumerate() {
-                    m = m.max(self.factor(sys, axis, first + l, r, d)?);
+                    m = m.max(self.factor(sys, (axis, first + l, solve), r, d)?);
                 }
                 Some(m)
             };
@@ -657,12 +662,9 @@ impl<T: Real> Boussinesq<T> {
         // overwrites (each its own line's, as it goes).
         let quad = (&*a.rows_x, &*a.pnh);
         let sys = self.system(fields, spans, quad, [&[], &[]], size, spacing, bcs);
-        // Lines of one cell (a grid one row high or one column wide) are solved as they are
-        // factored, and not swept (`Boussinesq::single`).
         let single = |sys: &NhSystem<'_, T, K>, axis, first, (r, d): Factored<'_, T>| {
             self.single(sys, (axis, first), r.into_slice(), d.into_slice())
         };
-        let (one_x, one_y) = (nx == 1, ny == 1);
         let my = exec.run(
             (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
             &mut [],
@@ -713,7 +715,7 @@ impl<T: Real> Boussinesq<T> {
             let x_lines = (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx));
             let x_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::X, last), first, dr, buf);
-            if !one_x {
+            if !solve {
                 exec.run(x_lines, a.line_x, &x_pass, &both)
                     .ok_or_else(fail)?;
             }
@@ -721,7 +723,7 @@ impl<T: Real> Boussinesq<T> {
             let y_lines = (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny));
             let y_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::Y, false), first, dr, buf);
-            if !one_y {
+            if !solve {
                 exec.run(y_lines, a.line_y, &y_pass, &both)
                     .ok_or_else(fail)?;
             }
