@@ -882,12 +882,14 @@ impl<T: Real> Boussinesq<T> {
     /// x-sweep saw them (`Self::sweep`'s `keep`, `LineRow::held`). That sweep solved the x rows
     /// exactly with those terms, and the y-sweep after it the y rows with the final a_x, so L(a) − rhs is the change of those terms
     /// in the x rows and 0 (to round-off) in the y rows: the residual needs no second
-    /// application of L. Reads everything; `buf` (at least the row's length) is work space.
+    /// application of L. On a grid one cell wide (`one`: nx = 1 or ny = 1) the x rows have no
+    /// terms in a_y (derivatives across the one cell, [`Self::single`]) and the residual is 0:
+    /// they are not made. Reads everything; `buf` (at least the row's length) is work space.
     /// `None` on a non-finite result or storage too short.
     pub(crate) fn finish<K: EarthSlot<T>>(
         &self,
         sys: &NhSystem<'_, T, K>,
-        j: usize,
+        (j, one): (usize, bool),
         buf: &mut [[T; 3]],
         (pnh, rows): (&mut [T], &[LineRow<T>]),
     ) -> Option<T> {
@@ -907,7 +909,10 @@ impl<T: Real> Boussinesq<T> {
             return Some(most);
         }
         v.across(buf, (lo, hi))?;
-        let mut cs = v.coefs_at(lo)?;
+        let mut cs = match one {
+            true => None,
+            false => Some(v.coefs_at(lo)?),
+        };
         for p in lo..hi {
             let (Some(&ax), Some(out), Some(row)) = (own.get(p), pnh.get_mut(p), rows.get(p))
             else {
@@ -916,13 +921,17 @@ impl<T: Real> Boussinesq<T> {
             let s = v.stencil(p)?;
             let c = s.c;
             let coefs = cs;
-            v.roll(&mut cs, p + 1)?;
+            if let Some(cs) = cs.as_mut() {
+                v.roll(cs, p + 1)?;
+            }
             let val = if c.is_on() {
-                let r = v.rest(&coefs, buf, p)? - row.held();
-                if !r.is_finite() {
-                    return None;
+                if let Some(coefs) = coefs {
+                    let r = v.rest(&coefs, buf, p)? - row.held();
+                    if !r.is_finite() {
+                        return None;
+                    }
+                    most = most.max(r.abs());
                 }
-                most = most.max(r.abs());
                 let lo = s.gw.is_none().then(|| own.get(p.wrapping_sub(1)).copied());
                 let hi = s.ge.is_none().then(|| own.get(p + 1).copied());
                 let div_x = v.along_div(

@@ -734,7 +734,7 @@ impl<T: Real> Boussinesq<T> {
                 let (p, r) = (p.into_slice(), r.into_slice());
                 let mut m = T::ZERO;
                 for (l, (p, r)) in p.chunks_mut(nx.max(1)).zip(r.chunks(nx.max(1))).enumerate() {
-                    m = m.max(self.finish(&sys, first + l, buf, (p, r))?);
+                    m = m.max(self.finish(&sys, (first + l, solve), buf, (p, r))?);
                 }
                 Some(m)
             };
