@@ -38,8 +38,6 @@ use crate::io::plot::{self, Axis, LineChart, PALETTE, Series};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The stops of the depth colour ramp (sRGB), evenly spaced from 0 to 1: a viridis-like
 /// perceptual ramp from dark violet through blue, teal and green to yellow.
@@ -309,26 +307,8 @@ pub fn hillshade(nx: usize, ny: usize, dx: f64, dy: f64, zb: &[f64]) -> Vec<f64>
         .collect()
 }
 
-/// A temporary PNG path in the system's temporary directory, removed when dropped.
-struct TempPng(PathBuf);
-
-impl TempPng {
-    fn new() -> Self {
-        static COUNTER: AtomicU64 = AtomicU64::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-        TempPng(std::env::temp_dir().join(format!("talus-map-{}-{n}.png", std::process::id())))
-    }
-}
-
-impl Drop for TempPng {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
-
-/// Renders the map (or, for a 1-D grid, the profile) as PNG bytes. plotters encodes PNGs only
-/// into files, so the image goes through a temporary file that is read back and removed; the
-/// caller writes the bytes with the other outputs.
+/// Renders the map (or, for a 1-D grid, the profile) as PNG bytes ([`plot::png_bytes`]); the
+/// caller writes them with the other outputs.
 pub fn render(map: &DepthMap) -> Result<Vec<u8>, Failure> {
     let n = map.plan.nx * map.plan.ny;
     let final_ok = map.final_depth.is_empty() || map.final_depth.len() == n;
@@ -338,14 +318,11 @@ pub fn render(map: &DepthMap) -> Result<Vec<u8>, Failure> {
             map.title, map.plan.nx, map.plan.ny
         )));
     }
-    let tmp = TempPng::new();
     if map.plan.nx.min(map.plan.ny) < MIN_CELLS_2D {
-        profile(map).render_png(&tmp.0)?;
+        profile(map).render_png()
     } else {
-        draw_map(map, &tmp.0)?;
+        draw_map(map)
     }
-    std::fs::read(&tmp.0)
-        .map_err(|e| Failure::io(format!("cannot read back {}: {e}", tmp.0.display())))
 }
 
 /// The 1-D profile: maximum and final depth along the longer axis, through the middle.
@@ -400,9 +377,9 @@ const TOP_PAD: u32 = 26;
 const BAR_W: i32 = 24;
 const MARGIN_LEFT: u32 = 14;
 
-fn draw_map(map: &DepthMap, path: &Path) -> Result<(), Failure> {
+fn draw_map(map: &DepthMap) -> Result<Vec<u8>, Failure> {
     plot::register_font()?;
-    let fail = |e: String| Failure::io(format!("cannot draw {}: {e}", path.display()));
+    let fail = |e: String| Failure::io(format!("cannot draw {}: {e}", map.title));
     let (w_m, h_m) = (
         map.plan.nx as f64 * map.plan.dx,
         map.plan.ny as f64 * map.plan.dy,
@@ -415,9 +392,7 @@ fn draw_map(map: &DepthMap, path: &Path) -> Result<(), Failure> {
         MARGIN_LEFT + LEFT + pw + RIGHT,
         TITLE_H + TOP_PAD + ph + BOTTOM,
     );
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    draw_on(map, &root).map_err(fail)?;
-    root.present().map_err(|e| fail(e.to_string()))
+    plot::png_bytes(size, |root| draw_on(map, root)).map_err(fail)
 }
 
 fn draw_on<DB: DrawingBackend>(map: &DepthMap, root: &DrawingArea<DB, Shift>) -> Result<(), String>

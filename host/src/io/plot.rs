@@ -7,10 +7,9 @@
 //! ([`register_font`]), so no system font is needed.
 //!
 //! Rendering happens before anything is written: [`LineChart::stage`] returns a [`Staged`]
-//! file that [`commit_all`] puts in place, each file whole or not at all (an SVG is rendered in
-//! memory and written with [`write_atomic`]; a PNG is encoded by plotters into a temporary file in
-//! the destination directory and renamed into place, because plotters does not expose an
-//! in-memory PNG encoder). A staged file that is never committed leaves nothing behind.
+//! file that [`commit_all`] puts in place, each file whole or not at all (rendered in memory, a
+//! PNG by [`png_bytes`], and written with [`write_atomic`]). A staged file that is never
+//! committed leaves nothing behind.
 
 use crate::failure::Failure;
 use crate::io::output::write_atomic;
@@ -22,7 +21,6 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-use std::sync::atomic::{AtomicU64, Ordering};
 
 pub use plotters::chart::SeriesLabelPosition as LegendPosition;
 pub use plotters::style::RGBColor;
@@ -320,49 +318,53 @@ impl LineChart {
         Ok(svg)
     }
 
-    /// Renders the chart as a PNG file at `path` (written directly: use [`LineChart::stage`]
-    /// for a file that appears whole or not at all).
-    pub fn render_png(&self, path: &Path) -> Result<(), Failure> {
+    /// Renders the chart as PNG bytes ([`png_bytes`]).
+    pub fn render_png(&self) -> Result<Vec<u8>, Failure> {
         register_font()?;
-        let fail = |e: String| Failure::io(format!("cannot draw {}: {e}", path.display()));
-        let root = BitMapBackend::new(path, self.size).into_drawing_area();
-        draw(self, &root, true).map_err(fail)?;
-        root.present().map_err(|e| fail(e.to_string()))
+        png_bytes(self.size, |root| draw(self, root, true))
+            .map_err(|e| Failure::io(format!("cannot draw {}: {e}", self.title)))
     }
 
     /// Renders the chart for `path` in `format` without putting it in place yet.
     pub fn stage(&self, path: &Path, format: ImageFormat) -> Result<Staged, Failure> {
-        match format {
-            ImageFormat::Svg => Ok(Staged::bytes(path, self.render_svg()?.into_bytes())),
-            ImageFormat::Png => {
-                let tmp = temporary_path(path)?;
-                // Owned by `staged` from here on: an error below removes the temporary.
-                let staged = Staged {
-                    path: path.to_path_buf(),
-                    content: Content::Temp(Some(tmp.clone())),
-                };
-                self.render_png(&tmp)?;
-                std::fs::File::open(&tmp)
-                    .and_then(|f| f.sync_all())
-                    .map_err(|e| Failure::io(format!("cannot write {}: {e}", tmp.display())))?;
-                Ok(staged)
-            }
-        }
+        let bytes = match format {
+            ImageFormat::Svg => self.render_svg()?.into_bytes(),
+            ImageFormat::Png => self.render_png()?,
+        };
+        Ok(Staged::bytes(path, bytes))
     }
 }
 
-#[derive(Debug)]
-enum Content {
-    Bytes(Vec<u8>),
-    Temp(Option<PathBuf>),
+/// A picture of `size` pixels painted by `paint`, as PNG bytes: plotters draws into an RGB
+/// buffer and the `image` crate, plotters' own encoder, compresses it in memory with the
+/// settings plotters' file backend uses (fast deflate, adaptive filters: the same bytes), so
+/// that no temporary file is written and read back. A filter of one kind would encode faster
+/// (Up: 30 % fewer instructions for a 1-D run's three profiles) but make files 2.9 times as
+/// large.
+pub fn png_bytes(
+    (w, h): (u32, u32),
+    paint: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        paint(&root)?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let mut png = Vec::new();
+    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(png)
 }
 
-/// A rendered output file not yet in place: bytes in memory, or a complete temporary file in
-/// the destination's directory. Dropping it without [`Staged::commit`] removes the temporary.
+/// A rendered output file not yet in place: its bytes, in memory.
 #[derive(Debug)]
 pub struct Staged {
     path: PathBuf,
-    content: Content,
+    bytes: Vec<u8>,
 }
 
 impl Staged {
@@ -370,7 +372,7 @@ impl Staged {
     pub fn bytes(path: &Path, bytes: Vec<u8>) -> Self {
         Staged {
             path: path.to_path_buf(),
-            content: Content::Bytes(bytes),
+            bytes,
         }
     }
 
@@ -380,39 +382,9 @@ impl Staged {
     }
 
     /// Puts the file in place (atomically).
-    pub fn commit(mut self) -> Result<(), Failure> {
-        match &mut self.content {
-            Content::Bytes(bytes) => write_atomic(&self.path, bytes),
-            Content::Temp(tmp) => match tmp.take() {
-                Some(t) => std::fs::rename(&t, &self.path).map_err(|e| {
-                    let _ = std::fs::remove_file(&t);
-                    Failure::io(format!("cannot write {}: {e}", self.path.display()))
-                }),
-                None => Ok(()),
-            },
-        }
+    pub fn commit(self) -> Result<(), Failure> {
+        write_atomic(&self.path, &self.bytes)
     }
-}
-
-impl Drop for Staged {
-    fn drop(&mut self) {
-        if let Content::Temp(Some(t)) = &self.content {
-            let _ = std::fs::remove_file(t);
-        }
-    }
-}
-
-/// A temporary path next to `path`, ending with the same name (plotters picks the image
-/// encoder by the extension).
-fn temporary_path(path: &Path) -> Result<PathBuf, Failure> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let name = path
-        .file_name()
-        .ok_or_else(|| Failure::input(format!("invalid output path: {}", path.display())))?;
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let mut tmp_name = std::ffi::OsString::from(format!(".tmp{}-{n}-", std::process::id()));
-    tmp_name.push(name);
-    Ok(path.with_file_name(tmp_name))
 }
 
 /// Commits every staged file, in order.
