@@ -336,11 +336,12 @@ impl LineChart {
 }
 
 /// A picture of `size` pixels painted by `paint`, as PNG bytes: plotters draws into an RGB
-/// buffer and the `image` crate, plotters' own encoder, compresses it in memory with the
-/// settings plotters' file backend uses (fast deflate, adaptive filters: the same bytes), so
-/// that no temporary file is written and read back. A filter of one kind would encode faster
-/// (Up: 30 % fewer instructions for a 1-D run's three profiles) but make files 2.9 times as
-/// large.
+/// buffer and the `image` crate, plotters' own encoder, compresses it in memory (no temporary
+/// file written and read back), fast deflate with the Paeth filter on every row. Against the
+/// adaptive choice of filter per row that plotters' file backend makes, a 1-D run's outputs
+/// (three profiles) take 72 instead of 97 million instructions and the files are 6 % larger;
+/// avaKot's maps 1.4 % larger. Up or Sub alone encode as fast but make the profiles 2.9-3
+/// times as large.
 pub fn png_bytes(
     (w, h): (u32, u32),
     paint: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
@@ -354,7 +355,7 @@ pub fn png_bytes(
         root.present().map_err(|e| e.to_string())?;
     }
     let mut png = Vec::new();
-    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Adaptive)
+    PngEncoder::new_with_quality(&mut png, CompressionType::Fast, FilterType::Paeth)
         .write_image(&rgb, w, h, image::ColorType::Rgb8)
         .map_err(|e| e.to_string())?;
     Ok(png)
