@@ -164,8 +164,9 @@ fn shipped_dems_are_bit_identical_to_the_full_step() {
 /// The Boussinesq part on the active region: its lines are solved on the rows' spans (a cell
 /// outside them and its neighbours are dry, so switched off), which must give the solve over
 /// every cell to the bit, the correction and the bed pressure included. The firmware's
-/// granular scene (a mass on a 35° slope, 32 × 16 cells) and the granular cylinder collapse
-/// with the Boussinesq part (120 × 120 cells, 0.6 % of them wet at the start), 30 steps each.
+/// granular scene (a mass on a 35° slope, 32 × 16 cells), the granular cylinder collapse
+/// with the Boussinesq part (120 × 120 cells, 0.6 % of them wet at the start) and Ritter's dam
+/// break with it (one row, half of it dry), 30 steps each.
 #[test]
 fn the_dispersive_part_on_the_region_is_bit_identical_to_the_full_solve() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../kernel/firmware/scenes");
@@ -178,6 +179,14 @@ fn the_dispersive_part_on_the_region_is_bit_identical_to_the_full_solve() {
     let built = scene.build(Path::new(".")).expect("it builds");
     let (worked, total) = lockstep("cylinder-collapse, Boussinesq", built, 30, scene.run.dt_max);
     assert!(2 * worked < total, "{worked} of {total} cell-steps");
+    // One row (Ritter's dam break onto a dry bed): its x line solved in its factoring and its
+    // y lines, one cell each, by their diagonals, on the span (`Boussinesq::single`).
+    let mut scene = cases::scene("ritter-dam-break").expect("a case parses");
+    scene.numerics.pressure = talus_host::scene::Pressure::Boussinesq;
+    let built = scene.build(Path::new(".")).expect("it builds");
+    assert_eq!(built.grid.size().1, 1);
+    let (worked, total) = lockstep("ritter-dam-break, Boussinesq", built, 30, scene.run.dt_max);
+    assert!(worked < total, "{worked} of {total} cell-steps");
 }
 
 /// The active region is kept from one step to the next (a step reads only the spans the last
