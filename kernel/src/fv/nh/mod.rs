@@ -88,8 +88,8 @@
 //!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]); that sweep is
 //!   made in the factoring of the lines along the grid (their forward substitution rides along
 //!   the elimination), and the lines across it, one cell each, are their diagonals
-//!   (`Boussinesq::single`), so such a grid is swept no more (the soliton's step 5,377 →
-//!   3,890 instructions per cell-step, `scripts/measure-speed`).
+//!   (`Boussinesq::single`), so such a grid is swept no more; its residual, 0, is not made
+//!   (the soliton's step 5,377 → 3,745 instructions per cell-step, `scripts/measure-speed`).
 //! * The residual after the sweeps, max |L(a) − rhs| / max |rhs| over the switched-on cells (the
 //!   system's error relative to its forcing h a_h + S_Q), is kept in [`NhScratch`]. The last
 //!   y-sweep solves the y rows exactly, and the last x-sweep the x rows with the a_y it saw, so
