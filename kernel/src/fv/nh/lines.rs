@@ -613,7 +613,6 @@ impl<T: Real> Boussinesq<T> {
     ) -> Option<T> {
         let n = comp(axis);
         let v = LineView::new(sys, axis, l);
-        let inv_2dn = pick(sys.inv_2d, n);
         let (mut cp, mut most) = (T::ZERO, T::ZERO);
         let (lo, hi) = sys.range(axis, l);
         // A cell's P_Q and p_Q (`LineRow::holding`): an x line's P_Q in its own rows, read
@@ -678,21 +677,13 @@ impl<T: Real> Boussinesq<T> {
                 *row = LineRow::off(ah);
                 continue;
             }
-            let (lower, diag, upper) = sys.tri(axis, &s);
-            let sq =
-                -s.c.k.along(n, sys.k_uniform) * (pe - pw) * inv_2dn - p_q(p) * pick(s.c.gb, n);
-            let rhs = c.depth() * ah + sq;
-            most = most.max(rhs.abs());
+            let (r, lower) = self.eliminate(sys, axis, &s, (ah, pw, pe, p_q(p)), cp)?;
+            most = most.max(r.rhs.abs());
             *an = ah + *an;
-            let den = diag - lower * cp;
-            if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
-                return None;
-            }
-            let inv = T::ONE / den;
-            cp = upper * inv;
-            *row = LineRow { cp, inv, rhs };
+            cp = r.cp;
+            *row = r;
             if solve {
-                dp = (rhs - lower * dp) * inv;
+                dp = (r.rhs - lower * dp) * r.inv;
                 *an = dp;
             }
         }
@@ -716,6 +707,44 @@ impl<T: Real> Boussinesq<T> {
             }
         }
         Some(most)
+    }
+
+    /// One switched-on cell's step of the elimination, for [`Self::factor`] and
+    /// [`Self::single`]: the cell's tridiagonal coefficients from its stencil `s`
+    /// ([`NhSystem::tri`]), its right-hand side h a_h + S_Q (`ah` its a_h along the line, S_Q
+    /// from the P_Q of the cells before and after it on the line, `pw` and `pe`, and its own
+    /// p_Q), and the Thomas step
+    /// against the row before it (that row's `cp`; 0 for the first). Returns the row and the
+    /// sub-diagonal (for a forward substitution); `None` on a zero or non-finite pivot or a
+    /// non-finite right-hand side.
+    #[inline(always)]
+    fn eliminate<K: EarthSlot<T>>(
+        &self,
+        sys: &NhSystem<'_, T, K>,
+        axis: Axis,
+        s: &Stencil<'_, T, K>,
+        (ah, pw, pe, p_q): (T, T, T, T),
+        cp: T,
+    ) -> Option<(LineRow<T>, T)> {
+        let n = comp(axis);
+        let c = s.c;
+        let (lower, diag, upper) = sys.tri(axis, s);
+        let sq =
+            -c.k.along(n, sys.k_uniform) * (pe - pw) * pick(sys.inv_2d, n) - p_q * pick(c.gb, n);
+        let rhs = c.depth() * ah + sq;
+        let den = diag - lower * cp;
+        if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
+            return None;
+        }
+        let inv = T::ONE / den;
+        Some((
+            LineRow {
+                cp: upper * inv,
+                inv,
+                rhs,
+            },
+            lower,
+        ))
     }
 
     /// Passes 2 and 3 at once where every line along `axis` is one cell long (y lines on a
@@ -744,7 +773,6 @@ impl<T: Real> Boussinesq<T> {
             return None;
         }
         let n = comp(axis);
-        let inv_2dn = pick(sys.inv_2d, n);
         let mut v = LineView::new(sys, axis, first);
         let mut most = T::ZERO;
         for (l, (row, an)) in (first..).zip(rows.iter_mut().zip(d.iter_mut())) {
@@ -774,27 +802,15 @@ impl<T: Real> Boussinesq<T> {
                 Axis::Y => sys.quad.0.get(l).map(LineRow::held).unwrap_or_default(),
             };
             let p_q = sys.quad.1.get(l).copied().unwrap_or_default();
-            let (lower, diag, upper) = sys.tri(axis, &s);
-            // ∂_n P_Q from the two ghosts: 0, or NaN from a non-finite P_Q (refused below).
-            let (pw, pe) = (pq, pq);
-            let sq = -c.k.along(n, sys.k_uniform) * (pe - pw) * inv_2dn - p_q * pick(c.gb, n);
-            let rhs = c.depth() * ah + sq;
-            most = most.max(rhs.abs());
-            let den = diag - lower * T::ZERO;
-            if !(den.abs() > T::ZERO) || !den.is_finite() || !rhs.is_finite() {
-                return None;
-            }
-            let inv = T::ONE / den;
-            let a = rhs * inv;
+            // ∂_n P_Q from the two ghosts: 0, or NaN from a non-finite P_Q (refused there); no
+            // row before (cp = 0).
+            let (factored, _) = self.eliminate(sys, axis, &s, (ah, pq, pq, p_q), T::ZERO)?;
+            most = most.max(factored.rhs.abs());
+            let a = factored.rhs * factored.inv;
             if !a.is_finite() {
                 return None;
             }
             *an = a;
-            let factored = LineRow {
-                cp: upper * inv,
-                inv,
-                rhs,
-            };
             // An x line's last sweep keeps the terms of a_y it saw, here 0.
             *row = match axis {
                 Axis::X => factored.holding(T::ZERO),

@@ -649,7 +649,7 @@ impl<T: Real> Boussinesq<T> {
         type Factored<'r, T> = (Rows<'r, LineRow<T>>, Rows<'r, T>);
         // On a grid one cell wide (nx = 1 or ny = 1) the lines along it are solved as they are
         // factored and the lines across it are single cells (`Boussinesq::factor`'s `solve`,
-        // `Boussinesq::single`): no sweeps.
+        // `Boussinesq::single`): no sweeps follow.
         let (one_x, one_y) = (nx == 1, ny == 1);
         let solve = one_x || one_y;
         let factor =
@@ -697,7 +697,8 @@ impl<T: Real> Boussinesq<T> {
             &most,
         );
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
-        let sweeps = self.sweeps_for(size);
+        // A grid one cell wide was solved in its factoring (`solve`): no sweep.
+        let sweeps = if solve { 0 } else { self.sweeps_for(size) };
         // One sweep of every line along an axis, the strip's lines by the executor.
         type Swept<'r, T> = (Rows<'r, T>, Rows<'r, LineRow<T>>);
         let sweep = |sys: &NhSystem<'_, T, K>,
@@ -719,18 +720,14 @@ impl<T: Real> Boussinesq<T> {
             let x_lines = (Rows::new(a.ax, nx), Rows::new(a.rows_x, nx));
             let x_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::X, last), first, dr, buf);
-            if !solve {
-                exec.run(x_lines, a.line_x, &x_pass, &both)
-                    .ok_or_else(fail)?;
-            }
+            exec.run(x_lines, a.line_x, &x_pass, &both)
+                .ok_or_else(fail)?;
             let sys = self.system(fields, spans, (&[], &[]), [a.ax, &[]], size, spacing, bcs);
             let y_lines = (Rows::new(a.ay, ny), Rows::new(a.rows_y, ny));
             let y_pass =
                 |first, dr, buf: &mut [[T; 3]]| sweep(&sys, (Axis::Y, false), first, dr, buf);
-            if !solve {
-                exec.run(y_lines, a.line_y, &y_pass, &both)
-                    .ok_or_else(fail)?;
-            }
+            exec.run(y_lines, a.line_y, &y_pass, &both)
+                .ok_or_else(fail)?;
         }
         let sys = self.system(fields, spans, (&[], &[]), [a.ax, a.ay], size, spacing, bcs);
         let finish =
