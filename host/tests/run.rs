@@ -290,6 +290,59 @@ fn a_one_dimensional_scene_runs_and_conserves_its_volume() {
 }
 
 #[test]
+fn without_maps_a_run_writes_the_rest_unchanged_and_removes_earlier_maps() {
+    // Ritter's dam break to 0.2 s with its maps, then with `run.maps = false` into the same
+    // directory: the three maps are gone, every other file is the first run's byte for byte
+    // (summary.json but its wall time).
+    let s = Scratch::new("nomaps");
+    let case = talus(s.path(), &["case", "ritter-dam-break"]);
+    assert_eq!(case.code, 0, "{}", case.stderr);
+    let text = edit(&case.stdout, "t_end = 1.0 ", "t_end = 0.2 ");
+    std::fs::write(s.file("maps.toml"), &text).unwrap();
+    std::fs::write(
+        s.file("none.toml"),
+        edit(&text, "[run]\n", "[run]\nmaps = false\n"),
+    )
+    .unwrap();
+    let read_all = |dir: &str| -> BTreeMap<String, Vec<u8>> {
+        s.listing(dir)
+            .into_iter()
+            .map(|name| {
+                let bytes = std::fs::read(s.file(&format!("{dir}/{name}"))).unwrap();
+                (name, bytes)
+            })
+            .collect()
+    };
+    let with = talus(s.path(), &["run", "maps.toml", "--out", "out", "--quiet"]);
+    assert_eq!(with.code, 0, "{}", with.stderr);
+    let before = read_all("out");
+    assert_eq!(before.len(), 12);
+    let without = talus(s.path(), &["run", "none.toml", "--out", "out", "--quiet"]);
+    assert_eq!(without.code, 0, "{}", without.stderr);
+    let after = read_all("out");
+    let maps = ["peak_depth.png", "peak_pressure.png", "peak_speed.png"];
+    assert_eq!(
+        before
+            .keys()
+            .filter(|k| !maps.contains(&k.as_str()))
+            .collect::<Vec<_>>(),
+        after.keys().collect::<Vec<_>>()
+    );
+    let summary = |bytes: &[u8]| {
+        let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+        v.as_object_mut().unwrap().remove("wall_seconds");
+        v
+    };
+    for (name, bytes) in &after {
+        if name == "summary.json" {
+            assert_eq!(summary(bytes), summary(&before[name]));
+        } else {
+            assert!(bytes == &before[name], "{name} differs without maps");
+        }
+    }
+}
+
+#[test]
 fn bad_scenes_exit_2_and_write_nothing() {
     let s = Scratch::new("bad");
     let text = lake_scene(s.path());

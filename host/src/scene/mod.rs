@@ -191,6 +191,17 @@ pub struct RunSpec {
     /// rasters (`depth_t<t>.asc`, `speed_t<t>.asc`); the steps land on them as on probe times.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub snapshot_times: Vec<f64>,
+    /// Whether the PNG maps (`peak_depth.png`, `peak_speed.png`, `peak_pressure.png`; a profile
+    /// on a 1-D grid) are drawn. false leaves them out and removes an earlier run's from the
+    /// output directory: for sweeps, timing runs and small scenes whose maps nobody opens
+    /// (drawing them is about 68 of the 72 million instructions of a 120-cell 1-D run's first
+    /// step). Every other output is the same either way.
+    #[serde(default = "default_maps")]
+    pub maps: bool,
+}
+
+fn default_maps() -> bool {
+    true
 }
 
 fn default_max_steps() -> u64 {

@@ -424,6 +424,24 @@ pub fn simulate_until_stopped(built: &mut Built, opts: &Options) -> Result<RunRe
     simulate_from(built, opts, None, &mut |_, _| Ok(()))
 }
 
+/// The worker threads of a run: `threads` of them (`--threads`; `None`: one per core). A run
+/// steps on its own pool ([`simulate_from`]); its outputs are rendered on one too (the bed
+/// pressure of `final.csv` is a Boussinesq solve), so that `--threads` holds for the whole
+/// process and rayon's global pool is never started.
+pub fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        if !(1..=MAX_THREADS).contains(&n) {
+            return Err(Failure::input(format!(
+                "invalid --threads: {n} (valid: 1 <= threads <= {MAX_THREADS})"
+            )));
+        }
+        pool = pool.num_threads(n);
+    }
+    pool.build()
+        .map_err(|e| Failure::io(format!("cannot start the worker threads: {e}")))
+}
+
 /// [`simulate_until_stopped`] from `from` (a run's state, with the grid holding the state it
 /// goes with; `None`: from the start, [`RunState::start`]), calling `checkpoint` at the
 /// checkpoint times (module documentation) and, with the last good state, when the run stops
@@ -436,18 +454,7 @@ pub fn simulate_from(
     from: Option<RunState>,
     checkpoint: &mut CheckpointSink<'_>,
 ) -> Result<RunResult, Failure> {
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = opts.threads {
-        if !(1..=MAX_THREADS).contains(&n) {
-            return Err(Failure::input(format!(
-                "invalid --threads: {n} (valid: 1 <= threads <= {MAX_THREADS})"
-            )));
-        }
-        pool = pool.num_threads(n);
-    }
-    let pool = pool
-        .build()
-        .map_err(|e| Failure::io(format!("cannot start the worker threads: {e}")))?;
+    let pool = worker_pool(opts.threads)?;
     let threads = pool.current_num_threads();
     let state = match from {
         Some(s) => s,

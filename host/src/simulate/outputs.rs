@@ -18,6 +18,9 @@
 //! | `peak_depth.png` | map of the maximum depth over a hillshade of the bed ([`crate::io::maps`]) |
 //! | `peak_speed.png`, `peak_pressure.png` | the same for the peak speed and the peak impact pressure (kPa) |
 //!
+//! With `[run] maps = false` the three maps are not drawn (a 1-D run's fixed cost is mostly
+//! theirs); every other file is the same.
+//!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
 //! [`Built::bed_pressure_heads`](crate::scene::Built::bed_pressure_heads) (hydrostatic: h; with
@@ -354,10 +357,10 @@ pub fn final_csv(built: &Built) -> Result<Vec<u8>, Failure> {
     Ok(t.into_bytes())
 }
 
-/// The names of the output files, in the order [`render_outputs`] returns them; the rasters by
-/// their stem, each written as [`raster_files`] says (`.asc`, with a `.prj` after it where the
-/// terrain has a WKT coordinate system, or `.tif`).
-pub const OUTPUTS: [&str; 12] = [
+/// The names of the output files, in the order [`render_outputs`] returns them, the maps
+/// ([`MAPS`]) after them; the rasters by their stem, each written as [`raster_files`] says
+/// (`.asc`, with a `.prj` after it where the terrain has a WKT coordinate system, or `.tif`).
+pub const OUTPUTS: [&str; 9] = [
     "summary.json",
     "probes.csv",
     "final.csv",
@@ -367,10 +370,10 @@ pub const OUTPUTS: [&str; 12] = [
     "peak_pressure",
     "peak_basal_pressure",
     "arrival_time",
-    "peak_depth.png",
-    "peak_speed.png",
-    "peak_pressure.png",
 ];
+
+/// The maps, last of the outputs, unless the scene's `run.maps` is false.
+pub const MAPS: [&str; 3] = ["peak_depth.png", "peak_speed.png", "peak_pressure.png"];
 
 /// The peak fields of a run as rasters on the scene's grid, wall cells NODATA: depth (m), speed
 /// (m/s), impact pressure ρ |u|² (Pa) from the peak speed, basal pressure ρ (g h + p_nh) (Pa),
@@ -441,7 +444,6 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
     let summary = serde_json::to_vec_pretty(&summary(built, r)?)
         .map_err(|e| Failure::io(format!("cannot render the summary: {e}")))?;
     let depth: Vec<f64> = built.grid.cells().iter().map(|c| c.h).collect();
-    let png = max_depth_png(built, r)?;
     let [peak_depth, speed, pressure, basal, arrival] = peak_rasters(built, r);
     let mut rasters: Vec<(String, Raster)> = [
         (OUTPUTS[3], peak_depth),
@@ -463,10 +465,14 @@ pub fn render_outputs(built: &Built, r: &RunResult) -> Result<Vec<(String, Vec<u
     for (stem, raster) in rasters {
         files.extend(raster_files(&stem, &raster, built.crs.as_ref())?);
     }
-    files.push((OUTPUTS[9].to_string(), png));
-    let [speed_png, pressure_png] = peak_pngs(built, r)?;
-    files.push((OUTPUTS[10].to_string(), speed_png));
-    files.push((OUTPUTS[11].to_string(), pressure_png));
+    if built.scene.run.maps {
+        let [speed_png, pressure_png] = peak_pngs(built, r)?;
+        files.extend([
+            (MAPS[0].to_string(), max_depth_png(built, r)?),
+            (MAPS[1].to_string(), speed_png),
+            (MAPS[2].to_string(), pressure_png),
+        ]);
+    }
     Ok(files)
 }
 
@@ -532,13 +538,19 @@ pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> 
 /// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all of
 /// them as one (see [`write_all_atomic`]) with `summary.json` as the set's marker: removed
 /// before the first file is replaced and written last, so a `summary.json` is always beside
-/// the files of its own run.
+/// the files of its own run. Without maps (`run.maps = false`) an earlier run's maps are
+/// removed after its `summary.json` and before the new files are written.
 pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Failure> {
     let mut files = render_outputs(built, r)?;
     // summary.json (first in OUTPUTS) is renamed last.
     files.rotate_left(1);
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", dir.display())))?;
+    if !built.scene.run.maps {
+        for name in std::iter::once(OUTPUTS[0]).chain(MAPS) {
+            remove_if_present(&dir.join(name))?;
+        }
+    }
     let paths: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();
     let pairs: Vec<(&Path, &[u8])> = paths
         .iter()
@@ -546,4 +558,15 @@ pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Fai
         .map(|(p, (_, bytes))| (p.as_path(), bytes.as_slice()))
         .collect();
     write_all_atomic(&pairs)
+}
+
+/// Removes the file at `path` if there is one.
+fn remove_if_present(path: &Path) -> Result<(), Failure> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Failure::io(format!(
+            "cannot remove {}: {e}",
+            path.display()
+        ))),
+        _ => Ok(()),
+    }
 }
