@@ -31,6 +31,13 @@ fn lake_scene(dir: &Path) -> String {
     text
 }
 
+/// Ritter's dam break as `talus case` prints it, shortened to t_end = 0.2 s.
+fn ritter_scene(dir: &Path) -> String {
+    let case = talus(dir, &["case", "ritter-dam-break"]);
+    assert_eq!(case.code, 0, "{}", case.stderr);
+    edit(&case.stdout, "t_end = 1.0 ", "t_end = 0.2 ")
+}
+
 /// A CSV file as its header line and rows of fields.
 fn csv(path: &Path) -> (String, Vec<Vec<String>>) {
     let text = std::fs::read_to_string(path).expect("read the CSV");
@@ -262,9 +269,7 @@ fn a_one_dimensional_scene_runs_and_conserves_its_volume() {
     // the rarefaction (back to 10 − (g h0)^(1/2) t = 9.37 m) stay far from the open ends at 0
     // and 20 m, so the volume is conserved to round-off.
     let s = Scratch::new("ritter");
-    let case = talus(s.path(), &["case", "ritter-dam-break"]);
-    assert_eq!(case.code, 0, "{}", case.stderr);
-    let text = edit(&case.stdout, "t_end = 1.0 ", "t_end = 0.2 ");
+    let text = ritter_scene(s.path());
     std::fs::write(s.file("s.toml"), &text).unwrap();
     let run = talus(s.path(), &["run", "s.toml", "--out", "out", "--quiet"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
@@ -295,9 +300,7 @@ fn without_maps_a_run_writes_the_rest_unchanged_and_removes_earlier_maps() {
     // directory: the three maps are gone, every other file is the first run's byte for byte
     // (summary.json but its wall time).
     let s = Scratch::new("nomaps");
-    let case = talus(s.path(), &["case", "ritter-dam-break"]);
-    assert_eq!(case.code, 0, "{}", case.stderr);
-    let text = edit(&case.stdout, "t_end = 1.0 ", "t_end = 0.2 ");
+    let text = ritter_scene(s.path());
     std::fs::write(s.file("maps.toml"), &text).unwrap();
     std::fs::write(
         s.file("none.toml"),

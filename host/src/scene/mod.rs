@@ -194,8 +194,8 @@ pub struct RunSpec {
     /// Whether the PNG maps (`peak_depth.png`, `peak_speed.png`, `peak_pressure.png`; a profile
     /// on a 1-D grid) are drawn. false leaves them out and removes an earlier run's from the
     /// output directory: for sweeps, timing runs and small scenes whose maps nobody opens
-    /// (drawing them is about 68 of the 72 million instructions of a 120-cell 1-D run's first
-    /// step). Every other output is the same either way.
+    /// (drawing them is about 68 of the 72 million instructions of a 120-cell 1-D run to
+    /// t = 1 ms). Every other output is the same either way.
     #[serde(default = "default_maps")]
     pub maps: bool,
 }
