@@ -713,10 +713,9 @@ impl<T: Real> Boussinesq<T> {
     /// [`Self::single`]: the cell's tridiagonal coefficients from its stencil `s`
     /// ([`NhSystem::tri`]), its right-hand side h a_h + S_Q (`ah` its a_h along the line, S_Q
     /// from the P_Q of the cells before and after it on the line, `pw` and `pe`, and its own
-    /// p_Q), and the Thomas step
-    /// against the row before it (that row's `cp`; 0 for the first). Returns the row and the
-    /// sub-diagonal (for a forward substitution); `None` on a zero or non-finite pivot or a
-    /// non-finite right-hand side.
+    /// p_Q), and the Thomas step against the row before it (that row's `cp`; 0 for the
+    /// first). Returns the row and the sub-diagonal (for a forward substitution); `None` on a
+    /// zero or non-finite pivot or a non-finite right-hand side.
     #[inline(always)]
     fn eliminate<K: EarthSlot<T>>(
         &self,
