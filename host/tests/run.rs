@@ -295,7 +295,7 @@ fn a_one_dimensional_scene_runs_and_conserves_its_volume() {
 }
 
 #[test]
-fn without_maps_a_run_writes_the_rest_unchanged_and_removes_earlier_maps() {
+fn without_maps_a_run_writes_the_rest_unchanged_and_removes_earlier_outputs() {
     // Ritter's dam break to 0.2 s with its maps, then with `run.maps = false` into the same
     // directory: the three maps are gone, every other file is the first run's byte for byte
     // (summary.json but its wall time).
@@ -343,6 +343,27 @@ fn without_maps_a_run_writes_the_rest_unchanged_and_removes_earlier_maps() {
             assert!(bytes == &before[name], "{name} differs without maps");
         }
     }
+    // An earlier run's snapshot rasters go the same way: a run with a snapshot at 0.1 s, then
+    // the run without maps and snapshots leaves what it left above.
+    std::fs::write(
+        s.file("snap.toml"),
+        edit(&text, "[run]\n", "[run]\nsnapshot_times = [0.1]\n"),
+    )
+    .unwrap();
+    let snap = talus(s.path(), &["run", "snap.toml", "--out", "out", "--quiet"]);
+    assert_eq!(snap.code, 0, "{}", snap.stderr);
+    let snapped = s.listing("out");
+    assert!(
+        snapped.iter().any(|n| n.starts_with("depth_t")),
+        "{snapped:?}"
+    );
+    assert!(
+        snapped.iter().any(|n| n.starts_with("speed_t")),
+        "{snapped:?}"
+    );
+    let again = talus(s.path(), &["run", "none.toml", "--out", "out", "--quiet"]);
+    assert_eq!(again.code, 0, "{}", again.stderr);
+    assert_eq!(s.listing("out"), after.keys().cloned().collect::<Vec<_>>());
 }
 
 #[test]

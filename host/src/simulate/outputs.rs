@@ -19,7 +19,8 @@
 //! | `peak_speed.png`, `peak_pressure.png` | the same for the peak speed and the peak impact pressure (kPa) |
 //!
 //! With `[run] maps = false` the three maps are not drawn (a 1-D run's fixed cost is mostly
-//! theirs); every other file is the same.
+//! theirs); every other file is the same. Files of an earlier run in the directory that this
+//! run does not write are removed ([`write_outputs`]).
 //!
 //! Velocities are u = hU/h, v = hV/h, zero in dry cells (h ≤ h_dry), as the kernel defines them;
 //! `pb` is the bed pressure head (τ_zz)_b/(ρ g) (m) of the physics,
@@ -538,17 +539,21 @@ pub fn peak_pngs(built: &Built, r: &RunResult) -> Result<[Vec<u8>; 2], Failure> 
 /// Renders the outputs of the run `r` and writes them into `dir` (created if missing), all of
 /// them as one (see [`write_all_atomic`]) with `summary.json` as the set's marker: removed
 /// before the first file is replaced and written last, so a `summary.json` is always beside
-/// the files of its own run. Without maps (`run.maps = false`) an earlier run's maps are
-/// removed after its `summary.json` and before the new files are written.
+/// the files of its own run. An earlier run's outputs that this run does not write (its maps
+/// where `run.maps = false`, its snapshots' rasters, `.asc` files where this run writes `.tif`;
+/// [`is_output_name`]) are removed after its `summary.json` and before the new files are
+/// written.
 pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Failure> {
     let mut files = render_outputs(built, r)?;
     // summary.json (first in OUTPUTS) is renamed last.
     files.rotate_left(1);
     std::fs::create_dir_all(dir)
         .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", dir.display())))?;
-    if !built.scene.run.maps {
-        for name in std::iter::once(OUTPUTS[0]).chain(MAPS) {
-            remove_if_present(&dir.join(name))?;
+    let stale = stale_outputs(dir, &files)?;
+    if !stale.is_empty() {
+        remove_if_present(&dir.join(OUTPUTS[0]))?;
+        for path in &stale {
+            remove_if_present(path)?;
         }
     }
     let paths: Vec<PathBuf> = files.iter().map(|(name, _)| dir.join(name)).collect();
@@ -558,6 +563,39 @@ pub fn write_outputs(built: &Built, r: &RunResult, dir: &Path) -> Result<(), Fai
         .map(|(p, (_, bytes))| (p.as_path(), bytes.as_slice()))
         .collect();
     write_all_atomic(&pairs)
+}
+
+/// Whether `name` is the name of a file a run writes: one of [`OUTPUTS`]' files or [`MAPS`], or
+/// a raster of [`OUTPUTS`] or of a snapshot (`depth_t<t>`, `speed_t<t>`) as `.asc`, `.prj` or
+/// `.tif`.
+pub fn is_output_name(name: &str) -> bool {
+    if OUTPUTS[..3].contains(&name) || MAPS.contains(&name) {
+        return true;
+    }
+    let Some((stem, ext)) = name.rsplit_once('.') else {
+        return false;
+    };
+    matches!(ext, "asc" | "prj" | "tif")
+        && (OUTPUTS[3..].contains(&stem)
+            || stem.starts_with("depth_t")
+            || stem.starts_with("speed_t"))
+}
+
+/// The files in `dir` an earlier run wrote ([`is_output_name`]) that are not among `files`.
+fn stale_outputs(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>, Failure> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| Failure::io(format!("cannot read directory {}: {e}", dir.display())))?;
+    let mut stale = Vec::new();
+    for entry in entries {
+        let entry = entry
+            .map_err(|e| Failure::io(format!("cannot read directory {}: {e}", dir.display())))?;
+        let name = entry.file_name();
+        let Some(name) = name.to_str() else { continue };
+        if is_output_name(name) && !files.iter().any(|(f, _)| f == name) {
+            stale.push(entry.path());
+        }
+    }
+    Ok(stale)
 }
 
 /// Removes the file at `path` if there is one.

@@ -85,11 +85,11 @@
 //!   instructions, `scripts/measure-speed`); a fixed number of sweeps ([`Boussinesq::with_sweeps`], at most
 //!   [`MAX_SWEEPS`]), warm-started from the previous solve. On a single row or column (NX = 1
 //!   or NY = 1) every cross term has a derivative across the line, 0 there, the two components
-//!   decouple and one sweep is the exact solve ([`Boussinesq::sweeps_for`]); that sweep is
-//!   made in the factoring of the lines along the grid (their forward substitution rides along
-//!   the elimination), and the lines across it, one cell each, are their diagonals
-//!   (`Boussinesq::single`), so such a grid is swept no more; its residual, 0, is not made
-//!   (the soliton's step 5,377 → 3,745 instructions per cell-step, `scripts/measure-speed`).
+//!   decouple and one sweep is the exact solve; that sweep is made in the factoring of the
+//!   lines along the grid (their forward substitution rides along the elimination), and the
+//!   lines across it, one cell each, are their diagonals (`Boussinesq::single`), so such a
+//!   grid is swept no more ([`Boussinesq::sweeps_for`] is 0); its residual, 0, is not made
+//!   (the soliton's step 5,377 → 3,700 instructions per cell-step, `scripts/measure-speed`).
 //! * The residual after the sweeps, max |L(a) − rhs| / max |rhs| over the switched-on cells (the
 //!   system's error relative to its forcing h a_h + S_Q), is kept in [`NhScratch`]. The last
 //!   y-sweep solves the y rows exactly, and the last x-sweep the x rows with the a_y it saw, so
@@ -370,11 +370,13 @@ impl<T: Real> Boussinesq<T> {
         self.sweeps
     }
 
-    /// The sweeps a solve of `size` = (nx, ny) cells makes: [`Self::sweeps`], or 1 where a
-    /// line of cells (nx = 1 or ny = 1) decouples D_x from D_y (every cross term has a
-    /// derivative across the line, 0 there) and one sweep is the exact solve.
+    /// The sweeps a solve of `size` = (nx, ny) cells makes after its factoring:
+    /// [`Self::sweeps`], or 0 where a line of cells (nx = 1 or ny = 1) decouples D_x from D_y
+    /// (every cross term has a derivative across the line, 0 there): one sweep is then the
+    /// exact solve, and the factoring makes it (`Boussinesq::factor`'s `solve`,
+    /// `Boussinesq::single`).
     pub fn sweeps_for(&self, (nx, ny): (usize, usize)) -> u32 {
-        if nx == 1 || ny == 1 { 1 } else { self.sweeps }
+        if nx == 1 || ny == 1 { 0 } else { self.sweeps }
     }
 
     /// The switch-off depth (m) and Froude number of [`Self::with_switch_off`].
@@ -697,8 +699,7 @@ impl<T: Real> Boussinesq<T> {
             &most,
         );
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
-        // A grid one cell wide was solved in its factoring (`solve`): no sweep.
-        let sweeps = if solve { 0 } else { self.sweeps_for(size) };
+        let sweeps = self.sweeps_for(size);
         // One sweep of every line along an axis, the strip's lines by the executor.
         type Swept<'r, T> = (Rows<'r, T>, Rows<'r, LineRow<T>>);
         let sweep = |sys: &NhSystem<'_, T, K>,
