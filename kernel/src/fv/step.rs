@@ -60,8 +60,9 @@
 //! against [`Model::with_line`]`(false)`); but their wave speed, the celerity (g h)^½, enters
 //! each cell's rate as (g h)^½/Δy, and a line took up to twice the steps it needs. The line
 //! carries a y momentum along x as its tangential momentum (the 2-D step would reflect it
-//! between the walls). The dispersive part needs nothing of its own: on one row its two
-//! components decouple ([`super::nh`]).
+//! between the walls). The dispersive part solves the line's own component alone: nothing
+//! varies across a line, so the correction across it is 0 (`Stage::line`, [`super::nh`]),
+//! where the one-cell channel's system between two wall ghosts gives one that depends on Δy.
 //!
 //! A grid one cell wide along x (nx = 1, ny > 1) with walls west and east is the same channel
 //! along y, stepped as a line along y: its y faces only, each made afresh (`column_strip`),
@@ -268,6 +269,7 @@ impl<C: Config> Model<C> {
             t: *g.a.t,
             second: false,
             spans: &[],
+            line: self.is_line(g.ny) || self.is_column((g.nx, g.ny)),
         };
         self.disp.solve(&stage, &mut nh, exec)
     }
@@ -550,6 +552,7 @@ impl<C: Config> Model<C> {
             t,
             second,
             spans,
+            line: self.is_line(st.ny) || self.is_column((st.nx, st.ny)),
         };
         self.disp.add_rate(&stage, nh, rate, exec)
     }

@@ -90,6 +90,10 @@
 //!   lines across it, one cell each, are their diagonals (`Boussinesq::single`), so such a
 //!   grid is swept no more ([`Boussinesq::sweeps_for`] is 0); its residual, 0, is not made
 //!   (the soliton's step 5,377 → 3,700 instructions per cell-step, `scripts/measure-speed`).
+//!   Such a grid between walls, stepped as a line ([`Stage::line`], [`super::step`]), is a
+//!   flow that does not vary across it: the equations' component across has no dispersive
+//!   term, so D across is 0 and is not solved (the one-cell system's wall ghosts would give
+//!   it a D across that depends on the cells' width; `on_a_line_nothing_disperses_across_it`).
 //! * The residual after the sweeps, max |L(a) − rhs| / max |rhs| over the switched-on cells (the
 //!   system's error relative to its forcing h a_h + S_Q), is kept in [`NhScratch`]. The last
 //!   y-sweep solves the y rows exactly, and the last x-sweep the x rows with the a_y it saw, so
@@ -196,6 +200,20 @@ pub struct Stage<'a, T, E, F> {
     /// The rows' spans [lo, hi) of the step's active region ([`super::step`]), or empty: every
     /// cell. A local part ([`Dispersion::local`]) works only there.
     pub spans: &'a [[usize; 2]],
+    /// Whether the grid is stepped as a line (one row between walls south and north, or one
+    /// column between walls west and east, [`super::step`]): the flow does not vary across
+    /// it, and the correction's component across is 0 (`Boussinesq::solve_in`).
+    pub line: bool,
+}
+
+impl<T, E, F> Stage<'_, T, E, F> {
+    /// The axis across the grid where it is a line ([`Self::line`]): y for a row, x for a
+    /// column; `None` where it is not a line.
+    #[inline]
+    pub(crate) fn across(&self) -> Option<Axis> {
+        let axis = if self.state.ny == 1 { Axis::Y } else { Axis::X };
+        self.line.then_some(axis)
+    }
 }
 
 /// The dispersive part of the step, chosen at compile time: [`Hydrostatic`] (nothing) or
@@ -541,7 +559,7 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
         };
         exec.run(Rows::new(nh.a.rows_x, nx), &mut [], &keep, &|(), ()| ());
         self.solve_in(stage, true, nh, exec)?;
-        self.corrections((nx, spans), nh, Some(rate), exec);
+        self.corrections((nx, spans, stage.across()), nh, Some(rate), exec);
         Ok(())
     }
 
@@ -553,7 +571,12 @@ impl<T: Real> Dispersion<T> for Boussinesq<T> {
     ) -> Result<T, Error> {
         self.check_storage(nh, stage.state.size(), stage.phys.earth())?;
         let rel = self.solve_in(stage, false, nh, exec)?;
-        self.corrections((stage.state.nx, stage.spans), nh, None, exec);
+        self.corrections(
+            (stage.state.nx, stage.spans, stage.across()),
+            nh,
+            None,
+            exec,
+        );
         Ok(rel)
     }
 
@@ -614,18 +637,21 @@ impl<T: Real> Boussinesq<T> {
         // pressure's storage, each cell's own (`LineRow::holding`).
         type Pass1<'r, T, K> = (Rows<'r, NhField<T, K>>, Rows<'r, LineRow<T>>, Rows<'r, T>);
         let steep_rows = &*a.rows_y;
+        let signs = ghost_signs(bcs);
         let pass1 = |first: usize, (f, r, p): Pass1<'_, T, K>, _: &mut [()]| {
             let (f, r, p) = (f.into_slice(), r.into_slice(), p.into_slice());
             let n = nx.max(1);
             let rows = f.chunks_mut(n).zip(r.chunks_mut(n)).zip(p.chunks_mut(n));
             for (j, ((f, r), p)) in (first..).zip(rows) {
                 let steep = steep_rows.get(j * n..).unwrap_or_default();
-                let near = rows3(st, j);
+                let (lo, hi) = lines::row_span(spans, j, nx);
+                let mut near = Near::at(st, j, lo, hd);
                 for (i, ((f, r), p)) in f.iter_mut().zip(r.iter_mut()).zip(p).enumerate() {
-                    let ([pq, pnh], field) = if lines::in_span(spans, i, j) {
+                    let ([pq, pnh], field) = if lo <= i && i < hi {
                         let rate = with_rates.then(|| r.kept());
                         let d = steep.get(i).map_or([T::ZERO; 2], SteepSlot::steep);
-                        let (field, pq) = self.field(st, (rate, d), phys, bcs, (i, j, &near));
+                        let (field, pq) = self.field(st, (rate, d), phys, signs, (i, j, &near));
+                        near.roll(i + 1, hd);
                         (pq, field)
                     } else {
                         ([T::ZERO; 2], NhField::<T, K>::ZERO)
@@ -651,7 +677,7 @@ impl<T: Real> Boussinesq<T> {
         type Factored<'r, T> = (Rows<'r, LineRow<T>>, Rows<'r, T>);
         // On a grid one cell wide (nx = 1 or ny = 1) the lines along it are solved as they are
         // factored and the lines across it are single cells (`Boussinesq::factor`'s `solve`,
-        // `Boussinesq::single`): no sweeps follow.
+        // `Boussinesq::single`; on a line, not solved: `Self::unsolved`): no sweeps follow.
         let (one_x, one_y) = (nx == 1, ny == 1);
         let solve = one_x || one_y;
         let factor =
@@ -671,15 +697,21 @@ impl<T: Real> Boussinesq<T> {
         let single = |sys: &NhSystem<'_, T, K>, axis, first, (r, d): Factored<'_, T>| {
             self.single(sys, (axis, first), r.into_slice(), d.into_slice())
         };
-        let my = exec.run(
-            (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
-            &mut [],
-            &|first, rd, _: &mut [()]| match one_y {
-                true => single(&sys, Axis::Y, first, rd),
-                false => factor(&sys, Axis::Y, first, rd),
-            },
-            &most,
-        );
+        // On a line (`Stage::line`) nothing varies across it, and the correction's component
+        // across is 0: a = a_h there, not solved (below).
+        let across = stage.across();
+        let my = match across {
+            Some(Axis::Y) => Self::unsolved(Axis::Y, &*a.fields, a.ay),
+            _ => exec.run(
+                (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
+                &mut [],
+                &|first, rd, _: &mut [()]| match one_y {
+                    true => single(&sys, Axis::Y, first, rd),
+                    false => factor(&sys, Axis::Y, first, rd),
+                },
+                &most,
+            ),
+        };
         let sys = self.system(
             fields,
             spans,
@@ -689,15 +721,18 @@ impl<T: Real> Boussinesq<T> {
             spacing,
             bcs,
         );
-        let mx = exec.run(
-            (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
-            &mut [],
-            &|first, rd, _: &mut [()]| match one_x {
-                true => single(&sys, Axis::X, first, rd),
-                false => factor(&sys, Axis::X, first, rd),
-            },
-            &most,
-        );
+        let mx = match across {
+            Some(Axis::X) => Self::unsolved(Axis::X, &*a.fields, a.ax),
+            _ => exec.run(
+                (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
+                &mut [],
+                &|first, rd, _: &mut [()]| match one_x {
+                    true => single(&sys, Axis::X, first, rd),
+                    false => factor(&sys, Axis::X, first, rd),
+                },
+                &most,
+            ),
+        };
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
         let sweeps = self.sweeps_for(size);
         // One sweep of every line along an axis, the strip's lines by the executor.
@@ -756,13 +791,35 @@ impl<T: Real> Boussinesq<T> {
         Ok(rel)
     }
 
+    /// The component along `axis` of a on a line across it (`Stage::line`: a grid one cell
+    /// wide along `axis` between walls, stepped as a line along the other axis): a = a_h, so
+    /// that D = 0, into `a` (one entry per cell, in the order of the fields: a line's cells
+    /// are one row or one column, which both orders walk alike). Nothing varies across the
+    /// line, and the dispersive terms of that component are all derivatives across it or
+    /// products with ∂z_b across, 0: the equations' own component is a = a_h, a transverse
+    /// velocity carried along the line as it is in the hyperbolic part, and unchanged by Δ
+    /// across (the one-cell system of [`Self::single`] between two wall ghosts is not: its
+    /// diagonal holds the wall ghosts' K h³/(α Δn²)). Returns 0, the largest right-hand side
+    /// of a system not made; `None` on a non-finite a_h (as the factoring's).
+    fn unsolved<K: EarthSlot<T>>(axis: Axis, fields: &[NhField<T, K>], a: &mut [T]) -> Option<T> {
+        let n = lines::comp(axis);
+        for (a, f) in a.iter_mut().zip(fields) {
+            *a = lines::pick(f.ah, n);
+            if !a.is_finite() {
+                return None;
+            }
+        }
+        Some(T::ZERO)
+    }
+
     /// After a solve: the solved acceleration a into the correction D = a − a_h (pass 5, in the
     /// spans: outside them D is 0 already) and,
     /// given the step's `rate`, its momentum rate h·D added to it and the whole rate kept in
-    /// the x rows' storage ([`LineRow::kept`]).
+    /// the x rows' storage ([`LineRow::kept`]). On a line along x (`across` y,
+    /// [`Stage::across`]) a_y is a_h,y (`Self::unsolved`), and D_y is 0 without a pass.
     fn corrections<X: Executor, K: EarthSlot<T>>(
         &self,
-        (nx, spans): (usize, &[[usize; 2]]),
+        (nx, spans, across): (usize, &[[usize; 2]], Option<Axis>),
         nh: &mut NhMut<'_, T, K>,
         rate: Option<&mut [[T; 3]]>,
         exec: X,
@@ -781,7 +838,11 @@ impl<T: Real> Boussinesq<T> {
                 }
             }
         };
-        exec.run(Rows::new(a.ay, ny), &mut [], &cols, &|(), ()| ());
+        match across {
+            // a_y − a_h,y = 0 in every cell (0 outside the spans already).
+            Some(Axis::Y) => a.ay.fill(T::ZERO),
+            _ => exec.run(Rows::new(a.ay, ny), &mut [], &cols, &|(), ()| ()),
+        }
         let ay = &*a.ay;
         let dy = |i: usize, j: usize| ay.get(i * ny + j).copied().unwrap_or_default();
         match rate {
@@ -844,56 +905,34 @@ impl<T: Real> Boussinesq<T> {
         s: &StateRef<'_, T>,
         (rate, steep): (Option<[T; 3]>, [T; 2]),
         phys: &Physics<T, E, F>,
-        bcs: &Boundaries<T>,
-        (i, j, rows): (usize, usize, &Rows3<'_, T>),
+        signs: [T; 4],
+        (i, j, near): (usize, usize, &Near<'_, T>),
     ) -> (NhField<T, K>, [T; 2]) {
-        let [sw, se, ss, sn] = ghost_signs(bcs);
+        let [sw, se, ss, sn] = signs;
         let (nx, ny) = s.size();
         let (dx, dy) = s.spacing();
         let hd = phys.h_dry();
         let g = phys.g();
         let h_on = self.h_off.max(hd);
         let two = T::from_u32(2);
-        let (im, ip) = (i.saturating_sub(1), (i + 1).min(nx.saturating_sub(1)));
-        let at = |r: usize| rows.get(r).map_or((&[][..], &[][..]), |r| *r);
-        let cell = |i: usize, r: usize| at(r).0.get(i).copied().unwrap_or_default();
-        let bed = |i: usize, r: usize| at(r).1.get(i).copied().unwrap_or_default();
-        let (rm, r0, rp) = (0, 1, 2);
         let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
-        let c = cell(i, r0);
-        let (u, v) = vel(c);
+        let [cw, c, ce] = near.cells;
+        let [(uw, vw), (u, v), (ue, ve)] = near.vel;
+        let (cs, cn) = (near.across(0, i), near.across(2, i));
         // Neighbour velocities with the walls' ghosts (normal component reversed).
-        let (uw, vw) = if i == 0 {
-            (sw * u, v)
-        } else {
-            vel(cell(im, r0))
-        };
-        let (ue, ve) = if i + 1 == nx {
-            (se * u, v)
-        } else {
-            vel(cell(ip, r0))
-        };
-        let (us, vs) = if j == 0 {
-            (u, ss * v)
-        } else {
-            vel(cell(i, rm))
-        };
-        let (un, vn) = if j + 1 == ny {
-            (u, sn * v)
-        } else {
-            vel(cell(i, rp))
-        };
+        let (uw, vw) = if i == 0 { (sw * u, v) } else { (uw, vw) };
+        let (ue, ve) = if i + 1 == nx { (se * u, v) } else { (ue, ve) };
+        let (us, vs) = if j == 0 { (u, ss * v) } else { vel(cs) };
+        let (un, vn) = if j + 1 == ny { (u, sn * v) } else { vel(cn) };
         let (ux, vx) = ((ue - uw) / (two * dx), (ve - vw) / (two * dx));
         let (uy, vy) = ((un - us) / (two * dy), (vn - vs) / (two * dy));
-        let b = bed(i, r0);
-        let (bw, be, bs, bn) = (bed(im, r0), bed(ip, r0), bed(i, rm), bed(i, rp));
+        let [[bsw, bs, bse], [bw, b, be], [bnw, bn, bne]] = near.bed;
         let gb = [(be - bw) / (two * dx), (bn - bs) / (two * dy)];
         let bxx = (be - two * b + bw) / (dx * dx);
         let byy = (bn - two * b + bs) / (dy * dy);
-        let bxy =
-            (bed(ip, rp) - bed(ip, rm) - bed(im, rp) + bed(im, rm)) / (T::from_u32(4) * dx * dy);
+        let bxy = (bne - bse - bnw + bsw) / (T::from_u32(4) * dx * dy);
         let h = c.h;
-        let (hw, he, hs, hn) = (cell(im, r0).h, cell(ip, r0).h, cell(i, rm).h, cell(i, rp).h);
+        let (hw, he, hs, hn) = (cw.h, ce.h, cs.h, cn.h);
         let earth = phys.earth();
         let speed2 = u * u + v * v;
         let k = [earth.k(ue - uw, speed2), earth.k(vn - vs, speed2)];
@@ -949,32 +988,87 @@ impl<T: Real> Boussinesq<T> {
     }
 }
 
-/// Rows j − 1, j and j + 1 of a state's cells and bed (clamped at the grid's south and north
-/// edges; empty beyond the storage, where a cell reads as 0), which pass 1 reads a cell's
-/// neighbours from.
-type Rows3<'s, T> = [(&'s [Cell<T>], &'s [T]); 3];
+/// What pass 1 reads around cell (i, j) of row j: the cells of the row at i − 1, i, i + 1 and
+/// their velocities, and the bed of rows j − 1, j, j + 1 at i − 1, i, i + 1 (each clamped at the
+/// grid's edges; 0 beyond the storage). Rolled along the row ([`Self::roll`]): each cell's
+/// velocity is made once and each value read once per row, where reading the nine through
+/// bounds tests and defaults at each cell cost the soliton a third of pass 1.
+struct Near<'s, T> {
+    /// Rows j − 1, j and j + 1 of the cells and the bed (clamped; empty beyond the storage).
+    rows: [(&'s [Cell<T>], &'s [T]); 3],
+    last: usize,
+    cells: [Cell<T>; 3],
+    vel: [(T, T); 3],
+    /// `bed[r][k]`: row j − 1 + r, column i − 1 + k.
+    bed: [[T; 3]; 3],
+}
 
-/// [`Rows3`] of row `j` of the state `s`: fetched once per row, so that a neighbour is one
-/// bounds test (a cell's index made and tested in the whole grid at each read cost the M4F's
-/// granular scene 131 instructions per cell update).
-#[inline(always)]
-fn rows3<'s, T: Real>(s: &StateRef<'s, T>, j: usize) -> Rows3<'s, T> {
-    let (nx, ny) = s.size();
-    let row = |j: usize| -> (&'s [Cell<T>], &'s [T]) {
-        match (j < ny).then(|| j * nx) {
-            Some(k) => {
-                let cells = s.cells.get(k..).unwrap_or_default();
-                let zb = s.zb.get(k..).unwrap_or_default();
-                (cells.get(..nx).unwrap_or(cells), zb.get(..nx).unwrap_or(zb))
+impl<'s, T: Real> Near<'s, T> {
+    /// The neighbourhood of cell (i, j) of the state `s`; `hd` the dry threshold of the
+    /// velocities (m).
+    #[inline(always)]
+    fn at(s: &StateRef<'s, T>, j: usize, i: usize, hd: T) -> Self {
+        let (nx, ny) = s.size();
+        let row = |j: usize| -> (&'s [Cell<T>], &'s [T]) {
+            match (j < ny).then(|| j * nx) {
+                Some(k) => {
+                    let cells = s.cells.get(k..).unwrap_or_default();
+                    let zb = s.zb.get(k..).unwrap_or_default();
+                    (cells.get(..nx).unwrap_or(cells), zb.get(..nx).unwrap_or(zb))
+                }
+                None => (&[], &[]),
             }
-            None => (&[], &[]),
+        };
+        let rows = [
+            row(j.saturating_sub(1)),
+            row(j),
+            row((j + 1).min(ny.saturating_sub(1))),
+        ];
+        let last = nx.saturating_sub(1);
+        let (im, ip) = (i.saturating_sub(1).min(last), (i + 1).min(last));
+        let [(_, below), (row, own), (_, above)] = rows;
+        let cell = |k: usize| row.get(k).copied().unwrap_or_default();
+        let cells = [cell(im), cell(i), cell(ip)];
+        let bed = |zb: &[T]| [im, i, ip].map(|k| zb.get(k).copied().unwrap_or_default());
+        let bed = [bed(below), bed(own), bed(above)];
+        Near {
+            rows,
+            last,
+            vel: cells.map(|c| Self::velocities(&c, hd)),
+            cells,
+            bed,
         }
-    };
-    [
-        row(j.saturating_sub(1)),
-        row(j),
-        row((j + 1).min(ny.saturating_sub(1))),
-    ]
+    }
+
+    /// The velocities (u, v) (m/s) of cell `c`.
+    #[inline(always)]
+    fn velocities(c: &Cell<T>, hd: T) -> (T, T) {
+        (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd))
+    }
+
+    /// The neighbourhood of the next cell, `i` (the one east of this one's centre).
+    #[inline(always)]
+    fn roll(&mut self, i: usize, hd: T) {
+        let ip = (i + 1).min(self.last);
+        let [_, c, e] = self.cells;
+        let new = self.rows[1].0.get(ip).copied().unwrap_or_default();
+        self.cells = [c, e, new];
+        let [_, vc, ve] = self.vel;
+        self.vel = [vc, ve, Self::velocities(&new, hd)];
+        for (b, (_, zb)) in self.bed.iter_mut().zip(&self.rows) {
+            *b = [b[1], b[2], zb.get(ip).copied().unwrap_or_default()];
+        }
+    }
+
+    /// Cell i of row j − 1 (`r` = 0) or j + 1 (`r` = 2), clamped.
+    #[inline(always)]
+    fn across(&self, r: usize, i: usize) -> Cell<T> {
+        self.rows
+            .get(r)
+            .and_then(|row| row.0.get(i))
+            .copied()
+            .unwrap_or_default()
+    }
 }
 
 /// The surface η = h + z_b (m) of cell (i, j) of the state where it is wet, deeper than `h_on`

@@ -110,7 +110,8 @@ fn x_and_y_lines_agree() {
 
 #[test]
 fn a_line_of_one_cell_is_its_diagonal() {
-    // A grid one row high (16 × 1) and one column wide (1 × 16) between walls, with momentum
+    // A grid one row high (16 × 1) and one column wide (1 × 16) between walls, stepped in 2-D
+    // (`Model::with_line(false)`: a channel of one cell's width, not a line), with momentum
     // across the line: each line across it is one cell, whose equation for a_t is, with the
     // ghosts' a_t reversed and everything else mirrored, h a_t + (K/α) 4 h³ a_t/Δt² = h a_h,t
     // (every other term is a derivative across the cell, 0): D_t = a_h,t (1/(1 + 4 K h²/(α
@@ -140,6 +141,7 @@ fn a_line_of_one_cell_is_its_diagonal() {
     ) -> f64 {
         let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
         Model::of(scheme, phys(), nh, bcs.clone())
+            .with_line(false)
             .step(g, 1e-3)
             .unwrap();
         g.nh().residual()
@@ -169,6 +171,60 @@ fn a_line_of_one_cell_is_its_diagonal() {
     }
     // The test is not of zeros: the correction across is of the order of a_h across.
     assert!(most > 1e-2, "{most}");
+}
+
+#[test]
+fn on_a_line_nothing_disperses_across_it() {
+    // A line (a row between walls south and north, a column between walls west and east,
+    // stepped as a line) is a flow that does not vary across it. The model equations' momentum
+    // across then has no dispersive term (each is a derivative across, or a product with the
+    // bed's slope across, 0), and the momentum along the line and the depth do not involve
+    // the velocity across it (every term with it carries a derivative across): D_t = 0 and
+    // D_n the same with or without a velocity across (varying along the line, so that
+    // a_h,t = −u ∂_n v is not 0), whatever the cells' width Δt across. The one-cell
+    // channel's system (above) gives D_t = a_h,t (1/(1 + 4 K h²/(α Δt²)) − 1) through its
+    // wall ghosts: a line does not solve it.
+    const N: usize = 16;
+    let d = 0.25;
+    let bcs = Boundaries::all(Bc::Wall);
+    let nh = Boussinesq::new(3.0).unwrap();
+    // Row (16 × 1) and column (1 × 16) of the wavy state with velocity `v` (m/s) across, cells
+    // `across` (m) wide; a step, so that a_h is the hyperbolic rates' (the grid keeps its
+    // second stage's solve): (D_n, D_t) of each cell, the row's then the column's.
+    let run = |v: f64, across: f64| {
+        let mut cx = [[Cell::default(); N]; 1];
+        let mut cy = [[Cell::default(); 1]; N];
+        let (mut zx, mut zy) = ([[0.0; N]; 1], [[0.0; 1]; N]);
+        for k in 0..N {
+            let (h, q, b) = wavy((k as f64 + 0.5) * d);
+            let t = h * v * (1.0 + 0.5 * libm::sin(0.4 * k as f64));
+            cx[0][k] = Cell { h, hu: q, hv: t };
+            cy[k][0] = Cell { h, hu: t, hv: q };
+            zx[0][k] = b;
+            zy[k][0] = b;
+        }
+        let scheme = Scheme::new(Hllc, Muscl(Minmod), 0.45).unwrap();
+        let m = Model::of(scheme, phys(), nh, bcs.clone());
+        let (_, mut gx) = solve(nh, &cx, &zx, (d, across), &bcs);
+        let (_, mut gy) = solve(nh, &cy, &zy, (across, d), &bcs);
+        m.step(&mut *gx, 1e-3).unwrap();
+        m.step(&mut *gy, 1e-3).unwrap();
+        let row = (0..N).map(|k| gx.nh().correction(N, k, 0));
+        let col = (0..N).map(|k| {
+            let [x, y] = gy.nh().correction(1, 0, k);
+            [y, x]
+        });
+        row.chain(col).collect::<std::vec::Vec<_>>()
+    };
+    let still = run(0.0, 0.5);
+    // Along the line the correction is the wave's own, not zero.
+    assert!(still.iter().any(|c| c[0].abs() > 1e-3), "{still:?}");
+    for (v, across) in [(0.0, 5.0), (0.2, 0.5), (0.2, 5.0)] {
+        for (k, (got, want)) in run(v, across).iter().zip(&still).enumerate() {
+            assert_eq!(got[1], 0.0, "D_t at {k}, v = {v}, across {across}");
+            assert_eq!(got[0], want[0], "D_n at {k}, v = {v}, across {across}");
+        }
+    }
 }
 
 #[test]
