@@ -13,7 +13,7 @@ use crate::failure::Failure;
 use crate::scene::Built;
 use crate::simulate::checkpoint::{self, Checkpoint, Origin};
 use crate::simulate::outputs::write_outputs;
-use crate::simulate::{INTERRUPT, MAX_THREADS, Options, RunState, simulate_from, worker_pool};
+use crate::simulate::{INTERRUPT, MAX_THREADS, Options, RunState, simulate_in, worker_pool};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -131,8 +131,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::io(format!("cannot create directory {}: {e}", out.display())))?;
         Checkpoint::of(&origin, b, s).write(&out)
     };
-    let r = simulate_from(&mut built, &opts, from, &mut write_checkpoint)?;
-    worker_pool(opts.threads)?.install(|| write_outputs(&built, &r, &out))?;
+    let pool = worker_pool(opts.threads)?;
+    let r = simulate_in(&pool, &mut built, &opts, from, &mut write_checkpoint)?;
+    pool.install(|| write_outputs(&built, &r, &out))?;
     if let Some(f) = &r.stopped {
         if !a.quiet {
             eprintln!(

@@ -425,9 +425,10 @@ pub fn simulate_until_stopped(built: &mut Built, opts: &Options) -> Result<RunRe
 }
 
 /// The worker threads of a run: `threads` of them (`--threads`; `None`: one per core). A run
-/// steps on its own pool ([`simulate_from`]); its outputs are rendered on one too (the bed
-/// pressure of `final.csv` is a Boussinesq solve), so that `--threads` holds for the whole
-/// process and rayon's global pool is never started.
+/// steps on a pool of its own ([`simulate_from`]) or the one it is given ([`simulate_in`]),
+/// and `talus run` renders its outputs on the same one (the bed pressure of `final.csv` is a
+/// Boussinesq solve), so that `--threads` holds for the whole process and rayon's global
+/// pool is never started.
 pub fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -454,7 +455,18 @@ pub fn simulate_from(
     from: Option<RunState>,
     checkpoint: &mut CheckpointSink<'_>,
 ) -> Result<RunResult, Failure> {
-    let pool = worker_pool(opts.threads)?;
+    simulate_in(&worker_pool(opts.threads)?, built, opts, from, checkpoint)
+}
+
+/// [`simulate_from`] on the worker threads `pool` (made by [`worker_pool`]; `opts.threads` is
+/// not read), for a caller that works on them after the run too.
+pub fn simulate_in(
+    pool: &rayon::ThreadPool,
+    built: &mut Built,
+    opts: &Options,
+    from: Option<RunState>,
+    checkpoint: &mut CheckpointSink<'_>,
+) -> Result<RunResult, Failure> {
     let threads = pool.current_num_threads();
     let state = match from {
         Some(s) => s,
