@@ -678,8 +678,7 @@ impl<T: Real> Boussinesq<T> {
         // On a grid one cell wide (nx = 1 or ny = 1) the lines along it are solved as they are
         // factored and the lines across it are single cells (`Boussinesq::factor`'s `solve`,
         // `Boussinesq::single`; on a line, not solved: `Self::unsolved`): no sweeps follow.
-        let (one_x, one_y) = (nx == 1, ny == 1);
-        let solve = one_x || one_y;
+        let solve = nx == 1 || ny == 1;
         let factor =
             |sys: &NhSystem<'_, T, K>, axis: Axis, first: usize, (r, d): Factored<'_, T>| {
                 let len = sys.len(axis).max(1);
@@ -697,21 +696,26 @@ impl<T: Real> Boussinesq<T> {
         let single = |sys: &NhSystem<'_, T, K>, axis, first, (r, d): Factored<'_, T>| {
             self.single(sys, (axis, first), r.into_slice(), d.into_slice())
         };
-        // On a line (`Stage::line`) nothing varies across it, and the correction's component
-        // across is 0: a = a_h there, not solved (below).
+        // Every line along `axis` factored into `rows`, or solved where it is one cell long;
+        // on a line (`Stage::line`) nothing varies across it, and the correction's component
+        // across is 0: a = a_h there, not solved (`Self::unsolved`).
         let across = stage.across();
-        let my = match across {
-            Some(Axis::Y) => Self::unsolved(Axis::Y, &*a.fields, a.ay),
-            _ => exec.run(
-                (Rows::new(a.rows_y, ny), Rows::new(a.ay, ny)),
+        let lines = |sys: &NhSystem<'_, T, K>, axis, (rows, d): (&mut [LineRow<T>], &mut [T])| {
+            let len = sys.len(axis);
+            if across == Some(axis) {
+                return Self::unsolved(axis, fields.0, d);
+            }
+            exec.run(
+                (Rows::new(rows, len), Rows::new(d, len)),
                 &mut [],
-                &|first, rd, _: &mut [()]| match one_y {
-                    true => single(&sys, Axis::Y, first, rd),
-                    false => factor(&sys, Axis::Y, first, rd),
+                &|first, rd, _: &mut [()]| match len == 1 {
+                    true => single(sys, axis, first, rd),
+                    false => factor(sys, axis, first, rd),
                 },
                 &most,
-            ),
+            )
         };
+        let my = lines(&sys, Axis::Y, (a.rows_y, a.ay));
         let sys = self.system(
             fields,
             spans,
@@ -721,18 +725,7 @@ impl<T: Real> Boussinesq<T> {
             spacing,
             bcs,
         );
-        let mx = match across {
-            Some(Axis::X) => Self::unsolved(Axis::X, &*a.fields, a.ax),
-            _ => exec.run(
-                (Rows::new(a.rows_x, nx), Rows::new(a.ax, nx)),
-                &mut [],
-                &|first, rd, _: &mut [()]| match one_x {
-                    true => single(&sys, Axis::X, first, rd),
-                    false => factor(&sys, Axis::X, first, rd),
-                },
-                &most,
-            ),
-        };
+        let mx = lines(&sys, Axis::X, (a.rows_x, a.ax));
         let rhs_max = mx.ok_or_else(fail)?.max(my.ok_or_else(fail)?);
         let sweeps = self.sweeps_for(size);
         // One sweep of every line along an axis, the strip's lines by the executor.
