@@ -269,7 +269,7 @@ impl<C: Config> Model<C> {
             t: *g.a.t,
             second: false,
             spans: &[],
-            line: self.is_line(g.ny) || self.is_column((g.nx, g.ny)),
+            line: self.is_one_d((g.nx, g.ny)),
         };
         self.disp.solve(&stage, &mut nh, exec)
     }
@@ -535,6 +535,13 @@ impl<C: Config> Model<C> {
             && matches!(self.bcs.east, Bc::Wall)
     }
 
+    /// Whether a grid of `nx` × `ny` cells is stepped as a line, along x ([`Self::is_line`])
+    /// or along y ([`Self::is_column`]): what the dispersive part is told ([`Stage::line`]).
+    #[inline]
+    fn is_one_d(&self, (nx, ny): (usize, usize)) -> bool {
+        self.is_line(ny) || self.is_column((nx, ny))
+    }
+
     /// The dispersive part's momentum rate of the state `st` added to `rate`.
     fn add_dispersion<X: Executor, K: EarthSlot<C::T>>(
         &self,
@@ -552,7 +559,7 @@ impl<C: Config> Model<C> {
             t,
             second,
             spans,
-            line: self.is_line(st.ny) || self.is_column((st.nx, st.ny)),
+            line: self.is_one_d((st.nx, st.ny)),
         };
         self.disp.add_rate(&stage, nh, rate, exec)
     }

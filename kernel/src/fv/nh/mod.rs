@@ -908,7 +908,7 @@ impl<T: Real> Boussinesq<T> {
         let g = phys.g();
         let h_on = self.h_off.max(hd);
         let two = T::from_u32(2);
-        let vel = |c: Cell<T>| (velocity(c.hu, c.h, hd), velocity(c.hv, c.h, hd));
+        let vel = |c: Cell<T>| Near::velocities(&c, hd);
         let [cw, c, ce] = near.cells;
         let [(uw, vw), (u, v), (ue, ve)] = near.vel;
         let (cs, cn) = (near.across(0, i), near.across(2, i));
@@ -985,9 +985,9 @@ impl<T: Real> Boussinesq<T> {
 /// their velocities, and the bed of rows j − 1, j, j + 1 at i − 1, i, i + 1 (each clamped at the
 /// grid's edges; 0 beyond the storage). Rolled along the row ([`Self::roll`]): each cell's
 /// velocity is made once and each value read once per row, where reading the nine through
-/// bounds tests and defaults at each cell took pass 1 a tenth more instructions (the soliton
-/// 3,594 against 3,700 per cell-step, the M4F granular scene 4,448 against 4,490 per cell
-/// update).
+/// bounds tests and defaults at each cell took pass 1 a tenth more instructions (the M4F
+/// granular scene, whose grid is no line, 4,490 against 4,448 per cell update, the firmware
+/// table of `scripts/measure-firmware` before and after).
 struct Near<'s, T> {
     /// Rows j − 1, j and j + 1 of the cells and the bed (clamped; empty beyond the storage).
     rows: [(&'s [Cell<T>], &'s [T]); 3],
